@@ -1,0 +1,46 @@
+"""motionlab: exact planar motion planning.
+
+Configuration space of a planar RR arm, the Bug family, attractive/repulsive
+potential functions and sphere-world navigation functions, computed exactly
+and drawn.
+"""
+
+from __future__ import annotations
+
+from motionlab.errors import MotionlabError, ParameterError, WorldError
+from motionlab.geometry.shapes import Circle, Polygon
+from motionlab.planners.result import Event, PlanResult, Status
+from motionlab.worlds import (
+    BoxBoundary,
+    DiskBoundary,
+    PolygonBoundary,
+    RRArm,
+    World,
+    default_world,
+    load_world,
+    parse_circles,
+    save_world,
+)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "BoxBoundary",
+    "Circle",
+    "DiskBoundary",
+    "Event",
+    "MotionlabError",
+    "ParameterError",
+    "PlanResult",
+    "Polygon",
+    "PolygonBoundary",
+    "RRArm",
+    "Status",
+    "World",
+    "WorldError",
+    "__version__",
+    "default_world",
+    "load_world",
+    "parse_circles",
+    "save_world",
+]

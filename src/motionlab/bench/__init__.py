@@ -1,0 +1,1 @@
+"""Benchmarks of the planners over random worlds, stored in SQLite."""

@@ -1,0 +1,60 @@
+"""The ``motionlab`` command: a thin layer that parses, calls the library once, and reports.
+
+Exit codes (DESIGN.md section 6): 0 success, 1 the planner did not reach the
+goal, 2 bad input (one line on stderr, never a traceback).
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+
+from motionlab.cli.common import CommandError, OneLineParser
+from motionlab.errors import MotionlabError
+
+__all__ = ["main"]
+
+
+def build_parser() -> OneLineParser:
+    """The full argument parser with every subcommand registered."""
+    from motionlab.cli import check, plan
+
+    parser = OneLineParser(
+        prog="motionlab",
+        description="Exact planar motion planning: RR-arm C-space, Bug algorithms, "
+        "potential and navigation functions, with pictures.",
+    )
+    from motionlab import __version__
+
+    parser.add_argument("--version", action="version", version=f"motionlab {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
+    for module in (plan, check):
+        module.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit code."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        if getattr(args, "run", None) is None:
+            parser.print_help()
+            return 2
+        code: int = args.run(args)
+        return code
+    except CommandError as err:
+        print(f"motionlab: error: {err}", file=sys.stderr)
+        return 2
+    except MotionlabError as err:
+        print(f"motionlab: error: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("motionlab: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,33 @@
+"""``motionlab check WORLD``: validate a world file."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from motionlab.worlds import load_world
+
+__all__ = ["register"]
+
+
+def register(sub: Any) -> None:
+    """Add the ``check`` subcommand."""
+    parser = sub.add_parser(
+        "check",
+        help="validate a world file",
+        description="Validate a world file; exit 0 when it is valid, 2 when not.",
+    )
+    parser.add_argument("world", metavar="WORLD", help="world file (.yaml or .json)")
+    parser.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Load the world and say what it holds."""
+    world = load_world(args.world)
+    kinds: dict[str, int] = {}
+    for o in world.obstacles:
+        kinds[type(o).__name__.lower()] = kinds.get(type(o).__name__.lower(), 0) + 1
+    parts = ", ".join(f"{n} {k}{'s' if n != 1 else ''}" for k, n in sorted(kinds.items()))
+    boundary = type(world.boundary).__name__ if world.boundary else "no boundary"
+    print(f"{args.world}: valid world ({parts or 'no obstacles'}; {boundary})")
+    return 0

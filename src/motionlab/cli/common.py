@@ -1,0 +1,149 @@
+"""Shared pieces of the command line: one-line errors, world arguments, outputs."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Any, NoReturn
+
+from motionlab.errors import MotionlabError, ParameterError
+from motionlab.worlds import World, default_world, load_world, parse_circles
+
+__all__ = [
+    "CommandError",
+    "OneLineParser",
+    "add_world_arguments",
+    "check_output",
+    "emit_json",
+    "parse_number",
+    "parse_point",
+    "world_from_args",
+]
+
+
+class CommandError(MotionlabError):
+    """A bad flag or flag value."""
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An :class:`argparse.ArgumentParser` whose errors are one line and exit code 2."""
+
+    def error(self, message: str) -> NoReturn:
+        raise CommandError(f"{self.prog}: {message} (see '{self.prog} --help')")
+
+
+def parse_point(text: str, flag: str) -> tuple[float, float]:
+    """Parse ``"X,Y"`` for ``flag``; raise :class:`CommandError` naming it."""
+    parts = text.replace("(", "").replace(")", "").split(",")
+    try:
+        values = [float(p) for p in parts]
+    except ValueError:
+        raise CommandError(f"{flag}: expected two numbers X,Y, got {text!r}") from None
+    if len(values) != 2:
+        raise CommandError(f"{flag}: expected two numbers X,Y, got {text!r}")
+    if not all(math.isfinite(v) for v in values):
+        raise CommandError(f"{flag}: coordinates must be finite, got {text!r}")
+    return (values[0], values[1])
+
+
+def parse_number(
+    text: str | float,
+    flag: str,
+    *,
+    minimum: float | None = None,
+    strict: bool = True,
+    allow_inf: bool = False,
+    integer: bool = False,
+) -> float:
+    """Parse a number for ``flag`` and check its range; the message says what is allowed."""
+    try:
+        value = float(text)
+    except (TypeError, ValueError):
+        raise CommandError(f"{flag}: expected a number, got {text!r}") from None
+    if math.isnan(value) or (math.isinf(value) and not allow_inf):
+        allowed = "a finite number or 'inf'" if allow_inf else "a finite number"
+        raise CommandError(f"{flag}: expected {allowed}, got {text!r}")
+    if integer and (not value.is_integer()):
+        raise CommandError(f"{flag}: expected a whole number, got {text!r}")
+    if minimum is not None and (value <= minimum if strict else value < minimum):
+        rule = ">" if strict else ">="
+        raise CommandError(f"{flag}: must be {rule} {minimum:g}, got {text!r}")
+    return value
+
+
+def add_world_arguments(parser: argparse.ArgumentParser, *, points: bool = True) -> None:
+    """``WORLD``, ``--circles`` and (optionally) ``--start``/``--goal``."""
+    parser.add_argument(
+        "world",
+        nargs="?",
+        metavar="WORLD",
+        help="world file (.yaml or .json); default: the problem set's disk world",
+    )
+    parser.add_argument(
+        "--circles",
+        metavar="LIST",
+        help='obstacles as the problem set writes them: "[((x, y), r), ...]" '
+        "(replaces the world's obstacles)",
+    )
+    if points:
+        parser.add_argument("--start", metavar="X,Y", help="override the start point")
+        parser.add_argument("--goal", metavar="X,Y", help="override the goal point")
+
+
+def world_from_args(args: argparse.Namespace) -> World:
+    """The world named by ``WORLD``/``--circles``/``--start``/``--goal``, validated."""
+    from dataclasses import replace
+
+    world = load_world(args.world) if args.world else default_world()
+    changes: dict[str, Any] = {}
+    if getattr(args, "circles", None):
+        changes["obstacles"] = parse_circles(args.circles)
+    for name in ("start", "goal"):
+        text = getattr(args, name, None)
+        if text:
+            changes[name] = parse_point(text, f"--{name}")
+    if changes:
+        try:
+            world = replace(world, **changes)
+        except MotionlabError as err:
+            source = args.world or "default world"
+            raise type(err)(f"{source}: {err}") from None
+    return world
+
+
+def check_output(path: str | None, flag: str, suffixes: tuple[str, ...]) -> Path | None:
+    """Check an output file's suffix and folder before any work is done."""
+    if path is None:
+        return None
+    out = Path(path)
+    if out.suffix.lower() not in suffixes:
+        raise CommandError(f"{flag}: {path!r} must end in {' or '.join(suffixes)}")
+    if not out.parent.exists():
+        raise CommandError(f"{flag}: folder {str(out.parent)!r} does not exist")
+    if out.is_dir():
+        raise CommandError(f"{flag}: {path!r} is a folder, expected a file name")
+    return out
+
+
+def emit_json(data: Any) -> None:
+    """Print one JSON object on stdout."""
+    json.dump(data, sys.stdout, allow_nan=False, default=_default)
+    sys.stdout.write("\n")
+
+
+def _default(value: Any) -> Any:
+    import numpy as np
+
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+
+
+def parameter_error_to_command(err: ParameterError, flag: str) -> CommandError:
+    """Re-raise a library :class:`ParameterError` as a message about ``flag``."""
+    return CommandError(f"{flag}: {err}")

@@ -1,0 +1,84 @@
+"""``motionlab plan``: run one planner on a world and report the result."""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable
+from typing import Any
+
+from motionlab.cli.common import (
+    add_world_arguments,
+    check_output,
+    emit_json,
+    parse_number,
+    world_from_args,
+)
+from motionlab.planners.registry import PLANNERS, run_planner
+from motionlab.planners.result import PlanResult
+from motionlab.worlds import World
+
+__all__ = ["register"]
+
+
+def register(sub: Any) -> None:
+    """Add the ``plan`` subcommand."""
+    parser = sub.add_parser(
+        "plan",
+        help="plan a path with one planner",
+        description="Plan a path from start to goal. Exit 0 when the goal is reached, "
+        "1 when the planner stops without it (the status says why), 2 on bad input.",
+    )
+    add_world_arguments(parser)
+    parser.add_argument(
+        "--planner", required=True, choices=sorted(PLANNERS), help="which planner to run"
+    )
+    parser.add_argument("--max-steps", metavar="N", help="step budget of the planner")
+    parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    parser.add_argument("--plot", metavar="FILE", help="draw the path over the world (PNG or SVG)")
+    parser.set_defaults(run=run)
+
+
+# Per planner: a function turning the parsed flags into the planner's keyword options.
+OPTION_BUILDERS: dict[str, Callable[[argparse.Namespace, World], dict[str, Any]]] = {}
+
+
+def _options(args: argparse.Namespace, world: World) -> dict[str, Any]:
+    options: dict[str, Any] = {}
+    if args.max_steps is not None:
+        options["max_steps"] = int(
+            parse_number(args.max_steps, "--max-steps", minimum=0, integer=True)
+        )
+    builder = OPTION_BUILDERS.get(args.planner)
+    if builder is not None:
+        options.update(builder(args, world))
+    return options
+
+
+def _print_text(result: PlanResult) -> None:
+    print(f"planner   {result.planner}")
+    print(f"status    {result.status.value}")
+    print(f"length    {result.length:.6f}")
+    print(f"events    {len(result.events)}")
+    for event in result.events:
+        where = f"({event.point[0]:.4f}, {event.point[1]:.4f})"
+        obstacle = "" if event.obstacle is None else f" obstacle {event.obstacle}"
+        print(f"  {event.kind:<8}{where}{obstacle} at s={event.s:.4f}")
+    print(f"elapsed   {result.elapsed_s:.4f} s")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Validate everything, run the planner once, print and draw."""
+    plot = check_output(args.plot, "--plot", (".png", ".svg", ".pdf"))
+    world = world_from_args(args)
+    world.require_start_goal()
+    options = _options(args, world)
+    result = run_planner(args.planner, world, **options)
+    if args.json:
+        emit_json(result.to_dict())
+    else:
+        _print_text(result)
+    if plot is not None:
+        from motionlab.plotting import plot_plan
+
+        plot_plan(world, result, plot)
+    return 0 if result else 1

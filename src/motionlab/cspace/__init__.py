@@ -1,0 +1,1 @@
+"""Configuration space of a planar RR arm on the torus."""

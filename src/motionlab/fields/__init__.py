@@ -1,0 +1,1 @@
+"""Fields: attractive/repulsive potentials and sphere-world navigation functions."""

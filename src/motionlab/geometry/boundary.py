@@ -1,0 +1,174 @@
+"""Arc-length parametrisation of region boundaries, for exact boundary following.
+
+Each region has one or more rings (a circle has one; a polygon its shell and
+each hole). Arc length ``s`` on a ring increases in the direction that keeps
+the forbidden region on the left: counter-clockwise round a circle or a
+polygon's shell, clockwise round a hole, and clockwise round a world boundary
+(:class:`Outside`). The outward normal points into free space, to the right
+of the tangent.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
+
+__all__ = ["BoundaryFrame", "Ring", "boundary_arclength", "boundary_frame", "rings"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True, slots=True)
+class Ring:
+    """One closed boundary curve: a circle (``radius > 0``) or a polyline of vertices.
+
+    ``reverse`` flips the stored orientation (used for world boundaries).
+    """
+
+    vertices: FloatArray | None
+    center: tuple[float, float] = (0.0, 0.0)
+    radius: float = 0.0
+    reverse: bool = False
+
+    @property
+    def length(self) -> float:
+        """Total arc length of the ring."""
+        if self.vertices is None:
+            return 2.0 * math.pi * self.radius
+        return float(self._edge_lengths().sum())
+
+    def _oriented_vertices(self) -> FloatArray:
+        assert self.vertices is not None
+        return self.vertices[::-1] if self.reverse else self.vertices
+
+    def _edge_lengths(self) -> FloatArray:
+        v = self._oriented_vertices()
+        return np.asarray(np.linalg.norm(np.roll(v, -1, axis=0) - v, axis=1))
+
+    def vertex_arclengths(self) -> FloatArray:
+        """Arc length of each vertex in walking order (empty for a circle)."""
+        if self.vertices is None:
+            return np.empty(0)
+        return np.concatenate([[0.0], np.cumsum(self._edge_lengths())[:-1]])
+
+    def walk_vertices(self) -> FloatArray:
+        """Vertices in walking order (empty ``(0, 2)`` for a circle)."""
+        if self.vertices is None:
+            return np.empty((0, 2))
+        return self._oriented_vertices()
+
+
+def rings(region: Region) -> tuple[Ring, ...]:
+    """The boundary rings of ``region`` in order (shell first, then holes)."""
+    reverse = isinstance(region, Outside)
+    target = region.shape if isinstance(region, Outside) else region
+    if isinstance(target, Circle):
+        return (Ring(None, target.center, target.radius, reverse),)
+    assert isinstance(target, Polygon)
+    return tuple(Ring(r, reverse=reverse) for r in target.rings)
+
+
+@dataclass(frozen=True, slots=True)
+class BoundaryFrame:
+    """Point, unit tangent (walking direction) and outward unit normal, each ``(..., 2)``."""
+
+    point: FloatArray
+    tangent: FloatArray
+    normal: FloatArray
+
+
+def boundary_frame(region: Region, s: ArrayLike, ring: int = 0) -> BoundaryFrame:
+    """Point, tangent and outward normal at arc length ``s`` on one ring of ``region``.
+
+    Parameters
+    ----------
+    region : Circle, Polygon or Outside
+    s : (...) array_like
+        Arc lengths; taken modulo the ring's length.
+    ring : int
+        Ring index (0 = shell).
+
+    Examples
+    --------
+    >>> f = boundary_frame(Circle((0, 0), 1), np.pi / 2)
+    >>> np.round(f.point, 12).tolist(), np.round(f.tangent, 12).tolist()
+    ([0.0, 1.0], [-1.0, 0.0])
+    """
+    r = rings(region)[ring]
+    s_arr = np.mod(np.asarray(s, dtype=float), r.length)
+    if r.vertices is None:
+        sign = -1.0 if r.reverse else 1.0
+        theta = sign * s_arr / r.radius
+        radial = np.stack([np.cos(theta), np.sin(theta)], axis=-1)
+        point = np.asarray(r.center) + r.radius * radial
+        tangent = sign * np.stack([-np.sin(theta), np.cos(theta)], axis=-1)
+    else:
+        v = r.walk_vertices()
+        starts = r.vertex_arclengths()
+        lengths = r._edge_lengths()
+        k = np.clip(np.searchsorted(starts, s_arr, side="right") - 1, 0, len(v) - 1)
+        direction = (np.roll(v, -1, axis=0) - v) / lengths[:, None]
+        tangent = direction[k]
+        point = v[k] + (s_arr - starts[k])[..., None] * tangent
+    normal = np.stack([tangent[..., 1], -tangent[..., 0]], axis=-1)
+    return BoundaryFrame(np.asarray(point), np.asarray(tangent), np.asarray(normal))
+
+
+def boundary_arclength(
+    region: Region, points: ArrayLike, ring: int | None = None
+) -> tuple[FloatArray, NDArray[np.int_]]:
+    """Arc length of the boundary point nearest each of ``points`` ``(..., 2)``.
+
+    Parameters
+    ----------
+    region : Circle, Polygon or Outside
+    points : (..., 2) array_like
+    ring : int, optional
+        Restrict to one ring; by default the nearest ring is chosen per point.
+
+    Returns
+    -------
+    s : (...) ndarray
+        Arc length in ``[0, ring length)``.
+    ring : (...) ndarray of int
+        The ring each ``s`` refers to.
+    """
+    pts = np.asarray(points, dtype=float)
+    shape = pts.shape[:-1]
+    flat = pts.reshape(-1, 2)
+    all_rings = rings(region)
+    indices = range(len(all_rings)) if ring is None else [ring]
+    best_d = np.full(len(flat), np.inf)
+    best_s = np.zeros(len(flat))
+    best_ring = np.zeros(len(flat), dtype=int)
+    for index in indices:
+        r = all_rings[index]
+        if r.vertices is None:
+            rel = flat - np.asarray(r.center)
+            theta = np.mod(np.arctan2(rel[:, 1], rel[:, 0]), 2 * np.pi)
+            if r.reverse:
+                theta = np.mod(-theta, 2 * np.pi)
+            s = theta * r.radius
+            d = np.abs(np.hypot(rel[:, 0], rel[:, 1]) - r.radius)
+        else:
+            v = r.walk_vertices()
+            e = np.roll(v, -1, axis=0) - v
+            lengths = r._edge_lengths()
+            ap = flat[:, None, :] - v[None, :, :]
+            t = np.clip(np.einsum("pek,ek->pe", ap, e) / lengths**2, 0.0, 1.0)
+            closest = v[None] + t[..., None] * e[None]
+            dist = np.linalg.norm(flat[:, None, :] - closest, axis=-1)
+            k = np.argmin(dist, axis=1)
+            rows = np.arange(len(flat))
+            d = dist[rows, k]
+            s = np.mod(r.vertex_arclengths()[k] + t[rows, k] * lengths[k], r.length)
+        closer = d < best_d
+        best_d = np.where(closer, d, best_d)
+        best_s = np.where(closer, s, best_s)
+        best_ring = np.where(closer, index, best_ring)
+    return best_s.reshape(shape), best_ring.reshape(shape)

@@ -1,0 +1,137 @@
+"""Signed distance, closest boundary point and distance gradient, vectorised.
+
+Every function takes a region (:class:`Circle`, :class:`Polygon` or
+:class:`Outside` for a world boundary) and an ``(..., 2)`` array of points
+and returns arrays of the matching leading shape. Signed distance is positive
+in free space and negative inside the forbidden region.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
+
+__all__ = [
+    "closest_point",
+    "distance_gradient",
+    "polygon_edges",
+    "signed_distance",
+    "signed_distance_and_closest",
+]
+
+FloatArray = NDArray[np.float64]
+
+
+def polygon_edges(polygon: Polygon) -> tuple[FloatArray, FloatArray]:
+    """Start and end points of every edge of every ring, each ``(E, 2)``."""
+    starts = np.concatenate(polygon.rings)
+    ends = np.concatenate([np.roll(r, -1, axis=0) for r in polygon.rings])
+    return starts, ends
+
+
+def _polygon_inside(polygon: Polygon, pts: FloatArray) -> NDArray[np.bool_]:
+    # GEOS's vectorised point-in-polygon (shapely.contains_xy) is the well-kept
+    # implementation; points exactly on the boundary get distance 0 anyway.
+    import shapely
+
+    from motionlab.geometry.prepared import shapely_polygon
+
+    return np.asarray(
+        shapely.contains_xy(shapely_polygon(polygon), pts[:, 0], pts[:, 1]), dtype=bool
+    )
+
+
+def _polygon_closest(polygon: Polygon, pts: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Unsigned distance ``(P,)`` and closest boundary point ``(P, 2)``."""
+    a, b = polygon_edges(polygon)
+    ab = b - a
+    denom = np.einsum("ij,ij->i", ab, ab)
+    best_d2 = np.full(len(pts), np.inf)
+    best_c = np.zeros_like(pts)
+    # Loop over edges (few), vectorised over points (many): keeps memory at O(P).
+    for k in range(len(a)):
+        ap = pts - a[k]
+        t = np.clip((ap @ ab[k]) / denom[k], 0.0, 1.0)
+        c = a[k] + t[:, None] * ab[k]
+        d2 = np.einsum("ij,ij->i", pts - c, pts - c)
+        closer = d2 < best_d2
+        best_d2 = np.where(closer, d2, best_d2)
+        best_c[closer] = c[closer]
+    return np.sqrt(best_d2), best_c
+
+
+def signed_distance_and_closest(region: Region, points: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """Signed distance ``(...)`` and closest boundary point ``(..., 2)`` together.
+
+    Parameters
+    ----------
+    region : Circle, Polygon or Outside
+    points : (..., 2) array_like
+
+    Returns
+    -------
+    distance : (...) ndarray
+        Positive outside the region's forbidden set, negative inside.
+    closest : (..., 2) ndarray
+        The nearest point of the region's boundary.
+    """
+    pts = np.asarray(points, dtype=float)
+    shape = pts.shape[:-1]
+    flat = pts.reshape(-1, 2)
+    sign = 1.0
+    target: Circle | Polygon
+    if isinstance(region, Outside):
+        sign, target = -1.0, region.shape
+    else:
+        target = region
+    if isinstance(target, Circle):
+        c = target.center_array
+        v = flat - c
+        norm = np.hypot(v[:, 0], v[:, 1])
+        safe = np.where(norm > 0, norm, 1.0)
+        unit = np.where((norm > 0)[:, None], v / safe[:, None], np.array([1.0, 0.0]))
+        dist = norm - target.radius
+        closest = c + target.radius * unit
+    else:
+        unsigned, closest = _polygon_closest(target, flat)
+        dist = np.where(_polygon_inside(target, flat), -unsigned, unsigned)
+    return (sign * dist).reshape(shape), closest.reshape(*shape, 2)
+
+
+def signed_distance(region: Region, points: ArrayLike) -> FloatArray:
+    """Signed distance from ``points`` ``(..., 2)`` to ``region``.
+
+    See :func:`signed_distance_and_closest`.
+
+    Examples
+    --------
+    >>> float(signed_distance(Circle((0, 0), 1), [3.0, 4.0]))
+    4.0
+    """
+    return signed_distance_and_closest(region, points)[0]
+
+
+def closest_point(region: Region, points: ArrayLike) -> FloatArray:
+    """Closest point of the region's boundary to each of ``points`` ``(..., 2)``."""
+    return signed_distance_and_closest(region, points)[1]
+
+
+def distance_gradient(region: Region, points: ArrayLike) -> FloatArray:
+    """Gradient ``(..., 2)`` of the signed distance (a unit vector off the boundary).
+
+    Undefined on the boundary itself and on the medial axis; there the
+    direction from the closest point found is returned.
+    """
+    pts = np.asarray(points, dtype=float)
+    dist, closest = signed_distance_and_closest(region, pts)
+    if isinstance(region, Circle):
+        v = pts - region.center_array
+        n = np.linalg.norm(v, axis=-1, keepdims=True)
+        return np.asarray(v / np.where(n > 0, n, 1.0))
+    v = pts - closest
+    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    unit = v / np.where(n > 0, n, 1.0)
+    # (p - c)/|p - c| points away from the boundary; inside, distance grows toward it.
+    return np.asarray(np.where((dist < 0)[..., None], -unit, unit))

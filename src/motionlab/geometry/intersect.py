@@ -1,0 +1,174 @@
+"""Where segments and rays meet regions: exact entry/exit parameters and ray casts.
+
+Tangency is a touch, not a hit (DESIGN.md section 7): a segment that grazes a
+boundary at one point, or slides along an edge, does not enter the region.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from motionlab.geometry.distance import polygon_edges, signed_distance
+from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
+
+__all__ = ["Crossing", "first_entry", "ray_cast", "segment_crossings", "segment_enters"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True, slots=True)
+class Crossing:
+    """A point where a segment ``a + t (b - a)`` enters or leaves a region's interior."""
+
+    t: float
+    kind: Literal["enter", "leave"]
+    point: tuple[float, float]
+
+
+def _boundary_parameters(target: Circle | Polygon, a: FloatArray, d: FloatArray) -> FloatArray:
+    """All ``t`` in [0, 1] where ``a + t d`` meets the boundary of ``target``."""
+    if isinstance(target, Circle):
+        f = a - target.center_array
+        qa = float(d @ d)
+        qb = 2.0 * float(f @ d)
+        qc = float(f @ f) - target.radius**2
+        disc = qb * qb - 4 * qa * qc
+        if qa == 0 or disc < 0:
+            return np.empty(0)
+        root = np.sqrt(disc)
+        # Numerically stable quadratic roots.
+        q = -0.5 * (qb + np.copysign(root, qb))
+        ts = np.array([q / qa, qc / q if q != 0 else -qb / (2 * qa)])
+    else:
+        starts, ends = polygon_edges(target)
+        e = ends - starts
+        denom = d[0] * e[:, 1] - d[1] * e[:, 0]
+        w = starts - a
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (w[:, 0] * e[:, 1] - w[:, 1] * e[:, 0]) / denom
+            u = (w[:, 0] * d[1] - w[:, 1] * d[0]) / denom
+        ok = (denom != 0) & (u >= -1e-12) & (u <= 1 + 1e-12)
+        ts_list = [t[ok]]
+        # Collinear edges: their end points, projected onto the segment.
+        dd = float(d @ d)
+        if dd > 0:
+            collinear = (denom == 0) & (np.abs(w[:, 0] * d[1] - w[:, 1] * d[0]) <= 1e-12 * dd)
+            if collinear.any():
+                ts_list.append(((starts[collinear] - a) @ d) / dd)
+                ts_list.append(((ends[collinear] - a) @ d) / dd)
+        ts = np.concatenate(ts_list)
+    return ts[(ts >= 0.0) & (ts <= 1.0)]
+
+
+def segment_crossings(
+    region: Region, a: ArrayLike, b: ArrayLike, *, tol: float = 1e-9
+) -> list[Crossing]:
+    """Entry and exit points of the segment ``a -> b`` through ``region``'s interior.
+
+    Parameters
+    ----------
+    region : Circle, Polygon or Outside
+    a, b : (2,) array_like
+        Segment end points.
+    tol : float
+        A sub-segment counts as inside only if its midpoint is deeper than
+        ``tol`` (a graze shallower than that is a touch).
+
+    Returns
+    -------
+    list of Crossing
+        Sorted by ``t``, alternating ``enter``/``leave``. A segment starting
+        inside begins with no ``enter``.
+    """
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    d = b - a
+    target = region.shape if isinstance(region, Outside) else region
+    ts = np.unique(np.concatenate([[0.0, 1.0], _boundary_parameters(target, a, d)]))
+    mids = 0.5 * (ts[:-1] + ts[1:])
+    inside = signed_distance(region, a + mids[:, None] * d) < -tol
+    out: list[Crossing] = []
+    previous = bool(signed_distance(region, a) < -tol)
+    for k, now in enumerate(inside.tolist()):
+        if now != previous:
+            t = float(ts[k])
+            p = a + t * d
+            out.append(Crossing(t, "enter" if now else "leave", (float(p[0]), float(p[1]))))
+        previous = now
+    return out
+
+
+def first_entry(
+    region: Region, a: ArrayLike, b: ArrayLike, *, tol: float = 1e-9
+) -> Crossing | None:
+    """The first point where ``a -> b`` enters ``region``, or ``None``."""
+    for crossing in segment_crossings(region, a, b, tol=tol):
+        if crossing.kind == "enter":
+            return crossing
+    return None
+
+
+def segment_enters(region: Region, a: ArrayLike, b: ArrayLike, *, tol: float = 1e-9) -> bool:
+    """True when the segment ``a -> b`` passes through the region's interior."""
+    return any(c.kind == "enter" for c in segment_crossings(region, a, b, tol=tol)) or bool(
+        signed_distance(region, np.asarray(a, dtype=float)) < -tol
+    )
+
+
+def ray_cast(
+    region: Region,
+    origins: ArrayLike,
+    directions: ArrayLike,
+    max_range: float = np.inf,
+    *,
+    min_t: float = 0.0,
+) -> FloatArray:
+    """Distance along each ray to the first point of ``region``'s boundary.
+
+    Parameters
+    ----------
+    region : Circle, Polygon or Outside
+    origins, directions : (..., 2) array_like
+        Ray origins and directions (normalised internally).
+    max_range : float
+        Rays that meet nothing within this distance return ``inf``.
+    min_t : float
+        Ignore contacts closer than this (e.g. the boundary the robot stands on).
+
+    Returns
+    -------
+    (...) ndarray
+        Exact distances (closed form for circles, edge intersections for polygons).
+    """
+    o = np.asarray(origins, dtype=float)
+    v = np.asarray(directions, dtype=float)
+    o, v = np.broadcast_arrays(o, v)
+    shape = o.shape[:-1]
+    o = o.reshape(-1, 2)
+    v = v.reshape(-1, 2)
+    v = v / np.linalg.norm(v, axis=1, keepdims=True)
+    target = region.shape if isinstance(region, Outside) else region
+    if isinstance(target, Circle):
+        f = o - target.center_array
+        bq = np.einsum("ij,ij->i", f, v)
+        cq = np.einsum("ij,ij->i", f, f) - target.radius**2
+        disc = bq * bq - cq
+        root = np.sqrt(np.where(disc >= 0, disc, np.nan))
+        cand = np.stack([-bq - root, -bq + root], axis=1)
+    else:
+        starts, ends = polygon_edges(target)
+        e = ends - starts
+        denom = v[:, None, 0] * e[None, :, 1] - v[:, None, 1] * e[None, :, 0]
+        w = starts[None, :, :] - o[:, None, :]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (w[..., 0] * e[None, :, 1] - w[..., 1] * e[None, :, 0]) / denom
+            u = (w[..., 0] * v[:, None, 1] - w[..., 1] * v[:, None, 0]) / denom
+        cand = np.where((u >= 0) & (u <= 1), t, np.nan)
+    cand = np.where(np.isfinite(cand) & (cand >= min_t), cand, np.inf)
+    best = cand.min(axis=1)
+    best = np.where(best <= max_range, best, np.inf)
+    return best.reshape(shape)

@@ -1,0 +1,292 @@
+"""Immutable obstacle shapes: :class:`Circle` and :class:`Polygon` (with holes).
+
+Shapes are frozen, hashable and validated on construction. Coordinates are
+stored as tuples of floats so that equal shapes compare and hash equal; the
+``*_array`` properties give read-only NumPy views for the kernels.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motionlab.errors import WorldError
+
+__all__ = [
+    "Circle",
+    "Outside",
+    "Point",
+    "Polygon",
+    "Region",
+    "Shape",
+    "as_point",
+    "ring_signed_area",
+]
+
+Point = tuple[float, float]
+
+
+def as_point(value: object, field: str = "point") -> Point:
+    """Return ``value`` as a finite ``(x, y)`` tuple or raise :class:`WorldError`.
+
+    Parameters
+    ----------
+    value : sequence of two numbers
+        The candidate point.
+    field : str
+        Name used in the error message.
+    """
+    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
+        raise WorldError(f"{field}: expected a point [x, y], got {value!r}")
+    items = list(value)
+    if len(items) != 2:
+        raise WorldError(
+            f"{field}: expected a point with 2 coordinates [x, y], got {len(items)}: {value!r}"
+        )
+    coords = []
+    for item in items:
+        if isinstance(item, bool) or not isinstance(item, (int, float, np.integer, np.floating)):
+            raise WorldError(f"{field}: coordinates must be numbers, got {item!r}")
+        number = float(item)
+        if not math.isfinite(number):
+            raise WorldError(f"{field}: coordinates must be finite, got {item!r}")
+        coords.append(number)
+    return (coords[0], coords[1])
+
+
+def ring_signed_area(ring: NDArray[np.float64]) -> float:
+    """Signed area of a closed ring given as an ``(N, 2)`` array (positive when CCW)."""
+    x, y = ring[:, 0], ring[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+
+
+def _readonly(array: NDArray[np.float64]) -> NDArray[np.float64]:
+    array.setflags(write=False)
+    return array
+
+
+@dataclass(frozen=True, slots=True)
+class Circle:
+    """A closed disk obstacle.
+
+    Parameters
+    ----------
+    center : (2,) array_like
+        Centre of the disk.
+    radius : float
+        Radius, strictly positive and finite.
+
+    Examples
+    --------
+    >>> Circle((0, -5), 3)
+    Circle(center=(0.0, -5.0), radius=3.0)
+    """
+
+    center: Point
+    radius: float
+
+    def __init__(self, center: Sequence[float] | NDArray[np.float64], radius: float) -> None:
+        object.__setattr__(self, "center", as_point(center, "circle center"))
+        if isinstance(radius, bool) or not isinstance(
+            radius, (int, float, np.integer, np.floating)
+        ):
+            raise WorldError(f"circle radius: expected a number, got {radius!r}")
+        r = float(radius)
+        if not math.isfinite(r) or r <= 0:
+            raise WorldError(f"circle radius: must be a finite number > 0, got {radius!r}")
+        object.__setattr__(self, "radius", r)
+
+    @property
+    def center_array(self) -> NDArray[np.float64]:
+        """Centre as a ``(2,)`` array."""
+        return np.array(self.center)
+
+    @property
+    def perimeter(self) -> float:
+        """Length of the boundary circle."""
+        return 2.0 * math.pi * self.radius
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        """``(xmin, ymin, xmax, ymax)`` of the disk."""
+        cx, cy = self.center
+        r = self.radius
+        return (cx - r, cy - r, cx + r, cy + r)
+
+    def describe(self) -> str:
+        """Short human description used in messages."""
+        cx, cy = self.center
+        return f"circle at ({cx:g}, {cy:g}), r={self.radius:g}"
+
+
+def _as_ring(value: object, field: str) -> tuple[Point, ...]:
+    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
+        raise WorldError(f"{field}: expected a list of [x, y] vertices, got {value!r}")
+    points = tuple(as_point(v, f"{field}[{i}]") for i, v in enumerate(value))
+    if len(points) >= 2 and points[0] == points[-1]:
+        points = points[:-1]
+    if len(points) < 3:
+        raise WorldError(
+            f"{field}: a polygon needs at least 3 distinct vertices, got {len(points)}"
+        )
+    return points
+
+
+def _oriented(ring: tuple[Point, ...], ccw: bool, field: str) -> tuple[Point, ...]:
+    from shapely.geometry import LinearRing
+
+    if not LinearRing(ring).is_simple:
+        raise WorldError(
+            f"{field} {[list(v) for v in ring]}: edges intersect each other; "
+            "a polygon must be simple (no self-intersection)"
+        )
+    array = np.array(ring)
+    area = ring_signed_area(array)
+    if area == 0.0:
+        raise WorldError(f"{field}: polygon has zero area")
+    if (area > 0) != ccw:
+        return tuple(reversed(ring))
+    return ring
+
+
+@dataclass(frozen=True, slots=True)
+class Polygon:
+    """A simple polygon obstacle, optionally with holes.
+
+    The shell is normalised to counter-clockwise order and each hole to
+    clockwise order, so that walking any ring in its stored order keeps the
+    obstacle's material on the left.
+
+    Parameters
+    ----------
+    shell : (N, 2) array_like
+        Outer ring, N >= 3, without a repeated closing vertex.
+    holes : sequence of (M, 2) array_like, optional
+        Inner rings, each strictly inside the shell and disjoint from the others.
+
+    Raises
+    ------
+    WorldError
+        On fewer than 3 vertices, non-finite coordinates, self-intersection,
+        or a hole that is not strictly inside the shell.
+
+    Examples
+    --------
+    >>> Polygon([[1, 1], [2, 1], [1.5, 2]]).vertices
+    ((1.0, 1.0), (2.0, 1.0), (1.5, 2.0))
+    """
+
+    vertices: tuple[Point, ...]
+    holes: tuple[tuple[Point, ...], ...]
+
+    def __init__(
+        self,
+        shell: Sequence[Sequence[float]] | NDArray[np.float64],
+        holes: Iterable[Sequence[Sequence[float]] | NDArray[np.float64]] = (),
+    ) -> None:
+        outer = _oriented(_as_ring(shell, "polygon"), True, "polygon")
+        inner = tuple(
+            _oriented(_as_ring(h, f"polygon hole {k}"), False, f"polygon hole {k}")
+            for k, h in enumerate(holes)
+        )
+        object.__setattr__(self, "vertices", outer)
+        object.__setattr__(self, "holes", inner)
+        self._check_holes()
+
+    def _check_holes(self) -> None:
+        # shapely (GEOS) is the well-kept implementation of these predicates.
+        import shapely
+        from shapely.geometry import Polygon as ShapelyPolygon
+
+        shell = ShapelyPolygon(self.vertices)
+        for k, hole in enumerate(self.holes):
+            if not shapely.contains_properly(shell, ShapelyPolygon(hole)):
+                raise WorldError(
+                    f"polygon hole {k} {list(hole)}: must lie strictly inside the polygon's shell"
+                )
+            for j in range(k):
+                if ShapelyPolygon(hole).intersects(ShapelyPolygon(self.holes[j])):
+                    raise WorldError(f"polygon hole {k}: intersects hole {j}")
+
+    @property
+    def rings(self) -> tuple[NDArray[np.float64], ...]:
+        """Shell followed by holes, each a read-only ``(N, 2)`` array in stored order."""
+        return tuple(_readonly(np.array(r, dtype=float)) for r in (self.vertices, *self.holes))
+
+    @property
+    def vertices_array(self) -> NDArray[np.float64]:
+        """Shell vertices as a read-only ``(N, 2)`` array (counter-clockwise)."""
+        return _readonly(np.array(self.vertices, dtype=float))
+
+    @property
+    def perimeter(self) -> float:
+        """Total length of all rings."""
+        return float(sum(_ring_length(r) for r in self.rings))
+
+    @property
+    def is_convex(self) -> bool:
+        """True for a convex polygon without holes."""
+        if self.holes:
+            return False
+        v = self.vertices_array
+        e = np.roll(v, -1, axis=0) - v
+        cross = e[:, 0] * np.roll(e[:, 1], -1) - e[:, 1] * np.roll(e[:, 0], -1)
+        return bool(np.all(cross >= 0))
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        """``(xmin, ymin, xmax, ymax)`` of the shell."""
+        v = self.vertices_array
+        return (
+            float(v[:, 0].min()),
+            float(v[:, 1].min()),
+            float(v[:, 0].max()),
+            float(v[:, 1].max()),
+        )
+
+    def describe(self) -> str:
+        """Short human description used in messages."""
+        first = ", ".join(f"({x:g}, {y:g})" for x, y in self.vertices[:3])
+        more = ", ..." if len(self.vertices) > 3 else ""
+        holes = f" with {len(self.holes)} hole(s)" if self.holes else ""
+        return f"polygon [{first}{more}]{holes}"
+
+    def to_shapely(self) -> Any:
+        """The equivalent :class:`shapely.geometry.Polygon` (for reference checks)."""
+        from shapely.geometry import Polygon as ShapelyPolygon
+
+        return ShapelyPolygon(self.vertices, self.holes)
+
+
+def _ring_length(ring: NDArray[np.float64]) -> float:
+    return float(np.linalg.norm(np.roll(ring, -1, axis=0) - ring, axis=1).sum())
+
+
+Shape = Circle | Polygon
+
+
+@dataclass(frozen=True, slots=True)
+class Outside:
+    """The complement of a shape: the forbidden region of a world boundary.
+
+    Geometry kernels treat ``Outside(shape)`` like an obstacle whose interior
+    is everything outside ``shape``; signed distances and normals flip, and
+    arc length runs the other way round (clockwise for a disk).
+    """
+
+    shape: Circle | Polygon
+
+    def describe(self) -> str:
+        """Short human description used in messages."""
+        return f"the boundary ({self.shape.describe()})"
+
+    @property
+    def perimeter(self) -> float:
+        """Length of the boundary."""
+        return self.shape.perimeter
+
+
+Region = Circle | Polygon | Outside

@@ -1,0 +1,185 @@
+"""Draw a world (boundary, numbered obstacles, start, goal) and a path on it."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from motionlab.geometry.shapes import Circle, Polygon
+from motionlab.planners.result import PlanResult
+from motionlab.worlds import BoxBoundary, DiskBoundary, World
+
+__all__ = ["OBSTACLE_COLORS", "draw_path", "draw_world", "new_axes", "plot_plan", "save_figure"]
+
+# Colour-blind-safe palette (Okabe & Ito); obstacle i keeps colour i everywhere,
+# in the workspace and in C-space.
+OBSTACLE_COLORS = (
+    "#0072B2",
+    "#E69F00",
+    "#009E73",
+    "#CC79A7",
+    "#56B4E9",
+    "#D55E00",
+    "#F0E442",
+    "#999999",
+)
+
+
+def obstacle_color(index: int) -> str:
+    """The colour of obstacle ``index``."""
+    return OBSTACLE_COLORS[index % len(OBSTACLE_COLORS)]
+
+
+def new_axes(figsize: tuple[float, float] = (7.0, 7.0)) -> Any:
+    """A fresh figure and axes on the non-interactive Agg backend."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=figsize)
+    return fig, ax
+
+
+def _patch(shape: Circle | Polygon, **style: Any) -> Any:
+    from matplotlib.patches import Circle as CirclePatch
+    from matplotlib.patches import PathPatch
+    from matplotlib.path import Path as MplPath
+
+    if isinstance(shape, Circle):
+        return CirclePatch(shape.center, shape.radius, **style)
+    vertices: list[Any] = []
+    codes: list[Any] = []
+    for ring in shape.rings:
+        vertices.extend([*ring.tolist(), ring[0].tolist()])
+        codes.extend([MplPath.MOVETO] + [MplPath.LINETO] * (len(ring) - 1) + [MplPath.CLOSEPOLY])
+    return PathPatch(MplPath(vertices, codes), **style)
+
+
+def _label_point(shape: Circle | Polygon) -> tuple[float, float]:
+    if isinstance(shape, Circle):
+        return shape.center
+    import shapely
+
+    from motionlab.geometry.prepared import shapely_polygon
+
+    p = shapely.point_on_surface(shapely_polygon(shape))
+    return (float(p.x), float(p.y))
+
+
+def draw_world(world: World, ax: Any = None, *, numbers: bool = True, alpha: float = 0.55) -> Any:
+    """Draw boundary, obstacles (numbered from 0), start and goal on ``ax``.
+
+    Parameters
+    ----------
+    world : World
+    ax : matplotlib Axes, optional
+        Created when omitted.
+    numbers : bool
+        Write each obstacle's index on it.
+    alpha : float
+        Obstacle fill opacity.
+
+    Returns
+    -------
+    matplotlib Axes
+    """
+    if ax is None:
+        _, ax = new_axes()
+    b = world.boundary
+    if b is not None:
+        style = {"fill": False, "edgecolor": "black", "linewidth": 1.5}
+        ax.add_patch(_patch(b.shape, **style))
+    for i, shape in enumerate(world.obstacles):
+        color = obstacle_color(i)
+        ax.add_patch(_patch(shape, facecolor=color, edgecolor="black", alpha=alpha, linewidth=1))
+        if numbers:
+            x, y = _label_point(shape)
+            ax.text(
+                x,
+                y,
+                str(i),
+                ha="center",
+                va="center",
+                fontsize=11,
+                fontweight="bold",
+                color="white",
+                bbox={"boxstyle": "circle", "fc": color, "ec": "none"},
+            )
+    for point, label, color in ((world.start, "start", "#009E73"), (world.goal, "goal", "#D55E00")):
+        if point is not None:
+            ax.plot(*point, marker="o", color=color, markersize=9, zorder=5)
+            ax.annotate(
+                label,
+                point,
+                xytext=(6, 6),
+                textcoords="offset points",
+                fontsize=11,
+                color=color,
+                fontweight="bold",
+                zorder=6,
+            )
+    x0, y0, x1, y1 = world.bounds()
+    pad = 0.05 * max(x1 - x0, y1 - y0)
+    ax.set_xlim(x0 - pad, x1 + pad)
+    ax.set_ylim(y0 - pad, y1 + pad)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    if isinstance(b, (DiskBoundary, BoxBoundary)) or b is None:
+        ax.grid(True, alpha=0.25)
+    return ax
+
+
+def draw_path(
+    result: PlanResult,
+    ax: Any,
+    *,
+    color: str = "#D55E00",
+    label: str | None = None,
+    events: bool = True,
+) -> Any:
+    """Draw ``result.path`` and (optionally) its hit/leave events on ``ax``."""
+    path = np.asarray(result.path)
+    text = label or f"{result.planner}: {result.status.value}, length {result.length:.4f}"
+    if len(path):
+        ax.plot(path[:, 0], path[:, 1], color=color, linewidth=2.2, label=text, zorder=4)
+    if events:
+        markers = {"hit": ("X", "#000000"), "leave": ("D", "#7B2CBF")}
+        counts: dict[str, int] = {}
+        for event in result.events:
+            if event.kind not in markers:
+                continue
+            counts[event.kind] = counts.get(event.kind, 0) + 1
+            marker, c = markers[event.kind]
+            ax.plot(*event.point, marker=marker, color=c, markersize=9, zorder=7)
+            ax.annotate(
+                f"{event.kind} {counts[event.kind]}",
+                event.point,
+                xytext=(5, -12),
+                textcoords="offset points",
+                fontsize=9,
+                color=c,
+                zorder=8,
+            )
+    ax.legend(loc="upper left", fontsize=9, framealpha=0.9)
+    return ax
+
+
+def save_figure(fig: Any, path: str | Path) -> None:
+    """Save ``fig`` to ``path`` (format from the suffix) and close it."""
+    import matplotlib.pyplot as plt
+
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+
+
+def plot_plan(world: World, result: PlanResult, path: str | Path) -> None:
+    """Draw ``world`` with ``result``'s path and save it to ``path``."""
+    fig, ax = new_axes()
+    draw_world(world, ax)
+    draw_path(result, ax)
+    ax.set_title(world.name or "motionlab")
+    save_figure(fig, path)

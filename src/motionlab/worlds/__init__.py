@@ -1,0 +1,39 @@
+"""Worlds: boundaries, obstacles, start and goal, file I/O and validation."""
+
+from __future__ import annotations
+
+from motionlab.worlds.io import (
+    default_world,
+    load_world,
+    parse_circles,
+    save_world,
+    world_from_dict,
+    world_to_dict,
+)
+from motionlab.worlds.world import (
+    Boundary,
+    BoxBoundary,
+    DiskBoundary,
+    NavigationParams,
+    PolygonBoundary,
+    PotentialParams,
+    RRArm,
+    World,
+)
+
+__all__ = [
+    "Boundary",
+    "BoxBoundary",
+    "DiskBoundary",
+    "NavigationParams",
+    "PolygonBoundary",
+    "PotentialParams",
+    "RRArm",
+    "World",
+    "default_world",
+    "load_world",
+    "parse_circles",
+    "save_world",
+    "world_from_dict",
+    "world_to_dict",
+]

@@ -1,0 +1,414 @@
+"""The :class:`World`: boundary, obstacles, start, goal and optional parameters.
+
+A world is frozen and validated on construction (DESIGN.md section 4): finite
+numbers, positive radii, simple polygons, pairwise disjoint obstacles strictly
+inside the boundary, start and goal in free space. Each failure raises
+:class:`~motionlab.errors.WorldError` naming the obstacle index and the rule.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from motionlab.errors import WorldError
+from motionlab.geometry.distance import signed_distance
+from motionlab.geometry.shapes import Circle, Outside, Point, Polygon, Region, Shape, as_point
+
+__all__ = [
+    "Boundary",
+    "BoxBoundary",
+    "DiskBoundary",
+    "NavigationParams",
+    "PolygonBoundary",
+    "PotentialParams",
+    "RRArm",
+    "World",
+]
+
+
+def _positive(value: object, name: str, *, allow_zero: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise WorldError(f"{name}: expected a number, got {value!r}")
+    number = float(value)
+    ok = number >= 0 if allow_zero else number > 0
+    if not math.isfinite(number) or not ok:
+        rule = ">= 0" if allow_zero else "> 0"
+        raise WorldError(f"{name}: must be a finite number {rule}, got {value!r}")
+    return number
+
+
+@dataclass(frozen=True, slots=True)
+class DiskBoundary:
+    """The world is the open disk of ``radius`` around ``center``."""
+
+    center: Point
+    radius: float
+
+    def __init__(self, center: Sequence[float], radius: float) -> None:
+        object.__setattr__(self, "center", as_point(center, "boundary.circle.center"))
+        object.__setattr__(self, "radius", _positive(radius, "boundary.circle.radius"))
+
+    @property
+    def shape(self) -> Circle:
+        """The disk as a :class:`Circle`; free space is its interior."""
+        return Circle(self.center, self.radius)
+
+
+@dataclass(frozen=True, slots=True)
+class BoxBoundary:
+    """The world is the open axis-aligned box ``min < (x, y) < max``."""
+
+    min: Point
+    max: Point
+
+    def __init__(self, min: Sequence[float], max: Sequence[float]) -> None:
+        lo = as_point(min, "boundary.box.min")
+        hi = as_point(max, "boundary.box.max")
+        if not (lo[0] < hi[0] and lo[1] < hi[1]):
+            raise WorldError(
+                f"boundary.box: min {list(lo)} must be below max {list(hi)} in x and y"
+            )
+        object.__setattr__(self, "min", lo)
+        object.__setattr__(self, "max", hi)
+
+    @property
+    def shape(self) -> Polygon:
+        """The box as a counter-clockwise :class:`Polygon`."""
+        (x0, y0), (x1, y1) = self.min, self.max
+        return Polygon([(x0, y0), (x1, y0), (x1, y1), (x0, y1)])
+
+
+@dataclass(frozen=True, slots=True)
+class PolygonBoundary:
+    """The world is the interior of a simple polygon."""
+
+    vertices: tuple[Point, ...]
+
+    def __init__(self, vertices: Sequence[Sequence[float]]) -> None:
+        try:
+            polygon = Polygon(vertices)
+        except WorldError as err:
+            raise WorldError(f"boundary.{err}") from None
+        object.__setattr__(self, "vertices", polygon.vertices)
+
+    @property
+    def shape(self) -> Polygon:
+        """The boundary as a counter-clockwise :class:`Polygon`."""
+        return Polygon(self.vertices)
+
+
+Boundary = DiskBoundary | BoxBoundary | PolygonBoundary
+
+
+@dataclass(frozen=True, slots=True)
+class PotentialParams:
+    """Attractive/repulsive potential parameters (Choset et al. ch. 4).
+
+    ``eta`` and ``q_star`` are either one number for every obstacle or a
+    tuple with one entry per obstacle.
+    """
+
+    zeta: float = 1.0
+    d_star: float = 1.0
+    eta: float | tuple[float, ...] = 1.0
+    q_star: float | tuple[float, ...] = 1.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "zeta", _positive(self.zeta, "potential.zeta"))
+        object.__setattr__(self, "d_star", _positive(self.d_star, "potential.d_star"))
+        for name in ("eta", "q_star"):
+            value = getattr(self, name)
+            if isinstance(value, (list, tuple)):
+                checked: float | tuple[float, ...] = tuple(
+                    _positive(v, f"potential.{name}[{i}]") for i, v in enumerate(value)
+                )
+            else:
+                checked = _positive(value, f"potential.{name}")
+            object.__setattr__(self, name, checked)
+
+    def per_obstacle(self, name: str, count: int) -> tuple[float, ...]:
+        """``eta`` or ``q_star`` expanded to one value per obstacle."""
+        value = getattr(self, name)
+        if isinstance(value, tuple):
+            if len(value) != count:
+                raise WorldError(
+                    f"potential.{name}: has {len(value)} entries but the world has "
+                    f"{count} obstacles; give one number or one per obstacle"
+                )
+            return value
+        return (float(value),) * count
+
+
+@dataclass(frozen=True, slots=True)
+class NavigationParams:
+    """Sphere-world navigation function parameters (Rimon & Koditschek 1992).
+
+    ``kappa`` is a positive number, or ``None`` for "choose automatically".
+    """
+
+    kappa: float | None = 1.0
+
+    def __post_init__(self) -> None:
+        if self.kappa is not None:
+            object.__setattr__(self, "kappa", _positive(self.kappa, "navigation.kappa"))
+
+
+@dataclass(frozen=True, slots=True)
+class RRArm:
+    """A planar revolute-revolute arm.
+
+    ``q1`` is link 1's absolute angle, ``q2`` link 2's angle relative to link 1.
+    Links are segments, or capsules of half-width ``width`` when it is > 0.
+    """
+
+    base: Point = (0.0, 0.0)
+    links: tuple[float, float] = (1.0, 1.0)
+    width: float = 0.0
+    start: Point | None = None
+    goal: Point | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "base", as_point(self.base, "arm.base"))
+        links = self.links
+        if isinstance(links, (str, bytes)) or not isinstance(links, Sequence) or len(links) != 2:
+            raise WorldError(f"arm.links: expected two link lengths [l1, l2], got {links!r}")
+        object.__setattr__(
+            self,
+            "links",
+            (_positive(links[0], "arm.links[0]"), _positive(links[1], "arm.links[1]")),
+        )
+        object.__setattr__(self, "width", _positive(self.width, "arm.width", allow_zero=True))
+        for name in ("start", "goal"):
+            value = getattr(self, name)
+            if value is not None:
+                object.__setattr__(self, name, as_point(value, f"arm.{name}"))
+
+    @property
+    def reach(self) -> float:
+        """Largest distance of the arm's tip from the base."""
+        return self.links[0] + self.links[1]
+
+
+def _pair_gap(a: Shape, b: Shape) -> float:
+    """Distance between two obstacles (0 when they touch or overlap)."""
+    if isinstance(a, Circle) and isinstance(b, Circle):
+        gap = math.dist(a.center, b.center) - a.radius - b.radius
+        return max(gap, 0.0)
+    if isinstance(a, Circle) or isinstance(b, Circle):
+        circle, poly = (a, b) if isinstance(a, Circle) else (b, a)
+        assert isinstance(circle, Circle) and isinstance(poly, Polygon)
+        from shapely.geometry import Point as ShapelyPoint
+
+        shapely_poly = poly.to_shapely()
+        centre = ShapelyPoint(circle.center)
+        if shapely_poly.contains(centre):
+            return 0.0
+        # A circle inside a hole is fine as long as it clears the hole's ring.
+        return max(float(shapely_poly.distance(centre)) - circle.radius, 0.0)
+    assert isinstance(a, Polygon) and isinstance(b, Polygon)
+    return float(a.to_shapely().distance(b.to_shapely()))
+
+
+def _inside_boundary_margin(boundary: Boundary, shape: Shape) -> float:
+    """Smallest clearance between ``shape`` and the boundary (<= 0: not strictly inside)."""
+    from shapely.geometry import Point as ShapelyPoint
+
+    if isinstance(boundary, DiskBoundary):
+        if isinstance(shape, Circle):
+            return boundary.radius - math.dist(boundary.center, shape.center) - shape.radius
+        # The disk is convex: the shell's vertices decide.
+        far = max(math.dist(boundary.center, v) for v in shape.vertices)
+        return boundary.radius - far
+    region = boundary.shape.to_shapely()
+    ring = region.exterior
+    if isinstance(shape, Circle):
+        if not region.contains(ShapelyPoint(shape.center)):
+            return -1.0
+        return float(ring.distance(ShapelyPoint(shape.center))) - shape.radius
+    poly = shape.to_shapely()
+    if not region.contains(poly):
+        return -1.0
+    return float(ring.distance(poly))
+
+
+def point_clearance(
+    world_boundary: Boundary | None, obstacles: Sequence[Shape], p: Point
+) -> str | None:
+    """Why ``p`` is not in free space, or ``None`` when it is."""
+    from shapely.geometry import Point as ShapelyPoint
+
+    for i, shape in enumerate(obstacles):
+        if isinstance(shape, Circle):
+            inside = math.dist(shape.center, p) <= shape.radius
+        else:
+            inside = bool(shape.to_shapely().intersects(ShapelyPoint(p)))
+        if inside:
+            return f"lies inside obstacle {i} ({shape.describe()})"
+    if world_boundary is not None:
+        if isinstance(world_boundary, DiskBoundary):
+            outside = math.dist(world_boundary.center, p) >= world_boundary.radius
+        else:
+            region = world_boundary.shape.to_shapely()
+            outside = not region.contains(ShapelyPoint(p))
+        if outside:
+            return "lies outside the boundary"
+    return None
+
+
+@dataclass(frozen=True, slots=True)
+class World:
+    """A planar world: boundary, obstacles, and what a planner needs.
+
+    Parameters
+    ----------
+    obstacles : sequence of Circle or Polygon
+        Pairwise disjoint obstacles, strictly inside the boundary.
+    boundary : DiskBoundary, BoxBoundary, PolygonBoundary or None
+        The free region's outer limit; ``None`` is the unbounded plane.
+    start, goal : (2,) array_like, optional
+        Start and goal points, in free space.
+    potential : PotentialParams, optional
+    navigation : NavigationParams, optional
+    arm : RRArm, optional
+        For configuration-space worlds.
+    name : str, optional
+
+    Raises
+    ------
+    WorldError
+        When any rule of DESIGN.md section 4 is broken.
+    """
+
+    obstacles: tuple[Shape, ...] = ()
+    boundary: Boundary | None = None
+    start: Point | None = None
+    goal: Point | None = None
+    potential: PotentialParams | None = None
+    navigation: NavigationParams | None = None
+    arm: RRArm | None = None
+    name: str | None = field(default=None, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "obstacles", tuple(self.obstacles))
+        for name in ("start", "goal"):
+            value = getattr(self, name)
+            if value is not None:
+                object.__setattr__(self, name, as_point(value, name))
+        self.validate()
+
+    def validate(self) -> None:
+        """Check the world's rules; raise :class:`WorldError` naming the first broken one."""
+        for i, shape in enumerate(self.obstacles):
+            if not isinstance(shape, (Circle, Polygon)):
+                raise WorldError(f"obstacles[{i}]: expected a Circle or Polygon, got {shape!r}")
+        for i, a in enumerate(self.obstacles):
+            for j in range(i):
+                if _pair_gap(a, self.obstacles[j]) <= 0:
+                    raise WorldError(
+                        f"obstacles[{i}] ({a.describe()}) overlaps or touches obstacles[{j}] "
+                        f"({self.obstacles[j].describe()}); obstacles must be disjoint"
+                    )
+        if self.boundary is not None:
+            for i, shape in enumerate(self.obstacles):
+                if _inside_boundary_margin(self.boundary, shape) <= 0:
+                    raise WorldError(
+                        f"obstacles[{i}] ({shape.describe()}) is not strictly inside the boundary"
+                    )
+        for name in ("start", "goal"):
+            p = getattr(self, name)
+            if p is not None:
+                why = point_clearance(self.boundary, self.obstacles, p)
+                if why is not None:
+                    raise WorldError(f"{name} {list(p)} {why}; it must be in free space")
+        if self.potential is not None and isinstance(self.potential.eta, tuple):
+            self.potential.per_obstacle("eta", len(self.obstacles))
+        if self.potential is not None and isinstance(self.potential.q_star, tuple):
+            self.potential.per_obstacle("q_star", len(self.obstacles))
+
+    @property
+    def circles(self) -> tuple[Circle, ...]:
+        """The circular obstacles, in order."""
+        return tuple(o for o in self.obstacles if isinstance(o, Circle))
+
+    @property
+    def is_sphere_world(self) -> bool:
+        """True for a disk boundary with only circular obstacles."""
+        return isinstance(self.boundary, DiskBoundary) and all(
+            isinstance(o, Circle) for o in self.obstacles
+        )
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        """``(xmin, ymin, xmax, ymax)`` covering boundary, obstacles, start and goal."""
+        boxes: list[tuple[float, float, float, float]] = []
+        if self.boundary is not None:
+            boxes.append(self.boundary.shape.bounds())
+        boxes.extend(o.bounds() for o in self.obstacles)
+        for p in (self.start, self.goal):
+            if p is not None:
+                boxes.append((p[0], p[1], p[0], p[1]))
+        if self.arm is not None:
+            bx, by = self.arm.base
+            r = self.arm.reach
+            boxes.append((bx - r, by - r, bx + r, by + r))
+        if not boxes:
+            return (-1.0, -1.0, 1.0, 1.0)
+        b = np.array(boxes)
+        return (
+            float(b[:, 0].min()),
+            float(b[:, 1].min()),
+            float(b[:, 2].max()),
+            float(b[:, 3].max()),
+        )
+
+    @property
+    def scale(self) -> float:
+        """A length typical of the world, for relative tolerances (``1e-9 * scale``)."""
+        x0, y0, x1, y1 = self.bounds()
+        return max(x1 - x0, y1 - y0, 1.0)
+
+    @property
+    def walls(self) -> tuple[tuple[int, Region], ...]:
+        """Every forbidden region with its index: obstacles ``0..n-1``, the boundary ``-1``."""
+        out: list[tuple[int, Region]] = list(enumerate(self.obstacles))
+        if self.boundary is not None:
+            out.append((-1, Outside(self.boundary.shape)))
+        return tuple(out)
+
+    def wall(self, index: int) -> Region:
+        """The region of obstacle ``index`` (``-1``: the boundary's outside)."""
+        if index == -1:
+            if self.boundary is None:
+                raise WorldError("this world has no boundary")
+            return Outside(self.boundary.shape)
+        return self.obstacles[index]
+
+    def clearance(self, points: ArrayLike) -> NDArray[np.float64]:
+        """Distance from ``points`` ``(..., 2)`` to the nearest wall (negative inside one)."""
+        pts = np.asarray(points, dtype=float)
+        best = np.full(pts.shape[:-1], np.inf)
+        for _, region in self.walls:
+            best = np.minimum(best, signed_distance(region, pts))
+        return best
+
+    def is_free(self, points: ArrayLike, tol: float | None = None) -> NDArray[np.bool_]:
+        """True where ``points`` ``(..., 2)`` are in free space or on its boundary (within ``tol``).
+
+        ``tol`` defaults to ``1e-9 * scale`` (DESIGN.md section 7).
+        """
+        tol = 1e-9 * self.scale if tol is None else tol
+        return np.asarray(self.clearance(points) >= -tol)
+
+    def require_start_goal(self) -> tuple[Point, Point]:
+        """Return ``(start, goal)`` or raise :class:`WorldError` if either is missing."""
+        if self.start is None or self.goal is None:
+            missing = "start" if self.start is None else "goal"
+            raise WorldError(
+                f"{missing}: this command needs a {missing} point; give it in the "
+                f"world file or with --{missing} X,Y"
+            )
+        return self.start, self.goal
