@@ -30,15 +30,40 @@ def register(sub: Any) -> None:
     )
     add_world_arguments(parser)
     parser.add_argument(
-        "--planner", required=True, choices=sorted(PLANNERS), help="which planner to run"
+        "--planner", required=True, choices=list(PLANNERS), help="which planner to run"
     )
     parser.add_argument("--max-steps", metavar="N", help="step budget of the planner")
+    bugs = parser.add_argument_group("Bug planners")
+    bugs.add_argument(
+        "--turn",
+        choices=("left", "right"),
+        help="turn direction at a hit (left: obstacle on the robot's right); default left",
+    )
+    bugs.add_argument(
+        "--sensor-range", metavar="R", help="Tangent Bug sensor range: 0, a number, or inf"
+    )
+    bugs.add_argument(
+        "--bug1-return",
+        choices=("shorter", "reverse"),
+        help="Bug1: reach the leave point the shorter way round (default) or by turning back",
+    )
+    bugs.add_argument(
+        "--vector-field", metavar="FILE", help="Bug2: draw the policy as a vector field (PNG)"
+    )
+    fields = parser.add_argument_group("potential and navigation planners")
+    fields.add_argument("--kappa", metavar="K", help="navigation function kappa: a number or auto")
+    fields.add_argument("--zeta", metavar="Z", help="attractive gain")
+    fields.add_argument("--d-star", metavar="D", help="quadratic/conic switch distance")
+    fields.add_argument("--eta", metavar="E", help="repulsive gain")
+    fields.add_argument("--q-star", metavar="Q", help="repulsion range")
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
     parser.add_argument("--plot", metavar="FILE", help="draw the path over the world (PNG or SVG)")
+    parser.add_argument("--animate", metavar="FILE", help="replay the motion as a GIF")
     parser.set_defaults(run=run)
 
 
-# Per planner: a function turning the parsed flags into the planner's keyword options.
+# Per planner: a function turning the parsed flags into the planner's keyword
+# options (and rejecting flags that planner does not take).
 OPTION_BUILDERS: dict[str, Callable[[argparse.Namespace, World], dict[str, Any]]] = {}
 
 
@@ -46,7 +71,7 @@ def _options(args: argparse.Namespace, world: World) -> dict[str, Any]:
     options: dict[str, Any] = {}
     if args.max_steps is not None:
         options["max_steps"] = int(
-            parse_number(args.max_steps, "--max-steps", minimum=0, integer=True)
+            parse_number(args.max_steps, "--max-steps", minimum=1, strict=False, integer=True)
         )
     builder = OPTION_BUILDERS.get(args.planner)
     if builder is not None:
@@ -69,6 +94,8 @@ def _print_text(result: PlanResult) -> None:
 def run(args: argparse.Namespace) -> int:
     """Validate everything, run the planner once, print and draw."""
     plot = check_output(args.plot, "--plot", (".png", ".svg", ".pdf"))
+    check_output(args.animate, "--animate", (".gif",))
+    check_output(args.vector_field, "--vector-field", (".png", ".svg", ".pdf"))
     world = world_from_args(args)
     world.require_start_goal()
     options = _options(args, world)

@@ -10,11 +10,17 @@ from motionlab.errors import ParameterError
 from motionlab.planners.result import PlanResult
 from motionlab.worlds import World
 
-__all__ = ["PLANNERS", "run_planner"]
+__all__ = ["PLANNERS", "get_planner", "run_planner"]
 
 # name -> (module, function); imported lazily so that one planner's
-# dependencies never slow down another's start-up.
+# dependencies never slow down another's start-up. Every function has the
+# signature ``f(world, *, max_steps=..., **keyword_options) -> PlanResult``.
 PLANNERS: dict[str, tuple[str, str]] = {
+    "bug1": ("motionlab.planners.bug1", "bug1"),
+    "bug2": ("motionlab.planners.bug2", "bug2"),
+    "tangent-bug": ("motionlab.planners.tangent_bug", "tangent_bug"),
+    "potential": ("motionlab.planners.potential", "potential_descent"),
+    "navigation": ("motionlab.planners.navigation", "navigation_descent"),
     "shortest": ("motionlab.planners.shortest", "shortest_path"),
 }
 
@@ -24,7 +30,10 @@ def get_planner(name: str) -> Callable[..., PlanResult]:
     if name not in PLANNERS:
         raise ParameterError(f"planner: unknown planner {name!r} (allowed: {', '.join(PLANNERS)})")
     module, function = PLANNERS[name]
-    planner: Callable[..., PlanResult] = getattr(import_module(module), function)
+    try:
+        planner: Callable[..., PlanResult] = getattr(import_module(module), function)
+    except (ImportError, AttributeError):
+        raise ParameterError(f"planner: {name!r} is not available in this build") from None
     return planner
 
 
