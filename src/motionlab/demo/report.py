@@ -1,0 +1,275 @@
+"""Run the demo's sections and write a self-contained HTML report and ``results.json``."""
+
+from __future__ import annotations
+
+import html
+import json
+import math
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from motionlab.errors import ParameterError
+
+__all__ = ["Check", "DemoResult", "Figure", "Section", "SectionSpec", "run_demo"]
+
+
+@dataclass(frozen=True, slots=True)
+class Check:
+    """One number compared with the problem set's own answer.
+
+    ``expected`` is the problem set's value (or text), ``computed`` motionlab's;
+    ``ok`` says whether they agree within ``tolerance``.
+    """
+
+    name: str
+    expected: Any
+    computed: Any
+    ok: bool
+    tolerance: float | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready mapping."""
+        return {
+            "name": self.name,
+            "expected": self.expected,
+            "computed": self.computed,
+            "ok": self.ok,
+            "tolerance": self.tolerance,
+        }
+
+
+def close_check(name: str, expected: float, computed: float, tolerance: float) -> Check:
+    """A :class:`Check` passing when ``|computed - expected| <= tolerance``."""
+    ok = math.isfinite(computed) and abs(computed - expected) <= tolerance
+    return Check(name, expected, computed, ok, tolerance)
+
+
+@dataclass(frozen=True, slots=True)
+class Figure:
+    """A figure file (relative to the output folder) and its caption."""
+
+    file: str
+    caption: str
+
+
+@dataclass(frozen=True, slots=True)
+class Section:
+    """The outcome of one problem part: prose, numbers, checks and figures."""
+
+    key: str
+    title: str
+    paragraphs: tuple[str, ...]
+    numbers: dict[str, Any] = field(default_factory=dict)
+    checks: tuple[Check, ...] = ()
+    figures: tuple[Figure, ...] = ()
+    elapsed_s: float = 0.0
+
+    @property
+    def ok(self) -> bool:
+        """True when every check agrees with the problem set."""
+        return all(c.ok for c in self.checks)
+
+
+@dataclass(frozen=True, slots=True)
+class SectionSpec:
+    """A problem part: its key (``"3b"``), title, and the function computing it."""
+
+    key: str
+    title: str
+    build: Callable[[Path], Section]
+
+
+@dataclass(frozen=True, slots=True)
+class DemoResult:
+    """All sections, where they were written, and whether every check passed."""
+
+    out: Path
+    sections: tuple[Section, ...]
+
+    @property
+    def ok(self) -> bool:
+        """True when every section's checks pass."""
+        return all(s.ok for s in self.sections)
+
+
+def select_sections(specs: Sequence[SectionSpec], only: str | None) -> list[SectionSpec]:
+    """The sections named in ``only`` (comma-separated keys), or all of them."""
+    if not only:
+        return list(specs)
+    wanted = [k.strip() for k in only.split(",") if k.strip()]
+    known = {s.key for s in specs}
+    for key in wanted:
+        if key not in known:
+            raise ParameterError(
+                f"--only: unknown part {key!r} (allowed: {', '.join(s.key for s in specs)})"
+            )
+    return [s for s in specs if s.key in wanted]
+
+
+def run_demo(
+    out: Path,
+    specs: Sequence[SectionSpec],
+    *,
+    only: str | None = None,
+    progress: Callable[[int, int, str], None] | None = None,
+) -> DemoResult:
+    """Compute the chosen sections into ``out`` and write the report files.
+
+    Parameters
+    ----------
+    out : Path
+        Output folder (created if missing).
+    specs : sequence of SectionSpec
+        All known sections, in report order.
+    only : str, optional
+        Comma-separated section keys to compute.
+    progress : callable, optional
+        Called as ``progress(done, total, key)`` before each section.
+    """
+    chosen = select_sections(specs, only)
+    out.mkdir(parents=True, exist_ok=True)
+    sections = []
+    for k, spec in enumerate(chosen):
+        if progress is not None:
+            progress(k, len(chosen), spec.key)
+        started = time.perf_counter()
+        section = spec.build(out)
+        elapsed = time.perf_counter() - started
+        sections.append(
+            Section(
+                section.key,
+                section.title,
+                section.paragraphs,
+                section.numbers,
+                section.checks,
+                section.figures,
+                elapsed,
+            )
+        )
+    if progress is not None:
+        progress(len(chosen), len(chosen), "done")
+    result = DemoResult(out, tuple(sections))
+    write_results_json(result)
+    write_html(result)
+    return result
+
+
+def _json_value(value: Any) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    if isinstance(value, dict):
+        return {str(k): _json_value(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_value(v) for v in value]
+    if hasattr(value, "tolist"):
+        return _json_value(value.tolist())
+    return value
+
+
+def write_results_json(result: DemoResult) -> None:
+    """``results.json``: every number of the report, by section key."""
+    from motionlab import __version__
+
+    data = {
+        "motionlab": __version__,
+        "ok": result.ok,
+        "sections": {
+            s.key: {
+                "title": s.title,
+                "numbers": _json_value(s.numbers),
+                "checks": [_json_value(c.to_dict()) for c in s.checks],
+                "figures": [f.file for f in s.figures],
+                "elapsed_s": s.elapsed_s,
+            }
+            for s in result.sections
+        },
+    }
+    (result.out / "results.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+
+
+_CSS = """
+body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em;
+       color: #222; line-height: 1.45; }
+h1 { margin-bottom: 0.2em; } h2 { border-bottom: 2px solid #0072B2; padding-bottom: 0.2em;
+       margin-top: 2.2em; }
+nav a { margin-right: 0.8em; }
+table { border-collapse: collapse; margin: 0.8em 0; }
+td, th { border: 1px solid #ccc; padding: 0.3em 0.7em; text-align: left; vertical-align: top; }
+th { background: #f3f6fa; }
+.ok { color: #007a3d; font-weight: bold; } .bad { color: #b00020; font-weight: bold; }
+figure { display: inline-block; margin: 0.5em 1em 0.5em 0; max-width: 100%; }
+figure img { max-width: 100%; max-height: 520px; border: 1px solid #ddd; }
+figcaption { font-size: 0.9em; color: #555; max-width: 520px; }
+code { background: #f5f5f5; padding: 0 0.2em; }
+"""
+
+
+def _format(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    if isinstance(value, (list, tuple)) and all(isinstance(v, (int, float)) for v in value):
+        return "(" + ", ".join(_format(v) for v in value) + ")"
+    return str(value)
+
+
+def _section_html(section: Section) -> str:
+    parts = [f'<section id="{html.escape(section.key)}">']
+    parts.append(f"<h2>{html.escape(section.key)} — {html.escape(section.title)}</h2>")
+    parts.extend(f"<p>{p}</p>" for p in section.paragraphs)
+    if section.checks:
+        parts.append(
+            "<table><tr><th>quantity</th><th>problem set</th><th>motionlab</th><th></th></tr>"
+        )
+        for c in section.checks:
+            mark = '<span class="ok">agrees</span>' if c.ok else '<span class="bad">DIFFERS</span>'
+            parts.append(
+                f"<tr><td>{html.escape(c.name)}</td><td>{html.escape(_format(c.expected))}</td>"
+                f"<td>{html.escape(_format(c.computed))}</td><td>{mark}</td></tr>"
+            )
+        parts.append("</table>")
+    if section.numbers:
+        parts.append("<table><tr><th>number</th><th>value</th></tr>")
+        for name, value in section.numbers.items():
+            parts.append(
+                f"<tr><td>{html.escape(str(name))}</td><td>{html.escape(_format(value))}</td></tr>"
+            )
+        parts.append("</table>")
+    for fig in section.figures:
+        src = html.escape(fig.file)
+        parts.append(
+            f'<figure><a href="{src}"><img src="{src}" alt="{html.escape(fig.caption)}"></a>'
+            f"<figcaption>{html.escape(fig.caption)}</figcaption></figure>"
+        )
+    parts.append("</section>")
+    return "\n".join(parts)
+
+
+def write_html(result: DemoResult) -> None:
+    """``index.html``: one section per problem part, images by relative path, no scripts."""
+    from motionlab import __version__
+
+    nav = " ".join(
+        f'<a href="#{html.escape(s.key)}">{html.escape(s.key)}</a>' for s in result.sections
+    )
+    verdict = (
+        '<span class="ok">every number agrees with the problem set</span>'
+        if result.ok
+        else '<span class="bad">some numbers differ from the problem set</span>'
+    )
+    body = "\n".join(_section_html(s) for s in result.sections)
+    page = f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8">
+<title>motionlab demo: the problem set, recomputed</title>
+<style>{_CSS}</style></head>
+<body>
+<h1>The problem set, recomputed by motionlab {html.escape(__version__)}</h1>
+<p>Every answer of the worked solution sheet (COMS W4733 Homework 1), recomputed exactly from
+the example worlds shipped in <code>examples/</code>, with every figure redrawn: {verdict}.</p>
+<nav>{nav}</nav>
+{body}
+</body></html>
+"""
+    (result.out / "index.html").write_text(page, encoding="utf-8")
