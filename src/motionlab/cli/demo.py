@@ -1,0 +1,60 @@
+"""``motionlab demo [--out DIR] [--only KEYS]``: regenerate the whole problem set."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from motionlab.cli.common import CommandError
+
+__all__ = ["register"]
+
+
+def register(sub: Any) -> None:
+    """Add the ``demo`` subcommand."""
+    parser = sub.add_parser(
+        "demo",
+        help="recompute and redraw every answer of the problem set",
+        description="Recompute every number and redraw every figure of the problem set into "
+        "DIR/index.html, DIR/results.json and the figures. Exit 1 if any number disagrees "
+        "with the problem set's own answer.",
+    )
+    parser.add_argument(
+        "--out", metavar="DIR", default="motionlab-demo", help="output folder (motionlab-demo)"
+    )
+    parser.add_argument(
+        "--only", metavar="KEYS", help="comma-separated parts to compute, e.g. 3b,4.2"
+    )
+    parser.set_defaults(run=run)
+
+
+def _progress(done: int, total: int, key: str) -> None:
+    width = 24
+    filled = width * done // max(total, 1)
+    bar = "#" * filled + "-" * (width - filled)
+    label = "finished" if key == "done" else f"computing {key}"
+    end = "\n" if key == "done" else ""
+    sys.stderr.write(f"\r[{bar}] {done}/{total} {label:<20}{end}")
+    sys.stderr.flush()
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the chosen sections, print the summary table, map agreement to the exit code."""
+    from motionlab.demo.report import run_demo, select_sections
+    from motionlab.demo.sections import SECTIONS
+
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise CommandError(f"--out: {args.out!r} exists and is not a folder")
+    select_sections(SECTIONS, args.only)
+    result = run_demo(out, SECTIONS, only=args.only, progress=_progress)
+    print(f"{'part':<6}{'checks':<9}{'time':>7}  title")
+    for section in result.sections:
+        passed = sum(c.ok for c in section.checks)
+        checks = f"{passed}/{len(section.checks)}" if section.checks else "-"
+        print(f"{section.key:<6}{checks:<9}{section.elapsed_s:>6.2f}s  {section.title}")
+    verdict = "every number agrees" if result.ok else "SOME NUMBERS DIFFER"
+    print(f"report: {out / 'index.html'}  ({verdict} with the problem set)")
+    return 0 if result.ok else 1
