@@ -21,6 +21,7 @@ from motionlab.geometry.intersect import (
     ray_cast,
     segment_crossings,
     segment_enters,
+    segments_enter,
 )
 from motionlab.geometry.shapes import Circle, Outside, Point, Polygon, Region, Shape
 
@@ -43,6 +44,7 @@ __all__ = [
     "rings",
     "segment_crossings",
     "segment_enters",
+    "segments_enter",
     "signed_distance",
     "signed_distance_and_closest",
 ]

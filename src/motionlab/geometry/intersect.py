@@ -15,7 +15,14 @@ from numpy.typing import ArrayLike, NDArray
 from motionlab.geometry.distance import polygon_edges, signed_distance
 from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
 
-__all__ = ["Crossing", "first_entry", "ray_cast", "segment_crossings", "segment_enters"]
+__all__ = [
+    "Crossing",
+    "first_entry",
+    "ray_cast",
+    "segment_crossings",
+    "segment_enters",
+    "segments_enter",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -117,6 +124,106 @@ def segment_enters(region: Region, a: ArrayLike, b: ArrayLike, *, tol: float = 1
     return any(c.kind == "enter" for c in segment_crossings(region, a, b, tol=tol)) or bool(
         signed_distance(region, np.asarray(a, dtype=float)) < -tol
     )
+
+
+def _segment_point_distance(a: FloatArray, b: FloatArray, c: FloatArray) -> FloatArray:
+    """Distance ``(S,)`` from point ``c`` ``(2,)`` to each segment ``a[k] -> b[k]``."""
+    d = b - a
+    dd = np.einsum("ij,ij->i", d, d)
+    t = np.clip(np.einsum("ij,ij->i", c - a, d) / np.where(dd > 0, dd, 1.0), 0.0, 1.0)
+    nearest = a + t[:, None] * d
+    return np.asarray(np.hypot(nearest[:, 0] - c[0], nearest[:, 1] - c[1]))
+
+
+def _polygon_segments_enter(
+    region: Polygon | Outside, a: FloatArray, b: FloatArray, tol: float
+) -> NDArray[np.bool_]:
+    """:func:`segments_enter` for a polygon or a polygon world boundary.
+
+    Each segment is cut at every parameter where it meets an edge (or passes
+    a vertex); between cuts a piece lies on one side of the boundary, so the
+    signed distance at its midpoint (and at the end points) decides it.
+    """
+    target = region.shape if isinstance(region, Outside) else region
+    assert isinstance(target, Polygon)
+    starts, ends = polygon_edges(target)
+    e = ends - starts
+    d = b - a
+    w = starts[None, :, :] - a[:, None, :]
+    denom = d[:, None, 0] * e[None, :, 1] - d[:, None, 1] * e[None, :, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (w[..., 0] * e[None, :, 1] - w[..., 1] * e[None, :, 0]) / denom
+        u = (w[..., 0] * d[:, None, 1] - w[..., 1] * d[:, None, 0]) / denom
+    hit = (denom != 0) & (u >= 0) & (u <= 1) & (t > 0) & (t < 1)
+    # Vertices lying on a segment (collinear edges give no crossing parameter).
+    dd = np.einsum("ij,ij->i", d, d)
+    safe = np.where(dd > 0, dd, 1.0)[:, None]
+    tv = np.einsum("sek,sk->se", w, d) / safe
+    off = np.abs(w[..., 0] * d[:, None, 1] - w[..., 1] * d[:, None, 0]) / np.sqrt(safe)
+    on = (off <= tol) & (tv > 0) & (tv < 1)
+    ones = np.ones((len(a), 1))
+    cuts = np.concatenate([0 * ones, np.where(hit, t, 1.0), np.where(on, tv, 1.0), ones], axis=1)
+    cuts.sort(axis=1)
+    mids = 0.5 * (cuts[:, :-1] + cuts[:, 1:])
+    samples = np.concatenate([mids, cuts[:, :1], cuts[:, -1:]], axis=1)
+    points = a[:, None, :] + samples[..., None] * d[:, None, :]
+    depth = signed_distance(region, points)
+    return np.asarray((depth < -tol).any(axis=1))
+
+
+def segments_enter(
+    region: Region, a: ArrayLike, b: ArrayLike, *, tol: float = 1e-9
+) -> NDArray[np.bool_]:
+    """Vectorised :func:`segment_enters` over many segments ``a[k] -> b[k]``.
+
+    Parameters
+    ----------
+    region : Circle, Polygon or Outside
+    a, b : (S, 2) array_like
+        Segment end points.
+    tol : float
+        Depth below which a piece of segment counts as touching, not entering.
+
+    Returns
+    -------
+    (S,) ndarray of bool
+        True where the segment passes deeper than ``tol`` into the region.
+
+    Examples
+    --------
+    >>> segments_enter(Circle((0, 0), 1), [[-2, 0], [-2, 1]], [[2, 0], [2, 1]]).tolist()
+    [True, False]
+    """
+    a = np.asarray(a, dtype=float).reshape(-1, 2)
+    b = np.asarray(b, dtype=float).reshape(-1, 2)
+    if len(a) == 0:
+        return np.zeros(0, dtype=bool)
+    if isinstance(region, Circle):
+        c = region.center_array
+        return np.asarray(_segment_point_distance(a, b, c) < region.radius - tol)
+    if isinstance(region, Outside) and isinstance(region.shape, Circle):
+        # The disk is convex: a segment leaves it exactly when an end point does.
+        c = region.shape.center_array
+        far = np.maximum(np.linalg.norm(a - c, axis=1), np.linalg.norm(b - c, axis=1))
+        return np.asarray(far > region.shape.radius + tol)
+    target = region.shape if isinstance(region, Outside) else region
+    assert isinstance(target, Polygon)
+    out = np.zeros(len(a), dtype=bool)
+    near = np.ones(len(a), dtype=bool)
+    if isinstance(region, Polygon):
+        # Only segments whose bounding box meets the polygon's can enter it.
+        x0, y0, x1, y1 = target.bounds()
+        lo = np.minimum(a, b)
+        hi = np.maximum(a, b)
+        near &= (hi[:, 0] >= x0 - tol) & (lo[:, 0] <= x1 + tol)
+        near &= (hi[:, 1] >= y0 - tol) & (lo[:, 1] <= y1 + tol)
+    index = np.flatnonzero(near)
+    # Chunks keep the (segments x edges) work arrays small.
+    chunk = max(1, 200_000 // max(1, sum(len(r) for r in target.rings)))
+    for k in range(0, len(index), chunk):
+        part = index[k : k + chunk]
+        out[part] = _polygon_segments_enter(region, a[part], b[part], tol)
+    return out
 
 
 def ray_cast(

@@ -1,0 +1,327 @@
+"""The exact shortest path: Dijkstra over the reduced (tangent) visibility graph.
+
+Among disjoint circles and polygons a shortest path is a chain of straight
+segments, each tangent to the obstacles it leaves and reaches, joined by arcs
+of the circles it wraps and by polygon vertices it turns round (Lozano-Pérez &
+Wesley 1979; for circles, the tangent graph of Chen & Wang and of Kim et al.,
+see Latombe 1991, ch. 4). The graph here has
+
+* nodes: start, goal, the polygon vertices a shortest path can turn round
+  (vertices where the boundary turns left when walked with the forbidden
+  region on the left: convex shell vertices, reflex vertices of holes and
+  reflex vertices of a polygon world boundary), and the tangent points on
+  circles;
+* segment edges: bitangents between circles (two outer, two inner), tangents
+  from start, goal and vertices to circles, and vertex/start/goal pairs, each
+  kept only when it enters no wall (:func:`~motionlab.geometry.segments_enter`);
+* arc edges: between consecutive tangent points on one circle, weight
+  ``r * dtheta``. A circle's rim is free: obstacles are disjoint and strictly
+  inside the boundary.
+
+A disk world boundary never carries a shortest path (its inside is convex),
+so it contributes no nodes, only the collision test.
+
+References
+----------
+.. [1] T. Lozano-Pérez and M. A. Wesley, "An algorithm for planning
+   collision-free paths among polyhedral obstacles", Comm. ACM 22(10), 1979.
+.. [2] J.-C. Latombe, *Robot Motion Planning*, Kluwer, 1991, ch. 4.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+
+from motionlab.geometry.intersect import segments_enter
+from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
+from motionlab.planners.result import PlanResult, Status
+from motionlab.worlds import World
+
+__all__ = ["shortest_path"]
+
+FloatArray = NDArray[np.float64]
+
+# Arc sampling for the drawn path: one point per degree at least.
+_ARC_STEP = math.radians(1.0)
+
+
+@dataclass(frozen=True, slots=True)
+class _Node:
+    point: tuple[float, float]
+    kind: str  # 'start' | 'goal' | 'vertex' | 'tangent'
+    obstacle: int | None = None  # wall index (-1: the boundary)
+    angle: float = 0.0  # polar angle on the circle, for tangent points
+
+
+def _turning_vertices(region: Region) -> list[FloatArray]:
+    """Per ring, the vertices a shortest path may turn round (see module notes)."""
+    if isinstance(region, Circle) or (
+        isinstance(region, Outside) and isinstance(region.shape, Circle)
+    ):
+        return []
+    target = region.shape if isinstance(region, Outside) else region
+    assert isinstance(target, Polygon)
+    out = []
+    for ring in target.rings:
+        # Stored rings keep the polygon's material on the left; a world
+        # boundary's material is outside, so its ring is walked backwards.
+        v = ring[::-1] if isinstance(region, Outside) else ring
+        incoming = v - np.roll(v, 1, axis=0)
+        outgoing = np.roll(v, -1, axis=0) - v
+        cross = incoming[:, 0] * outgoing[:, 1] - incoming[:, 1] * outgoing[:, 0]
+        out.append(v[cross > 0])
+    return out
+
+
+def _point_tangents(p: FloatArray, circle: Circle) -> list[float]:
+    """Polar angles (on ``circle``) of the two tangent points seen from ``p``."""
+    rel = p - circle.center_array
+    d = math.hypot(rel[0], rel[1])
+    if d <= circle.radius:
+        return []
+    phi = math.atan2(rel[1], rel[0])
+    alpha = math.acos(circle.radius / d)
+    return [phi - alpha, phi + alpha]
+
+
+def _bitangents(c1: Circle, c2: Circle) -> list[tuple[float, float]]:
+    """Angle pairs ``(theta1, theta2)`` of the four bitangents of two disjoint circles."""
+    rel = c2.center_array - c1.center_array
+    d = math.hypot(rel[0], rel[1])
+    phi = math.atan2(rel[1], rel[0])
+    out = []
+    # Outer tangents: the same outward normal at both tangent points.
+    if d > abs(c1.radius - c2.radius):
+        alpha = math.acos((c1.radius - c2.radius) / d)
+        out += [(phi + alpha, phi + alpha), (phi - alpha, phi - alpha)]
+    # Inner (cross) tangents: opposite normals.
+    if d > c1.radius + c2.radius:
+        beta = math.acos((c1.radius + c2.radius) / d)
+        out += [(phi + beta, phi + beta + math.pi), (phi - beta, phi - beta + math.pi)]
+    return out
+
+
+def _on_circle(circle: Circle, theta: float) -> tuple[float, float]:
+    cx, cy = circle.center
+    return (cx + circle.radius * math.cos(theta), cy + circle.radius * math.sin(theta))
+
+
+class _Graph:
+    """Nodes and candidate edges of the tangent visibility graph."""
+
+    def __init__(self) -> None:
+        self.nodes: list[_Node] = []
+        self.seg_i: list[int] = []
+        self.seg_j: list[int] = []
+
+    def add(self, node: _Node) -> int:
+        self.nodes.append(node)
+        return len(self.nodes) - 1
+
+    def segment(self, i: int, j: int) -> None:
+        self.seg_i.append(i)
+        self.seg_j.append(j)
+
+
+def _build(world: World, start: FloatArray, goal: FloatArray) -> _Graph:
+    """All nodes and candidate segments (not yet checked for collisions)."""
+    g = _Graph()
+    points = [g.add(_Node((float(start[0]), float(start[1])), "start"))]
+    points.append(g.add(_Node((float(goal[0]), float(goal[1])), "goal")))
+    for index, region in world.walls:
+        for ring in _turning_vertices(region):
+            points += [g.add(_Node((float(x), float(y)), "vertex", index)) for x, y in ring]
+    circles = [(i, o) for i, o in enumerate(world.obstacles) if isinstance(o, Circle)]
+    for a in range(len(points)):
+        for b in range(a + 1, len(points)):
+            g.segment(points[a], points[b])
+    for index, circle in circles:
+        for p in points:
+            for theta in _point_tangents(np.asarray(g.nodes[p].point), circle):
+                t = g.add(_Node(_on_circle(circle, theta), "tangent", index, theta))
+                g.segment(p, t)
+    for k, (i1, c1) in enumerate(circles):
+        for i2, c2 in circles[k + 1 :]:
+            for th1, th2 in _bitangents(c1, c2):
+                t1 = g.add(_Node(_on_circle(c1, th1), "tangent", i1, th1))
+                t2 = g.add(_Node(_on_circle(c2, th2), "tangent", i2, th2))
+                g.segment(t1, t2)
+    return g
+
+
+def _arcs(world: World, g: _Graph) -> tuple[list[int], list[int], list[float], list[int]]:
+    """Arc edges between angularly consecutive tangent points of each circle."""
+    ai: list[int] = []
+    aj: list[int] = []
+    aw: list[float] = []
+    ac: list[int] = []
+    by_circle: dict[int, list[int]] = {}
+    for n, node in enumerate(g.nodes):
+        if node.kind == "tangent" and node.obstacle is not None:
+            by_circle.setdefault(node.obstacle, []).append(n)
+    for index, members in by_circle.items():
+        if len(members) < 2:
+            continue
+        circle = world.obstacles[index]
+        assert isinstance(circle, Circle)
+        angles = np.mod([g.nodes[n].angle for n in members], 2 * math.pi)
+        order = np.argsort(angles)
+        ordered = [members[k] for k in order]
+        sorted_angles = angles[order]
+        gaps = np.diff(np.append(sorted_angles, sorted_angles[0] + 2 * math.pi))
+        for k in range(len(ordered)):
+            # Counter-clockwise from ordered[k] to its successor.
+            ai.append(ordered[k])
+            aj.append(ordered[(k + 1) % len(ordered)])
+            aw.append(circle.radius * float(gaps[k]))
+            ac.append(index)
+    return ai, aj, aw, ac
+
+
+def _sample_arc(circle: Circle, th0: float, th1: float, ccw: bool) -> FloatArray:
+    """Points from angle ``th0`` to ``th1`` going ``ccw`` (or clockwise), 1 degree apart."""
+    sweep = (th1 - th0) % (2 * math.pi) if ccw else -((th0 - th1) % (2 * math.pi))
+    n = max(2, math.ceil(abs(sweep) / _ARC_STEP) + 1)
+    theta = th0 + np.linspace(0.0, sweep, n)
+    return circle.center_array + circle.radius * np.stack([np.cos(theta), np.sin(theta)], axis=1)
+
+
+def shortest_path(world: World, *, max_steps: int = 200_000) -> PlanResult:
+    """The exact shortest collision-free path from ``world.start`` to ``world.goal``.
+
+    Parameters
+    ----------
+    world : World
+        Any world: circles, polygons (with holes), any boundary or none.
+    max_steps : int
+        Budget of candidate graph edges to check for collisions; a larger
+        graph returns ``Status.MAX_STEPS`` without searching.
+
+    Returns
+    -------
+    PlanResult
+        ``length`` is the exact sum of segment and arc lengths; ``path``
+        samples arcs one point per degree; ``info`` holds the node sequence
+        (``nodes``: point, kind, obstacle) and the obstacles the path touches.
+        ``Status.UNREACHABLE`` when start and goal lie in different components
+        of free space.
+
+    Examples
+    --------
+    >>> from motionlab.worlds import default_world
+    >>> round(shortest_path(default_world()).length, 3)
+    19.345
+    """
+    began = time.perf_counter()
+    start_pt, goal_pt = world.require_start_goal()
+    start = np.array(start_pt)
+    goal = np.array(goal_pt)
+    params = {"max_steps": max_steps}
+    g = _build(world, start, goal)
+    count = len(g.seg_i)
+
+    def stopped(status: Status, steps: int, info: dict[str, object]) -> PlanResult:
+        return PlanResult(
+            "shortest",
+            status,
+            start[None, :],
+            0.0,
+            params=params,
+            elapsed_s=time.perf_counter() - began,
+            steps=steps,
+            info=info,
+        )
+
+    if count > max_steps:
+        return stopped(Status.MAX_STEPS, 0, {"candidate_edges": count})
+
+    pts = np.array([n.point for n in g.nodes])
+    si = np.array(g.seg_i, dtype=int)
+    sj = np.array(g.seg_j, dtype=int)
+    free = np.ones(count, dtype=bool)
+    tol = 1e-9 * world.scale
+    for _, region in world.walls:
+        open_ = np.flatnonzero(free)
+        free[open_] = ~segments_enter(region, pts[si[open_]], pts[sj[open_]], tol=tol)
+    si, sj = si[free], sj[free]
+    sw = np.linalg.norm(pts[sj] - pts[si], axis=1)
+    ai, aj, aw, ac = _arcs(world, g)
+
+    # Edge table: segments first (circle -1), then counter-clockwise arcs.
+    ei = np.concatenate([si, np.array(ai, dtype=int)])
+    ej = np.concatenate([sj, np.array(aj, dtype=int)])
+    ew = np.concatenate([sw, np.array(aw, dtype=float)])
+    ecircle = np.concatenate([np.full(len(si), -1), np.array(ac, dtype=int)])
+    # Undirected: both directions; for each ordered pair keep the lightest edge
+    # (two tangent points on a circle are joined by two arcs).
+    src = np.concatenate([ei, ej])
+    dst = np.concatenate([ej, ei])
+    weight = np.concatenate([ew, ew])
+    edge = np.concatenate([np.arange(len(ei)), np.arange(len(ei))])
+    order = np.lexsort((weight, dst, src))
+    src, dst, weight, edge = src[order], dst[order], weight[order], edge[order]
+    first = np.ones(len(src), dtype=bool)
+    first[1:] = (src[1:] != src[:-1]) | (dst[1:] != dst[:-1])
+    src, dst, weight, edge = src[first], dst[first], weight[first], edge[first]
+    best_edge = {(int(a), int(b)): int(e) for a, b, e in zip(src, dst, edge, strict=True)}
+    # Coincident tangent points give zero-length edges, which a sparse matrix
+    # would drop; a tiny floor keeps them (the length is re-summed exactly).
+    n = len(g.nodes)
+    matrix = coo_matrix((np.maximum(weight, 1e-300), (src, dst)), shape=(n, n)).tocsr()
+    dist, pred = dijkstra(matrix, directed=True, indices=0, return_predecessors=True)
+    steps = count
+    if not math.isfinite(float(dist[1])):
+        return stopped(Status.UNREACHABLE, steps, {"graph_nodes": n, "graph_edges": len(ei)})
+
+    sequence = [1]
+    while sequence[-1] != 0:
+        sequence.append(int(pred[sequence[-1]]))
+    sequence.reverse()
+
+    length = 0.0
+    pieces: list[FloatArray] = [pts[:1]]
+    for a, b in itertools.pairwise(sequence):
+        e = best_edge[(a, b)]
+        length += float(ew[e])
+        circle_index = int(ecircle[e])
+        if circle_index < 0:
+            pieces.append(pts[b][None, :])
+            continue
+        circle = world.obstacles[circle_index]
+        assert isinstance(circle, Circle)
+        # The stored arc runs counter-clockwise from ei[e] to ej[e].
+        ccw = int(ei[e]) == a
+        pieces.append(_sample_arc(circle, g.nodes[a].angle, g.nodes[b].angle, ccw)[1:])
+    path = np.concatenate(pieces)
+    path[-1] = goal
+
+    info_nodes = []
+    touched: list[int] = []
+    for k in sequence:
+        node = g.nodes[k]
+        info_nodes.append({"point": list(node.point), "kind": node.kind, "obstacle": node.obstacle})
+        if node.obstacle is not None and node.obstacle not in touched:
+            touched.append(node.obstacle)
+    return PlanResult(
+        "shortest",
+        Status.REACHED,
+        path,
+        length,
+        params=params,
+        elapsed_s=time.perf_counter() - began,
+        steps=steps,
+        info={
+            "nodes": info_nodes,
+            "touched": touched,
+            "graph_nodes": n,
+            "graph_edges": len(ei),
+        },
+    )

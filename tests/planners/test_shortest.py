@@ -1,0 +1,365 @@
+"""The exact shortest path against independent references.
+
+* disk worlds: a brute-force enumeration of every ordered choice of circles
+  and winding directions, with the tangents built by a different
+  construction (a directed line of angle alpha touching each circle on a
+  chosen side: ``|D| sin(phi - alpha) = s2 r2 - s1 r1``) and no graph search;
+* polygon worlds: a 16-connected grid search over a conservative (inflated)
+  copy of the obstacles, whose every edge is checked by shapely, so its
+  length is an upper bound that must not beat the exact optimum;
+* hand-solved worlds (reflex vertices of holes and of a polygon boundary).
+"""
+
+from __future__ import annotations
+
+import cmath
+import itertools
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+
+from motionlab.errors import WorldError
+from motionlab.geometry.shapes import Circle, Polygon
+from motionlab.planners.result import Status
+from motionlab.planners.shortest import shortest_path
+from motionlab.worlds import BoxBoundary, DiskBoundary, PolygonBoundary, World, default_world
+
+# ---------------------------------------------------------------- references
+
+
+def _directed_tangent(c1: complex, r1: float, s1: int, c2: complex, r2: float, s2: int):
+    """Tangent points of the directed line leaving circle 1 and reaching circle 2.
+
+    ``s = +1``: the path goes counter-clockwise round that circle (it lies on
+    the path's left), ``-1`` clockwise; a point is a circle of radius 0.
+    A line of direction ``u = exp(i alpha)`` touches circle ``(c, r)`` with it
+    on the side ``s`` at ``c - s r i u``; both points on one line with
+    direction ``u`` gives ``|D| sin(phi - alpha) = s2 r2 - s1 r1``.
+    """
+    d = c2 - c1
+    k = s2 * r2 - s1 * r1
+    if abs(k) > abs(d):
+        return None
+    alpha = cmath.phase(d) - math.asin(k / abs(d))
+    u = cmath.exp(1j * alpha)
+    return c1 - s1 * r1 * 1j * u, c2 - s2 * r2 * 1j * u
+
+
+def _segment_clear(p: complex, q: complex, circles, boundary) -> bool:
+    for c, r in circles:
+        d = q - p
+        t = 0.0 if d == 0 else min(1.0, max(0.0, ((c - p) * d.conjugate()).real / abs(d) ** 2))
+        if abs(p + t * d - c) < r - 1e-9:
+            return False
+    bc, br = boundary
+    return abs(p - bc) <= br + 1e-9 and abs(q - bc) <= br + 1e-9
+
+
+def brute_force_disk_world(world: World) -> float:
+    """Shortest length by enumerating circle sequences and winding directions."""
+    circles = [(complex(*o.center), o.radius) for o in world.obstacles]
+    assert isinstance(world.boundary, DiskBoundary)
+    boundary = (complex(*world.boundary.center), world.boundary.radius)
+    start, goal = complex(*world.start), complex(*world.goal)
+    best = math.inf
+    for k in range(len(circles) + 1):
+        for seq in itertools.permutations(range(len(circles)), k):
+            for sides in itertools.product((1, -1), repeat=k):
+                stops = [(start, 0.0, 1)] + [
+                    (*circles[i], s) for i, s in zip(seq, sides, strict=True)
+                ]
+                stops.append((goal, 0.0, 1))
+                total, entry, ok = 0.0, None, True
+                for m in range(len(stops) - 1):
+                    (c1, r1, s1), (c2, r2, s2) = stops[m], stops[m + 1]
+                    pair = _directed_tangent(c1, r1, s1, c2, r2, s2)
+                    if pair is None or not _segment_clear(*pair, circles, boundary):
+                        ok = False
+                        break
+                    t1, t2 = pair
+                    if entry is not None:  # the arc round circle m, in direction s1
+                        sweep = (s1 * (cmath.phase(t1 - c1) - cmath.phase(entry - c1))) % (
+                            2 * math.pi
+                        )
+                        total += r1 * sweep
+                    total += abs(t2 - t1)
+                    entry = t2
+                if ok:
+                    best = min(best, total)
+    return best
+
+
+def grid_upper_bound(world: World, h: float, sides: int = 64) -> float:
+    """Length of the shortest 16-connected grid path through a conservative world.
+
+    Circles become circumscribed ``sides``-gons, so the grid's obstacles
+    contain the true ones and any grid path is a free path: its length is
+    at least the exact optimum.
+    """
+    pieces = []
+    for o in world.obstacles:
+        if isinstance(o, Circle):
+            a = np.linspace(0, 2 * np.pi, sides, endpoint=False)
+            big = o.radius / math.cos(math.pi / sides) * (1 + 1e-9)
+            pieces.append(
+                shapely.Polygon(np.c_[o.center[0] + big * np.cos(a), o.center[1] + big * np.sin(a)])
+            )
+        else:
+            pieces.append(o.to_shapely())
+    forbidden = shapely.union_all(pieces)
+    x0, y0, x1, y1 = world.bounds()
+    assert world.boundary is not None
+    inside = world.boundary.shape.to_shapely()
+    forbidden = shapely.union(
+        forbidden, shapely.box(x0 - 1, y0 - 1, x1 + 1, y1 + 1).difference(inside)
+    )
+    shapely.prepare(forbidden)
+    xs = np.arange(x0, x1 + h / 2, h)
+    ys = np.arange(y0, y1 + h / 2, h)
+    gx, gy = np.meshgrid(xs, ys, indexing="ij")
+    nodes = np.c_[gx.ravel(), gy.ravel(), np.zeros(gx.size)][:, :2]
+    nodes = np.vstack([nodes, [world.start, world.goal]])
+    nx, ny = len(xs), len(ys)
+    src, dst = [], []
+    offsets = [(1, 0), (0, 1), (1, 1), (1, -1), (2, 1), (1, 2), (2, -1), (1, -2)]
+    ii, jj = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
+    for di, dj in offsets:
+        ok = (ii + di < nx) & (jj + dj >= 0) & (jj + dj < ny)
+        src.append((ii * ny + jj)[ok])
+        dst.append(((ii + di) * ny + (jj + dj))[ok])
+    n_grid = nx * ny
+    for special in (n_grid, n_grid + 1):
+        near = np.flatnonzero(np.linalg.norm(nodes[:n_grid] - nodes[special], axis=1) < 2.5 * h)
+        src.append(np.full(len(near), special))
+        dst.append(near)
+    s = np.concatenate(src)
+    d = np.concatenate(dst)
+    lines = shapely.linestrings(np.stack([nodes[s], nodes[d]], axis=1))
+    free = ~shapely.intersects(forbidden, lines)
+    s, d = s[free], d[free]
+    w = np.linalg.norm(nodes[s] - nodes[d], axis=1)
+    graph = coo_matrix((w, (s, d)), shape=(len(nodes), len(nodes))).tocsr()
+    dist = dijkstra(graph, directed=False, indices=n_grid)
+    return float(dist[n_grid + 1])
+
+
+def check_path(world: World, result) -> None:
+    """Starts at start, ends at goal, never enters a wall; drawn length <= exact.
+
+    The drawn samples lie on the exact path (arc samples on their circle), so
+    they are checked directly; the straight pieces between consecutive graph
+    nodes are sampled densely. Chords between arc samples are not part of the
+    path (they cut the circle by the sagitta), so they are not checked.
+    """
+    path = result.path
+    tol = -1e-9 * world.scale
+    assert np.allclose(path[0], world.start) and np.allclose(path[-1], world.goal)
+    assert world.clearance(path).min() >= tol
+    nodes = result.info["nodes"]
+    t = np.linspace(0, 1, 400)[:, None]
+    for a, b in itertools.pairwise(nodes):
+        on_one_circle = (
+            a["kind"] == b["kind"] == "tangent"
+            and a["obstacle"] == b["obstacle"]
+            and isinstance(world.obstacles[a["obstacle"]], Circle)
+        )
+        if not on_one_circle:
+            dense = np.asarray(a["point"]) * (1 - t) + np.asarray(b["point"]) * t
+            assert world.clearance(dense).min() >= tol
+    polyline = float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
+    assert polyline <= result.length * (1 + 1e-12)
+    assert polyline >= result.length * (1 - 1e-3)
+
+
+# ------------------------------------------------------------------- disk worlds
+
+
+def test_problem_set_disk_world() -> None:
+    world = default_world()
+    result = shortest_path(world)
+    assert result.status is Status.REACHED
+    reference = brute_force_disk_world(world)
+    assert result.length == pytest.approx(reference, rel=1e-9)
+    assert result.length == pytest.approx(19.345, abs=5e-4)
+    check_path(world, result)
+    assert result.info["touched"] == [1, 2]
+
+
+def test_disk_world_by_hand() -> None:
+    """Over circle 1, across under circle 2, then up to the goal, by hand.
+
+    A tangent from a point at distance d to a circle of radius r has length
+    sqrt(d^2 - r^2) and leaves at asin(r / d) off the line to the centre;
+    the inner tangent of two circles has length sqrt(D^2 - (r1 + r2)^2) and
+    leaves at asin((r1 + r2) / D) off the line of centres. Each arc's angle
+    is the turn of the heading between the two segments it joins.
+    """
+    s, g = np.array([-9.0, 0.0]), np.array([9.0, 0.0])
+    c1, r1 = np.array([0.0, -5.0]), 3.0
+    c2, r2 = np.array([4.0, 1.0]), 4.0
+
+    def direction(v: np.ndarray) -> float:
+        return math.atan2(v[1], v[0])
+
+    d1, dc, dg = np.linalg.norm(c1 - s), np.linalg.norm(c2 - c1), np.linalg.norm(g - c2)
+    h1 = direction(c1 - s) + math.asin(r1 / d1)  # passes above circle 1
+    h2 = direction(c2 - c1) - math.asin((r1 + r2) / dc)  # above 1, below 2
+    h3 = direction(g - c2) + math.asin(r2 / dg)  # leaves circle 2 from below
+    arc1 = r1 * ((h1 - h2) % (2 * math.pi))  # clockwise over circle 1
+    arc2 = r2 * ((h3 - h2) % (2 * math.pi))  # counter-clockwise under circle 2
+    segments = math.sqrt(d1**2 - r1**2) + math.sqrt(dc**2 - (r1 + r2) ** 2)
+    hand = segments + arc1 + arc2 + math.sqrt(dg**2 - r2**2)
+    assert shortest_path(default_world()).length == pytest.approx(hand, rel=1e-12)
+
+
+@st.composite
+def disk_worlds(draw, max_circles: int = 3) -> World:
+    n = draw(st.integers(1, max_circles))
+    coord = st.floats(-7.0, 7.0)
+    circles: list[Circle] = []
+    for _ in range(n):
+        c = (draw(coord), draw(coord))
+        r = draw(st.floats(0.3, 3.0))
+        assume(math.hypot(*c) + r < 9.5)
+        assume(all(math.dist(c, o.center) > r + o.radius + 0.05 for o in circles))
+        circles.append(Circle(c, r))
+    angle = draw(st.floats(0, 2 * math.pi))
+    start = (9 * math.cos(angle), 9 * math.sin(angle))
+    goal = (-9 * math.cos(angle), -9 * math.sin(angle) + draw(st.floats(-3, 3)))
+    try:
+        return World(tuple(circles), DiskBoundary((0, 0), 10), start, goal)
+    except WorldError:
+        assume(False)
+        raise
+
+
+@settings(max_examples=40)
+@given(disk_worlds())
+def test_random_disk_worlds_match_brute_force(world: World) -> None:
+    result = shortest_path(world)
+    assert result.status is Status.REACHED
+    assert result.length == pytest.approx(brute_force_disk_world(world), rel=1e-6)
+    check_path(world, result)
+
+
+# ---------------------------------------------------------------- polygon worlds
+
+
+@st.composite
+def polygon_worlds(draw) -> World:
+    shapes: list[Circle | Polygon] = []
+    for _ in range(draw(st.integers(1, 4))):
+        cx, cy = draw(st.floats(-3.5, 3.5)), draw(st.floats(-3.5, 3.5))
+        if draw(st.booleans()):
+            shape: Circle | Polygon = Circle((cx, cy), draw(st.floats(0.3, 1.2)))
+        else:
+            # A star-shaped (often non-convex) polygon round (cx, cy).
+            k = draw(st.integers(3, 7))
+            angles = np.sort(
+                np.array(
+                    draw(st.lists(st.floats(0, 2 * np.pi), min_size=k, max_size=k, unique=True))
+                )
+            )
+            assume(np.min(np.diff(np.append(angles, angles[0] + 2 * np.pi))) > 0.2)
+            radii = np.array(draw(st.lists(st.floats(0.3, 1.5), min_size=k, max_size=k)))
+            shape = Polygon(np.c_[cx + radii * np.cos(angles), cy + radii * np.sin(angles)])
+        geom = (
+            shape.to_shapely()
+            if isinstance(shape, Polygon)
+            else shapely.Point(shape.center).buffer(shape.radius)
+        )
+        for other in shapes:
+            o = (
+                other.to_shapely()
+                if isinstance(other, Polygon)
+                else shapely.Point(other.center).buffer(other.radius)
+            )
+            assume(geom.distance(o) > 0.6)
+        shapes.append(shape)
+    try:
+        return World(
+            tuple(shapes),
+            BoxBoundary((-5, -5), (5, 5)),
+            (-4.6, draw(st.floats(-4.5, 4.5))),
+            (4.6, draw(st.floats(-4.5, 4.5))),
+        )
+    except WorldError:
+        assume(False)
+        raise
+
+
+@settings(max_examples=12)
+@given(polygon_worlds())
+def test_polygon_worlds_never_longer_than_grid(world: World) -> None:
+    result = shortest_path(world)
+    assert result.status is Status.REACHED
+    check_path(world, result)
+    h = 0.1
+    grid = grid_upper_bound(world, h)
+    assert grid >= result.length - 1e-9
+    # The grid converges to the optimum: 16-connected headings are within
+    # 1.4 % of any direction, and the inflation and end hooks cost O(h).
+    assert grid <= result.length * 1.03 + 6 * h
+
+
+def test_hole_with_reflex_corner_by_hand() -> None:
+    """Start and goal inside an L-shaped hole: the path turns at its reflex corner."""
+    hole = [(-3, -3), (3, -3), (3, -1), (-1, -1), (-1, 3), (-3, 3)]
+    ring = Polygon([(-4, -4), (4, -4), (4, 4), (-4, 4)], [hole])
+    world = World((ring,), BoxBoundary((-5, -5), (5, 5)), (2.5, -2), (-2, 2.5))
+    result = shortest_path(world)
+    corner = np.array([-1.0, -1.0])
+    hand = np.linalg.norm(corner - world.start) + np.linalg.norm(corner - world.goal)
+    assert result.length == pytest.approx(hand, rel=1e-12)
+    check_path(world, result)
+
+
+def test_goal_sealed_in_hole_is_unreachable() -> None:
+    ring = Polygon([(-4, -4), (4, -4), (4, 4), (-4, 4)], [[(-2, -2), (2, -2), (2, 2), (-2, 2)]])
+    world = World((ring,), BoxBoundary((-5, -5), (5, 5)), (-4.5, 0), (0, 0))
+    result = shortest_path(world)
+    assert result.status is Status.UNREACHABLE
+    assert not result
+
+
+def test_polygon_boundary_reflex_vertices_by_hand() -> None:
+    """A U-shaped world: the path goes round the two inner corners of the U."""
+    u = [(0, 0), (6, 0), (6, 5), (4, 5), (4, 1), (2, 1), (2, 5), (0, 5)]
+    world = World((), PolygonBoundary(u), (1, 4), (5, 4))
+    result = shortest_path(world)
+    a, b = np.array([2.0, 1.0]), np.array([4.0, 1.0])
+    hand = np.linalg.norm(a - (1, 4)) + np.linalg.norm(b - a) + np.linalg.norm((5, 4) - b)
+    assert result.length == pytest.approx(hand, rel=1e-12)
+    check_path(world, result)
+
+
+def test_circle_in_a_polygon_pocket() -> None:
+    """A circle hides the goal's straight line; path length vs the grid bound."""
+    world = World(
+        (Circle((0, 0), 1.5), Polygon([(-1, 2.2), (1, 2.2), (0, 3.5)])),
+        BoxBoundary((-5, -5), (5, 5)),
+        (-4, 0.2),
+        (4, 0.1),
+    )
+    result = shortest_path(world)
+    check_path(world, result)
+    assert grid_upper_bound(world, 0.05) >= result.length - 1e-9
+
+
+def test_unbounded_plane_straight_line() -> None:
+    world = World((Circle((0, 5), 1),), None, (-3, 0), (3, 0))
+    result = shortest_path(world)
+    assert result.length == pytest.approx(6.0, rel=1e-15)
+    assert result.info["touched"] == []
+
+
+def test_budget_gives_max_steps() -> None:
+    result = shortest_path(default_world(), max_steps=3)
+    assert result.status is Status.MAX_STEPS
+    assert result.steps <= 3
