@@ -1,0 +1,88 @@
+"""Signed distance, closest point and gradient against shapely and finite differences."""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+from geometry_strategies import point, regions
+from hypothesis import assume, given
+from hypothesis import strategies as st
+
+from motionlab.geometry.distance import (
+    closest_point,
+    distance_gradient,
+    signed_distance,
+    signed_distance_and_closest,
+)
+from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
+
+points = st.lists(point, min_size=1, max_size=20).map(np.array)
+
+
+def reference_signed_distance(region: Region, pts: np.ndarray) -> np.ndarray:
+    """shapely (GEOS) distance to the boundary, signed by containment."""
+    target = region.shape if isinstance(region, Outside) else region
+    if isinstance(target, Circle):
+        # Exact: the distance to the centre minus the radius, via shapely points.
+        centre = shapely.Point(target.center)
+        d = shapely.distance(centre, shapely.points(pts)) - target.radius
+        inside = d < 0
+        unsigned = np.abs(d)
+    else:
+        assert isinstance(target, Polygon)
+        geom = target.to_shapely()
+        unsigned = shapely.distance(geom.boundary, shapely.points(pts))
+        inside = shapely.contains_xy(geom, pts[:, 0], pts[:, 1])
+    sign = np.where(inside, -1.0, 1.0)
+    return sign * unsigned * (-1.0 if isinstance(region, Outside) else 1.0)
+
+
+@given(regions, points)
+def test_signed_distance_matches_shapely(region: Region, pts: np.ndarray) -> None:
+    assert np.allclose(
+        signed_distance(region, pts), reference_signed_distance(region, pts), atol=1e-9
+    )
+
+
+@given(regions, points)
+def test_closest_point_is_on_boundary_at_the_distance(region: Region, pts: np.ndarray) -> None:
+    dist, closest = signed_distance_and_closest(region, pts)
+    target = region.shape if isinstance(region, Outside) else region
+    boundary = (
+        shapely.Point(target.center).buffer(target.radius, 512).boundary
+        if isinstance(target, Circle)
+        else target.to_shapely().boundary
+    )
+    on_boundary = shapely.distance(boundary, shapely.points(closest))
+    tol = 1e-4 * target.radius if isinstance(target, Circle) else 1e-9
+    assert np.all(on_boundary <= tol)
+    assert np.allclose(np.linalg.norm(pts - closest, axis=1), np.abs(dist), atol=1e-9)
+    assert np.allclose(closest_point(region, pts), closest)
+
+
+@given(regions, point)
+def test_gradient_matches_finite_differences(region: Region, p: tuple[float, float]) -> None:
+    q = np.array(p)
+    h = 1e-6
+    steps = np.array([[h, 0.0], [0.0, h]])
+    fd = (signed_distance(region, q + steps) - signed_distance(region, q - steps)) / (2 * h)
+    # Off the boundary and off the medial axis the distance is smooth with a
+    # unit gradient; a finite difference shorter than 1 marks a kink.
+    assume(abs(float(signed_distance(region, q))) > 1e-3)
+    assume(abs(np.linalg.norm(fd) - 1.0) < 1e-6)
+    assert np.allclose(distance_gradient(region, q), fd, atol=1e-5)
+
+
+def test_shapes_broadcast_and_values() -> None:
+    circle = Circle((0, 0), 1)
+    grid = np.zeros((3, 4, 2))
+    grid[..., 0] = 2.0
+    assert signed_distance(circle, grid).shape == (3, 4)
+    assert np.allclose(signed_distance(circle, grid), 1.0)
+    assert float(signed_distance(Outside(circle), [0.5, 0.0])) == 0.5
+    square = Polygon(
+        [(0, 0), (2, 0), (2, 2), (0, 2)], [[(0.5, 0.5), (1.5, 0.5), (1.5, 1.5), (0.5, 1.5)]]
+    )
+    # Inside the hole is free space: positive, distance to the hole's ring.
+    assert float(signed_distance(square, [1.0, 1.0])) == 0.5
+    assert float(signed_distance(square, [0.25, 1.0])) == -0.25

@@ -1,0 +1,139 @@
+"""Segment crossings, segments_enter and ray casts against shapely."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from geometry_strategies import point, regions
+from hypothesis import given
+from hypothesis import strategies as st
+
+from motionlab.geometry.distance import signed_distance
+from motionlab.geometry.intersect import (
+    first_entry,
+    ray_cast,
+    segment_crossings,
+    segment_enters,
+    segments_enter,
+)
+from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
+
+FAR = 100.0
+
+
+def forbidden_geometry(region: Region, quad_segs: int = 2048):
+    """The region's forbidden set as shapely geometry (a disk as a fine polygon)."""
+    target = region.shape if isinstance(region, Outside) else region
+    if isinstance(target, Circle):
+        geom = shapely.Point(target.center).buffer(target.radius, quad_segs)
+    else:
+        geom = target.to_shapely()
+    if isinstance(region, Outside):
+        geom = shapely.box(-FAR, -FAR, FAR, FAR).difference(geom)
+    return geom
+
+
+def inside_length(region: Region, a, b) -> float:
+    """Length of the segment inside the region, from its enter/leave crossings."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    crossings = segment_crossings(region, a, b)
+    ts = [c.t for c in crossings]
+    kinds = [c.kind for c in crossings]
+    if signed_distance(region, a) < -1e-9:  # starts inside: no 'enter' first
+        ts, kinds = [0.0, *ts], ["enter", *kinds]
+    if kinds and kinds[-1] == "enter":
+        ts, kinds = [*ts, 1.0], [*kinds, "leave"]
+    assert kinds == ["enter", "leave"] * (len(kinds) // 2)
+    return sum(ts[k + 1] - ts[k] for k in range(0, len(ts), 2)) * float(np.linalg.norm(b - a))
+
+
+@given(regions, point, point)
+def test_crossings_match_shapely_length(region: Region, a, b) -> None:
+    line = shapely.LineString([a, b])
+    reference = forbidden_geometry(region).intersection(line).length
+    # The disk's polygon is inscribed: its chords differ by at most ~r * 1e-6.
+    assert inside_length(region, a, b) == pytest.approx(reference, abs=1e-5)
+
+
+@given(regions, point, point)
+def test_crossing_points_lie_on_the_boundary(region: Region, a, b) -> None:
+    boundary = forbidden_geometry(region).boundary
+    for c in segment_crossings(region, a, b):
+        assert boundary.distance(shapely.Point(c.point)) < 1e-5
+        p = np.asarray(a) + c.t * (np.asarray(b) - np.asarray(a))
+        assert np.allclose(p, c.point)
+    entry = first_entry(region, a, b)
+    enters = [c for c in segment_crossings(region, a, b) if c.kind == "enter"]
+    assert entry == (enters[0] if enters else None)
+
+
+@given(regions, st.lists(st.tuples(point, point), min_size=1, max_size=15))
+def test_segments_enter_matches_scalar_and_shapely(region: Region, segs) -> None:
+    a = np.array([s[0] for s in segs])
+    b = np.array([s[1] for s in segs])
+    fast = segments_enter(region, a, b)
+    scalar = [segment_enters(region, p, q) for p, q in segs]
+    assert fast.tolist() == scalar
+    geom = forbidden_geometry(region)
+    for k, (p, q) in enumerate(segs):
+        length = geom.intersection(shapely.LineString([p, q])).length
+        if length > 1e-4:  # clearly inside for shapely too
+            assert fast[k]
+        elif (
+            p != q
+            and not isinstance(region, (Circle, Outside))
+            and not shapely.relate_pattern(shapely.LineString([p, q]), geom, "T********")
+        ):
+            # GEOS is exact for polygons: no interior-interior contact, no entry.
+            assert not fast[k]
+
+
+def test_touches_are_not_entries() -> None:
+    square = Polygon([(0, 0), (2, 0), (2, 2), (0, 2)])
+    cases = [
+        ((0, 0), (2, 0), False),  # along an edge
+        ((-1, 0), (3, 0), False),  # along an edge, beyond both ends
+        ((-1, 1), (1, 3), False),  # grazing the corner (0, 2)
+        ((0, 0), (2, 2), True),  # the diagonal, vertex to vertex
+        ((1, -1), (1, 3), True),
+    ]
+    for a, b, expected in cases:
+        assert segment_enters(square, a, b) is expected
+        assert segments_enter(square, [a], [b]).tolist() == [expected]
+    circle = Circle((0, 0), 1)
+    assert segments_enter(circle, [(-2, 1), (-2, 0.999)], [(2, 1), (2, 0.999)]).tolist() == [
+        False,
+        True,
+    ]
+    boundary = Outside(Polygon([(0, 0), (4, 0), (4, 1), (1, 1), (1, 4), (0, 4)]))
+    # Across the L's reflex corner: the segment leaves the world.
+    assert segments_enter(boundary, [(3, 0.5), (3, 0.5)], [(0.5, 3), (0.5, 0.5)]).tolist() == [
+        True,
+        False,
+    ]
+
+
+@given(regions, point, st.floats(0, 2 * math.pi), st.floats(0.5, 20.0))
+def test_ray_cast_matches_shapely(region: Region, o, angle: float, max_range: float) -> None:
+    direction = np.array([math.cos(angle), math.sin(angle)])
+    got = float(ray_cast(region, o, direction, max_range))
+    ray = shapely.LineString([o, np.asarray(o) + max_range * direction])
+    hit = forbidden_geometry(region).boundary.intersection(ray)
+    if hit.is_empty:
+        assert got == math.inf
+        return
+    expected = float(shapely.distance(shapely.Point(o), hit))
+    assert got == pytest.approx(expected, abs=1e-5)
+
+
+def test_ray_cast_broadcasts_and_min_t() -> None:
+    circle = Circle((5, 0), 1)
+    origins = np.zeros((2, 3, 2))
+    d = ray_cast(circle, origins, [1.0, 0.0])
+    assert d.shape == (2, 3) and np.allclose(d, 4.0)
+    assert float(ray_cast(circle, [0, 0], [1, 0], min_t=4.5)) == pytest.approx(6.0)
+    assert float(ray_cast(circle, [0, 0], [1, 0], max_range=3.0)) == math.inf
+    assert float(ray_cast(circle, [0, 0], [0, 1])) == math.inf
