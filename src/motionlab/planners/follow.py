@@ -58,7 +58,8 @@ Motion to goal
 :func:`first_wall_hit` moves along a segment and returns the first entry
 into any wall (``geometry.intersect.first_entry``), with the contour and
 arc length of the hit point. Tangency and sliding along an edge are not
-hits (DESIGN.md section 7).
+hits (DESIGN.md section 7). :func:`heads_into` tells whether moving from a
+boundary point toward a target enters that wall at once (the Bug leave test).
 
 Example (Tangent Bug style boundary following with a contact sensor)
 --------------------------------------------------------------------
@@ -102,6 +103,7 @@ __all__ = [
     "WallHit",
     "contour_at",
     "first_wall_hit",
+    "heads_into",
     "turn_direction",
 ]
 
@@ -691,3 +693,18 @@ def first_wall_hit(world: World, a: ArrayLike, b: ArrayLike) -> WallHit | None:
     t, index, region, point = best
     s, ring = boundary_arclength(region, point)
     return WallHit(t, point, index, Contour(index, int(ring), region), float(s))
+
+
+def heads_into(world: World, wall: int, point: ArrayLike, target: ArrayLike) -> bool:
+    """True when moving from ``point`` (on ``wall``) toward ``target`` enters ``wall`` at once.
+
+    "At once" means within ``1e-8 * world.scale`` of ``point``; a later entry
+    into the same wall is a new hit, not a blocked direction.
+    """
+    p = np.asarray(point, dtype=float)
+    g = np.asarray(target, dtype=float)
+    span = float(np.hypot(*(g - p)))
+    if span == 0:
+        return False
+    crossing = first_entry(world.wall(wall), p, g, tol=1e-9 * world.scale)
+    return crossing is not None and crossing.t * span <= 1e-8 * world.scale
