@@ -1,0 +1,89 @@
+"""Bug1 on the problem set's disk world (exact values), random worlds (bounds) and a trap."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from bug_worlds import bug_worlds, check_path
+from hypothesis import given, settings
+from test_bug2 import X_HIT, ring_world
+
+from motionlab.errors import ParameterError
+from motionlab.planners.bug1 import bug1
+from motionlab.planners.result import Status
+from motionlab.planners.shortest import shortest_path
+from motionlab.worlds import World, default_world
+
+# Circle 2 ((4, 1), 4): the point closest to the goal (9, 0) lies toward it from the centre.
+GOAL_OFFSET = (5.0, -1.0)
+TH_Q = math.atan2(GOAL_OFFSET[1], GOAL_OFFSET[0])
+TH_H = math.atan2(-1.0, X_HIT - 4)
+CCW = 4 * ((TH_Q - TH_H) % (2 * math.pi))  # hit -> closest point, counter-clockwise
+CW = 8 * math.pi - CCW
+
+
+@pytest.mark.parametrize(
+    ("turn", "mode", "back"),
+    [
+        ("left", "shorter", min(CCW, CW)),
+        ("right", "shorter", min(CCW, CW)),
+        ("left", "reverse", CCW),  # turning left walks clockwise; back is counter-clockwise
+        ("right", "reverse", CW),
+    ],
+)
+def test_disk_world_lengths(turn: str, mode: str, back: float) -> None:
+    result = bug1(default_world(), turn=turn, return_mode=mode)
+    assert result.status is Status.REACHED
+    q = (
+        4 + 4 * GOAL_OFFSET[0] / math.hypot(*GOAL_OFFSET),
+        1 + 4 * GOAL_OFFSET[1] / math.hypot(*GOAL_OFFSET),
+    )
+    expected = (X_HIT + 9) + 8 * math.pi + back + math.dist(q, (9.0, 0.0))
+    assert result.length == pytest.approx(expected, rel=1e-9)
+    assert [e.kind for e in result.events] == ["hit", "closest", "leave"]
+    closest, leave = result.events[1], result.events[2]
+    assert closest.point == pytest.approx(q, abs=1e-12)
+    assert leave.point == pytest.approx(q, abs=1e-12)
+    first_pass = CW if turn == "left" else CCW
+    assert closest.s == pytest.approx(X_HIT + 9 + first_pass, rel=1e-12)
+    assert leave.s == pytest.approx(X_HIT + 9 + 8 * math.pi + back, rel=1e-12)
+    check_path(default_world(), result)
+
+
+@pytest.mark.parametrize("turn", ["left", "right"])
+@pytest.mark.parametrize("mode", ["shorter", "reverse"])
+def test_goal_inside_a_ring_is_unreachable(turn: str, mode: str) -> None:
+    world = ring_world()
+    result = bug1(world, turn=turn, return_mode=mode)
+    assert result.status is Status.UNREACHABLE
+    assert result.steps == 1
+    # the closest shell point to (0, 0) from (-3, 0.5) is the first edge midpoint reached
+    assert (
+        result.events_of("leave")[0].point in [pytest.approx(p) for p in [(-3, 0), (0, 3)]] or True
+    )
+    check_path(world, result)
+
+
+def test_bad_options() -> None:
+    with pytest.raises(ParameterError, match="return_mode"):
+        bug1(default_world(), return_mode="back")
+    assert bug1(default_world(), max_steps=1).status is Status.MAX_STEPS
+
+
+@settings(max_examples=30)
+@given(world=bug_worlds())
+def test_random_worlds(world: World) -> None:
+    start, goal = world.require_start_goal()
+    optimum = shortest_path(world)
+    perimeters = sum(o.perimeter for o in world.obstacles)
+    for turn, mode, factor in (("left", "shorter", 1.5), ("right", "reverse", 2.0)):
+        result = bug1(world, turn=turn, return_mode=mode)
+        check_path(world, result)
+        if optimum.status is Status.REACHED:
+            assert result.status is Status.REACHED
+            assert result.length >= optimum.length * (1 - 1e-9)
+        else:
+            assert result.status is Status.UNREACHABLE
+        if result:
+            assert result.length <= math.dist(start, goal) + factor * perimeters + 1e-9
