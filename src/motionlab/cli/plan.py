@@ -7,6 +7,7 @@ from collections.abc import Callable
 from typing import Any
 
 from motionlab.cli.common import (
+    CommandError,
     add_world_arguments,
     check_output,
     emit_json,
@@ -66,6 +67,42 @@ def register(sub: Any) -> None:
 # options (and rejecting flags that planner does not take).
 OPTION_BUILDERS: dict[str, Callable[[argparse.Namespace, World], dict[str, Any]]] = {}
 
+# Planner-specific flags, by argparse destination, and the planners that take each.
+_FLAG_PLANNERS: dict[str, tuple[str, tuple[str, ...]]] = {
+    "turn": ("--turn", ("bug1", "bug2", "tangent-bug")),
+    "sensor_range": ("--sensor-range", ("tangent-bug",)),
+    "bug1_return": ("--bug1-return", ("bug1",)),
+    "vector_field": ("--vector-field", ("bug2",)),
+    "kappa": ("--kappa", ("navigation",)),
+    "zeta": ("--zeta", ("potential",)),
+    "d_star": ("--d-star", ("potential",)),
+    "eta": ("--eta", ("potential",)),
+    "q_star": ("--q-star", ("potential",)),
+}
+
+
+def _reject_foreign_flags(args: argparse.Namespace) -> None:
+    """One clear error for a flag the chosen planner does not take."""
+    for dest, (flag, planners) in _FLAG_PLANNERS.items():
+        if getattr(args, dest, None) is not None and args.planner not in planners:
+            raise CommandError(
+                f"{flag}: not an option of planner {args.planner!r} "
+                f"(it is for {', '.join(planners)})"
+            )
+
+
+def _bug_options(args: argparse.Namespace, world: World) -> dict[str, Any]:
+    options: dict[str, Any] = {}
+    if args.turn is not None:
+        options["turn"] = args.turn
+    if args.planner == "bug1" and args.bug1_return is not None:
+        options["return_mode"] = args.bug1_return
+    return options
+
+
+OPTION_BUILDERS["bug1"] = _bug_options
+OPTION_BUILDERS["bug2"] = _bug_options
+
 
 def _options(args: argparse.Namespace, world: World) -> dict[str, Any]:
     options: dict[str, Any] = {}
@@ -73,10 +110,14 @@ def _options(args: argparse.Namespace, world: World) -> dict[str, Any]:
         options["max_steps"] = int(
             parse_number(args.max_steps, "--max-steps", minimum=1, strict=False, integer=True)
         )
+    _reject_foreign_flags(args)
     builder = OPTION_BUILDERS.get(args.planner)
     if builder is not None:
         options.update(builder(args, world))
     return options
+
+
+BUG_PLANNERS = ("bug1", "bug2", "tangent-bug")
 
 
 def _print_text(result: PlanResult) -> None:
@@ -105,7 +146,20 @@ def run(args: argparse.Namespace) -> int:
     else:
         _print_text(result)
     if plot is not None:
-        from motionlab.plotting import plot_plan
+        if args.planner in BUG_PLANNERS:
+            from motionlab.plotting.bugs import plot_bug
 
-        plot_plan(world, result, plot)
+            plot_bug(world, result, plot)
+        else:
+            from motionlab.plotting import plot_plan
+
+            plot_plan(world, result, plot)
+    if args.animate is not None:
+        from motionlab.plotting.bugs import animate_plan
+
+        animate_plan(world, result, args.animate)
+    if args.vector_field is not None:
+        from motionlab.plotting.bugs import plot_bug2_vector_field
+
+        plot_bug2_vector_field(world, args.vector_field, turn=args.turn or "left")
     return 0 if result else 1

@@ -1,0 +1,206 @@
+"""Pictures of the Bug planners: the path with its m-line and events, a replay, Bug2's policy.
+
+``plot_bug`` and ``animate_plan`` draw a finished :class:`PlanResult`;
+``plot_bug2_vector_field`` draws problem 4.3 (b) of the problem set: Bug2's
+policy as arrows along the m-line toward the goal and along each followed
+boundary, in the following direction, from hit to leave.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motionlab.planners.result import PlanResult
+from motionlab.plotting.animation import save_animation
+from motionlab.plotting.world import draw_path, draw_world, new_axes, save_figure
+from motionlab.worlds import World
+
+__all__ = ["animate_plan", "draw_events", "draw_m_line", "plot_bug", "plot_bug2_vector_field"]
+
+M_LINE_COLOR = "#7B2CBF"  # purple, as in the problem set's Bug 2 figure
+
+
+def draw_m_line(world: World, ax: Any) -> Any:
+    """The m-line (start to goal) as a dotted purple line on ``ax``."""
+    start, goal = world.require_start_goal()
+    ax.plot(
+        [start[0], goal[0]],
+        [start[1], goal[1]],
+        linestyle=":",
+        color=M_LINE_COLOR,
+        linewidth=2.0,
+        label="m-line",
+        zorder=3,
+    )
+    return ax
+
+
+# Label offsets (points) per event kind: hits below left, leaves above right,
+# so that a leave and the next hit close by stay readable.
+_EVENT_STYLE = {
+    "hit": ("X", "#000000", (-8, -14), "right"),
+    "leave": ("D", M_LINE_COLOR, (6, 7), "left"),
+}
+
+
+def draw_events(result: PlanResult, ax: Any) -> Any:
+    """Mark and number the ``hit`` and ``leave`` events of ``result`` on ``ax``."""
+    counts: dict[str, int] = {}
+    for event in result.events:
+        if event.kind not in _EVENT_STYLE:
+            continue
+        counts[event.kind] = counts.get(event.kind, 0) + 1
+        marker, color, offset, align = _EVENT_STYLE[event.kind]
+        ax.plot(*event.point, marker=marker, color=color, markersize=9, zorder=7)
+        ax.annotate(
+            f"{event.kind} {counts[event.kind]}",
+            event.point,
+            xytext=offset,
+            textcoords="offset points",
+            ha=align,
+            fontsize=9,
+            color=color,
+            zorder=8,
+        )
+    return ax
+
+
+def plot_bug(world: World, result: PlanResult, path: str | Path) -> None:
+    """Save the path of a Bug planner over ``world``: m-line, hit/leave marked and labelled.
+
+    Parameters
+    ----------
+    world : World
+    result : PlanResult
+    path : str or Path
+        Output image (PNG, SVG or PDF).
+    """
+    fig, ax = new_axes()
+    draw_world(world, ax)
+    draw_m_line(world, ax)
+    for event in result.events_of("closest"):
+        ax.plot(*event.point, marker="*", color="#E69F00", markersize=13, zorder=7)
+    draw_path(result, ax, events=False)
+    draw_events(result, ax)
+    turn = result.params.get("turn")
+    extra = f", turn {turn}" if turn else ""
+    ax.set_title(f"{world.name or 'motionlab'}: {result.planner}{extra}")
+    save_figure(fig, path)
+
+
+def _along(path: NDArray[np.float64], distances: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Points at the given cumulative polyline distances along ``path`` ``(N, 2)``."""
+    if len(path) == 1:
+        return np.repeat(path, len(distances), axis=0)
+    cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+    x = np.interp(distances, cum, path[:, 0])
+    y = np.interp(distances, cum, path[:, 1])
+    return np.stack([x, y], axis=-1)
+
+
+def animate_plan(
+    world: World, result: PlanResult, path: str | Path, *, frames: int = 90, fps: int = 20
+) -> None:
+    """Replay ``result``'s motion as a GIF (any planner).
+
+    The robot moves at constant speed along the path, leaving a trail. When
+    ``result.params['sensor_range']`` is finite and positive (Tangent Bug),
+    the sensed disk is drawn round the robot.
+    """
+    from matplotlib.patches import Circle as CirclePatch
+
+    fig, ax = new_axes((6.0, 6.0))
+    draw_world(world, ax)
+    if result.planner.startswith("bug"):
+        draw_m_line(world, ax)
+    pts = np.asarray(result.path)
+    ax.plot(pts[:, 0], pts[:, 1], color="#D55E00", alpha=0.2, linewidth=1.5)
+    total = float(np.linalg.norm(np.diff(pts, axis=0), axis=1).sum()) if len(pts) > 1 else 0.0
+    stops = _along(pts, np.linspace(0.0, total, frames))
+    (trail,) = ax.plot([], [], color="#D55E00", linewidth=2.2, zorder=4)
+    (robot,) = ax.plot([], [], marker="o", color="black", markersize=8, zorder=8)
+    sensor_range = result.params.get("sensor_range")
+    disk = None
+    if isinstance(sensor_range, (int, float)) and math.isfinite(sensor_range) and sensor_range > 0:
+        disk = CirclePatch((0.0, 0.0), float(sensor_range), fill=True, alpha=0.15, color="#56B4E9")
+        ax.add_patch(disk)
+    ax.set_title(f"{result.planner}: {result.status.value}, length {result.length:.4f}")
+    cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+
+    def update(k: int) -> Any:
+        done = cum <= total * k / max(frames - 1, 1)
+        trail.set_data(np.append(pts[done, 0], stops[k, 0]), np.append(pts[done, 1], stops[k, 1]))
+        robot.set_data([stops[k, 0]], [stops[k, 1]])
+        if disk is not None:
+            disk.center = (float(stops[k, 0]), float(stops[k, 1]))
+        return trail, robot
+
+    save_animation(fig, update, frames, path, fps=fps)
+
+
+def plot_bug2_vector_field(
+    world: World, path: str | Path, *, turn: str = "left", spacing: float | None = None
+) -> None:
+    """Save Bug2's policy as a vector field (problem 4.3 b).
+
+    Arrows along the free parts of the m-line point toward the goal; along
+    each followed boundary they point in the following direction, from the
+    hit point to the leave point (or round the whole loop when Bug2 found
+    the goal unreachable there).
+
+    Parameters
+    ----------
+    world : World
+    path : str or Path
+        Output image.
+    turn : {'left', 'right'}
+    spacing : float, optional
+        Distance between arrows; ``world.scale / 40`` by default.
+    """
+    from motionlab.planners.bug2 import bug2
+    from motionlab.planners.follow import Walk, contour_at, turn_direction
+
+    result = bug2(world, turn=turn)
+    start, goal = world.require_start_goal()
+    step = world.scale / 40 if spacing is None else spacing
+    fig, ax = new_axes()
+    draw_world(world, ax, alpha=0.35)
+    draw_m_line(world, ax)
+    a, g = np.asarray(start), np.asarray(goal)
+    n = max(2, math.ceil(math.dist(start, goal) / step))
+    line = a + np.linspace(0, 1, n, endpoint=False)[:, None] * (g - a)
+    line = line[world.clearance(line) > 0]
+    unit = (g - a) / np.linalg.norm(g - a)
+    size = 0.8 * step
+    style = {"angles": "xy", "scale_units": "xy", "scale": 1.0, "width": 0.005, "zorder": 6}
+    ax.quiver(line[:, 0], line[:, 1], size * unit[0], size * unit[1], color=M_LINE_COLOR, **style)
+    hits = result.events_of("hit")
+    leaves = result.events_of("leave")
+    direction = turn_direction(turn)
+    for k, hit in enumerate(hits):
+        assert hit.obstacle is not None
+        contour, s_hit = contour_at(world, hit.obstacle, hit.point)
+        walk = Walk(contour, s_hit, direction)
+        if k < len(leaves):
+            u_end = walk.distance_to(float(contour.arclength(leaves[k].point)))
+        else:
+            u_end = walk.length
+        u = np.arange(0.0, u_end, step)
+        pts, tangents = walk.point(u), walk.tangent(u)
+        ax.quiver(
+            pts[:, 0],
+            pts[:, 1],
+            size * tangents[:, 0],
+            size * tangents[:, 1],
+            color="#D55E00",
+            **style,
+        )
+    draw_path(result, ax, color="#BBBBBB", label=f"bug2 path, turn {turn}", events=False)
+    draw_events(result, ax)
+    ax.set_title(f"{world.name or 'motionlab'}: Bug2 vector field, turn {turn}")
+    save_figure(fig, path)
