@@ -10,6 +10,7 @@ from motionlab.worlds.io import (
     world_from_dict,
     world_to_dict,
 )
+from motionlab.worlds.random import random_disk_world, random_polygon_world
 from motionlab.worlds.world import (
     Boundary,
     BoxBoundary,
@@ -33,6 +34,8 @@ __all__ = [
     "default_world",
     "load_world",
     "parse_circles",
+    "random_disk_world",
+    "random_polygon_world",
     "save_world",
     "world_from_dict",
     "world_to_dict",
