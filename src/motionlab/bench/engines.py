@@ -1,0 +1,146 @@
+"""Engines: where the tasks of an experiment run. All run the same task function.
+
+``serial``
+    In this process, one task after another (the baseline of the throughput benchmark).
+``local``
+    A :class:`concurrent.futures.ProcessPoolExecutor` of ``workers`` processes.
+``dask``
+    A Dask distributed cluster: a ``LocalCluster`` of ``workers`` single-threaded
+    processes started for the run, or an existing scheduler at ``scheduler``
+    (whose workers must be able to import motionlab). This is how a benchmark
+    scales past one machine.
+
+Every engine yields each task's rows as soon as the task finishes, in
+completion order; the order never reaches the database's content.
+"""
+
+from __future__ import annotations
+
+import logging
+import multiprocessing
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from typing import Any
+
+from motionlab.bench.tasks import WorldTask, run_world
+from motionlab.errors import ParameterError
+
+__all__ = ["ENGINES", "run_dask", "run_local", "run_serial", "run_tasks"]
+
+Rows = list[dict[str, Any]]
+TaskFunction = Callable[[WorldTask], Rows]
+
+
+def run_serial(
+    tasks: Sequence[WorldTask], workers: int = 1, *, function: TaskFunction = run_world
+) -> Iterator[Rows]:
+    """Run the tasks here, in order (``workers`` is ignored)."""
+    for task in tasks:
+        yield function(task)
+
+
+def run_local(
+    tasks: Sequence[WorldTask], workers: int, *, function: TaskFunction = run_world
+) -> Iterator[Rows]:
+    """Run the tasks on a pool of ``workers`` processes on this machine."""
+    if not tasks:
+        return
+    # Spawned (not forked) workers: forking a process that already runs threads
+    # (a progress bar, a Dask client) can deadlock.
+    context = multiprocessing.get_context("spawn")
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
+    try:
+        pending = {pool.submit(function, task) for task in tasks}
+        while pending:
+            done, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for future in done:
+                yield future.result()
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _import_dask() -> Any:
+    try:
+        import distributed
+    except ImportError:
+        raise ParameterError(
+            "--engine dask: needs the optional dependency dask[distributed]; "
+            "install it with: pip install 'motionlab[dask]'"
+        ) from None
+    return distributed
+
+
+def run_dask(
+    tasks: Sequence[WorldTask],
+    workers: int,
+    *,
+    scheduler: str | None = None,
+    function: TaskFunction = run_world,
+) -> Iterator[Rows]:
+    """Run the tasks on a Dask cluster: a new ``LocalCluster``, or the one at ``scheduler``.
+
+    Raises
+    ------
+    ParameterError
+        When dask is not installed or the scheduler cannot be reached.
+    """
+    distributed = _import_dask()
+    if not tasks:
+        return
+    cluster = None
+    if scheduler is None:
+        cluster = distributed.LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        )
+        address = cluster
+    else:
+        address = scheduler
+    try:
+        try:
+            client = distributed.Client(address, timeout="20s")
+        except (OSError, TimeoutError) as err:
+            raise ParameterError(
+                f"--scheduler: cannot connect to {scheduler!r}: {' '.join(str(err).split())}"
+            ) from None
+        with client:
+            futures = client.map(function, list(tasks), pure=False)
+            try:
+                for future in distributed.as_completed(futures):
+                    yield future.result()
+            finally:
+                client.cancel(futures)
+    finally:
+        if cluster is not None:
+            cluster.close()
+
+
+ENGINES: dict[str, Callable[..., Iterator[Rows]]] = {
+    "serial": run_serial,
+    "local": run_local,
+    "dask": run_dask,
+}
+
+
+def run_tasks(
+    engine: str,
+    tasks: Sequence[WorldTask],
+    workers: int,
+    *,
+    scheduler: str | None = None,
+    function: TaskFunction = run_world,
+) -> Iterator[Rows]:
+    """Run ``tasks`` on ``engine`` with ``workers`` workers; yield each task's rows."""
+    if engine not in ENGINES:
+        raise ParameterError(f"--engine: unknown engine {engine!r} (allowed: local, dask)")
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ParameterError(f"--workers: must be a whole number >= 1, got {workers!r}")
+    if scheduler is not None and engine != "dask":
+        raise ParameterError(f"--scheduler: only with --engine dask, not --engine {engine}")
+    if engine == "dask":
+        _import_dask()  # fail now, not at the first result
+        return run_dask(tasks, workers, scheduler=scheduler, function=function)
+    return ENGINES[engine](tasks, workers, function=function)

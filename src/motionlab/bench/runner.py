@@ -1,0 +1,121 @@
+"""An experiment: make its worlds, skip the runs already stored, run the rest, store them."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+from motionlab.bench.engines import run_tasks
+from motionlab.bench.storage import BenchDB
+from motionlab.bench.tasks import OPTIMUM_PLANNER, WorldTask, make_worlds
+from motionlab.errors import ParameterError
+from motionlab.planners.registry import PLANNERS, get_planner
+
+__all__ = ["BenchConfig", "BenchSummary", "run_benchmark"]
+
+# Called after each stored batch with (runs finished so far, runs to do in this invocation).
+Progress = Callable[[int, int], None]
+
+
+@dataclass(frozen=True, slots=True)
+class BenchConfig:
+    """What decides an experiment's rows (engine and workers do not).
+
+    Parameters
+    ----------
+    worlds : int
+        Number of random worlds.
+    kind : {'disk', 'polygons'}
+    obstacles : (int, int)
+        Inclusive range of the number of obstacles per world.
+    planners : tuple of str
+        Registry names, each run with its default parameters.
+    seed : int
+        The experiment's seed; world ``i`` is drawn from ``world_seed(seed, i)``.
+    """
+
+    worlds: int = 20
+    kind: str = "disk"
+    obstacles: tuple[int, int] = (2, 6)
+    planners: tuple[str, ...] = field(default_factory=lambda: tuple(PLANNERS))
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if isinstance(self.worlds, bool) or not isinstance(self.worlds, int) or self.worlds < 1:
+            raise ParameterError(f"--worlds: must be a whole number >= 1, got {self.worlds!r}")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise ParameterError(f"--seed: must be a whole number >= 0, got {self.seed!r}")
+        if not self.planners:
+            raise ParameterError("--planners: give at least one planner")
+        if len(set(self.planners)) != len(self.planners):
+            raise ParameterError(f"--planners: {','.join(self.planners)} repeats a planner")
+        for name in (*self.planners, OPTIMUM_PLANNER):
+            get_planner(name)  # unknown or missing planners fail before any work
+
+
+@dataclass(frozen=True, slots=True)
+class BenchSummary:
+    """What one invocation did."""
+
+    experiment_id: int
+    worlds: int
+    runs_total: int
+    runs_skipped: int
+    runs_stored: int
+
+
+def run_benchmark(
+    config: BenchConfig,
+    db_path: str | Path,
+    *,
+    engine: str = "local",
+    workers: int = 1,
+    scheduler: str | None = None,
+    progress: Progress | None = None,
+) -> BenchSummary:
+    """Run (or resume) an experiment and store every run in the database at ``db_path``.
+
+    The worlds are generated here and stored first; then each world's
+    missing runs become one task, and each finished task's rows are stored in
+    one transaction. Killing the process at any point leaves a consistent
+    database, and calling this again with the same ``config`` runs only what
+    is missing.
+
+    Raises
+    ------
+    ParameterError
+        On bad parameters, before anything is written.
+    """
+    from motionlab import __version__
+
+    records = make_worlds(config.kind, config.seed, config.worlds, config.obstacles)
+    with BenchDB(db_path) as db:
+        done = db.stored_runs()
+        tasks = []
+        for r in records:
+            todo = tuple(p for p in config.planners if (r.world_id, p) not in done)
+            if todo:
+                tasks.append(WorldTask(r.world_id, r.world, todo))
+        total = len(records) * len(config.planners)
+        pending = sum(len(t.planners) for t in tasks)
+        # Validate the engine's flags before the first write.
+        batches = run_tasks(engine, tasks, workers, scheduler=scheduler)
+        arguments = {
+            **asdict(config),
+            "engine": engine,
+            "workers": workers,
+            "scheduler": scheduler,
+        }
+        experiment = db.start_experiment(__version__, arguments)
+        db.add_worlds(records)
+        stored = finished = 0
+        if progress is not None:
+            progress(0, pending)
+        for rows in batches:
+            stored += db.add_runs(rows, experiment)
+            finished += len(rows)
+            if progress is not None:
+                progress(finished, pending)
+        db.finish_experiment(experiment)
+    return BenchSummary(experiment, len(records), total, total - pending, stored)

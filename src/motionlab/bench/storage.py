@@ -1,0 +1,217 @@
+"""The benchmark database: SQLite, in the spirit of OMPL's benchmark logs.
+
+Three tables:
+
+``experiments(experiment_id, version, machine, started, finished, arguments)``
+    One row per invocation of ``motionlab bench`` (a resumed run is a new
+    experiment; its runs point at it).
+``worlds(world_id, seed, kind, world)``
+    Every world, as JSON in the world-file schema, so that any row can be
+    replayed with ``motionlab plan``.
+``runs(world_id, planner, status, length, optimal_length, elapsed_s, steps, events, params,
+message, experiment_id)``
+    One row per planner per world, ``UNIQUE(world_id, planner)``.
+
+Writes happen in transactions (one per world's batch of runs), so a
+process killed at any moment leaves a consistent database: a world's runs
+are either all stored or none are. Resuming skips the runs already stored.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import sqlite3
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Any
+
+from motionlab.bench.tasks import RUN_COLUMNS, WorldRecord
+from motionlab.errors import ParameterError
+
+__all__ = ["SCHEMA_VERSION", "BenchDB", "machine_description"]
+
+SCHEMA_VERSION = 1
+
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS experiments (
+    experiment_id INTEGER PRIMARY KEY AUTOINCREMENT,
+    version TEXT NOT NULL,
+    machine TEXT NOT NULL,
+    started TEXT NOT NULL,
+    finished TEXT,
+    arguments TEXT NOT NULL
+);
+CREATE TABLE IF NOT EXISTS worlds (
+    world_id TEXT PRIMARY KEY,
+    seed INTEGER NOT NULL,
+    kind TEXT NOT NULL,
+    world TEXT NOT NULL
+);
+CREATE TABLE IF NOT EXISTS runs (
+    world_id TEXT NOT NULL REFERENCES worlds(world_id),
+    planner TEXT NOT NULL,
+    status TEXT NOT NULL,
+    length REAL,
+    optimal_length REAL,
+    elapsed_s REAL NOT NULL,
+    steps INTEGER NOT NULL,
+    events INTEGER NOT NULL,
+    params TEXT NOT NULL,
+    message TEXT NOT NULL,
+    experiment_id INTEGER NOT NULL REFERENCES experiments(experiment_id),
+    UNIQUE (world_id, planner)
+);
+"""
+
+
+def machine_description() -> str:
+    """Host, OS, Python and CPU count, as one line for the ``experiments`` table."""
+    return (
+        f"{platform.node()}; {platform.platform()}; Python {platform.python_version()}; "
+        f"{os.cpu_count()} CPUs"
+    )
+
+
+def _now() -> str:
+    return datetime.now(timezone.utc).isoformat(timespec="seconds")
+
+
+class BenchDB:
+    """An open benchmark database (a context manager that closes it).
+
+    Parameters
+    ----------
+    path : str or Path
+        The SQLite file; created with the schema when it does not exist.
+
+    Raises
+    ------
+    ParameterError
+        When the file is not a SQLite database or holds another schema.
+    """
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+        try:
+            # Autocommit mode: every write below opens its own explicit transaction.
+            self._conn = sqlite3.connect(self.path, isolation_level=None)
+            self._conn.execute("PRAGMA foreign_keys = ON")
+            version = self._conn.execute("PRAGMA user_version").fetchone()[0]
+            tables = {
+                r[0]
+                for r in self._conn.execute("SELECT name FROM sqlite_master WHERE type='table'")
+            }
+            if version not in (0, SCHEMA_VERSION) or (version == 0 and tables):
+                raise ParameterError(
+                    f"--db: {str(self.path)!r} is not a motionlab benchmark database "
+                    f"(schema {version}, tables {sorted(tables)})"
+                )
+            if version == 0:
+                # WAL lets readers (a report, a test) look while a run writes.
+                self._conn.execute("PRAGMA journal_mode = WAL")
+                self._conn.executescript(
+                    f"BEGIN; {_SCHEMA} PRAGMA user_version = {SCHEMA_VERSION}; COMMIT;"
+                )
+        except sqlite3.DatabaseError as err:
+            raise ParameterError(f"--db: {str(self.path)!r}: {err}") from None
+
+    def __enter__(self) -> BenchDB:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Close the connection."""
+        self._conn.close()
+
+    @contextmanager
+    def _transaction(self) -> Iterator[None]:
+        """One explicit transaction: committed whole, or rolled back whole."""
+        self._conn.execute("BEGIN IMMEDIATE")
+        try:
+            yield
+        except BaseException:
+            self._conn.execute("ROLLBACK")
+            raise
+        self._conn.execute("COMMIT")
+
+    def start_experiment(self, version: str, arguments: Mapping[str, Any]) -> int:
+        """Record a new experiment; return its id."""
+        with self._transaction():
+            cursor = self._conn.execute(
+                "INSERT INTO experiments (version, machine, started, arguments) VALUES (?,?,?,?)",
+                (version, machine_description(), _now(), json.dumps(arguments, sort_keys=True)),
+            )
+        assert cursor.lastrowid is not None
+        return cursor.lastrowid
+
+    def finish_experiment(self, experiment_id: int) -> None:
+        """Stamp the experiment's end time."""
+        with self._transaction():
+            self._conn.execute(
+                "UPDATE experiments SET finished = ? WHERE experiment_id = ?",
+                (_now(), experiment_id),
+            )
+
+    def add_worlds(self, records: Iterable[WorldRecord]) -> None:
+        """Store the worlds not stored yet (an id is a content hash: same id, same world)."""
+        with self._transaction():
+            self._conn.executemany(
+                "INSERT OR IGNORE INTO worlds (world_id, seed, kind, world) VALUES (?,?,?,?)",
+                [
+                    (r.world_id, r.seed, r.kind, json.dumps(r.world, sort_keys=True))
+                    for r in records
+                ],
+            )
+
+    def stored_runs(self) -> set[tuple[str, str]]:
+        """``(world_id, planner)`` of every stored run."""
+        return {(w, p) for w, p in self._conn.execute("SELECT world_id, planner FROM runs")}
+
+    def add_runs(self, rows: Sequence[Mapping[str, Any]], experiment_id: int) -> int:
+        """Store one batch of runs in one transaction; return how many were new.
+
+        A run already stored (another process on the same file got there
+        first) is kept and the new one dropped, so no run is ever duplicated.
+        """
+        columns = (*RUN_COLUMNS, "experiment_id")
+        sql = (
+            f"INSERT OR IGNORE INTO runs ({', '.join(columns)}) "
+            f"VALUES ({', '.join('?' * len(columns))})"
+        )
+        with self._transaction():
+            before = self._conn.total_changes
+            self._conn.executemany(
+                sql, [(*(row[c] for c in RUN_COLUMNS), experiment_id) for row in rows]
+            )
+            return self._conn.total_changes - before
+
+    def runs(self, columns: Sequence[str] = RUN_COLUMNS) -> list[dict[str, Any]]:
+        """Every run as a dict of ``columns``, ordered by world and planner."""
+        unknown = [c for c in columns if c not in (*RUN_COLUMNS, "experiment_id")]
+        if unknown:
+            raise ParameterError(f"columns: unknown run columns {unknown}")
+        cursor = self._conn.execute(
+            f"SELECT {', '.join(columns)} FROM runs ORDER BY world_id, planner"
+        )
+        return [dict(zip(columns, r, strict=True)) for r in cursor]
+
+    def worlds(self) -> dict[str, dict[str, Any]]:
+        """world_id -> world-file mapping."""
+        return {
+            w: json.loads(t) for w, t in self._conn.execute("SELECT world_id, world FROM worlds")
+        }
+
+    def experiments(self) -> list[dict[str, Any]]:
+        """Every experiment row, oldest first."""
+        cursor = self._conn.execute(
+            "SELECT experiment_id, version, machine, started, finished, arguments "
+            "FROM experiments ORDER BY experiment_id"
+        )
+        names = [d[0] for d in cursor.description]
+        return [dict(zip(names, r, strict=True)) for r in cursor]

@@ -1,0 +1,244 @@
+"""Benchmark tasks: the worlds of an experiment and the function that runs planners on one.
+
+A *run* is one planner on one world and becomes one row of the ``runs``
+table. Runs are grouped per world into a :class:`WorldTask` so that the
+exact optimum (the ``shortest`` planner) is computed once per world and
+stored with every run of that world as ``optimal_length``, and so that a
+world's rows are committed together.
+
+Everything that decides a row except its timing is a function of the task
+alone: world ids are content hashes, per-world seeds come from
+:class:`numpy.random.SeedSequence`, and planners are deterministic. Hence
+rows do not depend on the engine, the number of workers or the order in
+which tasks finish; only :data:`TIMING_COLUMNS` differ between two runs of
+the same experiment.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import inspect
+import json
+import math
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from motionlab.planners.registry import get_planner, run_planner
+from motionlab.planners.result import PlanResult, Status
+from motionlab.worlds import world_from_dict, world_to_dict
+from motionlab.worlds.random import WORLD_KINDS, random_world
+
+__all__ = [
+    "ERROR",
+    "OPTIMUM_PLANNER",
+    "RUN_COLUMNS",
+    "TIMING_COLUMNS",
+    "WorldRecord",
+    "WorldTask",
+    "default_params",
+    "make_worlds",
+    "run_one",
+    "run_world",
+    "world_id",
+    "world_seed",
+]
+
+# The planner whose length is the optimum every run is compared with.
+OPTIMUM_PLANNER = "shortest"
+
+# Status of a run whose planner raised; the row's ``message`` says what it raised.
+ERROR = "error"
+
+# Columns of a run row, in table order.
+RUN_COLUMNS: tuple[str, ...] = (
+    "world_id",
+    "planner",
+    "status",
+    "length",
+    "optimal_length",
+    "elapsed_s",
+    "steps",
+    "events",
+    "params",
+    "message",
+)
+
+# Columns that measure wall-clock time and so differ between repetitions.
+TIMING_COLUMNS: tuple[str, ...] = ("elapsed_s",)
+
+
+@dataclass(frozen=True, slots=True)
+class WorldRecord:
+    """One world of an experiment: its id, the seed it was drawn from, its world file."""
+
+    world_id: str
+    seed: int
+    kind: str
+    world: Mapping[str, Any]
+
+
+@dataclass(frozen=True, slots=True)
+class WorldTask:
+    """The runs still to do on one world.
+
+    Parameters
+    ----------
+    world_id : str
+    world : mapping
+        The world in the world-file schema (DESIGN.md section 6).
+    planners : tuple of str
+        Registry names of the planners to run, in order.
+    """
+
+    world_id: str
+    world: Mapping[str, Any]
+    planners: tuple[str, ...]
+
+
+def world_seed(seed: int, index: int) -> int:
+    """The seed of world ``index`` of an experiment seeded with ``seed``.
+
+    Spawned from :class:`numpy.random.SeedSequence` so that the worlds are
+    independent streams and world ``index`` does not depend on how many
+    worlds are asked for (a larger ``--worlds`` extends a smaller one).
+    """
+    state = np.random.SeedSequence(seed, spawn_key=(index,)).generate_state(1, np.uint32)
+    return int(state[0])
+
+
+def world_id(world: Mapping[str, Any]) -> str:
+    """A content hash of a world-file mapping: equal worlds, equal ids."""
+    text = json.dumps(world, sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
+
+
+def make_worlds(
+    kind: str, seed: int, count: int, obstacles: tuple[int, int]
+) -> tuple[WorldRecord, ...]:
+    """The ``count`` worlds of an experiment, each drawn from its own seed.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown ``kind`` or an obstacle density that cannot be met.
+    """
+    if kind not in WORLD_KINDS:
+        # random_world names the allowed kinds; call it for its message.
+        random_world(kind, 0)
+    records = []
+    for index in range(count):
+        s = world_seed(seed, index)
+        world = random_world(kind, s, n_obstacles=obstacles)
+        data = world_to_dict(world)
+        data["name"] = f"random {kind} world {index} of seed {seed}"
+        records.append(WorldRecord(world_id(data), s, kind, data))
+    return tuple(records)
+
+
+def default_params(planner: str) -> dict[str, Any]:
+    """The keyword defaults of a planner's function, JSON-ready."""
+    signature = inspect.signature(get_planner(planner))
+    return {
+        name: _jsonable(p.default)
+        for name, p in signature.parameters.items()
+        if p.kind is inspect.Parameter.KEYWORD_ONLY and p.default is not inspect.Parameter.empty
+    }
+
+
+def _jsonable(value: Any) -> Any:
+    """Plain JSON values; non-finite floats and other objects as their text."""
+    if value is None or isinstance(value, (bool, int, str)):
+        return value
+    if isinstance(value, float):
+        return value if math.isfinite(value) else str(value)
+    if isinstance(value, Mapping):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    return str(value)
+
+
+def _row(
+    world_id: str,
+    planner: str,
+    status: str,
+    *,
+    length: float | None,
+    elapsed_s: float,
+    steps: int,
+    events: int,
+    params: Mapping[str, Any],
+    message: str = "",
+) -> dict[str, Any]:
+    return {
+        "world_id": world_id,
+        "planner": planner,
+        "status": status,
+        "length": length,
+        "optimal_length": None,
+        "elapsed_s": elapsed_s,
+        "steps": steps,
+        "events": events,
+        "params": json.dumps(params, sort_keys=True),
+        "message": message,
+    }
+
+
+def run_one(world_id: str, world: Mapping[str, Any], planner: str) -> dict[str, Any]:
+    """Run ``planner`` with its default parameters on one world; one row.
+
+    A planner that raises gives a row with status ``'error'`` and the
+    exception in ``message``, so one failure never stops an experiment.
+    ``optimal_length`` is left ``None`` for :func:`run_world` to fill.
+    ``elapsed_s`` is measured here, round the call, the same way for every
+    planner.
+    """
+    params = default_params(planner)
+    began = time.perf_counter()
+    try:
+        result: PlanResult = run_planner(planner, world_from_dict(world))
+    except Exception as err:  # a benchmark records every failure as data
+        elapsed = time.perf_counter() - began
+        message = " ".join(f"{type(err).__name__}: {err}".split())
+        return _row(
+            world_id,
+            planner,
+            ERROR,
+            length=None,
+            elapsed_s=elapsed,
+            steps=0,
+            events=0,
+            params=params,
+            message=message,
+        )
+    elapsed = time.perf_counter() - began
+    params.update(_jsonable(dict(result.params)))
+    length = result.length if math.isfinite(result.length) else None
+    return _row(
+        world_id,
+        planner,
+        result.status.value,
+        length=length,
+        elapsed_s=elapsed,
+        steps=result.steps,
+        events=len(result.events),
+        params=params,
+    )
+
+
+def run_world(task: WorldTask) -> list[dict[str, Any]]:
+    """All of a world's pending runs, each with the world's exact optimum.
+
+    The optimum is the ``shortest`` planner's length when it reaches the
+    goal, else ``None`` (no path exists, or the planner failed).
+    """
+    rows = {name: run_one(task.world_id, task.world, name) for name in task.planners}
+    optimum_row = rows.get(OPTIMUM_PLANNER) or run_one(task.world_id, task.world, OPTIMUM_PLANNER)
+    optimum = optimum_row["length"] if optimum_row["status"] == Status.REACHED.value else None
+    for row in rows.values():
+        row["optimal_length"] = optimum
+    return [rows[name] for name in task.planners]
