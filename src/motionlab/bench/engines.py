@@ -93,7 +93,7 @@ def run_dask(
             n_workers=workers,
             threads_per_worker=1,
             processes=True,
-            dashboard_address=None,
+            dashboard_address=":0",
             silence_logs=logging.ERROR,
         )
         address = cluster
@@ -101,7 +101,7 @@ def run_dask(
         address = scheduler
     try:
         try:
-            client = distributed.Client(address, timeout="20s")
+            client = distributed.Client(address, timeout="10s")
         except (OSError, TimeoutError) as err:
             raise ParameterError(
                 f"--scheduler: cannot connect to {scheduler!r}: {' '.join(str(err).split())}"

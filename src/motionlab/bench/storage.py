@@ -29,7 +29,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
 
-from motionlab.bench.tasks import RUN_COLUMNS, WorldRecord
+from motionlab.bench.tasks import RUN_COLUMNS, TIMING_COLUMNS, WorldRecord
 from motionlab.errors import ParameterError
 
 __all__ = ["SCHEMA_VERSION", "BenchDB", "machine_description"]
@@ -181,8 +181,11 @@ class BenchDB:
         """
         columns = (*RUN_COLUMNS, "experiment_id")
         sql = (
-            f"INSERT OR IGNORE INTO runs ({', '.join(columns)}) "
-            f"VALUES ({', '.join('?' * len(columns))})"
+            f"INSERT INTO runs ({', '.join(columns)}) "
+            f"VALUES ({', '.join('?' * len(columns))}) "
+            # Only the (world, planner) key may conflict quietly; NOT NULL and
+            # foreign-key violations still raise (OR IGNORE would hide them).
+            "ON CONFLICT (world_id, planner) DO NOTHING"
         )
         with self._transaction():
             before = self._conn.total_changes
@@ -200,6 +203,16 @@ class BenchDB:
             f"SELECT {', '.join(columns)} FROM runs ORDER BY world_id, planner"
         )
         return [dict(zip(columns, r, strict=True)) for r in cursor]
+
+    def comparable_runs(self) -> list[dict[str, Any]]:
+        """Every run without its timing columns: what two runs of one experiment share.
+
+        Rows do not depend on the engine, the number of workers or on
+        resuming, except ``elapsed_s`` (:data:`~motionlab.bench.tasks.TIMING_COLUMNS`)
+        and the ``experiment_id`` bookkeeping; two databases of the same
+        experiment have equal ``comparable_runs()``.
+        """
+        return self.runs(tuple(c for c in RUN_COLUMNS if c not in TIMING_COLUMNS))
 
     def worlds(self) -> dict[str, dict[str, Any]]:
         """world_id -> world-file mapping."""

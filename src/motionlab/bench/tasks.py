@@ -197,9 +197,11 @@ def run_one(world_id: str, world: Mapping[str, Any], planner: str) -> dict[str, 
     ``elapsed_s`` is measured here, round the call, the same way for every
     planner.
     """
-    params = default_params(planner)
+    params: dict[str, Any] = {}
     began = time.perf_counter()
     try:
+        params = default_params(planner)
+        began = time.perf_counter()
         result: PlanResult = run_planner(planner, world_from_dict(world))
     except Exception as err:  # a benchmark records every failure as data
         elapsed = time.perf_counter() - began

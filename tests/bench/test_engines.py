@@ -1,0 +1,75 @@
+"""Engines: a real Dask LocalCluster and a local process pool give the same rows."""
+
+from __future__ import annotations
+
+import sys
+
+import pytest
+
+from motionlab.bench.engines import run_tasks
+from motionlab.bench.runner import BenchConfig, run_benchmark
+from motionlab.bench.storage import BenchDB
+from motionlab.errors import ParameterError
+
+
+def test_serial_local_and_dask_store_identical_rows(
+    tmp_path, bench_planners, check_lengths
+) -> None:
+    planners = bench_planners
+    config = BenchConfig(worlds=4, kind="disk", obstacles=(2, 5), planners=planners, seed=3)
+    from distributed import LocalCluster
+
+    results = {}
+    # An existing scheduler, as a user scaling past one machine would give with --scheduler.
+    with LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0"
+    ) as cluster:
+        for engine, workers, scheduler in (
+            ("serial", 1, None),
+            ("local", 2, None),
+            ("dask", 2, None),
+            ("scheduler", 1, cluster.scheduler_address),
+        ):
+            path = tmp_path / f"{engine}.sqlite"
+            seen: list[tuple[int, int]] = []
+            summary = run_benchmark(
+                config,
+                path,
+                engine="dask" if scheduler else engine,
+                workers=workers,
+                scheduler=scheduler,
+                progress=lambda d, t, seen=seen: seen.append((d, t)),
+            )
+            total = config.worlds * len(planners)
+            assert (summary.runs_total, summary.runs_stored, summary.runs_skipped) == (
+                total,
+                total,
+                0,
+            )
+            assert seen[0] == (0, total) and seen[-1] == (total, total)
+            with BenchDB(path) as db:
+                results[engine] = (db.comparable_runs(), db.worlds(), db.experiments())
+    rows, worlds, _ = results["serial"]
+    assert len(rows) == config.worlds * len(planners)
+    for engine in ("local", "dask", "scheduler"):
+        assert results[engine][0] == rows
+        assert results[engine][1] == worlds
+        (experiment,) = results[engine][2]
+        assert (
+            f'"engine": "{"dask" if engine == "scheduler" else engine}"' in experiment["arguments"]
+        )
+    assert check_lengths(rows, worlds) >= config.worlds
+    assert all(r["status"] == "reached" for r in rows if r["planner"] == "shortest")
+
+
+def test_engine_flags_are_checked(monkeypatch) -> None:
+    with pytest.raises(ParameterError, match="allowed: local, dask"):
+        run_tasks("spark", [], 1)
+    with pytest.raises(ParameterError, match="--workers"):
+        run_tasks("local", [], 0)
+    with pytest.raises(ParameterError, match="only with --engine dask"):
+        run_tasks("local", [], 1, scheduler="tcp://127.0.0.1:8786")
+    # Without the optional dependency the dask engine says how to install it.
+    monkeypatch.setitem(sys.modules, "distributed", None)
+    with pytest.raises(ParameterError, match=r"pip install 'motionlab\[dask\]'"):
+        run_tasks("dask", [], 1)

@@ -1,0 +1,95 @@
+"""Benchmark tasks: deterministic worlds and ids, rows with the optimum, errors as rows."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from motionlab.bench import tasks
+from motionlab.bench.tasks import (
+    RUN_COLUMNS,
+    WorldTask,
+    default_params,
+    make_worlds,
+    run_one,
+    run_world,
+    world_id,
+    world_seed,
+)
+from motionlab.errors import ParameterError
+from motionlab.planners.registry import PLANNERS, run_planner
+from motionlab.worlds import world_from_dict
+
+
+def test_world_seeds_are_stable_distinct_and_independent_of_count() -> None:
+    seeds = [world_seed(5, i) for i in range(50)]
+    assert len(set(seeds)) == 50
+    assert seeds == [world_seed(5, i) for i in range(50)]
+    assert world_seed(6, 0) != world_seed(5, 0)
+    few, many = make_worlds("disk", 5, 3, (2, 4)), make_worlds("disk", 5, 6, (2, 4))
+    assert many[:3] == few
+
+
+def test_world_records_are_valid_content_addressed_world_files() -> None:
+    records = make_worlds("polygons", 2, 4, (1, 3))
+    for r in records:
+        world = world_from_dict(r.world)
+        assert 1 <= len(world.obstacles) <= 3
+        assert r.world_id == world_id(r.world)
+        # The id hashes the canonical JSON: key order does not matter, content does.
+        shuffled = json.loads(json.dumps(dict(reversed(list(r.world.items())))))
+        assert world_id(shuffled) == r.world_id
+    assert len({r.world_id for r in records}) == 4
+    with pytest.raises(ParameterError, match="allowed: disk, polygons"):
+        make_worlds("sphere", 0, 1, (1, 2))
+
+
+def test_run_world_matches_direct_planner_calls_and_stores_the_optimum() -> None:
+    (record,) = make_worlds("disk", 11, 1, (3, 3))
+    rows = run_world(WorldTask(record.world_id, record.world, ("shortest",)))
+    assert [tuple(r) for r in rows] == [RUN_COLUMNS]
+    (row,) = rows
+    direct = run_planner("shortest", world_from_dict(record.world))
+    assert row["status"] == direct.status.value == "reached"
+    assert row["length"] == direct.length == row["optimal_length"]
+    assert row["steps"] == direct.steps and row["events"] == len(direct.events)
+    assert json.loads(row["params"])["max_steps"] == default_params("shortest")["max_steps"]
+
+
+def test_a_planner_that_raises_becomes_an_error_row(monkeypatch) -> None:
+    (record,) = make_worlds("disk", 3, 1, (2, 2))
+    good = run_one(record.world_id, record.world, "shortest")
+
+    def explode(name: str, world, **options):
+        raise RuntimeError("boom\nsecond line")
+
+    monkeypatch.setattr(tasks, "run_planner", explode)
+    error = run_one(record.world_id, record.world, "shortest")
+    assert error["status"] == "error" and error["message"] == "RuntimeError: boom second line"
+    assert error["length"] is None and error["steps"] == 0 and error["events"] == 0
+    assert json.loads(error["params"]) == default_params("shortest")
+    # Without an optimum every run of the world stores optimal_length None.
+    (row,) = run_world(WorldTask(record.world_id, record.world, ("shortest",)))
+    assert row["status"] == "error" and row["optimal_length"] is None
+    assert good["status"] == "reached" and good["optimal_length"] is None
+    # A planner missing from this build is an error row too, not a crash.
+    monkeypatch.setitem(PLANNERS, "ghost", ("no.such", "f"))
+    ghost = run_one(record.world_id, record.world, "ghost")
+    assert ghost["status"] == "error" and "not available" in ghost["message"]
+    assert ghost["params"] == "{}"
+
+
+def test_the_optimum_is_computed_when_not_asked_for(monkeypatch) -> None:
+    (record,) = make_worlds("disk", 3, 1, (2, 2))
+    optimum = run_one(record.world_id, record.world, "shortest")["length"]
+    # A second name for the exact planner stands in for any other planner.
+    monkeypatch.setitem(PLANNERS, "alias", PLANNERS["shortest"])
+    (row,) = run_world(WorldTask(record.world_id, record.world, ("alias",)))
+    assert row["planner"] == "alias" and row["status"] == "reached"
+    assert row["optimal_length"] == optimum == row["length"]
+
+
+def test_params_hold_every_keyword_default() -> None:
+    params = default_params("shortest")
+    assert isinstance(params["max_steps"], int) and params["max_steps"] > 0
