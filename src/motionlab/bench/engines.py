@@ -25,7 +25,7 @@ from typing import Any
 from motionlab.bench.tasks import WorldTask, run_world
 from motionlab.errors import ParameterError
 
-__all__ = ["ENGINES", "run_dask", "run_local", "run_serial", "run_tasks"]
+__all__ = ["ENGINES", "check_engine", "run_dask", "run_local", "run_serial", "run_tasks"]
 
 Rows = list[dict[str, Any]]
 TaskFunction = Callable[[WorldTask], Rows]
@@ -134,6 +134,14 @@ def run_tasks(
     function: TaskFunction = run_world,
 ) -> Iterator[Rows]:
     """Run ``tasks`` on ``engine`` with ``workers`` workers; yield each task's rows."""
+    check_engine(engine, workers, scheduler)
+    if engine == "dask":
+        return run_dask(tasks, workers, scheduler=scheduler, function=function)
+    return ENGINES[engine](tasks, workers, function=function)
+
+
+def check_engine(engine: str, workers: int, scheduler: str | None = None) -> None:
+    """Raise :class:`ParameterError` for an engine, worker count or scheduler that cannot run."""
     if engine not in ENGINES:
         raise ParameterError(f"--engine: unknown engine {engine!r} (allowed: local, dask)")
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
@@ -141,6 +149,4 @@ def run_tasks(
     if scheduler is not None and engine != "dask":
         raise ParameterError(f"--scheduler: only with --engine dask, not --engine {engine}")
     if engine == "dask":
-        _import_dask()  # fail now, not at the first result
-        return run_dask(tasks, workers, scheduler=scheduler, function=function)
-    return ENGINES[engine](tasks, workers, function=function)
+        _import_dask()

@@ -6,7 +6,7 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from motionlab.bench.engines import run_tasks
+from motionlab.bench.engines import check_engine, run_tasks
 from motionlab.bench.storage import BenchDB
 from motionlab.bench.tasks import OPTIMUM_PLANNER, WorldTask, make_worlds
 from motionlab.errors import ParameterError
@@ -89,6 +89,7 @@ def run_benchmark(
     """
     from motionlab import __version__
 
+    check_engine(engine, workers, scheduler)
     records = make_worlds(config.kind, config.seed, config.worlds, config.obstacles)
     with BenchDB(db_path) as db:
         done = db.stored_runs()
@@ -99,7 +100,6 @@ def run_benchmark(
                 tasks.append(WorldTask(r.world_id, r.world, todo))
         total = len(records) * len(config.planners)
         pending = sum(len(t.planners) for t in tasks)
-        # Validate the engine's flags before the first write.
         batches = run_tasks(engine, tasks, workers, scheduler=scheduler)
         arguments = {
             **asdict(config),

@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from motionlab.errors import ParameterError
 from motionlab.planners.registry import get_planner, run_planner
 from motionlab.planners.result import PlanResult, Status
 from motionlab.worlds import world_from_dict, world_to_dict
@@ -132,7 +133,13 @@ def make_worlds(
     records = []
     for index in range(count):
         s = world_seed(seed, index)
-        world = random_world(kind, s, n_obstacles=obstacles)
+        try:
+            world = random_world(kind, s, n_obstacles=obstacles)
+        except ParameterError as err:
+            lo, hi = obstacles
+            raise ParameterError(
+                f"--obstacles {lo}-{hi}: world {index} (seed {s}): {err}"
+            ) from None
         data = world_to_dict(world)
         data["name"] = f"random {kind} world {index} of seed {seed}"
         records.append(WorldRecord(world_id(data), s, kind, data))

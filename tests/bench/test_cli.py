@@ -1,0 +1,147 @@
+"""``motionlab bench`` run as a real command: bad flags, a killed run, resuming, the report."""
+
+from __future__ import annotations
+
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+import motionlab
+from motionlab.bench.storage import BenchDB
+from motionlab.cli import main
+
+# The commands run in a scratch folder, so the package's folder goes on the path by value.
+ENV = {
+    **os.environ,
+    "PYTHONPATH": os.pathsep.join(
+        [str(Path(motionlab.__file__).resolve().parents[1]), os.environ.get("PYTHONPATH", "")]
+    ),
+}
+
+
+def _bench(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "motionlab", "bench", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        env=ENV,
+        timeout=300,
+    )
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--worlds", "0"], "--worlds: must be >= 1"),
+        (["--worlds", "2.5"], "--worlds: expected a whole number"),
+        (["--obstacles", "5-2"], "--obstacles: need 0 <= MIN <= MAX"),
+        (["--obstacles", "a-b"], "--obstacles: expected MIN-MAX"),
+        (["--obstacles", "40-40"], "--obstacles 40-40: world 0"),
+        (["--planners", "bug1,warp"], "--planners: unknown planner warp"),
+        (["--planners", "bug1,bug1"], "repeats a planner"),
+        (["--kind", "torus"], "--kind: invalid choice"),
+        (["--engine", "spark"], "--engine: invalid choice"),
+        (["--workers", "0"], "--workers: must be >= 1"),
+        (["--seed", "-1"], "--seed: must be >= 0"),
+        (["--scheduler", "tcp://127.0.0.1:8786"], "--scheduler: only with --engine dask"),
+        (["--db", "out.txt"], "--db: 'out.txt' must end in .sqlite"),
+        (["--db", "missing/out.sqlite"], "does not exist"),
+        (["--wolds=3"], "unrecognized arguments: --wolds=3"),
+        (["report"], "the following arguments are required: --db"),
+        (["report", "--db", "none.sqlite"], "no such file"),
+        (["report", "--db", "x.sqlite", "--plot", "a.gif"], "--plot: 'a.gif' must end in"),
+    ],
+)
+def test_bad_flags_exit_2_with_one_line_and_write_nothing(
+    tmp_path, monkeypatch, capsys, args, needle
+) -> None:
+    # Every planner named must exist in this build; the exact one always does.
+    extra = [] if "--planners" in args or args[0] == "report" else ["--planners", "shortest"]
+    monkeypatch.chdir(tmp_path)
+    assert main(["bench", *args, *extra]) == 2
+    out, err = capsys.readouterr()
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0], err
+    assert out == ""
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_real_command_exits_2_without_a_traceback(tmp_path) -> None:
+    for args in (["--worlds", "0"], ["--engine", "spark"], ["report", "--db", "none.sqlite"]):
+        done = _bench(*args, cwd=tmp_path)
+        assert done.returncode == 2 and done.stdout == ""
+        assert len(done.stderr.splitlines()) == 1 and "Traceback" not in done.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def _count(db: Path) -> int:
+    try:
+        with sqlite3.connect(f"file:{db}?mode=ro", uri=True, timeout=5) as conn:
+            return int(conn.execute("SELECT COUNT(*) FROM runs").fetchone()[0])
+    except sqlite3.OperationalError:  # not created yet
+        return 0
+
+
+def test_a_killed_run_leaves_a_consistent_database_and_resumes(
+    tmp_path, bench_planners, check_lengths
+) -> None:
+    worlds, planners = 150, ",".join(bench_planners)
+    db = tmp_path / "killed.sqlite"
+    args = ["--worlds", str(worlds), "--planners", planners, "--seed", "9", "--db", db.name]
+    # Its own session, so that the run and its worker processes die together.
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "motionlab", "bench", *args, "--workers", "1"],
+        cwd=tmp_path,
+        env=ENV,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    try:
+        deadline = time.monotonic() + 120
+        while _count(db) == 0 and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.01)
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    assert proc.returncode == -signal.SIGKILL
+    total = worlds * len(bench_planners)
+    stored = _count(db)
+    assert 0 < stored < total
+
+    conn = sqlite3.connect(db)
+    assert conn.execute("PRAGMA integrity_check").fetchall() == [("ok",)]
+    assert conn.execute("PRAGMA foreign_key_check").fetchall() == []
+    # A world's runs are committed together: no world is half done.
+    per_world = conn.execute("SELECT COUNT(*) FROM runs GROUP BY world_id").fetchall()
+    assert {n for (n,) in per_world} == {len(bench_planners)}
+    assert conn.execute("SELECT COUNT(*) FROM worlds").fetchone()[0] == worlds
+    (finished,) = conn.execute("SELECT finished FROM experiments").fetchone()
+    assert finished is None
+    before = conn.execute("SELECT * FROM runs ORDER BY world_id, planner").fetchall()
+    conn.close()
+
+    done = _bench(*args, "--workers", "2", "--no-progress", cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert f"{total - stored} runs stored, {stored} already stored" in done.stdout
+    with BenchDB(db) as bench:
+        rows = bench.runs((*bench.comparable_runs()[0].keys(), "elapsed_s", "experiment_id"))
+        assert len(rows) == total
+        assert len({(r["world_id"], r["planner"]) for r in rows}) == total
+        assert [e["finished"] is not None for e in bench.experiments()] == [False, True]
+        assert check_lengths(rows, bench.worlds()) >= worlds
+    conn = sqlite3.connect(db)
+    kept = conn.execute(
+        "SELECT * FROM runs WHERE experiment_id = 1 ORDER BY world_id, planner"
+    ).fetchall()
+    assert kept == before
+    conn.close()
+    again = _bench(*args, "--no-progress", cwd=tmp_path)
+    assert again.returncode == 0 and f"0 runs stored, {total} already stored" in again.stdout
