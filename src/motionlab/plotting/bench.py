@@ -48,6 +48,7 @@ def plot_bench(stats: Sequence[PlannerStats], path: str | Path, *, title: str = 
                 positions=[p for p, _, _ in filled],
                 widths=0.6,
                 patch_artist=True,
+                medianprops={"color": "black"},
             )
             for patch, (_, _, c) in zip(parts["boxes"], filled, strict=True):
                 patch.set_facecolor(c)
