@@ -100,6 +100,9 @@ class BenchDB:
             # Autocommit mode: every write below opens its own explicit transaction.
             self._conn = sqlite3.connect(self.path, isolation_level=None)
             self._conn.execute("PRAGMA foreign_keys = ON")
+            # In WAL mode NORMAL still commits atomically (a killed process never
+            # leaves a partial transaction) but skips an fsync per commit.
+            self._conn.execute("PRAGMA synchronous = NORMAL")
             version = self._conn.execute("PRAGMA user_version").fetchone()[0]
             tables = {
                 r[0]

@@ -1,0 +1,97 @@
+"""Throughput of ``motionlab bench``: runs per second with 1 and 2 workers on each engine.
+
+Prints one JSON object. The baseline is the same tasks run one after another
+in this process (no engine, no database). For each engine and worker count:
+
+- ``end_to_end_runs_per_s``: runs over the whole ``run_benchmark`` call, including
+  starting the pool or the Dask cluster and writing SQLite;
+- ``steady_runs_per_s``: runs finished after the first task, over the time from
+  the first task's rows to the last's (start-up excluded);
+- ``vs_serial``: steady throughput over the serial baseline.
+
+``scaling_efficiency`` per engine is steady throughput with 2 workers over twice
+that with 1 (1.0 is perfect scaling; the machine's other load lowers it).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+from motionlab.bench.runner import BenchConfig, run_benchmark
+from motionlab.bench.tasks import WorldTask, make_worlds, run_world
+
+CONFIG = BenchConfig(
+    worlds=int(os.environ.get("BENCH_WORLDS", "150")),
+    kind="disk",
+    obstacles=(3, 7),
+    planners=("shortest", "bug1", "bug2"),
+    seed=1,
+)
+
+
+def serial_baseline() -> float:
+    """Runs per second of the tasks run in this process, one after another."""
+    records = make_worlds(CONFIG.kind, CONFIG.seed, CONFIG.worlds, CONFIG.obstacles)
+    began = time.perf_counter()
+    runs = sum(len(run_world(WorldTask(r.world_id, r.world, CONFIG.planners))) for r in records)
+    return runs / (time.perf_counter() - began)
+
+
+def measure(engine: str, workers: int, folder: Path) -> dict[str, Any]:
+    """One fresh experiment on ``engine``; its end-to-end and steady throughput."""
+    marks: list[tuple[float, int]] = []
+
+    def progress(done: int, total: int) -> None:
+        marks.append((time.perf_counter(), done))
+
+    began = time.perf_counter()
+    summary = run_benchmark(
+        CONFIG,
+        folder / f"{engine}-{workers}.sqlite",
+        engine=engine,
+        workers=workers,
+        progress=progress,
+    )
+    elapsed = time.perf_counter() - began
+    # marks[0] is the (0, total) call before any task; marks[1] the first task's rows.
+    (t_first, n_first), (t_last, n_last) = marks[1], marks[-1]
+    steady = (n_last - n_first) / (t_last - t_first) if t_last > t_first else float("nan")
+    return {
+        "runs": summary.runs_stored,
+        "end_to_end_s": elapsed,
+        "end_to_end_runs_per_s": summary.runs_stored / elapsed,
+        "steady_runs_per_s": steady,
+    }
+
+
+def main() -> None:
+    baseline = serial_baseline()
+    out: dict[str, Any] = {
+        "workload": {
+            "worlds": CONFIG.worlds,
+            "kind": CONFIG.kind,
+            "planners": list(CONFIG.planners),
+            "runs": CONFIG.worlds * len(CONFIG.planners),
+            "cpus": os.cpu_count(),
+        },
+        "serial_runs_per_s": baseline,
+    }
+    with tempfile.TemporaryDirectory() as tmp:
+        for engine in ("local", "dask"):
+            figures = {str(w): measure(engine, w, Path(tmp)) for w in (1, 2)}
+            for f in figures.values():
+                f["vs_serial"] = f["steady_runs_per_s"] / baseline
+            one, two = figures["1"]["steady_runs_per_s"], figures["2"]["steady_runs_per_s"]
+            out[engine] = {"workers": figures, "scaling_efficiency": two / (2 * one)}
+    json.dump(out, sys.stdout, indent=2)
+    sys.stdout.write("\n")
+
+
+if __name__ == "__main__":
+    main()
