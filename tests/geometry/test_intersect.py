@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import shapely
 from geometry_strategies import point, regions
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from motionlab.geometry.distance import signed_distance
@@ -118,6 +118,9 @@ def test_touches_are_not_entries() -> None:
 
 @given(regions, point, st.floats(0, 2 * math.pi), st.floats(0.5, 20.0))
 def test_ray_cast_matches_shapely(region: Region, o, angle: float, max_range: float) -> None:
+    # An origin on the boundary is itself a contact at distance 0 (the
+    # documented convention, see min_t); shapely's polygonal disk cannot say so.
+    assume(abs(float(signed_distance(region, o))) > 1e-6)
     direction = np.array([math.cos(angle), math.sin(angle)])
     got = float(ray_cast(region, o, direction, max_range))
     ray = shapely.LineString([o, np.asarray(o) + max_range * direction])
@@ -137,3 +140,6 @@ def test_ray_cast_broadcasts_and_min_t() -> None:
     assert float(ray_cast(circle, [0, 0], [1, 0], min_t=4.5)) == pytest.approx(6.0)
     assert float(ray_cast(circle, [0, 0], [1, 0], max_range=3.0)) == math.inf
     assert float(ray_cast(circle, [0, 0], [0, 1])) == math.inf
+    # Standing on the boundary: a contact at 0 unless min_t skips it.
+    assert float(ray_cast(circle, [4, 0], [-1, 0])) == 0.0
+    assert float(ray_cast(circle, [4, 0], [1, 0], min_t=1e-9)) == pytest.approx(2.0)

@@ -5,7 +5,9 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
@@ -24,6 +26,9 @@ __all__ = [
 ]
 
 
+_NEGATIVE = re.compile(r"^-[\d.(\[]")
+
+
 class CommandError(MotionlabError):
     """A bad flag or flag value."""
 
@@ -33,6 +38,29 @@ class OneLineParser(argparse.ArgumentParser):
 
     def error(self, message: str) -> NoReturn:
         raise CommandError(f"{self.prog}: {message} (see '{self.prog} --help')")
+
+    def parse_known_args(  # type: ignore[override]
+        self, args: Sequence[str] | None = None, namespace: argparse.Namespace | None = None
+    ) -> tuple[argparse.Namespace, list[str]]:
+        """Parse, reading ``--start -5,0`` as ``--start=-5,0``.
+
+        argparse takes a value starting with ``-`` that is not a plain number
+        (``-5,0``) for an option; points and lists often start that way.
+        """
+        tokens = list(sys.argv[1:] if args is None else args)
+        joined: list[str] = []
+        k = 0
+        while k < len(tokens):
+            token = tokens[k]
+            action = self._option_string_actions.get(token)
+            takes_value = action is not None and action.nargs is None and action.option_strings
+            if takes_value and k + 1 < len(tokens) and _NEGATIVE.match(tokens[k + 1]):
+                joined.append(f"{token}={tokens[k + 1]}")
+                k += 2
+                continue
+            joined.append(token)
+            k += 1
+        return super().parse_known_args(joined, namespace)
 
 
 def parse_point(text: str, flag: str) -> tuple[float, float]:
@@ -93,24 +121,30 @@ def add_world_arguments(parser: argparse.ArgumentParser, *, points: bool = True)
         parser.add_argument("--goal", metavar="X,Y", help="override the goal point")
 
 
-def world_from_args(args: argparse.Namespace) -> World:
-    """The world named by ``WORLD``/``--circles``/``--start``/``--goal``, validated."""
+def world_from_args(args: argparse.Namespace, *, need_start_goal: bool = False) -> World:
+    """The world named by ``WORLD``/``--circles``/``--start``/``--goal``, validated.
+
+    With ``need_start_goal`` a world without a start or goal is an error
+    naming the world file.
+    """
     from dataclasses import replace
 
-    world = load_world(args.world) if args.world else default_world()
+    world = load_world(args.world) if args.world is not None else default_world()
     changes: dict[str, Any] = {}
-    if getattr(args, "circles", None):
+    if getattr(args, "circles", None) is not None:
         changes["obstacles"] = parse_circles(args.circles)
     for name in ("start", "goal"):
         text = getattr(args, name, None)
-        if text:
+        if text is not None:
             changes[name] = parse_point(text, f"--{name}")
-    if changes:
-        try:
+    source = args.world or "default world"
+    try:
+        if changes:
             world = replace(world, **changes)
-        except MotionlabError as err:
-            source = args.world or "default world"
-            raise type(err)(f"{source}: {err}") from None
+        if need_start_goal:
+            world.require_start_goal()
+    except MotionlabError as err:
+        raise type(err)(f"{source}: {err}") from None
     return world
 
 

@@ -96,8 +96,7 @@ def run(args: argparse.Namespace) -> int:
     plot = check_output(args.plot, "--plot", (".png", ".svg", ".pdf"))
     check_output(args.animate, "--animate", (".gif",))
     check_output(args.vector_field, "--vector-field", (".png", ".svg", ".pdf"))
-    world = world_from_args(args)
-    world.require_start_goal()
+    world = world_from_args(args, need_start_goal=True)
     options = _options(args, world)
     result = run_planner(args.planner, world, **options)
     if args.json:

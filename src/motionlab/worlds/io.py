@@ -67,6 +67,10 @@ def _field(where: str, build: Callable[[], T]) -> T:
         return build()
     except WorldError as err:
         message = str(err)
+        # Messages that already start with the field path are not prefixed twice.
+        head = where.split(".")[0]
+        if message.startswith((f"{head}.", f"{head}:")):
+            raise WorldError(message) from None
         raise WorldError(f"{where}: {message}") from None
     except TypeError as err:
         raise WorldError(f"{where}: {err}") from None
@@ -269,15 +273,25 @@ def load_world(path: str | Path) -> World:
         raise WorldError(f"{path}: file is empty; expected a world (YAML or JSON mapping)")
     try:
         data = json.loads(text) if path.suffix.lower() == ".json" else yaml.safe_load(text)
-    except (json.JSONDecodeError, yaml.YAMLError) as err:
-        kind = "JSON" if path.suffix.lower() == ".json" else "YAML"
-        detail = " ".join(str(err).split())
-        raise WorldError(f"{path}: not valid {kind}: {detail}") from None
+    except json.JSONDecodeError as err:
+        raise WorldError(
+            f"{path}: not valid JSON at line {err.lineno}, column {err.colno}: {err.msg}"
+        ) from None
+    except yaml.YAMLError as err:
+        raise WorldError(f"{path}: not valid YAML{_yaml_detail(err)}") from None
     try:
         world = world_from_dict(data)
     except WorldError as err:
         raise WorldError(f"{path}: {err}") from None
     return world
+
+
+def _yaml_detail(err: yaml.YAMLError) -> str:
+    """Where and what went wrong in a YAML parse, on one line."""
+    mark = getattr(err, "problem_mark", None)
+    problem = getattr(err, "problem", None) or " ".join(str(err).split())
+    where = "" if mark is None else f" at line {mark.line + 1}, column {mark.column + 1}"
+    return f"{where}: {problem}"
 
 
 def save_world(world: World, path: str | Path) -> None:

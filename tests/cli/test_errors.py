@@ -1,0 +1,151 @@
+"""Every bad input through the real command: exit 2, one stderr line, nothing written."""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import pytest
+from cli_run import run
+
+DISK = "boundary: {circle: {center: [0, 0], radius: 10}}\nstart: [-9, 0]\ngoal: [9, 0]\n"
+
+# name -> (file text, words the message must contain besides the file name)
+BAD_FILES: dict[str, tuple[str, tuple[str, ...]]] = {
+    "empty.yaml": ("", ("empty",)),
+    "not_yaml.yaml": ("start: [1, 2\ngoal: {\n", ("not valid YAML", "line 2")),
+    "not_json.json": ('{"start": [1,', ("not valid JSON", "line 1")),
+    "list.yaml": ("[1, 2]\n", ("world", "expected a mapping")),
+    "scalar.yaml": ("hello\n", ("world", "expected a mapping")),
+    "unknown_key.yaml": (DISK + "obstacels: []\n", ("obstacels", "did you mean 'obstacles'")),
+    "unknown_nested.yaml": (
+        DISK + "obstacles: [{circle: {centre: [0, 0], radius: 1}}]\n",
+        ("obstacles[0].circle", "centre", "did you mean 'center'"),
+    ),
+    "radius_type.yaml": (
+        DISK + "obstacles: [{circle: {center: [0, 0], radius: big}}]\n",
+        ("obstacles[0].circle", "radius", "'big'"),
+    ),
+    "start_type.yaml": (
+        "boundary: {circle: {radius: 10}}\nstart: hello\ngoal: [9, 0]\n",
+        ("start", "'hello'"),
+    ),
+    "obstacles_type.yaml": (DISK + "obstacles: 5\n", ("obstacles", "expected a list")),
+    "three_coordinates.yaml": (
+        "boundary: {circle: {radius: 10}}\nstart: [-9, 0, 1]\ngoal: [9, 0]\n",
+        ("start", "2 coordinates"),
+    ),
+    "nan.yaml": (
+        DISK + "obstacles: [{circle: {center: [0, .nan], radius: 1}}]\n",
+        ("obstacles[0].circle", "center", "finite"),
+    ),
+    "inf.yaml": (
+        DISK + "obstacles: [{circle: {center: [0, 0], radius: .inf}}]\n",
+        ("obstacles[0].circle", "radius", "inf"),
+    ),
+    "zero_radius.yaml": (
+        DISK + "obstacles: [{circle: {center: [0, 0], radius: 0}}]\n",
+        ("obstacles[0].circle", "radius", "> 0"),
+    ),
+    "negative_radius.yaml": (
+        DISK + "obstacles: [{circle: {center: [0, 0], radius: -2}}]\n",
+        ("obstacles[0].circle", "radius", "-2"),
+    ),
+    "boundary_radius.yaml": (
+        "boundary: {circle: {radius: -1}}\n",
+        ("boundary.circle.radius", "-1"),
+    ),
+    "two_vertices.yaml": (
+        DISK + "obstacles: [{polygon: [[0, 0], [1, 0]]}]\n",
+        ("obstacles[0].polygon", "at least 3"),
+    ),
+    "bow_tie.yaml": (
+        DISK + "obstacles: [{polygon: [[0, 0], [2, 2], [2, 0], [0, 2]]}]\n",
+        ("obstacles[0].polygon", "simple"),
+    ),
+    "hole_outside.yaml": (
+        DISK + "obstacles: [{polygon: {shell: [[0, 0], [2, 0], [2, 2], [0, 2]], "
+        "holes: [[[3, 3], [4, 3], [4, 4]]]}}]\n",
+        ("obstacles[0].polygon", "hole 0", "inside"),
+    ),
+    "overlap.yaml": (
+        DISK + "obstacles: [{circle: {center: [0, 0], radius: 2}}, "
+        "{polygon: [[1, 0], [5, 0], [5, 3]]}]\n",
+        ("obstacles[1]", "obstacles[0]", "disjoint"),
+    ),
+    "not_inside.yaml": (
+        DISK + "obstacles: [{circle: {center: [8, 5], radius: 2}}]\n",
+        ("obstacles[0]", "inside the boundary"),
+    ),
+    "start_in_obstacle.yaml": (
+        "boundary: {circle: {radius: 10}}\nstart: [0, 0.5]\ngoal: [9, 0]\n"
+        "obstacles: [{circle: {center: [0, 0], radius: 2}}]\n",
+        ("start", "inside obstacle 0"),
+    ),
+    "goal_outside.yaml": (
+        "boundary: {circle: {radius: 10}}\nstart: [-9, 0]\ngoal: [19, 0]\n",
+        ("goal", "outside the boundary"),
+    ),
+    "no_start.yaml": ("obstacles: []\n", ("start", "--start")),
+}
+
+BAD_FLAGS: dict[str, tuple[list[str], tuple[str, ...]]] = {
+    "circles_syntax": (["--circles", "[((1,2),)]"], ("--circles[0]", "((x, y), r)")),
+    "circles_code": (["--circles", "__import__('os')"], ("--circles", "cannot parse")),
+    "circles_empty": (["--circles", ""], ("--circles", "cannot parse")),
+    "circles_radius": (["--circles", "[((0,0),-1)]"], ("--circles[0]", "radius", "> 0")),
+    "circles_point": (["--circles", "[((0,0,1),1)]"], ("--circles[0]", "2 coordinates")),
+    "circles_inf": (["--circles", "[((0,0),1e400)]"], ("--circles[0]", "finite")),
+    "circles_overlap": (
+        ["--circles", "[((0,0),2), ((1,0),2)]"],
+        ("default world", "obstacles[1]", "disjoint"),
+    ),
+    "start_three": (["--start", "1,2,3"], ("--start", "X,Y")),
+    "start_words": (["--start", "a,b"], ("--start", "'a,b'")),
+    "start_nan": (["--start", "nan,0"], ("--start", "finite")),
+    "start_empty": (["--start="], ("--start",)),
+    "start_in_obstacle": (["--start", "-7,2"], ("start", "inside obstacle 0")),
+    "goal_outside": (["--goal", "20,0"], ("goal", "outside the boundary")),
+}
+
+
+def assert_one_line_error(proc: subprocess.CompletedProcess[str], words: tuple[str, ...]) -> None:
+    assert proc.returncode == 2, proc.stderr
+    assert "Traceback" not in proc.stderr
+    lines = proc.stderr.splitlines()
+    assert len(lines) == 1, proc.stderr
+    for word in words:
+        assert word in lines[0], (word, lines[0])
+    assert proc.stdout == ""
+
+
+@pytest.mark.parametrize("name", sorted(BAD_FILES))
+def test_bad_world_file(name: str, tmp_path: Path) -> None:
+    text, words = BAD_FILES[name]
+    (tmp_path / name).write_text(text, encoding="utf-8")
+    proc = run("plan", name, "--planner", "shortest", "--plot", "out.png", cwd=tmp_path)
+    assert_one_line_error(proc, (name, *words))
+    assert not (tmp_path / "out.png").exists()
+
+
+def test_missing_file_and_folder(tmp_path: Path) -> None:
+    proc = run("plan", "nowhere.yaml", "--planner", "shortest", "--plot", "out.png", cwd=tmp_path)
+    assert_one_line_error(proc, ("nowhere.yaml", "no such file"))
+    (tmp_path / "folder.yaml").mkdir()
+    proc = run("plan", "folder.yaml", "--planner", "shortest", cwd=tmp_path)
+    assert_one_line_error(proc, ("folder.yaml", "directory"))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["folder.yaml"]
+
+
+@pytest.mark.parametrize("name", sorted(BAD_FLAGS))
+def test_bad_flag(name: str, tmp_path: Path) -> None:
+    flags, words = BAD_FLAGS[name]
+    proc = run("plan", *flags, "--planner", "shortest", "--plot", "out.png", cwd=tmp_path)
+    assert_one_line_error(proc, words)
+    assert not (tmp_path / "out.png").exists()
+
+
+def test_check_reports_the_same_error(tmp_path: Path) -> None:
+    (tmp_path / "w.yaml").write_text(DISK + "obstacels: []\n", encoding="utf-8")
+    proc = run("check", "w.yaml", cwd=tmp_path)
+    assert_one_line_error(proc, ("w.yaml", "did you mean 'obstacles'"))
