@@ -1,0 +1,188 @@
+"""Exact shortest path vs the searches a user would otherwise reach for.
+
+Prints one JSON object: time and length of motionlab's exact optimum on the
+problem set's disk world, beside (a) 8- and 16-connected grid Dijkstra
+searches (scipy) at two resolutions, run in this process, and (b) OMPL's
+RRT* with a fixed time budget, when an interpreter with the ``ompl`` package
+is given by ``--ompl-python`` (OMPL lives in its own virtual environment, so
+it runs as a child process of this run). Ratios are baseline / motionlab.
+
+Usage: ``python benchmarks/shortest.py [--ompl-python PATH] [--ompl-time 1.0]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+
+from motionlab.geometry.intersect import segments_enter
+from motionlab.planners.shortest import shortest_path
+from motionlab.worlds import DiskBoundary, World, default_world
+
+OFFSETS_8 = [(1, 0), (0, 1), (1, 1), (1, -1)]
+OFFSETS_16 = [*OFFSETS_8, (2, 1), (1, 2), (2, -1), (1, -2)]
+
+
+def best_time(fn: Callable[[], Any], repeats: int) -> tuple[float, Any]:
+    """Smallest wall time over ``repeats`` calls, and the last result."""
+    best = math.inf
+    out = None
+    for _ in range(repeats):
+        began = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - began)
+    return best, out
+
+
+def grid_search(world: World, h: float, offsets: list[tuple[int, int]]) -> float:
+    """Shortest path length on a grid of spacing ``h`` (free nodes, free edges)."""
+    x0, y0, x1, y1 = world.bounds()
+    xs = np.arange(x0, x1 + h / 2, h)
+    ys = np.arange(y0, y1 + h / 2, h)
+    gx, gy = np.meshgrid(xs, ys, indexing="ij")
+    nodes = np.vstack([np.c_[gx.ravel(), gy.ravel()], [world.start, world.goal]])
+    nx, ny = len(xs), len(ys)
+    ii, jj = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
+    src, dst = [], []
+    for di, dj in offsets:
+        ok = (ii + di < nx) & (jj + dj >= 0) & (jj + dj < ny)
+        src.append((ii * ny + jj)[ok])
+        dst.append(((ii + di) * ny + (jj + dj))[ok])
+    n_grid = nx * ny
+    for special in (n_grid, n_grid + 1):
+        near = np.flatnonzero(np.linalg.norm(nodes[:n_grid] - nodes[special], axis=1) < 2.5 * h)
+        src.append(np.full(len(near), special))
+        dst.append(near)
+    s = np.concatenate(src)
+    d = np.concatenate(dst)
+    free_node = world.clearance(nodes) > 0
+    keep = free_node[s] & free_node[d]
+    s, d = s[keep], d[keep]
+    for _, region in world.walls:
+        clear = ~segments_enter(region, nodes[s], nodes[d], tol=0.0)
+        s, d = s[clear], d[clear]
+    w = np.linalg.norm(nodes[s] - nodes[d], axis=1)
+    graph = coo_matrix((w, (s, d)), shape=(len(nodes), len(nodes))).tocsr()
+    return float(dijkstra(graph, directed=False, indices=n_grid)[n_grid + 1])
+
+
+OMPL_SCRIPT = r"""
+import json, math, sys, time
+from ompl import base as ob
+from ompl import geometric as og
+
+spec = json.loads(sys.argv[1])
+circles = spec["circles"]
+R = spec["boundary_radius"]
+
+def valid(state):
+    x, y = state[0], state[1]
+    if x * x + y * y >= R * R:
+        return False
+    return all((x - cx) ** 2 + (y - cy) ** 2 > r * r for (cx, cy), r in circles)
+
+space = ob.RealVectorStateSpace(2)
+bounds = ob.RealVectorBounds(2)
+bounds.setLow(-R)
+bounds.setHigh(R)
+space.setBounds(bounds)
+si = ob.SpaceInformation(space)
+si.setStateValidityChecker(valid)
+si.setStateValidityCheckingResolution(0.001)
+si.setup()
+start, goal = space.allocState(), space.allocState()
+start[0], start[1] = spec["start"]
+goal[0], goal[1] = spec["goal"]
+pdef = ob.ProblemDefinition(si)
+pdef.setStartAndGoalStates(start, goal, 1e-3)
+pdef.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
+planner = og.RRTstar(si)
+planner.setProblemDefinition(pdef)
+planner.setup()
+began = time.perf_counter()
+solved = planner.solve(spec["time"])
+elapsed = time.perf_counter() - began
+length = pdef.getSolutionPath().length() if pdef.hasExactSolution() else math.inf
+print(json.dumps({"elapsed_s": elapsed, "length": length, "exact": bool(pdef.hasExactSolution())}))
+"""
+
+
+def run_ompl(world: World, python: str, budget: float, runs: int) -> dict[str, Any]:
+    """OMPL RRT* in the given interpreter, ``runs`` times with a fixed time budget."""
+    assert isinstance(world.boundary, DiskBoundary)
+    spec = {
+        "circles": [[list(c.center), c.radius] for c in world.circles],
+        "boundary_radius": world.boundary.radius,
+        "start": list(world.start or ()),
+        "goal": list(world.goal or ()),
+        "time": budget,
+    }
+    results = []
+    for _ in range(runs):
+        proc = subprocess.run(
+            [python, "-c", OMPL_SCRIPT, json.dumps(spec)],
+            capture_output=True,
+            text=True,
+            timeout=60 + 5 * budget,
+            check=False,
+        )
+        if proc.returncode != 0:
+            return {"error": proc.stderr.strip().splitlines()[-1:] or ["failed"]}
+        results.append(json.loads(proc.stdout.strip().splitlines()[-1]))
+    lengths = [r["length"] for r in results]
+    return {
+        "time_budget_s": budget,
+        "runs": runs,
+        "elapsed_s": float(np.median([r["elapsed_s"] for r in results])),
+        "length_median": float(np.median(lengths)),
+        "length_best": float(min(lengths)),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--ompl-python", help="python interpreter that has the ompl package")
+    parser.add_argument("--ompl-time", type=float, default=1.0, help="RRT* time budget (s)")
+    parser.add_argument("--ompl-runs", type=int, default=3)
+    args = parser.parse_args()
+
+    world = default_world()
+    exact_time, exact = best_time(lambda: shortest_path(world), repeats=20)
+    out: dict[str, Any] = {
+        "world": world.name,
+        "motionlab_shortest": {"elapsed_s": exact_time, "length": exact.length},
+        "baselines": {},
+    }
+    for name, offsets in (("grid8", OFFSETS_8), ("grid16", OFFSETS_16)):
+        for h in (0.1, 0.05):
+            t, length = best_time(lambda o=offsets, hh=h: grid_search(world, hh, o), repeats=3)
+            out["baselines"][f"{name}_h{h}"] = {
+                "elapsed_s": t,
+                "length": length,
+                "time_ratio": t / exact_time,
+                "length_ratio": length / exact.length,
+            }
+    if args.ompl_python:
+        ompl = run_ompl(world, args.ompl_python, args.ompl_time, args.ompl_runs)
+        if "elapsed_s" in ompl:
+            ompl["time_ratio"] = ompl["elapsed_s"] / exact_time
+            ompl["length_ratio"] = ompl["length_median"] / exact.length
+        out["baselines"]["ompl_rrtstar"] = ompl
+    else:
+        out["baselines"]["ompl_rrtstar"] = {"skipped": "no --ompl-python given"}
+    json.dump(out, sys.stdout, indent=2)
+    sys.stdout.write("\n")
+
+
+if __name__ == "__main__":
+    main()
