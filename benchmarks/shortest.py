@@ -7,7 +7,9 @@ RRT* with a fixed time budget, when an interpreter with the ``ompl`` package
 is given by ``--ompl-python`` (OMPL lives in its own virtual environment, so
 it runs as a child process of this run). Ratios are baseline / motionlab.
 
-Usage: ``python benchmarks/shortest.py [--ompl-python PATH] [--ompl-time 1.0]``
+Usage: ``python benchmarks/shortest.py [--ompl-python PATH] [--ompl-time 1.0]``;
+for OMPL, ``python -m venv venv-ompl && venv-ompl/bin/pip install ompl`` (the
+PyPI wheel, OMPL 2.0) and pass ``--ompl-python venv-ompl/bin/python``.
 """
 
 from __future__ import annotations
