@@ -1,0 +1,271 @@
+"""Rasters of the RR arm's C-space, filled from the exact intervals.
+
+Cell ``(i1, i2)`` of an ``N x N`` raster stands for its centre
+``q = ((i1 + 0.5) 2 pi / N, (i2 + 0.5) 2 pi / N)`` (DESIGN.md section 6).
+Each column ``i1`` gets its exact blocked ``q2`` intervals from
+:mod:`motionlab.cspace.intervals` (all columns in one vectorised call); an
+interval ``[s, s + l]`` covers the centres with indices
+``ceil(s / h - 1/2) .. floor((s + l) / h - 1/2)`` (``h = 2 pi / N``), which
+are written as +1/-1 marks into a doubled row (so that an interval running
+past ``2 pi`` needs no special case), summed cumulatively and folded back
+onto ``N`` cells. No cell is ever tested on its own.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motionlab.cspace.arm import require_arm
+from motionlab.cspace.components import representatives, torus_clearance, torus_components
+from motionlab.cspace.intervals import AngleIntervals, link1_intervals, link2_intervals
+from motionlab.cspace.torus import TWO_PI
+from motionlab.errors import ParameterError
+from motionlab.geometry.shapes import Region
+from motionlab.worlds import World
+
+__all__ = [
+    "CSpaceMap",
+    "Component",
+    "cell_centers",
+    "check_resolution",
+    "cspace_map",
+    "rasterise_intervals",
+    "wall_masks",
+]
+
+BoolArray = NDArray[np.bool_]
+
+MAX_RESOLUTION = 8192
+_CHUNK_ROWS = 256
+
+
+def check_resolution(resolution: object) -> int:
+    """``resolution`` as an int in ``[4, 8192]``, or a :class:`ParameterError`."""
+    if (
+        isinstance(resolution, bool)
+        or not isinstance(resolution, (int, np.integer))
+        or not 4 <= int(resolution) <= MAX_RESOLUTION
+    ):
+        raise ParameterError(
+            f"resolution: must be a whole number from 4 to {MAX_RESOLUTION}, got {resolution!r}"
+        )
+    return int(resolution)
+
+
+def cell_centers(resolution: int) -> NDArray[np.float64]:
+    """Angles ``(N,)`` of the cell centres ``(i + 0.5) 2 pi / N``."""
+    return np.asarray((np.arange(resolution) + 0.5) * (TWO_PI / resolution), dtype=float)
+
+
+def rasterise_intervals(intervals: AngleIntervals, resolution: int) -> BoolArray:
+    """Cells whose centre lies in any interval of its row.
+
+    Parameters
+    ----------
+    intervals : AngleIntervals
+        Shape ``(R, K)``.
+    resolution : int
+        ``N``.
+
+    Returns
+    -------
+    (R, N) bool ndarray
+    """
+    n = resolution
+    h = TWO_PI / n
+    start = intervals.start
+    length = intervals.length
+    rows = np.broadcast_to(np.arange(start.shape[0])[:, None], start.shape)
+    valid = length >= 0
+    first = np.ceil(start / h - 0.5).astype(np.int64)
+    last = np.floor((start + length) / h - 0.5).astype(np.int64)
+    count = np.clip(last - first + 1, 0, n)
+    keep = valid & (count > 0)
+    width = 2 * n + 1
+    base = rows[keep] * width
+    size = start.shape[0] * width
+    opens = np.bincount(base + first[keep], minlength=size)
+    closes = np.bincount(base + first[keep] + count[keep], minlength=size)
+    cover = np.cumsum((opens - closes).reshape(-1, width), axis=1)
+    return np.asarray((cover[:, :n] + cover[:, n : 2 * n]) > 0)
+
+
+def wall_masks(
+    world: World,
+    resolution: int,
+    *,
+    widths: tuple[float, float] | None = None,
+    regions: Sequence[Sequence[Region]] | None = None,
+) -> BoolArray:
+    """One collision mask per wall, ``(W, N, N)`` bool, indexed ``[wall, i1, i2]``.
+
+    Parameters
+    ----------
+    world : World
+        Needs an arm.
+    resolution : int
+    widths : (float, float), optional
+        Half-widths of links 1 and 2 (default: the arm's width for both).
+    regions : sequence of sequences of Region, optional
+        Per wall, the regions to test instead of the wall itself (used by the
+        certification to pass eroded shapes); the wall's mask is their union.
+    """
+    arm = require_arm(world)
+    n = check_resolution(resolution)
+    w1, w2 = widths if widths is not None else (arm.width, arm.width)
+    per_wall = regions if regions is not None else [[r] for _, r in world.walls]
+    q1 = cell_centers(n)
+    masks = np.zeros((len(per_wall), n, n), dtype=bool)
+    for j, parts in enumerate(per_wall):
+        for region in parts:
+            columns = rasterise_intervals(link1_intervals(arm, region, w1), n)[0]
+            masks[j, columns, :] = True
+            for lo in range(0, n, _CHUNK_ROWS):
+                rows = q1[lo : lo + _CHUNK_ROWS]
+                hit = rasterise_intervals(link2_intervals(arm, region, rows, w2), n)
+                masks[j, lo : lo + len(rows)] |= hit
+    return masks
+
+
+@dataclass(frozen=True, slots=True)
+class Component:
+    """One connected component of free space on the torus.
+
+    Attributes
+    ----------
+    id : int
+        Label in :attr:`CSpaceMap.labels` (from 1).
+    cells : int
+        Number of cells.
+    cell : (int, int)
+        ``(i1, i2)`` of the representative.
+    representative : (float, float)
+        The representative configuration ``(q1, q2)``: the cell centre with
+        the most clearance.
+    clearance : float
+        Torus distance (radians) from the representative to the nearest
+        occupied cell centre.
+    """
+
+    id: int
+    cells: int
+    cell: tuple[int, int]
+    representative: tuple[float, float]
+    clearance: float
+
+
+def _readonly(array: NDArray[Any]) -> NDArray[Any]:
+    array.setflags(write=False)
+    return array
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class CSpaceMap:
+    """A raster of the RR arm's C-space with attribution and torus components.
+
+    Attributes
+    ----------
+    resolution : int
+        ``N``: the raster is ``N x N`` over ``[0, 2 pi)^2``.
+    walls : tuple of int
+        The wall index of each mask (obstacles ``0..n-1``, boundary ``-1``).
+    masks : (W, N, N) bool ndarray
+        ``masks[j]`` is the C-obstacle of wall ``walls[j]``.
+    occupied : (N, N) bool ndarray
+        Union of the masks, indexed ``[i1, i2]``.
+    labels : (N, N) int32 ndarray
+        0 on occupied cells, component id on free cells.
+    components : tuple of Component
+    """
+
+    resolution: int
+    walls: tuple[int, ...]
+    masks: BoolArray
+    occupied: BoolArray
+    labels: NDArray[np.int32]
+    components: tuple[Component, ...]
+
+    @property
+    def free_fraction(self) -> float:
+        """Fraction of free cells."""
+        return float(1.0 - self.occupied.mean())
+
+    def mask(self, wall: int) -> BoolArray:
+        """The C-obstacle of wall ``wall`` (obstacle index, or -1 for the boundary)."""
+        return self.masks[self.walls.index(wall)]
+
+    def cell_of(self, q: Sequence[float]) -> tuple[int, int]:
+        """The cell containing configuration ``q``."""
+        h = TWO_PI / self.resolution
+        i1 = math.floor((q[0] % TWO_PI) / h) % self.resolution
+        i2 = math.floor((q[1] % TWO_PI) / h) % self.resolution
+        return i1, i2
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON summary of DESIGN.md section 6."""
+        return {
+            "resolution": self.resolution,
+            "free_fraction": self.free_fraction,
+            "components": [
+                {
+                    "id": c.id,
+                    "cells": c.cells,
+                    "representative": list(c.representative),
+                    "clearance": c.clearance,
+                }
+                for c in self.components
+            ],
+            "obstacles": [
+                {"index": w, "cells": int(m.sum())}
+                for w, m in zip(self.walls, self.masks, strict=True)
+            ],
+        }
+
+
+def cspace_map(world: World, resolution: int = 256) -> CSpaceMap:
+    """The C-space raster of ``world``'s arm: masks, components, representatives.
+
+    Parameters
+    ----------
+    world : World
+        With an :class:`~motionlab.worlds.world.RRArm`.
+    resolution : int
+        ``N`` cells per axis, 4..8192.
+
+    Returns
+    -------
+    CSpaceMap
+    """
+    n = check_resolution(resolution)
+    masks = wall_masks(world, n)
+    occupied = np.asarray(masks.any(axis=0), dtype=bool)
+    labels, count = torus_components(~occupied)
+    clearance = torus_clearance(~occupied)
+    cells = representatives(labels, count, clearance)
+    sizes = np.bincount(labels.ravel(), minlength=count + 1)
+    centres = cell_centers(n)
+    h = TWO_PI / n
+    components = tuple(
+        Component(
+            id=k + 1,
+            cells=int(sizes[k + 1]),
+            cell=(int(i1), int(i2)),
+            representative=(float(centres[i1]), float(centres[i2])),
+            clearance=float(clearance[i1, i2] * h),
+        )
+        for k, (i1, i2) in enumerate(cells)
+    )
+    return CSpaceMap(
+        resolution=n,
+        walls=tuple(i for i, _ in world.walls),
+        masks=_readonly(masks),
+        occupied=_readonly(occupied),
+        labels=_readonly(labels),
+        components=components,
+    )

@@ -1,0 +1,86 @@
+"""The torus T^2 = SO(2) x SO(2): angle wrapping, shortest differences, distance.
+
+This module is the one home of angle wrapping in motionlab. The circle metric
+is the one of OMPL's ``SO2StateSpace::distance`` (Sucan, Moll & Kavraki 2012):
+the length of the shorter arc between two angles; the torus metric is the
+Euclidean combination of the two circle distances (the flat metric on
+``[0, 2 pi)^2`` with both axes wrapping).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = [
+    "TWO_PI",
+    "angle_difference",
+    "so2_distance",
+    "torus_distance",
+    "torus_interpolate",
+    "wrap_angle",
+]
+
+TWO_PI = 2.0 * math.pi
+
+FloatArray = NDArray[np.float64]
+
+
+def wrap_angle(angle: ArrayLike) -> FloatArray:
+    """Angles mapped into ``[0, 2 pi)``.
+
+    Parameters
+    ----------
+    angle : array_like
+        Any shape.
+
+    Returns
+    -------
+    ndarray
+        Same shape, in ``[0, 2 pi)`` (``np.mod`` can return ``2 pi`` for tiny
+        negative inputs; those are folded to 0).
+    """
+    wrapped = np.mod(np.asarray(angle, dtype=float), TWO_PI)
+    return np.where(wrapped >= TWO_PI, 0.0, wrapped)
+
+
+def angle_difference(a: ArrayLike, b: ArrayLike) -> FloatArray:
+    """Shortest signed difference ``b - a`` on the circle, in ``[-pi, pi)``.
+
+    ``a + angle_difference(a, b)`` equals ``b`` modulo ``2 pi``.
+    """
+    d = np.asarray(b, dtype=float) - np.asarray(a, dtype=float)
+    return wrap_angle(d + math.pi) - math.pi
+
+
+def so2_distance(a: ArrayLike, b: ArrayLike) -> FloatArray:
+    """Length of the shorter arc between angles ``a`` and ``b`` (in ``[0, pi]``)."""
+    return np.abs(angle_difference(a, b))
+
+
+def torus_distance(p: ArrayLike, q: ArrayLike) -> FloatArray:
+    """Flat-torus distance between configurations ``p`` and ``q``, each ``(..., 2)``."""
+    d = angle_difference(p, q)
+    return np.asarray(np.hypot(d[..., 0], d[..., 1]))
+
+
+def torus_interpolate(p: ArrayLike, q: ArrayLike, t: ArrayLike) -> FloatArray:
+    """Points along the shortest torus geodesic from ``p`` to ``q``, unwrapped.
+
+    Parameters
+    ----------
+    p, q : (2,) array_like
+    t : (M,) array_like
+        Fractions in ``[0, 1]``.
+
+    Returns
+    -------
+    (M, 2) ndarray
+        ``p + t * angle_difference(p, q)``: continuous (not wrapped), so the
+        motion can be drawn and checked as one straight segment.
+    """
+    p_arr = np.asarray(p, dtype=float)
+    d = angle_difference(p_arr, q)
+    return np.asarray(p_arr + np.asarray(t, dtype=float)[:, None] * d)
