@@ -236,8 +236,12 @@ def link2_intervals(
     return absolute.shifted(angles)
 
 
-def collides_many(world: World, q: ArrayLike) -> BoolArray:
+def collides_many(
+    world: World, q: ArrayLike, *, widths: tuple[float, float] | None = None
+) -> BoolArray:
     """Exact collision of configurations ``q`` ``(M, 2)`` with each wall.
+
+    ``widths`` overrides the half-widths of links 1 and 2 (default: the arm's).
 
     Returns
     -------
@@ -249,8 +253,9 @@ def collides_many(world: World, q: ArrayLike) -> BoolArray:
     qa = np.asarray(q, dtype=float).reshape(-1, 2)
     out = np.zeros((len(qa), len(world.walls)), dtype=bool)
     for j, (_, region) in enumerate(world.walls):
-        hit1 = link1_intervals(arm, region).contains(qa[:, 0])
-        hit2 = link2_intervals(arm, region, qa[:, 0]).contains(qa[:, 1])
+        w1, w2 = widths if widths is not None else (arm.width, arm.width)
+        hit1 = link1_intervals(arm, region, w1).contains(qa[:, 0])
+        hit2 = link2_intervals(arm, region, qa[:, 0], w2).contains(qa[:, 1])
         out[:, j] = hit1 | hit2
     return out
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from motionlab.cspace.arm import require_arm
 from motionlab.cspace.components import representatives, torus_clearance, torus_components
@@ -200,9 +200,10 @@ class CSpaceMap:
         """The C-obstacle of wall ``wall`` (obstacle index, or -1 for the boundary)."""
         return self.masks[self.walls.index(wall)]
 
-    def cell_of(self, q: Sequence[float]) -> tuple[int, int]:
+    def cell_of(self, q: ArrayLike) -> tuple[int, int]:
         """The cell containing configuration ``q``."""
         h = TWO_PI / self.resolution
+        q = np.asarray(q, dtype=float)
         i1 = math.floor((q[0] % TWO_PI) / h) % self.resolution
         i2 = math.floor((q[1] % TWO_PI) / h) % self.resolution
         return i1, i2

@@ -1,0 +1,157 @@
+"""Certify a component count: a conservative and an optimistic raster, both exact.
+
+Sampling cell centres can open a passage that is narrower than a cell or
+close one. Two further rasters bracket the truth:
+
+* **conservative**: a cell is free only if the *whole* closed cell is free;
+* **optimistic**: a cell is free if *some* point of it is free.
+
+Both come from the same exact interval kernel, by a workspace argument
+(the swept-volume bound of Schwarzer, Saha & Latombe 2005, "Adaptive dynamic
+collision checking"). In a cell of side ``h = 2 pi / N`` every configuration
+is within ``h / 2`` of the centre in each joint, so each point of link 1 at
+distance ``t`` from the base moves by at most ``t h / 2 <= rho1 = l1 h / 2``
+and each point of link 2 by at most ``rho2 = l1 h / 2 + l2 h`` (the elbow's
+chord plus link 2's rotation by at most ``h``). Hence
+
+* if the centre configuration is free with the links widened by ``rho1`` and
+  ``rho2``, the whole cell is free (conservative raster = exact raster of the
+  widened arm);
+* if the centre configuration meets the obstacle *eroded* by ``rho2``, every
+  configuration of the cell meets the obstacle (optimistic raster = exact
+  raster against eroded obstacles). Circles erode exactly (``r - rho2``); a
+  polygon's erosion is taken from GEOS (``shapely.buffer``) with the distance
+  enlarged by ``1 / cos(pi / (4 q))`` so that its chords, which cut inside the
+  true round arcs, stay inside the true erosion; a world boundary's forbidden
+  outside is eroded by a mitred (hence larger) dilation of the free region.
+  Using a subset of the true erosion only makes the raster more optimistic,
+  which keeps it sound.
+
+So conservative free ⊆ true free cells ⊆ optimistic free. With 8-connectivity
+every conservative component lies inside one true component, and every true
+component inside one optimistic component. The count is certified when each
+optimistic component contains exactly one conservative component: then no
+passage or island is an artefact of the resolution (a true component could
+still hide only if it has no wholly free cell *and* touches, within a cell,
+the cells of another component).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motionlab.cspace.arm import require_arm
+from motionlab.cspace.components import torus_components
+from motionlab.cspace.raster import check_resolution, wall_masks
+from motionlab.cspace.torus import TWO_PI
+from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
+from motionlab.worlds import World
+
+__all__ = ["Certification", "certify", "conservative_occupied", "eroded"]
+
+_QUAD_SEGS = 16
+
+
+@dataclass(frozen=True, slots=True)
+class Certification:
+    """Outcome of :func:`certify`.
+
+    Attributes
+    ----------
+    resolution : int
+    conservative_count, optimistic_count : int
+        Torus components of the wholly-free and the somewhere-free rasters.
+    certified : bool
+        Each optimistic component contains exactly one conservative one.
+    margins : (float, float)
+        ``(rho1, rho2)``, the workspace margins used for links 1 and 2.
+    """
+
+    resolution: int
+    conservative_count: int
+    optimistic_count: int
+    certified: bool
+    margins: tuple[float, float]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready mapping."""
+        return {
+            "certified": self.certified,
+            "conservative_components": self.conservative_count,
+            "optimistic_components": self.optimistic_count,
+            "margins": list(self.margins),
+        }
+
+
+def eroded(region: Region, rho: float) -> list[Region]:
+    """Regions whose union lies inside ``{x : dist(x, outside region) >= rho}``."""
+    import shapely
+
+    from motionlab.errors import WorldError
+
+    if isinstance(region, Circle):
+        return [Circle(region.center, region.radius - rho)] if region.radius > rho else []
+    if isinstance(region, Outside):
+        if isinstance(region.shape, Circle):
+            return [Outside(Circle(region.shape.center, region.shape.radius + rho))]
+        grown = shapely.buffer(region.shape.to_shapely(), rho, join_style="mitre", mitre_limit=10)
+        return [Outside(Polygon(np.asarray(grown.exterior.coords)[:-1]))]
+    enlarged = rho / math.cos(math.pi / (4 * _QUAD_SEGS))
+    shrunk = shapely.buffer(region.to_shapely(), -enlarged, quad_segs=_QUAD_SEGS)
+    out: list[Region] = []
+    for part in getattr(shrunk, "geoms", [shrunk]):
+        if part.is_empty or part.area <= 0:
+            continue
+        try:
+            holes = [np.asarray(r.coords)[:-1] for r in part.interiors]
+            out.append(Polygon(np.asarray(part.exterior.coords)[:-1], holes))
+        except WorldError:
+            # A degenerate sliver: leaving it out shrinks the eroded set,
+            # which keeps the optimistic raster sound.
+            continue
+    return out
+
+
+def conservative_occupied(world: World, resolution: int) -> NDArray[np.bool_]:
+    """``(N, N)`` bool: cells that are *not* wholly free (the widened-arm raster)."""
+    arm = require_arm(world)
+    h = TWO_PI / check_resolution(resolution)
+    l1, l2 = arm.links
+    widths = (arm.width + l1 * h / 2, arm.width + l1 * h / 2 + l2 * h)
+    return np.asarray(wall_masks(world, resolution, widths=widths).any(axis=0), dtype=bool)
+
+
+def certify(world: World, resolution: int = 256) -> Certification:
+    """Compare the conservative and optimistic rasters' torus component counts.
+
+    Parameters
+    ----------
+    world : World
+        With an arm.
+    resolution : int
+
+    Returns
+    -------
+    Certification
+    """
+    arm = require_arm(world)
+    n = check_resolution(resolution)
+    h = TWO_PI / n
+    l1, l2 = arm.links
+    rho1, rho2 = l1 * h / 2, l1 * h / 2 + l2 * h
+    wide = conservative_occupied(world, n)
+    eroded_walls = [eroded(r, rho2) for _, r in world.walls]
+    thin = np.asarray(wall_masks(world, n, regions=eroded_walls).any(axis=0), dtype=bool)
+    cons_labels, cons_count = torus_components(~wide)
+    opt_labels, opt_count = torus_components(~thin)
+    # Which optimistic component holds each conservative one (conservative
+    # free cells are optimistic free, by construction).
+    pairs = np.unique(np.stack([cons_labels[~wide], opt_labels[~wide]], axis=1), axis=0)
+    held = np.bincount(pairs[:, 1], minlength=opt_count + 1)[1:]
+    certified = bool(cons_count == opt_count and len(pairs) == cons_count and (held == 1).all())
+    return Certification(n, cons_count, opt_count, certified, (rho1, rho2))

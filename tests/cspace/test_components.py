@@ -1,0 +1,145 @@
+"""Torus components: labelling with wrap-around, representatives, certification."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from motionlab.cspace.certify import certify
+from motionlab.cspace.components import representatives, torus_clearance, torus_components
+from motionlab.cspace.intervals import collides
+from motionlab.cspace.raster import cspace_map, wall_masks
+from motionlab.geometry.shapes import Circle
+from motionlab.worlds import World, load_world
+from motionlab.worlds.world import RRArm
+
+from .reference import arm_worlds
+
+
+def _reference_count(free: np.ndarray) -> int:
+    """Flood fill on the torus with 8-neighbours, one cell at a time (slow reference)."""
+    n1, n2 = free.shape
+    seen = np.zeros_like(free)
+    count = 0
+    for s1 in range(n1):
+        for s2 in range(n2):
+            if not free[s1, s2] or seen[s1, s2]:
+                continue
+            count += 1
+            stack = [(s1, s2)]
+            seen[s1, s2] = True
+            while stack:
+                a, b = stack.pop()
+                for d1 in (-1, 0, 1):
+                    for d2 in (-1, 0, 1):
+                        c, d = (a + d1) % n1, (b + d2) % n2
+                        if free[c, d] and not seen[c, d]:
+                            seen[c, d] = True
+                            stack.append((c, d))
+    return count
+
+
+@settings(max_examples=40)
+@given(st.integers(0, 2**32 - 1), st.floats(0.2, 0.8))
+def test_labels_match_flood_fill(seed: int, density: float) -> None:
+    free = np.random.default_rng(seed).random((13, 11)) > density
+    labels, count = torus_components(free)
+    assert count == _reference_count(free)
+    assert (labels[~free] == 0).all() and (labels[free] > 0).all()
+    assert set(np.unique(labels[free])) == set(range(1, count + 1))
+
+
+def test_wrap_merges_pieces_of_the_flat_square() -> None:
+    # A free cross through the middle of an occupied square, plus free
+    # borders: flat, the four corner blocks are separate; on the torus the
+    # borders join each other and the cross.
+    free = np.zeros((12, 12), dtype=bool)
+    free[[0, 11], :] = True
+    free[:, [0, 11]] = True
+    free[2:5, 2:5] = True  # an island
+    count = torus_components(free)[1]
+    from scipy import ndimage
+
+    assert ndimage.label(free, structure=np.ones((3, 3)))[1] == 2
+    assert count == 2
+    # Two vertical free stripes at the edges: two pieces flat, one torus component.
+    free = np.zeros((10, 10), dtype=bool)
+    free[0] = True
+    free[9] = True
+    assert ndimage.label(free)[1] == 2
+    assert torus_components(free)[1] == 1
+    # Diagonal neighbours across the corner count (8-connectivity).
+    free = np.zeros((6, 6), dtype=bool)
+    free[0, 0] = free[5, 5] = True
+    assert torus_components(free)[1] == 1
+
+
+def test_clearance_is_torus_distance() -> None:
+    free = np.ones((20, 20), dtype=bool)
+    free[0, 0] = False
+    dist = torus_clearance(free)
+    i1, i2 = np.meshgrid(np.arange(20), np.arange(20), indexing="ij")
+    d1 = np.minimum(i1, 20 - i1)
+    d2 = np.minimum(i2, 20 - i2)
+    np.testing.assert_allclose(dist, np.hypot(d1, d2))
+    labels, count = torus_components(free)
+    assert representatives(labels, count, dist).tolist() == [[10, 10]]
+
+
+def test_band_world_components() -> None:
+    # Two small circles within link 1's reach block two q1 bands (near pi/4 and 3pi/4): the torus
+    # is cut into two annuli, which the flat square shows as three pieces.
+    world = World(
+        obstacles=[Circle((0.3536, 0.3536), 0.1), Circle((-0.3536, 0.3536), 0.1)],
+        arm=RRArm((0, 0), (1.0, 0.3)),
+    )
+    cmap = cspace_map(world, 96)
+    from scipy import ndimage
+
+    assert ndimage.label(~cmap.occupied, structure=np.ones((3, 3)))[1] == 3
+    assert len(cmap.components) == 2
+    cert = certify(world, 96)
+    assert cert.certified and cert.conservative_count == cert.optimistic_count == 2
+    # Representatives are free configurations, each inside its own component.
+    for c in cmap.components:
+        assert not collides(world, c.representative)[0]
+        assert cmap.labels[c.cell] == c.id
+        assert c.clearance > 0
+
+
+def test_no_obstacle_reachable_is_one_component() -> None:
+    world = World(obstacles=[Circle((5.0, 0.0), 0.5)], arm=RRArm((0, 0), (1.0, 1.0)))
+    cmap = cspace_map(world, 32)
+    assert len(cmap.components) == 1 and cmap.free_fraction == 1.0
+
+
+def test_problem1_has_three_certified_components(examples_dir) -> None:  # type: ignore[no-untyped-def]
+    world = load_world(examples_dir / "problem1_rr_arm.yaml")
+    cmap = cspace_map(world, 128)
+    assert len(cmap.components) == 3
+    assert certify(world, 128).certified
+    # The triangle (obstacle 0) only matters for q1 in [0, pi].
+    cols = np.flatnonzero(cmap.mask(0).any(axis=1)) * 2 * np.pi / 128
+    assert cols.min() >= 0 and cols.max() <= np.pi
+    assert cmap.labels[cmap.cell_of(world.arm.start)] == cmap.labels[cmap.cell_of(world.arm.goal)]
+
+
+@settings(max_examples=10)
+@given(arm_worlds())
+def test_certification_brackets_the_sampled_raster(world: World) -> None:
+    n = 32
+    arm = world.arm
+    assert arm is not None
+    h = 2 * np.pi / n
+    l1, l2 = arm.links
+    wide = wall_masks(world, n, widths=(arm.width + l1 * h / 2, arm.width + l1 * h / 2 + l2 * h))
+    sampled = wall_masks(world, n)
+    from motionlab.cspace.certify import eroded
+
+    thin = wall_masks(world, n, regions=[eroded(r, l1 * h / 2 + l2 * h) for _, r in world.walls])
+    # conservative occupied ⊇ sampled occupied ⊇ optimistic occupied
+    assert not (sampled & ~wide).any()
+    assert not (thin & ~sampled).any()
+    cert = certify(world, n)
+    assert cert.certified == (cert.conservative_count == cert.optimistic_count and cert.certified)
