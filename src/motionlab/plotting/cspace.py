@@ -1,0 +1,259 @@
+"""Pictures of the RR arm's C-space: workspace, flat C-space, components, torus, motion.
+
+Each C-obstacle is drawn in the colour of the workspace obstacle that makes it
+(:func:`motionlab.plotting.world.obstacle_color`), as in problem 1 (a).
+"""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from motionlab.cspace.arm import forward_kinematics, require_arm
+from motionlab.cspace.raster import CSpaceMap
+from motionlab.cspace.torus import TWO_PI, wrap_angle
+from motionlab.planners.result import PlanResult
+from motionlab.plotting.world import draw_world, new_axes, obstacle_color, save_figure
+from motionlab.worlds import World
+
+__all__ = [
+    "animate_arm",
+    "draw_arm",
+    "draw_components",
+    "draw_cspace",
+    "plot_cspace",
+    "plot_torus",
+]
+
+_BOUNDARY_COLOR = "#444444"
+_COMPONENT_COLORS = ("#B3D9FF", "#FFD9A8", "#B8E6C9", "#F2C4DE", "#D9D2E9", "#FFF2A8")
+
+
+def _wall_color(index: int) -> str:
+    return _BOUNDARY_COLOR if index == -1 else obstacle_color(index)
+
+
+def draw_arm(
+    world: World, q: Any, ax: Any, *, color: Any = "#222222", alpha: float = 1.0, label: str = ""
+) -> Any:
+    """Draw the arm at configuration ``q`` ``(2,)`` on workspace axes ``ax``."""
+    arm = require_arm(world)
+    pts = forward_kinematics(arm, np.asarray(q, dtype=float))
+    width = 3.0 if arm.width == 0 else max(3.0, 2 * arm.width * 72 / max(world.scale, 1e-9))
+    ax.plot(
+        pts[:, 0],
+        pts[:, 1],
+        "-",
+        color=color,
+        alpha=alpha,
+        linewidth=width,
+        solid_capstyle="round",
+        zorder=6,
+        label=label or None,
+    )
+    ax.plot(pts[:2, 0], pts[:2, 1], "o", color=color, alpha=alpha, markersize=5, zorder=7)
+    return ax
+
+
+def _extent() -> list[float]:
+    return [0.0, TWO_PI, 0.0, TWO_PI]
+
+
+def _rgba_layers(cmap: CSpaceMap, free: str = "#FFFFFF") -> np.ndarray:
+    """``(N, N, 4)`` colours indexed ``[i2, i1]`` (ready for ``imshow(origin='lower')``)."""
+    from matplotlib.colors import to_rgba
+
+    n = cmap.resolution
+    image = np.empty((n, n, 4))
+    image[:] = to_rgba(free)
+    for wall, mask in zip(cmap.walls, cmap.masks, strict=True):
+        image[mask.T] = to_rgba(_wall_color(wall), 0.85)
+    return image
+
+
+def _angle_axes(ax: Any) -> None:
+    ticks = np.arange(5) * np.pi / 2
+    names = ["0", "π/2", "π", "3π/2", "2π"]
+    ax.set_xticks(ticks, names)
+    ax.set_yticks(ticks, names)
+    ax.set_xlabel("q1 (link 1, absolute)")
+    ax.set_ylabel("q2 (link 2, relative to link 1)")
+    ax.set_xlim(0, TWO_PI)
+    ax.set_ylim(0, TWO_PI)
+    ax.set_aspect("equal")
+
+
+def _dense_path(result: PlanResult, per_segment: int = 60) -> np.ndarray:
+    """The path's straight motions sampled densely, ``(M, 2)`` unwrapped."""
+    q = np.asarray(result.path)
+    t = np.linspace(0.0, 1.0, per_segment)[:, None]
+    return np.concatenate([a + t * (b - a) for a, b in itertools.pairwise(q)])
+
+
+def _draw_path_flat(ax: Any, result: PlanResult) -> None:
+    # Wrap into the square and break the line where it leaves one edge and
+    # re-enters at the opposite one.
+    q = wrap_angle(_dense_path(result))
+    jumps = np.flatnonzero(np.abs(np.diff(q, axis=0)).max(axis=1) > np.pi) + 1
+    for piece in np.split(q, jumps):
+        ax.plot(*piece.T, color="black", linewidth=1.8, zorder=5)
+    ax.plot(*q[0], "o", color="#009E73", markersize=8, zorder=6, label="start")
+    ax.plot(*q[-1], "s", color="#D55E00", markersize=8, zorder=6, label="goal")
+
+
+def draw_cspace(cmap: CSpaceMap, ax: Any, *, path: PlanResult | None = None) -> Any:
+    """The flat C-space with each C-obstacle in its obstacle's colour."""
+    from matplotlib.patches import Patch
+
+    ax.imshow(_rgba_layers(cmap), origin="lower", extent=_extent(), interpolation="nearest")
+    handles = [
+        Patch(color=_wall_color(w), label="boundary" if w == -1 else f"obstacle {w}")
+        for w in cmap.walls
+    ]
+    if path is not None and path:
+        _draw_path_flat(ax, path)
+    ax.legend(handles=handles, loc="upper right", fontsize=8, framealpha=0.9)
+    _angle_axes(ax)
+    ax.set_title(f"C-obstacles ({cmap.resolution}×{cmap.resolution})")
+    return ax
+
+
+def draw_components(cmap: CSpaceMap, ax: Any) -> Any:
+    """Free-space components on the torus, coloured, with their representatives."""
+    from matplotlib.colors import to_rgba
+
+    n = cmap.resolution
+    image = np.ones((n, n, 4))
+    image[cmap.occupied.T] = to_rgba("#555555", 1.0)
+    for c in cmap.components:
+        image[(cmap.labels == c.id).T] = to_rgba(_COMPONENT_COLORS[(c.id - 1) % 6], 1.0)
+    ax.imshow(image, origin="lower", extent=_extent(), interpolation="nearest")
+    for c in cmap.components:
+        q1, q2 = c.representative
+        ax.plot(q1, q2, "*", color="black", markersize=13, zorder=5)
+        ax.annotate(
+            f"C{c.id}",
+            (q1, q2),
+            xytext=(6, 6),
+            textcoords="offset points",
+            fontsize=11,
+            fontweight="bold",
+        )
+    _angle_axes(ax)
+    ax.set_title(f"{len(cmap.components)} free components on the torus (★ representatives)")
+    return ax
+
+
+def plot_cspace(
+    world: World, cmap: CSpaceMap, file: str | Path, *, result: PlanResult | None = None
+) -> None:
+    """Workspace with the arm at each representative, C-obstacles, components; saved to ``file``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    arm = require_arm(world)
+    fig, axes = plt.subplots(1, 3, figsize=(19.0, 6.4))
+    draw_world(world, axes[0])
+    for c in cmap.components:
+        color = _darken(_COMPONENT_COLORS[(c.id - 1) % 6])
+        draw_arm(world, c.representative, axes[0], color=color, label=f"C{c.id} representative")
+    if result is not None and result:
+        draw_arm(world, result.path[0], axes[0], color="#009E73", alpha=0.6, label="start")
+        draw_arm(world, result.path[-1], axes[0], color="#D55E00", alpha=0.6, label="goal")
+    axes[0].plot(*arm.base, "ks", markersize=8, zorder=8)
+    axes[0].legend(loc="lower left", fontsize=8)
+    axes[0].set_title(world.name or "workspace")
+    draw_cspace(cmap, axes[1], path=result)
+    draw_components(cmap, axes[2])
+    save_figure(fig, file)
+
+
+def _darken(color: str) -> tuple[float, float, float]:
+    from matplotlib.colors import to_rgb
+
+    r, g, b = to_rgb(color)
+    return (0.55 * r, 0.55 * g, 0.55 * b)
+
+
+def plot_torus(cmap: CSpaceMap, file: str | Path, *, result: PlanResult | None = None) -> None:
+    """The C-space on a torus in 3-D (q1 round the big circle, q2 round the tube)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    big, small = 2.0, 0.9
+    m = min(cmap.resolution, 160)
+    step = max(1, cmap.resolution // m)
+    colors = _rgba_layers(cmap, free="#D8E2EE")[::step, ::step].transpose(1, 0, 2)  # [i1, i2]
+    k1, k2 = colors.shape[:2]
+    u = np.linspace(0, TWO_PI, k1 + 1)
+    v = np.linspace(0, TWO_PI, k2 + 1)
+    # Lambert shading at the face centres, so the torus reads as a solid.
+    uc, vc = np.meshgrid((u[:-1] + u[1:]) / 2, (v[:-1] + v[1:]) / 2, indexing="ij")
+    normal = np.stack([np.cos(vc) * np.cos(uc), np.cos(vc) * np.sin(uc), np.sin(vc)], axis=-1)
+    light = np.array([-0.4, -0.6, 0.7]) / np.linalg.norm([-0.4, -0.6, 0.7])
+    shade = 0.55 + 0.45 * np.clip(normal @ light, 0.0, 1.0)
+    colors[..., :3] *= shade[..., None]
+    uu, vv = np.meshgrid(u, v, indexing="ij")
+    x = (big + small * np.cos(vv)) * np.cos(uu)
+    y = (big + small * np.cos(vv)) * np.sin(uu)
+    z = small * np.sin(vv)
+    fig = plt.figure(figsize=(9, 7))
+    ax = fig.add_subplot(projection="3d")
+    ax.plot_surface(
+        x,
+        y,
+        z,
+        facecolors=colors,
+        rstride=1,
+        cstride=1,
+        linewidth=0,
+        antialiased=False,
+        shade=False,
+    )
+    if result is not None and result:
+        dense = _dense_path(result)
+        r = big + (small * 1.03) * np.cos(dense[:, 1])
+        ax.plot(
+            r * np.cos(dense[:, 0]),
+            r * np.sin(dense[:, 0]),
+            small * 1.03 * np.sin(dense[:, 1]),
+            color="black",
+            linewidth=2,
+        )
+    ax.set_box_aspect((1, 1, 0.45))
+    ax.set_axis_off()
+    ax.view_init(elev=38, azim=-60)
+    ax.set_title("C-space on the torus: q1 round the ring, q2 round the tube")
+    save_figure(fig, file)
+
+
+def animate_arm(world: World, result: PlanResult, path: str | Path, *, frames: int = 90) -> None:
+    """A GIF of the arm moving along ``result``'s configurations (constant torus speed)."""
+    from motionlab.plotting.animation import save_animation
+
+    q = np.asarray(result.path)
+    seg = np.hypot(*np.diff(q, axis=0).T)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    t = np.linspace(0.0, s[-1], frames)
+    samples = np.stack([np.interp(t, s, q[:, 0]), np.interp(t, s, q[:, 1])], axis=1)
+    arm = require_arm(world)
+    pts = forward_kinematics(arm, samples)
+    fig, ax = new_axes()
+    draw_world(world, ax)
+    ax.plot(pts[:, 2, 0], pts[:, 2, 1], ":", color="#888888", linewidth=1, zorder=3)
+    (line,) = ax.plot([], [], "-o", color="#222222", linewidth=3, markersize=5, zorder=6)
+    title = ax.set_title("")
+
+    def update(k: int) -> Any:
+        line.set_data(pts[k, :, 0], pts[k, :, 1])
+        title.set_text(f"q = ({samples[k, 0] % TWO_PI:.2f}, {samples[k, 1] % TWO_PI:.2f})")
+        return line
+
+    save_animation(fig, update, frames, path, fps=15)
