@@ -1,0 +1,174 @@
+"""Benchmark: the exact interval raster against per-cell collision tests.
+
+Prints one JSON object. For each resolution N (256, 1024, 4096) on the
+problem 1 world:
+
+* ``exact_s``: :func:`motionlab.cspace.raster.wall_masks` (exact intervals);
+* ``numpy_per_cell_s``: a vectorised NumPy test of every cell centre
+  (segment-vs-edge crossings, tip-in-polygon, segment-vs-circle distance),
+  chunked; measured on all cells up to N = 1024 and on a subsample of rows
+  at N = 4096, extrapolated linearly (``numpy_extrapolated``);
+* ``python_loop_s``: a plain per-cell Python loop (the way popular script
+  collections build C-space pictures), timed on a random subsample of cells
+  and extrapolated to N^2 cells;
+* ``components_s``: torus labelling plus clearance and representatives.
+
+The per-cell baselines are also checked to agree with the exact raster on the
+cells they test.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from motionlab.cspace.components import representatives, torus_clearance, torus_components
+from motionlab.cspace.raster import cell_centers, wall_masks
+from motionlab.geometry.distance import polygon_edges
+from motionlab.geometry.shapes import Circle, Polygon
+from motionlab.worlds import World, load_world
+
+WORLD = Path(__file__).resolve().parents[1] / "examples" / "problem1_rr_arm.yaml"
+
+
+def _cross(ax, ay, bx, by):  # type: ignore[no-untyped-def]
+    return ax * by - ay * bx
+
+
+def numpy_per_cell(world: World, q: np.ndarray, chunk: int = 65536) -> np.ndarray:
+    """Collision of each configuration ``q`` (M, 2), all cells vectorised per chunk."""
+    arm = world.arm
+    assert arm is not None
+    out = np.zeros(len(q), dtype=bool)
+    bx, by = arm.base
+    l1, l2 = arm.links
+    for lo in range(0, len(q), chunk):
+        c = q[lo : lo + chunk]
+        ex, ey = bx + l1 * np.cos(c[:, 0]), by + l1 * np.sin(c[:, 0])
+        tx, ty = ex + l2 * np.cos(c[:, 0] + c[:, 1]), ey + l2 * np.sin(c[:, 0] + c[:, 1])
+        hit = np.zeros(len(c), dtype=bool)
+        for p0x, p0y, p1x, p1y in ((bx, by, ex, ey), (ex, ey, tx, ty)):
+            for shape in world.obstacles:
+                if isinstance(shape, Circle):
+                    cx, cy = shape.center
+                    dx, dy = p1x - p0x, p1y - p0y
+                    t = np.clip(((cx - p0x) * dx + (cy - p0y) * dy) / (dx * dx + dy * dy), 0, 1)
+                    d2 = (p0x + t * dx - cx) ** 2 + (p0y + t * dy - cy) ** 2
+                    hit |= d2 <= shape.radius**2
+                    continue
+                assert isinstance(shape, Polygon)
+                a, b = polygon_edges(shape)
+                ax_, ay_ = a[:, 0][None], a[:, 1][None]
+                bx_, by_ = b[:, 0][None], b[:, 1][None]
+                p0xx, p0yy = np.asarray(p0x)[..., None], np.asarray(p0y)[..., None]
+                p1xx, p1yy = p1x[:, None], p1y[:, None]
+                d1 = _cross(bx_ - ax_, by_ - ay_, p0xx - ax_, p0yy - ay_)
+                d2 = _cross(bx_ - ax_, by_ - ay_, p1xx - ax_, p1yy - ay_)
+                d3 = _cross(p1xx - p0xx, p1yy - p0yy, ax_ - p0xx, ay_ - p0yy)
+                d4 = _cross(p1xx - p0xx, p1yy - p0yy, bx_ - p0xx, by_ - p0yy)
+                hit |= ((d1 * d2 <= 0) & (d3 * d4 <= 0)).any(axis=1)
+                # A link wholly inside: its far end is inside (even-odd rule).
+                up = (ay_ > p1yy) != (by_ > p1yy)
+                xs = ax_ + (p1yy - ay_) * (bx_ - ax_) / np.where(by_ == ay_, 1, by_ - ay_)
+                hit |= ((up & (p1xx < xs)).sum(axis=1) % 2) == 1
+        out[lo : lo + chunk] = hit
+    return out
+
+
+def python_loop(world: World, q: np.ndarray) -> np.ndarray:
+    """The same test, one configuration and one edge at a time in plain Python."""
+    arm = world.arm
+    assert arm is not None
+    bx, by = arm.base
+    l1, l2 = arm.links
+    polys = [
+        list(zip(*(e.tolist() for e in polygon_edges(s)), strict=True))
+        for s in world.obstacles
+        if isinstance(s, Polygon)
+    ]
+    circles = [s for s in world.obstacles if isinstance(s, Circle)]
+    out = []
+    for q1, q2 in q.tolist():
+        ex, ey = bx + l1 * math.cos(q1), by + l1 * math.sin(q1)
+        tx, ty = ex + l2 * math.cos(q1 + q2), ey + l2 * math.sin(q1 + q2)
+        hit = False
+        for p0, p1 in (((bx, by), (ex, ey)), ((ex, ey), (tx, ty))):
+            for c in circles:
+                dx, dy = p1[0] - p0[0], p1[1] - p0[1]
+                t = ((c.center[0] - p0[0]) * dx + (c.center[1] - p0[1]) * dy) / (dx * dx + dy * dy)
+                t = min(1.0, max(0.0, t))
+                if math.dist((p0[0] + t * dx, p0[1] + t * dy), c.center) <= c.radius:
+                    hit = True
+            for edges in polys:
+                inside = False
+                for (ax, ay), (bx2, by2) in edges:
+                    d1 = _cross(bx2 - ax, by2 - ay, p0[0] - ax, p0[1] - ay)
+                    d2 = _cross(bx2 - ax, by2 - ay, p1[0] - ax, p1[1] - ay)
+                    d3 = _cross(p1[0] - p0[0], p1[1] - p0[1], ax - p0[0], ay - p0[1])
+                    d4 = _cross(p1[0] - p0[0], p1[1] - p0[1], bx2 - p0[0], by2 - p0[1])
+                    if d1 * d2 <= 0 and d3 * d4 <= 0:
+                        hit = True
+                    if (ay > p1[1]) != (by2 > p1[1]):
+                        x = ax + (p1[1] - ay) * (bx2 - ax) / (by2 - ay)
+                        if p1[0] < x:
+                            inside = not inside
+                hit = hit or inside
+        out.append(hit)
+    return np.array(out)
+
+
+def _timed(fn, *args):  # type: ignore[no-untyped-def]
+    t0 = time.perf_counter()
+    value = fn(*args)
+    return time.perf_counter() - t0, value
+
+
+def main() -> None:
+    world = load_world(WORLD)
+    rng = np.random.default_rng(0)
+    rows = []
+    for n in (256, 1024, 4096):
+        exact_s, masks = _timed(wall_masks, world, n)
+        occupied = masks.any(axis=0)
+        c = cell_centers(n)
+        idx1 = np.arange(n) if n <= 1024 else np.sort(rng.choice(n, 256, replace=False))
+        q = np.stack(np.meshgrid(c[idx1], c, indexing="ij"), -1).reshape(-1, 2)
+        np_s, np_hit = _timed(numpy_per_cell, world, q)
+        np_total = np_s * n / len(idx1)
+        sample = rng.integers(0, n, size=(3000, 2))
+        py_s, py_hit = _timed(python_loop, world, c[sample])
+        py_total = py_s * n * n / len(sample)
+        labels_s, (labels, count) = _timed(torus_components, ~occupied)
+        clear_s, clearance = _timed(torus_clearance, ~occupied)
+        rep_s, _ = _timed(representatives, labels, count, clearance)
+        rows.append(
+            {
+                "resolution": n,
+                "exact_s": exact_s,
+                "numpy_per_cell_s": np_total,
+                "numpy_extrapolated": bool(n > 1024),
+                "numpy_cells_timed": len(q),
+                "python_loop_s": py_total,
+                "python_cells_timed": len(sample),
+                "speedup_vs_numpy": np_total / exact_s,
+                "speedup_vs_python": py_total / exact_s,
+                "numpy_agrees_fraction": float(
+                    (np_hit.reshape(len(idx1), n) == occupied[idx1]).mean()
+                ),
+                "python_agrees_fraction": float(
+                    (py_hit == occupied[sample[:, 0], sample[:, 1]]).mean()
+                ),
+                "components": count,
+                "components_s": labels_s,
+                "clearance_and_representatives_s": clear_s + rep_s,
+            }
+        )
+    print(json.dumps({"benchmark": "cspace raster", "world": WORLD.name, "rows": rows}))
+
+
+if __name__ == "__main__":
+    main()
