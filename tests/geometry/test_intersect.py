@@ -24,11 +24,17 @@ from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
 FAR = 100.0
 
 
-def forbidden_geometry(region: Region, quad_segs: int = 2048):
-    """The region's forbidden set as shapely geometry (a disk as a fine polygon)."""
+def forbidden_geometry(region: Region, quad_segs: int = 2048, *, circumscribed: bool = False):
+    """The region's forbidden set as shapely geometry.
+
+    A disk becomes a fine polygon: inscribed (vertices on the circle) by
+    default, or circumscribed (edges tangent to it), so that the two bracket
+    the exact disk.
+    """
     target = region.shape if isinstance(region, Outside) else region
     if isinstance(target, Circle):
-        geom = shapely.Point(target.center).buffer(target.radius, quad_segs)
+        grow = 1.0 / np.cos(np.pi / (4 * quad_segs)) if circumscribed else 1.0
+        geom = shapely.Point(target.center).buffer(target.radius * grow, quad_segs)
     else:
         geom = target.to_shapely()
     if isinstance(region, Outside):
@@ -53,9 +59,14 @@ def inside_length(region: Region, a, b) -> float:
 @given(regions, point, point)
 def test_crossings_match_shapely_length(region: Region, a, b) -> None:
     line = shapely.LineString([a, b])
-    reference = forbidden_geometry(region).intersection(line).length
-    # The disk's polygon is inscribed: its chords differ by at most ~r * 1e-6.
-    assert inside_length(region, a, b) == pytest.approx(reference, abs=1e-5)
+    # A polygonal disk cannot resolve grazing chords (a chord at depth d has
+    # length ~ 2 sqrt(2 r d)), so the exact length must lie between the
+    # lengths for the inscribed and the circumscribed polygon.
+    lengths = [
+        forbidden_geometry(region, circumscribed=c).intersection(line).length for c in (False, True)
+    ]
+    exact = inside_length(region, a, b)
+    assert min(lengths) - 1e-9 <= exact <= max(lengths) + 1e-9
 
 
 @given(regions, point, point)

@@ -266,7 +266,10 @@ def polygon_worlds(draw) -> World:
                     draw(st.lists(st.floats(0, 2 * np.pi), min_size=k, max_size=k, unique=True))
                 )
             )
-            assume(np.min(np.diff(np.append(angles, angles[0] + 2 * np.pi))) > 0.2)
+            gaps = np.diff(np.append(angles, angles[0] + 2 * np.pi))
+            # Vertices sorted by angle round the centre form a simple polygon
+            # only when no angular gap reaches pi.
+            assume(np.min(gaps) > 0.2 and np.max(gaps) < np.pi)
             radii = np.array(draw(st.lists(st.floats(0.3, 1.5), min_size=k, max_size=k)))
             shape = Polygon(np.c_[cx + radii * np.cos(angles), cy + radii * np.sin(angles)])
         geom = (
