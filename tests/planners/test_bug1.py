@@ -11,9 +11,10 @@ from test_bug2 import X_HIT, ring_world
 
 from motionlab.errors import ParameterError
 from motionlab.planners.bug1 import bug1
+from motionlab.planners.bug2 import bug2
 from motionlab.planners.result import Status
 from motionlab.planners.shortest import shortest_path
-from motionlab.worlds import World, default_world
+from motionlab.worlds import World, default_world, load_world
 
 # Circle 2 ((4, 1), 4): the point closest to the goal (9, 0) lies toward it from the centre.
 GOAL_OFFSET = (5.0, -1.0)
@@ -87,3 +88,25 @@ def test_random_worlds(world: World) -> None:
             assert result.status is Status.UNREACHABLE
         if result:
             assert result.length <= math.dist(start, goal) + factor * perimeters + 1e-9
+
+
+def test_example_problem2_polygons(examples_dir) -> None:
+    """Problem 2's story: Bug1 loops round every obstacle it meets, Bug2 enters the U's pocket."""
+    world = load_world(examples_dir / "problem2_polygons.yaml")
+    optimum = shortest_path(world)
+    one = bug1(world, turn="left")
+    two = bug2(world, turn="left")
+    assert one and two
+    assert [e.obstacle for e in one.events_of("hit")] == [0, 2, 3]
+    assert [e.obstacle for e in two.events_of("hit")] == [0, 2, 3]
+    # Bug2 meets the non-convex obstacle 2 at the back wall of its pocket and leaves on its far side
+    assert two.events_of("hit")[1].point == pytest.approx((13.5, 6.0), abs=1e-12)
+    assert two.events_of("leave")[1].point == pytest.approx((15.0, 6.0), abs=1e-12)
+    # Bug1 walks every perimeter it meets in full: at least their sum
+    full = sum(world.obstacles[i].perimeter for i in (0, 2, 3))
+    assert one.length > full
+    assert optimum.length <= two.length < one.length
+    # obstacle 1 (off the m-line) is never touched
+    assert all(e.obstacle != 1 for e in one.events + two.events)
+    check_path(world, one)
+    check_path(world, two)

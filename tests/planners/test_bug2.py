@@ -13,7 +13,7 @@ from motionlab.geometry.shapes import Polygon
 from motionlab.planners.bug2 import bug2
 from motionlab.planners.result import Status
 from motionlab.planners.shortest import shortest_path
-from motionlab.worlds import BoxBoundary, World, default_world
+from motionlab.worlds import BoxBoundary, World, default_world, load_world
 
 # Circle 2 of the disk world, ((4, 1), 4), meets the m-line y = 0 where (x - 4)^2 + 1 = 16.
 X_HIT = 4 - math.sqrt(15)
@@ -104,3 +104,67 @@ def test_random_worlds(world: World) -> None:
             assert result.status is Status.UNREACHABLE
         if result:
             assert result.length <= bound * (1 + 1e-9)
+
+
+# ------------------------------------------------------------ problem 4.1 examples
+def _chord(cx: float, cy: float, r: float) -> tuple[float, float, float]:
+    """Where the m-line y = 0 crosses circle ((cx, cy), r), and the arc length below it."""
+    h = math.sqrt(r * r - cy * cy)
+    minor = 2 * r * math.asin(h / r)
+    below = minor if cy > 0 else 2 * math.pi * r - minor
+    return cx - h, cx + h, below
+
+
+def _by_hand(circles: list[tuple[float, float, float]], turn: str) -> float:
+    length = 18.0
+    for cx, cy, r in circles:
+        x0, x1, below = _chord(cx, cy, r)
+        length += -(x1 - x0) + (below if turn == "right" else 2 * math.pi * r - below)
+    return length
+
+
+@pytest.mark.parametrize("turn", ["left", "right"])
+def test_example_several_obstacles_on_the_m_line(examples_dir, turn: str) -> None:
+    world = load_world(examples_dir / "problem4_1_several_on_mline.yaml")
+    result = bug2(world, turn=turn)
+    assert [e.obstacle for e in result.events_of("hit")] == [0, 1, 2]
+    assert [e.obstacle for e in result.events_of("leave")] == [0, 1, 2]
+    for shape, hit, leave in zip(
+        world.obstacles, result.events_of("hit"), result.events_of("leave"), strict=True
+    ):
+        x0, x1, _ = _chord(*shape.center, shape.radius)
+        assert hit.point == pytest.approx((x0, 0.0), abs=1e-12)
+        assert leave.point == pytest.approx((x1, 0.0), abs=1e-12)
+    circles = [(*o.center, o.radius) for o in world.obstacles]
+    assert result.length == pytest.approx(_by_hand(circles, turn), rel=1e-9)
+    check_path(world, result)
+
+
+def test_example_left_versus_right(examples_dir) -> None:
+    world = load_world(examples_dir / "problem4_1_left_vs_right.yaml")
+    left, right = bug2(world, turn="left"), bug2(world, turn="right")
+    big = world.obstacles[0]
+    assert left.length == pytest.approx(_by_hand([(*big.center, big.radius)], "left"), rel=1e-9)
+    assert right.length == pytest.approx(_by_hand([(*big.center, big.radius)], "right"), rel=1e-9)
+    assert left.length > 1.5 * right.length
+    assert left.path[:, 1].max() == pytest.approx(6.0, abs=1e-3)  # over the top
+    assert right.path[:, 1].min() == pytest.approx(-1.0, abs=1e-3)  # under the small cap
+
+
+def test_example_tangent_grazes_are_not_hits(examples_dir) -> None:
+    world = load_world(examples_dir / "problem4_1_tangent_graze.yaml")
+    for turn in ("left", "right"):
+        result = bug2(world, turn=turn)
+        assert result.events == ()
+        assert result.length == pytest.approx(18.0, rel=1e-12)
+        assert result.path.tolist() == [[-9.0, 0.0], [9.0, 0.0]]
+
+
+def test_example_symmetric_obstacle(examples_dir) -> None:
+    world = load_world(examples_dir / "problem4_1_symmetric.yaml")
+    left, right = bug2(world, turn="left"), bug2(world, turn="right")
+    assert left.length == pytest.approx(12 + 3 * math.pi, rel=1e-9)
+    assert right.length == pytest.approx(12 + 3 * math.pi, rel=1e-9)
+    # mirror images of each other in the m-line
+    assert left.path[:, 1].max() == pytest.approx(3.0, abs=1e-3)
+    assert right.path[:, 1].min() == pytest.approx(-3.0, abs=1e-3)

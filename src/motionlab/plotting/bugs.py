@@ -104,7 +104,7 @@ def _along(path: NDArray[np.float64], distances: NDArray[np.float64]) -> NDArray
 
 
 def animate_plan(
-    world: World, result: PlanResult, path: str | Path, *, frames: int = 90, fps: int = 20
+    world: World, result: PlanResult, path: str | Path, *, frames: int = 60, fps: int = 15
 ) -> None:
     """Replay ``result``'s motion as a GIF (any planner).
 
@@ -114,7 +114,7 @@ def animate_plan(
     """
     from matplotlib.patches import Circle as CirclePatch
 
-    fig, ax = new_axes((6.0, 6.0))
+    fig, ax = new_axes((5.0, 5.0))
     draw_world(world, ax)
     if result.planner.startswith("bug"):
         draw_m_line(world, ax)
