@@ -7,13 +7,15 @@ import math
 import numpy as np
 import pytest
 import shapely
+from bug_worlds import bug_worlds
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from motionlab.errors import ParameterError
+from motionlab.geometry.intersect import first_entry
 from motionlab.geometry.shapes import Circle, Outside, Polygon
 from motionlab.planners.follow import Contour, Walk, first_wall_hit, turn_direction
-from motionlab.worlds import default_world
+from motionlab.worlds import World, default_world
 
 L_SHAPE = Polygon([(0, 0), (4, 0), (4, 1), (1, 1), (1, 3), (0, 3)])
 RING = Polygon([(-3, -3), (3, -3), (3, 3), (-3, 3)], holes=[[(-1, -1), (1, -1), (1, 1), (-1, 1)]])
@@ -194,3 +196,25 @@ def test_closest_ties_go_first_along_the_walk() -> None:
     best = walk.closest_to((0.0, 0.0))  # all four edge midpoints tie: the first is (1, 0)
     assert best.point == pytest.approx((1.0, 0.0))
     assert best.u == pytest.approx(1.0)
+
+
+@settings(max_examples=40)
+@given(
+    world=bug_worlds(),
+    a=st.tuples(st.integers(-900, 900), st.integers(-900, 900)),
+    b=st.tuples(st.integers(-900, 900), st.integers(-900, 900)),
+)
+def test_first_wall_hit_equals_first_entry_per_wall(world: World, a: tuple, b: tuple) -> None:
+    """The vectorised closed form for circles agrees with geometry.intersect, wall by wall."""
+    pa, pb = np.array(a) / 100, np.array(b) / 100
+    tol = 1e-9 * world.scale
+    ref = [(c.t, i) for i, r in world.walls if (c := first_entry(r, pa, pb, tol=tol)) is not None]
+    hit = first_wall_hit(world, pa, pb)
+    if not ref:
+        assert hit is None
+        return
+    t, wall = min(ref)
+    assert hit is not None
+    assert hit.t == pytest.approx(t, abs=1e-9)
+    assert hit.wall == wall or abs(sorted(ref)[1][0] - t) < 1e-9
+    assert hit.contour.point(hit.s) == pytest.approx(hit.point, abs=1e-9)

@@ -84,6 +84,7 @@ import itertools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -650,10 +651,32 @@ class WallHit:
     s: float
 
 
-def _region_bounds(region: Region) -> tuple[float, float, float, float] | None:
-    if isinstance(region, Outside):
-        return None
-    return region.bounds()
+@dataclass(frozen=True, slots=True)
+class _WallIndex:
+    """Circles as arrays (for one vectorised reject per segment) and the other walls."""
+
+    circle_walls: NDArray[np.int_]
+    centres: FloatArray
+    radii: FloatArray
+    others: tuple[tuple[int, Region, tuple[float, float, float, float] | None], ...]
+    tol: float
+
+
+@lru_cache(maxsize=32)
+def _wall_index(world: World) -> _WallIndex:
+    circles = [(i, r) for i, r in world.walls if isinstance(r, Circle)]
+    others = tuple(
+        (i, r, None if isinstance(r, Outside) else r.bounds())
+        for i, r in world.walls
+        if not isinstance(r, Circle)
+    )
+    return _WallIndex(
+        np.array([i for i, _ in circles], dtype=int),
+        np.array([c.center for _, c in circles], dtype=float).reshape(-1, 2),
+        np.array([c.radius for _, c in circles], dtype=float),
+        others,
+        1e-9 * world.scale,
+    )
 
 
 def first_wall_hit(world: World, a: ArrayLike, b: ArrayLike) -> WallHit | None:
@@ -661,15 +684,40 @@ def first_wall_hit(world: World, a: ArrayLike, b: ArrayLike) -> WallHit | None:
 
     Tangency (a graze) and sliding along an edge are not hits; the depth
     tolerance is ``1e-9 * world.scale``. Returns ``None`` for a free segment.
+    Circles are solved in closed form in one vectorised step and polygons
+    whose bounding box misses the segment's are skipped, so that a long
+    m-line among many obstacles stays fast.
     """
     pa = np.asarray(a, dtype=float)
     pb = np.asarray(b, dtype=float)
     lo = np.minimum(pa, pb)
     hi = np.maximum(pa, pb)
-    tol = 1e-9 * world.scale
+    index = _wall_index(world)
+    tol = index.tol
+    d = pb - pa
+    dd = float(d @ d)
     best: tuple[float, int, Region, tuple[float, float]] | None = None
-    for index, region in world.walls:
-        box = _region_bounds(region)
+    if len(index.radii) and dd > 0:
+        # Circles in closed form, all at once: the chord [t1, t2] of the
+        # segment's line, clipped to [0, 1], is an entry when its middle is
+        # deeper than tol (the same rule as geometry.intersect.first_entry).
+        f = pa - index.centres
+        qb = f @ d
+        qc = np.einsum("ij,ij->i", f, f) - index.radii**2
+        disc = qb * qb - dd * qc
+        root = np.sqrt(np.maximum(disc, 0.0))
+        t1 = np.maximum((-qb - root) / dd, 0.0)
+        t2 = np.minimum((-qb + root) / dd, 1.0)
+        mid = pa + (0.5 * (t1 + t2))[:, None] * d
+        depth = index.radii - np.hypot(*(mid - index.centres).T)
+        enters = (disc > 0) & (t2 > t1) & (depth > tol)
+        if enters.any():
+            k = int(np.flatnonzero(enters)[np.argmin(t1[enters])])
+            wall = int(index.circle_walls[k])
+            point = pa + t1[k] * d
+            best = (float(t1[k]), wall, world.wall(wall), (float(point[0]), float(point[1])))
+    candidates: list[tuple[int, Region]] = []
+    for i, region, box in index.others:
         if box is not None and (
             box[0] > hi[0] + tol
             or box[2] < lo[0] - tol
@@ -677,22 +725,16 @@ def first_wall_hit(world: World, a: ArrayLike, b: ArrayLike) -> WallHit | None:
             or box[3] < lo[1] - tol
         ):
             continue  # bounding boxes apart: cannot meet
-        if isinstance(region, Circle):
-            # Quick reject by the distance from the centre to the segment.
-            c = region.center_array
-            d = pb - pa
-            dd = float(d @ d)
-            lam = 0.0 if dd == 0 else min(max(float((c - pa) @ d) / dd, 0.0), 1.0)
-            if float(np.hypot(*(pa + lam * d - c))) >= region.radius - tol:
-                continue
+        candidates.append((i, region))
+    for wall, region in candidates:
         crossing = first_entry(region, pa, pb, tol=tol)
         if crossing is not None and (best is None or crossing.t < best[0]):
-            best = (crossing.t, index, region, crossing.point)
+            best = (crossing.t, wall, region, crossing.point)
     if best is None:
         return None
-    t, index, region, point = best
+    t, wall, region, point = best
     s, ring = boundary_arclength(region, point)
-    return WallHit(t, point, index, Contour(index, int(ring), region), float(s))
+    return WallHit(t, point, wall, Contour(wall, int(ring), region), float(s))
 
 
 def heads_into(world: World, wall: int, point: ArrayLike, target: ArrayLike) -> bool:
