@@ -710,7 +710,9 @@ def first_wall_hit(world: World, a: ArrayLike, b: ArrayLike) -> WallHit | None:
         t2 = np.minimum((-qb + root) / dd, 1.0)
         mid = pa + (0.5 * (t1 + t2))[:, None] * d
         depth = index.radii - np.hypot(*(mid - index.centres).T)
-        enters = (disc > 0) & (t2 > t1) & (depth > tol)
+        # A segment starting inside a circle does not enter it (first_entry's rule).
+        starts_inside = np.hypot(*f.T) - index.radii < -tol
+        enters = (disc > 0) & (t2 > t1) & (depth > tol) & ~starts_inside
         if enters.any():
             k = int(np.flatnonzero(enters)[np.argmin(t1[enters])])
             wall = int(index.circle_walls[k])
