@@ -154,3 +154,12 @@ def test_ray_cast_broadcasts_and_min_t() -> None:
     # Standing on the boundary: a contact at 0 unless min_t skips it.
     assert float(ray_cast(circle, [4, 0], [-1, 0])) == 0.0
     assert float(ray_cast(circle, [4, 0], [1, 0], min_t=1e-9)) == pytest.approx(2.0)
+
+
+def test_subnormal_coordinates_do_not_overflow() -> None:
+    # Dividing by a subnormal determinant overflows to inf; the kernels must
+    # treat that as "no crossing there" without a floating-point warning.
+    square = Polygon([[0, 0], [1, 0], [1, 1], [0, 1]])
+    assert segment_crossings(square, (2e-308, -1), (2e-308, 2)) == []
+    assert ray_cast(square, [[2e-308, -1]], [[1e-308, 1]]).tolist() == [1.0]
+    assert segments_enter(square, np.array([[2e-308, -1]]), np.array([[0.5, 2]])).tolist() == [True]

@@ -55,7 +55,7 @@ def _boundary_parameters(target: Circle | Polygon, a: FloatArray, d: FloatArray)
         e = ends - starts
         denom = d[0] * e[:, 1] - d[1] * e[:, 0]
         w = starts - a
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             t = (w[:, 0] * e[:, 1] - w[:, 1] * e[:, 0]) / denom
             u = (w[:, 0] * d[1] - w[:, 1] * d[0]) / denom
         ok = (denom != 0) & (u >= -1e-12) & (u <= 1 + 1e-12)
@@ -151,7 +151,7 @@ def _polygon_segments_enter(
     d = b - a
     w = starts[None, :, :] - a[:, None, :]
     denom = d[:, None, 0] * e[None, :, 1] - d[:, None, 1] * e[None, :, 0]
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         t = (w[..., 0] * e[None, :, 1] - w[..., 1] * e[None, :, 0]) / denom
         u = (w[..., 0] * d[:, None, 1] - w[..., 1] * d[:, None, 0]) / denom
     hit = (denom != 0) & (u >= 0) & (u <= 1) & (t > 0) & (t < 1)
@@ -271,7 +271,7 @@ def ray_cast(
         e = ends - starts
         denom = v[:, None, 0] * e[None, :, 1] - v[:, None, 1] * e[None, :, 0]
         w = starts[None, :, :] - o[:, None, :]
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             t = (w[..., 0] * e[None, :, 1] - w[..., 1] * e[None, :, 0]) / denom
             u = (w[..., 0] * v[:, None, 1] - w[..., 1] * v[:, None, 0]) / denom
         cand = np.where((u >= 0) & (u <= 1), t, np.nan)
