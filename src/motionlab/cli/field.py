@@ -1,0 +1,233 @@
+"""``motionlab field``: evaluate a field at a point, list its critical points, or draw it.
+
+Each field kind is one entry of :data:`FIELD_KINDS`: a function turning the
+parsed flags and the world into a :class:`FieldHandle`. Everything else
+(``--at``, ``--critical-points``, ``--plot``, the region) is shared.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motionlab.cli.common import (
+    CommandError,
+    add_world_arguments,
+    check_output,
+    emit_json,
+    parse_number,
+    parse_point,
+    world_from_args,
+)
+from motionlab.errors import ParameterError
+from motionlab.fields.result import FieldValue
+from motionlab.worlds import World
+
+__all__ = ["FIELD_KINDS", "FieldHandle", "default_region", "register"]
+
+FloatArray = NDArray[np.float64]
+Box = tuple[float, float, float, float]
+
+
+@dataclass(frozen=True, slots=True)
+class FieldHandle:
+    """What the shared code needs of one field kind.
+
+    Parameters
+    ----------
+    title : str
+        For pictures and text output.
+    value, gradient, hessian : callable
+        Vectorised over ``(..., 2)``.
+    evaluate : callable
+        ``(2,) -> FieldValue`` for ``--at``.
+    length_scale : float
+        Grid spacing basis of the critical-point search.
+    margin : float
+        How far the default region reaches beyond start, goal and obstacles
+        when the world has no boundary.
+    params : mapping
+        The parameters used, echoed in JSON.
+    """
+
+    title: str
+    value: Callable[[FloatArray], FloatArray]
+    gradient: Callable[[FloatArray], FloatArray]
+    hessian: Callable[[FloatArray], FloatArray]
+    evaluate: Callable[[FloatArray], FieldValue]
+    length_scale: float
+    margin: float
+    params: Mapping[str, Any] = field(default_factory=dict)
+
+
+def _potential_handle(args: argparse.Namespace, world: World) -> FieldHandle:
+    from motionlab.fields.potential import PotentialField
+
+    potential = PotentialField.from_world(world, **potential_overrides(args))
+    return FieldHandle(
+        title=f"potential ({world.name or 'world'})",
+        value=potential.value,
+        gradient=potential.gradient,
+        hessian=potential.hessian,
+        evaluate=potential.evaluate,
+        length_scale=potential.length_scale,
+        margin=2 * max(potential.q_star, default=potential.d_star),
+        params={
+            "zeta": potential.zeta,
+            "d_star": potential.d_star,
+            "eta": list(potential.eta),
+            "q_star": list(potential.q_star),
+        },
+    )
+
+
+def _navigation_handle(args: argparse.Namespace, world: World) -> FieldHandle:
+    raise ParameterError("--kind navigation: not available in this build yet (allowed: potential)")
+
+
+# kind -> builder. A new field kind adds one entry here.
+FIELD_KINDS: dict[str, Callable[[argparse.Namespace, World], FieldHandle]] = {
+    "potential": _potential_handle,
+    "navigation": _navigation_handle,
+}
+
+
+def potential_overrides(args: argparse.Namespace) -> dict[str, float]:
+    """``--zeta``/``--d-star``/``--eta``/``--q-star`` as keyword overrides (checked > 0)."""
+    out: dict[str, float] = {}
+    for flag, name in (
+        ("--zeta", "zeta"),
+        ("--d-star", "d_star"),
+        ("--eta", "eta"),
+        ("--q-star", "q_star"),
+    ):
+        text = getattr(args, name, None)
+        if text is not None:
+            out[name] = parse_number(text, flag, minimum=0)
+    return out
+
+
+def parse_region(text: str) -> Box:
+    """``"xmin,xmax,ymin,ymax"`` for ``--region``."""
+    parts = text.split(",")
+    if len(parts) != 4:
+        raise CommandError(f"--region: expected xmin,xmax,ymin,ymax, got {text!r}")
+    xmin, xmax, ymin, ymax = (parse_number(p, "--region") for p in parts)
+    if not (xmin < xmax and ymin < ymax):
+        raise CommandError(f"--region: need xmin < xmax and ymin < ymax, got {text!r}")
+    return (xmin, xmax, ymin, ymax)
+
+
+def default_region(world: World, margin: float) -> Box:
+    """The world's boundary box, else the box of start, goal and obstacles grown by ``margin``."""
+    if world.boundary is not None:
+        x0, y0, x1, y1 = world.boundary.shape.bounds()
+        return (x0, x1, y0, y1)
+    x0, y0, x1, y1 = world.bounds()
+    return (x0 - margin, x1 + margin, y0 - margin, y1 + margin)
+
+
+def register(sub: Any) -> None:
+    """Add the ``field`` subcommand."""
+    parser = sub.add_parser(
+        "field",
+        help="evaluate, analyse or draw a potential or navigation function",
+        description="Evaluate a field at a point (--at), list all its critical points in a "
+        "region (--critical-points) or draw it (--plot). Exit 0 on success, 2 on bad input.",
+    )
+    add_world_arguments(parser)
+    parser.add_argument("--kind", required=True, choices=list(FIELD_KINDS), help="which field")
+    action = parser.add_mutually_exclusive_group(required=True)
+    action.add_argument("--at", metavar="X,Y", help="value, gradient and Hessian at a point")
+    action.add_argument(
+        "--critical-points", action="store_true", help="every critical point in the region"
+    )
+    action.add_argument("--plot", metavar="FILE", help="surface and contour picture (PNG/SVG)")
+    params = parser.add_argument_group("field parameters (override the world file)")
+    params.add_argument("--zeta", metavar="Z", help="attractive gain")
+    params.add_argument("--d-star", metavar="D", help="quadratic/conic switch distance")
+    params.add_argument("--eta", metavar="E", help="repulsive gain (every obstacle)")
+    params.add_argument("--q-star", metavar="Q", help="repulsion range (every obstacle)")
+    params.add_argument("--kappa", metavar="K", help="navigation function kappa: a number or auto")
+    parser.add_argument(
+        "--region",
+        metavar="XMIN,XMAX,YMIN,YMAX",
+        help="box for --critical-points and --plot; default: the world's boundary, else the "
+        "box of start, goal and obstacles grown by 2 Q* on each side",
+    )
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.set_defaults(run=run)
+
+
+def _at(handle: FieldHandle, point: tuple[float, float], as_json: bool) -> None:
+    result = handle.evaluate(np.asarray(point, dtype=float))
+    value = float(result.value)
+    finite = bool(np.isfinite(value))
+    data: dict[str, Any] = {
+        "point": list(point),
+        "value": value if finite else None,
+        "gradient": result.gradient.tolist() if finite else None,
+        "hessian": result.hessian.tolist() if bool(result.smooth) else None,
+        "smooth": bool(result.smooth),
+        "notes": list(result.notes),
+        "params": dict(handle.params),
+    }
+    if as_json:
+        emit_json(data)
+        return
+    print(f"point     ({point[0]:g}, {point[1]:g})")
+    print(f"value     {value:.12g}")
+    if finite:
+        g = result.gradient
+        print(f"gradient  ({g[0]:.12g}, {g[1]:.12g})")
+    if data["hessian"] is not None:
+        h = result.hessian
+        print(f"hessian   [[{h[0, 0]:.12g}, {h[0, 1]:.12g}], [{h[1, 0]:.12g}, {h[1, 1]:.12g}]]")
+    for note in result.notes:
+        print(f"note      {note}")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Validate everything, then evaluate, search or draw once."""
+    plot = check_output(args.plot, "--plot", (".png", ".svg", ".pdf"))
+    point = parse_point(args.at, "--at") if args.at else None
+    region = parse_region(args.region) if args.region else None
+    world = world_from_args(args)
+    handle = FIELD_KINDS[args.kind](args, world)
+    if point is not None:
+        _at(handle, point, args.json)
+        return 0
+    box = region or default_region(world, handle.margin)
+
+    from motionlab.fields.critical import find_critical_points
+
+    def free(pts: FloatArray) -> NDArray[np.bool_]:
+        return np.asarray(world.clearance(pts) > 0)
+
+    critical = find_critical_points(
+        handle.value, handle.gradient, handle.hessian, box, free, handle.length_scale
+    )
+    if plot is not None:
+        from motionlab.plotting.fields import plot_field
+
+        plot_field(handle.value, handle.gradient, box, world, critical, plot, title=handle.title)
+        if args.json:
+            emit_json(
+                {
+                    "plot": str(plot),
+                    "region": list(box),
+                    "critical_points": [c.to_dict() for c in critical],
+                }
+            )
+        return 0
+    if args.json:
+        emit_json([c.to_dict() for c in critical])
+    else:
+        for c in critical:
+            print(f"{c.kind:<8} ({c.point[0]:.10f}, {c.point[1]:.10f})  value {c.value:.10g}")
+    return 0

@@ -1,0 +1,293 @@
+"""Every critical point of a planar field in a box, refined, deduplicated and classified.
+
+The search is generic: it needs only vectorised callables for the value,
+gradient and Hessian over ``(..., 2)`` arrays, a box, a free-space mask and a
+length scale, so the potential and the navigation function share it.
+
+Why nothing is missed
+---------------------
+The box is covered by a grid of spacing ``h = length_scale / samples_per_scale``
+and the gradient is sampled at every grid vertex in one vectorised call.
+Two seed sets are refined with Newton's method (:func:`scipy.optimize.root`
+with the analytic Hessian as Jacobian):
+
+1. **Index (winding-number) cells.** For each cell whose four corners are
+   free, the winding number of ``grad f`` round the cell's boundary is the sum
+   of the four wrapped angle increments over 2 pi. By the Poincare-Hopf /
+   Brouwer degree argument a cell with a nonzero winding number contains a
+   critical point, whatever the field. The count is exact as long as the
+   gradient direction turns by less than pi between adjacent samples; where
+   it turns by more than pi/2 between two samples the cell is treated as
+   unresolved and seeded too, so a fast-turning gradient never silently
+   aliases.
+2. **Gradient-norm minima.** Critical points whose indices cancel inside one
+   cell (a minimum and a saddle closer than ``h``, or a degenerate point of
+   index 0) give winding number 0, so every grid vertex where ``|grad f|^2``
+   is no larger than at its eight neighbours is seeded as well: near any
+   critical point ``|grad f|^2`` has a local minimum (value 0), which the grid
+   resolves once ``h`` is below the distance over which the field's shape
+   changes -- hence ``h`` is tied to the field's length scale (for the
+   potential: the smallest of ``d*``, ``Q*``, obstacle radii and edges).
+
+Refined roots are kept when they lie in the box, in free space, and have
+``|grad f|`` below ``gtol`` after Newton polishing to a step below
+``xtol`` (``1e-10`` times the scale by default); points closer than
+``1e-7 * scale`` are merged. Kinds come from the Hessian's eigenvalues; when
+the Hessian is not available or singular there, the value on a small circle
+round the point decides (all above: minimum, all below: maximum, otherwise
+saddle).
+
+References
+----------
+J. Milnor, *Topology from the Differentiable Viewpoint*, 1965 (index and
+degree of vector fields). H. Choset et al., *Principles of Robot Motion*,
+2005, ch. 4.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import root
+
+from motionlab.errors import ParameterError
+
+__all__ = ["CriticalKind", "CriticalPoint", "find_critical_points"]
+
+FloatArray = NDArray[np.float64]
+FieldFn = Callable[[FloatArray], FloatArray]
+MaskFn = Callable[[FloatArray], NDArray[np.bool_]]
+CriticalKind = Literal["minimum", "saddle", "maximum"]
+
+# Largest grid the search builds (vertices); beyond it the caller must give a
+# coarser scale or a smaller box.
+MAX_VERTICES = 4_000_000
+
+
+@dataclass(frozen=True, slots=True)
+class CriticalPoint:
+    """A critical point of a field.
+
+    Parameters
+    ----------
+    point : (x, y)
+    kind : {'minimum', 'saddle', 'maximum'}
+    value : float
+        The field there.
+    eigenvalues : (float, float)
+        The Hessian's eigenvalues, ascending (``nan`` if not available).
+    """
+
+    point: tuple[float, float]
+    kind: CriticalKind
+    value: float
+    eigenvalues: tuple[float, float] = (float("nan"), float("nan"))
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready ``{point, kind, value}``."""
+        return {"point": list(self.point), "kind": self.kind, "value": self.value}
+
+
+def _wrap(angle: FloatArray) -> FloatArray:
+    return np.asarray((angle + np.pi) % (2 * np.pi) - np.pi)
+
+
+def _seeds(
+    gradient: FieldFn, free: MaskFn, region: tuple[float, float, float, float], h: float
+) -> tuple[FloatArray, float]:
+    xmin, xmax, ymin, ymax = region
+    nx = max(int(np.ceil((xmax - xmin) / h)), 2) + 1
+    ny = max(int(np.ceil((ymax - ymin) / h)), 2) + 1
+    if nx * ny > MAX_VERTICES:
+        raise ParameterError(
+            f"length_scale: a grid of {nx} x {ny} vertices is needed for this box; "
+            f"allowed at most {MAX_VERTICES} (give a larger scale or a smaller region)"
+        )
+    xs = np.linspace(xmin, xmax, nx)
+    ys = np.linspace(ymin, ymax, ny)
+    grid = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1)
+    ok = np.asarray(free(grid), dtype=bool)
+    g = np.where(ok[..., None], gradient(grid), np.nan)
+    ok &= np.all(np.isfinite(g), axis=-1)
+    theta = np.arctan2(g[..., 1], g[..., 0])
+    norm2 = np.where(ok, np.einsum("...k,...k->...", g, g), np.inf)
+
+    # 1. Winding number round each cell: corners (i,j) -> (i+1,j) -> (i+1,j+1) -> (i,j+1).
+    c00, c10, c11, c01 = theta[:-1, :-1], theta[1:, :-1], theta[1:, 1:], theta[:-1, 1:]
+    steps = np.stack([_wrap(c10 - c00), _wrap(c11 - c10), _wrap(c01 - c11), _wrap(c00 - c01)])
+    cell_ok = ok[:-1, :-1] & ok[1:, :-1] & ok[1:, 1:] & ok[:-1, 1:]
+    winding = np.rint(steps.sum(axis=0) / (2 * np.pi))
+    unresolved = np.any(np.abs(steps) > np.pi / 2, axis=0)
+    flagged = cell_ok & ((winding != 0) | unresolved)
+    centres = 0.5 * (grid[:-1, :-1] + grid[1:, 1:])
+    seeds = [centres[flagged]]
+
+    # 2. Vertices where |grad|^2 is a local minimum over the 8 neighbours.
+    # A plateau of equal norms (the conic attraction has |grad| constant) is no
+    # minimum: the vertex must also be clearly below its highest neighbour.
+    padded = np.pad(norm2, 1, constant_values=np.inf)
+    lowest = np.full_like(norm2, np.inf)
+    highest = np.zeros_like(norm2)
+    for di in (-1, 0, 1):
+        for dj in (-1, 0, 1):
+            if di or dj:
+                neighbour = padded[1 + di : 1 + di + nx, 1 + dj : 1 + dj + ny]
+                lowest = np.minimum(lowest, neighbour)
+                highest = np.maximum(highest, neighbour)
+    is_min = ok & (norm2 <= lowest) & (norm2 < (1 - 1e-6) * highest)
+    seeds.append(grid[is_min])
+    return np.concatenate(seeds), h
+
+
+def _classify(
+    value: FieldFn, hessian: FieldFn, x: FloatArray, h: float
+) -> tuple[CriticalKind, tuple[float, float]]:
+    hess = np.asarray(hessian(x), dtype=float)
+    if np.all(np.isfinite(hess)):
+        eig = np.linalg.eigvalsh(0.5 * (hess + hess.T))
+        size = max(float(np.max(np.abs(eig))), 1e-300)
+        if abs(eig[0]) > 1e-8 * size and abs(eig[1]) > 1e-8 * size:
+            kind: CriticalKind
+            if eig[0] > 0:
+                kind = "minimum"
+            elif eig[1] < 0:
+                kind = "maximum"
+            else:
+                kind = "saddle"
+            return kind, (float(eig[0]), float(eig[1]))
+        eigenvalues = (float(eig[0]), float(eig[1]))
+    else:
+        eigenvalues = (float("nan"), float("nan"))
+    # No usable Hessian: compare with the values on a small circle round x.
+    angles = np.linspace(0, 2 * np.pi, 64, endpoint=False)
+    ring = x + 1e-3 * h * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    delta = np.asarray(value(ring)) - float(value(x))
+    if np.all(delta > 0):
+        return "minimum", eigenvalues
+    if np.all(delta < 0):
+        return "maximum", eigenvalues
+    return "saddle", eigenvalues
+
+
+def find_critical_points(
+    value: FieldFn,
+    gradient: FieldFn,
+    hessian: FieldFn,
+    region: tuple[float, float, float, float],
+    free: MaskFn,
+    length_scale: float,
+    *,
+    samples_per_scale: float = 8.0,
+    xtol: float | None = None,
+    max_newton: int = 100,
+) -> list[CriticalPoint]:
+    """All critical points of a field in ``region``, classified.
+
+    Parameters
+    ----------
+    value, gradient, hessian : callable
+        ``(..., 2) -> (...)``, ``(..., 2)``, ``(..., 2, 2)``; vectorised.
+    region : (xmin, xmax, ymin, ymax)
+    free : callable
+        ``(..., 2) -> (...)`` bool, true in free space.
+    length_scale : float
+        The shortest length over which the field's shape changes; the grid
+        spacing is ``length_scale / samples_per_scale`` (see the module notes
+        for why this makes the search complete).
+    samples_per_scale : float
+    xtol : float, optional
+        Newton stops when a step is below this (default ``1e-10 * size`` of
+        the region, at least ``1e-10``).
+    max_newton : int
+        Newton iteration budget per seed.
+
+    Returns
+    -------
+    list of CriticalPoint
+        Sorted by value, then by x and y.
+
+    Raises
+    ------
+    ParameterError
+        For an empty region, a non-positive scale or a grid too large.
+    """
+    xmin, xmax, ymin, ymax = (float(v) for v in region)
+    if not (np.isfinite([xmin, xmax, ymin, ymax]).all() and xmin < xmax and ymin < ymax):
+        raise ParameterError(f"region: expected xmin < xmax and ymin < ymax, got {region!r}")
+    if not (np.isfinite(length_scale) and length_scale > 0):
+        raise ParameterError(f"length_scale: must be a finite number > 0, got {length_scale!r}")
+    size = max(xmax - xmin, ymax - ymin)
+    h = length_scale / samples_per_scale
+    xtol = 1e-10 * max(size, 1.0) if xtol is None else xtol
+    seeds, h = _seeds(gradient, free, (xmin, xmax, ymin, ymax), h)
+
+    found: list[FloatArray] = []
+    merge = 1e-7 * max(size, 1.0)
+    slack = 1e-9 * max(size, 1.0)
+
+    def fun(x: FloatArray) -> FloatArray:
+        return np.asarray(gradient(x), dtype=float)
+
+    def jac(x: FloatArray) -> FloatArray:
+        hx = np.asarray(hessian(x), dtype=float)
+        if not np.all(np.isfinite(hx)):
+            # On a non-smooth set: a central difference of the gradient instead.
+            e = 1e-7 * max(size, 1.0)
+            cols = [(fun(x + e * d) - fun(x - e * d)) / (2 * e) for d in np.eye(2)]
+            hx = np.stack(cols, axis=1)
+        return hx
+
+    for seed in seeds:
+        # Newton from a poor seed may wander far or into forbidden space (inf, nan):
+        # such runs are discarded below, so their floating-point warnings are noise.
+        with np.errstate(all="ignore"):
+            x = _refine(fun, jac, free, seed, xtol, max_newton)
+        if x is None:
+            continue
+        inside = xmin - slack <= x[0] <= xmax + slack and ymin - slack <= x[1] <= ymax + slack
+        if not inside:
+            continue
+        if any(np.linalg.norm(x - y) <= merge for y in found):
+            continue
+        found.append(x)
+
+    points = []
+    for x in found:
+        kind, eig = _classify(value, hessian, x, h)
+        points.append(CriticalPoint((float(x[0]), float(x[1])), kind, float(value(x)), eig))
+    points.sort(key=lambda c: (c.value, c.point))
+    return points
+
+
+def _refine(
+    fun: FieldFn, jac: FieldFn, free: MaskFn, seed: FloatArray, xtol: float, max_newton: int
+) -> FloatArray | None:
+    """A root of ``fun`` from ``seed`` (scipy's hybr, then Newton to ``xtol``), or None."""
+    try:
+        sol = root(fun, seed, jac=jac, method="hybr", options={"xtol": 1e-13})
+    except (ValueError, FloatingPointError, np.linalg.LinAlgError):
+        return None
+    x = np.asarray(sol.x, dtype=float)
+    if not np.all(np.isfinite(x)):
+        return None
+    # Newton polishing to xtol with the analytic Hessian (hybr's own stop is relative).
+    for _ in range(max_newton):
+        if not (np.all(np.isfinite(x)) and bool(np.asarray(free(x)))):
+            return None
+        g = fun(x)
+        if not np.all(np.isfinite(g)):
+            return None
+        if not np.any(g):
+            return x
+        try:
+            step = np.linalg.solve(jac(x), g)
+        except np.linalg.LinAlgError:
+            return None
+        x = x - step
+        if np.linalg.norm(step) <= xtol:
+            return x if bool(np.asarray(free(x))) else None
+    return None

@@ -1,0 +1,43 @@
+"""What a field evaluation returns: :class:`FieldValue`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["FieldValue"]
+
+
+@dataclass(frozen=True, slots=True)
+class FieldValue:
+    """Value, gradient and Hessian of a scalar field at points ``(..., 2)``.
+
+    Parameters
+    ----------
+    value : (...) ndarray
+        The field; ``inf`` inside a forbidden region.
+    gradient : (..., 2) ndarray
+        The analytic gradient; ``nan`` where the field is not differentiable.
+    hessian : (..., 2, 2) ndarray
+        The analytic Hessian; ``nan`` wherever ``smooth`` is false, so that a
+        wrong second derivative is never returned.
+    smooth : (...) bool ndarray
+        True where the field is twice differentiable at the point (further than
+        the evaluation's tolerance from every set where it is not).
+    notes : tuple of str
+        Why some points are not smooth (one line per kind of set met).
+
+    Arrays are read-only.
+    """
+
+    value: NDArray[np.float64]
+    gradient: NDArray[np.float64]
+    hessian: NDArray[np.float64]
+    smooth: NDArray[np.bool_]
+    notes: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        for name in ("value", "gradient", "hessian", "smooth"):
+            getattr(self, name).setflags(write=False)

@@ -1,0 +1,260 @@
+"""Pictures of scalar fields: clipped 3-D surfaces, contours with gradient arrows.
+
+Generic over the field: every function takes vectorised callables over
+``(..., 2)`` arrays and evaluates its whole grid in one call.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motionlab.fields.critical import CriticalPoint
+from motionlab.plotting.world import draw_world, new_axes, save_figure
+from motionlab.worlds import World
+
+__all__ = [
+    "FieldPanel",
+    "draw_field_contours",
+    "draw_field_surface",
+    "plot_field",
+    "plot_field_contours",
+    "plot_field_surface",
+    "plot_fields_side_by_side",
+]
+
+FloatArray = NDArray[np.float64]
+FieldFn = Callable[[FloatArray], FloatArray]
+Box = tuple[float, float, float, float]
+
+# Marker and colour per critical-point kind (same in every picture).
+KIND_STYLE = {
+    "minimum": ("o", "#009E73"),
+    "saddle": ("X", "#E69F00"),
+    "maximum": ("^", "#CC0000"),
+}
+
+
+@dataclass(frozen=True, slots=True)
+class FieldPanel:
+    """One field to draw in :func:`plot_fields_side_by_side`."""
+
+    title: str
+    value: FieldFn
+    gradient: FieldFn
+    critical_points: Sequence[CriticalPoint] = ()
+    descent: FloatArray | None = None
+    clip: float | None = None
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _grid(region: Box, resolution: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+    xmin, xmax, ymin, ymax = region
+    span = max(xmax - xmin, ymax - ymin)
+    nx = max(int(resolution * (xmax - xmin) / span), 2)
+    ny = max(int(resolution * (ymax - ymin) / span), 2)
+    xs, ys = np.meshgrid(np.linspace(xmin, xmax, nx), np.linspace(ymin, ymax, ny))
+    return xs, ys, np.stack([xs, ys], axis=-1)
+
+
+def default_clip(values: FloatArray) -> float:
+    """A ceiling that keeps repulsive peaks from flattening the rest.
+
+    ``values`` is a ``(ny, nx)`` grid over the picture's box. The peaks (tending
+    to infinity at obstacles) cover a small part of the box, while the
+    attraction is largest on the box's border: the ceiling is the larger of
+    the 95th percentile of all finite values and the 90th percentile of the
+    finite values on the border, so peaks are cut there and show as plateaus.
+    """
+    finite = values[np.isfinite(values)]
+    if finite.size == 0:
+        return 1.0
+    border = np.concatenate([values[0], values[-1], values[:, 0], values[:, -1]])
+    border = border[np.isfinite(border)]
+    top = float(np.percentile(finite, 95))
+    if border.size:
+        top = max(top, float(np.percentile(border, 90)))
+    low = float(finite.min())
+    return top if top > low else low + 1.0
+
+
+def _clipped(values: FloatArray, clip: float | None) -> tuple[FloatArray, float]:
+    ceiling = default_clip(values) if clip is None else float(clip)
+    out = np.where(np.isfinite(values), np.minimum(values, ceiling), ceiling)
+    return out, ceiling
+
+
+def draw_field_surface(
+    value: FieldFn, region: Box, ax: Any, *, clip: float | None = None, resolution: int = 160
+) -> float:
+    """Draw the clipped field as a 3-D surface on ``ax`` (a 3-D axes); return the clip."""
+    xs, ys, pts = _grid(region, resolution)
+    with np.errstate(all="ignore"):
+        z, ceiling = _clipped(np.asarray(value(pts), dtype=float), clip)
+    ax.plot_surface(
+        xs, ys, z, cmap="viridis", linewidth=0, antialiased=True, rcount=120, ccount=120
+    )
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.set_zlabel(f"value (clipped at {ceiling:.3g})")
+    return ceiling
+
+
+def draw_field_contours(
+    value: FieldFn,
+    gradient: FieldFn,
+    region: Box,
+    world: World | None,
+    ax: Any,
+    *,
+    critical_points: Sequence[CriticalPoint] = (),
+    descent: FloatArray | None = None,
+    clip: float | None = None,
+    resolution: int = 240,
+    arrows: int = 24,
+) -> Any:
+    """Contours of the clipped field, unit descent arrows, critical points and a path.
+
+    Arrows show ``-grad f / |grad f|`` (the descent direction) on a coarser
+    grid; critical points are marked by kind (circle: minimum, cross: saddle,
+    triangle: maximum).
+    """
+    xs, ys, pts = _grid(region, resolution)
+    with np.errstate(all="ignore"):
+        z, ceiling = _clipped(np.asarray(value(pts), dtype=float), clip)
+    filled = ax.contourf(xs, ys, z, levels=30, cmap="viridis")
+    ax.contour(xs, ys, z, levels=15, colors="white", linewidths=0.4, alpha=0.6)
+    ax.figure.colorbar(filled, ax=ax, shrink=0.8, label=f"value (clipped at {ceiling:.3g})")
+    ax2, ay2, apts = _grid(region, arrows)
+    with np.errstate(all="ignore"):
+        g = np.asarray(gradient(apts), dtype=float)
+        norm = np.linalg.norm(g, axis=-1)
+        unit = np.where((norm > 0)[..., None], -g / np.where(norm > 0, norm, 1)[..., None], 0.0)
+    ok = np.all(np.isfinite(unit), axis=-1)
+    ax.quiver(ax2[ok], ay2[ok], unit[ok][:, 0], unit[ok][:, 1], color="white", alpha=0.8)
+    if world is not None:
+        draw_world(world, ax, alpha=0.8)
+    if descent is not None and len(descent):
+        path = np.asarray(descent)
+        ax.plot(path[:, 0], path[:, 1], color="#D55E00", linewidth=2.2, label="descent", zorder=6)
+    seen: set[str] = set()
+    for cp in critical_points:
+        marker, color = KIND_STYLE[cp.kind]
+        label = cp.kind if cp.kind not in seen else None
+        seen.add(cp.kind)
+        ax.plot(
+            *cp.point,
+            marker=marker,
+            color=color,
+            markersize=11,
+            markeredgecolor="black",
+            linestyle="none",
+            label=label,
+            zorder=8,
+        )
+    xmin, xmax, ymin, ymax = region
+    ax.set_xlim(xmin, xmax)
+    ax.set_ylim(ymin, ymax)
+    ax.set_aspect("equal")
+    if seen or descent is not None:
+        ax.legend(loc="upper left", fontsize=9, framealpha=0.9)
+    return ax
+
+
+def plot_field_surface(
+    value: FieldFn, region: Box, path: str | Path, *, clip: float | None = None, title: str = ""
+) -> None:
+    """Save the clipped 3-D surface of a field to ``path``."""
+    plt = _pyplot()
+    fig = plt.figure(figsize=(8, 6))
+    ax = fig.add_subplot(projection="3d")
+    draw_field_surface(value, region, ax, clip=clip)
+    ax.set_title(title)
+    save_figure(fig, path)
+
+
+def plot_field_contours(
+    value: FieldFn,
+    gradient: FieldFn,
+    region: Box,
+    world: World | None,
+    critical_points: Sequence[CriticalPoint],
+    path: str | Path,
+    descent: FloatArray | None = None,
+    *,
+    clip: float | None = None,
+    title: str = "",
+) -> None:
+    """Save contours, descent arrows, critical points and an optional path to ``path``."""
+    fig, ax = new_axes((8, 7))
+    draw_field_contours(
+        value,
+        gradient,
+        region,
+        world,
+        ax,
+        critical_points=critical_points,
+        descent=descent,
+        clip=clip,
+    )
+    ax.set_title(title)
+    save_figure(fig, path)
+
+
+def plot_field(
+    value: FieldFn,
+    gradient: FieldFn,
+    region: Box,
+    world: World | None,
+    critical_points: Sequence[CriticalPoint],
+    path: str | Path,
+    *,
+    clip: float | None = None,
+    title: str = "",
+) -> None:
+    """Save a surface (left) and contours with arrows and critical points (right)."""
+    plt = _pyplot()
+    fig = plt.figure(figsize=(15, 6.5))
+    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
+    draw_field_surface(value, region, ax3, clip=clip)
+    ax3.set_title(f"{title}: surface (clipped)")
+    ax = fig.add_subplot(1, 2, 2)
+    draw_field_contours(
+        value, gradient, region, world, ax, critical_points=critical_points, clip=clip
+    )
+    ax.set_title("contours, arrows -grad/|grad|, critical points")
+    save_figure(fig, path)
+
+
+def plot_fields_side_by_side(
+    panels: Sequence[FieldPanel], region: Box, world: World | None, path: str | Path
+) -> None:
+    """Save several fields' contour pictures side by side (e.g. one per kappa)."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, len(panels), figsize=(7 * len(panels), 6.5), squeeze=False)
+    for ax, panel in zip(axes[0], panels, strict=True):
+        draw_field_contours(
+            panel.value,
+            panel.gradient,
+            region,
+            world,
+            ax,
+            critical_points=panel.critical_points,
+            descent=panel.descent,
+            clip=panel.clip,
+        )
+        ax.set_title(panel.title)
+    save_figure(fig, path)
