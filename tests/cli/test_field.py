@@ -1,0 +1,127 @@
+"""``motionlab field`` through the real command."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+
+def motionlab(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "motionlab", *args], capture_output=True, text=True, timeout=120
+    )
+
+
+def test_at_prints_problem3_numbers(examples_dir) -> None:
+    out = motionlab(
+        "field",
+        str(examples_dir / "problem3_potential.yaml"),
+        "--kind",
+        "potential",
+        "--at",
+        "0.5,0",
+        "--json",
+    )
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    assert abs(data["value"] - 0.625) <= 1e-12
+    np.testing.assert_allclose(data["gradient"], [4.5, 0.0], atol=1e-12)
+    # d2U/dx2 = zeta + f''(D) = 1 + eta (3/D - 2/Q)/D^3 = 1 + 32; across: 1 + f'(D)/|q - c|.
+    np.testing.assert_allclose(data["hessian"], [[33.0, 0.0], [0.0, 1 - 4 / 1.5]], atol=1e-12)
+    assert data["smooth"] is True
+
+
+def test_at_on_a_kink_reports_no_hessian(examples_dir) -> None:
+    out = motionlab(
+        "field",
+        str(examples_dir / "problem3_potential.yaml"),
+        "--kind",
+        "potential",
+        "--at",
+        "0,-1",
+        "--json",
+    )
+    data = json.loads(out.stdout)
+    assert data["smooth"] is False and data["hessian"] is None
+    assert any("d_star" in n for n in data["notes"])
+
+
+def test_critical_points_json(examples_dir) -> None:
+    out = motionlab(
+        "field",
+        str(examples_dir / "problem3_potential.yaml"),
+        "--kind",
+        "potential",
+        "--critical-points",
+        "--json",
+    )
+    assert out.returncode == 0, out.stderr
+    points = json.loads(out.stdout)
+    assert [p["kind"] for p in points] == ["minimum", "saddle"]
+    assert points[1]["point"][0] == pytest.approx(3.682327803828, abs=1e-10)
+    assert set(points[0]) == {"point", "kind", "value"}
+
+
+def test_flags_override_world_parameters(examples_dir) -> None:
+    out = motionlab(
+        "field",
+        str(examples_dir / "problem3_potential.yaml"),
+        "--kind",
+        "potential",
+        "--at",
+        "0.5,0",
+        "--eta",
+        "2",
+        "--json",
+    )
+    assert json.loads(out.stdout)["value"] == pytest.approx(0.125 + 1.0, abs=1e-12)
+
+
+def test_region_restricts_the_search(examples_dir) -> None:
+    out = motionlab(
+        "field",
+        str(examples_dir / "problem3_potential.yaml"),
+        "--kind",
+        "potential",
+        "--critical-points",
+        "--region",
+        "3,5,-1,1",
+        "--json",
+    )
+    assert [p["kind"] for p in json.loads(out.stdout)] == ["saddle"]
+
+
+def test_plot_writes_a_png(examples_dir, tmp_path) -> None:
+    target = tmp_path / "field.png"
+    out = motionlab(
+        "field",
+        str(examples_dir / "problem3_potential.yaml"),
+        "--kind",
+        "potential",
+        "--plot",
+        str(target),
+    )
+    assert out.returncode == 0, out.stderr
+    assert target.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--at", "1,x"], "--at"),
+        (["--at", "1,1", "--zeta", "0"], "--zeta"),
+        (["--critical-points", "--region", "1,0,0,1"], "--region"),
+        (["--plot", "out.txt"], "--plot"),
+    ],
+)
+def test_bad_input_is_one_line_exit_2(examples_dir, tmp_path, args, needle) -> None:
+    out = motionlab(
+        "field", str(examples_dir / "problem3_potential.yaml"), "--kind", "potential", *args
+    )
+    assert out.returncode == 2
+    assert needle in out.stderr and len(out.stderr.strip().splitlines()) == 1
+    assert out.stdout == ""

@@ -1,0 +1,193 @@
+"""The generic critical-point finder against fields whose critical points are known."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+from motionlab.errors import ParameterError
+from motionlab.fields.critical import find_critical_points
+from motionlab.fields.potential import PotentialField
+from motionlab.worlds import World, load_world
+
+
+def everywhere(pts: np.ndarray) -> np.ndarray:
+    return np.ones(np.asarray(pts).shape[:-1], dtype=bool)
+
+
+@settings(max_examples=25)
+@given(
+    st.floats(0.5, 2.0),
+    st.floats(0.5, 2.0),
+    st.floats(1.0, 2.5),
+    st.floats(1.0, 2.5),
+    st.floats(0, 2 * np.pi),
+    st.floats(0, 2 * np.pi),
+)
+def test_separable_cosines_every_critical_point_found(
+    amp_x: float, amp_y: float, kx: float, ky: float, px: float, py: float
+) -> None:
+    # f = A cos(kx x + px) + B cos(ky y + py): critical exactly where both sines vanish,
+    # x = (i pi - px)/kx, y = (j pi - py)/ky; f_xx = -A kx^2 (-1)^i, f_yy = -B ky^2 (-1)^j.
+    region = (-3.0, 3.0, -2.0, 2.5)
+
+    def value(p: np.ndarray) -> np.ndarray:
+        p = np.asarray(p)
+        return amp_x * np.cos(kx * p[..., 0] + px) + amp_y * np.cos(ky * p[..., 1] + py)
+
+    def gradient(p: np.ndarray) -> np.ndarray:
+        p = np.asarray(p)
+        gx = -amp_x * kx * np.sin(kx * p[..., 0] + px)
+        gy = -amp_y * ky * np.sin(ky * p[..., 1] + py)
+        return np.stack([gx, gy], axis=-1)
+
+    def hessian(p: np.ndarray) -> np.ndarray:
+        p = np.asarray(p)
+        hxx = -amp_x * kx**2 * np.cos(kx * p[..., 0] + px)
+        hyy = -amp_y * ky**2 * np.cos(ky * p[..., 1] + py)
+        zero = np.zeros_like(hxx)
+        return np.stack([np.stack([hxx, zero], -1), np.stack([zero, hyy], -1)], -2)
+
+    expected = []
+    for i in range(-10, 12):
+        x = (i * np.pi - px) / kx
+        for j in range(-10, 12):
+            y = (j * np.pi - py) / ky
+            # Keep the box edges clear of critical points (a root on the edge is ambiguous).
+            near_x = min(abs(x - region[0]), abs(x - region[1]))
+            near_y = min(abs(y - region[2]), abs(y - region[3]))
+            if region[0] <= x <= region[1] and region[2] <= y <= region[3]:
+                assume(near_x > 1e-6 and near_y > 1e-6)
+                sx, sy = -amp_x * (-1) ** i, -amp_y * (-1) ** j
+                kind = (
+                    "minimum" if sx > 0 and sy > 0 else "maximum" if sx < 0 and sy < 0 else "saddle"
+                )
+                expected.append((x, y, kind))
+    # Shortest length of change: a quarter period of the faster cosine.
+    scale = 0.5 * np.pi / max(kx, ky)
+    found = find_critical_points(value, gradient, hessian, region, everywhere, scale)
+    assert len(found) == len(expected)
+    for wx, wy, wk in expected:
+        match = min(found, key=lambda c: np.hypot(c.point[0] - wx, c.point[1] - wy))
+        assert abs(match.point[0] - wx) <= 1e-10 and abs(match.point[1] - wy) <= 1e-10
+        assert match.kind == wk
+
+
+def test_close_minimum_saddle_pair_inside_one_cell() -> None:
+    # f = x^3 - eps^2 x + y^2: a saddle at x = -eps/sqrt3 and a minimum at +eps/sqrt3,
+    # 0.0115 apart in a grid of spacing 0.125: indices +1 and -1 cancel in one cell's
+    # winding number, so only the gradient-norm seeds can find them.
+    eps = 0.01
+
+    def value(p: np.ndarray) -> np.ndarray:
+        return p[..., 0] ** 3 - eps**2 * p[..., 0] + p[..., 1] ** 2
+
+    def gradient(p: np.ndarray) -> np.ndarray:
+        return np.stack([3 * p[..., 0] ** 2 - eps**2, 2 * p[..., 1]], axis=-1)
+
+    def hessian(p: np.ndarray) -> np.ndarray:
+        hxx = 6 * p[..., 0]
+        zero = np.zeros_like(hxx)
+        return np.stack([np.stack([hxx, zero], -1), np.stack([zero, 2 + zero], -1)], -2)
+
+    found = find_critical_points(
+        value, gradient, hessian, (-1.03, 0.97, -1.01, 0.99), everywhere, 1.0
+    )
+    x0 = eps / np.sqrt(3)
+    # The grid cell [-0.03, 0.095] x [-0.01, 0.115] holds both: its winding number is 0.
+    loop = np.array([(-0.03, -0.01), (0.095, -0.01), (0.095, 0.115), (-0.03, 0.115)])
+    angles = np.arctan2(*gradient(loop).T[::-1])
+    turns = np.angle(np.exp(1j * (np.roll(angles, -1) - angles)))
+    assert abs(turns.sum()) < 1e-9
+    assert [c.kind for c in sorted(found, key=lambda c: c.point)] == ["saddle", "minimum"]
+    kinds = {c.kind: c.point for c in found}
+    assert abs(kinds["minimum"][1]) <= 1e-10 and abs(kinds["saddle"][1]) <= 1e-10
+    assert abs(kinds["minimum"][0] - x0) <= 1e-10 and abs(kinds["saddle"][0] + x0) <= 1e-10
+
+
+def test_gaussian_sum_matches_brute_force_newton() -> None:
+    rng = np.random.default_rng(11)
+    centres = rng.uniform(-3, 3, size=(5, 2))
+    weights = rng.choice([-1.0, 1.0], 5) * rng.uniform(0.5, 2.0, 5)
+    s = 0.9
+
+    def parts(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        diff = np.asarray(p)[..., None, :] - centres
+        e = weights * np.exp(-np.einsum("...ck,...ck->...c", diff, diff) / (2 * s * s))
+        return diff, e
+
+    def value(p: np.ndarray) -> np.ndarray:
+        return parts(p)[1].sum(axis=-1)
+
+    def gradient(p: np.ndarray) -> np.ndarray:
+        diff, e = parts(p)
+        return -np.einsum("...c,...ck->...k", e, diff) / s**2
+
+    def hessian(p: np.ndarray) -> np.ndarray:
+        diff, e = parts(p)
+        outer = np.einsum("...ck,...cl->...ckl", diff, diff) / s**4 - np.eye(2) / s**2
+        return np.einsum("...c,...ckl->...kl", e, outer)
+
+    region = (-4.0, 4.0, -4.0, 4.0)
+    found = find_critical_points(value, gradient, hessian, region, everywhere, s)
+    # Reference: plain damped Newton from every node of a finer grid, all at once.
+    xs = np.linspace(-4, 4, 129)
+    x = np.stack(np.meshgrid(xs, xs, indexing="ij"), axis=-1).reshape(-1, 2)
+    for _ in range(60):
+        step = np.linalg.solve(hessian(x), gradient(x)[..., None])[..., 0]
+        x = x - np.clip(step, -0.2, 0.2)
+    ok = (np.linalg.norm(gradient(x), axis=1) < 1e-12) & np.all(np.abs(x) <= 4, axis=1)
+    roots = np.unique(np.round(x[ok], 6), axis=0)
+    assert len(roots) >= 5  # minima, maxima and saddles between them
+    assert len(found) == len(roots)
+    for q in roots:
+        assert min(np.linalg.norm(np.asarray(c.point) - q) for c in found) <= 2e-6
+    for c in found:
+        eig = np.linalg.eigvalsh(hessian(np.asarray(c.point)))
+        assert c.kind == ("minimum" if eig[0] > 0 else "maximum" if eig[1] < 0 else "saddle")
+
+
+def test_problem3_critical_points(examples_dir) -> None:
+    world: World = load_world(examples_dir / "problem3_potential.yaml")
+    field = PotentialField.from_world(world)
+
+    def free(p: np.ndarray) -> np.ndarray:
+        return np.asarray(world.clearance(p) > 0)
+
+    found = find_critical_points(
+        field.value, field.gradient, field.hessian, (-2, 8, -2, 3), free, field.length_scale
+    )
+    assert [c.kind for c in found] == ["minimum", "saddle"]
+    goal, saddle = found
+    assert goal.point == pytest.approx((0.0, 0.0), abs=1e-12) and goal.value == 0.0
+    # On the axis beyond the obstacle (d > d* = 1, D = x - 3 < Q* = 1) grad U = 0 reads
+    # 1 = (1/D - 1)/D^2, i.e. D^3 + D - 1 = 0: its one real root, independently.
+    real = [r.real for r in np.roots([1, 0, 1, -1]) if abs(r.imag) < 1e-12]
+    assert saddle.point[0] == pytest.approx(3 + real[0], abs=1e-10)
+    assert abs(saddle.point[1]) <= 1e-10
+    assert saddle.point[0] == pytest.approx(3.6823, abs=5e-5)
+    # Why a saddle: along the axis it is a minimum of the 1-D restriction (the conic
+    # attraction pulls left at a constant rate, the repulsion's push grows toward the
+    # obstacle: d2U/dx2 > 0). Across the axis the repulsion, whose level sets are circles
+    # round the obstacle's centre, pushes the point round the obstacle: its transverse
+    # curvature f'(D)/|q - c| < 0 beats the conic attraction's zeta d*/d > 0, so
+    # d2U/dy2 < 0. One positive and one negative eigenvalue: a saddle.
+    lo, hi = saddle.eigenvalues
+    assert lo < 0 < hi
+    h = field.hessian(np.array(saddle.point))
+    d_star_zeta_over_d = 1.0 / saddle.point[0]
+    dd = saddle.point[0] - 3
+    f1 = -(1 / dd - 1) / dd**2
+    assert h[1, 1] == pytest.approx(d_star_zeta_over_d + f1 / (dd + 1), rel=1e-12)
+    assert h[1, 1] < 0 < h[0, 0]
+
+
+def test_bad_region_and_scale() -> None:
+    with pytest.raises(ParameterError, match="region"):
+        find_critical_points(np.sum, np.sum, np.sum, (1, 0, 0, 1), everywhere, 1.0)
+    with pytest.raises(ParameterError, match="length_scale"):
+        find_critical_points(np.sum, np.sum, np.sum, (0, 1, 0, 1), everywhere, 0.0)
+    with pytest.raises(ParameterError, match="at most"):
+        find_critical_points(np.sum, np.sum, np.sum, (0, 1, 0, 1), everywhere, 1e-5)
