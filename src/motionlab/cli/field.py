@@ -231,3 +231,47 @@ def run(args: argparse.Namespace) -> int:
         for c in critical:
             print(f"{c.kind:<8} ({c.point[0]:.10f}, {c.point[1]:.10f})  value {c.value:.10g}")
     return 0
+
+
+def potential_plan_options(args: argparse.Namespace, world: World) -> dict[str, Any]:
+    """``plan --planner potential``: the field flags as planner keywords; others rejected."""
+    for flag, name in (
+        ("--kappa", "kappa"),
+        ("--turn", "turn"),
+        ("--sensor-range", "sensor_range"),
+        ("--bug1-return", "bug1_return"),
+        ("--vector-field", "vector_field"),
+    ):
+        if getattr(args, name, None) is not None:
+            raise CommandError(f"{flag}: not used by --planner potential")
+    return dict(potential_overrides(args))
+
+
+def plot_potential_plan(world: World, result: Any, path: Any, options: Mapping[str, Any]) -> None:
+    """``plan --planner potential --plot``: the descent path on the potential's contours."""
+    from motionlab.fields.critical import find_critical_points
+    from motionlab.fields.potential import PotentialField
+    from motionlab.plotting.fields import plot_field_contours
+
+    keys = ("zeta", "d_star", "eta", "q_star")
+    potential = PotentialField.from_world(world, **{k: options[k] for k in keys if k in options})
+    box = default_region(world, 2 * max(potential.q_star, default=potential.d_star))
+    descent = np.asarray(result.path)
+    # Grow the box to hold the whole path.
+    box = (
+        min(box[0], float(descent[:, 0].min())),
+        max(box[1], float(descent[:, 0].max())),
+        min(box[2], float(descent[:, 1].min())),
+        max(box[3], float(descent[:, 1].max())),
+    )
+
+    def free(pts: FloatArray) -> NDArray[np.bool_]:
+        return np.asarray(world.clearance(pts) > 0)
+
+    critical = find_critical_points(
+        potential.value, potential.gradient, potential.hessian, box, free, potential.length_scale
+    )
+    title = f"potential descent: {result.status.value} after {result.steps} steps"
+    plot_field_contours(
+        potential.value, potential.gradient, box, world, critical, path, descent, title=title
+    )

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
+from motionlab.cli import field
 from motionlab.cli.common import (
     add_world_arguments,
     check_output,
@@ -64,7 +66,15 @@ def register(sub: Any) -> None:
 
 # Per planner: a function turning the parsed flags into the planner's keyword
 # options (and rejecting flags that planner does not take).
-OPTION_BUILDERS: dict[str, Callable[[argparse.Namespace, World], dict[str, Any]]] = {}
+OPTION_BUILDERS: dict[str, Callable[[argparse.Namespace, World], dict[str, Any]]] = {
+    "potential": field.potential_plan_options,
+}
+
+# Per planner: a picture for --plot other than the default world-and-path one,
+# called as fn(world, result, path, planner options).
+PLOTTERS: dict[str, Callable[[World, PlanResult, Path, dict[str, Any]], None]] = {
+    "potential": field.plot_potential_plan,
+}
 
 
 def _options(args: argparse.Namespace, world: World) -> dict[str, Any]:
@@ -104,7 +114,9 @@ def run(args: argparse.Namespace) -> int:
         emit_json(result.to_dict())
     else:
         _print_text(result)
-    if plot is not None:
+    if plot is not None and args.planner in PLOTTERS:
+        PLOTTERS[args.planner](world, result, plot, options)
+    elif plot is not None:
         from motionlab.plotting import plot_plan
 
         plot_plan(world, result, plot)

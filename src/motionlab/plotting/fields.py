@@ -149,7 +149,7 @@ def draw_field_contours(
         draw_world(world, ax, alpha=0.8)
     if descent is not None and len(descent):
         path = np.asarray(descent)
-        ax.plot(path[:, 0], path[:, 1], color="#D55E00", linewidth=2.2, label="descent", zorder=6)
+        ax.plot(path[:, 0], path[:, 1], color="#D55E00", linewidth=2.2, label="descent", zorder=9)
     seen: set[str] = set()
     for cp in critical_points:
         marker, color = KIND_STYLE[cp.kind]
