@@ -236,26 +236,40 @@ class PotentialField:
 
         # Repulsion (Choset et al. eq. 4.6), one term per obstacle from its exact distance.
         for i, region in enumerate(self.obstacles):
-            dist, closest = signed_distance_and_closest(region, flat)
-            inside = dist <= 0
             q = self.q_star[i]
-            active = (dist < q) & ~inside
+            # Only points in the obstacle's bounding box grown by Q* (+ tol) can be
+            # repelled, inside it or on its shell: a few comparisons per point spare
+            # the exact distance everywhere else (the grid cost grows with the number
+            # of obstacles only through this test).
+            x0, y0, x1, y1 = region.bounds()
+            reach = q + tol
+            cand = np.flatnonzero(
+                (flat[:, 0] >= x0 - reach)
+                & (flat[:, 0] <= x1 + reach)
+                & (flat[:, 1] >= y0 - reach)
+                & (flat[:, 1] <= y1 + reach)
+            )
+            if cand.size == 0:
+                continue
+            dist, closest = signed_distance_and_closest(region, flat[cand])
+            inside = dist <= 0
             if inside.any():
-                value = np.where(inside, np.inf, value)
-                grad = np.where(inside[:, None], np.nan, grad)
+                value[cand[inside]] = np.inf
+                grad[cand[inside]] = np.nan
                 if smooth is not None:
                     notes.append(f"inside obstacle {i}: the potential is infinite")
-                    smooth &= ~inside
+                    smooth[cand[inside]] = False
             if smooth is not None:
                 shell = np.abs(dist - q) <= tol
                 if shell.any():
                     notes.append(f"on the Q* shell of obstacle {i} (D = {q:g})")
-                    smooth &= ~shell
+                    smooth[cand[shell]] = False
+            active = (dist < q) & ~inside
             if not active.any():
                 continue
-            idx = np.flatnonzero(active)
-            dd = dist[idx]
-            n = (flat[idx] - closest[idx]) / dd[:, None]
+            idx = cand[active]
+            dd = dist[active]
+            n = (flat[idx] - closest[active]) / dd[:, None]
             eta = self.eta[i]
             slack = 1.0 / dd - 1.0 / q
             value[idx] += 0.5 * eta * slack**2
