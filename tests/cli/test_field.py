@@ -63,7 +63,7 @@ def test_critical_points_json(examples_dir) -> None:
     points = json.loads(out.stdout)
     assert [p["kind"] for p in points] == ["minimum", "saddle"]
     assert points[1]["point"][0] == pytest.approx(3.682327803828, abs=1e-10)
-    assert set(points[0]) == {"point", "kind", "value"}
+    assert set(points[0]) == {"point", "kind", "value", "smooth"}
 
 
 def test_flags_override_world_parameters(examples_dir) -> None:

@@ -6,11 +6,13 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
+from scipy.optimize import brentq
 
 from motionlab.errors import ParameterError
 from motionlab.fields.critical import find_critical_points
 from motionlab.fields.potential import PotentialField
-from motionlab.worlds import World, load_world
+from motionlab.geometry.shapes import Circle, Polygon
+from motionlab.worlds import PotentialParams, World, load_world
 
 
 def everywhere(pts: np.ndarray) -> np.ndarray:
@@ -191,3 +193,62 @@ def test_bad_region_and_scale() -> None:
         find_critical_points(np.sum, np.sum, np.sum, (0, 1, 0, 1), everywhere, 0.0)
     with pytest.raises(ParameterError, match="at most"):
         find_critical_points(np.sum, np.sum, np.sum, (0, 1, 0, 1), everywhere, 1e-5)
+
+
+def _potential_points(world: World, region: tuple[float, float, float, float]):
+    field = PotentialField.from_world(world)
+
+    def free(p: np.ndarray) -> np.ndarray:
+        return np.asarray(world.clearance(p) > 0)
+
+    return find_critical_points(
+        field.value, field.gradient, field.hessian, region, free, field.length_scale
+    )
+
+
+@settings(max_examples=40)
+@given(st.integers(1, 6), st.integers(0, 10_000))
+def test_morse_count_on_random_circle_worlds(n: int, seed: int) -> None:
+    # The free plane minus n disjoint disks has Euler characteristic 1 - n; the
+    # potential is proper (infinite at the obstacles and at infinity), so by Morse
+    # theory #minima - #saddles + #maxima = 1 - n. A missed critical point breaks it.
+    # Outside every Q* range the gradient is the attraction's, zero only at the goal,
+    # so the box below holds them all.
+    rng = np.random.default_rng(seed)
+    circles: list[Circle] = []
+    while len(circles) < n:
+        c, r = rng.uniform(-4, 4, 2), float(rng.uniform(0.4, 1.2))
+        if np.hypot(*c) > r + 0.2 and all(
+            np.hypot(*(c - o.center_array)) > r + o.radius + 0.2 for o in circles
+        ):
+            circles.append(Circle(tuple(c), r))
+    eta = float(rng.uniform(0.3, 2.0))
+    q = float(rng.uniform(0.5, 1.5))
+    world = World(obstacles=circles, goal=(0.0, 0.0), potential=PotentialParams(eta=eta, q_star=q))
+    box = (-5.5 - q, 5.5 + q, -5.5 - q, 5.5 + q)
+    found = _potential_points(world, box)
+    kinds = [c.kind for c in found]
+    assert kinds.count("minimum") - kinds.count("saddle") + kinds.count("maximum") == 1 - n
+    assert kinds.count("maximum") == 0  # a repulsion-plus-attraction sum has no maxima here
+
+
+def test_kink_minimum_in_a_hole_corner() -> None:
+    # Goal far below-left of a square hole: the minimum inside the hole lies on the
+    # hole's diagonal from corner (6, 1), where the distance has a kink (two walls tie),
+    # so the gradient never vanishes there. On the diagonal q = (6 + t, 1 + t), D = t and
+    # U(t) is smooth: its minimiser (a root of dU/dt, independently) is the kink minimum,
+    # which the finder locates from values alone: to ~sqrt(eps), not 1e-10.
+    frame = Polygon([(5, 0), (9, 0), (9, 4), (5, 4)], holes=[[(6, 1), (6, 3), (8, 3), (8, 1)]])
+    params = PotentialParams(zeta=1.0, d_star=2.0, eta=1.0, q_star=0.8)
+    world = World(obstacles=[frame], goal=(1.5, -3.0), potential=params)
+    found = [c for c in _potential_points(world, (5.5, 8.5, 0.5, 3.5)) if c.kind == "minimum"]
+    assert len(found) == 1 and found[0].smooth is False
+
+    def du_diag(t: float) -> float:
+        vx, vy = 4.5 + t, 4.0 + t  # q - goal; d* zeta = 2 on the conic part
+        return 2.0 * (vx + vy) / np.hypot(vx, vy) - (1 / t - 1 / 0.8) / t**2
+
+    t = brentq(du_diag, 0.1, 0.79, xtol=1e-15)
+    np.testing.assert_allclose(found[0].point, [6 + t, 1 + t], atol=5e-8)
+    u = 2.0 * np.hypot(4.5 + t, 4.0 + t) - 2.0 + 0.5 * (1 / t - 1 / 0.8) ** 2
+    assert found[0].value == pytest.approx(u, abs=1e-12)

@@ -29,6 +29,12 @@ with the analytic Hessian as Jacobian):
    changes -- hence ``h`` is tied to the field's length scale (for the
    potential: the smallest of ``d*``, ``Q*``, obstacle radii and edges).
 
+A cell of winding number +1 with no root near it holds an extremum on a
+kink, where the gradient jumps instead of vanishing (e.g. a potential's
+minimum on a polygon hole's medial axis); it is located from values with
+Nelder-Mead and flagged ``smooth=False`` (see :func:`_kink_extremum` for its
+accuracy). Saddles on kinks (winding -1 without a root) are not located.
+
 Refined roots are kept when they lie in the box, in free space, and have
 ``|grad f|`` below ``gtol`` after Newton polishing to a step below
 ``xtol`` (``1e-10`` times the scale by default); points closer than
@@ -52,7 +58,7 @@ from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import root
+from scipy.optimize import minimize, root
 
 from motionlab.errors import ParameterError
 
@@ -80,16 +86,25 @@ class CriticalPoint:
         The field there.
     eigenvalues : (float, float)
         The Hessian's eigenvalues, ascending (``nan`` if not available).
+    smooth : bool
+        False for an extremum on a kink (the gradient jumps there and no
+        Hessian exists; ``0`` is in the field's generalised gradient).
     """
 
     point: tuple[float, float]
     kind: CriticalKind
     value: float
     eigenvalues: tuple[float, float] = (float("nan"), float("nan"))
+    smooth: bool = True
 
     def to_dict(self) -> dict[str, object]:
-        """JSON-ready ``{point, kind, value}``."""
-        return {"point": list(self.point), "kind": self.kind, "value": self.value}
+        """JSON-ready ``{point, kind, value, smooth}``."""
+        return {
+            "point": list(self.point),
+            "kind": self.kind,
+            "value": self.value,
+            "smooth": self.smooth,
+        }
 
 
 def _wrap(angle: FloatArray) -> FloatArray:
@@ -98,7 +113,8 @@ def _wrap(angle: FloatArray) -> FloatArray:
 
 def _seeds(
     gradient: FieldFn, free: MaskFn, region: tuple[float, float, float, float], h: float
-) -> tuple[FloatArray, float]:
+) -> tuple[FloatArray, FloatArray]:
+    """Newton seeds ``(S, 2)`` and the centres ``(C, 2)`` of cells of winding number +1."""
     xmin, xmax, ymin, ymax = region
     nx = max(int(np.ceil((xmax - xmin) / h)), 2) + 1
     ny = max(int(np.ceil((ymax - ymin) / h)), 2) + 1
@@ -128,7 +144,12 @@ def _seeds(
 
     # 2. Vertices where |grad|^2 is a local minimum over the 8 neighbours.
     # A plateau of equal norms (the conic attraction has |grad| constant) is no
-    # minimum: the vertex must also be clearly below its highest neighbour.
+    # minimum, nor is its rim where the norm starts rising: the vertex must also
+    # be at most half its highest neighbour. Near a critical point |grad|^2 grows
+    # at least quadratically with distance, so the vertex nearest to it (within
+    # h / sqrt2) is far below the farthest of its neighbours (beyond h).
+    # Neighbours off the grid or in forbidden space count as higher for "lowest"
+    # and are ignored for "highest".
     padded = np.pad(norm2, 1, constant_values=np.inf)
     lowest = np.full_like(norm2, np.inf)
     highest = np.zeros_like(norm2)
@@ -137,10 +158,10 @@ def _seeds(
             if di or dj:
                 neighbour = padded[1 + di : 1 + di + nx, 1 + dj : 1 + dj + ny]
                 lowest = np.minimum(lowest, neighbour)
-                highest = np.maximum(highest, neighbour)
-    is_min = ok & (norm2 <= lowest) & (norm2 < (1 - 1e-6) * highest)
+                highest = np.maximum(highest, np.where(np.isfinite(neighbour), neighbour, 0.0))
+    is_min = ok & (norm2 <= lowest) & (norm2 <= 0.5 * highest)
     seeds.append(grid[is_min])
-    return np.concatenate(seeds), h
+    return np.concatenate(seeds), centres[cell_ok & (winding == 1)]
 
 
 def _classify(
@@ -223,7 +244,7 @@ def find_critical_points(
     size = max(xmax - xmin, ymax - ymin)
     h = length_scale / samples_per_scale
     xtol = 1e-10 * max(size, 1.0) if xtol is None else xtol
-    seeds, h = _seeds(gradient, free, (xmin, xmax, ymin, ymax), h)
+    seeds, index_one = _seeds(gradient, free, (xmin, xmax, ymin, ymax), h)
 
     found: list[FloatArray] = []
     merge = 1e-7 * max(size, 1.0)
@@ -241,13 +262,17 @@ def find_critical_points(
             hx = np.stack(cols, axis=1)
         return hx
 
-    for seed in seeds:
-        # Newton from a poor seed may wander far or into forbidden space (inf, nan):
-        # such runs are discarded below, so their floating-point warnings are noise.
+    # Newton from a poor seed may wander far or into forbidden space (inf, nan):
+    # such runs are discarded, so their floating-point warnings are noise.
+    with np.errstate(all="ignore"):
+        roots, failed = _newton_all(gradient, hessian, free, seeds, xtol, max_newton, 4 * h)
+    candidates = list(roots)
+    for seed in failed:
         with np.errstate(all="ignore"):
             x = _refine(fun, jac, free, seed, xtol, max_newton)
-        if x is None:
-            continue
+        if x is not None:
+            candidates.append(x)
+    for x in candidates:
         inside = xmin - slack <= x[0] <= xmax + slack and ymin - slack <= x[1] <= ymax + slack
         if not inside:
             continue
@@ -259,8 +284,111 @@ def find_critical_points(
     for x in found:
         kind, eig = _classify(value, hessian, x, h)
         points.append(CriticalPoint((float(x[0]), float(x[1])), kind, float(value(x)), eig))
+
+    # A cell of index +1 with no root near it holds an extremum where the gradient
+    # jumps (a kink: e.g. a potential's minimum on a medial axis, in the corner of a
+    # hole). No root exists to converge to, so the extremum itself is searched.
+    kinks: list[FloatArray] = []
+    for centre in index_one:
+        if any(np.max(np.abs(x - centre)) <= 1.5 * h for x in [*found, *kinks]):
+            continue
+        with np.errstate(all="ignore"):
+            hit = _kink_extremum(value, free, centre, h, xtol)
+        if hit is None:
+            continue
+        x, kind = hit
+        if any(np.linalg.norm(x - y) <= merge for y in [*found, *kinks]):
+            continue
+        kinks.append(x)
+        nan = float("nan")
+        points.append(
+            CriticalPoint((float(x[0]), float(x[1])), kind, float(value(x)), (nan, nan), False)
+        )
     points.sort(key=lambda c: (c.value, c.point))
     return points
+
+
+def _kink_extremum(
+    value: FieldFn, free: MaskFn, centre: FloatArray, h: float, xtol: float
+) -> tuple[FloatArray, CriticalKind] | None:
+    """A minimum or maximum of ``value`` within ``1.5 h`` of ``centre`` (Nelder-Mead), or None.
+
+    Nelder-Mead needs no derivative, so it converges on a kink where Newton on
+    the gradient cannot; the kind is confirmed by the values round the point.
+    Values alone locate an extremum only to about ``sqrt(machine eps)`` times
+    the field's scale (near it ``f`` changes by less than rounding), so a kink
+    extremum is accurate to ~1e-8 relative, not to ``xtol``.
+    """
+    simplex = centre + 0.5 * h * np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+    fatol = 1e-15 * max(abs(float(value(centre))), 1.0)
+    for sign, wanted in ((1.0, "minimum"), (-1.0, "maximum")):
+        res = minimize(
+            lambda x, s=sign: s * float(value(x)),
+            centre,
+            method="Nelder-Mead",
+            options={"xatol": xtol, "fatol": fatol, "maxiter": 1000, "initial_simplex": simplex},
+        )
+        x = np.asarray(res.x, dtype=float)
+        if not (np.all(np.isfinite(x)) and np.max(np.abs(x - centre)) <= 1.5 * h):
+            continue
+        if not bool(np.asarray(free(x))):
+            continue
+        angles = np.linspace(0, 2 * np.pi, 64, endpoint=False)
+        ring = x + 1e-3 * h * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+        delta = sign * (np.asarray(value(ring)) - float(value(x)))
+        if np.all(delta > 0):
+            return x, wanted  # type: ignore[return-value]
+    return None
+
+
+def _newton_all(
+    gradient: FieldFn,
+    hessian: FieldFn,
+    free: MaskFn,
+    seeds: FloatArray,
+    xtol: float,
+    max_newton: int,
+    cap: float,
+) -> tuple[FloatArray, FloatArray]:
+    """Damped Newton from every seed at once, in vectorised calls.
+
+    Steps are capped at ``cap`` (a trust radius of a few grid cells). Returns
+    the converged points ``(R, 2)`` and the seeds ``(F, 2)`` that did not
+    converge this way (singular or missing Hessian, wandering off, budget),
+    which :func:`_refine` then tries one by one with SciPy's hybrid method.
+    """
+    x = np.array(seeds, dtype=float).reshape(-1, 2)
+    state = np.zeros(len(x), dtype=int)  # 0 running, 1 converged, -1 failed
+    for _ in range(max_newton):
+        run = np.flatnonzero(state == 0)
+        if run.size == 0:
+            break
+        xr = x[run]
+        g = np.asarray(gradient(xr), dtype=float)
+        hm = np.asarray(hessian(xr), dtype=float)
+        det = hm[:, 0, 0] * hm[:, 1, 1] - hm[:, 0, 1] * hm[:, 1, 0]
+        good = np.all(np.isfinite(g), axis=1) & np.all(np.isfinite(hm), axis=(1, 2))
+        good &= np.abs(det) > 1e-300
+        good &= np.asarray(free(xr), dtype=bool)
+        state[run[~good]] = -1
+        run, g, hm, det = run[good], g[good], hm[good], det[good]
+        # Closed-form 2x2 solve H^-1 g.
+        step = np.stack(
+            [
+                (hm[:, 1, 1] * g[:, 0] - hm[:, 0, 1] * g[:, 1]) / det,
+                (hm[:, 0, 0] * g[:, 1] - hm[:, 1, 0] * g[:, 0]) / det,
+            ],
+            axis=1,
+        )
+        size = np.linalg.norm(step, axis=1)
+        step *= np.minimum(1.0, cap / np.where(size > 0, size, 1.0))[:, None]
+        x[run] -= step
+        state[run[size <= xtol]] = 1
+    done = state == 1
+    ok = np.zeros(len(x), dtype=bool)
+    if done.any():
+        ok[done] = np.asarray(free(x[done]), dtype=bool)
+    return x[ok], np.asarray(seeds, dtype=float).reshape(-1, 2)[~ok]
 
 
 def _refine(
