@@ -98,7 +98,10 @@ def potential_descent(
 
     goal_arr = np.asarray(goal, dtype=float)
     x = np.asarray(start, dtype=float)
-    u, g = (np.asarray(a) for a in field.value_and_gradient(x))
+    # One evaluation per trial point gives value, gradient and Hessian together, so
+    # an accepted trial's Hessian serves the next step's proposal.
+    here = field.evaluate(x)
+    u, g, hess = here.value, here.gradient, here.hessian
     path = [x.copy()]
     status = Status.MAX_STEPS
     last_alpha = float("nan")
@@ -112,7 +115,6 @@ def potential_descent(
             status = Status.LOCAL_MINIMUM if steps < max_steps else Status.MAX_STEPS
             break
         # Step 2: 1-D Newton step along -g where the field curves upward.
-        hess = field.hessian(x)
         curvature = float(g @ hess @ g) if np.all(np.isfinite(hess)) else float("nan")
         if curvature > 0:
             alpha = gnorm2 / curvature
@@ -127,7 +129,8 @@ def potential_descent(
         accepted = False
         for _ in range(MAX_BACKTRACKS):
             trial = x - alpha * g
-            u_new, g_new = (np.asarray(a) for a in field.value_and_gradient(trial))
+            there = field.evaluate(trial)
+            u_new = there.value
             decrease = ARMIJO_C1 * alpha * gnorm2
             resolution = 4 * np.finfo(float).eps * max(abs(float(u)), 1.0)
             if u_new <= u - decrease or (decrease < resolution and u_new <= u):
@@ -138,7 +141,7 @@ def potential_descent(
             # No step lowers U at floating-point resolution: a numerical critical point.
             status = Status.LOCAL_MINIMUM
             break
-        x, u, g, last_alpha = trial, u_new, g_new, alpha
+        x, u, g, hess, last_alpha = trial, u_new, there.gradient, there.hessian, alpha
         path.append(x.copy())
 
     points = np.asarray(path)
@@ -148,7 +151,7 @@ def potential_descent(
         "final_gradient_norm": float(np.linalg.norm(g)),
     }
     if status is Status.LOCAL_MINIMUM:
-        info["critical_kind"] = _kind(field.hessian(x))
+        info["critical_kind"] = _kind(hess)
     params = {
         "zeta": field.zeta,
         "d_star": field.d_star,

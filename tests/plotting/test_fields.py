@@ -1,0 +1,47 @@
+"""Field pictures: the clip that keeps repulsive peaks from flattening the rest; layouts."""
+
+from __future__ import annotations
+
+import numpy as np
+from PIL import Image
+
+from motionlab.fields.critical import find_critical_points
+from motionlab.fields.potential import PotentialField
+from motionlab.plotting.fields import FieldPanel, default_clip, plot_fields_side_by_side
+from motionlab.worlds import load_world
+
+
+def test_clip_cuts_the_peaks_and_keeps_the_bowl() -> None:
+    xs, ys = np.meshgrid(np.linspace(-5, 5, 101), np.linspace(-5, 5, 101))
+    bowl = 0.5 * (xs**2 + ys**2)
+    spiky = bowl.copy()
+    spiky[45:55, 45:55] = 1e6  # a repulsive peak on 1 % of the box
+    spiky[50, 50] = np.inf  # and the inside of an obstacle
+    clip = default_clip(spiky)
+    border = np.concatenate([bowl[0], bowl[-1], bowl[:, 0], bowl[:, -1]])
+    assert clip < 1e6
+    assert clip >= np.percentile(border, 90)
+    assert clip <= bowl.max()
+
+
+def test_side_by_side_has_one_panel_per_field(examples_dir, tmp_path) -> None:
+    world = load_world(examples_dir / "problem3_potential.yaml")
+    box = (-2.0, 8.0, -3.0, 3.0)
+    panels = []
+    for eta in (0.5, 2.0):
+        field = PotentialField.from_world(world, eta=eta)
+        cps = find_critical_points(
+            field.value,
+            field.gradient,
+            field.hessian,
+            box,
+            lambda p: world.clearance(p) > 0,
+            field.length_scale,
+        )
+        assert [c.kind for c in cps] == ["minimum", "saddle"]
+        panels.append(FieldPanel(f"eta={eta}", field.value, field.gradient, cps))
+    target = tmp_path / "side.png"
+    plot_fields_side_by_side(panels, box, world, target)
+    with Image.open(target) as image:
+        width, height = image.size
+    assert width > 1.8 * height  # two panels of aspect ~1 side by side
