@@ -188,3 +188,13 @@ def test_parameters_override_and_validate(problem3: World) -> None:
         potential(problem3, [0.5, 0.0], zeta=-1.0)
     with pytest.raises(ParameterError, match="q_star"):
         potential(problem3, [0.5, 0.0], q_star=(1.0, 2.0))
+
+
+def test_results_are_frozen(problem3: World) -> None:
+    import dataclasses
+
+    f = potential(problem3, [[0.5, 0.0], [3.0, 1.0]])
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        f.value = np.zeros(2)  # type: ignore[misc]
+    with pytest.raises(ValueError, match="read-only"):
+        f.gradient[0, 0] = 1.0

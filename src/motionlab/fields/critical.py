@@ -8,8 +8,10 @@ Why nothing is missed
 ---------------------
 The box is covered by a grid of spacing ``h = length_scale / samples_per_scale``
 and the gradient is sampled at every grid vertex in one vectorised call.
-Two seed sets are refined with Newton's method (:func:`scipy.optimize.root`
-with the analytic Hessian as Jacobian):
+Two seed sets are refined by Newton's method with the analytic Hessian,
+vectorised over all seeds at once (steps capped at ``4 h``); seeds for which
+that fails go one by one through :func:`scipy.optimize.root` (Powell's hybrid
+method) and a final Newton polish:
 
 1. **Index (winding-number) cells.** For each cell whose four corners are
    free, the winding number of ``grad f`` round the cell's boundary is the sum
@@ -23,11 +25,19 @@ with the analytic Hessian as Jacobian):
 2. **Gradient-norm minima.** Critical points whose indices cancel inside one
    cell (a minimum and a saddle closer than ``h``, or a degenerate point of
    index 0) give winding number 0, so every grid vertex where ``|grad f|^2``
-   is no larger than at its eight neighbours is seeded as well: near any
-   critical point ``|grad f|^2`` has a local minimum (value 0), which the grid
-   resolves once ``h`` is below the distance over which the field's shape
-   changes -- hence ``h`` is tied to the field's length scale (for the
-   potential: the smallest of ``d*``, ``Q*``, obstacle radii and edges).
+   is no larger than at any of its eight neighbours, and at most half the
+   largest, is seeded as well: near a critical point ``|grad f|^2`` falls to 0
+   at least quadratically, which the grid resolves once ``h`` is below the
+   distance over which the field's shape changes -- hence ``h`` is tied to
+   the field's length scale (for the potential: the smallest of ``d*``,
+   ``Q*``, obstacle radii and edges). The "at most half" rule drops plateaus
+   (the conic attraction has constant ``|grad f|``) and their rims.
+
+The tests check the argument on fields whose critical points are known
+independently: random separable cosines (closed form), a minimum-saddle pair
+inside one cell (winding number 0, found by the second set), a sum of
+Gaussians against Newton from a finer grid, and random circle worlds, whose
+potential must satisfy the Morse count #min - #saddle + #max = 1 - n.
 
 A cell of winding number +1 with no root near it holds an extremum on a
 kink, where the gradient jumps instead of vanishing (e.g. a potential's
@@ -35,13 +45,12 @@ minimum on a polygon hole's medial axis); it is located from values with
 Nelder-Mead and flagged ``smooth=False`` (see :func:`_kink_extremum` for its
 accuracy). Saddles on kinks (winding -1 without a root) are not located.
 
-Refined roots are kept when they lie in the box, in free space, and have
-``|grad f|`` below ``gtol`` after Newton polishing to a step below
-``xtol`` (``1e-10`` times the scale by default); points closer than
-``1e-7 * scale`` are merged. Kinds come from the Hessian's eigenvalues; when
-the Hessian is not available or singular there, the value on a small circle
-round the point decides (all above: minimum, all below: maximum, otherwise
-saddle).
+Roots are kept when they lie in the box and in free space after Newton
+converged to a step below ``xtol`` (``1e-10`` times the box size, at least
+``1e-10``); points closer than ``1e-7`` times the box size are merged. Kinds
+come from the Hessian's eigenvalues; when the Hessian is not available or
+singular there, the values on a small circle round the point decide (all
+above: minimum, all below: maximum, otherwise saddle).
 
 References
 ----------
