@@ -163,7 +163,7 @@ def test_problem3_critical_points(examples_dir) -> None:
     )
     assert [c.kind for c in found] == ["minimum", "saddle"]
     goal, saddle = found
-    assert goal.point == pytest.approx((0.0, 0.0), abs=1e-12) and goal.value == 0.0
+    assert goal.point == pytest.approx((0.0, 0.0), abs=1e-12) and goal.value <= 1e-24
     # On the axis beyond the obstacle (d > d* = 1, D = x - 3 < Q* = 1) grad U = 0 reads
     # 1 = (1/D - 1)/D^2, i.e. D^3 + D - 1 = 0: its one real root, independently.
     real = [r.real for r in np.roots([1, 0, 1, -1]) if abs(r.imag) < 1e-12]

@@ -9,9 +9,10 @@ Why nothing is missed
 The box is covered by a grid of spacing ``h = length_scale / samples_per_scale``
 and the gradient is sampled at every grid vertex in one vectorised call.
 Two seed sets are refined by Newton's method with the analytic Hessian,
-vectorised over all seeds at once (steps capped at ``4 h``); seeds for which
-that fails go one by one through :func:`scipy.optimize.root` (Powell's hybrid
-method) and a final Newton polish:
+vectorised over all seeds at once (Levenberg-Marquardt damping, steps capped
+at ``4 h``); seeds that run out of iterations go one by one through
+:func:`scipy.optimize.root` (Powell's hybrid method) and a final Newton
+polish:
 
 1. **Index (winding-number) cells.** For each cell whose four corners are
    free, the winding number of ``grad f`` round the cell's boundary is the sum
@@ -282,6 +283,12 @@ def find_critical_points(
         if x is not None:
             candidates.append(x)
     for x in candidates:
+        # Every kept point must be a root to rounding: |g| within what a step of
+        # xtol explains (g = H delta near a root).
+        with np.errstate(all="ignore"):
+            gx, hx = fun(x), jac(x)
+        if not np.linalg.norm(gx) <= 10 * xtol * max(float(np.linalg.norm(hx)), 1e-300):
+            continue
         inside = xmin - slack <= x[0] <= xmax + slack and ymin - slack <= x[1] <= ymax + slack
         if not inside:
             continue
@@ -359,29 +366,88 @@ def _newton_all(
     max_newton: int,
     cap: float,
 ) -> tuple[FloatArray, FloatArray]:
-    """Damped Newton from every seed at once, in vectorised calls.
+    """Levenberg-Marquardt on ``grad f = 0`` from every seed at once, in vectorised calls.
 
-    Steps are capped at ``cap`` (a trust radius of a few grid cells). Returns
-    the converged points ``(R, 2)`` and the seeds ``(F, 2)`` that did not
-    converge this way (singular or missing Hessian, wandering off, budget),
-    which :func:`_refine` then tries one by one with SciPy's hybrid method.
+    The Jacobian of the gradient is the Hessian ``H``; each seed solves
+    ``(H^T H + lam s I) step = -H^T g`` (``s`` the scale of ``H^T H``) and keeps
+    the step only if it lowers ``|g|`` and stays free, shrinking ``lam`` then
+    and growing it otherwise. As ``lam -> 0`` this is Newton's method, so it
+    converges quadratically at a nondegenerate root, while a singular Hessian
+    (the conic attraction's is rank one) or a kink never stops it. Steps are
+    capped at ``cap``. Returns the converged points ``(R, 2)`` and the seeds
+    ``(F, 2)`` that ran out of iterations, which :func:`_refine` tries one by one.
     """
     x = np.array(seeds, dtype=float).reshape(-1, 2)
-    state = np.zeros(len(x), dtype=int)  # 0 running, 1 converged, -1 failed
+    n = len(x)
+    state = np.zeros(n, dtype=int)  # 0 running, 1 converged, -1 failed
+    lam = np.full(n, 1e-6)
+    g = np.asarray(gradient(x), dtype=float).reshape(-1, 2)
+    state[~np.all(np.isfinite(g), axis=1)] = -1
     for _ in range(max_newton):
         run = np.flatnonzero(state == 0)
         if run.size == 0:
             break
-        xr = x[run]
-        g = np.asarray(gradient(xr), dtype=float)
-        hm = np.asarray(hessian(xr), dtype=float)
+        xr, gr = x[run], g[run]
+        hm = np.array(hessian(xr), dtype=float).reshape(-1, 2, 2)
+        bad = ~np.all(np.isfinite(hm), axis=(1, 2))
+        if bad.any():
+            # No Hessian on a kink: a central difference of the gradient there.
+            e = 1e-7 * cap
+            cols = [
+                (gradient(xr[bad] + e * d) - gradient(xr[bad] - e * d)) / (2 * e) for d in np.eye(2)
+            ]
+            hm[bad] = np.stack(cols, axis=-1)
+        jtj = np.einsum("pki,pkj->pij", hm, hm)
+        jtg = np.einsum("pki,pk->pi", hm, gr)
+        scale = 0.5 * (jtj[:, 0, 0] + jtj[:, 1, 1]) + 1e-300
+        a = jtj + (lam[run] * scale)[:, None, None] * np.eye(2)
+        det = a[:, 0, 0] * a[:, 1, 1] - a[:, 0, 1] * a[:, 1, 0]
+        step = -np.stack(
+            [
+                (a[:, 1, 1] * jtg[:, 0] - a[:, 0, 1] * jtg[:, 1]) / det,
+                (a[:, 0, 0] * jtg[:, 1] - a[:, 1, 0] * jtg[:, 0]) / det,
+            ],
+            axis=1,
+        )
+        size = np.linalg.norm(step, axis=1)
+        step *= np.minimum(1.0, cap / np.where(size > 0, size, 1.0))[:, None]
+        size = np.minimum(size, cap)
+        trial = xr + step
+        gt = np.asarray(gradient(trial), dtype=float).reshape(-1, 2)
+        better = np.all(np.isfinite(gt), axis=1) & np.asarray(free(trial), dtype=bool)
+        better &= np.einsum("pk,pk->p", gt, gt) < np.einsum("pk,pk->p", gr, gr)
+        # Converged: a (nearly) undamped Newton step below xtol, taken or not (at a
+        # root to rounding |g| may not fall further), or |g| exactly zero.
+        # A root, not a stall where H^T g = 0 (e.g. on the conic attraction, whose
+        # Hessian annihilates its own gradient): g = H delta with |delta| ~ xtol.
+        hnorm = np.sqrt(np.einsum("pij,pij->p", hm, hm))
+        root_like = np.linalg.norm(gr, axis=1) <= 10 * xtol * hnorm
+        newton_small = (size <= xtol) & (lam[run] <= 1e-4) & root_like
+        acc = run[better]
+        x[acc], g[acc] = trial[better], gt[better]
+        lam[acc] = np.maximum(lam[acc] / 4, 1e-12)
+        rej = run[~better]
+        lam[rej] *= 4
+        state[run[newton_small]] = 1
+        state[acc[~np.any(gt[better], axis=1)]] = 1
+        state[rej[(lam[rej] > 1e12) & (state[rej] == 0)]] = -1
+    # Seeds whose damping blew up sit at a local minimum of |g| that is no root
+    # (e.g. along the curve behind an obstacle where attraction and repulsion
+    # nearly cancel); SciPy's hybrid method minimises the same merit and would
+    # stall there too, so only seeds that ran out of budget are retried.
+    original = np.asarray(seeds, dtype=float).reshape(-1, 2)
+    return _polish(gradient, hessian, x[state == 1]), original[state == 0]
+
+
+def _polish(gradient: FieldFn, hessian: FieldFn, x: FloatArray, rounds: int = 3) -> FloatArray:
+    """A few undamped Newton steps ``(R, 2)``, each kept only where it lowers ``|g|``."""
+    x = x.copy()
+    for _ in range(rounds):
+        if len(x) == 0:
+            break
+        g = np.asarray(gradient(x), dtype=float).reshape(-1, 2)
+        hm = np.asarray(hessian(x), dtype=float).reshape(-1, 2, 2)
         det = hm[:, 0, 0] * hm[:, 1, 1] - hm[:, 0, 1] * hm[:, 1, 0]
-        good = np.all(np.isfinite(g), axis=1) & np.all(np.isfinite(hm), axis=(1, 2))
-        good &= np.abs(det) > 1e-300
-        good &= np.asarray(free(xr), dtype=bool)
-        state[run[~good]] = -1
-        run, g, hm, det = run[good], g[good], hm[good], det[good]
-        # Closed-form 2x2 solve H^-1 g.
         step = np.stack(
             [
                 (hm[:, 1, 1] * g[:, 0] - hm[:, 0, 1] * g[:, 1]) / det,
@@ -389,15 +455,12 @@ def _newton_all(
             ],
             axis=1,
         )
-        size = np.linalg.norm(step, axis=1)
-        step *= np.minimum(1.0, cap / np.where(size > 0, size, 1.0))[:, None]
-        x[run] -= step
-        state[run[size <= xtol]] = 1
-    done = state == 1
-    ok = np.zeros(len(x), dtype=bool)
-    if done.any():
-        ok[done] = np.asarray(free(x[done]), dtype=bool)
-    return x[ok], np.asarray(seeds, dtype=float).reshape(-1, 2)[~ok]
+        trial = x - step
+        gt = np.asarray(gradient(trial), dtype=float).reshape(-1, 2)
+        better = np.all(np.isfinite(trial), axis=1) & np.all(np.isfinite(gt), axis=1)
+        better &= np.linalg.norm(gt, axis=1) < np.linalg.norm(g, axis=1)
+        x[better] = trial[better]
+    return x
 
 
 def _refine(
