@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
+from motionlab.cli import field
 from motionlab.cli.common import (
     CommandError,
     add_world_arguments,
@@ -65,7 +67,15 @@ def register(sub: Any) -> None:
 
 # Per planner: a function turning the parsed flags into the planner's keyword
 # options (and rejecting flags that planner does not take).
-OPTION_BUILDERS: dict[str, Callable[[argparse.Namespace, World], dict[str, Any]]] = {}
+OPTION_BUILDERS: dict[str, Callable[[argparse.Namespace, World], dict[str, Any]]] = {
+    "potential": field.potential_plan_options,
+}
+
+# Per planner: a picture for --plot other than the default world-and-path one,
+# called as fn(world, result, path, planner options).
+PLOTTERS: dict[str, Callable[[World, PlanResult, Path, dict[str, Any]], None]] = {
+    "potential": field.plot_potential_plan,
+}
 
 # Planner-specific flags, by argparse destination, and the planners that take each.
 _FLAG_PLANNERS: dict[str, tuple[str, tuple[str, ...]]] = {
@@ -100,8 +110,16 @@ def _bug_options(args: argparse.Namespace, world: World) -> dict[str, Any]:
     return options
 
 
+def _plot_bug(world: World, result: PlanResult, path: Path, options: dict[str, Any]) -> None:
+    from motionlab.plotting.bugs import plot_bug
+
+    plot_bug(world, result, path)
+
+
 OPTION_BUILDERS["bug1"] = _bug_options
 OPTION_BUILDERS["bug2"] = _bug_options
+for _name in ("bug1", "bug2", "tangent-bug"):
+    PLOTTERS[_name] = _plot_bug
 
 
 def _options(args: argparse.Namespace, world: World) -> dict[str, Any]:
@@ -115,9 +133,6 @@ def _options(args: argparse.Namespace, world: World) -> dict[str, Any]:
     if builder is not None:
         options.update(builder(args, world))
     return options
-
-
-BUG_PLANNERS = ("bug1", "bug2", "tangent-bug")
 
 
 def _print_text(result: PlanResult) -> None:
@@ -144,15 +159,12 @@ def run(args: argparse.Namespace) -> int:
         emit_json(result.to_dict())
     else:
         _print_text(result)
-    if plot is not None:
-        if args.planner in BUG_PLANNERS:
-            from motionlab.plotting.bugs import plot_bug
+    if plot is not None and args.planner in PLOTTERS:
+        PLOTTERS[args.planner](world, result, plot, options)
+    elif plot is not None:
+        from motionlab.plotting import plot_plan
 
-            plot_bug(world, result, plot)
-        else:
-            from motionlab.plotting import plot_plan
-
-            plot_plan(world, result, plot)
+        plot_plan(world, result, plot)
     if args.animate is not None:
         from motionlab.plotting.bugs import animate_plan
 

@@ -1,0 +1,493 @@
+"""Every critical point of a planar field in a box, refined, deduplicated and classified.
+
+The search is generic: it needs only vectorised callables for the value,
+gradient and Hessian over ``(..., 2)`` arrays, a box, a free-space mask and a
+length scale, so the potential and the navigation function share it.
+
+Why nothing is missed
+---------------------
+The box is covered by a grid of spacing ``h = length_scale / samples_per_scale``
+and the gradient is sampled at every grid vertex in one vectorised call.
+Two seed sets are refined by Newton's method with the analytic Hessian,
+vectorised over all seeds at once (Levenberg-Marquardt damping, steps capped
+at ``4 h``); seeds that run out of iterations go one by one through
+:func:`scipy.optimize.root` (Powell's hybrid method) and a final Newton
+polish:
+
+1. **Index (winding-number) cells.** For each cell whose four corners are
+   free, the winding number of ``grad f`` round the cell's boundary is the sum
+   of the four wrapped angle increments over 2 pi. By the Poincare-Hopf /
+   Brouwer degree argument a cell with a nonzero winding number contains a
+   critical point, whatever the field. The count is exact as long as the
+   gradient direction turns by less than pi between adjacent samples; where
+   it turns by more than pi/2 between two samples the cell is treated as
+   unresolved and seeded too, so a fast-turning gradient never silently
+   aliases.
+2. **Gradient-norm minima.** Critical points whose indices cancel inside one
+   cell (a minimum and a saddle closer than ``h``, or a degenerate point of
+   index 0) give winding number 0, so every grid vertex where ``|grad f|^2``
+   is no larger than at any of its eight neighbours, and at most half the
+   largest, is seeded as well: near a critical point ``|grad f|^2`` falls to 0
+   at least quadratically, which the grid resolves once ``h`` is below the
+   distance over which the field's shape changes -- hence ``h`` is tied to
+   the field's length scale (for the potential: the smallest of ``d*``,
+   ``Q*``, obstacle radii and edges). The "at most half" rule drops plateaus
+   (the conic attraction has constant ``|grad f|``) and their rims.
+
+The tests check the argument on fields whose critical points are known
+independently: random separable cosines (closed form), a minimum-saddle pair
+inside one cell (winding number 0, found by the second set), a sum of
+Gaussians against Newton from a finer grid, and random circle worlds, whose
+potential must satisfy the Morse count #min - #saddle + #max = 1 - n.
+
+A cell of winding number +1 with no root near it holds an extremum on a
+kink, where the gradient jumps instead of vanishing (e.g. a potential's
+minimum on a polygon hole's medial axis); it is located from values with
+Nelder-Mead and flagged ``smooth=False`` (see :func:`_kink_extremum` for its
+accuracy). Saddles on kinks (winding -1 without a root) are not located.
+
+Roots are kept when they lie in the box and in free space after Newton
+converged to a step below ``xtol`` (``1e-10`` times the box size, at least
+``1e-10``); points closer than ``1e-7`` times the box size are merged. Kinds
+come from the Hessian's eigenvalues; when the Hessian is not available or
+singular there, the values on a small circle round the point decide (all
+above: minimum, all below: maximum, otherwise saddle).
+
+References
+----------
+J. Milnor, *Topology from the Differentiable Viewpoint*, 1965 (index and
+degree of vector fields). H. Choset et al., *Principles of Robot Motion*,
+2005, ch. 4.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import minimize, root
+
+from motionlab.errors import ParameterError
+
+__all__ = ["CriticalKind", "CriticalPoint", "find_critical_points"]
+
+FloatArray = NDArray[np.float64]
+FieldFn = Callable[[FloatArray], FloatArray]
+MaskFn = Callable[[FloatArray], NDArray[np.bool_]]
+CriticalKind = Literal["minimum", "saddle", "maximum"]
+
+# Largest grid the search builds (vertices); beyond it the caller must give a
+# coarser scale or a smaller box.
+MAX_VERTICES = 4_000_000
+
+
+@dataclass(frozen=True, slots=True)
+class CriticalPoint:
+    """A critical point of a field.
+
+    Parameters
+    ----------
+    point : (x, y)
+    kind : {'minimum', 'saddle', 'maximum'}
+    value : float
+        The field there.
+    eigenvalues : (float, float)
+        The Hessian's eigenvalues, ascending (``nan`` if not available).
+    smooth : bool
+        False for an extremum on a kink (the gradient jumps there and no
+        Hessian exists; ``0`` is in the field's generalised gradient).
+    """
+
+    point: tuple[float, float]
+    kind: CriticalKind
+    value: float
+    eigenvalues: tuple[float, float] = (float("nan"), float("nan"))
+    smooth: bool = True
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready ``{point, kind, value, smooth}``."""
+        return {
+            "point": list(self.point),
+            "kind": self.kind,
+            "value": self.value,
+            "smooth": self.smooth,
+        }
+
+
+def _wrap(angle: FloatArray) -> FloatArray:
+    return np.asarray((angle + np.pi) % (2 * np.pi) - np.pi)
+
+
+def _seeds(
+    gradient: FieldFn, free: MaskFn, region: tuple[float, float, float, float], h: float
+) -> tuple[FloatArray, FloatArray]:
+    """Newton seeds ``(S, 2)`` and the centres ``(C, 2)`` of cells of winding number +1."""
+    xmin, xmax, ymin, ymax = region
+    nx = max(int(np.ceil((xmax - xmin) / h)), 2) + 1
+    ny = max(int(np.ceil((ymax - ymin) / h)), 2) + 1
+    if nx * ny > MAX_VERTICES:
+        raise ParameterError(
+            f"length_scale: a grid of {nx} x {ny} vertices is needed for this box; "
+            f"allowed at most {MAX_VERTICES} (give a larger scale or a smaller region)"
+        )
+    xs = np.linspace(xmin, xmax, nx)
+    ys = np.linspace(ymin, ymax, ny)
+    grid = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1)
+    ok = np.asarray(free(grid), dtype=bool)
+    g = np.where(ok[..., None], gradient(grid), np.nan)
+    ok &= np.all(np.isfinite(g), axis=-1)
+    theta = np.arctan2(g[..., 1], g[..., 0])
+    norm2 = np.where(ok, np.einsum("...k,...k->...", g, g), np.inf)
+
+    # 1. Winding number round each cell: corners (i,j) -> (i+1,j) -> (i+1,j+1) -> (i,j+1).
+    c00, c10, c11, c01 = theta[:-1, :-1], theta[1:, :-1], theta[1:, 1:], theta[:-1, 1:]
+    steps = np.stack([_wrap(c10 - c00), _wrap(c11 - c10), _wrap(c01 - c11), _wrap(c00 - c01)])
+    cell_ok = ok[:-1, :-1] & ok[1:, :-1] & ok[1:, 1:] & ok[:-1, 1:]
+    winding = np.rint(steps.sum(axis=0) / (2 * np.pi))
+    unresolved = np.any(np.abs(steps) > np.pi / 2, axis=0)
+    flagged = cell_ok & ((winding != 0) | unresolved)
+    centres = 0.5 * (grid[:-1, :-1] + grid[1:, 1:])
+    seeds = [centres[flagged]]
+
+    # 2. Vertices where |grad|^2 is a local minimum over the 8 neighbours.
+    # A plateau of equal norms (the conic attraction has |grad| constant) is no
+    # minimum, nor is its rim where the norm starts rising: the vertex must also
+    # be at most half its highest neighbour. Near a critical point |grad|^2 grows
+    # at least quadratically with distance, so the vertex nearest to it (within
+    # h / sqrt2) is far below the farthest of its neighbours (beyond h).
+    # Neighbours off the grid or in forbidden space count as higher for "lowest"
+    # and are ignored for "highest".
+    padded = np.pad(norm2, 1, constant_values=np.inf)
+    lowest = np.full_like(norm2, np.inf)
+    highest = np.zeros_like(norm2)
+    for di in (-1, 0, 1):
+        for dj in (-1, 0, 1):
+            if di or dj:
+                neighbour = padded[1 + di : 1 + di + nx, 1 + dj : 1 + dj + ny]
+                lowest = np.minimum(lowest, neighbour)
+                highest = np.maximum(highest, np.where(np.isfinite(neighbour), neighbour, 0.0))
+    is_min = ok & (norm2 <= lowest) & (norm2 <= 0.5 * highest)
+    seeds.append(grid[is_min])
+    return np.concatenate(seeds), centres[cell_ok & (winding == 1)]
+
+
+def _classify(
+    value: FieldFn, hessian: FieldFn, x: FloatArray, h: float
+) -> tuple[CriticalKind, tuple[float, float]]:
+    hess = np.asarray(hessian(x), dtype=float)
+    if np.all(np.isfinite(hess)):
+        eig = np.linalg.eigvalsh(0.5 * (hess + hess.T))
+        size = max(float(np.max(np.abs(eig))), 1e-300)
+        if abs(eig[0]) > 1e-8 * size and abs(eig[1]) > 1e-8 * size:
+            kind: CriticalKind
+            if eig[0] > 0:
+                kind = "minimum"
+            elif eig[1] < 0:
+                kind = "maximum"
+            else:
+                kind = "saddle"
+            return kind, (float(eig[0]), float(eig[1]))
+        eigenvalues = (float(eig[0]), float(eig[1]))
+    else:
+        eigenvalues = (float("nan"), float("nan"))
+    # No usable Hessian: compare with the values on a small circle round x.
+    angles = np.linspace(0, 2 * np.pi, 64, endpoint=False)
+    ring = x + 1e-3 * h * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    delta = np.asarray(value(ring)) - float(value(x))
+    if np.all(delta > 0):
+        return "minimum", eigenvalues
+    if np.all(delta < 0):
+        return "maximum", eigenvalues
+    return "saddle", eigenvalues
+
+
+def find_critical_points(
+    value: FieldFn,
+    gradient: FieldFn,
+    hessian: FieldFn,
+    region: tuple[float, float, float, float],
+    free: MaskFn,
+    length_scale: float,
+    *,
+    samples_per_scale: float = 8.0,
+    xtol: float | None = None,
+    max_newton: int = 100,
+) -> list[CriticalPoint]:
+    """All critical points of a field in ``region``, classified.
+
+    Parameters
+    ----------
+    value, gradient, hessian : callable
+        ``(..., 2) -> (...)``, ``(..., 2)``, ``(..., 2, 2)``; vectorised.
+    region : (xmin, xmax, ymin, ymax)
+    free : callable
+        ``(..., 2) -> (...)`` bool, true in free space.
+    length_scale : float
+        The shortest length over which the field's shape changes; the grid
+        spacing is ``length_scale / samples_per_scale`` (see the module notes
+        for why this makes the search complete).
+    samples_per_scale : float
+    xtol : float, optional
+        Newton stops when a step is below this (default ``1e-10 * size`` of
+        the region, at least ``1e-10``).
+    max_newton : int
+        Newton iteration budget per seed.
+
+    Returns
+    -------
+    list of CriticalPoint
+        Sorted by value, then by x and y.
+
+    Raises
+    ------
+    ParameterError
+        For an empty region, a non-positive scale or a grid too large.
+    """
+    xmin, xmax, ymin, ymax = (float(v) for v in region)
+    if not (np.isfinite([xmin, xmax, ymin, ymax]).all() and xmin < xmax and ymin < ymax):
+        raise ParameterError(f"region: expected xmin < xmax and ymin < ymax, got {region!r}")
+    if not (np.isfinite(length_scale) and length_scale > 0):
+        raise ParameterError(f"length_scale: must be a finite number > 0, got {length_scale!r}")
+    size = max(xmax - xmin, ymax - ymin)
+    h = length_scale / samples_per_scale
+    xtol = 1e-10 * max(size, 1.0) if xtol is None else xtol
+    seeds, index_one = _seeds(gradient, free, (xmin, xmax, ymin, ymax), h)
+
+    found: list[FloatArray] = []
+    merge = 1e-7 * max(size, 1.0)
+    slack = 1e-9 * max(size, 1.0)
+
+    def fun(x: FloatArray) -> FloatArray:
+        return np.asarray(gradient(x), dtype=float)
+
+    def jac(x: FloatArray) -> FloatArray:
+        hx = np.asarray(hessian(x), dtype=float)
+        if not np.all(np.isfinite(hx)):
+            # On a non-smooth set: a central difference of the gradient instead.
+            e = 1e-7 * max(size, 1.0)
+            cols = [(fun(x + e * d) - fun(x - e * d)) / (2 * e) for d in np.eye(2)]
+            hx = np.stack(cols, axis=1)
+        return hx
+
+    # Newton from a poor seed may wander far or into forbidden space (inf, nan):
+    # such runs are discarded, so their floating-point warnings are noise.
+    with np.errstate(all="ignore"):
+        roots, failed = _newton_all(gradient, hessian, free, seeds, xtol, max_newton, 4 * h)
+    candidates = list(roots)
+    for seed in failed:
+        with np.errstate(all="ignore"):
+            x = _refine(fun, jac, free, seed, xtol, max_newton)
+        if x is not None:
+            candidates.append(x)
+    for x in candidates:
+        # Every kept point must be a root to rounding: |g| within what a step of
+        # xtol explains (g = H delta near a root).
+        with np.errstate(all="ignore"):
+            gx, hx = fun(x), jac(x)
+        if not np.linalg.norm(gx) <= 10 * xtol * max(float(np.linalg.norm(hx)), 1e-300):
+            continue
+        inside = xmin - slack <= x[0] <= xmax + slack and ymin - slack <= x[1] <= ymax + slack
+        if not inside:
+            continue
+        if any(np.linalg.norm(x - y) <= merge for y in found):
+            continue
+        found.append(x)
+
+    points = []
+    for x in found:
+        kind, eig = _classify(value, hessian, x, h)
+        points.append(CriticalPoint((float(x[0]), float(x[1])), kind, float(value(x)), eig))
+
+    # A cell of index +1 with no root near it holds an extremum where the gradient
+    # jumps (a kink: e.g. a potential's minimum on a medial axis, in the corner of a
+    # hole). No root exists to converge to, so the extremum itself is searched.
+    kinks: list[FloatArray] = []
+    for centre in index_one:
+        if any(np.max(np.abs(x - centre)) <= 1.5 * h for x in [*found, *kinks]):
+            continue
+        with np.errstate(all="ignore"):
+            hit = _kink_extremum(value, free, centre, h, xtol)
+        if hit is None:
+            continue
+        x, kind = hit
+        if any(np.linalg.norm(x - y) <= merge for y in [*found, *kinks]):
+            continue
+        kinks.append(x)
+        nan = float("nan")
+        points.append(
+            CriticalPoint((float(x[0]), float(x[1])), kind, float(value(x)), (nan, nan), False)
+        )
+    points.sort(key=lambda c: (c.value, c.point))
+    return points
+
+
+def _kink_extremum(
+    value: FieldFn, free: MaskFn, centre: FloatArray, h: float, xtol: float
+) -> tuple[FloatArray, CriticalKind] | None:
+    """A minimum or maximum of ``value`` within ``1.5 h`` of ``centre`` (Nelder-Mead), or None.
+
+    Nelder-Mead needs no derivative, so it converges on a kink where Newton on
+    the gradient cannot; the kind is confirmed by the values round the point.
+    Values alone locate an extremum only to about ``sqrt(machine eps)`` times
+    the field's scale (near it ``f`` changes by less than rounding), so a kink
+    extremum is accurate to ~1e-8 relative, not to ``xtol``.
+    """
+    simplex = centre + 0.5 * h * np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+    fatol = 1e-15 * max(abs(float(value(centre))), 1.0)
+    for sign, wanted in ((1.0, "minimum"), (-1.0, "maximum")):
+        res = minimize(
+            lambda x, s=sign: s * float(value(x)),
+            centre,
+            method="Nelder-Mead",
+            options={"xatol": xtol, "fatol": fatol, "maxiter": 1000, "initial_simplex": simplex},
+        )
+        x = np.asarray(res.x, dtype=float)
+        if not (np.all(np.isfinite(x)) and np.max(np.abs(x - centre)) <= 1.5 * h):
+            continue
+        if not bool(np.asarray(free(x))):
+            continue
+        angles = np.linspace(0, 2 * np.pi, 64, endpoint=False)
+        ring = x + 1e-3 * h * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+        delta = sign * (np.asarray(value(ring)) - float(value(x)))
+        if np.all(delta > 0):
+            return x, wanted  # type: ignore[return-value]
+    return None
+
+
+def _newton_all(
+    gradient: FieldFn,
+    hessian: FieldFn,
+    free: MaskFn,
+    seeds: FloatArray,
+    xtol: float,
+    max_newton: int,
+    cap: float,
+) -> tuple[FloatArray, FloatArray]:
+    """Levenberg-Marquardt on ``grad f = 0`` from every seed at once, in vectorised calls.
+
+    The Jacobian of the gradient is the Hessian ``H``; each seed solves
+    ``(H^T H + lam s I) step = -H^T g`` (``s`` the scale of ``H^T H``) and keeps
+    the step only if it lowers ``|g|`` and stays free, shrinking ``lam`` then
+    and growing it otherwise. As ``lam -> 0`` this is Newton's method, so it
+    converges quadratically at a nondegenerate root, while a singular Hessian
+    (the conic attraction's is rank one) or a kink never stops it. Steps are
+    capped at ``cap``. Returns the converged points ``(R, 2)`` and the seeds
+    ``(F, 2)`` that ran out of iterations, which :func:`_refine` tries one by one.
+    """
+    x = np.array(seeds, dtype=float).reshape(-1, 2)
+    n = len(x)
+    state = np.zeros(n, dtype=int)  # 0 running, 1 converged, -1 failed
+    lam = np.full(n, 1e-6)
+    g = np.asarray(gradient(x), dtype=float).reshape(-1, 2)
+    state[~np.all(np.isfinite(g), axis=1)] = -1
+    for _ in range(max_newton):
+        run = np.flatnonzero(state == 0)
+        if run.size == 0:
+            break
+        xr, gr = x[run], g[run]
+        hm = np.array(hessian(xr), dtype=float).reshape(-1, 2, 2)
+        bad = ~np.all(np.isfinite(hm), axis=(1, 2))
+        if bad.any():
+            # No Hessian on a kink: a central difference of the gradient there.
+            e = 1e-7 * cap
+            cols = [
+                (gradient(xr[bad] + e * d) - gradient(xr[bad] - e * d)) / (2 * e) for d in np.eye(2)
+            ]
+            hm[bad] = np.stack(cols, axis=-1)
+        jtj = np.einsum("pki,pkj->pij", hm, hm)
+        jtg = np.einsum("pki,pk->pi", hm, gr)
+        scale = 0.5 * (jtj[:, 0, 0] + jtj[:, 1, 1]) + 1e-300
+        a = jtj + (lam[run] * scale)[:, None, None] * np.eye(2)
+        det = a[:, 0, 0] * a[:, 1, 1] - a[:, 0, 1] * a[:, 1, 0]
+        step = -np.stack(
+            [
+                (a[:, 1, 1] * jtg[:, 0] - a[:, 0, 1] * jtg[:, 1]) / det,
+                (a[:, 0, 0] * jtg[:, 1] - a[:, 1, 0] * jtg[:, 0]) / det,
+            ],
+            axis=1,
+        )
+        size = np.linalg.norm(step, axis=1)
+        step *= np.minimum(1.0, cap / np.where(size > 0, size, 1.0))[:, None]
+        size = np.minimum(size, cap)
+        trial = xr + step
+        gt = np.asarray(gradient(trial), dtype=float).reshape(-1, 2)
+        better = np.all(np.isfinite(gt), axis=1) & np.asarray(free(trial), dtype=bool)
+        better &= np.einsum("pk,pk->p", gt, gt) < np.einsum("pk,pk->p", gr, gr)
+        # Converged: a (nearly) undamped Newton step below xtol, taken or not (at a
+        # root to rounding |g| may not fall further), or |g| exactly zero.
+        # A root, not a stall where H^T g = 0 (e.g. on the conic attraction, whose
+        # Hessian annihilates its own gradient): g = H delta with |delta| ~ xtol.
+        hnorm = np.sqrt(np.einsum("pij,pij->p", hm, hm))
+        root_like = np.linalg.norm(gr, axis=1) <= 10 * xtol * hnorm
+        newton_small = (size <= xtol) & (lam[run] <= 1e-4) & root_like
+        acc = run[better]
+        x[acc], g[acc] = trial[better], gt[better]
+        lam[acc] = np.maximum(lam[acc] / 4, 1e-12)
+        rej = run[~better]
+        lam[rej] *= 4
+        state[run[newton_small]] = 1
+        state[acc[~np.any(gt[better], axis=1)]] = 1
+        state[rej[(lam[rej] > 1e12) & (state[rej] == 0)]] = -1
+    # Seeds whose damping blew up sit at a local minimum of |g| that is no root
+    # (e.g. along the curve behind an obstacle where attraction and repulsion
+    # nearly cancel); SciPy's hybrid method minimises the same merit and would
+    # stall there too, so only seeds that ran out of budget are retried.
+    original = np.asarray(seeds, dtype=float).reshape(-1, 2)
+    return _polish(gradient, hessian, x[state == 1]), original[state == 0]
+
+
+def _polish(gradient: FieldFn, hessian: FieldFn, x: FloatArray, rounds: int = 3) -> FloatArray:
+    """A few undamped Newton steps ``(R, 2)``, each kept only where it lowers ``|g|``."""
+    x = x.copy()
+    for _ in range(rounds):
+        if len(x) == 0:
+            break
+        g = np.asarray(gradient(x), dtype=float).reshape(-1, 2)
+        hm = np.asarray(hessian(x), dtype=float).reshape(-1, 2, 2)
+        det = hm[:, 0, 0] * hm[:, 1, 1] - hm[:, 0, 1] * hm[:, 1, 0]
+        step = np.stack(
+            [
+                (hm[:, 1, 1] * g[:, 0] - hm[:, 0, 1] * g[:, 1]) / det,
+                (hm[:, 0, 0] * g[:, 1] - hm[:, 1, 0] * g[:, 0]) / det,
+            ],
+            axis=1,
+        )
+        trial = x - step
+        gt = np.asarray(gradient(trial), dtype=float).reshape(-1, 2)
+        better = np.all(np.isfinite(trial), axis=1) & np.all(np.isfinite(gt), axis=1)
+        better &= np.linalg.norm(gt, axis=1) < np.linalg.norm(g, axis=1)
+        x[better] = trial[better]
+    return x
+
+
+def _refine(
+    fun: FieldFn, jac: FieldFn, free: MaskFn, seed: FloatArray, xtol: float, max_newton: int
+) -> FloatArray | None:
+    """A root of ``fun`` from ``seed`` (scipy's hybr, then Newton to ``xtol``), or None."""
+    try:
+        sol = root(fun, seed, jac=jac, method="hybr", options={"xtol": 1e-13})
+    except (ValueError, FloatingPointError, np.linalg.LinAlgError):
+        return None
+    x = np.asarray(sol.x, dtype=float)
+    if not np.all(np.isfinite(x)):
+        return None
+    # Newton polishing to xtol with the analytic Hessian (hybr's own stop is relative).
+    for _ in range(max_newton):
+        if not (np.all(np.isfinite(x)) and bool(np.asarray(free(x)))):
+            return None
+        g = fun(x)
+        if not np.all(np.isfinite(g)):
+            return None
+        if not np.any(g):
+            return x
+        try:
+            step = np.linalg.solve(jac(x), g)
+        except np.linalg.LinAlgError:
+            return None
+        x = x - step
+        if np.linalg.norm(step) <= xtol:
+            return x if bool(np.asarray(free(x))) else None
+    return None
