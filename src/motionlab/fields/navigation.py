@@ -1,0 +1,324 @@
+"""Sphere-world navigation functions: value, gradient and Hessian, stable for large kappa.
+
+For a sphere world (an outer disk of centre ``q_0`` and radius ``r_0`` holding
+disjoint disk obstacles ``(q_i, r_i)``) Koditschek & Rimon define
+
+.. math::
+
+    \\varphi(q) = \\frac{\\gamma}{(\\gamma^\\kappa + \\beta)^{1/\\kappa}},\\qquad
+    \\gamma = |q - q_{goal}|^2,\\quad \\beta = \\prod_{i=0}^{n} \\beta_i,
+
+with ``beta_0 = r_0^2 - |q - q_0|^2`` and ``beta_i = |q - q_i|^2 - r_i^2``. For
+``kappa`` large enough ``phi`` is a navigation function: ``0`` at the goal, ``1``
+on every boundary, with the goal its only minimum.
+
+Why a logarithmic form
+----------------------
+Taken literally the formula overflows and underflows: on the problem set's
+world ``gamma^50`` reaches ``1e130``, ``beta`` is a product of many small or
+large factors, and ``phi`` rounds to ``1.0`` while its gradient is still a
+perfectly representable ``1e-120``. Everything here is evaluated from the
+logarithms ``lgam = log gamma`` and ``lb_i = log beta_i`` (each ``beta_i``
+summed in double-double arithmetic, see :func:`_wall_beta`) and the single normaliser
+``M = log(gamma^kappa + beta) = logaddexp(kappa lgam, sum lb_i)``:
+
+* ``phi = exp(-log1p(beta / gamma^kappa) / kappa)``, the log1p as a ``logaddexp``;
+* ``grad phi = D^(-1-1/kappa) (beta grad gamma - (gamma / kappa) grad beta)``
+  with ``D = gamma^kappa + beta``, and ``grad beta = sum_i (prod_{j != i} beta_j)
+  grad beta_i``; every product is one ``exp`` of a sum of logarithms minus
+  ``M``, so no factor ever overflows and no singular ``1 / beta_i`` appears;
+* the Hessian likewise, with the pairwise products ``prod_{l != i, j} beta_l``.
+
+The log-ratio ``psi = log(gamma^kappa / beta) = kappa lgam - sum lb_i`` is a
+strictly increasing function of ``phi`` (``phi = (1 + exp(-psi))^(-1/kappa)``),
+with the same critical points and the same descent directions; the planner
+compares ``psi`` values, which stay distinguishable where ``phi`` itself has
+rounded to ``1``.
+
+References
+----------
+.. [1] D. E. Koditschek and E. Rimon, "Robot navigation functions on manifolds
+   with boundary", Advances in Applied Mathematics 11 (1990) 412-442.
+.. [2] E. Rimon and D. E. Koditschek, "Exact robot navigation using artificial
+   potential functions", IEEE Trans. Robotics and Automation 8(5) (1992) 501-518.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from motionlab.errors import ParameterError, WorldError
+from motionlab.geometry.shapes import Circle
+from motionlab.worlds import DiskBoundary, World
+
+__all__ = ["NavigationFunction", "navigation_function", "resolve_kappa"]
+
+FloatArray = NDArray[np.float64]
+
+
+def _two_sum(a: FloatArray, b: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """``a + b = s + e`` exactly (Knuth's TwoSum)."""
+    s = a + b
+    bb = s - a
+    return s, (a - (s - bb)) + (b - bb)
+
+
+def _two_square(a: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """``a * a = p + e`` exactly (Dekker's product with Veltkamp's split)."""
+    p = a * a
+    c = 134217729.0 * a
+    hi = c - (c - a)
+    lo = a - hi
+    return p, ((hi * hi - p) + 2.0 * hi * lo) + lo * lo
+
+
+def _wall_beta(pts: FloatArray, centers: FloatArray, radii: FloatArray) -> FloatArray:
+    """``|q - c|^2 - r^2`` to nearly full relative accuracy, even next to the wall.
+
+    Next to a wall the three squares cancel; rounded once each they would leave
+    a relative error of ``eps * r / (d - r)``, so the differences and squares
+    are carried exactly as double-double pairs (error-free transformations; NumPy
+    has no fused multiply-add) and only the final sum is rounded.
+    """
+    dx, ex = _two_sum(pts[..., 0], -centers[:, 0])
+    dy, ey = _two_sum(pts[..., 1], -centers[:, 1])
+    px, qx = _two_square(dx)
+    py, qy = _two_square(dy)
+    pr, qr = _two_square(radii)
+    s1, e1 = _two_sum(px, py)
+    s2, e2 = _two_sum(s1, -pr)
+    tail = e1 + e2 + qx + qy - qr + 2.0 * (dx * ex + dy * ey) + ex * ex + ey * ey
+    return np.asarray(s2 + tail)
+
+
+def resolve_kappa(world: World, kappa: float | None) -> float:
+    """The kappa to use: ``kappa``, else the world's, else 1; checked to be >= 1.
+
+    ``kappa >= 1`` keeps ``gamma^kappa = |q - q_goal|^(2 kappa)`` twice
+    differentiable at the goal, which the Hessian (and Morse theory) needs.
+
+    Raises
+    ------
+    ParameterError
+        For a kappa that is not a finite number >= 1.
+    """
+    if kappa is None:
+        kappa = world.navigation.kappa if world.navigation is not None else None
+        if kappa is None:
+            kappa = 1.0
+    if isinstance(kappa, bool) or not isinstance(kappa, (int, float, np.integer, np.floating)):
+        raise ParameterError(f"kappa: expected a number >= 1, got {kappa!r}")
+    value = float(kappa)
+    if not math.isfinite(value) or value < 1.0:
+        raise ParameterError(f"kappa: must be a finite number >= 1, got {kappa!r}")
+    return value
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class NavigationFunction:
+    """The navigation function of one sphere world and one kappa.
+
+    Build it with :func:`navigation_function`. Wall ``0`` is the outer disk,
+    walls ``1..n`` are the obstacles, each as ``beta_i = s_i (|q - c_i|^2 - r_i^2)``
+    with ``s_0 = -1`` and ``s_i = +1``.
+
+    Every method takes points ``q : (..., 2) array_like``. Inside the free
+    space the results are finite; on a boundary ``phi = 1``; outside the
+    closure of free space (where some ``beta_i < 0``) they are NaN.
+
+    Attributes
+    ----------
+    goal : (2,) ndarray
+    kappa : float
+    centers : (n + 1, 2) ndarray
+    radii : (n + 1,) ndarray
+    signs : (n + 1,) ndarray
+    """
+
+    goal: FloatArray
+    kappa: float
+    centers: FloatArray
+    radii: FloatArray
+    signs: FloatArray
+
+    @property
+    def obstacle_count(self) -> int:
+        """Number of disk obstacles (walls minus the outer boundary)."""
+        return len(self.radii) - 1
+
+    def _logs(self, q: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """``(q - goal, log gamma, log beta_i (..., m), grad beta_i (..., m, 2))``."""
+        pts = np.asarray(q, dtype=float)
+        if pts.shape[-1:] != (2,):
+            raise ParameterError(f"points: expected an array of shape (..., 2), got {pts.shape}")
+        rel = pts - self.goal
+        rel_c = pts[..., None, :] - self.centers
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lgam = 2.0 * np.log(np.hypot(rel[..., 0], rel[..., 1]))
+            lb = np.log(self.signs * _wall_beta(pts[..., None, :], self.centers, self.radii))
+        grad_b = 2.0 * self.signs[:, None] * rel_c
+        return rel, lgam, lb, grad_b
+
+    @staticmethod
+    def _exclusive(lb: FloatArray) -> FloatArray:
+        """``sum_{j != i} lb_j`` for each ``i`` (summed, not subtracted, so a wall
+        at ``beta_i = 0`` does not poison the others)."""
+        m = lb.shape[-1]
+        out = np.empty_like(lb)
+        for i in range(m):
+            out[..., i] = np.delete(lb, i, axis=-1).sum(axis=-1)
+        return out
+
+    def _normaliser(self, lgam: FloatArray, lbeta: FloatArray) -> FloatArray:
+        """``M = log(gamma^kappa + beta)``."""
+        return np.asarray(np.logaddexp(self.kappa * lgam, lbeta))
+
+    def value(self, q: ArrayLike) -> FloatArray:
+        """``phi(q)``, shape ``(...)``."""
+        _, lgam, lb, _ = self._logs(q)
+        lbeta = lb.sum(axis=-1)
+        with np.errstate(invalid="ignore"):
+            # phi = (1 + beta / gamma^kappa)^(-1/kappa): the exponent is <= 0 by
+            # construction, so rounding never lifts phi above 1.
+            return np.exp(-np.logaddexp(0.0, lbeta - self.kappa * lgam) / self.kappa)
+
+    def psi(self, q: ArrayLike) -> FloatArray:
+        """``psi = log(gamma^kappa / beta)``, shape ``(...)``; increasing in ``phi``.
+
+        ``-inf`` at the goal, ``+inf`` on every boundary.
+        """
+        _, lgam, lb, _ = self._logs(q)
+        with np.errstate(invalid="ignore"):
+            return np.asarray(self.kappa * lgam - lb.sum(axis=-1))
+
+    def psi_gradient(self, q: ArrayLike) -> FloatArray:
+        """``grad psi = 2 kappa (q - goal) / gamma - sum_i grad beta_i / beta_i``, ``(..., 2)``.
+
+        A positive multiple of ``grad phi`` (same direction, same zeros).
+        """
+        rel, lgam, lb, grad_b = self._logs(q)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inv_gamma = np.exp(-lgam)[..., None]
+            inv_beta = np.exp(-lb)[..., None]
+            return np.asarray(2.0 * self.kappa * rel * inv_gamma - (grad_b * inv_beta).sum(axis=-2))
+
+    def gradient(self, q: ArrayLike) -> FloatArray:
+        """``grad phi(q)``, shape ``(..., 2)``."""
+        rel, lgam, lb, grad_b = self._logs(q)
+        k = self.kappa
+        lbeta = lb.sum(axis=-1)
+        with np.errstate(invalid="ignore", over="ignore"):
+            big_m = (1.0 + 1.0 / k) * self._normaliser(lgam, lbeta)
+            excl = self._exclusive(lb)
+            first = 2.0 * np.exp(lbeta - big_m)[..., None] * rel
+            weights = np.exp(lgam[..., None] + excl - big_m[..., None])
+            second = (weights[..., None] * grad_b).sum(axis=-2) / k
+            return np.asarray(first - second)
+
+    def hessian(self, q: ArrayLike) -> FloatArray:
+        """The Hessian of ``phi`` at ``q``, shape ``(..., 2, 2)``.
+
+        With ``D = gamma^kappa + beta``, ``a = -1/kappa`` and ``u = beta grad gamma
+        - (gamma/kappa) grad beta`` (so that ``grad phi = D^(a-1) u``):
+        ``H = D^a [(a - 1) (u/D) (grad D/D)^T + J(u)/D]``, every quotient
+        evaluated as an ``exp`` of logarithms.
+        """
+        rel, lgam, lb, grad_b = self._logs(q)
+        k = self.kappa
+        m = lb.shape[-1]
+        lbeta = lb.sum(axis=-1)
+        eye = np.eye(2)
+        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+            big_m = self._normaliser(lgam, lbeta)
+            excl = self._exclusive(lb)
+            grad_gamma = 2.0 * rel
+            b = np.exp(lbeta - big_m)[..., None]
+            # grad beta / D and gamma grad beta / D
+            w1 = np.exp(excl - big_m[..., None])
+            gb = (w1[..., None] * grad_b).sum(axis=-2)
+            ggb = (np.exp(lgam)[..., None, None] * w1[..., None] * grad_b).sum(axis=-2)
+            # gamma^(k-1) / D (k = 1: 1 / D, avoiding 0 * log 0 at the goal)
+            gk = np.exp(-big_m) if k == 1.0 else np.exp((k - 1.0) * lgam - big_m)
+            grad_d = k * gk[..., None] * grad_gamma + gb
+            u = b * grad_gamma - ggb / k
+            # gamma Hess(beta) / D: the diagonal part sum_i 2 s_i prod_{j != i} beta_j
+            # plus the cross terms grad beta_i grad beta_j^T prod_{l != i, j} beta_l.
+            ghb = (np.exp(lgam[..., None] + excl - big_m[..., None]) * 2.0 * self.signs).sum(
+                axis=-1
+            )
+            ghb = ghb[..., None, None] * eye
+            for i in range(m):
+                for j in range(m):
+                    if i == j:
+                        continue
+                    keep = [t for t in range(m) if t not in (i, j)]
+                    pair = lb[..., keep].sum(axis=-1)
+                    w = np.exp(lgam + pair - big_m)[..., None, None]
+                    ghb = ghb + w * grad_b[..., i, :, None] * grad_b[..., j, None, :]
+            ju = (
+                grad_gamma[..., :, None] * gb[..., None, :]
+                + 2.0 * b[..., None] * eye
+                - (gb[..., :, None] * grad_gamma[..., None, :] + ghb) / k
+            )
+            a = -1.0 / k
+            scale = np.exp(a * big_m)[..., None, None]
+            return np.asarray(scale * ((a - 1.0) * u[..., :, None] * grad_d[..., None, :] + ju))
+
+
+def navigation_function(world: World, kappa: float | None = None) -> NavigationFunction:
+    """The navigation function of a sphere world.
+
+    Parameters
+    ----------
+    world : World
+        Must be a sphere world: a disk boundary, circular obstacles, a goal.
+    kappa : float, optional
+        ``>= 1``; default the world's ``navigation.kappa``, else 1.
+
+    Returns
+    -------
+    NavigationFunction
+
+    Raises
+    ------
+    WorldError
+        When the world is not a sphere world or has no goal.
+    ParameterError
+        For a bad kappa.
+
+    Examples
+    --------
+    >>> from motionlab.worlds import default_world
+    >>> nav = navigation_function(default_world(), kappa=2)
+    >>> float(nav.value(nav.goal))
+    0.0
+    """
+    b = world.boundary
+    if not isinstance(b, DiskBoundary):
+        kind = "no boundary" if b is None else f"a {type(b).__name__}"
+        raise WorldError(
+            f"boundary: a navigation function needs a sphere world (a disk boundary "
+            f"'boundary: {{circle: ...}}' and circular obstacles); this world has {kind}"
+        )
+    for i, shape in enumerate(world.obstacles):
+        if not isinstance(shape, Circle):
+            raise WorldError(
+                f"obstacles[{i}] ({shape.describe()}): a navigation function needs a sphere "
+                f"world, where every obstacle is a circle"
+            )
+    if world.goal is None:
+        raise WorldError("goal: a navigation function needs a goal point")
+    k = resolve_kappa(world, kappa)
+    circles = world.circles
+    centers = np.array([b.center, *(c.center for c in circles)], dtype=float)
+    radii = np.array([b.radius, *(c.radius for c in circles)], dtype=float)
+    signs = np.array([-1.0] + [1.0] * len(circles))
+    for arr in (centers, radii, signs):
+        arr.setflags(write=False)
+    goal = np.array(world.goal, dtype=float)
+    goal.setflags(write=False)
+    return NavigationFunction(goal=goal, kappa=k, centers=centers, radii=radii, signs=signs)

@@ -1,0 +1,244 @@
+"""The sphere-world navigation function against 50-digit mpmath, finite differences and its
+defining properties (Rimon & Koditschek 1992)."""
+
+from __future__ import annotations
+
+import math
+
+import mpmath as mp
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from motionlab.errors import ParameterError, WorldError
+from motionlab.fields.navigation import navigation_function
+from motionlab.geometry.shapes import Circle, Polygon
+from motionlab.worlds import BoxBoundary, DiskBoundary, World, default_world
+
+KAPPAS = (1, 2, 5, 20, 50)
+
+
+@st.composite
+def sphere_worlds(draw: st.DrawFn) -> World:
+    """A disk of random centre and radius with 0-3 disjoint disk obstacles and a free goal."""
+    cx, cy = draw(st.floats(-5, 5)), draw(st.floats(-5, 5))
+    big_r = draw(st.floats(2.0, 20.0))
+    obstacles: list[Circle] = []
+    for _ in range(draw(st.integers(0, 3))):
+        rho, ang = draw(st.floats(0, 0.8)), draw(st.floats(0, 2 * math.pi))
+        c = (cx + rho * big_r * math.cos(ang), cy + rho * big_r * math.sin(ang))
+        room = big_r - math.dist(c, (cx, cy))
+        for o in obstacles:
+            room = min(room, math.dist(c, o.center) - o.radius)
+        if room > 0.05 * big_r:
+            obstacles.append(Circle(c, draw(st.floats(0.1, 0.9)) * room))
+    for _ in range(50):
+        rho, ang = draw(st.floats(0, 0.95)), draw(st.floats(0, 2 * math.pi))
+        goal = (cx + rho * big_r * math.cos(ang), cy + rho * big_r * math.sin(ang))
+        if all(math.dist(goal, o.center) > 1.01 * o.radius for o in obstacles):
+            break
+    else:  # pragma: no cover - practically never
+        goal = (cx, cy) if not obstacles else (cx + 0.99 * big_r, cy)
+    return World(obstacles=tuple(obstacles), boundary=DiskBoundary((cx, cy), big_r), goal=goal)
+
+
+@st.composite
+def free_points(draw: st.DrawFn, world: World, *, min_clearance: float = 0.0) -> np.ndarray:
+    """A free point, often very close to a wall (clearance down to 1e-12 of the size)."""
+    assert isinstance(world.boundary, DiskBoundary)
+    walls = [(world.boundary.center, world.boundary.radius, -1.0)]
+    walls += [(o.center, o.radius, 1.0) for o in world.circles]
+    if draw(st.booleans()):
+        (cx, cy), r, s = walls[draw(st.integers(0, len(walls) - 1))]
+        gap = max(10.0 ** draw(st.floats(-12, -0.5)) * r, min_clearance * world.scale)
+        ang = draw(st.floats(0, 2 * math.pi))
+        p = np.array([cx + (r + s * gap) * math.cos(ang), cy + (r + s * gap) * math.sin(ang)])
+    else:
+        x0, y0, x1, y1 = world.bounds()
+        p = np.array([draw(st.floats(x0, x1)), draw(st.floats(y0, y1))])
+    clearance = float(world.clearance(p))
+    from hypothesis import assume
+
+    assume(clearance > max(min_clearance * world.scale, 0.0) and np.any(p != world.goal))
+    return p
+
+
+def mp_phi(world: World, kappa: float, x: mp.mpf, y: mp.mpf) -> mp.mpf:
+    """phi straight from its definition, in the current mpmath precision."""
+    assert isinstance(world.boundary, DiskBoundary) and world.goal is not None
+    (cx, cy), r0 = world.boundary.center, world.boundary.radius
+    gamma = (x - world.goal[0]) ** 2 + (y - world.goal[1]) ** 2
+    beta = mp.mpf(r0) ** 2 - ((x - cx) ** 2 + (y - cy) ** 2)
+    for o in world.circles:
+        beta *= (x - o.center[0]) ** 2 + (y - o.center[1]) ** 2 - mp.mpf(o.radius) ** 2
+    return gamma / (gamma**kappa + beta) ** (mp.mpf(1) / kappa)
+
+
+def mp_reference(world: World, kappa: float, p: np.ndarray) -> tuple[mp.mpf, mp.mpf, mp.mpf]:
+    """Value and gradient (mpmath's numerical differentiation) with at least 50 significant digits.
+
+    ``1 - phi`` can be ``1e-110`` (kappa = 50), so the working precision is 50
+    digits beyond the number of leading nines of phi.
+    """
+    with mp.workdps(30):
+        x, y = mp.mpf(p[0]), mp.mpf(p[1])
+        phi = mp_phi(world, kappa, x, y)
+        nines = 0 if phi < 0.5 else int(-mp.log10(1 - phi)) if phi < 1 else 200
+    # Central differences with a step far below the distance to the goal and to
+    # the nearest wall, so that they resolve the function even 1e-180 from the goal.
+    reach = min(float(np.hypot(*(p - np.asarray(world.goal)))), float(world.clearance(p)), 1.0)
+    with mp.workdps(80 + nines):
+        x, y = mp.mpf(p[0]), mp.mpf(p[1])
+        h = mp.mpf(reach) * mp.mpf(10) ** -25
+        value = mp_phi(world, kappa, x, y)
+        gx = mp.diff(lambda t: mp_phi(world, kappa, t, y), x, h=h)
+        gy = mp.diff(lambda t: mp_phi(world, kappa, x, t), y, h=h)
+    return value, gx, gy
+
+
+@pytest.mark.parametrize("kappa", KAPPAS)
+@settings(max_examples=12)
+@given(data=st.data())
+def test_value_and_gradient_match_mpmath(kappa: int, data: st.DataObject) -> None:
+    world = data.draw(sphere_worlds())
+    p = data.draw(free_points(world))
+    nav = navigation_function(world, kappa)
+    value, gx, gy = mp_reference(world, kappa, p)
+    got_v = nav.value(p)
+    got_g = nav.gradient(p)
+    # 1e-10 relative wherever the true number is a normal double (1e-10 relative
+    # of a subnormal is not representable); below that, at most that small.
+    tiny = 1e-290
+    assert abs(mp.mpf(float(got_v)) - value) <= 1e-10 * value + tiny
+    norm = mp.sqrt(gx**2 + gy**2)
+    err = mp.sqrt((mp.mpf(float(got_g[0])) - gx) ** 2 + (mp.mpf(float(got_g[1])) - gy) ** 2)
+    assert err <= 1e-10 * norm + tiny
+    # No underflow to a zero gradient where the true gradient is representable.
+    if norm > tiny:
+        assert np.any(got_g != 0)
+
+
+@pytest.mark.parametrize("kappa", KAPPAS)
+def test_default_world_points_match_mpmath(kappa: int) -> None:
+    """Fixed points: start, next to the goal, grazing each wall, and far from everything."""
+    world = default_world()
+    nav = navigation_function(world, kappa)
+    points = [(-9, 0), (8.999, 1e-4), (9, 8e-10), (0, -1.99999999999), (9.9999999999, 0), (5, 5)]
+    for p in np.array(points, dtype=float):
+        value, gx, gy = mp_reference(world, kappa, p)
+        assert abs(mp.mpf(float(nav.value(p))) - value) <= 1e-10 * value
+        g = nav.gradient(p)
+        err = mp.sqrt((mp.mpf(float(g[0])) - gx) ** 2 + (mp.mpf(float(g[1])) - gy) ** 2)
+        assert err <= 1e-10 * mp.sqrt(gx**2 + gy**2)
+
+
+@pytest.mark.parametrize("kappa", KAPPAS)
+@settings(max_examples=15)
+@given(data=st.data())
+def test_zero_at_goal_one_on_boundaries_between_inside(kappa: int, data: st.DataObject) -> None:
+    world = data.draw(sphere_worlds())
+    nav = navigation_function(world, kappa)
+    assert nav.value(world.goal) == 0.0
+    assert np.all(nav.gradient(world.goal) == 0.0)
+    # Approaching every wall, beta_i -> 0 linearly, so -log(beta) (psi without its
+    # kappa log(gamma) part) grows by log(10) per decade of clearance: psi -> inf,
+    # i.e. phi -> 1.
+    ang = data.draw(st.floats(0, 2 * math.pi))
+    assert isinstance(world.boundary, DiskBoundary)
+    walls = [(world.boundary.center, world.boundary.radius, -1.0)]
+    walls += [(o.center, o.radius, 1.0) for o in world.circles]
+    for (cx, cy), r, s in walls:
+        gaps = np.array([1e-5, 1e-9]) * r
+        ring = np.c_[cx + (r + s * gaps) * math.cos(ang), cy + (r + s * gaps) * math.sin(ang)]
+        if np.min(np.linalg.norm(ring - world.goal, axis=1)) < 1e-3 * r:
+            continue
+        psi = nav.psi(ring) - kappa * 2 * np.log(np.linalg.norm(ring - world.goal, axis=1))
+        assert abs((psi[1] - psi[0]) - 4 * math.log(10)) < 1e-2
+    p = data.draw(free_points(world))
+    value = float(nav.value(p))
+    # phi in (0, 1) exactly <=> psi = log(gamma^kappa / beta) finite; phi itself can
+    # round to 1.0 when 1 - phi < 1e-16 (large kappa far from the goal).
+    psi = float(nav.psi(p))
+    assert np.isfinite(psi)
+    assert 0.0 <= value <= 1.0
+    if psi / kappa > -690:  # phi ~ exp(psi / kappa) is a normal double
+        assert value > 0.0
+    if kappa <= 2 and psi < 30:
+        assert value < 1.0
+
+
+@pytest.mark.parametrize("kappa", KAPPAS)
+@settings(max_examples=12)
+@given(data=st.data())
+def test_hessian_matches_finite_differences_of_gradient(kappa: int, data: st.DataObject) -> None:
+    world = data.draw(sphere_worlds())
+    p = data.draw(free_points(world, min_clearance=0.02))
+    nav = navigation_function(world, kappa)
+    h = 1e-6 * world.scale
+    fd = np.empty((2, 2))
+    for j in range(2):
+        e = np.zeros(2)
+        e[j] = h
+        fd[:, j] = (nav.gradient(p + e) - nav.gradient(p - e)) / (2 * h)
+    hess = nav.hessian(p)
+    size = np.abs(fd).max()
+    assert size > 0
+    assert np.allclose(hess, fd, rtol=0, atol=1e-5 * size)
+    assert np.allclose(hess, hess.T, rtol=0, atol=1e-12 * size)
+
+
+@pytest.mark.parametrize("kappa", KAPPAS)
+def test_exactly_one_on_walls(kappa: int) -> None:
+    """Points of the default world where some beta_i is exactly 0 in floating point."""
+    nav = navigation_function(default_world(), kappa)
+    walls = np.array([[10.0, 0.0], [0.0, -10.0], [-7.0, 4.0], [0.0, -2.0], [4.0, 5.0], [8.0, 1.0]])
+    assert np.all(nav.value(walls) == 1.0)
+    assert np.all(np.isfinite(nav.gradient(walls)))
+    assert np.all(np.linalg.norm(nav.gradient(walls), axis=-1) > 0)
+
+
+def test_vectorised_over_leading_axes() -> None:
+    world = default_world()
+    nav = navigation_function(world, 3)
+    rng = np.random.default_rng(4)
+    pts = rng.uniform(-10, 10, size=(3, 5, 2))
+    pts = pts[world.clearance(pts) > 0.05].reshape(-1, 2)[:6].reshape(2, 3, 2)
+    for method, shape in ((nav.value, ()), (nav.gradient, (2,)), (nav.hessian, (2, 2))):
+        out = method(pts)
+        assert out.shape == (2, 3, *shape)
+        for idx in np.ndindex(2, 3):
+            assert np.array_equal(out[idx], method(pts[idx]))
+
+
+def test_psi_gradient_is_a_positive_multiple_of_the_gradient() -> None:
+    nav = navigation_function(default_world(), 2)
+    pts = np.array([[-9.0, 0.0], [5.0, 5.0], [0.0, 2.0], [8.0, -3.0]])
+    g, gp = nav.gradient(pts), nav.psi_gradient(pts)
+    cross = g[:, 0] * gp[:, 1] - g[:, 1] * gp[:, 0]
+    assert np.allclose(cross, 0, atol=1e-12 * np.linalg.norm(g, axis=1) * np.linalg.norm(gp))
+    assert np.all(np.einsum("ij,ij->i", g, gp) > 0)
+
+
+def test_outside_free_space_is_nan() -> None:
+    nav = navigation_function(default_world(), 1)
+    assert np.isnan(nav.value([4.0, 1.0]))
+    assert np.isnan(nav.value([11.0, 0.0]))
+
+
+def test_non_sphere_worlds_are_rejected_naming_what_is_needed() -> None:
+    box = World(boundary=BoxBoundary((-1, -1), (1, 1)), goal=(0, 0))
+    with pytest.raises(WorldError, match=r"sphere world.*disk boundary"):
+        navigation_function(box)
+    poly = World(
+        obstacles=(Polygon([(1, 1), (2, 1), (1.5, 2)]),),
+        boundary=DiskBoundary((0, 0), 5),
+        goal=(0, 0),
+    )
+    with pytest.raises(WorldError, match=r"obstacles\[0\].*every obstacle is a circle"):
+        navigation_function(poly)
+    with pytest.raises(WorldError, match="goal"):
+        navigation_function(World(boundary=DiskBoundary((0, 0), 5)))
+    for bad in (0.5, 0, float("nan"), "2"):
+        with pytest.raises(ParameterError, match="kappa"):
+            navigation_function(default_world(), bad)  # type: ignore[arg-type]
