@@ -13,55 +13,11 @@ from hypothesis import strategies as st
 
 from motionlab.errors import ParameterError, WorldError
 from motionlab.fields.navigation import navigation_function
-from motionlab.geometry.shapes import Circle, Polygon
+from motionlab.geometry.shapes import Polygon
 from motionlab.worlds import BoxBoundary, DiskBoundary, World, default_world
+from sphere_worlds import free_points, sphere_worlds
 
 KAPPAS = (1, 2, 5, 20, 50)
-
-
-@st.composite
-def sphere_worlds(draw: st.DrawFn) -> World:
-    """A disk of random centre and radius with 0-3 disjoint disk obstacles and a free goal."""
-    cx, cy = draw(st.floats(-5, 5)), draw(st.floats(-5, 5))
-    big_r = draw(st.floats(2.0, 20.0))
-    obstacles: list[Circle] = []
-    for _ in range(draw(st.integers(0, 3))):
-        rho, ang = draw(st.floats(0, 0.8)), draw(st.floats(0, 2 * math.pi))
-        c = (cx + rho * big_r * math.cos(ang), cy + rho * big_r * math.sin(ang))
-        room = big_r - math.dist(c, (cx, cy))
-        for o in obstacles:
-            room = min(room, math.dist(c, o.center) - o.radius)
-        if room > 0.05 * big_r:
-            obstacles.append(Circle(c, draw(st.floats(0.1, 0.9)) * room))
-    for _ in range(50):
-        rho, ang = draw(st.floats(0, 0.95)), draw(st.floats(0, 2 * math.pi))
-        goal = (cx + rho * big_r * math.cos(ang), cy + rho * big_r * math.sin(ang))
-        if all(math.dist(goal, o.center) > 1.01 * o.radius for o in obstacles):
-            break
-    else:  # pragma: no cover - practically never
-        goal = (cx, cy) if not obstacles else (cx + 0.99 * big_r, cy)
-    return World(obstacles=tuple(obstacles), boundary=DiskBoundary((cx, cy), big_r), goal=goal)
-
-
-@st.composite
-def free_points(draw: st.DrawFn, world: World, *, min_clearance: float = 0.0) -> np.ndarray:
-    """A free point, often very close to a wall (clearance down to 1e-12 of the size)."""
-    assert isinstance(world.boundary, DiskBoundary)
-    walls = [(world.boundary.center, world.boundary.radius, -1.0)]
-    walls += [(o.center, o.radius, 1.0) for o in world.circles]
-    if draw(st.booleans()):
-        (cx, cy), r, s = walls[draw(st.integers(0, len(walls) - 1))]
-        gap = max(10.0 ** draw(st.floats(-12, -0.5)) * r, min_clearance * world.scale)
-        ang = draw(st.floats(0, 2 * math.pi))
-        p = np.array([cx + (r + s * gap) * math.cos(ang), cy + (r + s * gap) * math.sin(ang)])
-    else:
-        x0, y0, x1, y1 = world.bounds()
-        p = np.array([draw(st.floats(x0, x1)), draw(st.floats(y0, y1))])
-    clearance = float(world.clearance(p))
-    from hypothesis import assume
-
-    assume(clearance > max(min_clearance * world.scale, 0.0) and np.any(p != world.goal))
-    return p
 
 
 def mp_phi(world: World, kappa: float, x: mp.mpf, y: mp.mpf) -> mp.mpf:

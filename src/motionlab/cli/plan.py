@@ -7,6 +7,7 @@ from collections.abc import Callable
 from typing import Any
 
 from motionlab.cli.common import (
+    CommandError,
     add_world_arguments,
     check_output,
     emit_json,
@@ -65,6 +66,26 @@ def register(sub: Any) -> None:
 # Per planner: a function turning the parsed flags into the planner's keyword
 # options (and rejecting flags that planner does not take).
 OPTION_BUILDERS: dict[str, Callable[[argparse.Namespace, World], dict[str, Any]]] = {}
+
+
+def _navigation_options(args: argparse.Namespace, world: World) -> dict[str, Any]:
+    """``--kappa K|auto`` (K >= 1); the world's kappa when absent."""
+    for flag in ("turn", "sensor_range", "bug1_return", "vector_field", "zeta", "d_star", "eta"):
+        if getattr(args, flag, None) is not None:
+            name = "--" + flag.replace("_", "-")
+            raise CommandError(
+                f"{name}: not an option of the navigation planner (it takes --kappa)"
+            )
+    if getattr(args, "q_star", None) is not None:
+        raise CommandError("--q-star: not an option of the navigation planner (it takes --kappa)")
+    if args.kappa is None:
+        return {}
+    if args.kappa.strip().lower() == "auto":
+        return {"kappa": "auto"}
+    return {"kappa": parse_number(args.kappa, "--kappa", minimum=1, strict=False)}
+
+
+OPTION_BUILDERS["navigation"] = _navigation_options
 
 
 def _options(args: argparse.Namespace, world: World) -> dict[str, Any]:

@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -55,7 +56,16 @@ from motionlab.errors import ParameterError, WorldError
 from motionlab.geometry.shapes import Circle
 from motionlab.worlds import DiskBoundary, World
 
-__all__ = ["NavigationFunction", "navigation_function", "resolve_kappa"]
+if TYPE_CHECKING:
+    from motionlab.fields.critical import CriticalPoint
+
+__all__ = [
+    "MorseCount",
+    "NavigationFunction",
+    "navigation_critical_points",
+    "navigation_function",
+    "resolve_kappa",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -206,6 +216,43 @@ class NavigationFunction:
             inv_beta = np.exp(-lb)[..., None]
             return np.asarray(2.0 * self.kappa * rel * inv_gamma - (grad_b * inv_beta).sum(axis=-2))
 
+    def psi_hessian(self, q: ArrayLike) -> FloatArray:
+        """The Hessian of ``psi``, ``(..., 2, 2)``.
+
+        At a critical point it is a positive multiple of the Hessian of ``phi``
+        (``grad phi = c grad psi`` with ``c > 0``), so it classifies the same.
+        """
+        rel, lgam, lb, grad_b = self._logs(q)
+        eye = np.eye(2)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            inv_gamma = np.exp(-lgam)[..., None, None]
+            inv_beta = np.exp(-lb)[..., None, None]
+            outer = rel[..., :, None] * rel[..., None, :]
+            goal_part = 2.0 * self.kappa * (eye * inv_gamma - 2.0 * outer * inv_gamma**2)
+            hess_b = 2.0 * self.signs[:, None, None] * eye
+            grad_outer = grad_b[..., :, None] * grad_b[..., None, :]
+            wall_part = (hess_b * inv_beta - grad_outer * inv_beta**2).sum(axis=-3)
+            return np.asarray(goal_part - wall_part)
+
+    def length_scale(self) -> float:
+        """The shortest length over which phi's shape changes, for critical-point grids.
+
+        The smallest of: obstacle radii, gaps between walls, the goal's clearance,
+        and ``r_0 / kappa`` -- critical points near an obstacle sit where
+        ``kappa |grad gamma| / gamma`` balances ``|grad beta_i| / beta_i``, at a
+        distance of order ``|q - q_goal| / (2 kappa)`` from it.
+        """
+        c, r = self.centers, self.radii
+        lengths = [float(r[0]) / self.kappa]
+        lengths += [float(v) for v in r[1:]]
+        for i in range(1, len(r)):
+            lengths.append(float(r[0] - np.hypot(*(c[i] - c[0])) - r[i]))
+            for j in range(1, i):
+                lengths.append(float(np.hypot(*(c[i] - c[j])) - r[i] - r[j]))
+        d = np.hypot(*(self.goal - c).T)
+        lengths.append(float(np.min(self.signs * (d - r))))
+        return min(lengths)
+
     def gradient(self, q: ArrayLike) -> FloatArray:
         """``grad phi(q)``, shape ``(..., 2)``."""
         rel, lgam, lb, grad_b = self._logs(q)
@@ -322,3 +369,98 @@ def navigation_function(world: World, kappa: float | None = None) -> NavigationF
     goal = np.array(world.goal, dtype=float)
     goal.setflags(write=False)
     return NavigationFunction(goal=goal, kappa=k, centers=centers, radii=radii, signs=signs)
+
+
+@dataclass(frozen=True, slots=True)
+class MorseCount:
+    """Every critical point of phi in free space and the Morse relation's check.
+
+    On a disk with ``n`` disk holes (Euler characteristic ``1 - n``) a Morse
+    function that is 1 on the boundary and points outwards there satisfies
+    ``minima - saddles + maxima = 1 - n`` (Koditschek & Rimon 1990, sec. 3).
+
+    Parameters
+    ----------
+    points : tuple of CriticalPoint
+        Sorted by value; the goal (the minimum phi = 0) is first.
+    minima, saddles, maxima : int
+    expected : int
+        ``1 - n``.
+    holds : bool
+        Whether ``minima - saddles + maxima == expected`` for the points found.
+    """
+
+    points: tuple[CriticalPoint, ...]
+    minima: int
+    saddles: int
+    maxima: int
+    expected: int
+    holds: bool
+
+    @property
+    def spurious_minima(self) -> tuple[CriticalPoint, ...]:
+        """The minima other than the goal."""
+        return tuple(p for p in self.points if p.kind == "minimum" and p.value > 0)
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready mapping."""
+        return {
+            "critical_points": [p.to_dict() for p in self.points],
+            "minima": self.minima,
+            "saddles": self.saddles,
+            "maxima": self.maxima,
+            "morse_sum": self.minima - self.saddles + self.maxima,
+            "morse_expected": self.expected,
+            "morse_holds": self.holds,
+        }
+
+
+def navigation_critical_points(
+    world: World, kappa: float | None = None, *, samples_per_scale: float = 8.0
+) -> MorseCount:
+    """Every critical point of phi in the free space, classified, with the Morse check.
+
+    Uses the generic :func:`motionlab.fields.critical.find_critical_points` on
+    ``psi = log(gamma^kappa / beta)``, which has the same critical points away
+    from the goal, the same kinds, and a gradient that neither underflows (as
+    ``grad phi`` does, to ``1e-120`` at kappa = 50) nor vanishes at the goal.
+    The goal itself, where ``psi = -inf``, is added as the minimum ``phi = 0``
+    (it is one: ``phi >= 0`` with equality only there) with phi's Hessian
+    ``2 beta^(-1/kappa) I`` giving its eigenvalues.
+    """
+    from motionlab.fields.critical import CriticalPoint, find_critical_points
+
+    nav = navigation_function(world, kappa)
+    assert isinstance(world.boundary, DiskBoundary)
+    (cx, cy), r0 = world.boundary.center, world.boundary.radius
+
+    def free(pts: FloatArray) -> NDArray[np.bool_]:
+        return np.asarray(np.isfinite(nav.psi(pts)))
+
+    found = find_critical_points(
+        nav.value,
+        nav.psi_gradient,
+        nav.psi_hessian,
+        (cx - r0, cx + r0, cy - r0, cy + r0),
+        free,
+        nav.length_scale(),
+        samples_per_scale=samples_per_scale,
+    )
+    eig = np.linalg.eigvalsh(nav.hessian(nav.goal))
+    goal = CriticalPoint(
+        (float(nav.goal[0]), float(nav.goal[1])), "minimum", 0.0, (float(eig[0]), float(eig[1]))
+    )
+    points = (goal, *found)
+    counts = {
+        kind: sum(p.kind == kind for p in points) for kind in ("minimum", "saddle", "maximum")
+    }
+    expected = 1 - nav.obstacle_count
+    total = counts["minimum"] - counts["saddle"] + counts["maximum"]
+    return MorseCount(
+        points=points,
+        minima=counts["minimum"],
+        saddles=counts["saddle"],
+        maxima=counts["maximum"],
+        expected=expected,
+        holds=total == expected,
+    )

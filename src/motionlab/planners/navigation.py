@@ -1,0 +1,278 @@
+"""Descent of a sphere-world navigation function, with automatic choice of kappa.
+
+Rimon & Koditschek (1992) prove that ``phi = gamma / (gamma^kappa + beta)^(1/kappa)``
+has the goal as its only minimum once ``kappa`` is large enough; below that,
+gradient descent can stop in a spurious local minimum (problem 4.2-2 of the
+problem set) and a larger kappa removes it (4.2-3).
+
+Step control (problem 4.3 a)
+----------------------------
+``|grad phi|`` spans hundreds of orders of magnitude over one world (``1e-120``
+far from the goal at kappa = 50, ``1e7`` next to a wall), so a fixed step
+``q -= alpha grad phi`` either crawls or overshoots. This planner follows the
+*normalised* gradient ``d = -grad psi / |grad psi|`` (the same direction as
+``-grad phi``, see :mod:`motionlab.fields.navigation`) with a **backtracking
+line search** on ``psi = log(gamma^kappa / beta)``, a strictly increasing
+function of ``phi``:
+
+* the trial step starts at twice the last accepted one (large steps in the
+  open, small ones where the landscape bends), capped at half the distance to
+  the nearest wall;
+* it is halved until the Armijo condition ``psi(q + t d) <= psi(q) - c t |grad psi|``
+  holds and the descent direction at the new point is within ``MAX_TURN``
+  (0.05 rad) of ``d`` -- the second test keeps the polyline on the flow's
+  trajectory, so that near a separatrix it ends where the flow ends rather
+  than jumping across (problem 4.3 a's "decrease the step in between").
+
+A line search was chosen over a normalised-gradient flow integrated by
+``scipy.integrate.solve_ivp`` because (1) the Armijo condition makes ``phi``
+decrease at every step *by construction*, where an ODE integrator only keeps
+its local error small and can step uphill; (2) the cap at half the clearance
+keeps each straight step inside a disk of free space, so the path provably
+never leaves free space, where an integrator's stages may sample inside an
+obstacle; (3) the normalised field is discontinuous at every critical point, so
+an integrator chatters and shrinks its step forever at a local minimum, while
+the line search simply fails to find any decrease there, which *is* the
+stopping test. Comparing ``psi`` rather than ``phi`` keeps the test meaningful
+where ``phi`` has rounded to 1 (large kappa far from the goal).
+
+Stopping: ``reached`` within ``tol`` of the goal; ``local_minimum`` when no step
+longer than ``1e-12 * scale`` decreases ``psi`` (a critical point other than
+the goal, refined by Newton's method and classified in ``info``);
+``max_steps`` when the budget is spent.
+
+References
+----------
+E. Rimon and D. E. Koditschek, "Exact robot navigation using artificial
+potential functions", IEEE Trans. Robotics and Automation 8(5) (1992) 501-518.
+D. E. Koditschek and E. Rimon, "Robot navigation functions on manifolds with
+boundary", Advances in Applied Mathematics 11 (1990) 412-442.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motionlab.errors import ParameterError
+from motionlab.fields.navigation import (
+    NavigationFunction,
+    navigation_critical_points,
+    navigation_function,
+    resolve_kappa,
+)
+from motionlab.planners.result import PlanResult, Status
+from motionlab.worlds import World
+
+__all__ = ["AUTO_KAPPA_MAX", "AUTO_KAPPA_RESOLUTION", "auto_kappa", "navigation_descent"]
+
+FloatArray = NDArray[np.float64]
+
+# Armijo's sufficient-decrease constant (small: accept any honest decrease).
+ARMIJO = 1e-4
+# Largest turn of the descent direction over one step (radians): keeps the
+# polyline on the gradient flow's trajectory, so that where it ends (goal or
+# which local minimum) is where the flow ends, even beside a separatrix.
+MAX_TURN = 0.05
+COS_MAX_TURN = math.cos(MAX_TURN)
+# `kappa='auto'` searches 1, 2, ..., AUTO_KAPPA_MAX, then refines to this step.
+AUTO_KAPPA_MAX = 50
+AUTO_KAPPA_RESOLUTION = 0.1
+
+
+def _descend(
+    world: World, nav: NavigationFunction, *, max_steps: int, tol: float
+) -> tuple[Status, FloatArray, int, int, dict[str, Any]]:
+    """The line-search descent; ``(status, path, steps, evaluations, info)``."""
+    start, goal = world.require_start_goal()
+    q = np.array(start, dtype=float)
+    goal_arr = np.asarray(goal, dtype=float)
+    scale = world.scale
+    t_min = 1e-12 * scale
+    t = 0.05 * scale
+    path = [q.copy()]
+    psi_q = float(nav.psi(q))
+    evaluations = 1
+    g = nav.psi_gradient(q)
+    for step in range(max_steps):
+        if math.dist(q, goal_arr) <= tol:
+            return Status.REACHED, np.array(path), step, evaluations, {}
+        g_norm = float(np.hypot(g[0], g[1]))
+        if not (math.isfinite(g_norm) and g_norm > 0):
+            break
+        d = -g / g_norm
+        clearance = float(world.clearance(q))
+        # A straight step shorter than the clearance stays in the free disk round q.
+        t = min(2.0 * t, 0.5 * clearance, scale)
+        accepted = False
+        while t >= t_min:
+            trial = q + t * d
+            psi_t = float(nav.psi(trial))
+            evaluations += 1
+            # Strictly below, also where the Armijo margin rounds away.
+            if psi_t < psi_q and psi_t <= psi_q - ARMIJO * t * g_norm:
+                g_t = nav.psi_gradient(trial)
+                turn = float(-(g_t @ d)) / float(np.hypot(g_t[0], g_t[1]))
+                if psi_t == -math.inf or turn >= COS_MAX_TURN:
+                    accepted = True
+                    break
+            t *= 0.5
+        if not accepted:
+            break
+        q, psi_q, g = trial, psi_t, g_t
+        path.append(q.copy())
+        if psi_q == -math.inf:  # landed exactly on the goal
+            return Status.REACHED, np.array(path), step + 1, evaluations, {}
+    else:
+        status = Status.REACHED if math.dist(q, goal_arr) <= tol else Status.MAX_STEPS
+        return status, np.array(path), max_steps, evaluations, {}
+    return Status.LOCAL_MINIMUM, np.array(path), len(path) - 1, evaluations, _stall_info(nav, q)
+
+
+def _stall_info(nav: NavigationFunction, q: FloatArray) -> dict[str, Any]:
+    """Where the descent stalled, and the critical point there (Newton on grad psi)."""
+    from scipy.optimize import root
+
+    info: dict[str, Any] = {"stopped_at": q.tolist()}
+    sol = root(nav.psi_gradient, q, jac=nav.psi_hessian, method="hybr")
+    x = np.asarray(sol.x, dtype=float)
+    if sol.success and np.all(np.isfinite(x)) and np.isfinite(nav.psi(x)):
+        eig = np.linalg.eigvalsh(nav.psi_hessian(x))
+        kind = "minimum" if eig[0] > 0 else "maximum" if eig[1] < 0 else "saddle"
+        info["critical_point"] = {"point": x.tolist(), "kind": kind, "value": float(nav.value(x))}
+    return info
+
+
+def _run(
+    world: World, kappa: float, *, max_steps: int, tol: float
+) -> tuple[Status, FloatArray, int, int, dict[str, Any]]:
+    return _descend(world, navigation_function(world, kappa), max_steps=max_steps, tol=tol)
+
+
+def auto_kappa(
+    world: World,
+    *,
+    max_steps: int = 20_000,
+    tol: float | None = None,
+    kappa_max: int = AUTO_KAPPA_MAX,
+) -> tuple[float | None, list[dict[str, Any]]]:
+    """The smallest kappa, to 0.1, for which descent from the start reaches the goal.
+
+    Tries ``kappa = 1, 2, ..., kappa_max``; at the first integer ``k`` that
+    succeeds, tries ``k - 0.9, k - 0.8, ..., k - 0.1`` in ascending order and
+    returns the first success. Success is *checked* at every candidate, never
+    assumed monotone in kappa; values below ``k - 1`` are not revisited (every
+    integer below ``k`` failed).
+
+    Returns
+    -------
+    kappa : float or None
+        ``None`` when no kappa up to ``kappa_max`` succeeds.
+    trials : list of dict
+        ``{kappa, status, steps}`` for every descent run, in order.
+    """
+    tol = 1e-6 * world.scale if tol is None else tol
+    trials: list[dict[str, Any]] = []
+
+    def succeeds(k: float) -> bool:
+        status, _, steps, _, _ = _run(world, k, max_steps=max_steps, tol=tol)
+        trials.append({"kappa": k, "status": status.value, "steps": steps})
+        return status is Status.REACHED
+
+    for k in range(1, kappa_max + 1):
+        if succeeds(float(k)):
+            for tenth in range(1, 10) if k > 1 else ():
+                candidate = round(k - 1 + tenth * AUTO_KAPPA_RESOLUTION, 10)
+                if succeeds(candidate):
+                    return candidate, trials
+            return float(k), trials
+    return None, trials
+
+
+def navigation_descent(
+    world: World,
+    *,
+    kappa: float | str | None = None,
+    max_steps: int = 20_000,
+    tol: float | None = None,
+) -> PlanResult:
+    """Descend the navigation function of a sphere world from start to goal.
+
+    Parameters
+    ----------
+    world : World
+        A sphere world (disk boundary, circular obstacles) with start and goal.
+    kappa : float, 'auto' or None
+        ``>= 1``; ``None``: the world's ``navigation.kappa`` (``auto`` there
+        means automatic), else 1. ``'auto'``: the smallest kappa to 0.1 whose
+        descent reaches the goal (:func:`auto_kappa`), reported in
+        ``params['kappa']``; ``info`` then also says whether phi still has
+        spurious local minima elsewhere at that kappa.
+    max_steps : int
+        Line-search steps per descent.
+    tol : float, optional
+        Goal tolerance, default ``1e-6 * world.scale``.
+
+    Returns
+    -------
+    PlanResult
+        ``path`` the accepted iterates (straight steps; ``length`` their exact
+        sum), ``steps`` the accepted steps, ``info['evaluations']`` the psi
+        evaluations, ``info['phi_start']``/``info['phi_end']``.
+
+    Raises
+    ------
+    WorldError
+        Not a sphere world, or no start/goal.
+    ParameterError
+        A bad kappa, max_steps or tol.
+    """
+    t0 = time.perf_counter()
+    if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1:
+        raise ParameterError(f"max_steps: expected a whole number >= 1, got {max_steps!r}")
+    world.require_start_goal()
+    navigation_function(world, 1.0)  # sphere-world check before any search
+    tol = 1e-6 * world.scale if tol is None else tol
+    if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
+        raise ParameterError(f"tol: must be a finite number > 0, got {tol!r}")
+    automatic = kappa == "auto" or (
+        kappa is None and world.navigation is not None and world.navigation.kappa is None
+    )
+    info: dict[str, Any] = {}
+    if automatic:
+        found, trials = auto_kappa(world, max_steps=max_steps, tol=tol)
+        info["kappa_search"] = trials
+        info["kappa_resolution"] = AUTO_KAPPA_RESOLUTION
+        k = float(AUTO_KAPPA_MAX) if found is None else found
+        info["auto_found"] = found is not None
+    elif isinstance(kappa, str):
+        raise ParameterError(f"kappa: expected a number >= 1 or 'auto', got {kappa!r}")
+    else:
+        k = resolve_kappa(world, kappa)
+    nav = navigation_function(world, k)
+    status, path, steps, evaluations, extra = _descend(world, nav, max_steps=max_steps, tol=tol)
+    info.update(extra)
+    if automatic:
+        morse = navigation_critical_points(world, k)
+        info["spurious_minima"] = [p.to_dict() for p in morse.spurious_minima]
+        info["has_spurious_minima"] = bool(morse.spurious_minima)
+        info["morse_holds"] = morse.holds
+    info["evaluations"] = evaluations
+    phis = nav.value(path)
+    info["phi_start"] = float(phis[0])
+    info["phi_end"] = float(phis[-1])
+    length = float(np.sum(np.hypot(*np.diff(path, axis=0).T))) if len(path) > 1 else 0.0
+    return PlanResult(
+        planner="navigation",
+        status=status,
+        path=path,
+        length=length,
+        params={"kappa": k, "tol": tol, "max_steps": max_steps},
+        elapsed_s=time.perf_counter() - t0,
+        steps=steps,
+        info=info,
+    )

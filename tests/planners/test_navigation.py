@@ -1,0 +1,234 @@
+"""Navigation-function descent: invariants on random sphere worlds, the problem set's
+examples, and the default world's behaviour for kappa = 1..8 against an independent
+fixed-step reference."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from motionlab.errors import ParameterError, WorldError
+from motionlab.fields.navigation import navigation_function
+from motionlab.planners.navigation import navigation_descent
+from motionlab.planners.result import Status
+from motionlab.worlds import BoxBoundary, World, default_world, load_world
+from sphere_worlds import sphere_worlds
+
+
+def check_descent_invariants(world: World, result, kappa: float) -> None:
+    """phi never increases, psi strictly decreases, every step stays in free space."""
+    nav = navigation_function(world, kappa)
+    path = np.asarray(result.path)
+    assert np.array_equal(path[0], world.start)
+    phi = nav.value(path)
+    psi = nav.psi(path)
+    assert np.all(np.diff(phi) <= 0)
+    assert np.all(np.diff(psi) < 0)
+    # Each straight step is shorter than the clearance at its start, so it lies in
+    # the free disk round that point: the whole polyline is in free space.
+    clearance = world.clearance(path)
+    steps = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    assert np.all(clearance > 0)
+    assert np.all(steps < clearance[:-1])
+    assert result.length == pytest.approx(steps.sum(), rel=1e-12)
+
+
+@settings(max_examples=25)
+@given(world=sphere_worlds(with_start=True), kappa=st.sampled_from([1, 2, 3, 6, 20]))
+def test_descent_invariants_on_random_sphere_worlds(world: World, kappa: int) -> None:
+    result = navigation_descent(world, kappa=kappa, max_steps=5000)
+    check_descent_invariants(world, result, kappa)
+    assert result.params["kappa"] == kappa
+    end = result.path[-1]
+    nav = navigation_function(world, kappa)
+    if result.status is Status.REACHED:
+        assert np.linalg.norm(end - np.asarray(world.goal)) <= result.params["tol"]
+    else:
+        assert result.status is Status.LOCAL_MINIMUM
+        # Stopped at a critical point of psi (hence of phi) other than the goal.
+        cp = result.info["critical_point"]
+        assert np.linalg.norm(np.asarray(cp["point"]) - end) < 1e-5 * world.scale
+        assert np.linalg.norm(np.asarray(cp["point"]) - np.asarray(world.goal)) > 1e-3
+        g = nav.psi_gradient(np.asarray(cp["point"]))
+        assert np.linalg.norm(g) < 1e-6 * np.linalg.norm(nav.psi_gradient(world.start))
+
+
+def test_max_steps_budget() -> None:
+    result = navigation_descent(default_world(), kappa=6, max_steps=5)
+    assert result.status is Status.MAX_STEPS
+    assert result.steps == 5 and len(result.path) == 6
+
+
+def reference_descent(kappas: np.ndarray, step: float = 2e-3, n_steps: int = 20_000):
+    """Plain fixed-step Euler on the normalised gradient, written independently.
+
+    The log-ratio log(gamma^kappa / beta) is computed literally (beta a plain
+    product; safe for kappa <= 8 on this world) and differentiated by central
+    differences; one batch for every kappa. Stops when every walker is within
+    two steps of the goal or has drifted less than ten steps in the last 1000
+    (it oscillates round a minimum). Returns the end points, which reached the
+    goal, and the last drift.
+    """
+    obstacles = np.array([[-7, 2, 2], [0, -5, 3], [4, 1, 4]], dtype=float)
+    goal = np.array([9.0, 0.0])
+
+    def log_ratio(q: np.ndarray) -> np.ndarray:
+        gamma = ((q - goal) ** 2).sum(-1)
+        beta = 100 - (q**2).sum(-1)
+        for cx, cy, r in obstacles:
+            beta = beta * ((q[..., 0] - cx) ** 2 + (q[..., 1] - cy) ** 2 - r**2)
+        return kappas * np.log(gamma) - np.log(beta)
+
+    q = np.tile([-9.0, 0.0], (len(kappas), 1))
+    done = np.zeros(len(kappas), dtype=bool)
+    e = 1e-7
+    stencil = np.array([[e, 0], [-e, 0], [0, e], [0, -e]])[:, None, :]
+    before = q.copy()
+    for n in range(n_steps):
+        f = log_ratio(q + stencil)
+        g = np.stack([f[0] - f[1], f[2] - f[3]], axis=-1) / (2 * e)
+        g /= np.linalg.norm(g, axis=-1, keepdims=True)
+        done |= np.linalg.norm(q - goal, axis=-1) < 2 * step
+        q = np.where(done[:, None], q, q - step * g)
+        if n % 1000 == 999:
+            drift = np.linalg.norm(q - before, axis=-1)
+            if np.all(done | (drift < 10 * step)):
+                break  # every walker arrived or oscillates within steps of a minimum
+            before = q.copy()
+    return q, done, drift
+
+
+# What reference_descent gives on the default world (it runs in the slow test
+# below, which re-derives every number of this table):
+#   kappa 1..4 and 4.1..4.3 stop in the spurious minimum between obstacles 0 and 1
+#   and the boundary, which moves with kappa; kappa 4.4, 4.5, 5, 6, 7, 8 reach the goal.
+DEFAULT_WORLD_MINIMA = {
+    1: (-6.2626, -5.5757),
+    2: (-5.7385, -5.8091),
+    3: (-5.2368, -5.9643),
+    4: (-4.8492, -5.9335),
+}
+FIRST_INTEGER_SUCCESS = 5
+AUTO_KAPPA = 4.4
+
+
+def test_default_world_kappa_1_to_8_and_auto_match_independent_reference() -> None:
+    kappas = np.array([1, 2, 3, 4, 4.1, 4.2, 4.3, 4.4, 5, 6, 7, 8])
+    ends, reached, drift = reference_descent(kappas)
+    world = default_world()
+    for k, end, ok, dr in zip(kappas, ends, reached, drift, strict=True):
+        result = navigation_descent(world, kappa=float(k))
+        check_descent_invariants(world, result, float(k))
+        if ok:
+            assert result.status is Status.REACHED, k
+        else:
+            assert dr < 2e-2  # the reference settled
+            assert result.status is Status.LOCAL_MINIMUM, k
+            assert np.linalg.norm(result.path[-1] - end) < 5e-3, k
+            assert result.info["critical_point"]["kind"] == "minimum"
+            if k in DEFAULT_WORLD_MINIMA:
+                assert np.allclose(result.path[-1], DEFAULT_WORLD_MINIMA[int(k)], atol=1e-3)
+    integer_ok = [int(k) for k, ok in zip(kappas, reached, strict=True) if ok and k == int(k)]
+    assert min(integer_ok) == FIRST_INTEGER_SUCCESS
+    first = min(k for k, ok in zip(kappas, reached, strict=True) if ok)
+    assert first == AUTO_KAPPA
+
+    auto = navigation_descent(world, kappa="auto")
+    assert auto.status is Status.REACHED
+    assert auto.params["kappa"] == AUTO_KAPPA
+    tried = [(t["kappa"], t["status"]) for t in auto.info["kappa_search"]]
+    assert tried[:5] == [
+        (1.0, "local_minimum"),
+        (2.0, "local_minimum"),
+        (3.0, "local_minimum"),
+        (4.0, "local_minimum"),
+        (5.0, "reached"),
+    ]
+    assert tried[5:] == [
+        (4.1, "local_minimum"),
+        (4.2, "local_minimum"),
+        (4.3, "local_minimum"),
+        (4.4, "reached"),
+    ]
+    # At kappa 4.4 the start escapes, but phi still has a spurious minimum.
+    assert auto.info["has_spurious_minima"] is True
+    assert auto.info["morse_holds"] is True
+    (spurious,) = auto.info["spurious_minima"]
+    assert spurious["point"][1] < -5 and spurious["kind"] == "minimum"
+
+
+def test_problem_4_2_examples(examples_dir) -> None:
+    good = load_world(examples_dir / "problem4_2_1.yaml")
+    result = navigation_descent(good)
+    assert result.params["kappa"] == 1.0
+    assert result.status is Status.REACHED
+    check_descent_invariants(good, result, 1.0)
+    # A sensible path: it never turns back (x increases from start to goal), passes
+    # on one side of obstacle 0, and is at most 1.5 times the (blocked) straight line.
+    straight = np.linalg.norm(np.subtract(good.goal, good.start))
+    assert result.length < 1.5 * straight
+    assert np.all(np.diff(result.path[:, 0]) > 0)
+
+    trap = load_world(examples_dir / "problem4_2_2.yaml")
+    stuck = navigation_descent(trap)
+    assert stuck.params["kappa"] == 1.0
+    assert stuck.status is Status.LOCAL_MINIMUM
+    assert stuck.info["critical_point"]["kind"] == "minimum"
+    check_descent_invariants(trap, stuck, 1.0)
+    escape = navigation_descent(trap, kappa=2)
+    assert escape.status is Status.REACHED
+    check_descent_invariants(trap, escape, 2.0)
+    assert navigation_descent(trap, kappa="auto").params["kappa"] <= 2.0
+
+
+def test_bad_input() -> None:
+    with pytest.raises(WorldError, match="sphere world"):
+        navigation_descent(
+            World(boundary=BoxBoundary((-1, -1), (1, 1)), start=(0, 0), goal=(0.5, 0))
+        )
+    with pytest.raises(ParameterError, match="kappa"):
+        navigation_descent(default_world(), kappa="big")
+    with pytest.raises(ParameterError, match="kappa"):
+        navigation_descent(default_world(), kappa=0.5)
+    with pytest.raises(ParameterError, match="max_steps"):
+        navigation_descent(default_world(), max_steps=0)
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "motionlab", *args], capture_output=True, text=True, check=False
+    )
+
+
+def test_cli_plan_navigation(examples_dir, tmp_path) -> None:
+    ok = run_cli(
+        "plan",
+        str(examples_dir / "problem4_2_2.yaml"),
+        "--planner",
+        "navigation",
+        "--kappa",
+        "2",
+        "--json",
+    )
+    assert ok.returncode == 0, ok.stderr
+    data = json.loads(ok.stdout)
+    assert data["status"] == "reached" and data["params"]["kappa"] == 2.0
+    stuck = run_cli(
+        "plan", str(examples_dir / "problem4_2_2.yaml"), "--planner", "navigation", "--json"
+    )
+    assert stuck.returncode == 1
+    assert json.loads(stuck.stdout)["status"] == "local_minimum"
+    for bad in ("0.5", "abc", "nan"):
+        r = run_cli("plan", "--planner", "navigation", "--kappa", bad)
+        assert r.returncode == 2 and "--kappa" in r.stderr and "Traceback" not in r.stderr
+        assert len(r.stderr.strip().splitlines()) == 1
+    box = tmp_path / "box.yaml"
+    box.write_text("boundary: {box: {min: [-5, -5], max: [5, 5]}}\nstart: [-4, 0]\ngoal: [4, 0]\n")
+    r = run_cli("plan", str(box), "--planner", "navigation")
+    assert r.returncode == 2 and "sphere world" in r.stderr and "Traceback" not in r.stderr
