@@ -198,3 +198,30 @@ def test_non_sphere_worlds_are_rejected_naming_what_is_needed() -> None:
     for bad in (0.5, 0, float("nan"), "2"):
         with pytest.raises(ParameterError, match="kappa"):
             navigation_function(default_world(), bad)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(("kappa", "spurious"), [(1, 1), (4, 1), (8, 0), (50, 0)])
+def test_critical_points_of_default_world(kappa: int, spurious: int) -> None:
+    """Every critical point is a true zero of the gradient, of the kind its
+    neighbourhood shows, and the counts satisfy minima - saddles + maxima = 1 - 3."""
+    from motionlab.fields.navigation import navigation_critical_points
+
+    world = default_world()
+    nav = navigation_function(world, kappa)
+    morse = navigation_critical_points(world, kappa)
+    assert morse.expected == -2
+    assert morse.minima - morse.saddles + morse.maxima == -2 and morse.holds
+    assert morse.maxima == 0  # phi = 1 on the boundary and < 1 inside
+    assert len(morse.spurious_minima) == spurious
+    assert morse.points[0].point == (9.0, 0.0) and morse.points[0].value == 0.0
+    # Fine in angle: at kappa = 50 a saddle's descending cone is only ~6 degrees wide.
+    ang = np.linspace(0, 2 * np.pi, 720, endpoint=False)
+    for cp in morse.points[1:]:
+        x = np.asarray(cp.point)
+        g = nav.psi_gradient(x)
+        assert np.linalg.norm(g) < 1e-8 * np.linalg.norm(nav.psi_gradient(world.start))
+        # The kind seen from psi (phi's increasing transform) on a small circle.
+        ring = x + 1e-3 * np.c_[np.cos(ang), np.sin(ang)]
+        above = nav.psi(ring) > nav.psi(x)
+        assert (cp.kind == "minimum") == bool(np.all(above))
+        assert (cp.kind == "saddle") == bool(np.any(above) and not np.all(above))

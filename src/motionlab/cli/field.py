@@ -24,7 +24,6 @@ from motionlab.cli.common import (
     parse_point,
     world_from_args,
 )
-from motionlab.errors import ParameterError
 from motionlab.fields.result import FieldValue
 from motionlab.worlds import World
 
@@ -53,6 +52,10 @@ class FieldHandle:
         when the world has no boundary.
     params : mapping
         The parameters used, echoed in JSON.
+    critical : callable, optional
+        ``box -> (points, report)``: a kind's own critical-point search, used
+        instead of the generic one; ``report`` (JSON-ready mapping, e.g. a
+        Morse-relation check) is printed beside the points.
     """
 
     title: str
@@ -63,6 +66,7 @@ class FieldHandle:
     length_scale: float
     margin: float
     params: Mapping[str, Any] = field(default_factory=dict)
+    critical: Callable[[Box], tuple[list[Any], dict[str, Any]]] | None = None
 
 
 def _potential_handle(args: argparse.Namespace, world: World) -> FieldHandle:
@@ -87,7 +91,50 @@ def _potential_handle(args: argparse.Namespace, world: World) -> FieldHandle:
 
 
 def _navigation_handle(args: argparse.Namespace, world: World) -> FieldHandle:
-    raise ParameterError("--kind navigation: not available in this build yet (allowed: potential)")
+    from motionlab.fields.navigation import navigation_critical_points, navigation_function
+
+    kappa = None
+    if getattr(args, "kappa", None) is not None:
+        if args.kappa.strip().lower() == "auto":
+            raise CommandError(
+                "--kappa: 'auto' chooses kappa for a descent (motionlab plan --planner "
+                "navigation --kappa auto); field needs a number >= 1"
+            )
+        kappa = parse_number(args.kappa, "--kappa", minimum=1, strict=False)
+    for flag in ("zeta", "d_star", "eta", "q_star"):
+        if getattr(args, flag, None) is not None:
+            name = "--" + flag.replace("_", "-")
+            raise CommandError(f"{name}: not a parameter of --kind navigation (it takes --kappa)")
+    nav = navigation_function(world, kappa)
+
+    def evaluate(q: FloatArray) -> FieldValue:
+        value = nav.value(q)
+        return FieldValue(
+            value=np.asarray(value),
+            gradient=nav.gradient(q),
+            hessian=nav.hessian(q),
+            smooth=np.asarray(np.isfinite(value)),
+            notes=() if bool(np.isfinite(value)) else ("outside the free space",),
+        )
+
+    def critical(box: Box) -> tuple[list[Any], dict[str, Any]]:
+        morse = navigation_critical_points(world, nav.kappa, region=box)
+        report = morse.to_dict()
+        del report["critical_points"]
+        return list(morse.points), report
+
+    return FieldHandle(
+        title=f"navigation function, kappa = {nav.kappa:g}",
+        value=nav.value,
+        # psi's gradient has phi's direction and zeros without underflowing.
+        gradient=nav.psi_gradient,
+        hessian=nav.psi_hessian,
+        evaluate=evaluate,
+        length_scale=nav.length_scale(),
+        margin=0.0,
+        params={"kappa": nav.kappa},
+        critical=critical,
+    )
 
 
 # kind -> builder. A new field kind adds one entry here.
@@ -209,9 +256,13 @@ def run(args: argparse.Namespace) -> int:
     def free(pts: FloatArray) -> NDArray[np.bool_]:
         return np.asarray(world.clearance(pts) > 0)
 
-    critical = find_critical_points(
-        handle.value, handle.gradient, handle.hessian, box, free, handle.length_scale
-    )
+    report: dict[str, Any] = {}
+    if handle.critical is not None:
+        critical, report = handle.critical(box)
+    else:
+        critical = find_critical_points(
+            handle.value, handle.gradient, handle.hessian, box, free, handle.length_scale
+        )
     if plot is not None:
         from motionlab.plotting.fields import plot_field
 
@@ -222,12 +273,16 @@ def run(args: argparse.Namespace) -> int:
                     "plot": str(plot),
                     "region": list(box),
                     "critical_points": [c.to_dict() for c in critical],
+                    **report,
                 }
             )
         return 0
     if args.json:
-        emit_json([c.to_dict() for c in critical])
+        points = [c.to_dict() for c in critical]
+        emit_json({"critical_points": points, **report} if report else points)
     else:
         for c in critical:
             print(f"{c.kind:<8} ({c.point[0]:.10f}, {c.point[1]:.10f})  value {c.value:.10g}")
+        for key, value in report.items():
+            print(f"{key:<15} {value}")
     return 0

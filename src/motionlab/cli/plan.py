@@ -88,6 +88,26 @@ def _navigation_options(args: argparse.Namespace, world: World) -> dict[str, Any
 OPTION_BUILDERS["navigation"] = _navigation_options
 
 
+# Per planner: its own --plot and --animate pictures, as (module, function) with
+# the signature f(world, result, path); planners not listed get plot_plan.
+PLOTTERS: dict[str, tuple[str, str]] = {
+    "navigation": ("motionlab.plotting.navigation", "plot_navigation_plan"),
+}
+ANIMATORS: dict[str, tuple[str, str]] = {
+    "navigation": ("motionlab.plotting.navigation", "animate_navigation"),
+}
+
+
+def _picture(table: dict[str, tuple[str, str]], planner: str) -> Callable[..., None] | None:
+    from importlib import import_module
+
+    if planner not in table:
+        return None
+    module, function = table[planner]
+    drawer: Callable[..., None] = getattr(import_module(module), function)
+    return drawer
+
+
 def _options(args: argparse.Namespace, world: World) -> dict[str, Any]:
     options: dict[str, Any] = {}
     if args.max_steps is not None:
@@ -115,7 +135,12 @@ def _print_text(result: PlanResult) -> None:
 def run(args: argparse.Namespace) -> int:
     """Validate everything, run the planner once, print and draw."""
     plot = check_output(args.plot, "--plot", (".png", ".svg", ".pdf"))
-    check_output(args.animate, "--animate", (".gif",))
+    animate = check_output(args.animate, "--animate", (".gif",))
+    if animate is not None and args.planner not in ANIMATORS:
+        raise CommandError(
+            f"--animate: not available for planner {args.planner!r} "
+            f"(available for: {', '.join(ANIMATORS)})"
+        )
     check_output(args.vector_field, "--vector-field", (".png", ".svg", ".pdf"))
     world = world_from_args(args)
     world.require_start_goal()
@@ -128,5 +153,9 @@ def run(args: argparse.Namespace) -> int:
     if plot is not None:
         from motionlab.plotting import plot_plan
 
-        plot_plan(world, result, plot)
+        (_picture(PLOTTERS, args.planner) or plot_plan)(world, result, plot)
+    if animate is not None:
+        animator = _picture(ANIMATORS, args.planner)
+        assert animator is not None
+        animator(world, result, animate)
     return 0 if result else 1

@@ -416,7 +416,11 @@ class MorseCount:
 
 
 def navigation_critical_points(
-    world: World, kappa: float | None = None, *, samples_per_scale: float = 8.0
+    world: World,
+    kappa: float | None = None,
+    *,
+    region: tuple[float, float, float, float] | None = None,
+    samples_per_scale: float = 4.0,
 ) -> MorseCount:
     """Every critical point of phi in the free space, classified, with the Morse check.
 
@@ -437,11 +441,15 @@ def navigation_critical_points(
     def free(pts: FloatArray) -> NDArray[np.bool_]:
         return np.asarray(np.isfinite(nav.psi(pts)))
 
+    disk_box = (cx - r0, cx + r0, cy - r0, cy + r0)
+    box = disk_box if region is None else tuple(float(v) for v in region)
+    covers = box[0] <= disk_box[0] and box[1] >= disk_box[1]
+    covers = covers and box[2] <= disk_box[2] and box[3] >= disk_box[3]
     found = find_critical_points(
         nav.value,
         nav.psi_gradient,
         nav.psi_hessian,
-        (cx - r0, cx + r0, cy - r0, cy + r0),
+        box,  # type: ignore[arg-type]
         free,
         nav.length_scale(),
         samples_per_scale=samples_per_scale,
@@ -450,7 +458,8 @@ def navigation_critical_points(
     goal = CriticalPoint(
         (float(nav.goal[0]), float(nav.goal[1])), "minimum", 0.0, (float(eig[0]), float(eig[1]))
     )
-    points = (goal, *found)
+    g_in = box[0] <= goal.point[0] <= box[1] and box[2] <= goal.point[1] <= box[3]
+    points = (goal, *found) if g_in else tuple(found)
     counts = {
         kind: sum(p.kind == kind for p in points) for kind in ("minimum", "saddle", "maximum")
     }
@@ -462,5 +471,5 @@ def navigation_critical_points(
         saddles=counts["saddle"],
         maxima=counts["maximum"],
         expected=expected,
-        holds=total == expected,
+        holds=covers and total == expected,
     )

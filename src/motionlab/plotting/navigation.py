@@ -1,0 +1,175 @@
+"""Pictures of sphere-world navigation functions: what kappa does to the landscape.
+
+Surfaces show ``phi`` itself (a plateau at 1 with a well at the goal that
+narrows as kappa grows). Contour panels draw the level sets of ``phi``; they
+are coloured by ``psi = log(gamma^kappa / beta)``, an increasing function of
+``phi`` with the same level sets, because for kappa >= 4 the interesting part
+of ``phi`` lies within ``1e-10`` of 1 and a linear colour scale would show one
+flat colour. Arrows are the unit descent direction, the path is the planner's.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motionlab.fields.navigation import (
+    NavigationFunction,
+    navigation_critical_points,
+    navigation_function,
+)
+from motionlab.planners.result import PlanResult
+from motionlab.plotting.fields import draw_field_contours, draw_field_surface
+from motionlab.plotting.world import draw_world, new_axes, save_figure
+from motionlab.worlds import DiskBoundary, World
+
+__all__ = ["animate_navigation", "plot_navigation_kappas", "plot_navigation_plan"]
+
+FloatArray = NDArray[np.float64]
+Box = tuple[float, float, float, float]
+
+
+def _region(world: World) -> Box:
+    b = world.boundary
+    assert isinstance(b, DiskBoundary)
+    (cx, cy), r = b.center, b.radius
+    pad = 0.03 * r
+    return (cx - r - pad, cx + r + pad, cy - r - pad, cy + r + pad)
+
+
+def _level_value(nav: NavigationFunction, world: World) -> Any:
+    """``psi``, floored just above the goal's ``-inf`` so the colour scale stays finite."""
+    floor = float(nav.psi(nav.goal + np.array([1e-3 * world.scale, 0.0])))
+
+    def value(pts: FloatArray) -> FloatArray:
+        return np.maximum(nav.psi(pts), floor)
+
+    return value
+
+
+def _draw_contours(
+    world: World, nav: NavigationFunction, ax: Any, result: PlanResult | None, critical: bool
+) -> None:
+    points = navigation_critical_points(world, nav.kappa).points if critical else ()
+    draw_field_contours(
+        _level_value(nav, world),
+        nav.psi_gradient,
+        _region(world),
+        world,
+        ax,
+        critical_points=points,
+        descent=None if result is None else np.asarray(result.path),
+        resolution=200,
+        arrows=22,
+    )
+
+
+def _status_text(result: PlanResult | None) -> str:
+    if result is None:
+        return ""
+    return f": {result.status.value}, length {result.length:.2f}, {result.steps} steps"
+
+
+def plot_navigation_kappas(
+    world: World,
+    kappas: Sequence[float],
+    path: str | Path,
+    *,
+    results: Sequence[PlanResult | None] | None = None,
+    critical: bool = True,
+) -> None:
+    """Surfaces (top row) and contours with descent paths (bottom row), one column per kappa.
+
+    Parameters
+    ----------
+    world : World
+        A sphere world.
+    kappas : sequence of float
+        E.g. ``(1, 2, 4, 8)``.
+    path : str or Path
+        Output picture.
+    results : sequence of PlanResult or None, optional
+        One descent per kappa to draw (``None``: no path in that panel).
+    critical : bool
+        Mark every critical point (minimum, saddle) in the contour panels.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    n = len(kappas)
+    results = list(results) if results is not None else [None] * n
+    fig = plt.figure(figsize=(5.6 * n, 10.5))
+    for col, (kappa, result) in enumerate(zip(kappas, results, strict=True)):
+        nav = navigation_function(world, kappa)
+        ax3 = fig.add_subplot(2, n, col + 1, projection="3d")
+        draw_field_surface(nav.value, _region(world), ax3, clip=1.0, resolution=120)
+        ax3.set_zlim(0, 1)
+        ax3.set_zlabel("phi")
+        ax3.set_title(f"phi, kappa = {kappa:g}")
+        ax = fig.add_subplot(2, n, n + col + 1)
+        _draw_contours(world, nav, ax, result, critical)
+        ax.set_title(f"kappa = {kappa:g}{_status_text(result)}", fontsize=10)
+    fig.suptitle(
+        f"{world.name or 'sphere world'}: navigation function for several kappa "
+        "(contours: level sets of phi, coloured by log(gamma^kappa / beta))"
+    )
+    save_figure(fig, path)
+
+
+def plot_navigation_plan(world: World, result: PlanResult, path: str | Path) -> None:
+    """Contours of phi's level sets, descent arrows, critical points and the path."""
+    fig, ax = new_axes((8.5, 7.5))
+    nav = navigation_function(world, float(result.params["kappa"]))
+    _draw_contours(world, nav, ax, result, critical=True)
+    ax.set_title(f"navigation, kappa = {nav.kappa:g}{_status_text(result)}")
+    save_figure(fig, path)
+
+
+def animate_navigation(
+    world: World, result: PlanResult, path: str | Path, *, frames: int = 80, fps: int = 15
+) -> None:
+    """A GIF of the robot descending phi: the world, phi's level sets and a growing trail.
+
+    Frames are spaced evenly in arc length along ``result.path``.
+    """
+    from motionlab.plotting.animation import save_animation
+
+    fig, ax = new_axes((7, 7))
+    nav = navigation_function(world, float(result.params["kappa"]))
+    values = _level_value(nav, world)
+    x0, x1, y0, y1 = _region(world)
+    xs, ys = np.meshgrid(np.linspace(x0, x1, 160), np.linspace(y0, y1, 160))
+    with np.errstate(all="ignore"):
+        z = values(np.stack([xs, ys], axis=-1))
+    finite = np.isfinite(z)
+    top = float(np.percentile(z[finite], 95)) if finite.any() else 1.0
+    # Forbidden space stays blank (NaN is not filled).
+    ax.contourf(xs, ys, np.where(finite, np.minimum(z, top), np.nan), levels=25, cmap="viridis")
+    draw_world(world, ax, alpha=0.85)
+    pts = np.asarray(result.path)
+    seg = np.hypot(*np.diff(pts, axis=0).T) if len(pts) > 1 else np.zeros(0)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    targets = np.linspace(0.0, s[-1], frames)
+    idx = np.clip(np.searchsorted(s, targets, side="right") - 1, 0, len(pts) - 1)
+    (trail,) = ax.plot([], [], color="#D55E00", linewidth=2.2, zorder=6)
+    (robot,) = ax.plot([], [], marker="o", color="white", markeredgecolor="black", markersize=11)
+    title = ax.set_title("")
+    phis = nav.value(pts)
+
+    def update(k: int) -> Any:
+        i = int(idx[k])
+        trail.set_data(pts[: i + 1, 0], pts[: i + 1, 1])
+        robot.set_data([pts[i, 0]], [pts[i, 1]])
+        title.set_text(
+            f"kappa = {nav.kappa:g}: step {i}/{len(pts) - 1}, phi = {phis[i]:.6g} "
+            f"({result.status.value})"
+        )
+        return trail, robot, title
+
+    save_animation(fig, update, frames, path, fps=fps)
