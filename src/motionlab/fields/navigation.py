@@ -89,13 +89,35 @@ def _two_square(a: FloatArray) -> tuple[FloatArray, FloatArray]:
 def _wall_beta(pts: FloatArray, centers: FloatArray, radii: FloatArray) -> FloatArray:
     """``|q - c|^2 - r^2`` to nearly full relative accuracy, even next to the wall.
 
+    ``pts`` is ``(..., 1, 2)`` against ``m`` walls, the result ``(..., m)``.
     Next to a wall the three squares cancel; rounded once each they would leave
-    a relative error of ``eps * r / (d - r)``, so the differences and squares
-    are carried exactly as double-double pairs (error-free transformations; NumPy
-    has no fused multiply-add) and only the final sum is rounded.
+    a relative error of ``4 eps (d^2 + r^2) / |beta|``. Where that could exceed
+    ``32 eps`` the differences and squares are recomputed exactly as
+    double-double pairs (error-free transformations; NumPy has no fused
+    multiply-add) and only the final sum is rounded. Elsewhere (most points
+    of a grid) the plain sum already is that accurate.
     """
-    dx, ex = _two_sum(pts[..., 0], -centers[:, 0])
-    dy, ey = _two_sum(pts[..., 1], -centers[:, 1])
+    dx = pts[..., 0] - centers[:, 0]
+    dy = pts[..., 1] - centers[:, 1]
+    squares = dx * dx + dy * dy
+    r2 = radii * radii
+    beta = squares - r2
+    near = np.abs(beta) < (squares + r2) / 8.0
+    if np.any(near):
+        full = np.broadcast_to(pts, (*beta.shape, 2))[near]
+        beta[near] = _wall_beta_exact(
+            full,
+            *(np.broadcast_to(a, beta.shape)[near] for a in (centers[:, 0], centers[:, 1], radii)),
+        )
+    return np.asarray(beta)
+
+
+def _wall_beta_exact(
+    pts: FloatArray, cx: FloatArray, cy: FloatArray, radii: FloatArray
+) -> FloatArray:
+    """:func:`_wall_beta` in double-double arithmetic, for flat ``(k, 2)`` points."""
+    dx, ex = _two_sum(pts[:, 0], -cx)
+    dy, ey = _two_sum(pts[:, 1], -cy)
     px, qx = _two_square(dx)
     py, qy = _two_square(dy)
     pr, qr = _two_square(radii)
@@ -160,18 +182,22 @@ class NavigationFunction:
         """Number of disk obstacles (walls minus the outer boundary)."""
         return len(self.radii) - 1
 
-    def _logs(self, q: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-        """``(q - goal, log gamma, log beta_i (..., m), grad beta_i (..., m, 2))``."""
+    def _log_terms(self, q: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """``(points, log gamma (...), log beta_i (..., m))``."""
         pts = np.asarray(q, dtype=float)
         if pts.shape[-1:] != (2,):
             raise ParameterError(f"points: expected an array of shape (..., 2), got {pts.shape}")
-        rel = pts - self.goal
-        rel_c = pts[..., None, :] - self.centers
         with np.errstate(divide="ignore", invalid="ignore"):
+            rel = pts - self.goal
             lgam = 2.0 * np.log(np.hypot(rel[..., 0], rel[..., 1]))
             lb = np.log(self.signs * _wall_beta(pts[..., None, :], self.centers, self.radii))
-        grad_b = 2.0 * self.signs[:, None] * rel_c
-        return rel, lgam, lb, grad_b
+        return pts, lgam, lb
+
+    def _logs(self, q: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """``(q - goal, log gamma, log beta_i (..., m), grad beta_i (..., m, 2))``."""
+        pts, lgam, lb = self._log_terms(q)
+        grad_b = 2.0 * self.signs[:, None] * (pts[..., None, :] - self.centers)
+        return pts - self.goal, lgam, lb, grad_b
 
     @staticmethod
     def _exclusive(lb: FloatArray) -> FloatArray:
@@ -189,7 +215,7 @@ class NavigationFunction:
 
     def value(self, q: ArrayLike) -> FloatArray:
         """``phi(q)``, shape ``(...)``."""
-        _, lgam, lb, _ = self._logs(q)
+        _, lgam, lb = self._log_terms(q)
         lbeta = lb.sum(axis=-1)
         with np.errstate(invalid="ignore"):
             # phi = (1 + beta / gamma^kappa)^(-1/kappa): the exponent is <= 0 by
@@ -201,7 +227,7 @@ class NavigationFunction:
 
         ``-inf`` at the goal, ``+inf`` on every boundary.
         """
-        _, lgam, lb, _ = self._logs(q)
+        _, lgam, lb = self._log_terms(q)
         with np.errstate(invalid="ignore"):
             return np.asarray(self.kappa * lgam - lb.sum(axis=-1))
 

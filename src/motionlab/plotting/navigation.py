@@ -132,7 +132,7 @@ def plot_navigation_plan(world: World, result: PlanResult, path: str | Path) -> 
 
 
 def animate_navigation(
-    world: World, result: PlanResult, path: str | Path, *, frames: int = 80, fps: int = 15
+    world: World, result: PlanResult, path: str | Path, *, frames: int = 40, fps: int = 10
 ) -> None:
     """A GIF of the robot descending phi: the world, phi's level sets and a growing trail.
 
@@ -144,13 +144,13 @@ def animate_navigation(
     nav = navigation_function(world, float(result.params["kappa"]))
     values = _level_value(nav, world)
     x0, x1, y0, y1 = _region(world)
-    xs, ys = np.meshgrid(np.linspace(x0, x1, 160), np.linspace(y0, y1, 160))
+    xs, ys = np.meshgrid(np.linspace(x0, x1, 110), np.linspace(y0, y1, 110))
     with np.errstate(all="ignore"):
         z = values(np.stack([xs, ys], axis=-1))
     finite = np.isfinite(z)
     top = float(np.percentile(z[finite], 95)) if finite.any() else 1.0
     # Forbidden space stays blank (NaN is not filled).
-    ax.contourf(xs, ys, np.where(finite, np.minimum(z, top), np.nan), levels=25, cmap="viridis")
+    ax.contourf(xs, ys, np.where(finite, np.minimum(z, top), np.nan), levels=16, cmap="viridis")
     draw_world(world, ax, alpha=0.85)
     pts = np.asarray(result.path)
     seg = np.hypot(*np.diff(pts, axis=0).T) if len(pts) > 1 else np.zeros(0)

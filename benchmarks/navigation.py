@@ -1,0 +1,200 @@
+"""Navigation function: vectorised kernel, descent and auto-kappa beside plain baselines.
+
+Prints one JSON object, all on the problem set's disk world:
+
+- ``grid``: phi on a 1000 x 1000 grid, motionlab (one vectorised call) beside a
+  plain per-point Python loop over the literal formula (``math`` only). The
+  loop is timed on a random subsample of the grid and extrapolated linearly to
+  the full 10^6 points (its cost per point is fixed); the subsample's values
+  are checked against motionlab's where the literal formula is accurate.
+- ``descent``: ``navigation_descent`` at kappa = 5 (the smallest integer
+  kappa that reaches the goal on this world) beside fixed-step gradient
+  descent written the way a course's reference solution is, ``q -= alpha *
+  grad phi`` with the analytic gradient of the literal formula, for several
+  alpha, each with a budget of 100 000 steps.
+- ``auto``: ``navigation_descent(kappa='auto')`` (integer scan, 0.1 refinement,
+  critical-point check) beside the plain way of choosing kappa: try kappa =
+  1, 2, ..., 10 with the fixed-step descent until one reaches the goal.
+
+Ratios are baseline / motionlab (above 1: motionlab is faster or takes fewer
+steps). Run: ``python benchmarks/navigation.py``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from typing import Any
+
+import numpy as np
+
+from motionlab.fields.navigation import navigation_function
+from motionlab.planners.navigation import navigation_descent
+from motionlab.worlds import default_world
+
+WORLD = default_world()
+OBSTACLES = [(c.center[0], c.center[1], c.radius) for c in WORLD.circles]
+GOAL = (9.0, 0.0)
+START = (-9.0, 0.0)
+R0 = 10.0
+TOL = 1e-6 * WORLD.scale
+BASELINE_STEPS = 100_000
+
+
+def plain_phi(x: float, y: float, kappa: float) -> float:
+    """The literal formula, one point at a time."""
+    gamma = (x - GOAL[0]) ** 2 + (y - GOAL[1]) ** 2
+    beta = R0**2 - (x**2 + y**2)
+    for cx, cy, r in OBSTACLES:
+        beta *= (x - cx) ** 2 + (y - cy) ** 2 - r**2
+    if beta < 0:
+        return math.nan
+    return gamma / (gamma**kappa + beta) ** (1 / kappa)
+
+
+def plain_grad(x: float, y: float, kappa: float) -> tuple[float, float]:
+    """grad phi = (gamma^k + beta)^(-1/k - 1) (beta grad gamma - gamma grad beta / k)."""
+    gamma = (x - GOAL[0]) ** 2 + (y - GOAL[1]) ** 2
+    gx, gy = 2 * (x - GOAL[0]), 2 * (y - GOAL[1])
+    betas = [R0**2 - (x**2 + y**2)]
+    grads = [(-2 * x, -2 * y)]
+    for cx, cy, r in OBSTACLES:
+        betas.append((x - cx) ** 2 + (y - cy) ** 2 - r**2)
+        grads.append((2 * (x - cx), 2 * (y - cy)))
+    beta = math.prod(betas)
+    bx = by = 0.0
+    for i, (dx, dy) in enumerate(grads):
+        others = math.prod(b for j, b in enumerate(betas) if j != i)
+        bx += dx * others
+        by += dy * others
+    d = gamma**kappa + beta
+    f = d ** (-1 / kappa - 1)
+    return f * (beta * gx - gamma * bx / kappa), f * (beta * gy - gamma * by / kappa)
+
+
+def plain_descent(kappa: float, alpha: float) -> dict[str, Any]:
+    """Fixed-step gradient descent, ``q -= alpha * grad phi``."""
+    t0 = time.perf_counter()
+    x, y = START
+    status = "max_steps"
+    steps = BASELINE_STEPS
+    for n in range(BASELINE_STEPS):
+        if math.hypot(x - GOAL[0], y - GOAL[1]) <= TOL:
+            status, steps = "reached", n
+            break
+        gx, gy = plain_grad(x, y, kappa)
+        x, y = x - alpha * gx, y - alpha * gy
+        if not (math.isfinite(x) and math.isfinite(y)) or math.isnan(plain_phi(x, y, kappa)):
+            status, steps = "left_free_space", n + 1
+            break
+    return {
+        "alpha": alpha,
+        "status": status,
+        "steps": steps,
+        "end": [x, y],
+        "elapsed_s": time.perf_counter() - t0,
+    }
+
+
+def bench_grid() -> dict[str, Any]:
+    nav = navigation_function(WORLD, 5)
+    xs = np.linspace(-10, 10, 1000)
+    grid = np.stack(np.meshgrid(xs, xs), axis=-1)
+    fast = math.inf
+    for _ in range(3):  # best of three warm calls
+        t0 = time.perf_counter()
+        values = nav.value(grid)
+        fast = min(fast, time.perf_counter() - t0)
+    rng = np.random.default_rng(0)
+    sample = grid.reshape(-1, 2)[rng.choice(grid.size // 2, 20_000, replace=False)]
+    t0 = time.perf_counter()
+    plain = [plain_phi(float(x), float(y), 5) for x, y in sample]
+    slow = (time.perf_counter() - t0) * (grid.size // 2) / len(sample)
+    ours = nav.value(sample)
+    both = np.isfinite(ours) & np.isfinite(plain) & (ours < 1 - 1e-6)
+    rel = np.abs(np.asarray(plain)[both] - ours[both]) / ours[both]
+    return {
+        "points": int(grid.size // 2),
+        "motionlab_s": fast,
+        "motionlab_timing": "best of 3 calls",
+        "baseline_s": slow,
+        "baseline_extrapolated_from": len(sample),
+        "time_ratio": slow / fast,
+        "finite_values": int(np.isfinite(values).sum()),
+        "max_rel_difference_where_plain_is_accurate": float(rel.max()),
+    }
+
+
+def bench_descent() -> dict[str, Any]:
+    result = navigation_descent(WORLD, kappa=5)
+    baselines = [plain_descent(5, alpha) for alpha in (1e-2, 1.0, 1e2, 1e4)]
+    out: dict[str, Any] = {
+        "kappa": 5,
+        "motionlab": {
+            "status": result.status.value,
+            "steps": result.steps,
+            "evaluations": result.info["evaluations"],
+            "elapsed_s": result.elapsed_s,
+            "length": result.length,
+        },
+        "baselines": baselines,
+    }
+    for b in baselines:
+        b["time_ratio"] = b["elapsed_s"] / result.elapsed_s
+        b["step_ratio"] = b["steps"] / max(result.steps, 1)
+    return out
+
+
+def bench_auto() -> dict[str, Any]:
+    result = navigation_descent(WORLD, kappa="auto")
+    t0 = time.perf_counter()
+    tried = []
+    found = None
+    for kappa in range(1, 11):
+        run = plain_descent(kappa, 1.0)
+        tried.append({"kappa": kappa, "status": run["status"], "steps": run["steps"]})
+        if run["status"] == "reached":
+            found = kappa
+            break
+    slow = time.perf_counter() - t0
+    steps = sum(t["steps"] for t in tried)
+    ours = sum(t["steps"] for t in result.info["kappa_search"]) + result.steps
+    return {
+        "motionlab": {
+            "kappa": result.params["kappa"],
+            "status": result.status.value,
+            "descents": len(result.info["kappa_search"]) + 1,
+            "steps": ours,
+            "elapsed_s": result.elapsed_s,
+            "has_spurious_minima": result.info["has_spurious_minima"],
+        },
+        "baseline": {
+            "alpha": 1.0,
+            "kappa": found,
+            "tried": tried,
+            "steps": steps,
+            "elapsed_s": slow,
+        },
+        "time_ratio": slow / result.elapsed_s,
+        "step_ratio": steps / ours,
+    }
+
+
+def main() -> None:
+    print(
+        json.dumps(
+            {
+                "benchmark": "navigation",
+                "world": WORLD.name,
+                "grid": bench_grid(),
+                "descent": bench_descent(),
+                "auto": bench_auto(),
+            },
+            indent=2,
+        )
+    )
+
+
+if __name__ == "__main__":
+    main()
