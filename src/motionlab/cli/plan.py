@@ -98,24 +98,26 @@ def _navigation_options(args: argparse.Namespace, world: World) -> dict[str, Any
 OPTION_BUILDERS["navigation"] = _navigation_options
 
 
-# Per planner: its own --plot and --animate pictures, as (module, function) with
-# the signature f(world, result, path); planners not listed get plot_plan.
-PLOTTERS: dict[str, tuple[str, str]] = {
-    "navigation": ("motionlab.plotting.navigation", "plot_navigation_plan"),
+def _plot_navigation(world: World, result: PlanResult, path: Path, options: dict[str, Any]) -> None:
+    from motionlab.plotting.navigation import plot_navigation_plan
+
+    plot_navigation_plan(world, result, path)
+
+
+def _animate_navigation(
+    world: World, result: PlanResult, path: Path, options: dict[str, Any]
+) -> None:
+    from motionlab.plotting.navigation import animate_navigation
+
+    animate_navigation(world, result, path)
+
+
+PLOTTERS["navigation"] = _plot_navigation
+
+# Per planner: the --animate GIF, called like PLOTTERS' functions.
+ANIMATORS: dict[str, Callable[[World, PlanResult, Path, dict[str, Any]], None]] = {
+    "navigation": _animate_navigation,
 }
-ANIMATORS: dict[str, tuple[str, str]] = {
-    "navigation": ("motionlab.plotting.navigation", "animate_navigation"),
-}
-
-
-def _picture(table: dict[str, tuple[str, str]], planner: str) -> Callable[..., None] | None:
-    from importlib import import_module
-
-    if planner not in table:
-        return None
-    module, function = table[planner]
-    drawer: Callable[..., None] = getattr(import_module(module), function)
-    return drawer
 
 
 def _options(args: argparse.Namespace, world: World) -> dict[str, Any]:
@@ -165,9 +167,7 @@ def run(args: argparse.Namespace) -> int:
     elif plot is not None:
         from motionlab.plotting import plot_plan
 
-        (_picture(PLOTTERS, args.planner) or plot_plan)(world, result, plot)
+        plot_plan(world, result, plot)
     if animate is not None:
-        animator = _picture(ANIMATORS, args.planner)
-        assert animator is not None
-        animator(world, result, animate)
+        ANIMATORS[args.planner](world, result, animate, options)
     return 0 if result else 1
