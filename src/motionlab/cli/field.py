@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -56,6 +57,9 @@ class FieldHandle:
         ``box -> (points, report)``: a kind's own critical-point search, used
         instead of the generic one; ``report`` (JSON-ready mapping, e.g. a
         Morse-relation check) is printed beside the points.
+    plot : callable, optional
+        ``(box, critical points, file) -> None``: a kind's own ``--plot``
+        picture instead of the generic :func:`plot_field`.
     """
 
     title: str
@@ -67,6 +71,7 @@ class FieldHandle:
     margin: float
     params: Mapping[str, Any] = field(default_factory=dict)
     critical: Callable[[Box], tuple[list[Any], dict[str, Any]]] | None = None
+    plot: Callable[[Box, list[Any], Path], None] | None = None
 
 
 def _potential_handle(args: argparse.Namespace, world: World) -> FieldHandle:
@@ -123,6 +128,11 @@ def _navigation_handle(args: argparse.Namespace, world: World) -> FieldHandle:
         del report["critical_points"]
         return list(morse.points), report
 
+    def plot(box: Box, points: list[Any], path: Path) -> None:
+        from motionlab.plotting.navigation import plot_navigation_kappas
+
+        plot_navigation_kappas(world, (nav.kappa,), path, critical=[points])
+
     return FieldHandle(
         title=f"navigation function, kappa = {nav.kappa:g}",
         value=nav.value,
@@ -134,6 +144,7 @@ def _navigation_handle(args: argparse.Namespace, world: World) -> FieldHandle:
         margin=0.0,
         params={"kappa": nav.kappa},
         critical=critical,
+        plot=plot,
     )
 
 
@@ -266,7 +277,12 @@ def run(args: argparse.Namespace) -> int:
     if plot is not None:
         from motionlab.plotting.fields import plot_field
 
-        plot_field(handle.value, handle.gradient, box, world, critical, plot, title=handle.title)
+        if handle.plot is not None:
+            handle.plot(box, critical, plot)
+        else:
+            plot_field(
+                handle.value, handle.gradient, box, world, critical, plot, title=handle.title
+            )
         if args.json:
             emit_json(
                 {

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from motionlab.fields.critical import CriticalPoint
 from motionlab.fields.navigation import (
     NavigationFunction,
     navigation_critical_points,
@@ -52,9 +53,16 @@ def _level_value(nav: NavigationFunction, world: World) -> Any:
 
 
 def _draw_contours(
-    world: World, nav: NavigationFunction, ax: Any, result: PlanResult | None, critical: bool
+    world: World,
+    nav: NavigationFunction,
+    ax: Any,
+    result: PlanResult | None,
+    critical: bool | Sequence[CriticalPoint],
 ) -> None:
-    points = navigation_critical_points(world, nav.kappa).points if critical else ()
+    if isinstance(critical, bool):
+        points = navigation_critical_points(world, nav.kappa).points if critical else ()
+    else:
+        points = tuple(critical)
     draw_field_contours(
         _level_value(nav, world),
         nav.psi_gradient,
@@ -80,7 +88,7 @@ def plot_navigation_kappas(
     path: str | Path,
     *,
     results: Sequence[PlanResult | None] | None = None,
-    critical: bool = True,
+    critical: bool | Sequence[Sequence[CriticalPoint]] = True,
 ) -> None:
     """Surfaces (top row) and contours with descent paths (bottom row), one column per kappa.
 
@@ -94,8 +102,9 @@ def plot_navigation_kappas(
         Output picture.
     results : sequence of PlanResult or None, optional
         One descent per kappa to draw (``None``: no path in that panel).
-    critical : bool
-        Mark every critical point (minimum, saddle) in the contour panels.
+    critical : bool or sequence of sequences of CriticalPoint
+        Mark every critical point (minimum, saddle) in the contour panels:
+        ``True`` finds them, or give them (one sequence per kappa).
     """
     import matplotlib
 
@@ -104,19 +113,23 @@ def plot_navigation_kappas(
 
     n = len(kappas)
     results = list(results) if results is not None else [None] * n
-    fig = plt.figure(figsize=(5.6 * n, 10.5))
+    marks = [critical] * n if isinstance(critical, bool) else list(critical)
+    # One kappa: surface and contours side by side; several: one column each.
+    rows, cols = (1, 2) if n == 1 else (2, n)
+    fig = plt.figure(figsize=(7.5 * cols, 6.5) if n == 1 else (5.6 * n, 10.5))
     for col, (kappa, result) in enumerate(zip(kappas, results, strict=True)):
         nav = navigation_function(world, kappa)
-        ax3 = fig.add_subplot(2, n, col + 1, projection="3d")
+        ax3 = fig.add_subplot(rows, cols, col + 1, projection="3d")
         draw_field_surface(nav.value, _region(world), ax3, clip=1.0, resolution=120)
         ax3.set_zlim(0, 1)
         ax3.set_zlabel("phi")
         ax3.set_title(f"phi, kappa = {kappa:g}")
-        ax = fig.add_subplot(2, n, n + col + 1)
-        _draw_contours(world, nav, ax, result, critical)
+        ax = fig.add_subplot(rows, cols, (2 if n == 1 else n + col + 1))
+        _draw_contours(world, nav, ax, result, marks[col])
         ax.set_title(f"kappa = {kappa:g}{_status_text(result)}", fontsize=10)
+    several = "for several kappa " if n > 1 else ""
     fig.suptitle(
-        f"{world.name or 'sphere world'}: navigation function for several kappa "
+        f"{world.name or 'sphere world'}: navigation function {several}"
         "(contours: level sets of phi, coloured by log(gamma^kappa / beta))"
     )
     save_figure(fig, path)
