@@ -40,7 +40,9 @@ def test_critical_points_report_the_morse_relation() -> None:
     assert kinds.count("saddle") == data["saddles"] == 4
     assert data["morse_sum"] == data["morse_expected"] == -2
     assert data["morse_holds"] is True
-    assert data["critical_points"][0] == {"point": [9.0, 0.0], "kind": "minimum", "value": 0.0}
+    goal = data["critical_points"][0]
+    assert (goal["point"], goal["kind"], goal["value"]) == ([9.0, 0.0], "minimum", 0.0)
+    assert all(c["smooth"] for c in data["critical_points"])  # phi is smooth in free space
 
 
 def test_field_and_plan_pictures(examples_dir, tmp_path) -> None:

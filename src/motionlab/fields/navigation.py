@@ -484,6 +484,11 @@ def navigation_critical_points(
     goal = CriticalPoint(
         (float(nav.goal[0]), float(nav.goal[1])), "minimum", 0.0, (float(eig[0]), float(eig[1]))
     )
+    # The goal is psi's singularity: a cell of index +1 round it without a root
+    # of grad psi, which the finder may report as a (non-smooth) extremum from
+    # values. It is replaced by the exact goal.
+    near_goal = 1e-6 * world.scale
+    found = [p for p in found if math.dist(p.point, goal.point) > near_goal]
     g_in = box[0] <= goal.point[0] <= box[1] and box[2] <= goal.point[1] <= box[3]
     points = (goal, *found) if g_in else tuple(found)
     counts = {
