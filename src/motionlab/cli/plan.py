@@ -122,6 +122,56 @@ for _name in ("bug1", "bug2", "tangent-bug"):
     PLOTTERS[_name] = _plot_bug
 
 
+def _navigation_options(args: argparse.Namespace, world: World) -> dict[str, Any]:
+    """``--kappa K|auto`` (K >= 1); the world's kappa when absent."""
+    for flag in ("turn", "sensor_range", "bug1_return", "vector_field", "zeta", "d_star", "eta"):
+        if getattr(args, flag, None) is not None:
+            name = "--" + flag.replace("_", "-")
+            raise CommandError(
+                f"{name}: not an option of the navigation planner (it takes --kappa)"
+            )
+    if getattr(args, "q_star", None) is not None:
+        raise CommandError("--q-star: not an option of the navigation planner (it takes --kappa)")
+    if args.kappa is None:
+        return {}
+    if args.kappa.strip().lower() == "auto":
+        return {"kappa": "auto"}
+    return {"kappa": parse_number(args.kappa, "--kappa", minimum=1, strict=False)}
+
+
+OPTION_BUILDERS["navigation"] = _navigation_options
+
+
+def _plot_navigation(world: World, result: PlanResult, path: Path, options: dict[str, Any]) -> None:
+    from motionlab.plotting.navigation import plot_navigation_plan
+
+    plot_navigation_plan(world, result, path)
+
+
+def _animate_navigation(
+    world: World, result: PlanResult, path: Path, options: dict[str, Any]
+) -> None:
+    from motionlab.plotting.navigation import animate_navigation
+
+    animate_navigation(world, result, path)
+
+
+PLOTTERS["navigation"] = _plot_navigation
+
+
+def _animate_path(world: World, result: PlanResult, path: Path, options: dict[str, Any]) -> None:
+    from motionlab.plotting.bugs import animate_plan
+
+    animate_plan(world, result, path)
+
+
+# Per planner: the --animate GIF when it is more than the generic replay of
+# the path (_animate_path), called like PLOTTERS' functions.
+ANIMATORS: dict[str, Callable[[World, PlanResult, Path, dict[str, Any]], None]] = {
+    "navigation": _animate_navigation,
+}
+
+
 def _options(args: argparse.Namespace, world: World) -> dict[str, Any]:
     options: dict[str, Any] = {}
     if args.max_steps is not None:
@@ -150,7 +200,7 @@ def _print_text(result: PlanResult) -> None:
 def run(args: argparse.Namespace) -> int:
     """Validate everything, run the planner once, print and draw."""
     plot = check_output(args.plot, "--plot", (".png", ".svg", ".pdf"))
-    check_output(args.animate, "--animate", (".gif",))
+    animate = check_output(args.animate, "--animate", (".gif",))
     check_output(args.vector_field, "--vector-field", (".png", ".svg", ".pdf"))
     world = world_from_args(args, need_start_goal=True)
     options = _options(args, world)
@@ -165,10 +215,8 @@ def run(args: argparse.Namespace) -> int:
         from motionlab.plotting import plot_plan
 
         plot_plan(world, result, plot)
-    if args.animate is not None:
-        from motionlab.plotting.bugs import animate_plan
-
-        animate_plan(world, result, args.animate)
+    if animate is not None:
+        ANIMATORS.get(args.planner, _animate_path)(world, result, animate, options)
     if args.vector_field is not None:
         from motionlab.plotting.bugs import plot_bug2_vector_field
 
