@@ -1,0 +1,534 @@
+"""Analytic range sensing for Tangent Bug: what a robot at ``x`` sees within range ``R``.
+
+The range function ``rho(x, theta)`` is the distance along direction ``theta``
+to the first wall; the sensor reports ``rho_R = rho`` where ``rho < R`` and
+nothing (``inf``) elsewhere (Kamon, Rivlin & Rimon 1998; Choset et al.,
+*Principles of Robot Motion*, 2005, section 2.3). The endpoints ``O_i`` of the
+intervals on which ``rho_R`` is continuous are what Tangent Bug steers by.
+
+How it is computed exactly, without a fan of rays as the answer
+----------------------------------------------------------------
+Around ``x`` the circle of directions is cut at every *critical angle* where
+the first wall hit can change: the tangent directions to every circle, the
+direction of every polygon vertex, the directions of the points where the
+range circle ``|p - x| = R`` meets a boundary, and (for the wall the robot
+stands on) the boundary's tangent directions at ``x``. Between two
+consecutive critical angles the first feature hit (one circle's near or far
+side, one polygon edge, or nothing within range) cannot change, because walls
+are disjoint and each feature enters or leaves view only at one of those
+angles. One exact ray cast (:func:`motionlab.geometry.intersect.ray_cast`) in
+the middle of each sector identifies the feature; the feature's closed form
+then gives ``rho`` anywhere in the sector, in particular its exact limits at
+the sector's ends, which decide continuity and give the ``O_i`` points
+(tangent points, occluding vertices, range-circle intersections, and the far
+ends of occlusion jumps).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from motionlab.geometry.boundary import rings
+from motionlab.geometry.distance import polygon_edges, signed_distance
+from motionlab.geometry.intersect import ray_cast
+from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
+from motionlab.worlds import World
+
+__all__ = ["Endpoint", "Sector", "Sensing", "sense"]
+
+FloatArray = NDArray[np.float64]
+TWO_PI = 2.0 * math.pi
+
+FeatureKind = Literal["near", "far", "edge", "range", "contact"]
+
+
+@dataclass(frozen=True, slots=True)
+class Sector:
+    """Directions ``[theta0, theta1)`` in which the first thing seen is one feature.
+
+    ``kind`` is ``near``/``far`` (the near or far side of circle ``wall``),
+    ``edge`` (edge ``edge`` of polygon ``wall``, indexed as in
+    :func:`~motionlab.geometry.distance.polygon_edges`), ``range`` (nothing
+    within range) or ``contact`` (directions entering the wall the robot
+    stands on: ``rho = 0``).
+    """
+
+    theta0: float
+    theta1: float
+    kind: FeatureKind
+    wall: int | None = None
+    edge: int = -1
+
+
+@dataclass(frozen=True, slots=True)
+class Endpoint:
+    """An endpoint ``O_i`` of a continuity interval of ``rho_R``.
+
+    ``wall`` is the wall the point lies on, ``theta`` its direction from the
+    robot, ``distance`` its distance from the robot.
+    """
+
+    point: tuple[float, float]
+    wall: int
+    theta: float
+    distance: float
+
+
+def _unit(theta: ArrayLike) -> FloatArray:
+    t = np.asarray(theta, dtype=float)
+    return np.stack([np.cos(t), np.sin(t)], axis=-1)
+
+
+def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
+    return np.asarray(a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0])
+
+
+def _base_shape(region: Region) -> Circle | Polygon:
+    return region.shape if isinstance(region, Outside) else region
+
+
+def _circle_roots(circle: Circle, x: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Near and far ray parameters of ``x + t v`` (unit ``v``) on ``circle``.
+
+    The discriminant is clamped at 0 so that the value at an exact tangent
+    direction is the tangent point (the two roots meet there).
+    """
+    f = x - circle.center_array
+    b = v @ f
+    c = float(f @ f) - circle.radius**2
+    root = np.sqrt(np.maximum(b * b - c, 0.0))
+    return -b - root, -b + root
+
+
+@dataclass(frozen=True, slots=True)
+class Sensing:
+    """What the sensor sees from ``origin``: sectors, continuity endpoints, the visible set.
+
+    Use :func:`sense` to build one.
+    """
+
+    origin: tuple[float, float]
+    sensor_range: float
+    sectors: tuple[Sector, ...]
+    endpoints: tuple[Endpoint, ...]
+    world: World
+
+    # -- the range function -------------------------------------------------
+
+    def _feature_distance(self, sector: Sector, theta: ArrayLike) -> FloatArray:
+        """Exact ``rho`` of ``sector``'s feature in directions ``theta`` (inf for ``range``)."""
+        t = np.asarray(theta, dtype=float)
+        x = np.asarray(self.origin)
+        if sector.kind == "range":
+            return np.full(t.shape, math.inf)
+        if sector.kind == "contact":
+            return np.zeros(t.shape)
+        assert sector.wall is not None
+        shape = _base_shape(self.world.wall(sector.wall))
+        v = _unit(t)
+        if isinstance(shape, Circle):
+            near, far = _circle_roots(shape, x, v)
+            return near if sector.kind == "near" else far
+        starts, ends = polygon_edges(shape)
+        a, e = starts[sector.edge], ends[sector.edge] - starts[sector.edge]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.asarray(_cross(a - x, e) / _cross(v, e))
+
+    def _sector_index(self, theta: FloatArray) -> NDArray[np.int_]:
+        starts = np.array([s.theta0 for s in self.sectors])
+        rel = np.mod(theta - starts[0], TWO_PI)
+        k = np.searchsorted(np.mod(starts - starts[0], TWO_PI), rel, side="right") - 1
+        return np.asarray(np.clip(k, 0, len(self.sectors) - 1))
+
+    def rho(self, theta: ArrayLike) -> FloatArray:
+        """``rho_R(x, theta)``: distance to the first wall if below the range, else ``inf``.
+
+        Directions into the wall the robot stands on give 0, for any range.
+
+        Parameters
+        ----------
+        theta : (...) array_like
+            Directions in radians.
+
+        Returns
+        -------
+        (...) ndarray
+        """
+        t = np.asarray(theta, dtype=float)
+        flat = t.reshape(-1)
+        k = self._sector_index(flat)
+        out = np.empty(flat.shape)
+        for index in np.unique(k).tolist():
+            mask = k == index
+            out[mask] = self._feature_distance(self.sectors[index], flat[mask])
+        # Contact (rho = 0) is sensed at any range, R = 0 included.
+        out = np.where((out < self.sensor_range) | (out == 0), out, math.inf)
+        return out.reshape(t.shape)
+
+    # -- the visible set ----------------------------------------------------
+
+    def _radius(self, sector: Sector, theta: float) -> float:
+        """Outer radius of the visible set in direction ``theta`` (``R`` for ``range``)."""
+        if sector.kind == "range":
+            return self.sensor_range
+        return float(self._feature_distance(sector, theta))
+
+    def _piece_closest(self, sector: Sector, target: FloatArray) -> tuple[float, FloatArray]:
+        """Closest point to ``target`` on the outer boundary piece of one sector."""
+        x = np.asarray(self.origin)
+        ends = []
+        for theta in (sector.theta0, sector.theta1):
+            r = self._radius(sector, theta)
+            ends.append(x + r * _unit(theta) if math.isfinite(r) else None)
+        if sector.kind == "contact":
+            return float(np.linalg.norm(target - x)), x
+        candidates = [p for p in ends if p is not None]
+        if sector.kind == "edge" and len(candidates) == 2:
+            # A straight piece: clamp the projection of the target.
+            a, b = candidates
+            ab = b - a
+            denom = float(ab @ ab)
+            u = 0.0 if denom == 0 else min(max(float((target - a) @ ab) / denom, 0.0), 1.0)
+            candidates.append(a + u * ab)
+        elif sector.kind in ("near", "far", "range"):
+            # An arc: the circle's point nearest the target, if this piece holds it.
+            if sector.kind == "range":
+                center, radius = x, self.sensor_range
+            else:
+                assert sector.wall is not None
+                circle = _base_shape(self.world.wall(sector.wall))
+                assert isinstance(circle, Circle)
+                center, radius = circle.center_array, circle.radius
+            if math.isfinite(radius):
+                w = target - center
+                n = float(np.linalg.norm(w))
+                if n > 0:
+                    q = center + radius * w / n
+                    theta_q = math.atan2(q[1] - x[1], q[0] - x[0])
+                    if self._in_sector(sector, theta_q):
+                        rq = self._radius(sector, theta_q)
+                        if abs(rq - float(np.linalg.norm(q - x))) <= 1e-9 * self.world.scale:
+                            candidates.append(q)
+        if not candidates:
+            return math.inf, x
+        dists = [float(np.linalg.norm(target - p)) for p in candidates]
+        k = int(np.argmin(dists))
+        return dists[k], candidates[k]
+
+    @staticmethod
+    def _in_sector(sector: Sector, theta: float) -> bool:
+        width = np.mod(sector.theta1 - sector.theta0, TWO_PI) or TWO_PI
+        return bool(np.mod(theta - sector.theta0, TWO_PI) <= width)
+
+    def closest_visible(self, target: ArrayLike) -> tuple[float, tuple[float, float]]:
+        """The point of the visible set nearest ``target``, and its distance.
+
+        The visible set is ``{x + t u(theta) : 0 <= t <= min(rho(theta), R)}``
+        (star-shaped about ``x``). Its nearest point to ``target`` lies on its
+        boundary: an obstacle piece, a range-circle arc, or a radial segment
+        at a critical angle (the occlusion edges). Each is handled in closed
+        form. This gives Tangent Bug's ``d_reach``.
+
+        Parameters
+        ----------
+        target : (2,) array_like
+
+        Returns
+        -------
+        distance : float
+        point : (x, y)
+        """
+        g = np.asarray(target, dtype=float)
+        x = np.asarray(self.origin)
+        best_d = float(np.linalg.norm(g - x))
+        best_p = x
+        if best_d == 0:
+            return 0.0, self.origin
+        theta_g = math.atan2(g[1] - x[1], g[0] - x[0])
+        rho_g = float(self.rho(theta_g))
+        reach_g = min(rho_g, self.sensor_range)
+        if reach_g >= best_d:
+            return 0.0, (float(g[0]), float(g[1]))
+        for sector in self.sectors:
+            d, p = self._piece_closest(sector, g)
+            if d < best_d:
+                best_d, best_p = d, p
+            # The radial segment at the sector's start (occlusion or range edge).
+            r = self._radius(sector, sector.theta0)
+            u = _unit(sector.theta0)
+            t = min(max(float((g - x) @ u), 0.0), r)
+            q = x + t * u
+            d = float(np.linalg.norm(g - q))
+            if d < best_d:
+                best_d, best_p = d, q
+        return best_d, (float(best_p[0]), float(best_p[1]))
+
+    def closest_on_wall(self, target: ArrayLike, wall: int) -> float:
+        """Smallest distance to ``target`` over the visible boundary of ``wall`` (inf if unseen)."""
+        g = np.asarray(target, dtype=float)
+        best = math.inf
+        for sector in self.sectors:
+            if sector.wall == wall and sector.kind != "range":
+                best = min(best, self._piece_closest(sector, g)[0])
+        return best
+
+
+def _critical_angles(
+    world: World, x: FloatArray, sensor_range: float, contact: tuple[int, ...], tol: float
+) -> FloatArray:
+    """Every direction from ``x`` where the first feature hit may change."""
+    angles: list[float] = []
+
+    def towards(points: FloatArray) -> None:
+        rel = points.reshape(-1, 2) - x
+        keep = np.hypot(rel[:, 0], rel[:, 1]) > tol
+        angles.extend(np.arctan2(rel[keep, 1], rel[keep, 0]).tolist())
+
+    finite_range = 0 < sensor_range < math.inf
+    for index, region in world.walls:
+        shape = _base_shape(region)
+        if isinstance(shape, Circle):
+            c = shape.center_array
+            d = float(np.linalg.norm(c - x))
+            if d > shape.radius + tol:
+                # Tangent directions: angle to the centre +- asin(r / d).
+                alpha = math.atan2(c[1] - x[1], c[0] - x[0])
+                beta = math.asin(shape.radius / d)
+                angles.extend([alpha - beta, alpha + beta])
+            if finite_range:
+                towards(_circle_circle(x, sensor_range, c, shape.radius))
+        else:
+            starts, ends = polygon_edges(shape)
+            towards(starts)
+            if finite_range:
+                towards(_circle_segments(x, sensor_range, starts, ends))
+        if index in contact:
+            # The wall under the robot: its tangent directions bound the blocked cone.
+            if isinstance(shape, Circle):
+                radial = x - shape.center_array
+                angles.extend(
+                    [math.atan2(radial[0], -radial[1]), math.atan2(-radial[0], radial[1])]
+                )
+            else:
+                starts, ends = polygon_edges(shape)
+                e = ends - starts
+                lengths = np.hypot(e[:, 0], e[:, 1])
+                u = np.einsum("ij,ij->i", x - starts, e) / lengths**2
+                foot = starts + np.clip(u, 0, 1)[:, None] * e
+                on = np.hypot(*(foot - x).T) <= tol
+                for k in np.flatnonzero(on).tolist():
+                    angles.extend([math.atan2(e[k, 1], e[k, 0]), math.atan2(-e[k, 1], -e[k, 0])])
+    a = np.sort(np.mod(np.asarray(angles, dtype=float), TWO_PI))
+    if len(a) == 0:
+        return np.array([0.0])
+    keep = np.concatenate([[True], np.diff(a) > 1e-12])
+    a = a[keep]
+    if len(a) > 1 and a[-1] - a[0] > TWO_PI - 1e-12:
+        a = a[:-1]
+    return a
+
+
+def _circle_circle(x: FloatArray, r0: float, c: FloatArray, r1: float) -> FloatArray:
+    """Intersection points ``(K, 2)`` of circles ``(x, r0)`` and ``(c, r1)``."""
+    d = float(np.linalg.norm(c - x))
+    if d == 0 or d > r0 + r1 or d < abs(r0 - r1):
+        return np.empty((0, 2))
+    a = (r0 * r0 - r1 * r1 + d * d) / (2 * d)
+    h = math.sqrt(max(r0 * r0 - a * a, 0.0))
+    u = (c - x) / d
+    m = x + a * u
+    perp = np.array([-u[1], u[0]])
+    return np.array([m + h * perp, m - h * perp])
+
+
+def _circle_segments(x: FloatArray, r: float, starts: FloatArray, ends: FloatArray) -> FloatArray:
+    """Points ``(K, 2)`` where the circle ``(x, r)`` crosses the segments."""
+    e = ends - starts
+    f = starts - x
+    a = np.einsum("ij,ij->i", e, e)
+    b = np.einsum("ij,ij->i", f, e)
+    c = np.einsum("ij,ij->i", f, f) - r * r
+    disc = b * b - a * c
+    ok = disc >= 0
+    root = np.sqrt(np.where(ok, disc, 0.0))
+    out = []
+    for sign in (-1.0, 1.0):
+        t = (-b + sign * root) / a
+        good = ok & (t >= 0) & (t <= 1)
+        out.append(starts[good] + t[good, None] * e[good])
+    return np.concatenate(out)
+
+
+def _entering(region: Region, x: FloatArray, v: FloatArray, tol: float) -> NDArray[np.bool_]:
+    """Which directions ``v`` ``(N, 2)`` from boundary point ``x`` go straight into ``region``.
+
+    Decided from the boundary's tangent cone at ``x`` (a half-plane on a
+    circle or an edge, the material wedge at a vertex), not by probing a
+    point, so that arbitrarily short chords near a vertex still count.
+    """
+    shape = _base_shape(region)
+    if isinstance(shape, Circle):
+        radial = x - shape.center_array
+        along = v @ radial
+        return np.asarray(along > 0 if isinstance(region, Outside) else along < 0)
+    theta = np.arctan2(v[:, 1], v[:, 0])
+    out = np.zeros(len(v), dtype=bool)
+    for ring in rings(region):
+        # Walking order keeps the material on the left, for obstacles and boundaries alike.
+        w = ring.walk_vertices()
+        e = np.roll(w, -1, axis=0) - w
+        lengths = np.hypot(e[:, 0], e[:, 1])
+        u = np.einsum("ij,ij->i", x - w, e) / lengths**2
+        foot = w + np.clip(u, 0, 1)[:, None] * e
+        on = np.flatnonzero(np.hypot(*(foot - x).T) <= tol)
+        for k in on.tolist():
+            at_end = np.hypot(*(x - w[(k + 1) % len(w)])) <= tol
+            at_start = np.hypot(*(x - w[k])) <= tol
+            if at_end:
+                continue  # the next edge starts here and handles the vertex
+            e_out = e[k]
+            e_in = e[k - 1] if at_start else e[k]
+            start = math.atan2(e_out[1], e_out[0])
+            width = np.mod(math.atan2(-e_in[1], -e_in[0]) - start, TWO_PI)
+            rel = np.mod(theta - start, TWO_PI)
+            out |= (rel > 0) & (rel < width)
+    return out
+
+
+def _identify(
+    region: Region, index: int, x: FloatArray, v: FloatArray, t: float
+) -> tuple[FeatureKind, int]:
+    """Which feature of ``region`` the ray ``x + t v`` hits at distance ``t``."""
+    shape = _base_shape(region)
+    if isinstance(shape, Circle):
+        near, far = _circle_roots(shape, x, v[None, :])
+        return ("near" if abs(near[0] - t) <= abs(far[0] - t) else "far"), -1
+    starts, ends = polygon_edges(shape)
+    p = x + t * v
+    e = ends - starts
+    u = np.clip(np.einsum("ij,ij->i", p - starts, e) / np.einsum("ij,ij->i", e, e), 0.0, 1.0)
+    foot = starts + u[:, None] * e
+    return "edge", int(np.argmin(np.hypot(*(foot - p).T)))
+
+
+def sense(
+    world: World,
+    x: ArrayLike,
+    sensor_range: float = math.inf,
+    *,
+    contact: tuple[int, ...] | None = None,
+) -> Sensing:
+    """Sense the world from ``x`` with range ``sensor_range`` (``0``, finite or ``inf``).
+
+    Parameters
+    ----------
+    world : World
+    x : (2,) array_like
+        Robot position, in free space or on a wall.
+    sensor_range : float
+        ``R >= 0``; ``0`` senses only contact, ``inf`` is unlimited.
+    contact : tuple of int, optional
+        Indices of the walls the robot stands on; found from the clearance
+        (``|signed distance| <= 1e-9 * scale``) when omitted.
+
+    Returns
+    -------
+    Sensing
+        Sectors of constant first feature, the continuity endpoints ``O_i``,
+        and methods for ``rho_R`` and the visible set.
+
+    References
+    ----------
+    I. Kamon, E. Rivlin, E. Rimon, "A new range-sensor based globally
+    convergent navigation algorithm for mobile robots", ICRA 1996 / IJRR
+    17(9), 1998. H. Choset et al., *Principles of Robot Motion*, MIT Press,
+    2005, section 2.3.
+    """
+    p = np.asarray(x, dtype=float)
+    scale = world.scale
+    tol = 1e-9 * scale
+    if contact is None:
+        contact = tuple(
+            index for index, region in world.walls if abs(float(signed_distance(region, p))) <= tol
+        )
+    angles = _critical_angles(world, p, sensor_range, contact, tol)
+    n = len(angles)
+    ends = np.append(angles[1:], angles[0] + TWO_PI)
+    mids = 0.5 * (angles + ends)
+    v = _unit(mids)
+    # One exact ray cast per wall over all sector midpoints; the smallest wins.
+    best = np.full(n, math.inf)
+    owner = np.full(n, -2)
+    for index, region in world.walls:
+        if sensor_range == 0:
+            break
+        origins = np.broadcast_to(p, v.shape)
+        min_t = 10 * tol if index in contact else 0.0
+        hit = ray_cast(region, origins, v, sensor_range, min_t=min_t)
+        closer = hit < best
+        best = np.where(closer, hit, best)
+        owner = np.where(closer, index, owner)
+    contact_of = np.full(n, -2)
+    for index in contact:
+        into = _entering(world.wall(index), p, v, tol)
+        contact_of = np.where(into & (contact_of == -2), index, contact_of)
+    entering = contact_of != -2
+    sectors: list[Sector] = []
+    for k in range(n):
+        theta0, theta1 = float(angles[k]), float(ends[k])
+        if entering[k]:
+            sectors.append(Sector(theta0, theta1, "contact", int(contact_of[k])))
+        elif not math.isfinite(best[k]):
+            sectors.append(Sector(theta0, theta1, "range"))
+        else:
+            wall = int(owner[k])
+            kind, edge = _identify(world.wall(wall), wall, p, v[k], float(best[k]))
+            sectors.append(Sector(theta0, theta1, kind, wall, edge))
+    sensing = Sensing((float(p[0]), float(p[1])), float(sensor_range), tuple(sectors), (), world)
+    return Sensing(
+        sensing.origin,
+        sensing.sensor_range,
+        sensing.sectors,
+        _endpoints(sensing, tol),
+        world,
+    )
+
+
+def _endpoints(sensing: Sensing, tol: float) -> tuple[Endpoint, ...]:
+    """The ``O_i``: ends of sectors where ``rho_R`` jumps (occlusion) or leaves the range."""
+    sectors = sensing.sectors
+    if len(sectors) == 1:
+        return ()
+    x = np.asarray(sensing.origin)
+    out: list[Endpoint] = []
+    seen: set[tuple[float, float]] = set()
+
+    def add(sector: Sector, theta: float, r: float) -> None:
+        if sector.wall is None or not math.isfinite(r):
+            return
+        q = x + r * _unit(theta)
+        key = (round(float(q[0]) / tol), round(float(q[1]) / tol))
+        if key in seen:
+            return
+        seen.add(key)
+        out.append(Endpoint((float(q[0]), float(q[1])), sector.wall, float(theta), float(r)))
+
+    for k, before in enumerate(sectors):
+        after = sectors[(k + 1) % len(sectors)]
+        theta = float(np.mod(before.theta1, TWO_PI))
+        r_before = float(sensing._feature_distance(before, theta))
+        r_after = float(sensing._feature_distance(after, theta))
+        vis_before = before.kind != "range" and r_before < sensing.sensor_range + tol
+        vis_after = after.kind != "range" and r_after < sensing.sensor_range + tol
+        if vis_before and vis_after and abs(r_before - r_after) <= tol * 10:
+            continue
+        if vis_before:
+            add(before, theta, r_before)
+        if vis_after:
+            add(after, theta, r_after)
+    return tuple(out)

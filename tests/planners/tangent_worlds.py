@@ -1,0 +1,60 @@
+"""Random worlds of circles and convex polygons for the Tangent Bug and sensing tests."""
+
+from __future__ import annotations
+
+import math
+
+from hypothesis import assume
+from hypothesis import strategies as st
+
+from motionlab.errors import WorldError
+from motionlab.geometry.shapes import Circle, Polygon
+from motionlab.worlds import BoxBoundary, DiskBoundary, World
+
+# Obstacles sit in the cells of a 3 x 3 grid (spacing 6, jitter 0.5, size <= 2.4),
+# so they are disjoint by construction and hypothesis rarely has to reject.
+CELLS = [(x, y) for x in (-6.0, 0.0, 6.0) for y in (-6.0, 0.0, 6.0)]
+jitter = st.floats(-0.5, 0.5, allow_nan=False)
+
+
+@st.composite
+def convex_polygon(draw: st.DrawFn, cx: float, cy: float) -> Polygon:
+    """A convex polygon: 3 to 6 points on a circle, at sorted random angles."""
+    radius = draw(st.floats(0.6, 2.4))
+    n = draw(st.integers(3, 6))
+    gaps = draw(st.lists(st.floats(0.3, 1.0), min_size=n, max_size=n))
+    phase = draw(st.floats(0, 2 * math.pi))
+    total = sum(gaps)
+    angles, acc = [], phase
+    for g in gaps:
+        angles.append(acc)
+        acc += 2 * math.pi * g / total
+    return Polygon([(cx + radius * math.cos(a), cy + radius * math.sin(a)) for a in angles])
+
+
+@st.composite
+def obstacle(draw: st.DrawFn, cell: tuple[float, float]) -> Circle | Polygon:
+    cx, cy = cell[0] + draw(jitter), cell[1] + draw(jitter)
+    if draw(st.booleans()):
+        return Circle((cx, cy), draw(st.floats(0.4, 2.4)))
+    return draw(convex_polygon(cx, cy))
+
+
+@st.composite
+def worlds(draw: st.DrawFn, max_obstacles: int = 4) -> World:
+    """A box or disk world with disjoint circles and convex polygons, start and goal free."""
+    cells = draw(st.lists(st.sampled_from(CELLS), max_size=max_obstacles, unique=True))
+    obstacles = [draw(obstacle(c)) for c in cells]
+    boundary = draw(
+        st.sampled_from([BoxBoundary((-10, -10), (10, 10)), DiskBoundary((0, 0), 12.5)])
+    )
+    start = (draw(st.floats(-9, 9)), draw(st.floats(-9, 9)))
+    goal = (draw(st.floats(-9, 9)), draw(st.floats(-9, 9)))
+    try:
+        world = World(obstacles, boundary, start, goal)
+    except WorldError:
+        assume(False)
+        raise
+    assume(float(world.clearance(start)) > 0.05 and float(world.clearance(goal)) > 0.05)
+    assume(math.dist(start, goal) > 0.5)
+    return world
