@@ -17,7 +17,7 @@ __all__ = ["main"]
 
 def build_parser() -> OneLineParser:
     """The full argument parser with every subcommand registered."""
-    from motionlab.cli import bench, check, cspace, field, plan
+    from motionlab.cli import bench, check, cspace, demo, field, plan
 
     parser = OneLineParser(
         prog="motionlab",
@@ -28,7 +28,7 @@ def build_parser() -> OneLineParser:
 
     parser.add_argument("--version", action="version", version=f"motionlab {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
-    for module in (plan, check, bench, field, cspace):
+    for module in (plan, check, bench, field, cspace, demo):
         module.register(sub)
     return parser
 

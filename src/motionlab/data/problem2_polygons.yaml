@@ -1,0 +1,14 @@
+# Problem 2 of the problem set: four polygon obstacles, one non-convex
+# (obstacle 2, a U open toward the start). Bug1 circumnavigates obstacles
+# 0, 2 and 3 completely; Bug2 follows them only until the m-line y = 6 is
+# met again, and is led into the U's pocket first; Tangent Bug with an
+# infinite range cuts from corner to corner.
+name: "problem 2: polygon obstacles"
+boundary: {box: {min: [0, 0], max: [20, 12]}}
+start: [1, 6]
+goal: [19, 6]
+obstacles:
+  - {polygon: [[3, 3], [6, 4.5], [3, 8]]}
+  - {polygon: [[7.5, 7], [10, 8.5], [9.5, 11], [7, 10]]}
+  - {polygon: [[11, 3], [15, 3], [15, 9], [11, 9], [11, 7.5], [13.5, 7.5], [13.5, 4.5], [11, 4.5]]}
+  - {polygon: [[16, 5], [17.5, 4.5], [18.2, 5.8], [17.2, 7.2], [16, 6.8]]}

@@ -1,0 +1,832 @@
+"""The problem set's parts as demo sections: each recomputes one answer from a shipped world.
+
+One :class:`~motionlab.demo.report.SectionSpec` per part of the problem set
+(COMS W4733 Homework 1), in its order. Each builder loads the example worlds
+it needs from the package data (:func:`example_world`), calls the library,
+draws its figures into the output folder (named by part: ``1a_...png``) and
+returns a :class:`~motionlab.demo.report.Section` with the numbers and with
+:class:`~motionlab.demo.report.Check` rows comparing motionlab's value with
+the problem set's own answer where the sheet gives one. Nothing here computes
+geometry or fields itself: every number comes from a library call.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from motionlab.demo.report import Check, Figure, Section, SectionSpec, close_check
+from motionlab.errors import ParameterError
+from motionlab.planners.result import PlanResult, Status
+from motionlab.worlds import World, load_world
+
+__all__ = ["SECTIONS", "example_world"]
+
+# Resolution of the C-space raster (problem 1): fine enough that the
+# component count is certified (see motionlab.cspace.certify).
+CSPACE_RESOLUTION = 256
+# Step budget of every descent in the demo (adaptive and fixed alike).
+DESCENT_BUDGET = 5_000
+# The problem set prints its answers to four decimals.
+FOUR_DECIMALS = 5e-5
+
+
+def example_world(name: str) -> World:
+    """A shipped example world by file stem (``"problem4_2_1"``), from the package data.
+
+    The files under ``motionlab/data`` are copies of ``examples/`` (a test
+    keeps them identical), so the demo runs from an installed package too.
+    """
+    resource = resources.files("motionlab").joinpath("data").joinpath(f"{name}.yaml")
+    with resources.as_file(resource) as path:
+        return load_world(path)
+
+
+def _figure(out: Path, name: str, caption: str) -> tuple[Path, Figure]:
+    return out / name, Figure(name, caption)
+
+
+def _status_check(name: str, expected: Status, result: PlanResult) -> Check:
+    return Check(name, expected.value, result.status.value, result.status is expected)
+
+
+def _available(name: str, world: World, **options: Any) -> tuple[PlanResult | None, str]:
+    """Run a registered planner, or say why it cannot run in this build."""
+    from motionlab.planners.registry import run_planner
+
+    try:
+        return run_planner(name, world, **options), ""
+    except ParameterError as err:
+        if "not available" not in str(err):
+            raise
+        return None, str(err)
+
+
+def _missing(reason: str) -> str:
+    return f"<b>Not computed in this build:</b> {reason}."
+
+
+# --------------------------------------------------------------------- problem 1
+
+
+def _cspace() -> tuple[World, Any]:
+    from motionlab.cspace.raster import cspace_map
+
+    world = example_world("problem1_rr_arm")
+    return world, cspace_map(world, CSPACE_RESOLUTION)
+
+
+def build_1a(out: Path) -> Section:
+    """Which C-obstacle comes from which obstacle."""
+    from motionlab.cspace.raster import cell_centers
+    from motionlab.plotting.demo import plot_attribution
+
+    world, cmap = _cspace()
+    file, fig = _figure(
+        out,
+        "1a_cspace_attribution.png",
+        "Left: the RR arm's workspace, obstacles numbered. Right: the exact C-space raster, "
+        "each C-obstacle in the colour of the obstacle that makes it.",
+    )
+    plot_attribution(world, cmap, file)
+    centres = cell_centers(cmap.resolution)
+    columns = centres[cmap.mask(0).any(axis=1)]
+    q1_range = [float(columns.min()), float(columns.max())]
+    check = Check(
+        "q1 where the triangle (obstacle 0) can be hit",
+        "≈ [0, π]",
+        q1_range,
+        bool(columns.min() >= 0.0 and columns.max() <= math.pi),
+    )
+    return Section(
+        "1a",
+        "C-obstacles and the obstacles they come from",
+        (
+            "For every q1 column the q2 values in collision are computed in closed form (link 2 "
+            "against each edge and circle, link 1 against whole columns), per obstacle, so each "
+            "C-obstacle is attributed exactly. As the problem set reasons, the triangle in the "
+            "upper right can only be met for q1 roughly in [0, π].",
+        ),
+        numbers={
+            "resolution": cmap.resolution,
+            "cells per obstacle": {
+                str(w): int(m.sum()) for w, m in zip(cmap.walls, cmap.masks, strict=True)
+            },
+            "triangle q1 range": q1_range,
+            "free fraction": cmap.free_fraction,
+        },
+        checks=(check,),
+        figures=(fig,),
+    )
+
+
+def build_1b(out: Path) -> Section:
+    """Free components on the torus, flat and 3-D, with the count certified."""
+    from motionlab.cspace.certify import certify
+    from motionlab.plotting.cspace import plot_torus
+    from motionlab.plotting.demo import plot_components_flat
+
+    world, cmap = _cspace()
+    cert = certify(world, CSPACE_RESOLUTION)
+    flat, fig_flat = _figure(
+        out,
+        "1b_components_flat.png",
+        "The free space on the flat square [0, 2π)², one colour per component; both axes wrap.",
+    )
+    torus, fig_torus = _figure(
+        out,
+        "1b_components_torus.png",
+        "The same C-space wrapped onto the torus (q1 round the ring, q2 round the tube).",
+    )
+    plot_components_flat(cmap, flat)
+    plot_torus(cmap, torus)
+    count = len(cmap.components)
+    return Section(
+        "1b",
+        "Connected components of the free space on the torus",
+        (
+            "Components are labelled with both axes wrapping, so regions touching opposite edges "
+            "of the square join, as the problem set insists. The count is certified: a "
+            "conservative raster (only wholly free cells) and an optimistic one (cells free "
+            "somewhere) give the same components.",
+        ),
+        numbers={
+            "components": count,
+            "cells per component": [c.cells for c in cmap.components],
+            "certification": cert.to_dict(),
+        },
+        checks=(
+            Check("free components on the torus", 3, count, count == 3),
+            Check("component count certified", True, cert.certified, cert.certified),
+        ),
+        figures=(fig_flat, fig_torus),
+    )
+
+
+def build_1c(out: Path) -> Section:
+    """A configuration per component, drawn in the workspace."""
+    from motionlab.cspace.intervals import collides
+    from motionlab.plotting.cspace import plot_cspace
+
+    world, cmap = _cspace()
+    file, fig = _figure(
+        out,
+        "1c_representatives.png",
+        "One configuration per free component (★ in the right panel), drawn as the arm in the "
+        "workspace in its component's colour.",
+    )
+    plot_cspace(world, cmap, file)
+    reps = {f"C{c.id}": list(c.representative) for c in cmap.components}
+    checks = tuple(
+        Check(f"C{c.id} representative collision-free", True, not hit, not hit)
+        for c in cmap.components
+        for hit in (collides(world, c.representative)[0],)
+    )
+    return Section(
+        "1c",
+        "A configuration in each component",
+        (
+            "Each representative is the cell centre of its component with the most clearance on "
+            "the torus, and is re-checked collision-free with the exact test.",
+        ),
+        numbers={"representatives (q1, q2)": reps},
+        checks=checks,
+        figures=(fig,),
+    )
+
+
+# --------------------------------------------------------------------- problem 2
+
+
+def _bug_numbers(result: PlanResult) -> dict[str, Any]:
+    return {
+        "status": result.status.value,
+        "length": result.length,
+        "obstacles followed": [e.obstacle for e in result.events_of("hit")],
+    }
+
+
+def build_2a(out: Path) -> Section:
+    """Bug1 and Bug2 with the m-line on the polygon world."""
+    from motionlab.planners.bug1 import bug1
+    from motionlab.planners.bug2 import bug2
+    from motionlab.plotting.bugs import plot_bug
+
+    world = example_world("problem2_polygons")
+    one = bug1(world, return_mode="reverse")
+    two = bug2(world)
+    f1, fig1 = _figure(
+        out,
+        "2a_bug1.png",
+        "Bug1: full circumnavigation of each obstacle hit, then back to the closest point "
+        "(★), turning round at the hit point as the problem set's note assumes.",
+    )
+    f2, fig2 = _figure(
+        out,
+        "2a_bug2.png",
+        "Bug2: follows each obstacle only until the m-line (purple, dotted) is met again "
+        "closer to the goal.",
+    )
+    plot_bug(world, one, f1)
+    plot_bug(world, two, f2)
+    return Section(
+        "2a",
+        "Bug1 and Bug2",
+        (
+            "Both planners walk the exact polygon boundaries (edges and corners, no stepping), "
+            "with the obstacle on the robot's right. Bug1 pays for its completeness with whole "
+            "loops; Bug2 is shorter here but is led into the U-shaped obstacle's pocket.",
+        ),
+        numbers={"bug1": _bug_numbers(one), "bug2": _bug_numbers(two)},
+        checks=(
+            _status_check("Bug1 reaches the goal", Status.REACHED, one),
+            _status_check("Bug2 reaches the goal", Status.REACHED, two),
+        ),
+        figures=(fig1, fig2),
+    )
+
+
+def build_2b(out: Path) -> Section:
+    """Bug2 against zero-range Tangent Bug."""
+    from motionlab.planners.bug2 import bug2
+    from motionlab.plotting.demo import PathPanel, plot_paths_grid
+
+    world = example_world("problem2_polygons")
+    two = bug2(world)
+    tangent, why = _available("tangent-bug", world, sensor_range=0.0)
+    panels = [PathPanel(world, "Bug2", (two,), ("bug2",))]
+    numbers: dict[str, Any] = {"bug2": _bug_numbers(two)}
+    checks = [_status_check("Bug2 reaches the goal", Status.REACHED, two)]
+    text = [
+        "Bug2 leaves an obstacle only on the precomputed m-line, closer to the goal than its "
+        "hit point; zero-range Tangent Bug keeps d_followed and d_reach while following and "
+        "leaves as soon as d_reach < d_followed."
+    ]
+    if tangent is not None:
+        panels.append(PathPanel(world, "Tangent Bug, sensor range 0", (tangent,), ("tangent",)))
+        numbers["tangent bug, range 0"] = _bug_numbers(tangent)
+        checks.append(
+            _status_check("Tangent Bug (R = 0) reaches the goal", Status.REACHED, tangent)
+        )
+    else:
+        text.append(_missing(why))
+    file, fig = _figure(
+        out, "2b_bug2_vs_tangent0.png", "Bug2 (left) and zero-range Tangent Bug (right)."
+    )
+    plot_paths_grid(panels, file)
+    return Section(
+        "2b",
+        "Bug2 versus Tangent Bug with zero sensor range",
+        tuple(text),
+        numbers=numbers,
+        checks=tuple(checks),
+        figures=(fig,),
+    )
+
+
+def build_2c(out: Path) -> Section:
+    """Infinite-range Tangent Bug, beside the exact shortest path."""
+    from motionlab.planners.shortest import shortest_path
+    from motionlab.plotting.demo import PathPanel, plot_paths_grid
+
+    world = example_world("problem2_polygons")
+    best = shortest_path(world)
+    tangent, why = _available("tangent-bug", world, sensor_range=math.inf)
+    results: tuple[PlanResult, ...] = (best,)
+    labels: tuple[str, ...] = ("exact shortest path",)
+    numbers: dict[str, Any] = {"shortest path length": best.length}
+    checks: list[Check] = []
+    text = [
+        "With an infinite range the robot moves from corner to corner, choosing the "
+        "discontinuity point n minimising d(x, n) + d(n, q_goal), without following "
+        "boundaries; the exact shortest path (tangent visibility graph) is drawn for comparison."
+    ]
+    if tangent is not None:
+        results = (tangent, best)
+        labels = ("tangent bug, R = ∞", "exact shortest path")
+        numbers["tangent bug, range inf"] = _bug_numbers(tangent)
+        numbers["tangent / shortest"] = tangent.length / best.length
+        checks.append(
+            _status_check("Tangent Bug (R = ∞) reaches the goal", Status.REACHED, tangent)
+        )
+    else:
+        text.append(_missing(why))
+    file, fig = _figure(
+        out, "2c_tangent_inf.png", "Infinite-range Tangent Bug and the exact shortest path."
+    )
+    plot_paths_grid([PathPanel(world, "infinite sensor range", results, labels)], file)
+    return Section(
+        "2c",
+        "Tangent Bug with infinite sensor range",
+        tuple(text),
+        numbers=numbers,
+        checks=tuple(checks),
+        figures=(fig,),
+    )
+
+
+# --------------------------------------------------------------------- problem 3
+
+# The picture box of problem 3: the goal, the obstacle and the start (6, 0.5).
+_P3_REGION = (-3.0, 7.0, -4.0, 4.0)
+
+
+def _potential_field() -> tuple[World, Any]:
+    from motionlab.fields.potential import PotentialField
+
+    world = example_world("problem3_potential")
+    return world, PotentialField.from_world(world)
+
+
+def build_3a(out: Path) -> Section:
+    """The potential surface."""
+    from motionlab.plotting.fields import plot_field_surface
+
+    _, field = _potential_field()
+    file, fig = _figure(
+        out,
+        "3a_potential_surface.png",
+        "U = U_att + U_rep over the plane, clipped so the repulsive peak at the obstacle "
+        "shows as a plateau.",
+    )
+    plot_field_surface(field.value, _P3_REGION, file, title="problem 3: U(q)")
+    return Section(
+        "3a",
+        "The attractive/repulsive potential",
+        (
+            "The conic/quadratic attraction to the goal (0, 0) (ζ = 1, d* = 1) plus the repulsion "
+            "of the disk at (2, 0), radius 1 (η = 1, Q* = 1), from the exact distance to it.",
+        ),
+        numbers={
+            "zeta": field.zeta,
+            "d_star": field.d_star,
+            "eta": list(field.eta),
+            "q_star": list(field.q_star),
+        },
+        figures=(fig,),
+    )
+
+
+def build_3b(out: Path) -> Section:
+    """Value and gradient at (0.5, 0)."""
+    from motionlab.fields.potential import potential
+    from motionlab.plotting.demo import plot_gradient_at
+
+    world, field = _potential_field()
+    q = (0.5, 0.0)
+    at = potential(world, np.asarray(q))
+    value = float(at.value)
+    grad = [float(g) for g in at.gradient]
+    file, fig = _figure(
+        out,
+        "3b_gradient.png",
+        "Contours of U with unit descent arrows; the red arrow is ∇U(0.5, 0) to scale.",
+    )
+    plot_gradient_at(
+        field.value,
+        field.gradient,
+        (-1.5, 3.5, -2.0, 2.0),
+        world,
+        q,
+        grad,
+        file,
+        title="∇U at (0.5, 0)",
+    )
+    return Section(
+        "3b",
+        "Potential and gradient at (0.5, 0)",
+        (
+            "At q = (0.5, 0) the goal is 0.5 away (inside d*, so the quadratic branch) and the "
+            "obstacle's boundary is 0.5 away (inside Q*): U = ½·0.5² + ½(1/0.5 − 1)² = 5/8. "
+            "The repulsion pushes away from the obstacle much harder than the attraction pulls, "
+            "so the gradient points along +x.",
+        ),
+        numbers={"value": value, "gradient": grad, "hessian": at.hessian.tolist()},
+        checks=(
+            close_check("U(0.5, 0)", 0.625, value, 1e-12),
+            close_check("∂U/∂x at (0.5, 0)", 4.5, grad[0], 1e-12),
+            close_check("∂U/∂y at (0.5, 0)", 0.0, grad[1], 1e-12),
+        ),
+        figures=(fig,),
+    )
+
+
+def build_3c(out: Path) -> Section:
+    """Every critical point; the one beyond the obstacle with its kind."""
+    from motionlab.fields.critical import find_critical_points
+    from motionlab.plotting.fields import plot_field_contours
+
+    world, field = _potential_field()
+
+    def free(pts: Any) -> Any:
+        return np.asarray(world.clearance(pts) > 0)
+
+    points = find_critical_points(
+        field.value, field.gradient, field.hessian, _P3_REGION, free, field.length_scale
+    )
+    beyond = [p for p in points if p.point[0] > 3.0]
+    others = [p for p in points if p.point != (0.0, 0.0)]
+    descents: list[PlanResult] = []
+    text = [
+        "Every critical point in the box, found from winding numbers of ∇U and gradient-norm "
+        "minima, refined by Newton's method and classified by the Hessian. Besides the goal "
+        "there is exactly one, on the axis behind the obstacle, where attraction and repulsion "
+        "cancel: a saddle, so descent from off the axis slides past it."
+    ]
+    numbers: dict[str, Any] = {"critical points": [p.to_dict() for p in points]}
+    for start in ((6.0, 0.5), (6.0, 0.0)):
+        result, why = _available("potential", replace(world, start=start))
+        if result is None:
+            text.append(_missing(why + " (descents from (6, 0.5) and (6, 0))"))
+            break
+        descents.append(result)
+        numbers[f"descent from {start}"] = {"status": result.status.value, "steps": result.steps}
+    file, fig = _figure(
+        out,
+        "3c_critical_points.png",
+        "Contours of U with the critical points by kind (circle: minimum, cross: saddle).",
+    )
+    plot_field_contours(
+        field.value,
+        field.gradient,
+        _P3_REGION,
+        world,
+        points,
+        file,
+        descents[0].path if descents else None,
+        title="critical points of U",
+    )
+    checks = [Check("critical points besides the goal", 1, len(others), len(others) == 1)]
+    if beyond:
+        p = beyond[0]
+        numbers["beyond the obstacle"] = p.to_dict()
+        checks += [
+            close_check("critical point x", 3.6823, p.point[0], FOUR_DECIMALS),
+            close_check("critical point y", 0.0, p.point[1], FOUR_DECIMALS),
+        ]
+    else:
+        checks.append(Check("critical point beyond the obstacle", "(3.6823, 0)", "none", False))
+    return Section(
+        "3c",
+        "The critical point beyond the obstacle",
+        tuple(text),
+        numbers=numbers,
+        checks=tuple(checks),
+        figures=(fig,),
+    )
+
+
+# --------------------------------------------------------------------- problem 4.1
+
+_P41_EXAMPLES = (
+    "problem4_1_left_vs_right",
+    "problem4_1_several_on_mline",
+    "problem4_1_symmetric",
+    "problem4_1_tangent_graze",
+)
+
+
+def build_4_1(out: Path) -> Section:
+    """Four offline Bug2 examples, and the disk world's Bug2 turning right."""
+    from motionlab.planners.bug2 import bug2
+    from motionlab.plotting.bugs import plot_bug
+    from motionlab.plotting.demo import PathPanel, plot_paths_grid
+
+    panels = []
+    numbers: dict[str, Any] = {}
+    runs: dict[str, tuple[PlanResult, PlanResult]] = {}
+    for name in _P41_EXAMPLES:
+        world = example_world(name)
+        left, right = bug2(world, turn="left"), bug2(world, turn="right")
+        runs[name] = (left, right)
+        panels.append(PathPanel(world, world.name or name, (left, right), ("left", "right")))
+        numbers[name] = {"left": _bug_numbers(left), "right": _bug_numbers(right)}
+    grid, fig_grid = _figure(
+        out,
+        "4.1_bug2_examples.png",
+        "Four offline Bug2 runs, each turning left (orange, obstacle on the right) and right "
+        "(blue); hits and leaves are marked for the left turn.",
+    )
+    plot_paths_grid(panels, grid)
+
+    disk = example_world("problem4_disk_world")
+    right = bug2(disk, turn="right")
+    disk_file, fig_disk = _figure(
+        out,
+        "4.1_bug2_disk_right.png",
+        "The problem's disk world: Bug2 turning right goes under obstacle 2: "
+        "a segment, an exact arc and a segment.",
+    )
+    plot_bug(disk, right, disk_file)
+    hit, leave = right.events_of("hit")[0], right.events_of("leave")[0]
+    # Closed forms for obstacle 2 (centre (4, 1), radius 4) cut by y = 0 at
+    # x = 4 -+ sqrt(15): the run is 13 - sqrt(15), the arc under the centre
+    # subtends pi - 2 asin(1/4), the last segment is 5 - sqrt(15).
+    arc = 4.0 * (math.pi - 2.0 * math.asin(0.25))
+    first, last = hit.s, right.length - leave.s
+    numbers["disk world, right"] = {
+        **_bug_numbers(right),
+        "to hit": first,
+        "arc": leave.s - hit.s,
+        "from leave": last,
+    }
+
+    sym_left, sym_right = runs["problem4_1_symmetric"]
+    graze = runs["problem4_1_tangent_graze"][0]
+    several = runs["problem4_1_several_on_mline"][0]
+    hits = [e.obstacle for e in several.events_of("hit")]
+    checks = (
+        close_check("disk world right: start to hit", 9.1270, first, FOUR_DECIMALS),
+        close_check(
+            "disk world right: arc = 4(π − 2 asin ¼)", arc, leave.s - hit.s, 1e-9 * disk.scale
+        ),
+        close_check("disk world right: leave to goal", 1.1270, last, FOUR_DECIMALS),
+        close_check(
+            "disk world right: total 9.1270 + arc + 1.1270",
+            9.1270 + arc + 1.1270,
+            right.length,
+            2 * FOUR_DECIMALS,
+        ),
+        close_check("symmetric: left = 12 + 3π", 12 + 3 * math.pi, sym_left.length, 1e-9),
+        close_check("symmetric: right = 12 + 3π", 12 + 3 * math.pi, sym_right.length, 1e-9),
+        close_check("tangent grazes: straight, length 18", 18.0, graze.length, 1e-9),
+        Check("several on the m-line: obstacles hit in order", [0, 1, 2], hits, hits == [0, 1, 2]),
+    )
+    return Section(
+        "4.1",
+        "Offline Bug 2",
+        (
+            "Bug2 on four disk worlds, each run in both turn directions: a big obstacle where "
+            "the direction decides the length, three obstacles across the m-line (three "
+            "hit/leave pairs), a symmetric obstacle (both ways equal), and obstacles that only "
+            "touch the m-line (tangency is a touch, not a hit). Lengths are exact sums of "
+            "segments and arcs.",
+        ),
+        numbers=numbers,
+        checks=checks,
+        figures=(fig_grid, fig_disk),
+    )
+
+
+# --------------------------------------------------------------------- problem 4.2
+
+
+def build_4_2(out: Path) -> Section:
+    """Navigation function: success, local minimum, escape, automatic kappa, surfaces, GIF."""
+    from motionlab.fields.navigation import navigation_critical_points, navigation_function
+    from motionlab.planners.navigation import navigation_descent
+    from motionlab.plotting.bugs import animate_plan
+    from motionlab.plotting.demo import plot_surfaces
+    from motionlab.plotting.fields import FieldPanel, plot_field_surface, plot_fields_side_by_side
+
+    one, two = example_world("problem4_2_1"), example_world("problem4_2_2")
+    ok1 = navigation_descent(one, kappa=1.0, max_steps=DESCENT_BUDGET)
+    stuck = navigation_descent(two, kappa=1.0, max_steps=DESCENT_BUDGET)
+    escape = navigation_descent(two, kappa=2.0, max_steps=DESCENT_BUDGET)
+    auto = navigation_descent(two, kappa="auto", max_steps=DESCENT_BUDGET)
+    k_auto = float(auto.params["kappa"])
+    region = (-10.0, 10.0, -10.0, 10.0)
+
+    def panel(title: str, world: World, result: PlanResult) -> FieldPanel:
+        nav = navigation_function(world, float(result.params["kappa"]))
+        morse = navigation_critical_points(world, nav.kappa)
+        return FieldPanel(
+            f"{title}: {result.status.value}, {result.steps} steps",
+            nav.value,
+            nav.psi_gradient,
+            morse.points,
+            result.path,
+            clip=1.0,
+        )
+
+    success, fig_success = _figure(
+        out,
+        "4.2_1_kappa1.png",
+        "World 4.2-1 at κ = 1: contours of φ, descent arrows, the critical points (the goal, "
+        "saddles) and the descent path, which reaches the goal.",
+    )
+    plot_fields_side_by_side([panel("4.2-1, κ = 1", one, ok1)], region, one, success)
+    descents, fig_descents = _figure(
+        out,
+        "4.2_2_kappas.png",
+        "World 4.2-2: at κ = 1 the descent stops in a spurious minimum below obstacle 0; at "
+        f"κ = 2 and at the automatic κ = {k_auto:g} it escapes to the goal.",
+    )
+    plot_fields_side_by_side(
+        [
+            panel("4.2-2, κ = 1", two, stuck),
+            panel("4.2-3, κ = 2", two, escape),
+            panel(f"automatic κ = {k_auto:g}", two, auto),
+        ],
+        region,
+        two,
+        descents,
+    )
+
+    surface, fig_surface = _figure(
+        out, "4.2_surface_k1.png", "The navigation function of world 4.2-1 at κ = 1."
+    )
+    plot_field_surface(
+        navigation_function(one, 1.0).value, region, surface, clip=1.0, title="4.2-1, φ at κ = 1"
+    )
+    kappas = (1.0, 2.0, 5.0)
+    several, fig_several = _figure(
+        out,
+        "4.2_surfaces_kappa.png",
+        "World 4.2-2 for κ = 1, 2, 5: a larger κ flattens the far field and sharpens the bowl "
+        "at the goal, removing the spurious minimum.",
+    )
+    plot_surfaces(
+        [(f"4.2-2, κ = {k:g}", navigation_function(two, k).value) for k in kappas],
+        region,
+        several,
+    )
+    gif, fig_gif = _figure(
+        out, "4.2_descent.gif", "Replay of the κ = 2 descent on world 4.2-2 (animated GIF)."
+    )
+    animate_plan(two, escape, gif, frames=60, fps=15)
+
+    spurious = stuck.info.get("critical_point", {})
+    numbers = {
+        "4.2-1 kappa 1": {"status": ok1.status.value, "steps": ok1.steps, "length": ok1.length},
+        "4.2-2 kappa 1": {
+            "status": stuck.status.value,
+            "steps": stuck.steps,
+            "stopped at": spurious,
+        },
+        "4.2-2 kappa 2": {
+            "status": escape.status.value,
+            "steps": escape.steps,
+            "length": escape.length,
+        },
+        "4.2-2 automatic kappa": {
+            "kappa": k_auto,
+            "status": auto.status.value,
+            "steps": auto.steps,
+            "search": auto.info.get("kappa_search"),
+        },
+        "kappas": [1.0, 1.0, 2.0, k_auto],
+        "statuses": [r.status.value for r in (ok1, stuck, escape, auto)],
+    }
+    checks = (
+        _status_check("4.2-1, κ = 1 reaches the goal", Status.REACHED, ok1),
+        _status_check("4.2-2, κ = 1 stuck in a local minimum", Status.LOCAL_MINIMUM, stuck),
+        Check(
+            "4.2-2, κ = 1 stops at a minimum",
+            "minimum",
+            spurious.get("kind"),
+            spurious.get("kind") == "minimum",
+        ),
+        _status_check("4.2-3, κ = 2 reaches the goal", Status.REACHED, escape),
+        Check("automatic κ reaches the goal, κ ≤ 2", "≤ 2", k_auto, bool(auto) and k_auto <= 2),
+    )
+    return Section(
+        "4.2",
+        "Sphere-world navigation function",
+        (
+            "φ = γ / (γ^κ + β)^(1/κ) (Rimon & Koditschek), descended with a normalised-gradient "
+            "line search. At κ = 1 world 4.2-1 is navigated, but world 4.2-2 traps the robot in "
+            "a spurious minimum below obstacle 0; κ = 2 removes it. The automatic choice finds "
+            f"the smallest κ (to 0.1) whose descent reaches the goal: κ = {k_auto:g}.",
+        ),
+        numbers=numbers,
+        checks=checks,
+        figures=(fig_success, fig_descents, fig_surface, fig_several, fig_gif),
+    )
+
+
+# --------------------------------------------------------------------- problem 4.3
+
+
+def build_4_3a(out: Path) -> Section:
+    """Fixed versus adaptive steps, measured."""
+    from motionlab.fields.navigation import navigation_function
+    from motionlab.planners.fixed_step import fixed_step_descent
+    from motionlab.planners.navigation import navigation_descent
+    from motionlab.plotting.demo import plot_step_lengths
+
+    world = example_world("problem4_2_1")
+    nav = navigation_function(world, 1.0)
+    adaptive = navigation_descent(world, kappa=1.0, max_steps=DESCENT_BUDGET)
+    runs: list[tuple[str, PlanResult]] = [("adaptive line search", adaptive)]
+    for alpha in (1e3, 1e5):
+        runs.append(
+            (
+                f"fixed α = {alpha:g}",
+                fixed_step_descent(world, nav.gradient, step=alpha, max_steps=DESCENT_BUDGET),
+            )
+        )
+    for h in (0.5, 0.05):
+        runs.append(
+            (
+                f"fixed length h = {h:g}",
+                fixed_step_descent(
+                    world, nav.psi_gradient, step=h, normalise=True, max_steps=DESCENT_BUDGET
+                ),
+            )
+        )
+    potential_world = example_world("problem3_potential")
+    potential_run, why = _available("potential", potential_world, max_steps=DESCENT_BUDGET)
+    rows = {
+        label: {
+            "status": r.status.value,
+            "steps": r.steps,
+            "reached": bool(r),
+            "stop": r.info.get("stop", r.status.value),
+            "final distance to goal": float(np.linalg.norm(r.path[-1] - np.asarray(world.goal))),
+        }
+        for label, r in runs
+    }
+    measured = "; ".join(
+        f"{label}: {r.status.value} after {r.steps} steps"
+        + (" (a step left free space)" if r.info.get("stop") == "collision" else "")
+        for label, r in runs
+    )
+    text = [
+        "The navigation function's gradient is tiny far from the goal and steep near walls, "
+        "so one constant step either crawls or overshoots, and a constant step length "
+        "oscillates round the goal instead of settling within the tolerance "
+        f"(1e-6 × the world's size). Measured on world 4.2-1 at κ = 1, budget "
+        f"{DESCENT_BUDGET} steps: {measured}.",
+        "The adaptive line search grows the step in the open and shrinks it where the flow "
+        "bends or the goal is near, as problem 4.3 (a) recommends.",
+    ]
+    if potential_run is not None:
+        rows["potential descent (problem 3), adaptive"] = {
+            "status": potential_run.status.value,
+            "steps": potential_run.steps,
+            "reached": bool(potential_run),
+        }
+    else:
+        text.append(_missing(why + " (the adaptive potential descent of problem 3)"))
+    file, fig = _figure(
+        out,
+        "4.3a_fixed_vs_adaptive.png",
+        "World 4.2-1 at κ = 1: the paths of the adaptive descent and of fixed-step descents "
+        "(left) and their step lengths (right, log-log).",
+    )
+    plot_step_lengths(world, [r for _, r in runs], [label for label, _ in runs], file)
+    return Section(
+        "4.3a",
+        "Fixed versus adaptive step size",
+        tuple(text),
+        numbers={"runs": rows, "step budget": DESCENT_BUDGET},
+        checks=(
+            _status_check("adaptive descent reaches the goal", Status.REACHED, adaptive),
+            Check(
+                "adaptive needs fewer steps than any fixed step that succeeds",
+                "fewer",
+                adaptive.steps,
+                all(adaptive.steps < r.steps for _, r in runs[1:] if r),
+            ),
+        ),
+        figures=(fig,),
+    )
+
+
+def build_4_3b(out: Path) -> Section:
+    """The Bug2 vector field."""
+    from motionlab.plotting.bugs import plot_bug2_vector_field
+
+    figures = []
+    for name, label in (("problem4_disk_world", "disk"), ("problem2_polygons", "polygons")):
+        file, fig = _figure(
+            out,
+            f"4.3b_bug2_vector_field_{label}.png",
+            f"Bug2's policy on the {label} world: purple arrows along the m-line toward the "
+            "goal, orange arrows along each followed boundary from hit to leave.",
+        )
+        plot_bug2_vector_field(example_world(name), file)
+        figures.append(fig)
+    return Section(
+        "4.3b",
+        "Bug2 as a vector field",
+        (
+            "As the problem set answers: on the m-line the arrows point from q_start toward "
+            "q_goal; on an obstacle they follow its boundary (here with the obstacle on the "
+            "robot's right) from the hit point to the leave point.",
+        ),
+        figures=tuple(figures),
+    )
+
+
+SECTIONS: tuple[SectionSpec, ...] = (
+    SectionSpec("1a", "C-obstacles and the obstacles they come from", build_1a),
+    SectionSpec("1b", "Free components on the torus", build_1b),
+    SectionSpec("1c", "A configuration in each component", build_1c),
+    SectionSpec("2a", "Bug1 and Bug2", build_2a),
+    SectionSpec("2b", "Bug2 versus zero-range Tangent Bug", build_2b),
+    SectionSpec("2c", "Infinite-range Tangent Bug", build_2c),
+    SectionSpec("3a", "The potential surface", build_3a),
+    SectionSpec("3b", "Potential and gradient at (0.5, 0)", build_3b),
+    SectionSpec("3c", "The critical point beyond the obstacle", build_3c),
+    SectionSpec("4.1", "Offline Bug 2", build_4_1),
+    SectionSpec("4.2", "Sphere-world navigation function", build_4_2),
+    SectionSpec("4.3a", "Fixed versus adaptive step size", build_4_3a),
+    SectionSpec("4.3b", "Bug2 as a vector field", build_4_3b),
+)

@@ -1,0 +1,133 @@
+"""Fixed-step gradient descent: the baseline that problem 4.3 (a) argues against.
+
+The textbook update ``q_{k+1} = q_k - alpha grad f(q_k)`` (Choset et al. 2005,
+ch. 4.2, algorithm 4) with a constant ``alpha``, or, with ``normalise=True``,
+the constant-length step ``q_{k+1} = q_k - h grad f / |grad f|``. It exists to
+be *measured* against the adaptive planners
+(:func:`motionlab.planners.navigation.navigation_descent`, the potential
+descent): with one constant step, either the far field crawls or the steep
+field near walls and the goal overshoots. It is deliberately naive: it does
+not cap the step by the clearance, so it can jump into an obstacle or out of
+the world, which is what a fixed step does.
+
+Stopping: ``reached`` within ``tol`` of the goal; ``local_minimum`` where the
+gradient vanishes (or is not finite) away from the goal; ``unreachable`` with
+``info['stop'] = 'collision'`` when a step lands outside free space (the
+baseline cannot continue from there: for this planner ``unreachable`` means
+"left free space", not a proof); ``max_steps`` when the budget is spent.
+
+References
+----------
+H. Choset, K. M. Lynch, S. Hutchinson, G. Kantor, W. Burgard, L. E. Kavraki,
+S. Thrun, *Principles of Robot Motion*, MIT Press 2005, ch. 4.2.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motionlab.errors import ParameterError
+from motionlab.planners.result import PlanResult, Status
+from motionlab.worlds import World
+
+__all__ = ["fixed_step_descent"]
+
+FloatArray = NDArray[np.float64]
+
+
+def fixed_step_descent(
+    world: World,
+    gradient: Callable[[FloatArray], FloatArray],
+    *,
+    step: float,
+    normalise: bool = False,
+    max_steps: int = 5_000,
+    tol: float | None = None,
+    planner: str = "fixed-step",
+) -> PlanResult:
+    """Descend ``gradient`` from ``world.start`` with one constant step.
+
+    Parameters
+    ----------
+    world : World
+        Needs a start and a goal; its clearance decides collisions.
+    gradient : callable
+        ``(2,) -> (2,)``: the gradient of the field to descend.
+    step : float
+        ``alpha`` (``> 0``) multiplying the gradient, or with ``normalise`` the
+        length of every step.
+    normalise : bool
+        Step along ``-grad f / |grad f|`` with length ``step``.
+    max_steps : int
+        Step budget.
+    tol : float, optional
+        Goal tolerance, default ``1e-6 * world.scale`` (the adaptive planners').
+    planner : str
+        Name recorded in the result (e.g. ``"navigation fixed alpha=1e3"``).
+
+    Returns
+    -------
+    PlanResult
+        ``path`` the iterates ``(steps + 1, 2)`` (a colliding last iterate
+        included), ``length`` their polyline sum, ``params`` the step settings.
+
+    Raises
+    ------
+    ParameterError
+        For a non-positive step, budget or tolerance.
+
+    Examples
+    --------
+    >>> from motionlab.worlds import World
+    >>> w = World(obstacles=[], start=(1.0, 0.0), goal=(0.0, 0.0))
+    >>> r = fixed_step_descent(w, lambda q: 2 * q, step=0.25)  # f = |q|^2
+    >>> r.status.value, r.steps
+    ('reached', 20)
+    """
+    t0 = time.perf_counter()
+    if not (isinstance(step, (int, float)) and math.isfinite(step) and step > 0):
+        raise ParameterError(f"step: must be a finite number > 0, got {step!r}")
+    if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 1:
+        raise ParameterError(f"max_steps: expected a whole number >= 1, got {max_steps!r}")
+    tol = 1e-6 * world.scale if tol is None else tol
+    if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
+        raise ParameterError(f"tol: must be a finite number > 0, got {tol!r}")
+    start, goal = world.require_start_goal()
+    q = np.array(start, dtype=float)
+    target = np.asarray(goal, dtype=float)
+    path = [q.copy()]
+    status, stop = Status.MAX_STEPS, "budget"
+    for _ in range(max_steps):
+        if math.dist(q, target) <= tol:
+            status, stop = Status.REACHED, "goal"
+            break
+        g = np.asarray(gradient(q), dtype=float)
+        norm = float(np.hypot(g[0], g[1]))
+        if not (math.isfinite(norm) and norm > 0):
+            status, stop = Status.LOCAL_MINIMUM, "zero gradient"
+            break
+        q = q - step * (g / norm if normalise else g)
+        path.append(q.copy())
+        if not bool(world.clearance(q) > 0):
+            status, stop = Status.UNREACHABLE, "collision"
+            break
+    else:
+        if math.dist(q, target) <= tol:
+            status, stop = Status.REACHED, "goal"
+    pts = np.array(path)
+    length = float(np.sum(np.hypot(*np.diff(pts, axis=0).T))) if len(pts) > 1 else 0.0
+    return PlanResult(
+        planner=planner,
+        status=status,
+        path=pts,
+        length=length,
+        params={"step": step, "normalise": normalise, "tol": tol, "max_steps": max_steps},
+        elapsed_s=time.perf_counter() - t0,
+        steps=len(pts) - 1,
+        info={"stop": stop},
+    )

@@ -1,0 +1,203 @@
+"""Composite pictures for ``motionlab demo``, assembled from the other plotting modules.
+
+Each function lays out several panels of drawings that already exist
+(:mod:`~motionlab.plotting.world`, :mod:`~motionlab.plotting.bugs`,
+:mod:`~motionlab.plotting.cspace`, :mod:`~motionlab.plotting.fields`) and
+saves one file; none computes anything beyond what it is given.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motionlab.cspace.raster import CSpaceMap
+from motionlab.planners.result import PlanResult
+from motionlab.plotting.bugs import draw_events, draw_m_line
+from motionlab.plotting.world import draw_path, draw_world, save_figure
+from motionlab.worlds import World
+
+__all__ = [
+    "PathPanel",
+    "plot_attribution",
+    "plot_components_flat",
+    "plot_gradient_at",
+    "plot_paths_grid",
+    "plot_step_lengths",
+    "plot_surfaces",
+]
+
+FloatArray = NDArray[np.float64]
+FieldFn = Callable[[FloatArray], FloatArray]
+Box = tuple[float, float, float, float]
+
+# Paths drawn together on one panel get these colours in turn.
+PATH_COLORS = ("#D55E00", "#0072B2", "#009E73", "#CC79A7", "#E69F00", "#000000")
+
+
+@dataclass(frozen=True, slots=True)
+class PathPanel:
+    """One panel of :func:`plot_paths_grid`: a world, a title and the paths on it.
+
+    ``labels`` name the paths (same order as ``results``); ``m_line`` draws
+    the start-goal segment; hit/leave events are marked for the first path.
+    """
+
+    world: World
+    title: str
+    results: tuple[PlanResult, ...]
+    labels: tuple[str, ...] = ()
+    m_line: bool = True
+
+
+def _subplots(rows: int, cols: int, size: tuple[float, float], **kw: Any) -> tuple[Any, Any]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(rows, cols, figsize=size, squeeze=False, **kw)
+    return fig, axes
+
+
+def plot_paths_grid(panels: Sequence[PathPanel], path: str | Path, *, cols: int = 2) -> None:
+    """Save several worlds with their paths side by side (``cols`` per row)."""
+    rows = -(-len(panels) // cols)
+    cols = min(cols, len(panels))
+    fig, axes = _subplots(rows, cols, (6.0 * cols, 6.0 * rows))
+    for ax in axes.ravel()[len(panels) :]:
+        ax.set_visible(False)
+    for ax, panel in zip(axes.ravel(), panels, strict=False):
+        draw_world(panel.world, ax)
+        if panel.m_line:
+            draw_m_line(panel.world, ax)
+        for k, result in enumerate(panel.results):
+            label = panel.labels[k] if k < len(panel.labels) else None
+            text = f"{label or result.planner}: {result.status.value}, length {result.length:.4f}"
+            draw_path(result, ax, color=PATH_COLORS[k % len(PATH_COLORS)], label=text, events=False)
+        if panel.results:
+            draw_events(panel.results[0], ax)
+        ax.set_title(panel.title, fontsize=11)
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def plot_attribution(world: World, cmap: CSpaceMap, path: str | Path) -> None:
+    """Workspace (left) and flat C-space (right), each C-obstacle in its obstacle's colour."""
+    from motionlab.cspace.arm import require_arm
+    from motionlab.plotting.cspace import draw_cspace
+
+    fig, axes = _subplots(1, 2, (13.0, 6.2))
+    draw_world(world, axes[0, 0])
+    arm = require_arm(world)
+    reach = sum(arm.links)
+    circle = np.linspace(0, 2 * np.pi, 200)
+    axes[0, 0].plot(
+        arm.base[0] + reach * np.cos(circle),
+        arm.base[1] + reach * np.sin(circle),
+        ":",
+        color="#777777",
+        label="reach of the arm",
+    )
+    axes[0, 0].plot(*arm.base, "ks", markersize=8, zorder=8, label="base")
+    axes[0, 0].legend(loc="lower left", fontsize=8)
+    axes[0, 0].set_title("workspace: obstacles numbered and coloured")
+    draw_cspace(cmap, axes[0, 1])
+    axes[0, 1].set_title("C-space: each C-obstacle in its obstacle's colour")
+    save_figure(fig, path)
+
+
+def plot_components_flat(cmap: CSpaceMap, path: str | Path) -> None:
+    """The free components on the flat torus square, coloured, with representatives."""
+    from motionlab.plotting.cspace import draw_components
+
+    fig, axes = _subplots(1, 1, (6.6, 6.2))
+    draw_components(cmap, axes[0, 0])
+    save_figure(fig, path)
+
+
+def plot_gradient_at(
+    value: FieldFn,
+    gradient: FieldFn,
+    region: Box,
+    world: World,
+    point: Sequence[float],
+    grad: Sequence[float],
+    path: str | Path,
+    *,
+    title: str = "",
+) -> None:
+    """Contours of a field with the gradient vector ``grad`` drawn at ``point`` (to scale)."""
+    from motionlab.plotting.fields import draw_field_contours
+
+    fig, axes = _subplots(1, 1, (8.0, 6.5))
+    ax = axes[0, 0]
+    draw_field_contours(value, gradient, region, world, ax, arrows=16)
+    ax.quiver(
+        [point[0]],
+        [point[1]],
+        [grad[0]],
+        [grad[1]],
+        angles="xy",
+        scale_units="xy",
+        scale=1.0,
+        color="#CC0000",
+        width=0.008,
+        zorder=9,
+        label=f"∇U = ({grad[0]:.4g}, {grad[1]:.4g})",
+    )
+    ax.plot(*point, "o", color="#CC0000", markersize=8, zorder=10)
+    ax.legend(loc="upper left", fontsize=9, framealpha=0.9)
+    ax.set_title(title)
+    save_figure(fig, path)
+
+
+def plot_surfaces(
+    fields: Sequence[tuple[str, FieldFn]], region: Box, path: str | Path, *, clip: float = 1.0
+) -> None:
+    """Several fields' clipped 3-D surfaces side by side (e.g. one per kappa)."""
+    import matplotlib
+
+    from motionlab.plotting.fields import draw_field_surface
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig = plt.figure(figsize=(5.5 * len(fields), 5.0))
+    for k, (title, value) in enumerate(fields):
+        ax = fig.add_subplot(1, len(fields), k + 1, projection="3d")
+        draw_field_surface(value, region, ax, clip=clip, resolution=90)
+        ax.set_title(title)
+        ax.view_init(elev=40, azim=-70)
+    save_figure(fig, path)
+
+
+def plot_step_lengths(
+    world: World, results: Sequence[PlanResult], labels: Sequence[str], path: str | Path
+) -> None:
+    """Paths of several descents on the world (left) and their step lengths (right, log)."""
+    fig, axes = _subplots(1, 2, (14.0, 6.0))
+    ax, steps = axes[0, 0], axes[0, 1]
+    draw_world(world, ax)
+    for k, (result, label) in enumerate(zip(results, labels, strict=True)):
+        color = PATH_COLORS[k % len(PATH_COLORS)]
+        text = f"{label}: {result.status.value}, {result.steps} steps"
+        pts = np.asarray(result.path)
+        ax.plot(pts[:, 0], pts[:, 1], ".-", color=color, markersize=3, linewidth=1.4, label=text)
+        lengths = np.hypot(*np.diff(pts, axis=0).T)
+        if len(lengths):
+            steps.semilogy(np.arange(1, len(lengths) + 1), lengths, color=color, label=label)
+    ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
+    ax.set_title(world.name or "descents")
+    steps.set_xscale("log")
+    steps.set_xlabel("step number")
+    steps.set_ylabel("step length")
+    steps.grid(True, which="both", alpha=0.3)
+    steps.legend(loc="lower left", fontsize=8)
+    steps.set_title("step lengths: adaptive versus fixed")
+    save_figure(fig, path)
