@@ -12,6 +12,7 @@ geometry or fields itself: every number comes from a library call.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import replace
 from importlib import resources
@@ -32,6 +33,8 @@ __all__ = ["SECTIONS", "example_world"]
 CSPACE_RESOLUTION = 256
 # Step budget of every descent in the demo (adaptive and fixed alike).
 DESCENT_BUDGET = 5_000
+# Frames of the descent GIF: enough for a smooth replay, few enough to stay small.
+GIF_FRAMES = 40
 # The problem set prints its answers to four decimals.
 FOUR_DECIMALS = 5e-5
 
@@ -74,7 +77,9 @@ def _missing(reason: str) -> str:
 # --------------------------------------------------------------------- problem 1
 
 
+@functools.cache
 def _cspace() -> tuple[World, Any]:
+    """Problem 1's world and its C-space map, computed once for parts 1a, 1b and 1c."""
     from motionlab.cspace.raster import cspace_map
 
     world = example_world("problem1_rr_arm")
@@ -581,8 +586,9 @@ def build_4_2(out: Path) -> Section:
     from motionlab.fields.navigation import navigation_critical_points, navigation_function
     from motionlab.planners.navigation import navigation_descent
     from motionlab.plotting.bugs import animate_plan
-    from motionlab.plotting.demo import plot_surfaces
-    from motionlab.plotting.fields import FieldPanel, plot_field_surface, plot_fields_side_by_side
+    from motionlab.plotting.demo import plot_disk_surfaces
+    from motionlab.plotting.fields import FieldPanel, plot_fields_side_by_side
+    from motionlab.worlds import DiskBoundary
 
     one, two = example_world("problem4_2_1"), example_world("problem4_2_2")
     ok1 = navigation_descent(one, kappa=1.0, max_steps=DESCENT_BUDGET)
@@ -631,25 +637,31 @@ def build_4_2(out: Path) -> Section:
     surface, fig_surface = _figure(
         out, "4.2_surface_k1.png", "The navigation function of world 4.2-1 at κ = 1."
     )
-    plot_field_surface(
-        navigation_function(one, 1.0).value, region, surface, clip=1.0, title="4.2-1, φ at κ = 1"
+    assert isinstance(one.boundary, DiskBoundary) and isinstance(two.boundary, DiskBoundary)
+    plot_disk_surfaces(
+        [("4.2-1, φ at κ = 1", navigation_function(one, 1.0).value)],
+        one.boundary.center,
+        one.boundary.radius,
+        surface,
     )
-    kappas = (1.0, 2.0, 5.0)
+    kappas = (1.0, 2.0, 4.0)
     several, fig_several = _figure(
         out,
         "4.2_surfaces_kappa.png",
-        "World 4.2-2 for κ = 1, 2, 5: a larger κ flattens the far field and sharpens the bowl "
-        "at the goal, removing the spurious minimum.",
+        "World 4.2-2 for κ = 1, 2, 4, each clipped at its own ceiling (obstacles drawn there), "
+        "the thin layer at the outer boundary left out: a larger κ raises the field away from "
+        "the goal and deepens the bowl round it, draining the spurious minimum.",
     )
-    plot_surfaces(
+    plot_disk_surfaces(
         [(f"4.2-2, κ = {k:g}", navigation_function(two, k).value) for k in kappas],
-        region,
+        two.boundary.center,
+        two.boundary.radius,
         several,
     )
     gif, fig_gif = _figure(
         out, "4.2_descent.gif", "Replay of the κ = 2 descent on world 4.2-2 (animated GIF)."
     )
-    animate_plan(two, escape, gif, frames=60, fps=15)
+    animate_plan(two, escape, gif, frames=GIF_FRAMES, fps=12)
 
     spurious = stuck.info.get("critical_point", {})
     numbers = {

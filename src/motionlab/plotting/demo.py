@@ -26,10 +26,10 @@ __all__ = [
     "PathPanel",
     "plot_attribution",
     "plot_components_flat",
+    "plot_disk_surfaces",
     "plot_gradient_at",
     "plot_paths_grid",
     "plot_step_lengths",
-    "plot_surfaces",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -157,23 +157,61 @@ def plot_gradient_at(
     save_figure(fig, path)
 
 
-def plot_surfaces(
-    fields: Sequence[tuple[str, FieldFn]], region: Box, path: str | Path, *, clip: float = 1.0
+def plot_disk_surfaces(
+    fields: Sequence[tuple[str, FieldFn]],
+    center: Sequence[float],
+    radius: float,
+    path: str | Path,
+    *,
+    clip: float | None = None,
+    edge: float = 0.97,
 ) -> None:
-    """Several fields' clipped 3-D surfaces side by side (e.g. one per kappa)."""
+    """Fields on a disk (a sphere world's free space) as 3-D surfaces, side by side.
+
+    A polar mesh over the disk of radius ``edge * radius`` leaves out the thin
+    layer where a navigation function climbs to 1 at the boundary, which would
+    otherwise stand as a wall hiding the inside. Values above ``clip`` (``inf``
+    in obstacles) are drawn at ``clip``; by default each panel's ceiling is
+    :func:`motionlab.plotting.fields.default_clip` of its values.
+    """
     import matplotlib
 
-    from motionlab.plotting.fields import draw_field_surface
+    from motionlab.plotting.fields import default_clip
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    r = edge * radius * np.sqrt(np.linspace(0.0, 1.0, 90))
+    theta = np.linspace(0.0, 2 * np.pi, 181)
+    rr, tt = np.meshgrid(r, theta)
+    x = center[0] + rr * np.cos(tt)
+    y = center[1] + rr * np.sin(tt)
+    pts = np.stack([x, y], axis=-1)
     fig = plt.figure(figsize=(5.5 * len(fields), 5.0))
     for k, (title, value) in enumerate(fields):
+        with np.errstate(all="ignore"):
+            z = np.asarray(value(pts), dtype=float)
+        ceiling = default_clip(z) if clip is None else clip
+        z = np.where(np.isfinite(z), np.minimum(z, ceiling), ceiling)
         ax = fig.add_subplot(1, len(fields), k + 1, projection="3d")
-        draw_field_surface(value, region, ax, clip=clip, resolution=90)
+        ax.plot_surface(
+            x,
+            y,
+            z,
+            cmap="viridis",
+            vmin=0.0,
+            vmax=clip,
+            linewidth=0,
+            rcount=90,
+            ccount=180,
+            antialiased=False,
+        )
+        ax.set_xlabel("x")
+        ax.set_ylabel("y")
+        ax.set_zlim(0.0, ceiling)
+        ax.set_zlabel(f"value (clipped at {ceiling:.3g})")
         ax.set_title(title)
-        ax.view_init(elev=40, azim=-70)
+        ax.view_init(elev=48, azim=-60)
     save_figure(fig, path)
 
 
