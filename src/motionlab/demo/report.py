@@ -218,7 +218,7 @@ def _format(value: Any) -> str:
 def _section_html(section: Section) -> str:
     parts = [f'<section id="{html.escape(section.key)}">']
     parts.append(f"<h2>{html.escape(section.key)} — {html.escape(section.title)}</h2>")
-    parts.extend(f"<p>{p}</p>" for p in section.paragraphs)
+    parts.extend(f"<p>{html.escape(p)}</p>" for p in section.paragraphs)
     if section.checks:
         parts.append(
             "<table><tr><th>quantity</th><th>problem set</th><th>motionlab</th><th></th></tr>"

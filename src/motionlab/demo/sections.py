@@ -71,7 +71,7 @@ def _available(name: str, world: World, **options: Any) -> tuple[PlanResult | No
 
 
 def _missing(reason: str) -> str:
-    return f"<b>Not computed in this build:</b> {reason}."
+    return f"Not computed in this build: {reason}."
 
 
 # --------------------------------------------------------------------- problem 1

@@ -1,0 +1,182 @@
+"""``motionlab demo``: the report's files, every section and figure, the key numbers, --only."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+from html.parser import HTMLParser
+from pathlib import Path
+from typing import Any
+
+import pytest
+from PIL import Image
+
+from motionlab.demo.sections import SECTIONS
+
+KEYS = ["1a", "1b", "1c", "2a", "2b", "2c", "3a", "3b", "3c", "4.1", "4.2", "4.3a", "4.3b"]
+
+
+def _demo(*args: str) -> subprocess.CompletedProcess[str]:
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    return subprocess.run(
+        [sys.executable, "-m", "motionlab", "demo", *args],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=False,
+    )
+
+
+class _Page(HTMLParser):
+    """Collects section ids, image sources and script tags of the report."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.sections: list[str] = []
+        self.images: list[str] = []
+        self.scripts = 0
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        a = dict(attrs)
+        if tag == "section" and a.get("id"):
+            self.sections.append(str(a["id"]))
+        if tag == "img":
+            self.images.append(str(a["src"]))
+        if tag == "script":
+            self.scripts += 1
+
+
+def _page(out: Path) -> _Page:
+    page = _Page()
+    page.feed((out / "index.html").read_text(encoding="utf-8"))
+    return page
+
+
+@pytest.fixture(scope="module")
+def demo(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, subprocess.CompletedProcess[str]]:
+    out = tmp_path_factory.mktemp("demo") / "report"
+    return out, _demo("--out", str(out))
+
+
+@pytest.fixture(scope="module")
+def results(demo: tuple[Path, Any]) -> dict[str, Any]:
+    out, _ = demo
+    data: dict[str, Any] = json.loads((out / "results.json").read_text(encoding="utf-8"))
+    return data["sections"]
+
+
+def test_the_sections_are_the_problem_set_parts_in_order() -> None:
+    assert [s.key for s in SECTIONS] == KEYS
+
+
+def test_the_demo_agrees_with_the_problem_set(demo: tuple[Path, Any]) -> None:
+    out, proc = demo
+    assert proc.returncode == 0, proc.stderr
+    assert "every number agrees" in proc.stdout
+    # The summary table lists every part.
+    rows = [line.split()[0] for line in proc.stdout.splitlines()[1:-1]]
+    assert rows == KEYS
+    data = json.loads((out / "results.json").read_text(encoding="utf-8"))
+    assert data["ok"] is True
+    assert all(c["ok"] for s in data["sections"].values() for c in s["checks"])
+
+
+def test_every_section_and_figure_is_in_the_report(demo: tuple[Path, Any]) -> None:
+    out, _ = demo
+    page = _page(out)
+    assert page.sections == KEYS
+    assert page.scripts == 0
+    assert len(page.images) >= len(KEYS)
+    for src in page.images:
+        assert not Path(src).is_absolute() and "/" not in src
+        with Image.open(out / src) as image:
+            assert image.width > 100 and image.height > 100
+            if src.endswith(".gif"):
+                assert 2 <= image.n_frames <= 80
+    data = json.loads((out / "results.json").read_text(encoding="utf-8"))
+    listed = sorted(f for s in data["sections"].values() for f in s["figures"])
+    assert listed == sorted(page.images)
+    for key in KEYS:
+        assert any(f.startswith(f"{key}_") for f in data["sections"][key]["figures"])
+
+
+def test_potential_value_gradient_and_critical_point(results: dict[str, Any]) -> None:
+    b = results["3b"]["numbers"]
+    assert b["value"] == pytest.approx(0.625, abs=1e-12)
+    assert b["gradient"] == pytest.approx([4.5, 0.0], abs=1e-12)
+    c = results["3c"]["numbers"]["beyond the obstacle"]
+    assert c["point"] == pytest.approx([3.6823, 0.0], abs=5e-5)
+    assert c["kind"] == "saddle"
+    kinds = sorted(p["kind"] for p in results["3c"]["numbers"]["critical points"])
+    assert kinds == ["minimum", "saddle"]
+
+
+def test_cspace_components(results: dict[str, Any]) -> None:
+    numbers = results["1b"]["numbers"]
+    assert numbers["components"] == 3
+    assert numbers["certification"]["certified"] is True
+    reps = results["1c"]["numbers"]["representatives (q1, q2)"]
+    assert sorted(reps) == ["C1", "C2", "C3"]
+    assert all(0 <= q <= 2 * math.pi for rep in reps.values() for q in rep)
+
+
+def test_bug2_disk_world_turning_right(results: dict[str, Any]) -> None:
+    run = results["4.1"]["numbers"]["disk world, right"]
+    # Obstacle (4, 1), r = 4 meets y = 0 at 4 -+ sqrt(15).
+    root = math.sqrt(15)
+    assert run["to hit"] == pytest.approx(13 - root, abs=1e-9)
+    assert run["from leave"] == pytest.approx(5 - root, abs=1e-9)
+    arc = 4 * (math.pi - 2 * math.asin(0.25))
+    assert run["length"] == pytest.approx(13 - root + arc + 5 - root, abs=1e-9)
+    assert run["status"] == "reached"
+
+
+def test_navigation_kappas_and_statuses(results: dict[str, Any]) -> None:
+    numbers = results["4.2"]["numbers"]
+    assert numbers["statuses"] == ["reached", "local_minimum", "reached", "reached"]
+    kappas = numbers["kappas"]
+    assert kappas[:3] == [1.0, 1.0, 2.0]
+    assert 1.0 < kappas[3] <= 2.0
+    # The automatic kappa is the smallest success of the search (every smaller
+    # kappa tried failed), on the 0.1 grid.
+    search = numbers["4.2-2 automatic kappa"]["search"]
+    assert search[-1]["kappa"] == kappas[3] and search[-1]["status"] == "reached"
+    assert all(t["status"] != "reached" for t in search if t["kappa"] < kappas[3])
+    assert any(t["kappa"] == pytest.approx(kappas[3] - 0.1) for t in search)
+    assert round(kappas[3] * 10) == pytest.approx(kappas[3] * 10)
+    stopped = numbers["4.2-2 kappa 1"]["stopped at"]
+    assert stopped["kind"] == "minimum"
+
+
+def test_fixed_versus_adaptive_is_measured(results: dict[str, Any]) -> None:
+    runs = results["4.3a"]["numbers"]["runs"]
+    adaptive = runs["adaptive line search"]
+    assert adaptive["reached"] is True
+    fixed = [r for label, r in runs.items() if label.startswith("fixed")]
+    assert len(fixed) >= 2
+    assert any(not r["reached"] for r in fixed)
+    assert all(adaptive["steps"] < r["steps"] for r in fixed if r["reached"])
+
+
+def test_only_some_parts(tmp_path: Path) -> None:
+    out = tmp_path / "some"
+    proc = _demo("--out", str(out), "--only", "3b,4.2")
+    assert proc.returncode == 0, proc.stderr
+    assert _page(out).sections == ["3b", "4.2"]
+    data = json.loads((out / "results.json").read_text(encoding="utf-8"))
+    assert sorted(data["sections"]) == ["3b", "4.2"]
+    assert sorted(p.name for p in out.glob("1*")) == []
+
+
+def test_unknown_part_is_one_line_and_writes_nothing(tmp_path: Path) -> None:
+    out = tmp_path / "none"
+    proc = _demo("--out", str(out), "--only", "3b,9z")
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1
+    assert "9z" in lines[0] and "4.3b" in lines[0]
+    assert "Traceback" not in proc.stderr
+    assert not out.exists()
