@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import shapely
 from geometry_strategies import point, regions
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from motionlab.geometry.distance import signed_distance
@@ -24,11 +24,17 @@ from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
 FAR = 100.0
 
 
-def forbidden_geometry(region: Region, quad_segs: int = 2048):
-    """The region's forbidden set as shapely geometry (a disk as a fine polygon)."""
+def forbidden_geometry(region: Region, quad_segs: int = 2048, *, circumscribed: bool = False):
+    """The region's forbidden set as shapely geometry.
+
+    A disk becomes a fine polygon: inscribed (vertices on the circle) by
+    default, or circumscribed (edges tangent to it), so that the two bracket
+    the exact disk.
+    """
     target = region.shape if isinstance(region, Outside) else region
     if isinstance(target, Circle):
-        geom = shapely.Point(target.center).buffer(target.radius, quad_segs)
+        grow = 1.0 / np.cos(np.pi / (4 * quad_segs)) if circumscribed else 1.0
+        geom = shapely.Point(target.center).buffer(target.radius * grow, quad_segs)
     else:
         geom = target.to_shapely()
     if isinstance(region, Outside):
@@ -53,9 +59,14 @@ def inside_length(region: Region, a, b) -> float:
 @given(regions, point, point)
 def test_crossings_match_shapely_length(region: Region, a, b) -> None:
     line = shapely.LineString([a, b])
-    reference = forbidden_geometry(region).intersection(line).length
-    # The disk's polygon is inscribed: its chords differ by at most ~r * 1e-6.
-    assert inside_length(region, a, b) == pytest.approx(reference, abs=1e-5)
+    # A polygonal disk cannot resolve grazing chords (a chord at depth d has
+    # length ~ 2 sqrt(2 r d)), so the exact length must lie between the
+    # lengths for the inscribed and the circumscribed polygon.
+    lengths = [
+        forbidden_geometry(region, circumscribed=c).intersection(line).length for c in (False, True)
+    ]
+    exact = inside_length(region, a, b)
+    assert min(lengths) - 1e-9 <= exact <= max(lengths) + 1e-9
 
 
 @given(regions, point, point)
@@ -118,6 +129,9 @@ def test_touches_are_not_entries() -> None:
 
 @given(regions, point, st.floats(0, 2 * math.pi), st.floats(0.5, 20.0))
 def test_ray_cast_matches_shapely(region: Region, o, angle: float, max_range: float) -> None:
+    # An origin on the boundary is itself a contact at distance 0 (the
+    # documented convention, see min_t); shapely's polygonal disk cannot say so.
+    assume(abs(float(signed_distance(region, o))) > 1e-6)
     direction = np.array([math.cos(angle), math.sin(angle)])
     got = float(ray_cast(region, o, direction, max_range))
     ray = shapely.LineString([o, np.asarray(o) + max_range * direction])
@@ -137,3 +151,15 @@ def test_ray_cast_broadcasts_and_min_t() -> None:
     assert float(ray_cast(circle, [0, 0], [1, 0], min_t=4.5)) == pytest.approx(6.0)
     assert float(ray_cast(circle, [0, 0], [1, 0], max_range=3.0)) == math.inf
     assert float(ray_cast(circle, [0, 0], [0, 1])) == math.inf
+    # Standing on the boundary: a contact at 0 unless min_t skips it.
+    assert float(ray_cast(circle, [4, 0], [-1, 0])) == 0.0
+    assert float(ray_cast(circle, [4, 0], [1, 0], min_t=1e-9)) == pytest.approx(2.0)
+
+
+def test_subnormal_coordinates_do_not_overflow() -> None:
+    # Dividing by a subnormal determinant overflows to inf; the kernels must
+    # treat that as "no crossing there" without a floating-point warning.
+    square = Polygon([[0, 0], [1, 0], [1, 1], [0, 1]])
+    assert segment_crossings(square, (2e-308, -1), (2e-308, 2)) == []
+    assert ray_cast(square, [[2e-308, -1]], [[1e-308, 1]]).tolist() == [1.0]
+    assert segments_enter(square, np.array([[2e-308, -1]]), np.array([[0.5, 2]])).tolist() == [True]
