@@ -102,6 +102,7 @@ __all__ = [
     "Walk",
     "WallHit",
     "contour_at",
+    "first_local_minimum",
     "first_wall_hit",
     "heads_into",
     "turn_direction",
@@ -708,3 +709,40 @@ def heads_into(world: World, wall: int, point: ArrayLike, target: ArrayLike) -> 
         return False
     crossing = first_entry(world.wall(wall), p, g, tol=1e-9 * world.scale)
     return crossing is not None and crossing.t * span <= 1e-8 * world.scale
+
+
+def first_local_minimum(
+    walk: Walk, target: ArrayLike, *, after: float = 0.0, u_max: float | None = None
+) -> float | None:
+    """First ``u`` in ``[after, u_max]`` where the distance to ``target`` stops decreasing.
+
+    Closed form per piece: on a segment the foot of the perpendicular (or the
+    piece's start when the distance already grows there); on an arc the
+    radial point toward ``target``. Tangent Bug's sliding motion-to-goal ends
+    here (Kamon, Rivlin & Rimon 1998: the local minimum of the heuristic).
+    ``None`` when the distance decreases all the way to ``u_max``.
+    """
+    g = np.asarray(target, dtype=float)
+    u_max = walk.length if u_max is None else u_max
+    tol = 1e-12 * max(walk.length, 1.0)
+    for piece in walk.pieces(after, u_max):
+        if piece.center is not None:
+            w = g - piece.center
+            phi = math.atan2(w[1], w[0])
+            # d/du |x - g|^2 has the sign of omega * sin(theta - phi).
+            if piece.omega * math.sin(piece.theta0 - phi) > tol:
+                return piece.u0
+            found = _arc_u(piece, phi)
+            if found:
+                return found[0]
+            continue
+        e = piece.end - piece.start
+        ee = float(e @ e)
+        if ee == 0:
+            continue
+        if float((piece.start - g) @ e) > tol * math.sqrt(ee):
+            return piece.u0
+        lam = float((g - piece.start) @ e) / ee
+        if lam < 1:
+            return piece.u0 + max(lam, 0.0) * (piece.u1 - piece.u0)
+    return None

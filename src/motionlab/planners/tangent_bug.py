@@ -1,0 +1,473 @@
+"""Tangent Bug (Kamon, Rivlin & Rimon 1998) with an analytic range sensor.
+
+The robot senses the walls within range ``R`` (:mod:`motionlab.planners.sensing`)
+and alternates two behaviours (Choset et al., *Principles of Robot Motion*,
+2005, section 2.3):
+
+Motion to goal
+    Head for the goal while the segment toward it is free within ``R``.
+    Otherwise head for the endpoint ``O_i`` of the sensed boundary intervals
+    that minimises the heuristic ``d(x, O_i) + d(O_i, goal)``, among those
+    with ``d(O_i, goal) < d(x, goal)``. On a wall whose boundary blocks the
+    goal direction at once, the best endpoint is the robot's own contact
+    point, so the robot slides along that boundary (the follower walks it
+    exactly) while the distance to the goal decreases.
+Boundary following
+    Entered when the heuristic stops decreasing (a local minimum: no
+    eligible endpoint, the heuristic grows, or the slide reaches a local
+    minimum of the distance to the goal). The robot follows the blocking
+    wall in the same direction keeping ``d_followed`` (the least distance to
+    the goal seen on that wall) and ``d_reach`` (the distance to the goal of
+    the visible point closest to it), and goes back to motion to goal as
+    soon as ``d_reach < d_followed``, moving first to that visible point. A
+    complete loop round the wall proves the goal unreachable.
+
+Sensor ranges
+-------------
+``R = 0`` is a contact sensor: the robot moves toward the goal until it
+touches a wall, slides while the distance to the goal drops, and when
+following it leaves at the first point that is closer to the goal than any
+point followed so far and from which the goal direction is free (Bug2
+without the m-line). ``R = inf`` sees every wall in line of sight; among
+convex polygons the path runs corner to corner in straight segments.
+
+Exactness
+---------
+Every straight move and boundary walk is exact (segments and arcs, lengths
+summed in closed form). Events along a walk are exact (closed form) or
+found by bisection to ``1e-12`` of the loop length
+(:meth:`~motionlab.planners.follow.Walk.first_where`). Straight moves toward
+a fixed endpoint (a tangent point or a vertex inside the range) are one
+segment, cut short where the goal first comes into view (bisection). The
+only integrated motion is toward an endpoint on the range circle (finite
+``R``), which moves with the robot: there the robot advances in steps of
+``step`` (default ``min(R, world.scale) / 128``) toward the current endpoint.
+``tests/planners/test_tangent_bug.py`` runs such worlds with the default
+step and with half of it and checks the lengths agree within ``1e-3``
+relative (they agree to about ``1e-4``).
+
+References
+----------
+I. Kamon, E. Rivlin and E. Rimon, "TangentBug: A range-sensor-based
+navigation algorithm", International Journal of Robotics Research 17(9),
+934-953, 1998. H. Choset et al., *Principles of Robot Motion*, MIT Press,
+2005, section 2.3.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from motionlab.errors import ParameterError
+from motionlab.geometry.distance import signed_distance
+from motionlab.planners._checks import check_choice, check_max_steps
+from motionlab.planners._path import PathBuilder
+from motionlab.planners.follow import (
+    ARC_STEP,
+    Walk,
+    contour_at,
+    first_local_minimum,
+    first_wall_hit,
+    heads_into,
+    turn_direction,
+)
+from motionlab.planners.result import PlanResult, Status
+from motionlab.planners.sensing import sense
+from motionlab.worlds import World
+
+__all__ = ["tangent_bug"]
+
+FloatArray = NDArray[np.float64]
+
+# Samples per edge when boundary following scans d_reach (then bisected).
+_PER_EDGE = 16
+# Samples along a straight move when looking for the goal coming into view.
+_VIEW_SAMPLES = 16
+
+
+def _check_range(sensor_range: object) -> float:
+    if isinstance(sensor_range, bool) or not isinstance(
+        sensor_range, (int, float, np.integer, np.floating)
+    ):
+        raise ParameterError(f"sensor_range: expected a number >= 0 or inf, got {sensor_range!r}")
+    r = float(sensor_range)
+    if math.isnan(r) or r < 0:
+        raise ParameterError(f"sensor_range: must be >= 0 (or inf), got {sensor_range!r}")
+    return r
+
+
+@dataclass
+class _Run:
+    """The mutable state of one run (position, wall contact, the path so far)."""
+
+    world: World
+    goal: FloatArray
+    sensor_range: float
+    direction: int
+    step: float
+    path: PathBuilder
+    x: FloatArray
+    tol: float
+    on: int | None = None  # wall under the robot
+    contact: bool = False  # a hit event is open (a leave will close it)
+    heading: FloatArray | None = None
+    hits: int = 0
+    switches: int = 0
+
+    # ------------------------------------------------------------ events
+    def touch(self, wall: int) -> None:
+        """The robot stays on ``wall``: open a hit (once)."""
+        self.on = wall
+        if not self.contact:
+            self.path.event("hit", self.x, wall)
+            self.contact = True
+            self.hits += 1
+
+    def depart(self) -> None:
+        """The robot moves off its wall: close the hit with a leave."""
+        if self.contact:
+            self.path.event("leave", self.x, self.on)
+            self.contact = False
+        self.on = None
+
+    def switch(self, mode: str, wall: int | None) -> None:
+        self.path.event("switch", self.x, wall, note=mode)
+        self.switches += 1
+
+    # ------------------------------------------------------------ moves
+    def move_to(self, point: FloatArray, wall: int | None) -> None:
+        """Straight to ``point`` (free by construction); ``wall``: the wall it lies on."""
+        point = np.asarray(point, dtype=float)
+        span = float(np.linalg.norm(point - self.x))
+        if span > 0:
+            self.depart()
+            self.heading = (point - self.x) / span
+            self.path.segment(point)
+            self.x = point
+        self.on = wall
+
+    def walk_to(self, walk: Walk, u: float) -> None:
+        if u > 0:
+            self.path.walk(walk, 0.0, u)
+            self.x = np.asarray(walk.point(np.array(u)), dtype=float)
+            self.heading = np.asarray(walk.tangent(np.array(u)), dtype=float)
+
+    # ------------------------------------------------------------ sensing
+    def goal_clear(self, p: FloatArray) -> bool:
+        """The segment toward the goal is free within range (a graze is free)."""
+        hit = first_wall_hit(self.world, p, self.goal)
+        if hit is None:
+            return True
+        return hit.t * float(np.linalg.norm(self.goal - p)) > self.sensor_range
+
+    def wall_at(self, p: FloatArray) -> int | None:
+        """The wall ``p`` lies on (within the tolerance), if any."""
+        for index, region in self.world.walls:
+            if abs(float(signed_distance(region, p))) <= self.tol:
+                return index
+        return None
+
+    def walk_from_here(self, wall: int, direction: int) -> Walk:
+        contour, s = contour_at(self.world, wall, self.x)
+        return Walk(contour, s, direction)
+
+    def arrival_direction(self, wall: int) -> int:
+        """The walking direction that continues the current heading round ``wall``."""
+        if self.heading is None:
+            return self.direction
+        best, best_dot = self.direction, -math.inf
+        for d in (self.direction, -self.direction):
+            walk = self.walk_from_here(wall, d)
+            delta = 1e-6 * walk.length
+            dot = float((walk.point(np.array(delta)) - self.x) @ self.heading)
+            if dot > best_dot + 1e-12 * walk.length:
+                best, best_dot = d, dot
+        return best
+
+
+def tangent_bug(
+    world: World,
+    *,
+    sensor_range: float = math.inf,
+    turn: str = "left",
+    max_steps: int = 10_000,
+    step: float | None = None,
+) -> PlanResult:
+    """Plan with Tangent Bug from ``world.start`` to ``world.goal``.
+
+    Parameters
+    ----------
+    world : World
+        Needs a start and a goal.
+    sensor_range : float
+        ``R >= 0``: ``0`` is contact only, ``math.inf`` unlimited.
+    turn : {'left', 'right'}
+        Direction round a wall touched head-on (``'left'`` keeps it on the
+        robot's right); after a tangent approach the robot keeps going the
+        way it came.
+    max_steps : int
+        Budget of decisions (each straight move, slide, boundary-following
+        episode and integration step counts one); ``Status.MAX_STEPS`` when spent.
+    step : float, optional
+        Integration step toward a moving range-circle endpoint (finite ``R``
+        only); default ``min(R, world.scale) / 128``.
+
+    Returns
+    -------
+    PlanResult
+        ``reached``, ``unreachable`` (a complete loop round a wall without
+        a leave point) or ``max_steps``. Events: ``hit`` and ``leave`` (the
+        robot starts and stops moving along a wall), ``switch`` (mode
+        changes; ``note`` is ``'boundary-following'`` or ``'motion-to-goal'``),
+        each with the wall index and travelled distance ``s``.
+
+    Examples
+    --------
+    >>> from motionlab.worlds import default_world
+    >>> result = tangent_bug(default_world(), sensor_range=math.inf)
+    >>> result.status.value
+    'reached'
+    """
+    start, goal = world.require_start_goal()
+    r = _check_range(sensor_range)
+    direction = turn_direction(check_choice("turn", turn, ("left", "right")))
+    max_steps = check_max_steps(max_steps)
+    if step is None:
+        h = min(r, world.scale) / 128 if 0 < r < math.inf else world.scale / 128
+    else:
+        if isinstance(step, bool) or not isinstance(step, (int, float)) or not step > 0:
+            raise ParameterError(f"step: expected a number > 0, got {step!r}")
+        h = float(step)
+    params = {"sensor_range": r, "turn": turn, "max_steps": max_steps, "step": h}
+    tol = 1e-9 * world.scale
+    g = np.asarray(goal, dtype=float)
+    run = _Run(world, g, r, direction, h, PathBuilder(start), np.asarray(start, dtype=float), tol)
+    run.on = run.wall_at(run.x)
+    h_prev = math.inf  # heuristic at the previous integration step
+
+    def finish(status: Status, steps: int) -> PlanResult:
+        info = {"hits": run.hits, "switches": run.switches}
+        return run.path.result("tangent-bug", status, params, steps=steps, info=info)
+
+    steps = 0
+    while steps < max_steps:
+        steps += 1
+        x = run.x
+        d_goal = float(np.linalg.norm(g - x))
+        if d_goal <= tol:
+            return finish(Status.REACHED, steps)
+        # Motion to goal, step 1: on a wall that blocks the goal direction at
+        # once, slide along it (the contact point is the best O_i).
+        if run.on is not None and heads_into(world, run.on, x, g):
+            wall = run.on
+            # Keep going the way the robot came; a head-on contact turns as told.
+            walk_dir = run.arrival_direction(wall) if run.heading is not None else run.direction
+            run.touch(wall)
+            walk = run.walk_from_here(wall, walk_dir)
+            loop = walk.length
+
+            def free(pts: FloatArray, wall: int = wall) -> NDArray[np.bool_]:
+                return np.array([not heads_into(world, wall, p, g) for p in pts])
+
+            u_free = walk.first_where(free, u_max=loop, per_edge=_PER_EDGE)
+            u_min = first_local_minimum(walk, g, u_max=loop)
+            if u_free is not None and (u_min is None or u_free <= u_min):
+                run.walk_to(walk, u_free)
+                continue
+            # The slide ends at a local minimum of d(x, goal): follow the boundary.
+            run.walk_to(walk, u_min if u_min is not None else 0.0)
+            outcome = _follow(run, wall, walk_dir)
+            if outcome is not None:
+                return finish(outcome, steps)
+            h_prev = math.inf
+            continue
+        # Step 2: the goal direction is free within range: head for the goal.
+        hit = first_wall_hit(world, x, g)
+        if hit is None:
+            run.move_to(g, None)
+            return finish(Status.REACHED, steps)
+        d_hit = hit.t * d_goal
+        if d_hit > r:
+            # The blocking wall is beyond the range: advance until it enters
+            # the range (R = 0: until contact).
+            if r == 0:
+                run.move_to(np.asarray(hit.point), hit.wall)
+                run.heading = None  # a head-on contact: the turn direction decides
+                run.touch(hit.wall)
+            else:
+                advance = d_hit - r * (1 - 1e-9)
+                run.move_to(x + advance * (g - x) / d_goal, None)
+            h_prev = math.inf
+            continue
+        # Step 3: blocked within range: the endpoints O_i of the sensed intervals.
+        sensing = sense(world, x, r)
+        best = None
+        best_h = math.inf
+        for e in sensing.endpoints:
+            o = np.asarray(e.point)
+            if float(np.linalg.norm(o - g)) < d_goal - tol:
+                value = e.distance + float(np.linalg.norm(o - g))
+                if value < best_h:
+                    best, best_h = e, value
+        if best is None or best_h > h_prev + tol:
+            # A local minimum of the heuristic: go to the blocking point and follow.
+            run.move_to(np.asarray(hit.point), hit.wall)
+            run.heading = None
+            run.touch(hit.wall)
+            run.switch("boundary-following", hit.wall)
+            outcome = _follow(run, hit.wall, run.direction, switched=True)
+            if outcome is not None:
+                return finish(outcome, steps)
+            h_prev = math.inf
+            continue
+        target = np.asarray(best.point)
+        moving = math.isfinite(r) and best.distance >= r * (1 - 1e-6)
+        if moving:
+            # The endpoint lies on the range circle and moves with the robot:
+            # integrate with step h.
+            if best.distance <= h:
+                run.move_to(target, best.wall)
+            else:
+                run.move_to(x + h * (target - x) / best.distance, None)
+            h_prev = best_h
+            continue
+        # A fixed endpoint (tangent point, vertex): one straight segment, cut
+        # where the goal comes into view.
+        stop = _first_view(run, x, target)
+        if stop is None:
+            run.move_to(target, best.wall)
+        else:
+            run.move_to(stop, None)
+        h_prev = math.inf
+    return finish(Status.MAX_STEPS, max_steps)
+
+
+def _first_view(run: _Run, a: FloatArray, b: FloatArray) -> FloatArray | None:
+    """The first point of segment ``a -> b`` (after ``a``) from which the goal is clear."""
+    ts = np.linspace(0.0, 1.0, _VIEW_SAMPLES + 1)[1:]
+    prev = 0.0
+    for t in ts.tolist():
+        if run.goal_clear(a + t * (b - a)):
+            lo, hi = prev, t
+            while (hi - lo) * float(np.linalg.norm(b - a)) > run.tol:
+                mid = 0.5 * (lo + hi)
+                if run.goal_clear(a + mid * (b - a)):
+                    hi = mid
+                else:
+                    lo = mid
+            return a + hi * (b - a)
+        prev = t
+    return None
+
+
+def _follow(run: _Run, wall: int, direction: int, *, switched: bool = False) -> Status | None:
+    """Boundary following on ``wall`` from the robot's position (Choset et al. 2.3.2).
+
+    Returns ``Status.UNREACHABLE`` after a complete loop without a leave
+    point, else ``None`` with the robot at its leave target, in motion to goal.
+    """
+    if not switched:
+        run.switch("boundary-following", wall)
+    walk = run.walk_from_here(wall, direction)
+    g = run.goal
+    d_here = float(np.linalg.norm(g - run.x))
+    if run.sensor_range == 0:
+        leave_u = _contact_leave(run, walk, wall, d_here)
+        if leave_u is None:
+            run.walk_to(walk, walk.length)
+            return Status.UNREACHABLE
+        run.walk_to(walk, leave_u)
+        run.switch("motion-to-goal", wall)
+        run.depart()
+        return None
+    found = _range_leave(run, walk, wall, d_here)
+    if found is None:
+        run.walk_to(walk, walk.length)
+        return Status.UNREACHABLE
+    leave_u, reach = found
+    run.walk_to(walk, leave_u)
+    run.switch("motion-to-goal", wall)
+    run.depart()
+    # Leave toward the visible point closest to the goal (it realises d_reach).
+    run.move_to(reach, run.wall_at(reach))
+    return None
+
+
+def _contact_leave(run: _Run, walk: Walk, wall: int, d_followed: float) -> float | None:
+    """R = 0: first point closer to the goal than all followed so far, goal direction free.
+
+    Exact: the disk ``|x - goal| < d_followed`` is entered in closed form
+    (:meth:`Walk.first_within`), the free goal direction found by bisection,
+    and the running minimum in between by :meth:`Walk.closest_to`.
+    """
+    g = run.goal
+    loop = walk.length
+    world = run.world
+
+    def free(pts: FloatArray) -> NDArray[np.bool_]:
+        return np.array([not heads_into(world, wall, p, g) for p in pts])
+
+    after = 0.0
+    for _ in range(10_000):
+        u_in = walk.first_within(g, d_followed - run.tol, after=after, u_max=loop)
+        if u_in is None:
+            return None
+        u_free = walk.first_where(free, after=u_in, u_max=loop, per_edge=_PER_EDGE)
+        if u_free is None:
+            return None
+        low = walk.closest_to(g, u_min=u_in, u_max=u_free)
+        d_free = float(np.linalg.norm(walk.point(np.array(u_free)) - g))
+        if d_free <= low.distance + run.tol:
+            return u_free
+        # A lower point was passed with the goal direction blocked: it is the new record.
+        d_followed, after = low.distance, low.u
+    return None
+
+
+def _range_leave(
+    run: _Run, walk: Walk, wall: int, d_followed: float
+) -> tuple[float, FloatArray] | None:
+    """R > 0: first ``u`` with ``d_reach < d_followed`` and the point realising ``d_reach``.
+
+    ``d_followed`` is the least distance to the goal over the followed wall's
+    sensed boundary so far; ``d_reach`` that of the whole visible set. Both
+    come from the analytic sensor at the walk's sample points (every corner,
+    arcs every 2 degrees, edges 16 times); the first leave bracket is then
+    bisected with the record before it.
+    """
+    g = run.goal
+    loop = walk.length
+    us = np.unique(
+        np.concatenate([p.sample_u(ARC_STEP, _PER_EDGE) for p in walk.pieces(0.0, loop)])
+    )
+
+    def probe(u: float) -> tuple[float, float, FloatArray]:
+        p = np.asarray(walk.point(np.array(u)), dtype=float)
+        sensing = sense(run.world, p, run.sensor_range, contact=(wall,))
+        d_reach, q = sensing.closest_visible(g)
+        seen = min(sensing.closest_on_wall(g, wall), float(np.linalg.norm(p - g)))
+        return d_reach, seen, np.asarray(q)
+
+    record = d_followed
+    prev_u = 0.0
+    for u in us.tolist():
+        if u >= loop - run.tol:
+            break
+        d_reach, seen, q = probe(u)
+        if d_reach < min(record, seen) - run.tol:
+            lo, hi, best_q = prev_u, u, q
+            while hi - lo > 1e-12 * loop:
+                mid = 0.5 * (lo + hi)
+                d_mid, seen_mid, q_mid = probe(mid)
+                if d_mid < min(record, seen_mid) - run.tol:
+                    hi, best_q = mid, q_mid
+                else:
+                    lo = mid
+            return hi, best_q
+        record = min(record, seen)
+        prev_u = u
+    return None
