@@ -48,8 +48,10 @@ def worlds(draw: st.DrawFn, max_obstacles: int = 4) -> World:
     boundary = draw(
         st.sampled_from([BoxBoundary((-10, -10), (10, 10)), DiskBoundary((0, 0), 12.5)])
     )
-    start = (draw(st.floats(-9, 9)), draw(st.floats(-9, 9)))
-    goal = (draw(st.floats(-9, 9)), draw(st.floats(-9, 9)))
+    # Rounded: subnormal coordinates only exercise float underflow, not geometry.
+    place = st.floats(-9, 9).map(lambda v: round(v, 6))
+    start = (draw(place), draw(place))
+    goal = (draw(place), draw(place))
     try:
         world = World(obstacles, boundary, start, goal)
     except WorldError:

@@ -104,6 +104,20 @@ OPTION_BUILDERS["bug1"] = _bug_options
 OPTION_BUILDERS["bug2"] = _bug_options
 
 
+def _tangent_bug_options(args: argparse.Namespace, world: World) -> dict[str, Any]:
+    options: dict[str, Any] = {}
+    if args.turn is not None:
+        options["turn"] = args.turn
+    if args.sensor_range is not None:
+        options["sensor_range"] = parse_number(
+            args.sensor_range, "--sensor-range", minimum=0, strict=False, allow_inf=True
+        )
+    return options
+
+
+OPTION_BUILDERS["tangent-bug"] = _tangent_bug_options
+
+
 def _options(args: argparse.Namespace, world: World) -> dict[str, Any]:
     options: dict[str, Any] = {}
     if args.max_steps is not None:
@@ -128,7 +142,8 @@ def _print_text(result: PlanResult) -> None:
     for event in result.events:
         where = f"({event.point[0]:.4f}, {event.point[1]:.4f})"
         obstacle = "" if event.obstacle is None else f" obstacle {event.obstacle}"
-        print(f"  {event.kind:<8}{where}{obstacle} at s={event.s:.4f}")
+        note = f" ({event.note})" if event.note else ""
+        print(f"  {event.kind:<8}{where}{obstacle} at s={event.s:.4f}{note}")
     print(f"elapsed   {result.elapsed_s:.4f} s")
 
 

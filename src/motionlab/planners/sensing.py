@@ -39,7 +39,7 @@ from motionlab.geometry.intersect import ray_cast
 from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
 from motionlab.worlds import World
 
-__all__ = ["Endpoint", "Sector", "Sensing", "sense"]
+__all__ = ["Endpoint", "Sector", "Sensing", "entering", "sense"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
@@ -117,6 +117,7 @@ class Sensing:
     sectors: tuple[Sector, ...]
     endpoints: tuple[Endpoint, ...]
     world: World
+    contact: tuple[int, ...] = ()
 
     # -- the range function -------------------------------------------------
 
@@ -269,12 +270,34 @@ class Sensing:
         return best_d, (float(best_p[0]), float(best_p[1]))
 
     def closest_on_wall(self, target: ArrayLike, wall: int) -> float:
-        """Smallest distance to ``target`` over the visible boundary of ``wall`` (inf if unseen)."""
+        """Smallest distance to ``target`` over the visible boundary of ``wall`` (inf if unseen).
+
+        On the wall the robot stands on, the edge under it is seen edge-on
+        (no sector holds it): its stretch within range counts as well.
+        """
         g = np.asarray(target, dtype=float)
         best = math.inf
         for sector in self.sectors:
             if sector.wall == wall and sector.kind != "range":
                 best = min(best, self._piece_closest(sector, g)[0])
+        shape = _base_shape(self.world.wall(wall))
+        if wall in self.contact and isinstance(shape, Polygon):
+            x = np.asarray(self.origin)
+            tol = 1e-9 * self.world.scale
+            starts, ends = polygon_edges(shape)
+            for a, b in zip(starts, ends, strict=True):
+                e = b - a
+                u = float((x - a) @ e) / float(e @ e)
+                if not (-1e-12 <= u <= 1 + 1e-12) or np.hypot(*(a + u * e - x)) > tol:
+                    continue
+                for end in (a, b):
+                    span = float(np.linalg.norm(end - x))
+                    reach = min(span, self.sensor_range)
+                    if span == 0:
+                        continue
+                    w = (end - x) / span
+                    t = min(max(float((g - x) @ w), 0.0), reach)
+                    best = min(best, float(np.linalg.norm(g - (x + t * w))))
         return best
 
 
@@ -364,13 +387,29 @@ def _circle_segments(x: FloatArray, r: float, starts: FloatArray, ends: FloatArr
     return np.concatenate(out)
 
 
-def _entering(region: Region, x: FloatArray, v: FloatArray, tol: float) -> NDArray[np.bool_]:
+def entering(region: Region, x: ArrayLike, v: ArrayLike, tol: float) -> NDArray[np.bool_]:
     """Which directions ``v`` ``(N, 2)`` from boundary point ``x`` go straight into ``region``.
 
     Decided from the boundary's tangent cone at ``x`` (a half-plane on a
     circle or an edge, the material wedge at a vertex), not by probing a
     point, so that arbitrarily short chords near a vertex still count.
+
+    Parameters
+    ----------
+    region : Circle, Polygon or Outside
+    x : (2,) array_like
+        A point on the region's boundary (within ``tol``).
+    v : (N, 2) array_like
+        Directions.
+    tol : float
+        Distance within which ``x`` counts as on an edge or at a vertex.
+
+    Returns
+    -------
+    (N,) ndarray of bool
     """
+    x = np.asarray(x, dtype=float)
+    v = np.asarray(v, dtype=float).reshape(-1, 2)
     shape = _base_shape(region)
     if isinstance(shape, Circle):
         radial = x - shape.center_array
@@ -475,13 +514,13 @@ def sense(
         owner = np.where(closer, index, owner)
     contact_of = np.full(n, -2)
     for index in contact:
-        into = _entering(world.wall(index), p, v, tol)
+        into = entering(world.wall(index), p, v, tol)
         contact_of = np.where(into & (contact_of == -2), index, contact_of)
-    entering = contact_of != -2
+    blocked = contact_of != -2
     sectors: list[Sector] = []
     for k in range(n):
         theta0, theta1 = float(angles[k]), float(ends[k])
-        if entering[k]:
+        if blocked[k]:
             sectors.append(Sector(theta0, theta1, "contact", int(contact_of[k])))
         elif not math.isfinite(best[k]):
             sectors.append(Sector(theta0, theta1, "range"))
@@ -496,6 +535,7 @@ def sense(
         sensing.sectors,
         _endpoints(sensing, tol),
         world,
+        tuple(contact),
     )
 
 
@@ -512,6 +552,15 @@ def _endpoints(sensing: Sensing, tol: float) -> tuple[Endpoint, ...]:
         if sector.wall is None or not math.isfinite(r):
             return
         q = x + r * _unit(theta)
+        shape = _base_shape(sensing.world.wall(sector.wall))
+        if isinstance(shape, Polygon):
+            # An occluding corner is the polygon's vertex itself, bit for bit.
+            corners = np.concatenate(shape.rings)
+            gap = np.hypot(*(corners - q).T)
+            k = int(np.argmin(gap))
+            if gap[k] <= 10 * tol:
+                q = corners[k].copy()
+                r = float(np.linalg.norm(q - x))
         key = (round(float(q[0]) / tol), round(float(q[1]) / tol))
         if key in seen:
             return

@@ -1,0 +1,238 @@
+"""Tangent Bug: exact small cases, paper invariants on random worlds, budgets, CLI."""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from tangent_worlds import worlds
+
+from motionlab.errors import ParameterError
+from motionlab.geometry.shapes import Circle, Polygon
+from motionlab.planners.result import Status
+from motionlab.planners.shortest import shortest_path
+from motionlab.planners.tangent_bug import tangent_bug
+from motionlab.worlds import BoxBoundary, World, default_world, load_world
+
+
+def check_path(world: World, result) -> None:
+    """Free space along the whole path, start at start, end at goal, never below the optimum."""
+    path = np.asarray(result.path)
+    np.testing.assert_allclose(path[0], world.start, atol=1e-12)
+    tol = 1e-9 * world.scale
+    a, b = path[:-1], path[1:]
+    # Arcs are drawn as chords of at most 2 degrees between points on the
+    # circle: for those, sample the arc itself (the chord cuts the disk).
+    is_arc = np.zeros(len(a), dtype=bool)
+    bowed = (a + b) / 2
+    for _, region in world.walls:
+        shape = region.shape if hasattr(region, "shape") else region
+        if not isinstance(shape, Circle):
+            continue
+        c, r = np.array(shape.center), shape.radius
+        on_a = np.abs(np.linalg.norm(a - c, axis=1) - r) <= tol
+        on_b = np.abs(np.linalg.norm(b - c, axis=1) - r) <= tol
+        short = np.linalg.norm(b - a, axis=1) <= 2 * r * math.sin(math.radians(1.01))
+        arc = on_a & on_b & short
+        mid = bowed[arc] - c
+        bowed[arc] = c + r * mid / np.linalg.norm(mid, axis=1, keepdims=True)
+        is_arc |= arc
+    t = np.linspace(0.0, 1.0, 12)[:, None, None]
+    dense = a[~is_arc][None] + t * (b[~is_arc] - a[~is_arc])[None]
+    samples = np.concatenate([dense.reshape(-1, 2), bowed[is_arc], path])
+    assert float(world.clearance(samples).min()) >= -tol
+    chords = float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
+    # The exact length exceeds the drawn chords only by the arcs' sagitta.
+    assert chords - 1e-9 <= result.length <= chords * (1 + 1e-3) + 1e-9
+    if result.status is Status.REACHED:
+        np.testing.assert_allclose(path[-1], world.goal, atol=1e-9 * world.scale)
+        optimum = shortest_path(world)
+        assert optimum.status is Status.REACHED
+        assert result.length >= optimum.length * (1 - 1e-9)
+    # Hits and leaves alternate, each leave on the wall of its hit.
+    contact = [e for e in result.events if e.kind in ("hit", "leave")]
+    for a, b in zip(contact[::2], contact[1::2], strict=False):
+        assert (a.kind, b.kind) == ("hit", "leave") and a.obstacle == b.obstacle
+    for e in result.events_of("switch"):
+        assert e.note in ("boundary-following", "motion-to-goal")
+
+
+def test_single_circle_is_tangent_arc_tangent() -> None:
+    start, goal = np.array([-3.0, 0.4]), np.array([3.5, -0.2])
+    world = World([Circle((0, 0), 1)], None, tuple(start), tuple(goal))
+    result = tangent_bug(world, sensor_range=math.inf)
+    assert result.status is Status.REACHED
+
+    # Independently: tangent points seen from each end, per side of the circle.
+    def tangent_angles(p: np.ndarray) -> tuple[float, float]:
+        """Polar angles of the tangent points from ``p``: (upper side, lower side)."""
+        d = float(np.linalg.norm(p))
+        base, half = math.atan2(p[1], p[0]), math.acos(1.0 / d)
+        a, b = (math.atan2(math.sin(t), math.cos(t)) for t in (base + half, base - half))
+        return (a, b) if a > b else (b, a)
+
+    s_up, s_down = tangent_angles(start)
+    g_up, g_down = tangent_angles(goal)
+    leg = math.sqrt(start @ start - 1) + math.sqrt(goal @ goal - 1)
+    up = leg + float(np.mod(s_up - g_up, 2 * math.pi))
+    down = leg + float(np.mod(g_down - s_down, 2 * math.pi))
+    # Tangent Bug heads for the tangent point minimising d(x, T) + d(T, goal).
+    t_up = np.array([math.cos(s_up), math.sin(s_up)])
+    t_down = np.array([math.cos(s_down), math.sin(s_down)])
+    expected = up if np.linalg.norm(t_up - goal) < np.linalg.norm(t_down - goal) else down
+    assert result.length == pytest.approx(expected, rel=1e-9)
+    assert result.length == pytest.approx(shortest_path(world).length, rel=1e-9)
+    check_path(world, result)
+
+
+def test_square_with_infinite_range_goes_corner_to_corner() -> None:
+    square = Polygon([(-1, -1), (1, -1), (1, 1), (-1, 1)])
+    world = World([square], None, (-4, 0.3), (4, -0.5))
+    result = tangent_bug(world, sensor_range=math.inf)
+    assert result.status is Status.REACHED
+    corners = [(-4, 0.3), (-1, -1), (1, -1), (4, -0.5)]
+    expected = sum(math.dist(a, b) for a, b in itertools.pairwise(corners))
+    assert result.length == pytest.approx(expected, rel=1e-12)
+    # The drawn path is exactly those corners (duplicates aside).
+    path = np.asarray(result.path)
+    keep = np.concatenate([[True], np.linalg.norm(np.diff(path, axis=0), axis=1) > 1e-12])
+    np.testing.assert_allclose(path[keep], corners, atol=1e-12)
+
+
+def test_problem_set_disk_world_exact_lengths() -> None:
+    world = default_world()
+    c, r = np.array([4.0, 1.0]), 4.0
+    # The goal line y = 0 grazes circle 0 at (-7, 0) and hits circle 2 at x = 4 - sqrt(15).
+    hit = np.array([4 - math.sqrt(15), 0.0])
+    g = np.array(world.goal)
+    w = g - c
+    # The lower tangent point from the goal, and the arc from the hit to it (ccw).
+    t_angle = math.atan2(w[1], w[0]) - math.acos(r / np.linalg.norm(w))
+    h_angle = math.atan2(hit[1] - c[1], hit[0] - c[0])
+    arc = r * float(np.mod(t_angle - h_angle, 2 * math.pi))
+    expected = (hit[0] - world.start[0]) + arc + math.sqrt(w @ w - r * r)
+    for sensor_range, turn in ((math.inf, "left"), (0.0, "right")):
+        result = tangent_bug(world, sensor_range=sensor_range, turn=turn)
+        assert result.status is Status.REACHED
+        assert result.length == pytest.approx(expected, rel=1e-9)
+        hits = result.events_of("hit")
+        assert hits[0].obstacle == 2 and hits[0].point == pytest.approx(tuple(hit))
+        check_path(world, result)
+
+
+@pytest.mark.parametrize("sensor_range", [0.0, 2.0, 5.0, math.inf])
+@pytest.mark.parametrize("turn", ["left", "right"])
+def test_disk_world_reached(sensor_range: float, turn: str) -> None:
+    world = default_world()
+    result = tangent_bug(world, sensor_range=sensor_range, turn=turn)
+    assert result.status is Status.REACHED
+    check_path(world, result)
+
+
+@pytest.mark.parametrize("sensor_range", [0.0, 2.0, math.inf])
+def test_problem2_polygons_reached(examples_dir, sensor_range: float) -> None:
+    world = load_world(examples_dir / "problem2_polygons.yaml")
+    result = tangent_bug(world, sensor_range=sensor_range)
+    assert result.status is Status.REACHED
+    check_path(world, result)
+    if sensor_range == 0:
+        # Contact only: it follows boundaries, switching modes.
+        assert result.events_of("switch")
+
+
+def test_problem2_infinite_range_runs_corner_to_corner(examples_dir) -> None:
+    world = load_world(examples_dir / "problem2_polygons.yaml")
+    result = tangent_bug(world, sensor_range=math.inf)
+    path = np.asarray(result.path)
+    keep = np.concatenate([[True], np.linalg.norm(np.diff(path, axis=0), axis=1) > 1e-12])
+    corners = np.array([v for shape in world.obstacles for v in shape.vertices])
+    # Every turning point of the path is an obstacle corner.
+    inner = path[keep][1:-1]
+    assert len(inner)
+    gaps = np.linalg.norm(inner[:, None, :] - corners[None, :, :], axis=-1).min(axis=1)
+    assert gaps.max() <= 1e-12
+    expected = float(np.linalg.norm(np.diff(path[keep], axis=0), axis=1).sum())
+    assert result.length == pytest.approx(expected, rel=1e-12)
+
+
+def test_finite_range_integration_converged() -> None:
+    # The only integrated motion: toward an endpoint on the range circle.
+    world = default_world()
+    for sensor_range in (2.0, 5.0):
+        default = tangent_bug(world, sensor_range=sensor_range)
+        h = default.params["step"]
+        half = tangent_bug(world, sensor_range=sensor_range, step=h / 2)
+        assert default.status is half.status is Status.REACHED
+        assert abs(default.length - half.length) <= 1e-3 * half.length
+
+
+RING = Polygon([(-3, -3), (3, -3), (3, 3), (-3, 3)], [[(-2, -2), (2, -2), (2, 2), (-2, 2)]])
+
+
+@pytest.mark.parametrize("sensor_range", [0.0, 2.0, math.inf])
+def test_goal_in_the_hole_of_a_ring_is_unreachable(sensor_range: float) -> None:
+    world = World([RING], BoxBoundary((-10, -10), (10, 10)), (-6, 0.3), (0.2, 0.1))
+    result = tangent_bug(world, sensor_range=sensor_range)
+    assert result.status is Status.UNREACHABLE
+    assert result.steps <= 50
+    check_path(world, result)
+
+
+@settings(max_examples=40)
+@given(
+    worlds(max_obstacles=5),
+    st.sampled_from([0.0, 2.5, math.inf]),
+    st.sampled_from(["left", "right"]),
+)
+def test_random_worlds(world: World, sensor_range: float, turn: str) -> None:
+    result = tangent_bug(world, sensor_range=sensor_range, turn=turn)
+    # Disjoint convex obstacles strictly inside the boundary: the goal is reachable.
+    assert result.status is Status.REACHED
+    check_path(world, result)
+
+
+def test_budget_gives_max_steps() -> None:
+    result = tangent_bug(default_world(), sensor_range=0.0, max_steps=1)
+    assert result.status is Status.MAX_STEPS
+    assert result.steps == 1
+
+
+@pytest.mark.parametrize(
+    "options",
+    [{"sensor_range": -1.0}, {"sensor_range": "far"}, {"sensor_range": math.nan}, {"turn": "up"}],
+)
+def test_bad_options(options) -> None:
+    with pytest.raises(ParameterError):
+        tangent_bug(default_world(), **options)
+
+
+CLI = [sys.executable, "-m", "motionlab", "plan", "--planner", "tangent-bug"]
+
+
+def test_cli_plan_tangent_bug(tmp_path) -> None:
+    out = tmp_path / "t.png"
+    run = subprocess.run(
+        [*CLI, "--sensor-range", "inf", "--json", "--plot", str(out)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert run.returncode == 0, run.stderr
+    data = json.loads(run.stdout)
+    assert data["status"] == "reached" and data["params"]["sensor_range"] == "inf"
+    assert out.stat().st_size > 0
+    bad = subprocess.run(
+        [*CLI, "--sensor-range", "-2"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert bad.returncode == 2 and bad.stdout == ""
+    assert bad.stderr.count("\n") == 1 and "--sensor-range" in bad.stderr
