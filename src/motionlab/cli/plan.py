@@ -148,6 +148,28 @@ def _tangent_bug_options(args: argparse.Namespace, world: World) -> dict[str, An
 OPTION_BUILDERS["tangent-bug"] = _tangent_bug_options
 
 
+def _plot_navigation(world: World, result: PlanResult, path: Path, options: dict[str, Any]) -> None:
+    from motionlab.plotting.navigation import plot_navigation_plan
+
+    plot_navigation_plan(world, result, path)
+
+
+def _animate_navigation(
+    world: World, result: PlanResult, path: Path, options: dict[str, Any]
+) -> None:
+    from motionlab.plotting.navigation import animate_navigation
+
+    animate_navigation(world, result, path)
+
+
+PLOTTERS["navigation"] = _plot_navigation
+
+# Per planner: the --animate GIF, called like PLOTTERS' functions.
+ANIMATORS: dict[str, Callable[[World, PlanResult, Path, dict[str, Any]], None]] = {
+    "navigation": _animate_navigation,
+}
+
+
 def _options(args: argparse.Namespace, world: World) -> dict[str, Any]:
     options: dict[str, Any] = {}
     if args.max_steps is not None:
@@ -180,7 +202,7 @@ def _print_text(result: PlanResult) -> None:
 def run(args: argparse.Namespace) -> int:
     """Validate everything, run the planner once, print and draw."""
     plot = check_output(args.plot, "--plot", (".png", ".svg", ".pdf"))
-    check_output(args.animate, "--animate", (".gif",))
+    animate = check_output(args.animate, "--animate", (".gif",))
     check_output(args.vector_field, "--vector-field", (".png", ".svg", ".pdf"))
     world = world_from_args(args, need_start_goal=True)
     options = _options(args, world)
@@ -200,10 +222,12 @@ def run(args: argparse.Namespace) -> int:
             from motionlab.plotting import plot_plan
 
             plot_plan(world, result, plot)
-    if args.animate is not None:
+    if animate is not None and args.planner in ANIMATORS:
+        ANIMATORS[args.planner](world, result, animate, options)
+    elif animate is not None:
         from motionlab.plotting.bugs import animate_plan
 
-        animate_plan(world, result, args.animate)
+        animate_plan(world, result, animate)
     if args.vector_field is not None:
         from motionlab.plotting.bugs import plot_bug2_vector_field
 
