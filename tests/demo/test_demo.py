@@ -152,13 +152,16 @@ def test_navigation_kappas_and_statuses(results: dict[str, Any]) -> None:
 
 
 def test_fixed_versus_adaptive_is_measured(results: dict[str, Any]) -> None:
-    runs = results["4.3a"]["numbers"]["runs"]
-    adaptive = runs["adaptive line search"]
-    assert adaptive["reached"] is True
-    fixed = [r for label, r in runs.items() if label.startswith("fixed")]
-    assert len(fixed) >= 2
-    assert any(not r["reached"] for r in fixed)
-    assert all(adaptive["steps"] < r["steps"] for r in fixed if r["reached"])
+    numbers = results["4.3a"]["numbers"]
+    for key in ("navigation, world 4.2-1, kappa 1", "potential, problem 3"):
+        runs = numbers[key]
+        adaptive = next(r for label, r in runs.items() if label.startswith("adaptive"))
+        assert adaptive["reached"] is True
+        fixed = [r for label, r in runs.items() if label.startswith("fixed")]
+        assert len(fixed) >= 2
+        assert any(not r["reached"] for r in fixed)
+        assert all(adaptive["steps"] < r["steps"] for r in fixed if r["reached"])
+        assert all(r["steps"] <= numbers["step budget"] for r in fixed)
 
 
 def test_only_some_parts(tmp_path: Path) -> None:

@@ -715,9 +715,32 @@ def build_4_2(out: Path) -> Section:
 # --------------------------------------------------------------------- problem 4.3
 
 
+def _step_rows(world: World, runs: list[tuple[str, PlanResult]]) -> dict[str, Any]:
+    goal = np.asarray(world.goal, dtype=float)
+    return {
+        label: {
+            "status": r.status.value,
+            "steps": r.steps,
+            "reached": bool(r),
+            "stop": r.info.get("stop", r.status.value),
+            "final distance to goal": float(np.linalg.norm(r.path[-1] - goal)),
+        }
+        for label, r in runs
+    }
+
+
+def _measured(runs: list[tuple[str, PlanResult]]) -> str:
+    return "; ".join(
+        f"{label}: {r.status.value} after {r.steps} steps"
+        + (" (a step left free space)" if r.info.get("stop") == "collision" else "")
+        for label, r in runs
+    )
+
+
 def build_4_3a(out: Path) -> Section:
-    """Fixed versus adaptive steps, measured."""
+    """Fixed versus adaptive steps, measured on the navigation function and the potential."""
     from motionlab.fields.navigation import navigation_function
+    from motionlab.fields.potential import PotentialField
     from motionlab.planners.fixed_step import fixed_step_descent
     from motionlab.planners.navigation import navigation_descent
     from motionlab.plotting.demo import plot_step_lengths
@@ -727,55 +750,20 @@ def build_4_3a(out: Path) -> Section:
     adaptive = navigation_descent(world, kappa=1.0, max_steps=DESCENT_BUDGET)
     runs: list[tuple[str, PlanResult]] = [("adaptive line search", adaptive)]
     for alpha in (1e3, 1e5):
-        runs.append(
-            (
-                f"fixed α = {alpha:g}",
-                fixed_step_descent(world, nav.gradient, step=alpha, max_steps=DESCENT_BUDGET),
-            )
-        )
+        fixed = fixed_step_descent(world, nav.gradient, step=alpha, max_steps=DESCENT_BUDGET)
+        runs.append((f"fixed α = {alpha:g}", fixed))
     for h in (0.5, 0.05):
-        runs.append(
-            (
-                f"fixed length h = {h:g}",
-                fixed_step_descent(
-                    world, nav.psi_gradient, step=h, normalise=True, max_steps=DESCENT_BUDGET
-                ),
-            )
+        fixed = fixed_step_descent(
+            world, nav.psi_gradient, step=h, normalise=True, max_steps=DESCENT_BUDGET
         )
-    potential_world = example_world("problem3_potential")
-    potential_run, why = _available("potential", potential_world, max_steps=DESCENT_BUDGET)
-    rows = {
-        label: {
-            "status": r.status.value,
-            "steps": r.steps,
-            "reached": bool(r),
-            "stop": r.info.get("stop", r.status.value),
-            "final distance to goal": float(np.linalg.norm(r.path[-1] - np.asarray(world.goal))),
-        }
-        for label, r in runs
-    }
-    measured = "; ".join(
-        f"{label}: {r.status.value} after {r.steps} steps"
-        + (" (a step left free space)" if r.info.get("stop") == "collision" else "")
-        for label, r in runs
-    )
+        runs.append((f"fixed length h = {h:g}", fixed))
     text = [
         "The navigation function's gradient is tiny far from the goal and steep near walls, "
         "so one constant step either crawls or overshoots, and a constant step length "
         "oscillates round the goal instead of settling within the tolerance "
         f"(1e-6 × the world's size). Measured on world 4.2-1 at κ = 1, budget "
-        f"{DESCENT_BUDGET} steps: {measured}.",
-        "The adaptive line search grows the step in the open and shrinks it where the flow "
-        "bends or the goal is near, as problem 4.3 (a) recommends.",
+        f"{DESCENT_BUDGET} steps: {_measured(runs)}.",
     ]
-    if potential_run is not None:
-        rows["potential descent (problem 3), adaptive"] = {
-            "status": potential_run.status.value,
-            "steps": potential_run.steps,
-            "reached": bool(potential_run),
-        }
-    else:
-        text.append(_missing(why + " (the adaptive potential descent of problem 3)"))
     file, fig = _figure(
         out,
         "4.3a_fixed_vs_adaptive.png",
@@ -783,21 +771,61 @@ def build_4_3a(out: Path) -> Section:
         "(left) and their step lengths (right, log-log).",
     )
     plot_step_lengths(world, [r for _, r in runs], [label for label, _ in runs], file)
+    figures = [fig]
+    numbers: dict[str, Any] = {
+        "navigation, world 4.2-1, kappa 1": _step_rows(world, runs),
+        "step budget": DESCENT_BUDGET,
+    }
+    # (adaptive run, the fixed-step runs it is compared with)
+    groups: list[tuple[PlanResult, list[tuple[str, PlanResult]]]] = [(adaptive, runs[1:])]
+
+    p_world = example_world("problem3_potential")
+    p_adaptive, why = _available("potential", p_world, max_steps=DESCENT_BUDGET)
+    if p_adaptive is not None:
+        field = PotentialField.from_world(p_world)
+        p_runs: list[tuple[str, PlanResult]] = [("adaptive (potential descent)", p_adaptive)]
+        for alpha in (0.05, 0.5, 2.5):
+            fixed = fixed_step_descent(
+                p_world, field.gradient, step=alpha, max_steps=DESCENT_BUDGET
+            )
+            p_runs.append((f"fixed α = {alpha:g}", fixed))
+        numbers["potential, problem 3"] = _step_rows(p_world, p_runs)
+        groups.append((p_adaptive, p_runs[1:]))
+        text.append(f"The same on problem 3's potential: {_measured(p_runs)}.")
+        p_file, p_fig = _figure(
+            out,
+            "4.3a_potential_fixed_vs_adaptive.png",
+            "Problem 3's potential: the adaptive descent and fixed-step descents (left), their "
+            "step lengths (right).",
+        )
+        plot_step_lengths(p_world, [r for _, r in p_runs], [lb for lb, _ in p_runs], p_file)
+        figures.append(p_fig)
+    else:
+        text.append(_missing(why + " (the adaptive potential descent of problem 3)"))
+    text.append(
+        "The adaptive descents grow the step in the open and shrink it where the flow bends or "
+        "the goal is near, as problem 4.3 (a) recommends."
+    )
+    adaptive_runs = [a for a, _ in groups]
+    fewest = all(a.steps < r.steps for a, group in groups for _, r in group if r)
     return Section(
         "4.3a",
         "Fixed versus adaptive step size",
         tuple(text),
-        numbers={"runs": rows, "step budget": DESCENT_BUDGET},
+        numbers=numbers,
         checks=(
-            _status_check("adaptive descent reaches the goal", Status.REACHED, adaptive),
+            *(
+                _status_check(f"adaptive {r.planner} descent reaches the goal", Status.REACHED, r)
+                for r in adaptive_runs
+            ),
             Check(
                 "adaptive needs fewer steps than any fixed step that succeeds",
                 "fewer",
-                adaptive.steps,
-                all(adaptive.steps < r.steps for _, r in runs[1:] if r),
+                [r.steps for r in adaptive_runs],
+                fewest,
             ),
         ),
-        figures=(fig,),
+        figures=tuple(figures),
     )
 
 
