@@ -583,11 +583,14 @@ def build_4_1(out: Path) -> Section:
 
 def build_4_2(out: Path) -> Section:
     """Navigation function: success, local minimum, escape, automatic kappa, surfaces, GIF."""
-    from motionlab.fields.navigation import navigation_critical_points, navigation_function
+    from motionlab.fields.navigation import navigation_function
     from motionlab.planners.navigation import navigation_descent
-    from motionlab.plotting.bugs import animate_plan
     from motionlab.plotting.demo import plot_disk_surfaces
-    from motionlab.plotting.fields import FieldPanel, plot_fields_side_by_side
+    from motionlab.plotting.navigation import (
+        animate_navigation,
+        plot_navigation_kappas,
+        plot_navigation_plan,
+    )
     from motionlab.worlds import DiskBoundary
 
     one, two = example_world("problem4_2_1"), example_world("problem4_2_2")
@@ -596,43 +599,22 @@ def build_4_2(out: Path) -> Section:
     escape = navigation_descent(two, kappa=2.0, max_steps=DESCENT_BUDGET)
     auto = navigation_descent(two, kappa="auto", max_steps=DESCENT_BUDGET)
     k_auto = float(auto.params["kappa"])
-    region = (-10.0, 10.0, -10.0, 10.0)
-
-    def panel(title: str, world: World, result: PlanResult) -> FieldPanel:
-        nav = navigation_function(world, float(result.params["kappa"]))
-        morse = navigation_critical_points(world, nav.kappa)
-        return FieldPanel(
-            f"{title}: {result.status.value}, {result.steps} steps",
-            nav.value,
-            nav.psi_gradient,
-            morse.points,
-            result.path,
-            clip=1.0,
-        )
 
     success, fig_success = _figure(
         out,
         "4.2_1_kappa1.png",
-        "World 4.2-1 at κ = 1: contours of φ, descent arrows, the critical points (the goal, "
-        "saddles) and the descent path, which reaches the goal.",
+        "World 4.2-1 at κ = 1: level sets of φ (coloured by log(γ^κ/β)), descent arrows, the "
+        "critical points (the goal, saddles) and the descent path, which reaches the goal.",
     )
-    plot_fields_side_by_side([panel("4.2-1, κ = 1", one, ok1)], region, one, success)
+    plot_navigation_plan(one, ok1, success)
     descents, fig_descents = _figure(
         out,
         "4.2_2_kappas.png",
-        "World 4.2-2: at κ = 1 the descent stops in a spurious minimum below obstacle 0; at "
-        f"κ = 2 and at the automatic κ = {k_auto:g} it escapes to the goal.",
+        "World 4.2-2, one column per κ (surface above, level sets and descent below): at "
+        "κ = 1 the descent stops in a spurious minimum below obstacle 0; at κ = 2 and at the "
+        f"automatic κ = {k_auto:g} it escapes to the goal.",
     )
-    plot_fields_side_by_side(
-        [
-            panel("4.2-2, κ = 1", two, stuck),
-            panel("4.2-3, κ = 2", two, escape),
-            panel(f"automatic κ = {k_auto:g}", two, auto),
-        ],
-        region,
-        two,
-        descents,
-    )
+    plot_navigation_kappas(two, (1.0, 2.0, k_auto), descents, results=(stuck, escape, auto))
 
     surface, fig_surface = _figure(
         out, "4.2_surface_k1.png", "The navigation function of world 4.2-1 at κ = 1."
@@ -661,7 +643,7 @@ def build_4_2(out: Path) -> Section:
     gif, fig_gif = _figure(
         out, "4.2_descent.gif", "Replay of the κ = 2 descent on world 4.2-2 (animated GIF)."
     )
-    animate_plan(two, escape, gif, frames=GIF_FRAMES, fps=12)
+    animate_navigation(two, escape, gif, frames=GIF_FRAMES, fps=10)
 
     spurious = stuck.info.get("critical_point", {})
     numbers = {
