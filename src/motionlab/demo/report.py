@@ -208,10 +208,19 @@ code { background: #f5f5f5; padding: 0 0.2em; }
 
 
 def _format(value: Any) -> str:
+    """Readable text for a number, a point, a list or a mapping (floats to 6 digits)."""
     if isinstance(value, float):
         return f"{value:.6g}"
-    if isinstance(value, (list, tuple)) and all(isinstance(v, (int, float)) for v in value):
-        return "(" + ", ".join(_format(v) for v in value) + ")"
+    if isinstance(value, dict):
+        return "; ".join(f"{k}: {_format(v)}" for k, v in value.items())
+    if isinstance(value, (list, tuple)):
+        if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+            return "(" + ", ".join(_format(v) for v in value) + ")"
+        return (
+            "["
+            + ", ".join(f"{{{_format(v)}}}" if isinstance(v, dict) else _format(v) for v in value)
+            + "]"
+        )
     return str(value)
 
 

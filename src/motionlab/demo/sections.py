@@ -408,8 +408,9 @@ def build_3b(out: Path) -> Section:
         (
             "At q = (0.5, 0) the goal is 0.5 away (inside d*, so the quadratic branch) and the "
             "obstacle's boundary is 0.5 away (inside Q*): U = ½·0.5² + ½(1/0.5 − 1)² = 5/8. "
-            "The repulsion pushes away from the obstacle much harder than the attraction pulls, "
-            "so the gradient points along +x.",
+            "U rises toward the obstacle far faster than it falls toward the goal, so the "
+            "gradient points along +x and the descent direction −∇U pushes the robot back, away "
+            "from the obstacle.",
         ),
         numbers={"value": value, "gradient": grad, "hessian": at.hessian.tolist()},
         checks=(
@@ -440,8 +441,7 @@ def build_3c(out: Path) -> Section:
     text = [
         "Every critical point in the box, found from winding numbers of ∇U and gradient-norm "
         "minima, refined by Newton's method and classified by the Hessian. Besides the goal "
-        "there is exactly one, on the axis behind the obstacle, where attraction and repulsion "
-        "cancel: a saddle, so descent from off the axis slides past it."
+        "there is one on the axis behind the obstacle, where attraction and repulsion cancel."
     ]
     numbers: dict[str, Any] = {"critical points": [p.to_dict() for p in points]}
     for start in ((6.0, 0.5), (6.0, 0.0)):
@@ -450,7 +450,19 @@ def build_3c(out: Path) -> Section:
             text.append(_missing(why + " (descents from (6, 0.5) and (6, 0))"))
             break
         descents.append(result)
-        numbers[f"descent from {start}"] = {"status": result.status.value, "steps": result.steps}
+        numbers[f"descent from {start}"] = {
+            "status": result.status.value,
+            "steps": result.steps,
+            "stopped at": result.path[-1].tolist(),
+        }
+    if len(descents) == 2:
+        end = descents[1].path[-1]
+        text.append(
+            f"Its kind is {beyond[0].kind if beyond else 'unknown'}: the potential descent "
+            f"from (6, 0.5) is {descents[0].status.value} after {descents[0].steps} steps, "
+            f"while from (6, 0), on the axis, it is {descents[1].status.value} after "
+            f"{descents[1].steps} steps, stopped at ({end[0]:.4f}, {end[1]:.4f})."
+        )
     file, fig = _figure(
         out,
         "3c_critical_points.png",
