@@ -160,6 +160,8 @@ def test_problem2_infinite_range_runs_corner_to_corner(examples_dir) -> None:
     assert gaps.max() <= 1e-12
     expected = float(np.linalg.norm(np.diff(path[keep], axis=0), axis=1).sum())
     assert result.length == pytest.approx(expected, rel=1e-12)
+    # In this world the corner-to-corner path is the exact optimum itself.
+    assert result.length == pytest.approx(shortest_path(world).length, rel=1e-12)
 
 
 def test_finite_range_integration_converged() -> None:

@@ -1,0 +1,116 @@
+"""Tangent Bug benchmark: analytic sensing against a dense ray fan, and planner run times.
+
+Prints one JSON object:
+
+* ``sensing``: for the problem set's disk world and the problem-2 polygon
+  world, from the start, with R = 3 and R = inf: the time of one analytic
+  :func:`~motionlab.planners.sensing.sense` plus ``closest_visible`` (d_reach)
+  against the usual baseline, a fan of ``FAN`` exact ray casts with d_reach
+  taken over points sampled along the rays; ``time_ratio`` is fan time /
+  analytic time, ``d_reach_error`` is the fan's error against the exact value.
+* ``planner``: motionlab's Tangent Bug time, length and status on both worlds
+  for R in {0, 3, inf}, with the exact optimum's length and the ratio.
+
+Run with ``PYTHONPATH=src python benchmarks/tangent_bug.py``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from motionlab.geometry.intersect import ray_cast
+from motionlab.planners.sensing import sense
+from motionlab.planners.shortest import shortest_path
+from motionlab.planners.tangent_bug import tangent_bug
+from motionlab.worlds import World, default_world, load_world
+
+FAN = 3600
+RADIAL = 200
+
+
+def best_time(fn: Callable[..., Any], *args: Any, repeats: int = 5, **kw: Any) -> tuple[float, Any]:
+    """Smallest wall time of ``repeats`` calls ``fn(*args, **kw)``, and the last value."""
+    best, value = math.inf, None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        value = fn(*args, **kw)
+        best = min(best, time.perf_counter() - t0)
+    return best, value
+
+
+def analytic_d_reach(
+    world: World, x: np.ndarray, goal: np.ndarray, sensor_range: float
+) -> tuple[float, tuple[float, float]]:
+    """motionlab: exact sectors and endpoints, then the exact closest visible point."""
+    return sense(world, x, sensor_range).closest_visible(goal)
+
+
+def fan_d_reach(world: World, x: np.ndarray, goal: np.ndarray, sensor_range: float) -> float:
+    """Baseline: ``FAN`` exact ray casts; d_reach over ``RADIAL`` samples per ray."""
+    theta = np.linspace(0.0, 2 * math.pi, FAN, endpoint=False)
+    v = np.stack([np.cos(theta), np.sin(theta)], axis=-1)
+    rho = np.full(FAN, math.inf)
+    for _, region in world.walls:
+        rho = np.minimum(rho, ray_cast(region, np.broadcast_to(x, v.shape), v, sensor_range))
+    reach = np.minimum(np.minimum(rho, sensor_range), 3 * world.scale)
+    t = np.linspace(0.0, 1.0, RADIAL)[None, :] * reach[:, None]
+    pts = x + t[..., None] * v[:, None, :]
+    return float(np.min(np.linalg.norm(pts - goal, axis=-1)))
+
+
+def main() -> None:
+    root = Path(__file__).resolve().parents[1]
+    worlds = {
+        "disk": default_world(),
+        "problem2": load_world(root / "examples" / "problem2_polygons.yaml"),
+    }
+    sensing_rows = []
+    planner_rows = []
+    for name, world in worlds.items():
+        x = np.asarray(world.start, dtype=float)
+        g = np.asarray(world.goal, dtype=float)
+        for sensor_range in (3.0, math.inf):
+            t_exact, exact = best_time(analytic_d_reach, world, x, g, sensor_range)
+            t_fan, approx = best_time(fan_d_reach, world, x, g, sensor_range)
+            sensing_rows.append(
+                {
+                    "world": name,
+                    "sensor_range": str(sensor_range),
+                    "analytic_s": t_exact,
+                    "fan_s": t_fan,
+                    "time_ratio": t_fan / t_exact,
+                    "d_reach": exact[0],
+                    "d_reach_error": approx - exact[0],
+                }
+            )
+        optimum = shortest_path(world).length
+        for sensor_range in (0.0, 3.0, math.inf):
+            t_run, result = best_time(tangent_bug, world, repeats=3, sensor_range=sensor_range)
+            planner_rows.append(
+                {
+                    "world": name,
+                    "sensor_range": str(sensor_range),
+                    "status": result.status.value,
+                    "time_s": t_run,
+                    "length": result.length,
+                    "optimum": optimum,
+                    "length_ratio": result.length / optimum,
+                    "steps": result.steps,
+                }
+            )
+    print(
+        json.dumps(
+            {"fan_rays": FAN, "sensing": sensing_rows, "planner": planner_rows}, allow_nan=False
+        )
+    )
+
+
+if __name__ == "__main__":
+    main()
