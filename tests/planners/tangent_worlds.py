@@ -33,18 +33,45 @@ def convex_polygon(draw: st.DrawFn, cx: float, cy: float) -> Polygon:
 
 
 @st.composite
-def obstacle(draw: st.DrawFn, cell: tuple[float, float]) -> Circle | Polygon:
+def u_polygon(draw: st.DrawFn, cx: float, cy: float) -> Polygon:
+    """A non-convex U (a square with a rectangular notch), turned by a random angle."""
+    half = draw(st.floats(0.8, 1.6))
+    wall = draw(st.floats(0.2, 0.45)) * half
+    depth = draw(st.floats(0.4, 1.6)) * half
+    u = [
+        (-half, -half),
+        (half, -half),
+        (half, half),
+        (half - wall, half),
+        (half - wall, half - depth),
+        (-half + wall, half - depth),
+        (-half + wall, half),
+        (-half, half),
+    ]
+    phi = draw(st.floats(0, 2 * math.pi))
+    c, s = math.cos(phi), math.sin(phi)
+    return Polygon([(cx + c * x - s * y, cy + s * x + c * y) for x, y in u])
+
+
+@st.composite
+def obstacle(
+    draw: st.DrawFn, cell: tuple[float, float], nonconvex: bool = False
+) -> Circle | Polygon:
     cx, cy = cell[0] + draw(jitter), cell[1] + draw(jitter)
-    if draw(st.booleans()):
+    kind = draw(st.sampled_from(["circle", "convex", "u"] if nonconvex else ["circle", "convex"]))
+    if kind == "circle":
         return Circle((cx, cy), draw(st.floats(0.4, 2.4)))
+    if kind == "u":
+        return draw(u_polygon(cx, cy))
     return draw(convex_polygon(cx, cy))
 
 
 @st.composite
-def worlds(draw: st.DrawFn, max_obstacles: int = 4) -> World:
-    """A box or disk world with disjoint circles and convex polygons, start and goal free."""
+def worlds(draw: st.DrawFn, max_obstacles: int = 4, nonconvex: bool = False) -> World:
+    """A box or disk world of disjoint circles and convex polygons (and U shapes when
+    ``nonconvex``), start and goal free."""
     cells = draw(st.lists(st.sampled_from(CELLS), max_size=max_obstacles, unique=True))
-    obstacles = [draw(obstacle(c)) for c in cells]
+    obstacles = [draw(obstacle(c, nonconvex)) for c in cells]
     boundary = draw(
         st.sampled_from([BoxBoundary((-10, -10), (10, 10)), DiskBoundary((0, 0), 12.5)])
     )

@@ -143,8 +143,20 @@ def test_problem2_polygons_reached(examples_dir, sensor_range: float) -> None:
     assert result.status is Status.REACHED
     check_path(world, result)
     if sensor_range == 0:
-        # Contact only: it follows boundaries, switching modes.
-        assert result.events_of("switch")
+        # Contact only: hit (3, 6) head-on, turn left (up), follow; leave on the
+        # first point closer to the goal than d_followed = d((3, 6), goal) = 16
+        # whose goal direction is free: on the edge (3, 8) -> (6, 4.5).
+        hit, leave = result.events_of("hit")[0], result.events_of("leave")[0]
+        assert hit.point == pytest.approx((3.0, 6.0), abs=1e-12)
+        # ("closer" means by more than the geometric tolerance 1e-9 * scale)
+        margin = 1e-9 * world.scale
+        assert math.dist(leave.point, world.goal) == pytest.approx(16.0 - margin, abs=1e-12)
+        lam = (leave.point[0] - 3.0) / 3.0
+        assert leave.point[1] == pytest.approx(8.0 - 3.5 * lam, abs=1e-9)
+        assert [e.note for e in result.events_of("switch")][:2] == [
+            "boundary-following",
+            "motion-to-goal",
+        ]
 
 
 def test_problem2_infinite_range_runs_corner_to_corner(examples_dir) -> None:
@@ -196,6 +208,59 @@ def test_goal_in_the_hole_of_a_ring_is_unreachable(sensor_range: float) -> None:
 def test_random_worlds(world: World, sensor_range: float, turn: str) -> None:
     result = tangent_bug(world, sensor_range=sensor_range, turn=turn)
     # Disjoint convex obstacles strictly inside the boundary: the goal is reachable.
+    assert result.status is Status.REACHED
+    check_path(world, result)
+
+
+@settings(max_examples=25)
+@given(
+    worlds(max_obstacles=5, nonconvex=True),
+    st.sampled_from([0.0, 2.5, math.inf]),
+    st.sampled_from(["left", "right"]),
+)
+def test_random_worlds_with_u_shapes(world: World, sensor_range: float, turn: str) -> None:
+    result = tangent_bug(world, sensor_range=sensor_range, turn=turn)
+    assert result.status is Status.REACHED
+    check_path(world, result)
+
+
+@settings(max_examples=15)
+@given(
+    st.floats(1.5, 4.0),
+    st.floats(0.2, 0.6),
+    st.floats(0.3, 0.9),
+    st.floats(-0.8, 0.8),
+    st.floats(-3.0, 3.0),
+    st.sampled_from([0.0, 2.0, math.inf]),
+    st.sampled_from(["left", "right"]),
+)
+def test_u_trap_opening_toward_the_start(
+    half: float,
+    wall: float,
+    depth: float,
+    start_y: float,
+    goal_y: float,
+    sensor_range: float,
+    turn: str,
+) -> None:
+    # A U whose pocket faces the start: motion to goal runs into the pocket,
+    # so every run has to follow the boundary out of it.
+    w, d = wall * half, (0.2 + depth) * half
+    u = Polygon(
+        [
+            (-half, -half),
+            (half, -half),
+            (half, half),
+            (-half, half),
+            (-half, half - w),
+            (half - d, half - w),
+            (half - d, -half + w),
+            (-half, -half + w),
+        ]
+    )
+    inner = half - w
+    world = World([u], BoxBoundary((-10, -10), (10, 10)), (-7.0, start_y * inner), (7.0, goal_y))
+    result = tangent_bug(world, sensor_range=sensor_range, turn=turn)
     assert result.status is Status.REACHED
     check_path(world, result)
 
