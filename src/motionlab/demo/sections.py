@@ -436,7 +436,9 @@ def build_3c(out: Path) -> Section:
         field.value, field.gradient, field.hessian, _P3_REGION, free, field.length_scale
     )
     beyond = [p for p in points if p.point[0] > 3.0]
-    others = [p for p in points if p.point != (0.0, 0.0)]
+    goal = world.require_start_goal()[1]
+    # The goal's minimum comes out of Newton's method within rounding of (0, 0).
+    others = [p for p in points if math.dist(p.point, goal) > 1e-9 * world.scale]
     descents: list[PlanResult] = []
     text = [
         "Every critical point in the box, found from winding numbers of ∇U and gradient-norm "
