@@ -7,10 +7,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from cli_run import run
 
 from motionlab.planners.shortest import shortest_path
 from motionlab.worlds import default_world, load_world
+
+from .cli_run import run
 
 
 def test_json_keys_and_optimum(tmp_path: Path) -> None:

@@ -15,7 +15,8 @@ from motionlab.errors import ParameterError, WorldError
 from motionlab.fields.navigation import navigation_function
 from motionlab.geometry.shapes import Polygon
 from motionlab.worlds import BoxBoundary, DiskBoundary, World, default_world
-from sphere_worlds import free_points, sphere_worlds
+
+from ..sphere_worlds import free_points, sphere_worlds
 
 KAPPAS = (1, 2, 5, 20, 50)
 

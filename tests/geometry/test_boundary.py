@@ -7,13 +7,14 @@ import math
 import numpy as np
 import pytest
 import shapely
-from geometry_strategies import circles, regions, star_polygons
 from hypothesis import given
 from hypothesis import strategies as st
 
 from motionlab.geometry.boundary import boundary_arclength, boundary_frame, rings
 from motionlab.geometry.distance import signed_distance
 from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
+
+from .geometry_strategies import circles, regions, star_polygons
 
 fractions = st.lists(st.floats(0.0, 1.0, exclude_max=True), min_size=1, max_size=10).map(np.array)
 

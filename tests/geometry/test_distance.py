@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import shapely
-from geometry_strategies import point, regions
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
@@ -15,6 +14,8 @@ from motionlab.geometry.distance import (
     signed_distance_and_closest,
 )
 from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
+
+from .geometry_strategies import point, regions
 
 points = st.lists(point, min_size=1, max_size=20).map(np.array)
 

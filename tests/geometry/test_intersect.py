@@ -7,7 +7,6 @@ import math
 import numpy as np
 import pytest
 import shapely
-from geometry_strategies import point, regions
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
@@ -20,6 +19,8 @@ from motionlab.geometry.intersect import (
     segments_enter,
 )
 from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
+
+from .geometry_strategies import point, regions
 
 FAR = 100.0
 

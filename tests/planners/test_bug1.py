@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 
 import pytest
-from bug_worlds import bug_worlds, check_path
 from hypothesis import given, settings
 from test_bug2 import X_HIT, ring_world
 
@@ -15,6 +14,8 @@ from motionlab.planners.bug2 import bug2
 from motionlab.planners.result import Status
 from motionlab.planners.shortest import shortest_path
 from motionlab.worlds import World, default_world, load_world
+
+from .bug_worlds import bug_worlds, check_path
 
 # Circle 2 ((4, 1), 4): the point closest to the goal (9, 0) lies toward it from the centre.
 GOAL_OFFSET = (5.0, -1.0)

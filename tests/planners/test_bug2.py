@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 
 import pytest
-from bug_worlds import bug_worlds, check_path, m_line_crossings
 from hypothesis import given, settings
 
 from motionlab.errors import ParameterError
@@ -14,6 +13,8 @@ from motionlab.planners.bug2 import bug2
 from motionlab.planners.result import Status
 from motionlab.planners.shortest import shortest_path
 from motionlab.worlds import BoxBoundary, World, default_world, load_world
+
+from .bug_worlds import bug_worlds, check_path, m_line_crossings
 
 # Circle 2 of the disk world, ((4, 1), 4), meets the m-line y = 0 where (x - 4)^2 + 1 = 16.
 X_HIT = 4 - math.sqrt(15)

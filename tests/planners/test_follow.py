@@ -7,7 +7,6 @@ import math
 import numpy as np
 import pytest
 import shapely
-from bug_worlds import bug_worlds
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -16,6 +15,8 @@ from motionlab.geometry.intersect import first_entry
 from motionlab.geometry.shapes import Circle, Outside, Polygon
 from motionlab.planners.follow import Contour, Walk, first_wall_hit, turn_direction
 from motionlab.worlds import World, default_world
+
+from .bug_worlds import bug_worlds
 
 L_SHAPE = Polygon([(0, 0), (4, 0), (4, 1), (1, 1), (1, 3), (0, 3)])
 RING = Polygon([(-3, -3), (3, -3), (3, 3), (-3, 3)], holes=[[(-1, -1), (1, -1), (1, 1), (-1, 1)]])

@@ -18,7 +18,8 @@ from motionlab.fields.navigation import navigation_function
 from motionlab.planners.navigation import navigation_descent
 from motionlab.planners.result import Status
 from motionlab.worlds import BoxBoundary, World, default_world, load_world
-from sphere_worlds import sphere_worlds
+
+from ..sphere_worlds import sphere_worlds
 
 
 def check_descent_invariants(world: World, result, kappa: float) -> None:

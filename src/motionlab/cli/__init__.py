@@ -28,7 +28,7 @@ def build_parser() -> OneLineParser:
 
     parser.add_argument("--version", action="version", version=f"motionlab {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
-    for module in (plan, field, cspace, demo, bench, check):
+    for module in (demo, plan, field, cspace, bench, check):
         module.register(sub)
     return parser
 

@@ -124,14 +124,6 @@ for _name in ("bug1", "bug2", "tangent-bug"):
 
 def _navigation_options(args: argparse.Namespace, world: World) -> dict[str, Any]:
     """``--kappa K|auto`` (K >= 1); the world's kappa when absent."""
-    for flag in ("turn", "sensor_range", "bug1_return", "vector_field", "zeta", "d_star", "eta"):
-        if getattr(args, flag, None) is not None:
-            name = "--" + flag.replace("_", "-")
-            raise CommandError(
-                f"{name}: not an option of the navigation planner (it takes --kappa)"
-            )
-    if getattr(args, "q_star", None) is not None:
-        raise CommandError("--q-star: not an option of the navigation planner (it takes --kappa)")
     if args.kappa is None:
         return {}
     if args.kappa.strip().lower() == "auto":
@@ -140,6 +132,20 @@ def _navigation_options(args: argparse.Namespace, world: World) -> dict[str, Any
 
 
 OPTION_BUILDERS["navigation"] = _navigation_options
+
+
+def _tangent_bug_options(args: argparse.Namespace, world: World) -> dict[str, Any]:
+    options: dict[str, Any] = {}
+    if args.turn is not None:
+        options["turn"] = args.turn
+    if args.sensor_range is not None:
+        options["sensor_range"] = parse_number(
+            args.sensor_range, "--sensor-range", minimum=0, strict=False, allow_inf=True
+        )
+    return options
+
+
+OPTION_BUILDERS["tangent-bug"] = _tangent_bug_options
 
 
 def _plot_navigation(world: World, result: PlanResult, path: Path, options: dict[str, Any]) -> None:
@@ -193,7 +199,8 @@ def _print_text(result: PlanResult) -> None:
     for event in result.events:
         where = f"({event.point[0]:.4f}, {event.point[1]:.4f})"
         obstacle = "" if event.obstacle is None else f" obstacle {event.obstacle}"
-        print(f"  {event.kind:<8}{where}{obstacle} at s={event.s:.4f}")
+        note = f" ({event.note})" if event.note else ""
+        print(f"  {event.kind:<8}{where}{obstacle} at s={event.s:.4f}{note}")
     print(f"elapsed   {result.elapsed_s:.4f} s")
 
 
