@@ -6,7 +6,6 @@ import math
 
 import pytest
 from hypothesis import given, settings
-from test_bug2 import X_HIT, ring_world
 
 from motionlab.errors import ParameterError
 from motionlab.planners.bug1 import bug1
@@ -16,6 +15,7 @@ from motionlab.planners.shortest import shortest_path
 from motionlab.worlds import World, default_world, load_world
 
 from .bug_worlds import bug_worlds, check_path
+from .test_bug2 import X_HIT, ring_world
 
 # Circle 2 ((4, 1), 4): the point closest to the goal (9, 0) lies toward it from the centre.
 GOAL_OFFSET = (5.0, -1.0)
