@@ -255,12 +255,14 @@ class Sensing:
         reach_g = min(rho_g, self.sensor_range)
         if reach_g >= best_d:
             return 0.0, (float(g[0]), float(g[1]))
-        for sector in self.sectors:
+        for k, sector in enumerate(self.sectors):
             d, p = self._piece_closest(sector, g)
             if d < best_d:
                 best_d, best_p = d, p
-            # The radial segment at the sector's start (occlusion or range edge).
-            r = self._radius(sector, sector.theta0)
+            # The radial segment at the sector's start (an occlusion or range
+            # edge) reaches the farther of the two sides' limits.
+            before = self.sectors[k - 1]
+            r = max(self._radius(sector, sector.theta0), self._radius(before, sector.theta0))
             u = _unit(sector.theta0)
             t = min(max(float((g - x) @ u), 0.0), r)
             q = x + t * u
