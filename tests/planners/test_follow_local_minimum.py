@@ -26,21 +26,16 @@ def test_first_local_minimum_matches_dense_samples(
     walk = Walk(Contour(index, 0, region), fraction * Contour(index, 0, region).length, direction)
     g = np.asarray(world.goal)
     u = first_local_minimum(walk, g)
-    # Reference: the first sample after which the sampled distance stops falling.
-    grid = np.linspace(0.0, walk.length, 20001)
-    d = np.linalg.norm(walk.point(grid) - g, axis=1)
-    rising = np.flatnonzero(np.diff(d) >= 0)
-    if len(rising) == 0:
-        assert u is None
-        return
+    # Over a closed loop the distance must rise somewhere.
     assert u is not None
-    spacing = grid[1]
-    assert abs(u - grid[rising[0]]) <= 2 * spacing
-    # And it is a local minimum: no lower point just after it.
-    after = np.linalg.norm(
-        walk.point(np.linspace(u, min(u + spacing, walk.length), 50)) - g, axis=1
-    )
-    assert after.min() >= float(np.linalg.norm(walk.point(np.array(u)) - g)) - 1e-9
+    # Reference, densely sampled: the distance falls all the way to u ...
+    before = np.linalg.norm(walk.point(np.linspace(0.0, u, 4001)) - g, axis=1)
+    assert np.all(np.diff(before) <= 1e-12)
+    # ... and does not fall just after it (up to the next corner: a piece may
+    # be far shorter than any sampling step).
+    end = min(u + 1e-4 * walk.length, walk.pieces(u, u + 1e-4 * walk.length)[0].u1)
+    after = np.linalg.norm(walk.point(np.linspace(u, end, 50)) - g, axis=1)
+    assert after.min() >= after[0] - 1e-12
 
 
 def test_circle_slide_ends_at_the_radial_point() -> None:
