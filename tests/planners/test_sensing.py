@@ -105,7 +105,8 @@ def test_every_fan_jump_has_an_endpoint(world: World, sensor_range: float) -> No
 def test_every_endpoint_is_a_seen_discontinuity(world: World, sensor_range: float) -> None:
     x = np.array(world.start)
     sensing = sense(world, x, sensor_range)
-    eps = 1e-7
+    # Beside a tangent direction rho moves like sqrt(eps): keep eps tiny.
+    eps = 1e-10
     for e in sensing.endpoints:
         sides = brute_rho(world, x, np.array([e.theta - eps, e.theta + eps]), sensor_range)
         # The point is seen from one side, at its distance, and rho jumps across it.
