@@ -27,7 +27,7 @@ ends of occlusion jumps).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal
 
 import numpy as np
@@ -530,15 +530,10 @@ def sense(
             wall = int(owner[k])
             kind, edge = _identify(world.wall(wall), wall, p, v[k], float(best[k]))
             sectors.append(Sector(theta0, theta1, kind, wall, edge))
-    sensing = Sensing((float(p[0]), float(p[1])), float(sensor_range), tuple(sectors), (), world)
-    return Sensing(
-        sensing.origin,
-        sensing.sensor_range,
-        sensing.sectors,
-        _endpoints(sensing, tol),
-        world,
-        tuple(contact),
+    sensing = Sensing(
+        (float(p[0]), float(p[1])), float(sensor_range), tuple(sectors), (), world, tuple(contact)
     )
+    return replace(sensing, endpoints=_endpoints(sensing, tol))
 
 
 def _endpoints(sensing: Sensing, tol: float) -> tuple[Endpoint, ...]:

@@ -341,10 +341,10 @@ def tangent_bug(
         if moving:
             # The endpoint lies on the range circle and moves with the robot:
             # integrate with step h.
-            if best.distance <= h:
+            if best.distance <= run.step:
                 run.move_to(target, best.wall)
             else:
-                run.move_to(x + h * (target - x) / best.distance, None)
+                run.move_to(x + run.step * (target - x) / best.distance, None)
             h_prev = best_h
             continue
         # A fixed endpoint (tangent point, vertex): one straight segment, cut
