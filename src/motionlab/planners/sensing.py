@@ -27,7 +27,7 @@ ends of occlusion jumps).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal
 
 import numpy as np
@@ -255,12 +255,14 @@ class Sensing:
         reach_g = min(rho_g, self.sensor_range)
         if reach_g >= best_d:
             return 0.0, (float(g[0]), float(g[1]))
-        for sector in self.sectors:
+        for k, sector in enumerate(self.sectors):
             d, p = self._piece_closest(sector, g)
             if d < best_d:
                 best_d, best_p = d, p
-            # The radial segment at the sector's start (occlusion or range edge).
-            r = self._radius(sector, sector.theta0)
+            # The radial segment at the sector's start (an occlusion or range
+            # edge) reaches the farther of the two sides' limits.
+            before = self.sectors[k - 1]
+            r = max(self._radius(sector, sector.theta0), self._radius(before, sector.theta0))
             u = _unit(sector.theta0)
             t = min(max(float((g - x) @ u), 0.0), r)
             q = x + t * u
@@ -528,15 +530,10 @@ def sense(
             wall = int(owner[k])
             kind, edge = _identify(world.wall(wall), wall, p, v[k], float(best[k]))
             sectors.append(Sector(theta0, theta1, kind, wall, edge))
-    sensing = Sensing((float(p[0]), float(p[1])), float(sensor_range), tuple(sectors), (), world)
-    return Sensing(
-        sensing.origin,
-        sensing.sensor_range,
-        sensing.sectors,
-        _endpoints(sensing, tol),
-        world,
-        tuple(contact),
+    sensing = Sensing(
+        (float(p[0]), float(p[1])), float(sensor_range), tuple(sectors), (), world, tuple(contact)
     )
+    return replace(sensing, endpoints=_endpoints(sensing, tol))
 
 
 def _endpoints(sensing: Sensing, tol: float) -> tuple[Endpoint, ...]:
