@@ -8,11 +8,12 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from tangent_worlds import worlds
 
 from motionlab.geometry.shapes import Circle, Polygon
 from motionlab.planners.follow import Contour, Walk, first_local_minimum
 from motionlab.worlds import World
+
+from .tangent_worlds import worlds
 
 
 @settings(max_examples=40)
