@@ -81,6 +81,26 @@ def test_the_real_command_exits_2_without_a_traceback(tmp_path) -> None:
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.parametrize(
+    ("scheduler", "needle"),
+    [
+        ("tcp://127.0.0.1:1", "--scheduler: cannot connect to 'tcp://127.0.0.1:1' within 3 s"),
+        ("nonsense", "--scheduler: 'nonsense' is not a scheduler address"),
+        ("inproc://x", "expected [tcp://]HOST:PORT"),
+    ],
+)
+def test_an_unreachable_scheduler_fails_fast_in_one_line(tmp_path, scheduler, needle) -> None:
+    """Nothing listens on port 1: one line naming the 3 s timeout, exit 2, no database."""
+    done = _bench(
+        "--worlds", "2", "--planners", "bug2", "--engine", "dask", "--scheduler", scheduler,
+        cwd=tmp_path,
+    )  # fmt: skip
+    assert done.returncode == 2 and done.stdout == "", done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0], done.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
 def _count(db: Path) -> int:
     try:
         with sqlite3.connect(f"file:{db}?mode=ro", uri=True, timeout=5) as conn:

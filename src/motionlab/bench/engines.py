@@ -7,7 +7,8 @@
 ``dask``
     A Dask distributed cluster: a ``LocalCluster`` of ``workers`` single-threaded
     processes started for the run, or an existing scheduler at ``scheduler``
-    (whose workers must be able to import motionlab). This is how a benchmark
+    (whose workers must be able to import motionlab), given
+    :data:`SCHEDULER_TIMEOUT_S` seconds to answer. This is how a benchmark
     scales past one machine.
 
 Every engine yields each task's rows as soon as the task finishes, in
@@ -20,12 +21,23 @@ import logging
 import multiprocessing
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from contextlib import ExitStack, contextmanager
 from typing import Any
 
 from motionlab.bench.tasks import WorldTask, run_world
 from motionlab.errors import ParameterError
 
-__all__ = ["ENGINES", "check_engine", "run_dask", "run_local", "run_serial", "run_tasks"]
+__all__ = [
+    "ENGINES",
+    "SCHEDULER_TIMEOUT_S",
+    "check_engine",
+    "check_scheduler_address",
+    "dask_client",
+    "run_dask",
+    "run_local",
+    "run_serial",
+    "run_tasks",
+]
 
 Rows = list[dict[str, Any]]
 TaskFunction = Callable[[WorldTask], Rows]
@@ -70,14 +82,31 @@ def _import_dask() -> Any:
     return distributed
 
 
-def run_dask(
-    tasks: Sequence[WorldTask],
-    workers: int,
-    *,
-    scheduler: str | None = None,
-    function: TaskFunction = run_world,
-) -> Iterator[Rows]:
-    """Run the tasks on a Dask cluster: a new ``LocalCluster``, or the one at ``scheduler``.
+# How long a connection to an existing scheduler may take before the run gives
+# up with a one-line error (Dask's own default, 30 s, looks like a hang).
+SCHEDULER_TIMEOUT_S = 3.0
+
+
+def check_scheduler_address(scheduler: str) -> None:
+    """Raise :class:`ParameterError` unless ``scheduler`` is a Dask ``[protocol://]host:port``."""
+    from distributed.comm import get_address_host_port
+
+    try:
+        get_address_host_port(scheduler)
+    except ValueError as err:
+        raise ParameterError(
+            f"--scheduler: {scheduler!r} is not a scheduler address "
+            f"(expected [tcp://]HOST:PORT; {err})"
+        ) from None
+
+
+@contextmanager
+def dask_client(workers: int, scheduler: str | None = None) -> Iterator[Any]:
+    """A connected Dask client: to a new ``LocalCluster``, or to the one at ``scheduler``.
+
+    Connecting to ``scheduler`` is given :data:`SCHEDULER_TIMEOUT_S` seconds.
+    Callers open this before writing anything, so that an unreachable
+    scheduler leaves no database behind.
 
     Raises
     ------
@@ -85,8 +114,6 @@ def run_dask(
         When dask is not installed or the scheduler cannot be reached.
     """
     distributed = _import_dask()
-    if not tasks:
-        return
     cluster = None
     if scheduler is None:
         cluster = distributed.LocalCluster(
@@ -96,26 +123,49 @@ def run_dask(
             dashboard_address=":0",
             silence_logs=logging.ERROR,
         )
-        address = cluster
+        address: Any = cluster
     else:
+        check_scheduler_address(scheduler)
         address = scheduler
     try:
         try:
-            client = distributed.Client(address, timeout="10s")
-        except (OSError, TimeoutError) as err:
+            client = distributed.Client(address, timeout=f"{SCHEDULER_TIMEOUT_S}s")
+        # Refused or silent peers give OSError or TimeoutError; a peer that is
+        # not a Dask scheduler can make the handshake fail with anything.
+        except Exception as err:
+            detail = " ".join(str(err).split())[:200] or type(err).__name__
             raise ParameterError(
-                f"--scheduler: cannot connect to {scheduler!r}: {' '.join(str(err).split())}"
+                f"--scheduler: cannot connect to {scheduler!r} within "
+                f"{SCHEDULER_TIMEOUT_S:g} s: {detail}"
             ) from None
         with client:
-            futures = client.map(function, list(tasks), pure=False)
-            try:
-                for future in distributed.as_completed(futures):
-                    yield future.result()
-            finally:
-                client.cancel(futures)
+            yield client
     finally:
         if cluster is not None:
             cluster.close()
+
+
+def run_dask(
+    tasks: Sequence[WorldTask],
+    workers: int,
+    *,
+    scheduler: str | None = None,
+    function: TaskFunction = run_world,
+    client: Any = None,
+) -> Iterator[Rows]:
+    """Run the tasks on a Dask cluster: ``client``'s, else a new one (:func:`dask_client`)."""
+    if not tasks:
+        return
+    with ExitStack() as stack:
+        if client is None:
+            client = stack.enter_context(dask_client(workers, scheduler))
+        distributed = _import_dask()
+        futures = client.map(function, list(tasks), pure=False)
+        try:
+            for future in distributed.as_completed(futures):
+                yield future.result()
+        finally:
+            client.cancel(futures)
 
 
 ENGINES: dict[str, Callable[..., Iterator[Rows]]] = {
@@ -132,11 +182,15 @@ def run_tasks(
     *,
     scheduler: str | None = None,
     function: TaskFunction = run_world,
+    client: Any = None,
 ) -> Iterator[Rows]:
-    """Run ``tasks`` on ``engine`` with ``workers`` workers; yield each task's rows."""
+    """Run ``tasks`` on ``engine`` with ``workers`` workers; yield each task's rows.
+
+    ``client`` (dask only) is an already connected :func:`dask_client`.
+    """
     check_engine(engine, workers, scheduler)
     if engine == "dask":
-        return run_dask(tasks, workers, scheduler=scheduler, function=function)
+        return run_dask(tasks, workers, scheduler=scheduler, function=function, client=client)
     return ENGINES[engine](tasks, workers, function=function)
 
 
@@ -150,3 +204,5 @@ def check_engine(engine: str, workers: int, scheduler: str | None = None) -> Non
         raise ParameterError(f"--scheduler: only with --engine dask, not --engine {engine}")
     if engine == "dask":
         _import_dask()
+        if scheduler is not None:
+            check_scheduler_address(scheduler)

@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from contextlib import ExitStack
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from motionlab.bench.engines import check_engine, run_tasks
+from motionlab.bench.engines import check_engine, dask_client, run_tasks
 from motionlab.bench.storage import BenchDB
 from motionlab.bench.tasks import OPTIMUM_PLANNER, WorldTask, make_worlds
 from motionlab.errors import ParameterError
@@ -91,7 +92,10 @@ def run_benchmark(
 
     check_engine(engine, workers, scheduler)
     records = make_worlds(config.kind, config.seed, config.worlds, config.obstacles)
-    with BenchDB(db_path) as db:
+    with ExitStack() as stack:
+        # Connect first: an unreachable scheduler must fail before the database exists.
+        client = stack.enter_context(dask_client(workers, scheduler)) if engine == "dask" else None
+        db = stack.enter_context(BenchDB(db_path))
         done = db.stored_runs()
         tasks = []
         for r in records:
@@ -100,7 +104,7 @@ def run_benchmark(
                 tasks.append(WorldTask(r.world_id, r.world, todo))
         total = len(records) * len(config.planners)
         pending = sum(len(t.planners) for t in tasks)
-        batches = run_tasks(engine, tasks, workers, scheduler=scheduler)
+        batches = run_tasks(engine, tasks, workers, scheduler=scheduler, client=client)
         arguments = {
             **asdict(config),
             "engine": engine,

@@ -46,7 +46,10 @@ def register(sub: Any) -> None:
         "--engine", choices=("local", "dask"), default="local", help="local processes or Dask"
     )
     parser.add_argument(
-        "--scheduler", metavar="ADDRESS", help="existing Dask scheduler (with --engine dask)"
+        "--scheduler",
+        metavar="ADDRESS",
+        help="existing Dask scheduler, [tcp://]HOST:PORT (with --engine dask); a scheduler "
+        "that does not answer within 3 s is an error (exit 2)",
     )
     parser.add_argument("--db", metavar="FILE", default="bench.sqlite", help="SQLite file")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
