@@ -7,26 +7,21 @@ from typing import Any
 
 import pytest
 
-from motionlab.errors import ParameterError
-from motionlab.planners.registry import get_planner
 from motionlab.worlds import world_from_dict
 
-
-def _available(name: str) -> bool:
-    try:
-        get_planner(name)
-    except ParameterError:
-        return False
-    return True
-
-
-# The small runs use the exact optimum and the cheapest real planner merged so far.
-CHEAP = next((p for p in ("bug2", "bug1", "tangent-bug") if _available(p)), None)
-PLANNERS: tuple[str, ...] = ("shortest",) if CHEAP is None else ("shortest", CHEAP)
+# The planners of issue 8's acceptance command.
+ACCEPTANCE_PLANNERS = ("bug1", "bug2", "tangent-bug", "navigation")
+# The long runs (a run killed midway) use the exact optimum and the cheapest Bug.
+CHEAP_PLANNERS = ("shortest", "bug2")
 
 
 def _check_lengths(rows: Iterable[Mapping[str, Any]], worlds: Mapping[str, Any]) -> int:
-    """Every reached length is at least its world's optimum; return how many were checked."""
+    """Every reached length is at least its world's optimum; return how many were checked.
+
+    "At least" within the geometry tolerance ``1e-9 * scale`` (DESIGN section 7):
+    a Tangent Bug path that is the optimum sums the same segments and arcs in
+    another order, a few ulps apart.
+    """
     checked = 0
     for row in rows:
         if row["status"] == "reached" and row["optimal_length"] is not None:
@@ -38,8 +33,8 @@ def _check_lengths(rows: Iterable[Mapping[str, Any]], worlds: Mapping[str, Any])
 
 @pytest.fixture
 def bench_planners() -> tuple[str, ...]:
-    """The planners of the small runs: the exact optimum and the cheapest Bug merged."""
-    return PLANNERS
+    """The planners of the long runs: the exact optimum and Bug2."""
+    return CHEAP_PLANNERS
 
 
 @pytest.fixture

@@ -11,12 +11,13 @@ from motionlab.bench.runner import BenchConfig, run_benchmark
 from motionlab.bench.storage import BenchDB
 from motionlab.errors import ParameterError
 
+from .conftest import ACCEPTANCE_PLANNERS
 
-def test_serial_local_and_dask_store_identical_rows(
-    tmp_path, bench_planners, check_lengths
-) -> None:
-    planners = bench_planners
-    config = BenchConfig(worlds=4, kind="disk", obstacles=(2, 5), planners=planners, seed=3)
+
+def test_serial_local_and_dask_store_identical_rows(tmp_path, check_lengths) -> None:
+    """Issue 8's acceptance command in small: the same planners, every engine, equal rows."""
+    planners = ACCEPTANCE_PLANNERS
+    config = BenchConfig(worlds=5, kind="disk", obstacles=(2, 6), planners=planners, seed=5)
     from distributed import LocalCluster
 
     results = {}
@@ -58,8 +59,12 @@ def test_serial_local_and_dask_store_identical_rows(
         assert (
             f'"engine": "{"dask" if engine == "scheduler" else engine}"' in experiment["arguments"]
         )
-    assert check_lengths(rows, worlds) >= config.worlds
-    assert all(r["status"] == "reached" for r in rows if r["planner"] == "shortest")
+    assert check_lengths(rows, worlds) >= 3 * config.worlds
+    assert {r["planner"] for r in rows} == set(planners)
+    # Bug1 and Bug2 are complete: in every disk world they reach the goal.
+    for planner in ("bug1", "bug2"):
+        statuses = [r["status"] for r in rows if r["planner"] == planner]
+        assert statuses == ["reached"] * config.worlds, planner
 
 
 def test_engine_flags_are_checked(monkeypatch) -> None:
