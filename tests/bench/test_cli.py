@@ -41,6 +41,11 @@ def _bench(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
     [
         (["--worlds", "0"], "--worlds: must be >= 1"),
         (["--worlds", "2.5"], "--worlds: expected a whole number"),
+        (["--worlds", "1e12"], "--worlds: must be at most 1000000, got '1e12'"),
+        (["--worlds", "nan"], "--worlds: expected a finite number, got 'nan'"),
+        (["--workers", "1e9"], "--workers: must be at most 512"),
+        (["--workers", "-2"], "--workers: must be >= 1, got '-2'"),
+        (["--seed", "inf"], "--seed: expected a finite number"),
         (["--obstacles", "5-2"], "--obstacles: need 0 <= MIN <= MAX"),
         (["--obstacles", "a-b"], "--obstacles: expected MIN-MAX"),
         (["--obstacles", "40-40"], "--obstacles 40-40: world 0"),

@@ -29,6 +29,7 @@ from motionlab.errors import ParameterError
 
 __all__ = [
     "ENGINES",
+    "MAX_WORKERS",
     "SCHEDULER_TIMEOUT_S",
     "check_engine",
     "check_scheduler_address",
@@ -81,6 +82,10 @@ def _import_dask() -> Any:
         ) from None
     return distributed
 
+
+# Each worker is a process (local pool or LocalCluster): a bound that keeps a
+# typo from forking thousands of them.
+MAX_WORKERS = 512
 
 # How long a connection to an existing scheduler may take before the run gives
 # up with a one-line error (Dask's own default, 30 s, looks like a hang).
@@ -198,8 +203,10 @@ def check_engine(engine: str, workers: int, scheduler: str | None = None) -> Non
     """Raise :class:`ParameterError` for an engine, worker count or scheduler that cannot run."""
     if engine not in ENGINES:
         raise ParameterError(f"--engine: unknown engine {engine!r} (allowed: local, dask)")
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise ParameterError(f"--workers: must be a whole number >= 1, got {workers!r}")
+    if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_WORKERS:
+        raise ParameterError(
+            f"--workers: must be a whole number from 1 to {MAX_WORKERS}, got {workers!r}"
+        )
     if scheduler is not None and engine != "dask":
         raise ParameterError(f"--scheduler: only with --engine dask, not --engine {engine}")
     if engine == "dask":

@@ -13,8 +13,11 @@ from motionlab.bench.tasks import OPTIMUM_PLANNER, WorldTask, make_worlds
 from motionlab.errors import ParameterError
 from motionlab.planners.registry import PLANNERS, get_planner
 
-__all__ = ["BenchConfig", "BenchSummary", "run_benchmark"]
+__all__ = ["MAX_WORLDS", "BenchConfig", "BenchSummary", "run_benchmark"]
 
+# Worlds are generated (and stored) up front: a budget, so that a typo such as
+# 1e12 is an error instead of an endless generation.
+MAX_WORLDS = 1_000_000
 # Called after each stored batch with (runs finished so far, runs to do in this invocation).
 Progress = Callable[[int, int], None]
 
@@ -43,8 +46,14 @@ class BenchConfig:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        if isinstance(self.worlds, bool) or not isinstance(self.worlds, int) or self.worlds < 1:
-            raise ParameterError(f"--worlds: must be a whole number >= 1, got {self.worlds!r}")
+        if (
+            isinstance(self.worlds, bool)
+            or not isinstance(self.worlds, int)
+            or not 1 <= self.worlds <= MAX_WORLDS
+        ):
+            raise ParameterError(
+                f"--worlds: must be a whole number from 1 to {MAX_WORLDS}, got {self.worlds!r}"
+            )
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise ParameterError(f"--seed: must be a whole number >= 0, got {self.seed!r}")
         if not self.planners:

@@ -69,8 +69,16 @@ def register(sub: Any) -> None:
     report.set_defaults(run=run_report)
 
 
-def _int(text: str, flag: str, minimum: int) -> int:
-    return int(parse_number(text, flag, minimum=minimum, strict=False, integer=True))
+def _int(text: str, flag: str, minimum: int, maximum: int | None = None) -> int:
+    try:
+        value = int(text)  # exact, where float() would round a large seed
+    except ValueError:
+        value = int(parse_number(text, flag, minimum=minimum, strict=False, integer=True))
+    if value < minimum:
+        raise CommandError(f"{flag}: must be >= {minimum}, got {text!r}")
+    if maximum is not None and value > maximum:
+        raise CommandError(f"{flag}: must be at most {maximum}, got {text!r}")
+    return value
 
 
 def _obstacles(text: str) -> tuple[int, int]:
@@ -99,18 +107,19 @@ def _planners(text: str) -> tuple[str, ...]:
 
 def run(args: argparse.Namespace) -> int:
     """Parse every flag, then run or resume the experiment."""
-    from motionlab.bench.runner import BenchConfig, run_benchmark
+    from motionlab.bench.engines import MAX_WORKERS
+    from motionlab.bench.runner import MAX_WORLDS, BenchConfig, run_benchmark
 
     db = check_output(args.db, "--db", (".sqlite", ".sqlite3", ".db"))
     assert db is not None
     config = BenchConfig(
-        worlds=_int(args.worlds, "--worlds", 1),
+        worlds=_int(args.worlds, "--worlds", 1, MAX_WORLDS),
         kind=args.kind,
         obstacles=_obstacles(args.obstacles),
         planners=_planners(args.planners),
         seed=_int(args.seed, "--seed", 0),
     )
-    workers = _int(args.workers, "--workers", 1)
+    workers = _int(args.workers, "--workers", 1, MAX_WORKERS)
     bar: Any = None
 
     def progress(done: int, total: int) -> None:
