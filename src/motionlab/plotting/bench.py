@@ -34,8 +34,9 @@ def plot_bench(stats: Sequence[PlannerStats], path: str | Path, *, title: str = 
     positions = list(range(1, len(stats) + 1))
     fig, (ax_ok, ax_len, ax_time) = plt.subplots(1, 3, figsize=(15, 5))
 
-    ax_ok.bar(positions, [100 * s.success_rate for s in stats], color=colors)
-    ax_ok.set_ylim(0, 105)
+    bars = ax_ok.bar(positions, [100 * s.success_rate for s in stats], color=colors)
+    ax_ok.bar_label(bars, labels=[f"{s.reached}/{s.runs}" for s in stats], padding=2, fontsize=9)
+    ax_ok.set_ylim(0, 112)
     ax_ok.set_ylabel("reached the goal (%)")
     ax_ok.set_title("success rate")
 
@@ -55,7 +56,7 @@ def plot_bench(stats: Sequence[PlannerStats], path: str | Path, *, title: str = 
                 patch.set_alpha(0.6)
         ax.set_ylabel(label)  # type: ignore[attr-defined]
 
-    boxes(ax_len, [s.ratios for s in stats], "path length / optimum (reached runs)")
+    boxes(ax_len, [s.ratios for s in stats], "path length / optimum (reached runs only)")
     ax_len.axhline(1.0, color="0.4", lw=0.8, ls="--")
     ax_len.set_title("path length over the exact optimum")
     boxes(ax_time, [s.times for s in stats], "planning time (s)")
