@@ -121,8 +121,8 @@ def draw_cspace(cmap: CSpaceMap, ax: Any, *, path: PlanResult | None = None) -> 
     return ax
 
 
-def draw_components(cmap: CSpaceMap, ax: Any) -> Any:
-    """Free-space components on the torus, coloured, with their representatives."""
+def _component_rgba(cmap: CSpaceMap) -> np.ndarray:
+    """RGBA image ``(N, N, 4)`` indexed ``[i2, i1]``: each free component in its colour."""
     from matplotlib.colors import to_rgba
 
     n = cmap.resolution
@@ -130,6 +130,12 @@ def draw_components(cmap: CSpaceMap, ax: Any) -> Any:
     image[cmap.occupied.T] = to_rgba("#555555", 1.0)
     for c in cmap.components:
         image[(cmap.labels == c.id).T] = to_rgba(_COMPONENT_COLORS[(c.id - 1) % 6], 1.0)
+    return image
+
+
+def draw_components(cmap: CSpaceMap, ax: Any) -> Any:
+    """Free-space components on the torus, coloured, with their representatives."""
+    image = _component_rgba(cmap)
     ax.imshow(image, origin="lower", extent=_extent(), interpolation="nearest")
     for c in cmap.components:
         q1, q2 = c.representative
@@ -180,8 +186,21 @@ def _darken(color: str) -> tuple[float, float, float]:
     return (0.55 * r, 0.55 * g, 0.55 * b)
 
 
-def plot_torus(cmap: CSpaceMap, file: str | Path, *, result: PlanResult | None = None) -> None:
-    """The C-space on a torus in 3-D (q1 round the big circle, q2 round the tube)."""
+def plot_torus(
+    cmap: CSpaceMap,
+    file: str | Path,
+    *,
+    result: PlanResult | None = None,
+    components: bool = False,
+    azim: float = -60.0,
+) -> None:
+    """The C-space on a torus in 3-D (q1 round the big circle, q2 round the tube).
+
+    C-obstacles are drawn in their obstacles' colours, or, with
+    ``components=True``, the free components in the colours of
+    :func:`draw_components` (C-obstacles grey). ``azim`` (degrees) is the
+    camera's azimuth round the ring.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -190,7 +209,8 @@ def plot_torus(cmap: CSpaceMap, file: str | Path, *, result: PlanResult | None =
     big, small = 2.0, 0.9
     m = min(cmap.resolution, 160)
     step = max(1, cmap.resolution // m)
-    colors = _rgba_layers(cmap, free="#D8E2EE")[::step, ::step].transpose(1, 0, 2)  # [i1, i2]
+    layers = _component_rgba(cmap) if components else _rgba_layers(cmap, free="#D8E2EE")
+    colors = layers[::step, ::step].transpose(1, 0, 2)  # [i1, i2]
     k1, k2 = colors.shape[:2]
     u = np.linspace(0, TWO_PI, k1 + 1)
     v = np.linspace(0, TWO_PI, k2 + 1)
@@ -229,8 +249,9 @@ def plot_torus(cmap: CSpaceMap, file: str | Path, *, result: PlanResult | None =
         )
     ax.set_box_aspect((1, 1, 0.45))
     ax.set_axis_off()
-    ax.view_init(elev=38, azim=-60)
-    ax.set_title("C-space on the torus: q1 round the ring, q2 round the tube")
+    ax.view_init(elev=38, azim=azim)
+    what = f"{len(cmap.components)} free components" if components else "C-space"
+    ax.set_title(f"{what} on the torus: q1 round the ring, q2 round the tube")
     save_figure(fig, file)
 
 

@@ -215,6 +215,24 @@ def plot_disk_surfaces(
     save_figure(fig, path)
 
 
+def _frame_paths(world: World, results: Sequence[PlanResult], ax: Any) -> None:
+    """Widen an unbounded world's view to its paths, at most half its size on each side.
+
+    Without a boundary the view would be the obstacles' and ends' bounding box
+    alone, cutting off descents that swing round an obstacle; a step that
+    overshoots far away is left running off the panel.
+    """
+    x0, y0, x1, y1 = world.bounds()
+    pad = 0.5 * max(x1 - x0, y1 - y0)
+    pts = np.concatenate([np.asarray(r.path, dtype=float) for r in results])
+    lo = np.maximum(np.minimum(pts.min(axis=0), (x0, y0)), (x0 - pad, y0 - pad))
+    hi = np.minimum(np.maximum(pts.max(axis=0), (x1, y1)), (x1 + pad, y1 + pad))
+    margin = 0.05 * float(np.max(hi - lo))
+    ax.set_xlim(lo[0] - margin, hi[0] + margin)
+    ax.set_ylim(lo[1] - margin, hi[1] + margin)
+    ax.set_aspect("equal")
+
+
 def plot_step_lengths(
     world: World, results: Sequence[PlanResult], labels: Sequence[str], path: str | Path
 ) -> None:
@@ -226,11 +244,24 @@ def plot_step_lengths(
         color = PATH_COLORS[k % len(PATH_COLORS)]
         text = f"{label}: {result.status.value}, {result.steps} steps"
         pts = np.asarray(result.path)
-        ax.plot(pts[:, 0], pts[:, 1], ".-", color=color, markersize=3, linewidth=1.4, label=text)
+        # The first path (the adaptive descent) on top, thicker: the others often run under it.
+        ax.plot(
+            pts[:, 0],
+            pts[:, 1],
+            ".-",
+            color=color,
+            markersize=3,
+            linewidth=2.4 if k == 0 else 1.2,
+            zorder=6 + len(results) - k,
+            label=text,
+        )
         lengths = np.hypot(*np.diff(pts, axis=0).T)
         if len(lengths):
             steps.semilogy(np.arange(1, len(lengths) + 1), lengths, color=color, label=label)
-    ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
+    if world.boundary is None:
+        _frame_paths(world, results, ax)
+    # Below the panel: inside it the legend would hide the paths it names.
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), fontsize=9, framealpha=0.9)
     ax.set_title(world.name or "descents")
     steps.set_xscale("log")
     steps.set_xlabel("step number")
