@@ -16,6 +16,7 @@ from PIL import Image
 
 from motionlab.demo.sections import SECTIONS
 
+SRC = str(Path(__file__).resolve().parents[2] / "src")
 KEYS = ["1a", "1b", "1c", "2a", "2b", "2c", "3a", "3b", "3c", "4.1", "4.2", "4.3a", "4.3b"]
 
 
@@ -76,12 +77,18 @@ def test_the_demo_agrees_with_the_problem_set(demo: tuple[Path, Any]) -> None:
     out, proc = demo
     assert proc.returncode == 0, proc.stderr
     assert "every number agrees" in proc.stdout
+    assert proc.stderr.count("13/13 finished") == 1
     # The summary table lists every part.
     rows = [line.split()[0] for line in proc.stdout.splitlines()[1:-1]]
     assert rows == KEYS
     data = json.loads((out / "results.json").read_text(encoding="utf-8"))
     assert data["ok"] is True
     assert all(c["ok"] for s in data["sections"].values() for c in s["checks"])
+    assert all(
+        (c["source"] == "problem set") == (c["sheet"] is not None)
+        for s in data["sections"].values()
+        for c in s["checks"]
+    )
 
 
 def test_every_section_and_figure_is_in_the_report(demo: tuple[Path, Any]) -> None:
@@ -183,3 +190,74 @@ def test_unknown_part_is_one_line_and_writes_nothing(tmp_path: Path) -> None:
     assert "9z" in lines[0] and "4.3b" in lines[0]
     assert "Traceback" not in proc.stderr
     assert not out.exists()
+
+
+def test_only_the_sheets_answers_are_called_the_problem_sets(results: dict[str, Any]) -> None:
+    """A check quotes the sheet where the sheet states the value; the rest are motionlab's own."""
+    quoted = {c["name"] for s in results.values() for c in s["checks"] if c["sheet"] is not None}
+    assert quoted == {
+        "q1 where the triangle (obstacle 0) can be hit",
+        "free components on the torus",
+        "U(0.5, 0)",
+        "∂U/∂x at (0.5, 0)",
+        "∂U/∂y at (0.5, 0)",
+        "critical point x",
+        "critical point y",
+        "4.2-1, κ = 1 reaches the goal",
+        "4.2-2, κ = 1 stuck in a local minimum",
+        "4.2-3, κ = 2 reaches the goal",
+    }
+    # The sheet's 4.1 and problem 2 answers are pictures: their lengths and
+    # statuses are motionlab's own expectations.
+    for key in ("2a", "2b", "2c", "4.1", "4.3a"):
+        assert all(c["source"] == "motionlab" for c in results[key]["checks"]), key
+
+
+def test_a_number_that_disagrees_exits_1(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The exit code follows the checks: perturb U by 1e-3 and 3b fails, in process."""
+    import dataclasses
+
+    import motionlab.fields.potential as potential_module
+    from motionlab.cli import main
+
+    real = potential_module.potential
+
+    def off_by_a_little(*args: Any, **kwargs: Any) -> Any:
+        at = real(*args, **kwargs)
+        return dataclasses.replace(at, value=at.value + 1e-3)
+
+    monkeypatch.setattr(potential_module, "potential", off_by_a_little)
+    out = tmp_path / "wrong"
+    assert main(["demo", "--out", str(out), "--only", "3b"]) == 1
+    data = json.loads((out / "results.json").read_text(encoding="utf-8"))
+    assert data["ok"] is False
+    value = next(c for c in data["sections"]["3b"]["checks"] if c["name"] == "U(0.5, 0)")
+    assert value["ok"] is False and value["computed"] == pytest.approx(0.626)
+    assert "FAILS" in (out / "index.html").read_text(encoding="utf-8")
+
+
+def test_a_failing_own_check_also_fails_the_demo(tmp_path: Path) -> None:
+    from motionlab.demo.report import Check, Section, SectionSpec, run_demo
+
+    def build(out: Path) -> Section:
+        return Section("x", "own", (), checks=(Check("invariant", True, False, False),))
+
+    result = run_demo(tmp_path, [SectionSpec("x", "own", build)])
+    assert result.ok is False
+    assert '<span class="bad">FAILS</span>' in (tmp_path / "index.html").read_text("utf-8")
+
+
+def test_runs_from_any_folder_with_the_default_out(tmp_path: Path) -> None:
+    """Worlds come from the package data, not ./examples; --out defaults to ./motionlab-demo."""
+    env = {**os.environ, "MPLBACKEND": "Agg", "PYTHONPATH": SRC}
+    proc = subprocess.run(
+        [sys.executable, "-m", "motionlab", "demo", "--only", "3b"],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=tmp_path,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "motionlab-demo" / "index.html").is_file()
+    assert (tmp_path / "motionlab-demo" / "3b_gradient.png").is_file()

@@ -19,7 +19,7 @@ def register(sub: Any) -> None:
         help="recompute and redraw every answer of the problem set",
         description="Recompute every number and redraw every figure of the problem set into "
         "DIR/index.html, DIR/results.json and the figures. Exit 1 if any number disagrees "
-        "with the problem set's own answer.",
+        "with the problem set's own answer or fails one of motionlab's own checks.",
     )
     parser.add_argument(
         "--out", metavar="DIR", default="motionlab-demo", help="output folder (motionlab-demo)"
@@ -40,6 +40,10 @@ def _progress(done: int, total: int, key: str) -> None:
     sys.stderr.flush()
 
 
+def _tally(checks: list[Any]) -> str:
+    return f"{sum(c.ok for c in checks)}/{len(checks)}" if checks else "-"
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the chosen sections, print the summary table, map agreement to the exit code."""
     from motionlab.demo.report import run_demo, select_sections
@@ -50,11 +54,17 @@ def run(args: argparse.Namespace) -> int:
         raise CommandError(f"--out: {args.out!r} exists and is not a folder")
     select_sections(SECTIONS, args.only)
     result = run_demo(out, SECTIONS, only=args.only, progress=_progress)
-    print(f"{'part':<6}{'checks':<9}{'time':>7}  title")
+    # "sheet": checks against answers the problem set states; "own": motionlab's
+    # own expectations (closed forms, exact re-checks) the sheet does not state.
+    print(f"{'part':<6}{'sheet':<7}{'own':<7}{'time':>7}  title")
     for section in result.sections:
-        passed = sum(c.ok for c in section.checks)
-        checks = f"{passed}/{len(section.checks)}" if section.checks else "-"
-        print(f"{section.key:<6}{checks:<9}{section.elapsed_s:>6.2f}s  {section.title}")
-    verdict = "every number agrees" if result.ok else "SOME NUMBERS DIFFER"
-    print(f"report: {out / 'index.html'}  ({verdict} with the problem set)")
+        sheet = _tally([c for c in section.checks if c.sheet is not None])
+        own = _tally([c for c in section.checks if c.sheet is None])
+        print(f"{section.key:<6}{sheet:<7}{own:<7}{section.elapsed_s:>6.2f}s  {section.title}")
+    verdict = (
+        "every number agrees with the problem set and every own check holds"
+        if result.ok
+        else "SOME CHECKS FAIL"
+    )
+    print(f"report: {out / 'index.html'}  ({verdict})")
     return 0 if result.ok else 1

@@ -18,10 +18,14 @@ __all__ = ["Check", "DemoResult", "Figure", "Section", "SectionSpec", "run_demo"
 
 @dataclass(frozen=True, slots=True)
 class Check:
-    """One number compared with the problem set's own answer.
+    """One computed value compared with what it should be.
 
-    ``expected`` is the problem set's value (or text), ``computed`` motionlab's;
-    ``ok`` says whether they agree within ``tolerance``.
+    ``computed`` is motionlab's value, ``expected`` what it is compared with;
+    ``ok`` says whether they agree within ``tolerance``. Where ``expected``
+    is the problem set's own answer, ``sheet`` quotes the sheet's words that
+    state it; a check with ``sheet=None`` is motionlab's own expectation (a
+    closed form, a re-check with an exact test, an invariant) that the sheet
+    does not state, and the report lists it apart from the sheet's answers.
     """
 
     name: str
@@ -29,11 +33,19 @@ class Check:
     computed: Any
     ok: bool
     tolerance: float | None = None
+    sheet: str | None = None
+
+    @property
+    def source(self) -> str:
+        """``"problem set"`` when the sheet states ``expected``, else ``"motionlab"``."""
+        return "problem set" if self.sheet is not None else "motionlab"
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready mapping."""
         return {
             "name": self.name,
+            "source": self.source,
+            "sheet": self.sheet,
             "expected": self.expected,
             "computed": self.computed,
             "ok": self.ok,
@@ -41,10 +53,12 @@ class Check:
         }
 
 
-def close_check(name: str, expected: float, computed: float, tolerance: float) -> Check:
+def close_check(
+    name: str, expected: float, computed: float, tolerance: float, *, sheet: str | None = None
+) -> Check:
     """A :class:`Check` passing when ``|computed - expected| <= tolerance``."""
     ok = math.isfinite(computed) and abs(computed - expected) <= tolerance
-    return Check(name, expected, computed, ok, tolerance)
+    return Check(name, expected, computed, ok, tolerance, sheet)
 
 
 @dataclass(frozen=True, slots=True)
@@ -199,9 +213,10 @@ nav a { margin-right: 0.8em; }
 table { border-collapse: collapse; margin: 0.8em 0; }
 td, th { border: 1px solid #ccc; padding: 0.3em 0.7em; text-align: left; vertical-align: top; }
 th { background: #f3f6fa; }
+caption { text-align: left; font-weight: bold; padding-bottom: 0.3em; }
 .ok { color: #007a3d; font-weight: bold; } .bad { color: #b00020; font-weight: bold; }
 figure { display: inline-block; margin: 0.5em 1em 0.5em 0; max-width: 100%; }
-figure img { max-width: 100%; max-height: 520px; border: 1px solid #ddd; }
+figure img { max-width: 100%; border: 1px solid #ddd; }
 figcaption { font-size: 0.9em; color: #555; max-width: 520px; }
 code { background: #f5f5f5; padding: 0 0.2em; }
 """
@@ -224,19 +239,38 @@ def _format(value: Any) -> str:
     return str(value)
 
 
+def _mark(check: Check, word: str) -> str:
+    return f'<span class="ok">{word}</span>' if check.ok else '<span class="bad">FAILS</span>'
+
+
 def _section_html(section: Section) -> str:
     parts = [f'<section id="{html.escape(section.key)}">']
     parts.append(f"<h2>{html.escape(section.key)} — {html.escape(section.title)}</h2>")
     parts.extend(f"<p>{html.escape(p)}</p>" for p in section.paragraphs)
-    if section.checks:
+    sheet = [c for c in section.checks if c.sheet is not None]
+    own = [c for c in section.checks if c.sheet is None]
+    if sheet:
         parts.append(
-            "<table><tr><th>quantity</th><th>problem set</th><th>motionlab</th><th></th></tr>"
+            "<table><caption>Against the problem set's own answers</caption><tr>"
+            "<th>quantity</th><th>the problem set says</th><th>its value</th>"
+            "<th>motionlab</th><th></th></tr>"
         )
-        for c in section.checks:
-            mark = '<span class="ok">agrees</span>' if c.ok else '<span class="bad">DIFFERS</span>'
+        for c in sheet:
+            parts.append(
+                f"<tr><td>{html.escape(c.name)}</td><td><q>{html.escape(str(c.sheet))}</q></td>"
+                f"<td>{html.escape(_format(c.expected))}</td>"
+                f"<td>{html.escape(_format(c.computed))}</td><td>{_mark(c, 'agrees')}</td></tr>"
+            )
+        parts.append("</table>")
+    if own:
+        parts.append(
+            "<table><caption>motionlab's own checks (the problem set states no such number)"
+            "</caption><tr><th>quantity</th><th>expected</th><th>motionlab</th><th></th></tr>"
+        )
+        for c in own:
             parts.append(
                 f"<tr><td>{html.escape(c.name)}</td><td>{html.escape(_format(c.expected))}</td>"
-                f"<td>{html.escape(_format(c.computed))}</td><td>{mark}</td></tr>"
+                f"<td>{html.escape(_format(c.computed))}</td><td>{_mark(c, 'holds')}</td></tr>"
             )
         parts.append("</table>")
     if section.numbers:
@@ -264,9 +298,11 @@ def write_html(result: DemoResult) -> None:
         f'<a href="#{html.escape(s.key)}">{html.escape(s.key)}</a>' for s in result.sections
     )
     verdict = (
-        '<span class="ok">every number agrees with the problem set</span>'
+        '<span class="ok">every number agrees with the problem set, and every one of '
+        "motionlab's own checks holds</span>"
         if result.ok
-        else '<span class="bad">some numbers differ from the problem set</span>'
+        else '<span class="bad">some numbers differ from the problem set or fail '
+        "motionlab's own checks</span>"
     )
     body = "\n".join(_section_html(s) for s in result.sections)
     page = f"""<!DOCTYPE html>
@@ -276,7 +312,11 @@ def write_html(result: DemoResult) -> None:
 <body>
 <h1>The problem set, recomputed by motionlab {html.escape(__version__)}</h1>
 <p>Every answer of the worked solution sheet (COMS W4733 Homework 1), recomputed exactly from
-the example worlds shipped in <code>examples/</code>, with every figure redrawn: {verdict}.</p>
+the example worlds shipped in <code>examples/</code>, with every figure redrawn: {verdict}.
+Each section first compares motionlab's numbers with the answers the sheet itself states,
+quoting its words; then lists motionlab's own checks (closed forms, exact re-checks,
+statuses the sheet only shows in pictures), which the sheet does not state; then every
+number computed.</p>
 <nav>{nav}</nav>
 {body}
 </body></html>

@@ -54,8 +54,10 @@ def _figure(out: Path, name: str, caption: str) -> tuple[Path, Figure]:
     return out / name, Figure(name, caption)
 
 
-def _status_check(name: str, expected: Status, result: PlanResult) -> Check:
-    return Check(name, expected.value, result.status.value, result.status is expected)
+def _status_check(
+    name: str, expected: Status, result: PlanResult, *, sheet: str | None = None
+) -> Check:
+    return Check(name, expected.value, result.status.value, result.status is expected, sheet=sheet)
 
 
 def _available(name: str, world: World, **options: Any) -> tuple[PlanResult | None, str]:
@@ -107,6 +109,8 @@ def build_1a(out: Path) -> Section:
         "≈ [0, π]",
         q1_range,
         bool(columns.min() >= 0.0 and columns.max() <= math.pi),
+        sheet="the triangle in the top right should only be an issue approximately when "
+        "q_1 ∈ [0, π]",
     )
     return Section(
         "1a",
@@ -146,10 +150,17 @@ def build_1b(out: Path) -> Section:
     torus, fig_torus = _figure(
         out,
         "1b_components_torus.png",
-        "The same C-space wrapped onto the torus (q1 round the ring, q2 round the tube).",
+        "The same components wrapped onto the torus (q1 round the ring, q2 round the tube), "
+        "in the same colours, C-obstacles grey.",
     )
     plot_components_flat(cmap, flat)
-    plot_torus(cmap, torus)
+    # Turn the torus so that the smallest component faces the camera: from
+    # outside the ring if it lies on the tube's outer half (cos q2 > 0), else
+    # across the hole.
+    small = min(cmap.components, key=lambda c: c.cells)
+    q1, q2 = small.representative
+    azim = math.degrees(q1) + (0.0 if math.cos(q2) > 0 else 180.0)
+    plot_torus(cmap, torus, components=True, azim=azim)
     count = len(cmap.components)
     return Section(
         "1b",
@@ -166,7 +177,14 @@ def build_1b(out: Path) -> Section:
             "certification": cert.to_dict(),
         },
         checks=(
-            Check("free components on the torus", 3, count, count == 3),
+            Check(
+                "free components on the torus",
+                3,
+                count,
+                count == 3,
+                sheet='there are three distinct "connected" components in the manipulator\'s '
+                "free space",
+            ),
             Check("component count certified", True, cert.certified, cert.certified),
         ),
         figures=(fig_flat, fig_torus),
@@ -414,12 +432,17 @@ def build_3b(out: Path) -> Section:
         ),
         numbers={"value": value, "gradient": grad, "hessian": at.hessian.tolist()},
         checks=(
-            close_check("U(0.5, 0)", 0.625, value, 1e-12),
-            close_check("∂U/∂x at (0.5, 0)", 4.5, grad[0], 1e-12),
-            close_check("∂U/∂y at (0.5, 0)", 0.0, grad[1], 1e-12),
+            close_check(
+                "U(0.5, 0)", 0.625, value, 1e-12, sheet="Final answer, the potential is 0.625"
+            ),
+            close_check("∂U/∂x at (0.5, 0)", 4.5, grad[0], 1e-12, sheet="The gradient is (4.5, 0)"),
+            close_check("∂U/∂y at (0.5, 0)", 0.0, grad[1], 1e-12, sheet="The gradient is (4.5, 0)"),
         ),
         figures=(fig,),
     )
+
+
+_P3C_SHEET = "The point where the gradient vector is zero is at approximately (3.6823, 0)"
 
 
 def build_3c(out: Path) -> Section:
@@ -485,11 +508,15 @@ def build_3c(out: Path) -> Section:
         p = beyond[0]
         numbers["beyond the obstacle"] = p.to_dict()
         checks += [
-            close_check("critical point x", 3.6823, p.point[0], FOUR_DECIMALS),
-            close_check("critical point y", 0.0, p.point[1], FOUR_DECIMALS),
+            close_check("critical point x", 3.6823, p.point[0], FOUR_DECIMALS, sheet=_P3C_SHEET),
+            close_check("critical point y", 0.0, p.point[1], FOUR_DECIMALS, sheet=_P3C_SHEET),
         ]
     else:
-        checks.append(Check("critical point beyond the obstacle", "(3.6823, 0)", "none", False))
+        checks.append(
+            Check(
+                "critical point beyond the obstacle", "(3.6823, 0)", "none", False, sheet=_P3C_SHEET
+            )
+        )
     return Section(
         "3c",
         "The critical point beyond the obstacle",
@@ -545,8 +572,11 @@ def build_4_1(out: Path) -> Section:
     hit, leave = right.events_of("hit")[0], right.events_of("leave")[0]
     # Closed forms for obstacle 2 (centre (4, 1), radius 4) cut by y = 0 at
     # x = 4 -+ sqrt(15): the run is 13 - sqrt(15), the arc under the centre
-    # subtends pi - 2 asin(1/4), the last segment is 5 - sqrt(15).
+    # subtends pi - 2 asin(1/4), the last segment is 5 - sqrt(15). The sheet
+    # gives no lengths for 4.1 (only pictures): these are motionlab's own.
+    to_hit, from_leave = 13.0 - math.sqrt(15.0), 5.0 - math.sqrt(15.0)
     arc = 4.0 * (math.pi - 2.0 * math.asin(0.25))
+    exact = 1e-9 * disk.scale
     first, last = hit.s, right.length - leave.s
     numbers["disk world, right"] = {
         **_bug_numbers(right),
@@ -560,16 +590,14 @@ def build_4_1(out: Path) -> Section:
     several = runs["problem4_1_several_on_mline"][0]
     hits = [e.obstacle for e in several.events_of("hit")]
     checks = (
-        close_check("disk world right: start to hit", 9.1270, first, FOUR_DECIMALS),
+        close_check("disk world right: start to hit = 13 − √15", to_hit, first, exact),
+        close_check("disk world right: arc = 4(π − 2 asin ¼)", arc, leave.s - hit.s, exact),
+        close_check("disk world right: leave to goal = 5 − √15", from_leave, last, exact),
         close_check(
-            "disk world right: arc = 4(π − 2 asin ¼)", arc, leave.s - hit.s, 1e-9 * disk.scale
-        ),
-        close_check("disk world right: leave to goal", 1.1270, last, FOUR_DECIMALS),
-        close_check(
-            "disk world right: total 9.1270 + arc + 1.1270",
-            9.1270 + arc + 1.1270,
+            "disk world right: total = 18 − 2√15 + arc",
+            to_hit + arc + from_leave,
             right.length,
-            2 * FOUR_DECIMALS,
+            exact,
         ),
         close_check("symmetric: left = 12 + 3π", 12 + 3 * math.pi, sym_left.length, 1e-9),
         close_check("symmetric: right = 12 + 3π", 12 + 3 * math.pi, sym_right.length, 1e-9),
@@ -682,15 +710,30 @@ def build_4_2(out: Path) -> Section:
         "statuses": [r.status.value for r in (ok1, stuck, escape, auto)],
     }
     checks = (
-        _status_check("4.2-1, κ = 1 reaches the goal", Status.REACHED, ok1),
-        _status_check("4.2-2, κ = 1 stuck in a local minimum", Status.LOCAL_MINIMUM, stuck),
+        _status_check(
+            "4.2-1, κ = 1 reaches the goal",
+            Status.REACHED,
+            ok1,
+            sheet="Robot successfully navigates to the goal via a sensible trajectory; here, κ = 1",
+        ),
+        _status_check(
+            "4.2-2, κ = 1 stuck in a local minimum",
+            Status.LOCAL_MINIMUM,
+            stuck,
+            sheet="Robot gets stuck in a local minimum; here, κ = 1",
+        ),
         Check(
-            "4.2-2, κ = 1 stops at a minimum",
+            "4.2-2, κ = 1 stops where the Hessian says minimum",
             "minimum",
             spurious.get("kind"),
             spurious.get("kind") == "minimum",
         ),
-        _status_check("4.2-3, κ = 2 reaches the goal", Status.REACHED, escape),
+        _status_check(
+            "4.2-3, κ = 2 reaches the goal",
+            Status.REACHED,
+            escape,
+            sheet="Robot navigates out of local minimum; here, κ = 2",
+        ),
         Check("automatic κ reaches the goal, κ ≤ 2", "≤ 2", k_auto, bool(auto) and k_auto <= 2),
     )
     return Section(
