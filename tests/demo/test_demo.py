@@ -181,6 +181,35 @@ def test_only_some_parts(tmp_path: Path) -> None:
     assert sorted(p.name for p in out.glob("1*")) == []
 
 
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--only", "3b,9z"], "--only: unknown part '9z'"),
+        (["--only", ","], "--only: no part named in ','"),
+        (["--only", ""], "--only: no part named in ''"),
+        (["--out", ""], "--out: expected a folder name"),
+        (["--out", "a-file.txt"], "--out: 'a-file.txt' exists and is not a folder"),
+        (["--only"], "--only: expected one argument"),
+    ],
+)
+def test_bad_flags_exit_2_in_one_line_in_process(
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+    args: list[str],
+    needle: str,
+) -> None:
+    from motionlab.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "a-file.txt").write_text("x", encoding="utf-8")
+    assert main(["demo", *args]) == 2
+    out, err = capsys.readouterr()
+    lines = err.strip().splitlines()
+    assert out == "" and len(lines) == 1 and needle in lines[0], err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a-file.txt"]
+
+
 def test_unknown_part_is_one_line_and_writes_nothing(tmp_path: Path) -> None:
     out = tmp_path / "none"
     proc = _demo("--out", str(out), "--only", "3b,9z")

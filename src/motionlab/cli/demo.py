@@ -49,6 +49,8 @@ def run(args: argparse.Namespace) -> int:
     from motionlab.demo.report import run_demo, select_sections
     from motionlab.demo.sections import SECTIONS
 
+    if not args.out.strip():
+        raise CommandError("--out: expected a folder name, got ''")
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise CommandError(f"--out: {args.out!r} exists and is not a folder")

@@ -110,11 +110,15 @@ class DemoResult:
 
 
 def select_sections(specs: Sequence[SectionSpec], only: str | None) -> list[SectionSpec]:
-    """The sections named in ``only`` (comma-separated keys), or all of them."""
-    if not only:
+    """The sections named in ``only`` (comma-separated keys), or all of them when ``None``."""
+    if only is None:
         return list(specs)
     wanted = [k.strip() for k in only.split(",") if k.strip()]
     known = {s.key for s in specs}
+    if not wanted:
+        raise ParameterError(
+            f"--only: no part named in {only!r} (allowed: {', '.join(s.key for s in specs)})"
+        )
     for key in wanted:
         if key not in known:
             raise ParameterError(
