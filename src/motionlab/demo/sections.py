@@ -340,7 +340,10 @@ def build_2c(out: Path) -> Section:
     else:
         text.append(_missing(why))
     file, fig = _figure(
-        out, "2c_tangent_inf.png", "Infinite-range Tangent Bug and the exact shortest path."
+        out,
+        "2c_tangent_inf.png",
+        "Infinite-range Tangent Bug (orange) and the exact shortest path (blue, dashed, drawn "
+        "on top, so both show where they coincide).",
     )
     plot_paths_grid([PathPanel(world, "infinite sensor range", results, labels)], file)
     return Section(
@@ -556,7 +559,7 @@ def build_4_1(out: Path) -> Section:
         out,
         "4.1_bug2_examples.png",
         "Four offline Bug2 runs, each turning left (orange, obstacle on the right) and right "
-        "(blue); hits and leaves are marked for the left turn.",
+        "(blue, dashed); hits and leaves are marked for the left turn.",
     )
     plot_paths_grid(panels, grid)
 

@@ -247,7 +247,7 @@ def plot_torus(
             color="black",
             linewidth=2,
         )
-    ax.set_box_aspect((1, 1, 0.45))
+    ax.set_box_aspect((1, 1, 0.45), zoom=1.3)
     ax.set_axis_off()
     ax.view_init(elev=38, azim=azim)
     what = f"{len(cmap.components)} free components" if components else "C-space"

@@ -80,9 +80,17 @@ def plot_paths_grid(panels: Sequence[PathPanel], path: str | Path, *, cols: int 
             label = panel.labels[k] if k < len(panel.labels) else None
             text = f"{label or result.planner}: {result.status.value}, length {result.length:.4f}"
             draw_path(result, ax, color=PATH_COLORS[k % len(PATH_COLORS)], label=text, events=False)
+            if k > 0 and len(result.path):
+                # Dashed and on top: paths that coincide (Tangent Bug with an
+                # infinite range and the optimum) both stay visible.
+                line = ax.lines[-1]
+                line.set_linestyle((0, (5, 3)))
+                line.set_zorder(4 + k)
         if panel.results:
             draw_events(panel.results[0], ax)
-        ax.set_title(panel.title, fontsize=11)
+        # Below the panel, where it covers neither the world nor the event labels.
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), fontsize=10, framealpha=0.9)
+        ax.set_title(panel.title, fontsize=12)
     fig.tight_layout()
     save_figure(fig, path)
 
