@@ -10,7 +10,8 @@ in this process (no engine, no database). For each engine and worker count:
 - ``vs_serial``: steady throughput over the serial baseline.
 
 ``scaling_efficiency`` per engine is steady throughput with 2 workers over twice
-that with 1 (1.0 is perfect scaling; the machine's other load lowers it).
+that with 1 (1.0 is perfect scaling; the machine's other load lowers it, so the
+JSON records the load average at the start).
 """
 
 from __future__ import annotations
@@ -26,11 +27,14 @@ from typing import Any
 from motionlab.bench.runner import BenchConfig, run_benchmark
 from motionlab.bench.tasks import WorldTask, make_worlds, run_world
 
+# Issue 8's acceptance planners: with the navigation descent and Tangent Bug a
+# task takes tens of milliseconds, so the figures measure the engines rather
+# than their per-task overhead (Bug1/Bug2 alone finish in about a millisecond).
 CONFIG = BenchConfig(
-    worlds=int(os.environ.get("BENCH_WORLDS", "150")),
+    worlds=int(os.environ.get("BENCH_WORLDS", "40")),
     kind="disk",
     obstacles=(3, 7),
-    planners=("shortest", "bug1", "bug2"),
+    planners=("bug1", "bug2", "tangent-bug", "navigation"),
     seed=1,
 )
 
@@ -38,6 +42,9 @@ CONFIG = BenchConfig(
 def serial_baseline() -> float:
     """Runs per second of the tasks run in this process, one after another."""
     records = make_worlds(CONFIG.kind, CONFIG.seed, CONFIG.worlds, CONFIG.obstacles)
+    # One untimed task first: the workers' imports fall in their start-up,
+    # which the steady figures leave out, so the baseline leaves them out too.
+    run_world(WorldTask(records[0].world_id, records[0].world, CONFIG.planners))
     began = time.perf_counter()
     runs = sum(len(run_world(WorldTask(r.world_id, r.world, CONFIG.planners))) for r in records)
     return runs / (time.perf_counter() - began)
@@ -79,6 +86,8 @@ def main() -> None:
             "planners": list(CONFIG.planners),
             "runs": CONFIG.worlds * len(CONFIG.planners),
             "cpus": os.cpu_count(),
+            # Other processes' load lowers the 2-worker figures on a shared machine.
+            "load_average_1min": os.getloadavg()[0],
         },
         "serial_runs_per_s": baseline,
     }
