@@ -173,12 +173,14 @@ def test_fixed_versus_adaptive_is_measured(results: dict[str, Any]) -> None:
 
 def test_only_some_parts(tmp_path: Path) -> None:
     out = tmp_path / "some"
-    proc = _demo("--out", str(out), "--only", "3b,4.2")
+    # Given out of order and with a space: the report keeps the problem set's order.
+    proc = _demo("--out", str(out), "--only", "4.1, 3b")
     assert proc.returncode == 0, proc.stderr
-    assert _page(out).sections == ["3b", "4.2"]
+    assert _page(out).sections == ["3b", "4.1"]
     data = json.loads((out / "results.json").read_text(encoding="utf-8"))
-    assert sorted(data["sections"]) == ["3b", "4.2"]
-    assert sorted(p.name for p in out.glob("1*")) == []
+    assert list(data["sections"]) == ["3b", "4.1"]
+    written = {p.name for p in out.iterdir()} - {"index.html", "results.json"}
+    assert written and all(name.startswith(("3b_", "4.1_")) for name in written)
 
 
 @pytest.mark.parametrize(
