@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from motionlab.errors import MotionlabError, ParameterError, WorldError
 from motionlab.geometry.shapes import Circle, Polygon
+from motionlab.planners.registry import PLANNERS, run_planner
 from motionlab.planners.result import Event, PlanResult, Status
 from motionlab.worlds import (
     BoxBoundary,
@@ -24,7 +25,11 @@ from motionlab.worlds import (
 
 __version__ = "0.1.0"
 
+plan = run_planner
+"""``plan(name, world, **options)``: run a planner by name (see :data:`PLANNERS`)."""
+
 __all__ = [
+    "PLANNERS",
     "BoxBoundary",
     "Circle",
     "DiskBoundary",
@@ -42,5 +47,7 @@ __all__ = [
     "default_world",
     "load_world",
     "parse_circles",
+    "plan",
+    "run_planner",
     "save_world",
 ]

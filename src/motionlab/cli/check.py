@@ -24,6 +24,14 @@ def register(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     """Load the world and say what it holds."""
     world = load_world(args.world)
+    if world.arm is not None:
+        from motionlab.cspace.intervals import check_arm_configurations
+        from motionlab.errors import WorldError
+
+        try:
+            check_arm_configurations(world)
+        except WorldError as err:
+            raise WorldError(f"{args.world}: {err}") from None
     kinds: dict[str, int] = {}
     for o in world.obstacles:
         kinds[type(o).__name__.lower()] = kinds.get(type(o).__name__.lower(), 0) + 1

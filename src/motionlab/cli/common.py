@@ -11,7 +11,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
-from motionlab.errors import MotionlabError, ParameterError
+from motionlab.errors import MotionlabError
+from motionlab.jsonable import to_jsonable
 from motionlab.worlds import World, default_world, load_world, parse_circles
 
 __all__ = [
@@ -163,21 +164,6 @@ def check_output(path: str | None, flag: str, suffixes: tuple[str, ...]) -> Path
 
 
 def emit_json(data: Any) -> None:
-    """Print one JSON object on stdout."""
-    json.dump(data, sys.stdout, allow_nan=False, default=_default)
+    """Print one JSON object on stdout (non-finite numbers as ``"inf"``/``"nan"``)."""
+    json.dump(to_jsonable(data), sys.stdout, allow_nan=False)
     sys.stdout.write("\n")
-
-
-def _default(value: Any) -> Any:
-    import numpy as np
-
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, np.generic):
-        return value.item()
-    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
-
-
-def parameter_error_to_command(err: ParameterError, flag: str) -> CommandError:
-    """Re-raise a library :class:`ParameterError` as a message about ``flag``."""
-    return CommandError(f"{flag}: {err}")

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import enum
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -11,6 +10,8 @@ from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from motionlab.jsonable import to_jsonable
 
 __all__ = ["Event", "EventKind", "PlanResult", "Status"]
 
@@ -63,23 +64,6 @@ class Event:
         if self.note:
             out["note"] = self.note
         return out
-
-
-def _jsonable(value: Any) -> Any:
-    if isinstance(value, Mapping):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return _jsonable(value.tolist())
-    if isinstance(value, (np.floating, float)):
-        f = float(value)
-        return f if math.isfinite(f) else str(f)
-    if isinstance(value, np.integer):
-        return int(value)
-    if isinstance(value, enum.Enum):
-        return value.value
-    return value
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -150,11 +134,11 @@ class PlanResult:
         return {
             "planner": self.planner,
             "status": self.status.value,
-            "length": _jsonable(self.length),
+            "length": to_jsonable(self.length),
             "path": self.path.tolist(),
             "events": [e.to_dict() for e in self.events],
-            "params": _jsonable(self.params),
+            "params": to_jsonable(self.params),
             "elapsed_s": self.elapsed_s,
             "steps": self.steps,
-            "info": _jsonable(self.info),
+            "info": to_jsonable(self.info),
         }
