@@ -62,7 +62,10 @@ def test_normalised_steps_have_constant_length() -> None:
 def test_a_step_into_an_obstacle_stops_with_a_collision() -> None:
     world = World(obstacles=[Circle((2.0, 0.0), 0.5)], start=(4.0, 0.0), goal=(0.0, 0.0))
     result = fixed_step_descent(world, lambda q: q / np.linalg.norm(q), step=1.0, normalise=True)
-    assert result.status is Status.UNREACHABLE
+    # Not UNREACHABLE: the goal is reachable (round the obstacle); only the
+    # naive step left free space.
+    assert result.status is Status.COLLISION and not result
+    assert result.status.value == "collision"
     assert result.info["stop"] == "collision"
     np.testing.assert_allclose(result.path[-1], (2.0, 0.0))
     assert world.clearance(result.path[-1]) <= 0

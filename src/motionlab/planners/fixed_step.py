@@ -11,10 +11,10 @@ not cap the step by the clearance, so it can jump into an obstacle or out of
 the world, which is what a fixed step does.
 
 Stopping: ``reached`` within ``tol`` of the goal; ``local_minimum`` where the
-gradient vanishes (or is not finite) away from the goal; ``unreachable`` with
-``info['stop'] = 'collision'`` when a step lands outside free space (the
-baseline cannot continue from there: for this planner ``unreachable`` means
-"left free space", not a proof); ``max_steps`` when the budget is spent.
+gradient vanishes (or is not finite) away from the goal; ``collision`` (with
+``info['stop'] = 'collision'``) when a step lands outside free space (the
+baseline cannot continue from there; this says nothing about whether the goal
+is reachable); ``max_steps`` when the budget is spent.
 
 References
 ----------
@@ -114,7 +114,7 @@ def fixed_step_descent(
         q = q - step * (g / norm if normalise else g)
         path.append(q.copy())
         if not bool(world.clearance(q) > 0):
-            status, stop = Status.UNREACHABLE, "collision"
+            status, stop = Status.COLLISION, "collision"
             break
     else:
         if math.dist(q, target) <= tol:

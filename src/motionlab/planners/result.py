@@ -16,12 +16,20 @@ __all__ = ["Event", "EventKind", "PlanResult", "Status"]
 
 
 class Status(str, enum.Enum):
-    """How a planner ended. Only ``REACHED`` is a success."""
+    """How a planner ended. Only ``REACHED`` is a success (``bool(result)`` is True).
+
+    ``UNREACHABLE`` is a proof that no path exists (e.g. Bug1 circled the
+    obstacle back to its hit point); ``LOCAL_MINIMUM`` a critical point of a
+    field other than the goal; ``MAX_STEPS`` the budget spent; ``COLLISION``
+    the planner's motion would leave free space -- the failure of a naive
+    fixed-step baseline, which proves nothing about reachability.
+    """
 
     REACHED = "reached"
     UNREACHABLE = "unreachable"
     LOCAL_MINIMUM = "local_minimum"
     MAX_STEPS = "max_steps"
+    COLLISION = "collision"
 
     def __str__(self) -> str:
         return self.value
