@@ -31,18 +31,52 @@ def test_at_prints_value_gradient_hessian() -> None:
     assert data["params"] == {"kappa": 3.0}
 
 
-def test_critical_points_report_the_morse_relation() -> None:
-    out = motionlab("field", "--kind", "navigation", "--kappa", "2", "--critical-points", "--json")
+def test_morse_reports_the_relation() -> None:
+    out = motionlab("field", "--kind", "navigation", "--kappa", "2", "--morse", "--json")
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
     kinds = [c["kind"] for c in data["critical_points"]]
     assert kinds.count("minimum") == data["minima"] == 2
     assert kinds.count("saddle") == data["saddles"] == 4
+    assert kinds.count("maximum") == data["maxima"] == 0
     assert data["morse_sum"] == data["morse_expected"] == -2
-    assert data["morse_holds"] is True
+    assert data["morse_holds"] is True and data["region_covers_disk"] is True
     goal = data["critical_points"][0]
     assert (goal["point"], goal["kind"], goal["value"]) == ([9.0, 0.0], "minimum", 0.0)
     assert all(c["smooth"] for c in data["critical_points"])  # phi is smooth in free space
+    text = motionlab("field", "--kind", "navigation", "--kappa", "2", "--morse")
+    assert text.returncode == 0, text.stderr
+    lines = text.stdout.splitlines()
+    assert lines[:3] == ["minima    2", "saddles   4", "maxima    0"]
+    assert lines[3].startswith("spurious  minimum at (-5.73853")
+    assert lines[-1].startswith("morse") and lines[-1].endswith("= -2: holds")
+
+
+def test_critical_points_json_is_the_section6_list() -> None:
+    # DESIGN.md section 6: a list of {point, kind, value} for every field kind.
+    out = motionlab("field", "--kind", "navigation", "--kappa", "6", "--critical-points", "--json")
+    assert out.returncode == 0, out.stderr
+    points = json.loads(out.stdout)
+    assert isinstance(points, list)
+    assert all({"point", "kind", "value"} <= set(p) for p in points)
+    assert [p["kind"] for p in points] == ["minimum", "saddle", "saddle", "saddle"]
+    text = motionlab("field", "--kind", "navigation", "--kappa", "6", "--critical-points")
+    assert text.returncode == 0, text.stderr
+    lines = text.stdout.splitlines()
+    assert [line.split()[0] for line in lines[:-1]] == [p["kind"] for p in points]
+    assert lines[-1] == (
+        "morse     minima - saddles + maxima = 1 - 3 + 0 = -2; expected 1 - obstacles = -2: holds"
+    )
+
+
+def test_morse_on_part_of_the_disk_is_not_a_check() -> None:
+    out = motionlab(
+        "field", "--kind", "navigation", "--kappa", "6", "--morse", "--region", "0,10,-10,10",
+        "--json",
+    )  # fmt: skip
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    assert data["region_covers_disk"] is False and data["morse_holds"] is False
 
 
 def test_field_and_plan_pictures(examples_dir, tmp_path) -> None:
@@ -69,6 +103,8 @@ def test_bad_input_exits_2_with_one_line(tmp_path) -> None:
         ("field", str(box), "--kind", "navigation", "--at", "0,0"),
         ("field", "--kind", "navigation", "--eta", "2", "--at", "0,0"),
         ("plan", "--planner", "navigation", "--zeta", "2"),
+        ("field", "--kind", "potential", "--morse"),
+        ("field", "--kind", "navigation", "--morse", "--at", "0,0"),
     ]
     for args in cases:
         out = motionlab(*args)

@@ -55,8 +55,10 @@ class FieldHandle:
         The parameters used, echoed in JSON.
     critical : callable, optional
         ``box -> (points, report)``: a kind's own critical-point search, used
-        instead of the generic one; ``report`` (JSON-ready mapping, e.g. a
-        Morse-relation check) is printed beside the points.
+        instead of the generic one; ``report`` is the JSON-ready Morse-relation
+        check (keys of :meth:`MorseCount.to_dict` but ``critical_points``),
+        printed by ``--morse`` and as the last line of ``--critical-points``.
+        Kinds without it reject ``--morse``.
     plot : callable, optional
         ``(box, critical points, file) -> None``: a kind's own ``--plot``
         picture instead of the generic :func:`plot_field`.
@@ -196,7 +198,8 @@ def register(sub: Any) -> None:
         "field",
         help="evaluate, analyse or draw a potential or navigation function",
         description="Evaluate a field at a point (--at), list all its critical points in a "
-        "region (--critical-points) or draw it (--plot). Exit 0 on success, 2 on bad input.",
+        "region (--critical-points), check a navigation function's critical points against the "
+        "Morse relation (--morse) or draw it (--plot). Exit 0 on success, 2 on bad input.",
     )
     add_world_arguments(parser)
     parser.add_argument("--kind", required=True, choices=list(FIELD_KINDS), help="which field")
@@ -206,6 +209,12 @@ def register(sub: Any) -> None:
         "--critical-points", action="store_true", help="every critical point in the region"
     )
     action.add_argument("--plot", metavar="FILE", help="surface and contour picture (PNG/SVG)")
+    action.add_argument(
+        "--morse",
+        action="store_true",
+        help="--kind navigation: count the critical points by kind and check the Morse "
+        "relation minima - saddles + maxima = 1 - (number of obstacles)",
+    )
     params = parser.add_argument_group("field parameters (override the world file)")
     params.add_argument("--zeta", metavar="Z", help="attractive gain")
     params.add_argument("--d-star", metavar="D", help="quadratic/conic switch distance")
@@ -260,6 +269,11 @@ def run(args: argparse.Namespace) -> int:
     if point is not None:
         _at(handle, point, args.json)
         return 0
+    if args.morse and handle.critical is None:
+        raise CommandError(
+            f"--morse: the Morse-relation check is for --kind navigation (a sphere world), "
+            f"not --kind {args.kind}; use --critical-points"
+        )
     box = region or default_region(world, handle.margin)
 
     from motionlab.fields.critical import find_critical_points
@@ -293,15 +307,42 @@ def run(args: argparse.Namespace) -> int:
                 }
             )
         return 0
+    points = [c.to_dict() for c in critical]
+    if args.morse:
+        if args.json:
+            emit_json({**report, "critical_points": points})
+        else:
+            for kind in ("minima", "saddles", "maxima"):
+                print(f"{kind:<9} {report[kind]}")
+            for c in critical:
+                if c.kind == "minimum" and c.value > 0:
+                    print(f"spurious  minimum at ({c.point[0]:.10f}, {c.point[1]:.10f})")
+            print(_morse_line(report))
+        return 0
     if args.json:
-        points = [c.to_dict() for c in critical]
-        emit_json({"critical_points": points, **report} if report else points)
-    else:
-        for c in critical:
-            print(f"{c.kind:<8} ({c.point[0]:.10f}, {c.point[1]:.10f})  value {c.value:.10g}")
-        for key, value in report.items():
-            print(f"{key:<15} {value}")
+        # DESIGN.md section 6: a list of {point, kind, value} for every kind.
+        emit_json(points)
+        return 0
+    for c in critical:
+        print(f"{c.kind:<8} ({c.point[0]:.10f}, {c.point[1]:.10f})  value {c.value:.10g}")
+    if report:
+        print(_morse_line(report))
     return 0
+
+
+def _morse_line(report: Mapping[str, Any]) -> str:
+    """One line: the Morse count, what a sphere world needs, and whether it holds."""
+    if report["morse_holds"]:
+        verdict = "holds"
+    elif not report["region_covers_disk"]:
+        verdict = "not checked (the region does not cover the whole disk)"
+    else:
+        verdict = "does NOT hold"
+    return (
+        f"morse     minima - saddles + maxima = {report['minima']} - {report['saddles']} + "
+        f"{report['maxima']} = {report['morse_sum']}; expected 1 - obstacles = "
+        f"{report['morse_expected']}: {verdict}"
+    )
 
 
 def potential_plan_options(args: argparse.Namespace, world: World) -> dict[str, Any]:

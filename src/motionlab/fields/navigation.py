@@ -413,7 +413,11 @@ class MorseCount:
     expected : int
         ``1 - n``.
     holds : bool
-        Whether ``minima - saddles + maxima == expected`` for the points found.
+        Whether ``minima - saddles + maxima == expected`` for the points found
+        (false when the search region does not cover the whole disk).
+    covers : bool
+        Whether the search region covered the whole disk (else the count is
+        not a check of the relation).
     """
 
     points: tuple[CriticalPoint, ...]
@@ -422,6 +426,7 @@ class MorseCount:
     maxima: int
     expected: int
     holds: bool
+    covers: bool = True
 
     @property
     def spurious_minima(self) -> tuple[CriticalPoint, ...]:
@@ -438,6 +443,7 @@ class MorseCount:
             "morse_sum": self.minima - self.saddles + self.maxima,
             "morse_expected": self.expected,
             "morse_holds": self.holds,
+            "region_covers_disk": self.covers,
         }
 
 
@@ -503,4 +509,5 @@ def navigation_critical_points(
         maxima=counts["maximum"],
         expected=expected,
         holds=covers and total == expected,
+        covers=covers,
     )
