@@ -98,15 +98,58 @@ def _clipped(values: FloatArray, clip: float | None) -> tuple[FloatArray, float]
 
 
 def draw_field_surface(
-    value: FieldFn, region: Box, ax: Any, *, clip: float | None = None, resolution: int = 160
+    value: FieldFn,
+    region: Box,
+    ax: Any,
+    *,
+    clip: float | None = None,
+    resolution: int = 160,
+    critical_points: Sequence[CriticalPoint] = (),
+    mesh: tuple[FloatArray, FloatArray] | None = None,
 ) -> float:
-    """Draw the clipped field as a 3-D surface on ``ax`` (a 3-D axes); return the clip."""
-    xs, ys, pts = _grid(region, resolution)
+    """Draw the clipped field as a 3-D surface on ``ax`` (a 3-D axes); return the clip.
+
+    Values above the ceiling, ``+inf`` included (repulsive peaks, the inside
+    of obstacles), are cut flat at it, so the rest of the landscape keeps its
+    relief; where ``value`` is NaN (not defined: e.g. outside the world) the
+    surface has a hole instead of a plateau hiding what lies behind. Critical
+    points are marked on the surface by kind, as in :func:`draw_field_contours`.
+    ``mesh`` (two ``(m, n)`` arrays of x and y) replaces the box grid, e.g. a
+    polar mesh whose rim follows a disk boundary exactly.
+    """
+    if mesh is None:
+        xs, ys, pts = _grid(region, resolution)
+    else:
+        xs, ys = mesh
+        pts = np.stack([xs, ys], axis=-1)
     with np.errstate(all="ignore"):
-        z, ceiling = _clipped(np.asarray(value(pts), dtype=float), clip)
+        raw = np.asarray(value(pts), dtype=float)
+        z, ceiling = _clipped(raw, clip)
+    z = np.where(np.isnan(raw), np.nan, z)
     ax.plot_surface(
-        xs, ys, z, cmap="viridis", linewidth=0, antialiased=True, rcount=120, ccount=120
+        xs,
+        ys,
+        z,
+        cmap="viridis",
+        vmin=float(np.nanmin(z)) if np.isfinite(z).any() else 0.0,
+        vmax=ceiling,
+        linewidth=0,
+        antialiased=False,
+        rcount=xs.shape[0],
+        ccount=xs.shape[1],
     )
+    for cp in critical_points:
+        marker, color = KIND_STYLE[cp.kind]
+        height = min(cp.value, ceiling)
+        ax.scatter(
+            [cp.point[0]], [cp.point[1]], [height], marker=marker, s=90, c=color,
+            edgecolors="black", depthshade=False, zorder=10,
+        )  # fmt: skip
+    # Seen from the goal's far side, low and oblique: the relief behind the
+    # obstacles (where saddles sit) faces the camera.
+    ax.view_init(elev=45, azim=-55)
+    # Markers on top of the surface, not sorted behind it by depth.
+    ax.computed_zorder = False
     ax.set_xlabel("x")
     ax.set_ylabel("y")
     ax.set_zlabel(f"value (clipped at {ceiling:.3g})")
@@ -229,7 +272,7 @@ def plot_field(
     plt = _pyplot()
     fig = plt.figure(figsize=(15, 6.5))
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
-    draw_field_surface(value, region, ax3, clip=clip)
+    draw_field_surface(value, region, ax3, clip=clip, critical_points=critical_points)
     ax3.set_title(f"{title}: surface (clipped)")
     ax = fig.add_subplot(1, 2, 2)
     draw_field_contours(

@@ -52,6 +52,31 @@ def _level_value(nav: NavigationFunction, world: World) -> Any:
     return value
 
 
+def _surface_value(nav: NavigationFunction) -> Any:
+    """``phi`` with the obstacles as plateaus at 1, their boundary value."""
+
+    def value(pts: FloatArray) -> FloatArray:
+        phi = nav.value(pts)
+        return np.where(np.isnan(phi), 1.0, phi)
+
+    return value
+
+
+def _disk_mesh(world: World, rings: int = 90, spokes: int = 180) -> tuple[FloatArray, FloatArray]:
+    """A polar mesh of the outer disk, its last ring on the boundary (where phi = 1).
+
+    Rings crowd towards the rim, where phi climbs to 1 in a thin layer that a
+    square grid would cut into spikes.
+    """
+    b = world.boundary
+    assert isinstance(b, DiskBoundary)
+    t = np.linspace(0.0, 1.0, rings)
+    radius = b.radius * (1.0 - (1.0 - t) ** 2)
+    angle = np.linspace(0.0, 2 * np.pi, spokes)
+    rr, aa = np.meshgrid(radius, angle, indexing="ij")
+    return b.center[0] + rr * np.cos(aa), b.center[1] + rr * np.sin(aa)
+
+
 def _draw_contours(
     world: World,
     nav: NavigationFunction,
@@ -120,8 +145,20 @@ def plot_navigation_kappas(
     for col, (kappa, result) in enumerate(zip(kappas, results, strict=True)):
         nav = navigation_function(world, kappa)
         ax3 = fig.add_subplot(rows, cols, col + 1, projection="3d")
-        draw_field_surface(nav.value, _region(world), ax3, clip=1.0, resolution=120)
+        mark = marks[col]
+        draw_field_surface(
+            _surface_value(nav),
+            _region(world),
+            ax3,
+            clip=1.0,
+            critical_points=() if isinstance(mark, bool) else mark,
+            mesh=_disk_mesh(world),
+        )
         ax3.set_zlim(0, 1)
+        # phi = 1 on the whole rim: a flat box seen from high above looks over
+        # the rim's wall into the bowl.
+        ax3.set_box_aspect((1.0, 1.0, 0.35))
+        ax3.view_init(elev=58, azim=-60)
         ax3.set_zlabel("phi")
         ax3.set_title(f"phi, kappa = {kappa:g}")
         ax = fig.add_subplot(rows, cols, (2 if n == 1 else n + col + 1))
