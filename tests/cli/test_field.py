@@ -64,6 +64,12 @@ def test_critical_points_json(examples_dir) -> None:
     assert [p["kind"] for p in points] == ["minimum", "saddle"]
     assert points[1]["point"][0] == pytest.approx(3.682327803828, abs=1e-10)
     assert set(points[0]) == {"point", "kind", "value", "smooth"}
+    # The default region (the box of start, goal and obstacle grown by 2 Q*) holds
+    # every critical point: beyond Q* of the obstacle only the attraction acts, whose
+    # gradient vanishes at the goal alone. So the count is the plane-minus-one-disk
+    # Morse relation: minima - saddles + maxima = 1 - 1.
+    kinds = [p["kind"] for p in points]
+    assert kinds.count("minimum") - kinds.count("saddle") + kinds.count("maximum") == 0
 
 
 def test_flags_override_world_parameters(examples_dir) -> None:

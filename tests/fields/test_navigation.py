@@ -201,11 +201,20 @@ def test_non_sphere_worlds_are_rejected_naming_what_is_needed() -> None:
             navigation_function(default_world(), bad)  # type: ignore[arg-type]
 
 
-@pytest.mark.parametrize(("kappa", "spurious"), [(1, 1), (4, 1), (8, 0), (50, 0)])
+@pytest.mark.parametrize(
+    ("kappa", "spurious"), [(1, 1), (2, 1), (3, 1), (4, 1), (5, 0), (6, 0), (7, 0), (8, 0), (50, 0)]
+)
 def test_critical_points_of_default_world(kappa: int, spurious: int) -> None:
     """Every critical point is a true zero of the gradient, of the kind its
-    neighbourhood shows, and the counts satisfy minima - saddles + maxima = 1 - 3."""
+    neighbourhood shows, and the counts satisfy minima - saddles + maxima = 1 - 3.
+
+    The spurious minimum for kappa <= 4 is where the independent fixed-step
+    descent of ``tests/planners/test_navigation.py`` settles; for kappa >= 5
+    that descent reaches the goal and no spurious minimum is found.
+    """
     from motionlab.fields.navigation import navigation_critical_points
+
+    from ..planners.test_navigation import DEFAULT_WORLD_MINIMA
 
     world = default_world()
     nav = navigation_function(world, kappa)
@@ -215,6 +224,9 @@ def test_critical_points_of_default_world(kappa: int, spurious: int) -> None:
     assert morse.maxima == 0  # phi = 1 on the boundary and < 1 inside
     assert len(morse.spurious_minima) == spurious
     assert morse.points[0].point == (9.0, 0.0) and morse.points[0].value == 0.0
+    if spurious:
+        (trap,) = morse.spurious_minima
+        assert np.allclose(trap.point, DEFAULT_WORLD_MINIMA[kappa], atol=1e-3)
     # Fine in angle: at kappa = 50 a saddle's descending cone is only ~6 degrees wide.
     ang = np.linspace(0, 2 * np.pi, 720, endpoint=False)
     for cp in morse.points[1:]:
