@@ -121,6 +121,8 @@ def test_plot_writes_a_png(examples_dir, tmp_path) -> None:
         (["--at", "1,x"], "--at"),
         (["--at", "1,1", "--zeta", "0"], "--zeta"),
         (["--critical-points", "--region", "1,0,0,1"], "--region"),
+        (["--critical-points", "--region", "0,1e308,0,1"], "region"),
+        (["--critical-points", "--region", "0,1000,0,1000"], "at most"),
         (["--plot", "out.txt"], "--plot"),
     ],
 )

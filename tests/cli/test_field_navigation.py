@@ -100,6 +100,7 @@ def test_bad_input_exits_2_with_one_line(tmp_path) -> None:
     cases = [
         ("field", "--kind", "navigation", "--kappa", "auto", "--at", "0,0"),
         ("field", "--kind", "navigation", "--kappa", "0.5", "--at", "0,0"),
+        ("field", "--kind", "navigation", "--kappa", "1e308", "--at", "0,0"),
         ("field", str(box), "--kind", "navigation", "--at", "0,0"),
         ("field", "--kind", "navigation", "--eta", "2", "--at", "0,0"),
         ("plan", "--planner", "navigation", "--zeta", "2"),

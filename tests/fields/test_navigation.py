@@ -196,7 +196,7 @@ def test_non_sphere_worlds_are_rejected_naming_what_is_needed() -> None:
         navigation_function(poly)
     with pytest.raises(WorldError, match="goal"):
         navigation_function(World(boundary=DiskBoundary((0, 0), 5)))
-    for bad in (0.5, 0, float("nan"), "2"):
+    for bad in (0.5, 0, float("nan"), "2", 2e6, float("inf")):
         with pytest.raises(ParameterError, match="kappa"):
             navigation_function(default_world(), bad)  # type: ignore[arg-type]
 

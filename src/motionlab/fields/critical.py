@@ -126,13 +126,16 @@ def _seeds(
 ) -> tuple[FloatArray, FloatArray]:
     """Newton seeds ``(S, 2)`` and the centres ``(C, 2)`` of cells of winding number +1."""
     xmin, xmax, ymin, ymax = region
-    nx = max(int(np.ceil((xmax - xmin) / h)), 2) + 1
-    ny = max(int(np.ceil((ymax - ymin) / h)), 2) + 1
-    if nx * ny > MAX_VERTICES:
+    # Counted in floats first: a huge box over a small scale overflows an int.
+    fx = max(float(np.ceil((xmax - xmin) / h)), 2.0) + 1.0
+    fy = max(float(np.ceil((ymax - ymin) / h)), 2.0) + 1.0
+    if not fx * fy <= MAX_VERTICES:
         raise ParameterError(
-            f"length_scale: a grid of {nx} x {ny} vertices is needed for this box; "
-            f"allowed at most {MAX_VERTICES} (give a larger scale or a smaller region)"
+            f"region: a grid of {fx:.0f} x {fy:.0f} vertices (spacing {h:.3g}, from the "
+            f"field's length scale) is needed for this box; allowed at most {MAX_VERTICES} "
+            "(give a smaller region)"
         )
+    nx, ny = int(fx), int(fy)
     xs = np.linspace(xmin, xmax, nx)
     ys = np.linspace(ymin, ymax, ny)
     grid = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1)

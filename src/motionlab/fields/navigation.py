@@ -69,6 +69,9 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
+# Largest kappa accepted (see resolve_kappa).
+MAX_KAPPA = 1e6
+
 
 def _two_sum(a: FloatArray, b: FloatArray) -> tuple[FloatArray, FloatArray]:
     """``a + b = s + e`` exactly (Knuth's TwoSum)."""
@@ -132,11 +135,14 @@ def resolve_kappa(world: World, kappa: float | None) -> float:
 
     ``kappa >= 1`` keeps ``gamma^kappa = |q - q_goal|^(2 kappa)`` twice
     differentiable at the goal, which the Hessian (and Morse theory) needs.
+    ``kappa <= MAX_KAPPA`` (``1e6``) keeps ``kappa log gamma`` and its products
+    finite; far below it (kappa ~ 1e3 on a world of size 10) ``phi`` already
+    equals 1 in double precision everywhere but next to the goal.
 
     Raises
     ------
     ParameterError
-        For a kappa that is not a finite number >= 1.
+        For a kappa that is not a finite number in ``[1, MAX_KAPPA]``.
     """
     if kappa is None:
         kappa = world.navigation.kappa if world.navigation is not None else None
@@ -145,8 +151,10 @@ def resolve_kappa(world: World, kappa: float | None) -> float:
     if isinstance(kappa, bool) or not isinstance(kappa, (int, float, np.integer, np.floating)):
         raise ParameterError(f"kappa: expected a number >= 1, got {kappa!r}")
     value = float(kappa)
-    if not math.isfinite(value) or value < 1.0:
-        raise ParameterError(f"kappa: must be a finite number >= 1, got {kappa!r}")
+    if not math.isfinite(value) or not 1.0 <= value <= MAX_KAPPA:
+        raise ParameterError(
+            f"kappa: must be a finite number from 1 to {MAX_KAPPA:g}, got {kappa!r}"
+        )
     return value
 
 
