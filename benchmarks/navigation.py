@@ -86,7 +86,7 @@ def plain_descent(kappa: float, alpha: float) -> dict[str, Any]:
         gx, gy = plain_grad(x, y, kappa)
         x, y = x - alpha * gx, y - alpha * gy
         if not (math.isfinite(x) and math.isfinite(y)) or math.isnan(plain_phi(x, y, kappa)):
-            status, steps = "left_free_space", n + 1
+            status, steps = "collision", n + 1  # as Status.COLLISION
             break
     return {
         "alpha": alpha,
