@@ -11,7 +11,8 @@ problem 1 world:
 * ``python_loop_s``: a plain per-cell Python loop (the way popular script
   collections build C-space pictures), timed on a random subsample of cells
   and extrapolated to N^2 cells;
-* ``components_s``: torus labelling plus clearance and representatives.
+* ``components_s``: torus labelling; ``clearance_and_representatives_s``:
+  each component's exact most-clear cell (:func:`representatives`).
 
 The per-cell baselines are also checked to agree with the exact raster on the
 cells they test.
@@ -26,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from motionlab.cspace.components import representatives, torus_clearance, torus_components
+from motionlab.cspace.components import representatives, torus_components
 from motionlab.cspace.raster import cell_centers, wall_masks
 from motionlab.geometry.distance import polygon_edges
 from motionlab.geometry.shapes import Circle, Polygon
@@ -143,8 +144,7 @@ def main() -> None:
         py_s, py_hit = _timed(python_loop, world, c[sample])
         py_total = py_s * n * n / len(sample)
         labels_s, (labels, count) = _timed(torus_components, ~occupied)
-        clear_s, clearance = _timed(torus_clearance, ~occupied)
-        rep_s, _ = _timed(representatives, labels, count, clearance)
+        rep_s, _ = _timed(representatives, ~occupied, labels, count)
         rows.append(
             {
                 "resolution": n,
@@ -164,7 +164,7 @@ def main() -> None:
                 ),
                 "components": count,
                 "components_s": labels_s,
-                "clearance_and_representatives_s": clear_s + rep_s,
+                "clearance_and_representatives_s": rep_s,
             }
         )
     print(json.dumps({"benchmark": "cspace raster", "world": WORLD.name, "rows": rows}))

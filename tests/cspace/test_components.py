@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -84,7 +85,75 @@ def test_clearance_is_torus_distance() -> None:
     d2 = np.minimum(i2, 20 - i2)
     np.testing.assert_allclose(dist, np.hypot(d1, d2))
     labels, count = torus_components(free)
-    assert representatives(labels, count, dist).tolist() == [[10, 10]]
+    cells, clearance = representatives(free, labels, count)
+    assert cells.tolist() == [[10, 10]] and clearance.tolist() == [np.hypot(10, 10)]
+
+
+def _brute_clearance(free: np.ndarray) -> np.ndarray:
+    """Minimum-image distance from each free cell to every occupied cell (slow reference)."""
+    n1, n2 = free.shape
+    occupied = np.argwhere(~free)
+    out = np.zeros(free.shape)
+    for a, b in np.argwhere(free):
+        d1 = np.abs(occupied[:, 0] - a)
+        d2 = np.abs(occupied[:, 1] - b)
+        out[a, b] = np.hypot(np.minimum(d1, n1 - d1), np.minimum(d2, n2 - d2)).min()
+    return out
+
+
+def _first_argmax(field: np.ndarray, labels: np.ndarray, count: int) -> list[tuple[int, int]]:
+    """Per label, the first cell (row-major) of largest value."""
+    out = []
+    for k in range(1, count + 1):
+        i = int(np.argmax(np.where(labels == k, field, -1.0)))
+        out.append(tuple(int(v) for v in np.unravel_index(i, field.shape)))
+    return out
+
+
+@settings(max_examples=40)
+@given(st.integers(0, 2**32 - 1), st.integers(4, 40), st.integers(4, 40), st.floats(0.001, 0.9))
+def test_clearance_and_representatives_match_brute_force(
+    seed: int, n1: int, n2: int, density: float
+) -> None:
+    free = np.random.default_rng(seed).random((n1, n2)) > density
+    if free.all():
+        free[0, 0] = False
+    labels, count = torus_components(free)
+    ref = _brute_clearance(free)
+    np.testing.assert_array_equal(torus_clearance(free), ref)
+    cells, clearance = representatives(free, labels, count)
+    assert [tuple(c) for c in cells.tolist()] == _first_argmax(ref, labels, count)
+    np.testing.assert_array_equal(clearance, ref[cells[:, 0], cells[:, 1]])
+    # Labels follow the first appearance of each component in row-major order.
+    values, first = np.unique(labels[free], return_index=True)
+    assert values.tolist() == list(range(1, count + 1)) and (np.diff(first) > 0).all()
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_representatives_on_large_rasters_match_full_padding(seed: int) -> None:
+    # Large enough that the branch and bound works on blocks of several
+    # cells; the reference pads by N / 2 + 1, where padding is always exact.
+    from scipy import ndimage
+
+    rng = np.random.default_rng(seed)
+    n = 600
+    i1, i2 = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    occupied = np.zeros((n, n), dtype=bool)
+    for _ in range(4):
+        c, r, w = rng.uniform(0, n, 2), rng.uniform(20, 150), rng.uniform(2, 15)
+        occupied |= np.abs(np.hypot(i1 - c[0], i2 - c[1]) - r) < w
+    row = int(rng.integers(0, n))
+    occupied[np.arange(row, row + 12) % n] = True  # two bands: the torus is cut in two
+    occupied[np.arange(row + n // 2, row + n // 2 + 7) % n] = True
+    free = ~occupied
+    labels, count = torus_components(free)
+    pad = n // 2 + 1
+    ref = ndimage.distance_transform_edt(np.pad(free, pad, mode="wrap"))[pad:-pad, pad:-pad]
+    cells, clearance = representatives(free, labels, count)
+    assert count >= 2
+    assert [tuple(c) for c in cells.tolist()] == _first_argmax(ref, labels, count)
+    np.testing.assert_array_equal(clearance, ref[cells[:, 0], cells[:, 1]])
+    np.testing.assert_array_equal(torus_clearance(free), ref)
 
 
 def test_band_world_components() -> None:

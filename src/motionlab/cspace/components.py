@@ -16,6 +16,9 @@ neighbourhood of the torus path search (:mod:`motionlab.cspace.path`).
 
 from __future__ import annotations
 
+import math
+from typing import Any
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -64,54 +67,139 @@ def torus_components(free: BoolArray) -> tuple[IntArray, int]:
         (np.ones(len(pairs)), (pairs[:, 0] - 1, pairs[:, 1] - 1)), shape=(n_flat, n_flat)
     )
     count, merged = connected_components(graph, directed=False)
-    # Renumber so that labels follow first appearance (deterministic, row-major).
-    torus = np.concatenate([[0], merged + 1])[flat]
-    values, first = np.unique(torus.ravel(), return_index=True)
-    keep = values > 0
-    order = values[keep][np.argsort(first[keep])]
-    renumber = np.zeros(count + 1, dtype=np.int32)
-    renumber[order] = np.arange(1, len(order) + 1, dtype=np.int32)
-    return renumber[torus].astype(np.int32), int(count)
+    # Renumber so that labels follow first appearance (deterministic,
+    # row-major): ndimage.label numbers the flat pieces in that order, so a
+    # torus component first appears with its lowest flat label.
+    first_flat = np.unique(merged, return_index=True)[1]
+    renumber = np.zeros(count, dtype=np.int32)
+    renumber[merged[np.sort(first_flat)]] = np.arange(1, count + 1, dtype=np.int32)
+    lookup = np.concatenate([[0], renumber[merged]]).astype(np.int32)
+    return lookup[flat], int(count)
 
 
 def torus_clearance(free: BoolArray) -> NDArray[np.float64]:
     """Distance (in cells) from each free cell centre to the nearest occupied cell centre.
 
     Computed with :func:`scipy.ndimage.distance_transform_edt` on the raster
-    padded by wrapped copies of itself. A pad of ``m`` cells is exact for
-    every cell whose clearance is at most ``m``; the pad grows until that
-    holds for all cells, or else is redone at ``N / 2`` per side, where the
-    padded square contains every torus image within reach (the nearest image
-    of any cell is at most ``N / 2`` away along each axis). ``inf`` when
-    nothing is occupied.
+    padded on every side by ``m`` wrapped cells. That is exact for every cell
+    whose torus clearance is at most ``m`` (its nearest image lies in the
+    padded square), so ``m`` is taken from the exact largest clearance
+    (:func:`representatives` with all free cells as one set), capped at
+    ``N / 2 + 1`` where the padded square holds every image within reach.
+    ``inf`` when nothing is occupied.
     """
     from scipy import ndimage
 
     grid = np.asarray(free, dtype=bool)
     if grid.all():
         return np.full(grid.shape, np.inf)
+    if not grid.any():
+        return np.zeros(grid.shape)
+    widest = float(representatives(grid, grid.astype(np.int32), 1)[1][0])
+    p1, p2 = (min(n // 2 + 1, math.ceil(widest) + 1) for n in grid.shape)
+    tiled = np.pad(grid, ((p1, p1), (p2, p2)), mode="wrap")
     n1, n2 = grid.shape
-    full = (n1 // 2 + 1, n2 // 2 + 1)
-    for pad in ((min(full[0], max(4, n1 // 8)), min(full[1], max(4, n2 // 8))), full):
-        p1, p2 = pad
-        tiled = np.pad(grid, ((p1, p1), (p2, p2)), mode="wrap")
-        dist = ndimage.distance_transform_edt(tiled)[p1 : p1 + n1, p2 : p2 + n2]
-        if dist.max() <= min(p1, p2):
-            break
-    return np.asarray(dist, dtype=float)
+    return np.asarray(
+        ndimage.distance_transform_edt(tiled)[p1 : p1 + n1, p2 : p2 + n2], dtype=float
+    )
+
+
+def _boundary_cells(free: BoolArray) -> NDArray[np.float64]:
+    """``(B, 2)`` indices of occupied cells with a free 4-neighbour on the torus.
+
+    The nearest occupied cell to a free cell is always one of these: an
+    occupied cell whose neighbour towards the free cell is occupied too has
+    that neighbour strictly closer.
+    """
+    near_free = np.zeros_like(free)
+    for axis in (0, 1):
+        for shift in (-1, 1):
+            near_free |= np.roll(free, shift, axis=axis)
+    return np.argwhere(~free & near_free).astype(float)
+
+
+def _block_upper_bound(tree: Any, shape: tuple[int, int], block: int) -> NDArray[np.float32]:
+    """``(N1, N2)``: an upper bound of each cell's clearance, constant on ``block`` squares.
+
+    The clearance is 1-Lipschitz, so at every cell of a block it is at most
+    the exact clearance of the block's centre plus the centre's distance to
+    the block's farthest cell. Stored as float32 (half the memory at
+    ``N = 8192``), rounded up by a relative ``1e-6``, far above float32's
+    rounding, so that it stays an upper bound.
+    """
+    axes = []
+    for n in shape:
+        lo = np.arange(0, n, block)
+        hi = np.minimum(lo + block, n) - 1
+        axes.append(((lo + hi) / 2.0, (hi - lo) / 2.0, hi - lo + 1))
+    (c1, e1, k1), (c2, e2, k2) = axes
+    centres = np.stack(np.meshgrid(c1, c2, indexing="ij"), axis=-1).reshape(-1, 2)
+    dist = tree.query(centres)[0].reshape(len(c1), len(c2))
+    bound = ((dist + np.hypot(e1[:, None], e2[None, :])) * (1 + 1e-6) + 1e-6).astype(np.float32)
+    return np.asarray(np.repeat(np.repeat(bound, k1, axis=0), k2, axis=1))
 
 
 def representatives(
-    labels: IntArray, count: int, clearance: NDArray[np.float64]
-) -> NDArray[np.int64]:
-    """Per component, the cell ``(i1, i2)`` of greatest clearance; ``(count, 2)``.
+    free: BoolArray, labels: IntArray, count: int
+) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+    """Per component, the cell of greatest torus clearance, and that clearance.
 
-    Ties go to the first such cell in row-major order.
+    The clearance of a free cell is the distance (in cells, on the torus)
+    from its centre to the nearest occupied cell centre, the quantity that
+    :func:`torus_clearance` gives for every cell. Only each component's
+    maximum is needed, so it is found exactly without the whole field:
+    :class:`scipy.spatial.cKDTree` with ``boxsize`` (periodic, i.e. torus,
+    distances) over the occupied cells that border free ones gives exact
+    clearances at any cells; a coarse pass at block centres bounds every
+    cell from above (branch and bound), and only the cells whose bound
+    reaches the best exact value already found in their component are
+    evaluated exactly. Ties go to the first cell in row-major order.
+
+    Parameters
+    ----------
+    free : (N1, N2) bool ndarray
+    labels : (N1, N2) int ndarray
+        From :func:`torus_components` (0 on occupied cells).
+    count : int
+        Number of components.
+
+    Returns
+    -------
+    cells : (count, 2) int64 ndarray
+        ``(i1, i2)`` of each component's representative, by component id.
+    clearance : (count,) float ndarray
+        Its clearance in cells; ``inf`` when nothing is occupied.
     """
-    from scipy import ndimage
+    from scipy.spatial import cKDTree
 
+    grid = np.asarray(free, dtype=bool)
+    lab = np.asarray(labels)
     if count == 0:
-        return np.zeros((0, 2), dtype=np.int64)
-    finite = np.where(np.isfinite(clearance), clearance, np.finfo(float).max)
-    positions = ndimage.maximum_position(finite, labels, index=np.arange(1, count + 1))
-    return np.asarray(positions, dtype=np.int64).reshape(count, 2)
+        return np.zeros((0, 2), dtype=np.int64), np.zeros(0)
+    if grid.all():
+        # No obstacle: every cell is equally clear; keep each label's first cell.
+        values, first = np.unique(lab.ravel(), return_index=True)
+        cells = np.stack(np.unravel_index(first[values > 0], lab.shape), axis=1)
+        return cells.astype(np.int64), np.full(count, np.inf)
+    shape = (int(grid.shape[0]), int(grid.shape[1]))
+    tree = cKDTree(_boundary_cells(grid), boxsize=shape)
+    block = max(1, min(shape) // 256)
+    upper = _block_upper_bound(tree, shape, block)
+    # A lower bound per component: the exact clearance of a cell of largest
+    # bound (np.maximum.at, linear time; ndimage's *_position sort the raster).
+    best = np.full(count + 1, -np.inf, dtype=np.float32)
+    np.maximum.at(best, lab.ravel(), upper.ravel())
+    best[0] = np.inf
+    tops = np.argwhere(upper == best[lab])
+    top_labels = lab[tops[:, 0], tops[:, 1]]
+    probes = tops[np.unique(top_labels, return_index=True)[1]].astype(float)
+    lower = np.concatenate([[np.inf], tree.query(probes)[0]]).astype(np.float32)
+    # Rounded down, so that a cell tying the best exact value is never pruned.
+    lower = np.nextafter(lower, np.float32(-np.inf))
+    candidates = np.argwhere((lab > 0) & (upper >= lower[lab]))
+    exact = tree.query(candidates.astype(float))[0]
+    owner = lab[candidates[:, 0], candidates[:, 1]]
+    # argwhere is row-major, so a stable sort on (-clearance) within owner keeps ties in order.
+    order = np.lexsort((-exact, owner))
+    first = order[np.flatnonzero(np.diff(np.concatenate([[0], owner[order]])) != 0)]
+    return candidates[first].astype(np.int64), exact[first]

@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from motionlab.cspace.arm import require_arm
-from motionlab.cspace.components import representatives, torus_clearance, torus_components
+from motionlab.cspace.components import representatives, torus_components
 from motionlab.cspace.intervals import AngleIntervals, link1_intervals, link2_intervals
 from motionlab.cspace.torus import TWO_PI
 from motionlab.errors import ParameterError
@@ -150,7 +150,8 @@ class Component:
         the most clearance.
     clearance : float
         Torus distance (radians) from the representative to the nearest
-        occupied cell centre.
+        occupied cell centre (``inf`` when no cell is occupied; ``None`` in
+        :meth:`CSpaceMap.to_dict`).
     """
 
     id: int
@@ -218,7 +219,7 @@ class CSpaceMap:
                     "id": c.id,
                     "cells": c.cells,
                     "representative": list(c.representative),
-                    "clearance": c.clearance,
+                    "clearance": c.clearance if math.isfinite(c.clearance) else None,
                 }
                 for c in self.components
             ],
@@ -247,8 +248,7 @@ def cspace_map(world: World, resolution: int = 256) -> CSpaceMap:
     masks = wall_masks(world, n)
     occupied = np.asarray(masks.any(axis=0), dtype=bool)
     labels, count = torus_components(~occupied)
-    clearance = torus_clearance(~occupied)
-    cells = representatives(labels, count, clearance)
+    cells, clearance = representatives(~occupied, labels, count)
     sizes = np.bincount(labels.ravel(), minlength=count + 1)
     centres = cell_centers(n)
     h = TWO_PI / n
@@ -258,7 +258,7 @@ def cspace_map(world: World, resolution: int = 256) -> CSpaceMap:
             cells=int(sizes[k + 1]),
             cell=(int(i1), int(i2)),
             representative=(float(centres[i1]), float(centres[i2])),
-            clearance=float(clearance[i1, i2] * h),
+            clearance=float(clearance[k] * h),
         )
         for k, (i1, i2) in enumerate(cells)
     )
