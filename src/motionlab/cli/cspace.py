@@ -58,12 +58,14 @@ def register(sub: Any) -> None:
 
 def _resolution(text: str) -> int:
     value = parse_number(text, "--resolution", integer=True)
-    from motionlab.cspace.raster import check_resolution
+    from motionlab.cspace.raster import MAX_RESOLUTION, check_resolution
 
     try:
         return check_resolution(int(value))
-    except ParameterError as err:
-        raise CommandError(f"--resolution: {err}") from None
+    except ParameterError:
+        raise CommandError(
+            f"--resolution: must be a whole number from 4 to {MAX_RESOLUTION}, got {text!r}"
+        ) from None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -72,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
     from motionlab.cspace.intervals import check_arm_configurations, collides
 
     n = _resolution(args.resolution)
-    at = parse_point(args.at, "--at") if args.at else None
+    at = parse_point(args.at, "--at") if args.at is not None else None
     save = check_output(args.save, "--save", (".npz",))
     plot = check_output(args.plot, "--plot", _IMAGES)
     torus = check_output(args.torus, "--torus", _IMAGES)
@@ -103,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
     if args.certify:
         from motionlab.cspace.certify import certify
 
-        out.update(certify(world, n).to_dict())
+        out.update(certify(world, n, sampled=cmap.occupied if cmap else None).to_dict())
     result = None
     if want_path:
         from motionlab.cspace.path import torus_path

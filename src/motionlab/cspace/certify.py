@@ -27,13 +27,32 @@ chord plus link 2's rotation by at most ``h``). Hence
   Using a subset of the true erosion only makes the raster more optimistic,
   which keeps it sound.
 
-So conservative free ⊆ true free cells ⊆ optimistic free. With 8-connectivity
-every conservative component lies inside one true component, and every true
-component inside one optimistic component. The count is certified when each
-optimistic component contains exactly one conservative component: then no
-passage or island is an artefact of the resolution (a true component could
-still hide only if it has no wholly free cell *and* touches, within a cell,
-the cells of another component).
+So conservative free ⊆ true free cells ⊆ optimistic free, and the sampled
+(cell-centre) raster lies between the two as well. With 8-connectivity
+every conservative component lies inside one true component, and every
+true component inside one optimistic component.
+
+The count is **certified** when the conservative, sampled and optimistic
+rasters have the same number of components and every optimistic component
+holds exactly one conservative and exactly one sampled component. What that
+proves, and what it cannot:
+
+* the ``k`` reported components are real and distinct: each holds a wholly
+  free cell, and no two are joined in truth (they lie in different
+  optimistic components); so the true count is at least ``k``;
+* every true component in which the arm somewhere keeps a workspace
+  clearance of more than ``2 rho2`` is one of them (the cell of such a
+  configuration is wholly free by the margin argument);
+* a further true component is possible only if the arm never gets farther
+  than ``2 rho2`` from the obstacles in it (a sliver thinner than the
+  margins) *and* its cells are optimistically joined to a counted one. No
+  raster test can exclude it; :attr:`Certification.sliver_clearance`
+  reports ``2 rho2``, which halves with each doubling of ``N``.
+
+When the rasters disagree (a narrow passage open in the optimistic raster
+and closed in the conservative one, an island seen by one and not the
+other, or a sampled component that the others merge) nothing is certified:
+a finer resolution is needed.
 """
 
 from __future__ import annotations
@@ -64,16 +83,23 @@ class Certification:
     Attributes
     ----------
     resolution : int
-    conservative_count, optimistic_count : int
-        Torus components of the wholly-free and the somewhere-free rasters.
+    conservative_count, sampled_count, optimistic_count : int
+        Torus components of the wholly-free, the cell-centre and the
+        somewhere-free rasters.
     certified : bool
-        Each optimistic component contains exactly one conservative one.
+        See :func:`certify`.
     margins : (float, float)
         ``(rho1, rho2)``, the workspace margins used for links 1 and 2.
     """
 
+    @property
+    def sliver_clearance(self) -> float:
+        """``2 rho2``: an uncounted component keeps the arm at most this far from obstacles."""
+        return 2.0 * self.margins[1]
+
     resolution: int
     conservative_count: int
+    sampled_count: int
     optimistic_count: int
     certified: bool
     margins: tuple[float, float]
@@ -83,8 +109,10 @@ class Certification:
         return {
             "certified": self.certified,
             "conservative_components": self.conservative_count,
+            "sampled_components": self.sampled_count,
             "optimistic_components": self.optimistic_count,
             "margins": list(self.margins),
+            "sliver_clearance": self.sliver_clearance,
         }
 
 
@@ -100,7 +128,12 @@ def eroded(region: Region, rho: float) -> list[Region]:
         if isinstance(region.shape, Circle):
             return [Outside(Circle(region.shape.center, region.shape.radius + rho))]
         grown = shapely.buffer(region.shape.to_shapely(), rho, join_style="mitre", mitre_limit=10)
-        return [Outside(Polygon(np.asarray(grown.exterior.coords)[:-1]))]
+        # Dilating the free polygon can close a pocket of the outside into a
+        # hole; the hole stays forbidden, so it is kept as a polygon obstacle.
+        return [
+            Outside(Polygon(np.asarray(grown.exterior.coords)[:-1])),
+            *(Polygon(np.asarray(ring.coords)[:-1]) for ring in grown.interiors),
+        ]
     enlarged = rho / math.cos(math.pi / (4 * _QUAD_SEGS))
     shrunk = shapely.buffer(region.to_shapely(), -enlarged, quad_segs=_QUAD_SEGS)
     out: list[Region] = []
@@ -126,18 +159,35 @@ def conservative_occupied(world: World, resolution: int) -> NDArray[np.bool_]:
     return np.asarray(wall_masks(world, resolution, widths=widths).any(axis=0), dtype=bool)
 
 
-def certify(world: World, resolution: int = 256) -> Certification:
-    """Compare the conservative and optimistic rasters' torus component counts.
+def _one_each(outer: NDArray[np.int32], inner: NDArray[np.int32], count: int) -> bool:
+    """Whether each of ``count`` outer labels holds exactly one inner label (inner ⊆ outer)."""
+    cells = inner > 0
+    pairs = np.unique(np.stack([inner[cells], outer[cells]], axis=1), axis=0)
+    held = np.bincount(pairs[:, 1], minlength=count + 1)[1:]
+    return bool((held == 1).all() and len(np.unique(pairs[:, 0])) == len(pairs))
+
+
+def certify(
+    world: World, resolution: int = 256, *, sampled: NDArray[np.bool_] | None = None
+) -> Certification:
+    """Compare the conservative, sampled and optimistic rasters' torus components.
 
     Parameters
     ----------
     world : World
         With an arm.
     resolution : int
+    sampled : (N, N) bool ndarray, optional
+        The cell-centre raster's occupied cells
+        (:attr:`~motionlab.cspace.raster.CSpaceMap.occupied`), whose
+        components are the ones reported; computed when not given.
 
     Returns
     -------
     Certification
+        ``certified`` when the three counts are equal and every optimistic
+        component holds exactly one conservative and exactly one sampled
+        component. See the module docstring for what that proves.
     """
     arm = require_arm(world)
     n = check_resolution(resolution)
@@ -147,11 +197,16 @@ def certify(world: World, resolution: int = 256) -> Certification:
     wide = conservative_occupied(world, n)
     eroded_walls = [eroded(r, rho2) for _, r in world.walls]
     thin = np.asarray(wall_masks(world, n, regions=eroded_walls).any(axis=0), dtype=bool)
+    if sampled is None:
+        sampled = np.asarray(wall_masks(world, n).any(axis=0), dtype=bool)
+    elif sampled.shape != (n, n):
+        raise ValueError(f"sampled: expected shape ({n}, {n}), got {sampled.shape}")
     cons_labels, cons_count = torus_components(~wide)
+    samp_labels, samp_count = torus_components(~sampled)
     opt_labels, opt_count = torus_components(~thin)
-    # Which optimistic component holds each conservative one (conservative
-    # free cells are optimistic free, by construction).
-    pairs = np.unique(np.stack([cons_labels[~wide], opt_labels[~wide]], axis=1), axis=0)
-    held = np.bincount(pairs[:, 1], minlength=opt_count + 1)[1:]
-    certified = bool(cons_count == opt_count and len(pairs) == cons_count and (held == 1).all())
-    return Certification(n, cons_count, opt_count, certified, (rho1, rho2))
+    certified = (
+        cons_count == samp_count == opt_count
+        and _one_each(opt_labels, cons_labels, opt_count)
+        and _one_each(opt_labels, samp_labels, opt_count)
+    )
+    return Certification(n, cons_count, samp_count, opt_count, bool(certified), (rho1, rho2))
