@@ -66,13 +66,21 @@ def test_path_and_pictures(examples_dir: Path, tmp_path: Path) -> None:
     assert all(f.stat().st_size > 1000 for f in files)
 
 
-def test_bad_input_exits_2(tmp_path: Path) -> None:
+def test_bad_input_exits_2(tmp_path: Path, examples_dir: Path) -> None:
     out = _run()  # the default world has no arm
     assert out.returncode == 2 and "arm" in out.stderr and "Traceback" not in out.stderr
     assert len(out.stderr.strip().splitlines()) == 1
-    for bad in ("0", "3", "abc", "2.5", "99999"):
-        out = _run("--resolution", bad)
+    for bad in ("0", "3", "-5", "abc", "2.5", "99999", "1e9", "nan", "inf", ""):
+        out = _run(str(examples_dir / "problem1_rr_arm.yaml"), "--resolution", bad)
         assert out.returncode == 2 and "--resolution" in out.stderr, (bad, out.stderr)
+        assert len(out.stderr.strip().splitlines()) == 1 and not out.stdout
+    for bad in ("1,2,3", "1", "", "nan,1", "a,b"):
+        out = _run(str(examples_dir / "problem1_rr_arm.yaml"), "--at", bad)
+        assert out.returncode == 2 and "--at" in out.stderr, (bad, out.stderr)
+        assert len(out.stderr.strip().splitlines()) == 1 and not out.stdout
+    # The path graph is bounded: a huge resolution with --path is refused up front.
+    out = _run(str(examples_dir / "problem1_rr_arm.yaml"), "--resolution", "8192", "--path")
+    assert out.returncode == 2 and "2048" in out.stderr
     world = tmp_path / "w.yaml"
     world.write_text(
         "arm: {base: [0, 0], links: [1, 1], start: [0, 0]}\n"
@@ -83,3 +91,18 @@ def test_bad_input_exits_2(tmp_path: Path) -> None:
     png = tmp_path / "x.jpg"
     out = _run(str(world), "--plot", str(png))
     assert out.returncode == 2 and not png.exists()
+
+
+def test_nothing_occupied_gives_null_clearance(tmp_path: Path) -> None:
+    world = tmp_path / "far.yaml"
+    world.write_text(
+        "arm: {base: [0, 0], links: [1, 1]}\n"
+        "obstacles:\n  - {circle: {center: [5, 0], radius: 0.5}}\n"
+    )
+    out = _run(str(world), "--resolution", "16", "--json", "--certify")
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    assert data["free_fraction"] == 1.0 and data["certified"] is True
+    assert data["components"] == [
+        {"id": 1, "cells": 256, "representative": [np.pi / 16, np.pi / 16], "clearance": None}
+    ]

@@ -21,6 +21,7 @@ from motionlab.errors import ParameterError, WorldError
 __all__ = ["register"]
 
 _IMAGES = (".png", ".svg")
+MAX_PATH_RESOLUTION = 2048
 
 
 def register(sub: Any) -> None:
@@ -33,7 +34,10 @@ def register(sub: Any) -> None:
     )
     add_world_arguments(parser, points=False)
     parser.add_argument(
-        "--resolution", metavar="N", default="256", help="cells per axis, 4..8192 (default 256)"
+        "--resolution",
+        metavar="N",
+        default="256",
+        help="cells per axis, 4..8192 (at most 2048 with --path/--animate; default 256)",
     )
     parser.add_argument("--at", metavar="Q1,Q2", help="test one configuration (radians)")
     parser.add_argument(
@@ -87,6 +91,11 @@ def run(args: argparse.Namespace) -> int:
     except WorldError as err:
         raise WorldError(f"{source}: {err}") from None
     want_path = args.path or animate is not None
+    if want_path and n > MAX_PATH_RESOLUTION:
+        # The path graph has 8 edges per free cell: bounded so that it fits in memory.
+        raise CommandError(
+            f"--resolution: --path/--animate allow at most {MAX_PATH_RESOLUTION}, got {n}"
+        )
     if want_path and (arm.start is None or arm.goal is None):
         raise CommandError(f"--path: {source} needs arm.start and arm.goal configurations")
     out: dict[str, Any] = {}
