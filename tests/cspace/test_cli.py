@@ -59,6 +59,7 @@ def test_path_and_pictures(examples_dir: Path, tmp_path: Path) -> None:
         str(examples_dir / "problem1_rr_arm.yaml"),
         "--resolution", "64", "--path", "--json",
         "--plot", str(files[0]), "--torus", str(files[1]), "--animate", str(files[2]),
+        "--torus-components",
     )  # fmt: skip
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
@@ -106,3 +107,13 @@ def test_nothing_occupied_gives_null_clearance(tmp_path: Path) -> None:
     assert data["components"] == [
         {"id": 1, "cells": 256, "representative": [np.pi / 16, np.pi / 16], "clearance": None}
     ]
+
+
+def test_torus_visibility() -> None:
+    # Orthographic view from +x: the outer equator's near point is seen, its
+    # far point (behind the tube and the hole) is not.
+    from motionlab.plotting.cspace import _visible
+
+    points = np.array([[2.9, 0.0, 0.0], [-2.9, 0.0, 0.0], [0.0, 2.9, 0.0]])
+    seen = _visible(points, np.array([1.0, 0.0, 0.0]), 2.0, 0.9)
+    assert seen.tolist() == [True, False, True]

@@ -56,6 +56,11 @@ def register(sub: Any) -> None:
         "--plot", metavar="FILE", help="workspace, C-obstacles and components (PNG/SVG)"
     )
     parser.add_argument("--torus", metavar="FILE", help="the C-space drawn on a 3-D torus")
+    parser.add_argument(
+        "--torus-components",
+        action="store_true",
+        help="colour the free components on --torus instead of the C-obstacles",
+    )
     parser.add_argument("--animate", metavar="FILE.gif", help="the arm moving along --path")
     parser.set_defaults(run=run)
 
@@ -134,7 +139,7 @@ def run(args: argparse.Namespace) -> int:
         if plot is not None:
             pictures.plot_cspace(world, cmap, plot, result=result)
         if torus is not None:
-            pictures.plot_torus(cmap, torus, result=result)
+            pictures.plot_torus(cmap, torus, result=result, components=args.torus_components)
         if animate is not None and result is not None and result:
             pictures.animate_arm(world, result, animate)
     if args.json:

@@ -180,8 +180,56 @@ def _darken(color: str) -> tuple[float, float, float]:
     return (0.55 * r, 0.55 * g, 0.55 * b)
 
 
-def plot_torus(cmap: CSpaceMap, file: str | Path, *, result: PlanResult | None = None) -> None:
-    """The C-space on a torus in 3-D (q1 round the big circle, q2 round the tube)."""
+def _component_layers(cmap: CSpaceMap) -> np.ndarray:
+    """``(N, N, 4)`` colours indexed ``[i2, i1]``: components coloured, C-obstacles grey."""
+    from matplotlib.colors import to_rgba
+
+    palette = np.array([to_rgba("#555555")] + [to_rgba(c) for c in _COMPONENT_COLORS])
+    ids = np.where(cmap.labels > 0, (cmap.labels - 1) % len(_COMPONENT_COLORS) + 1, 0)
+    return np.asarray(palette[ids.T])
+
+
+_ELEVATION, _AZIMUTH = 38.0, -60.0
+
+
+def _view_direction(elev: float, azim: float) -> np.ndarray:
+    e, a = np.radians(elev), np.radians(azim)
+    return np.array([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)])
+
+
+def _visible(points: np.ndarray, toward: np.ndarray, big: float, small: float) -> np.ndarray:
+    """Whether each point ``(M, 3)`` sees the (orthographic) viewer past the solid torus.
+
+    Sampled along the ray to the viewer against the implicit torus
+    ``(sqrt(x^2 + y^2) - R)^2 + z^2 < r^2``; only decides solid or dashed.
+    """
+    t = np.linspace(0.05, 2 * (big + small), 400)
+    ray = points[:, None, :] + t[None, :, None] * toward
+    ring = np.hypot(ray[..., 0], ray[..., 1]) - big
+    return np.asarray(~(ring**2 + ray[..., 2] ** 2 < small**2).any(axis=1))
+
+
+def plot_torus(
+    cmap: CSpaceMap,
+    file: str | Path,
+    *,
+    result: PlanResult | None = None,
+    components: bool = False,
+) -> None:
+    """The C-space on a torus in 3-D (q1 round the big circle, q2 round the tube).
+
+    Parameters
+    ----------
+    cmap : CSpaceMap
+    file : str or Path
+        PNG or SVG.
+    result : PlanResult, optional
+        A torus path, drawn just off the surface: solid where it faces the
+        viewer, dashed where the torus hides it.
+    components : bool
+        Colour the free components (and mark their representatives) instead
+        of the C-obstacles.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -190,7 +238,8 @@ def plot_torus(cmap: CSpaceMap, file: str | Path, *, result: PlanResult | None =
     big, small = 2.0, 0.9
     m = min(cmap.resolution, 160)
     step = max(1, cmap.resolution // m)
-    colors = _rgba_layers(cmap, free="#D8E2EE")[::step, ::step].transpose(1, 0, 2)  # [i1, i2]
+    layers = _component_layers(cmap) if components else _rgba_layers(cmap, free="#D8E2EE")
+    colors = layers[::step, ::step].transpose(1, 0, 2).copy()  # [i1, i2]
     k1, k2 = colors.shape[:2]
     u = np.linspace(0, TWO_PI, k1 + 1)
     v = np.linspace(0, TWO_PI, k2 + 1)
@@ -205,7 +254,10 @@ def plot_torus(cmap: CSpaceMap, file: str | Path, *, result: PlanResult | None =
     y = (big + small * np.cos(vv)) * np.sin(uu)
     z = small * np.sin(vv)
     fig = plt.figure(figsize=(9, 7))
-    ax = fig.add_subplot(projection="3d")
+    # Depth between the surface and the path is decided here, not by
+    # matplotlib's per-artist ordering, which put the path behind the surface.
+    ax = fig.add_subplot(projection="3d", computed_zorder=False)
+    ax.set_proj_type("ortho")
     ax.plot_surface(
         x,
         y,
@@ -216,21 +268,41 @@ def plot_torus(cmap: CSpaceMap, file: str | Path, *, result: PlanResult | None =
         linewidth=0,
         antialiased=False,
         shade=False,
+        zorder=1,
     )
-    if result is not None and result:
-        dense = _dense_path(result)
-        r = big + (small * 1.03) * np.cos(dense[:, 1])
-        ax.plot(
-            r * np.cos(dense[:, 0]),
-            r * np.sin(dense[:, 0]),
-            small * 1.03 * np.sin(dense[:, 1]),
-            color="black",
-            linewidth=2,
+
+    def on_torus(q: np.ndarray, lift: float) -> np.ndarray:
+        r = big + small * lift * np.cos(q[:, 1])
+        return np.stack(
+            [r * np.cos(q[:, 0]), r * np.sin(q[:, 0]), small * lift * np.sin(q[:, 1])], 1
         )
+
+    toward = _view_direction(_ELEVATION, _AZIMUTH)
+    if result is not None and result:
+        pts = on_torus(_dense_path(result, 200), 1.03)
+        seen = _visible(pts, toward, big, small)
+        for visible, style in ((True, "-"), (False, ":")):
+            shown = np.where((seen == visible)[:, None], pts, np.nan)
+            ax.plot(*shown.T, style, color="black", linewidth=2.4 if visible else 1.2, zorder=3)
+        for q, marker, colour in (
+            (result.path[0], "o", "#009E73"),
+            (result.path[-1], "s", "#D55E00"),
+        ):
+            p = on_torus(np.asarray(q, dtype=float)[None], 1.03)
+            ax.scatter(*p.T, marker=marker, color=colour, s=60, zorder=4, depthshade=False)
+    if components:
+        reps = np.array([c.representative for c in cmap.components]).reshape(-1, 2)
+        p = on_torus(reps, 1.03)
+        seen = _visible(p, toward, big, small)
+        ax.scatter(*p[seen].T, marker="*", color="black", s=120, zorder=4, depthshade=False)
+        for c, point, visible in zip(cmap.components, p, seen, strict=True):
+            if visible:
+                ax.text(*point, f"  C{c.id}", fontsize=11, fontweight="bold", zorder=5)
     ax.set_box_aspect((1, 1, 0.45))
     ax.set_axis_off()
-    ax.view_init(elev=38, azim=-60)
-    ax.set_title("C-space on the torus: q1 round the ring, q2 round the tube")
+    ax.view_init(elev=_ELEVATION, azim=_AZIMUTH)
+    what = f"{len(cmap.components)} free components" if components else "C-obstacles"
+    ax.set_title(f"{what} on the torus: q1 round the ring, q2 round the tube")
     save_figure(fig, file)
 
 
