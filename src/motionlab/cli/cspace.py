@@ -21,6 +21,7 @@ from motionlab.errors import ParameterError, WorldError
 __all__ = ["register"]
 
 _IMAGES = (".png", ".svg")
+MAX_PATH_RESOLUTION = 2048
 
 
 def register(sub: Any) -> None:
@@ -33,7 +34,10 @@ def register(sub: Any) -> None:
     )
     add_world_arguments(parser, points=False)
     parser.add_argument(
-        "--resolution", metavar="N", default="256", help="cells per axis, 4..8192 (default 256)"
+        "--resolution",
+        metavar="N",
+        default="256",
+        help="cells per axis, 4..8192 (at most 2048 with --path/--animate; default 256)",
     )
     parser.add_argument("--at", metavar="Q1,Q2", help="test one configuration (radians)")
     parser.add_argument(
@@ -52,18 +56,25 @@ def register(sub: Any) -> None:
         "--plot", metavar="FILE", help="workspace, C-obstacles and components (PNG/SVG)"
     )
     parser.add_argument("--torus", metavar="FILE", help="the C-space drawn on a 3-D torus")
+    parser.add_argument(
+        "--torus-components",
+        action="store_true",
+        help="colour the free components on --torus instead of the C-obstacles",
+    )
     parser.add_argument("--animate", metavar="FILE.gif", help="the arm moving along --path")
     parser.set_defaults(run=run)
 
 
 def _resolution(text: str) -> int:
     value = parse_number(text, "--resolution", integer=True)
-    from motionlab.cspace.raster import check_resolution
+    from motionlab.cspace.raster import MAX_RESOLUTION, check_resolution
 
     try:
         return check_resolution(int(value))
-    except ParameterError as err:
-        raise CommandError(f"--resolution: {err}") from None
+    except ParameterError:
+        raise CommandError(
+            f"--resolution: must be a whole number from 4 to {MAX_RESOLUTION}, got {text!r}"
+        ) from None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -72,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
     from motionlab.cspace.intervals import check_arm_configurations, collides
 
     n = _resolution(args.resolution)
-    at = parse_point(args.at, "--at") if args.at else None
+    at = parse_point(args.at, "--at") if args.at is not None else None
     save = check_output(args.save, "--save", (".npz",))
     plot = check_output(args.plot, "--plot", _IMAGES)
     torus = check_output(args.torus, "--torus", _IMAGES)
@@ -85,6 +96,11 @@ def run(args: argparse.Namespace) -> int:
     except WorldError as err:
         raise WorldError(f"{source}: {err}") from None
     want_path = args.path or animate is not None
+    if want_path and n > MAX_PATH_RESOLUTION:
+        # The path graph has 8 edges per free cell: bounded so that it fits in memory.
+        raise CommandError(
+            f"--resolution: --path/--animate allow at most {MAX_PATH_RESOLUTION}, got {n}"
+        )
     if want_path and (arm.start is None or arm.goal is None):
         raise CommandError(f"--path: {source} needs arm.start and arm.goal configurations")
     out: dict[str, Any] = {}
@@ -103,7 +119,7 @@ def run(args: argparse.Namespace) -> int:
     if args.certify:
         from motionlab.cspace.certify import certify
 
-        out.update(certify(world, n).to_dict())
+        out.update(certify(world, n, sampled=cmap.occupied if cmap else None).to_dict())
     result = None
     if want_path:
         from motionlab.cspace.path import torus_path
@@ -123,7 +139,7 @@ def run(args: argparse.Namespace) -> int:
         if plot is not None:
             pictures.plot_cspace(world, cmap, plot, result=result)
         if torus is not None:
-            pictures.plot_torus(cmap, torus, result=result)
+            pictures.plot_torus(cmap, torus, result=result, components=args.torus_components)
         if animate is not None and result is not None and result:
             pictures.animate_arm(world, result, animate)
     if args.json:

@@ -69,6 +69,9 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
+# Largest kappa accepted (see resolve_kappa).
+MAX_KAPPA = 1e6
+
 
 def _two_sum(a: FloatArray, b: FloatArray) -> tuple[FloatArray, FloatArray]:
     """``a + b = s + e`` exactly (Knuth's TwoSum)."""
@@ -132,11 +135,14 @@ def resolve_kappa(world: World, kappa: float | None) -> float:
 
     ``kappa >= 1`` keeps ``gamma^kappa = |q - q_goal|^(2 kappa)`` twice
     differentiable at the goal, which the Hessian (and Morse theory) needs.
+    ``kappa <= MAX_KAPPA`` (``1e6``) keeps ``kappa log gamma`` and its products
+    finite; far below it (kappa ~ 1e3 on a world of size 10) ``phi`` already
+    equals 1 in double precision everywhere but next to the goal.
 
     Raises
     ------
     ParameterError
-        For a kappa that is not a finite number >= 1.
+        For a kappa that is not a finite number in ``[1, MAX_KAPPA]``.
     """
     if kappa is None:
         kappa = world.navigation.kappa if world.navigation is not None else None
@@ -145,8 +151,10 @@ def resolve_kappa(world: World, kappa: float | None) -> float:
     if isinstance(kappa, bool) or not isinstance(kappa, (int, float, np.integer, np.floating)):
         raise ParameterError(f"kappa: expected a number >= 1, got {kappa!r}")
     value = float(kappa)
-    if not math.isfinite(value) or value < 1.0:
-        raise ParameterError(f"kappa: must be a finite number >= 1, got {kappa!r}")
+    if not math.isfinite(value) or not 1.0 <= value <= MAX_KAPPA:
+        raise ParameterError(
+            f"kappa: must be a finite number from 1 to {MAX_KAPPA:g}, got {kappa!r}"
+        )
     return value
 
 
@@ -413,7 +421,11 @@ class MorseCount:
     expected : int
         ``1 - n``.
     holds : bool
-        Whether ``minima - saddles + maxima == expected`` for the points found.
+        Whether ``minima - saddles + maxima == expected`` for the points found
+        (false when the search region does not cover the whole disk).
+    covers : bool
+        Whether the search region covered the whole disk (else the count is
+        not a check of the relation).
     """
 
     points: tuple[CriticalPoint, ...]
@@ -422,6 +434,7 @@ class MorseCount:
     maxima: int
     expected: int
     holds: bool
+    covers: bool = True
 
     @property
     def spurious_minima(self) -> tuple[CriticalPoint, ...]:
@@ -438,6 +451,7 @@ class MorseCount:
             "morse_sum": self.minima - self.saddles + self.maxima,
             "morse_expected": self.expected,
             "morse_holds": self.holds,
+            "region_covers_disk": self.covers,
         }
 
 
@@ -503,4 +517,5 @@ def navigation_critical_points(
         maxima=counts["maximum"],
         expected=expected,
         holds=covers and total == expected,
+        covers=covers,
     )
