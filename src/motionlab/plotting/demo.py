@@ -265,7 +265,11 @@ def plot_step_lengths(
         )
         lengths = np.hypot(*np.diff(pts, axis=0).T)
         if len(lengths):
-            steps.semilogy(np.arange(1, len(lengths) + 1), lengths, color=color, label=label)
+            # A run of one or two steps (a first step out of free space) is a marker.
+            marker = "o" if len(lengths) < 3 else None
+            steps.semilogy(
+                np.arange(1, len(lengths) + 1), lengths, color=color, marker=marker, label=label
+            )
     if world.boundary is None:
         _frame_paths(world, results, ax)
     # Below the panel: inside it the legend would hide the paths it names.
