@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from motionlab.errors import ParameterError
+from motionlab.jsonable import to_jsonable
 from motionlab.planners.registry import get_planner, run_planner
 from motionlab.planners.result import PlanResult, Status
 from motionlab.worlds import world_from_dict, world_to_dict
@@ -150,23 +151,10 @@ def default_params(planner: str) -> dict[str, Any]:
     """The keyword defaults of a planner's function, JSON-ready."""
     signature = inspect.signature(get_planner(planner))
     return {
-        name: _jsonable(p.default)
+        name: to_jsonable(p.default)
         for name, p in signature.parameters.items()
         if p.kind is inspect.Parameter.KEYWORD_ONLY and p.default is not inspect.Parameter.empty
     }
-
-
-def _jsonable(value: Any) -> Any:
-    """Plain JSON values; non-finite floats and other objects as their text."""
-    if value is None or isinstance(value, (bool, int, str)):
-        return value
-    if isinstance(value, float):
-        return value if math.isfinite(value) else str(value)
-    if isinstance(value, Mapping):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_jsonable(v) for v in value]
-    return str(value)
 
 
 def _row(
@@ -225,7 +213,7 @@ def run_one(world_id: str, world: Mapping[str, Any], planner: str) -> dict[str, 
             message=message,
         )
     elapsed = time.perf_counter() - began
-    params.update(_jsonable(dict(result.params)))
+    params.update(to_jsonable(dict(result.params)))
     length = result.length if math.isfinite(result.length) else None
     return _row(
         world_id,

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from motionlab.errors import ParameterError
+from motionlab.jsonable import to_jsonable
 
 __all__ = ["Check", "DemoResult", "Figure", "Section", "SectionSpec", "run_demo"]
 
@@ -175,18 +176,6 @@ def run_demo(
     return result
 
 
-def _json_value(value: Any) -> Any:
-    if isinstance(value, float) and not math.isfinite(value):
-        return str(value)
-    if isinstance(value, dict):
-        return {str(k): _json_value(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_json_value(v) for v in value]
-    if hasattr(value, "tolist"):
-        return _json_value(value.tolist())
-    return value
-
-
 def write_results_json(result: DemoResult) -> None:
     """``results.json``: every number of the report, by section key."""
     from motionlab import __version__
@@ -197,8 +186,8 @@ def write_results_json(result: DemoResult) -> None:
         "sections": {
             s.key: {
                 "title": s.title,
-                "numbers": _json_value(s.numbers),
-                "checks": [_json_value(c.to_dict()) for c in s.checks],
+                "numbers": to_jsonable(s.numbers),
+                "checks": [to_jsonable(c.to_dict()) for c in s.checks],
                 "figures": [f.file for f in s.figures],
                 "elapsed_s": s.elapsed_s,
             }
