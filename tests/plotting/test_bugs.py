@@ -62,3 +62,26 @@ def test_animation_draws_the_sensor_disk_only_when_finite(tmp_path: Path) -> Non
         pale = tuple(int(255 * 0.85 + c * 0.15) for c in blue)
         counts.append(_count(_pixels(out, 4), pale, tol=12))
     assert counts[0] > 300 and counts[1] < 50
+
+
+def test_leave_label_next_to_the_goal_goes_below() -> None:
+    """Disk world, Bug2 right: the leave (7.87, 0) is just left of the goal (9, 0)."""
+    import matplotlib.pyplot as plt
+
+    from motionlab.plotting.bugs import draw_events
+
+    world = default_world()
+    result = bug2(world, turn="right")
+    fig, ax = plt.subplots()
+    try:
+        draw_events(result, ax, world)
+        labels = {t.get_text(): t for t in ax.texts}
+        assert set(labels) == {"hit 1", "leave 1"}
+        # offsets in points: the hit's label below left, the leave's below right
+        assert labels["hit 1"].xyann[1] < 0 and labels["hit 1"].get_ha() == "right"
+        assert labels["leave 1"].xyann[1] < 0 and labels["leave 1"].get_ha() == "left"
+        ax.cla()
+        draw_events(result, ax)  # without the world: the default, above right
+        assert {t.get_text(): t.xyann[1] > 0 for t in ax.texts}["leave 1"]
+    finally:
+        plt.close(fig)
