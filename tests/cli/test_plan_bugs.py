@@ -42,13 +42,24 @@ def test_bug2_turn_right_json() -> None:
     assert out["params"]["turn"] == "right"
 
 
-@pytest.mark.parametrize("planner", ["bug1", "bug2"])
-def test_goal_in_a_ring_exits_1(tmp_path: Path, planner: str) -> None:
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--planner", "bug1"],
+        ["--planner", "bug2", "--turn", "right"],
+        ["--planner", "tangent-bug", "--sensor-range", "0"],
+        ["--planner", "tangent-bug", "--sensor-range", "2"],
+        ["--planner", "tangent-bug", "--sensor-range", "inf"],
+    ],
+)
+def test_goal_in_a_ring_exits_1(tmp_path: Path, args: list[str]) -> None:
     world = tmp_path / "ring.yaml"
     world.write_text(RING_WORLD)
-    run = plan(str(world), "--planner", planner, "--json")
-    assert run.returncode == 1
-    assert json.loads(run.stdout)["status"] == "unreachable"
+    run = plan(str(world), *args, "--json")
+    assert run.returncode == 1, run.stderr
+    out = json.loads(run.stdout)
+    assert out["status"] == "unreachable"
+    assert out["steps"] <= 10  # quickly: one approach and one loop round the shell
 
 
 def test_bug1_return_reverse_is_passed() -> None:

@@ -53,17 +53,28 @@ def test_disk_world_lengths(turn: str, mode: str, back: float) -> None:
     check_path(default_world(), result)
 
 
-@pytest.mark.parametrize("turn", ["left", "right"])
-@pytest.mark.parametrize("mode", ["shorter", "reverse"])
-def test_goal_inside_a_ring_is_unreachable(turn: str, mode: str) -> None:
+# The shell's points closest to the goal (0, 0) are its four edge midpoints (a
+# tie, to the first along the walk). From the hit (-3, 0.1875) turning left
+# (up) that is (0, 3) after 2.8125 + 3; turning right (down) (-3, 0) after 0.1875.
+@pytest.mark.parametrize(
+    ("turn", "mode", "leave", "back"),
+    [
+        ("left", "shorter", (0.0, 3.0), 5.8125),
+        ("left", "reverse", (0.0, 3.0), 24 - 5.8125),
+        ("right", "shorter", (-3.0, 0.0), 0.1875),
+        ("right", "reverse", (-3.0, 0.0), 24 - 0.1875),
+    ],
+)
+def test_goal_inside_a_ring_is_unreachable(
+    turn: str, mode: str, leave: tuple[float, float], back: float
+) -> None:
     world = ring_world()
     result = bug1(world, turn=turn, return_mode=mode)
     assert result.status is Status.UNREACHABLE
     assert result.steps == 1
-    # the closest shell point to (0, 0) from (-3, 0.5) is the first edge midpoint reached
-    assert (
-        result.events_of("leave")[0].point in [pytest.approx(p) for p in [(-3, 0), (0, 3)]] or True
-    )
+    assert result.events_of("leave")[0].point == pytest.approx(leave, abs=1e-12)
+    approach = math.dist((-8.0, 0.5), (-3.0, 0.1875))
+    assert result.length == pytest.approx(approach + 24.0 + back, rel=1e-12)
     check_path(world, result)
 
 
