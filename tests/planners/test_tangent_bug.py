@@ -20,6 +20,7 @@ from motionlab.planners.shortest import shortest_path
 from motionlab.planners.tangent_bug import tangent_bug
 from motionlab.worlds import BoxBoundary, World, default_world, load_world
 
+from .bug_worlds import bug_worlds
 from .tangent_worlds import worlds
 
 
@@ -222,6 +223,24 @@ def test_random_worlds(world: World, sensor_range: float, turn: str) -> None:
 def test_random_worlds_with_u_shapes(world: World, sensor_range: float, turn: str) -> None:
     result = tangent_bug(world, sensor_range=sensor_range, turn=turn)
     assert result.status is Status.REACHED
+    check_path(world, result)
+
+
+@settings(max_examples=20)
+@given(
+    bug_worlds(),
+    st.sampled_from([0.0, 2.5, math.inf]),
+    st.sampled_from(["left", "right"]),
+)
+def test_random_worlds_with_stars_and_rings(world: World, sensor_range: float, turn: str) -> None:
+    """The Bug planners' worlds (non-convex stars, rings with holes): complete and exact.
+
+    Tangent Bug reaches the goal exactly when the exact shortest path exists
+    (else it proves it unreachable) and is never shorter than that optimum.
+    """
+    result = tangent_bug(world, sensor_range=sensor_range, turn=turn)
+    reachable = shortest_path(world).status is Status.REACHED
+    assert result.status is (Status.REACHED if reachable else Status.UNREACHABLE)
     check_path(world, result)
 
 

@@ -47,6 +47,28 @@ step and with half of it and checks the lengths agree within ``1e-3``
 relative (on the problem set's disk world with R = 2 and R = 5 they agree
 to about ``3e-5``; the error is first order in the step).
 
+Known limitations
+-----------------
+Two decisions are sampled rather than solved in closed form, so a window
+narrower than the samples can be missed:
+
+* Leaving during boundary following with ``R > 0``: ``d_reach`` and
+  ``d_followed`` are evaluated with the analytic sensor at every corner of
+  the followed wall, every 2 degrees of arc and 16 times per edge; the
+  first sample with ``d_reach < d_followed`` is bisected to ``1e-12`` of
+  the loop. A stretch where ``d_reach < d_followed`` holds only between two
+  samples (shorter than 1/16 of an edge or 2 degrees of arc) is not seen,
+  and the robot leaves later or (after a full loop) reports the goal
+  unreachable. ``R = 0`` has no such gap: its leave test is exact.
+* Motion toward a fixed endpoint ``O_i`` is one straight segment, cut only
+  where the goal comes into view. The paper re-chooses the best endpoint
+  continuously; an endpoint that becomes better mid-segment (say a pocket
+  corner of a U that starts to occlude as the robot passes over it) is not
+  taken, so the robot keeps to its first choice. With ``R = inf`` among
+  convex obstacles this is what keeps the path corner to corner (the
+  problem set's answer to problem 2 c); in rare finite-``R`` worlds it
+  gives a different (there: shorter) path than the paper's rule.
+
 References
 ----------
 I. Kamon, E. Rivlin and E. Rimon, "TangentBug: A range-sensor-based
