@@ -21,9 +21,10 @@ difference), so it can be drawn and replayed as one continuous motion.
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -37,15 +38,61 @@ from motionlab.errors import ParameterError
 from motionlab.planners.result import PlanResult, Status
 from motionlab.worlds import World
 
-__all__ = ["motion_is_free", "torus_path"]
+__all__ = ["motion_is_free", "motions_are_free", "torus_path"]
 
 FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+IntArray = NDArray[np.intp]
+
+SHORTCUTS = ("optimal", "greedy")
 
 _STEPS = np.array([(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)])
 
 
+def motions_are_free(world: World, a: ArrayLike, b: ArrayLike, delta: float) -> BoolArray:
+    """Whether each straight motion from ``a[m]`` to ``b[m]`` (unwrapped) is collision-free.
+
+    All motions are checked in one vectorised call of the exact kernel
+    (:func:`~motionlab.cspace.intervals.collides_many`) at samples at most
+    ``delta`` apart in each joint, with the links widened by the swept-volume
+    margins of a box of side ``delta`` (``l1 delta / 2`` and
+    ``l1 delta / 2 + l2 delta``, as in :mod:`motionlab.cspace.certify`): each
+    configuration of the motion is within ``delta / 2`` of a sample in each
+    joint, so ``True`` certifies the whole motion.
+
+    Parameters
+    ----------
+    world : World
+        With an arm.
+    a, b : (M, 2) array_like
+        Ends of the motions ``a + t (b - a)``, ``t`` in ``[0, 1]``.
+    delta : float
+        Largest joint step between checked samples (radians).
+
+    Returns
+    -------
+    (M,) bool ndarray
+    """
+    arm = require_arm(world)
+    pa = np.asarray(a, dtype=float).reshape(-1, 2)
+    d = np.asarray(b, dtype=float).reshape(-1, 2) - pa
+    if len(pa) == 0:
+        return np.zeros(0, dtype=bool)
+    counts = np.maximum(1, np.ceil(np.abs(d).max(axis=1) / delta)).astype(int)
+    owner = np.repeat(np.arange(len(pa)), counts)
+    first = np.cumsum(counts) - counts
+    t = (np.arange(int(counts.sum())) - first[owner] + 0.5) / counts[owner]
+    samples = pa[owner] + t[:, None] * d[owner]
+    l1, l2 = arm.links
+    margins = (arm.width + l1 * delta / 2, arm.width + l1 * delta / 2 + l2 * delta)
+    hit = collides_many(world, samples, widths=margins).any(axis=1)
+    return ~np.logical_or.reduceat(hit, first)
+
+
 def motion_is_free(world: World, a: ArrayLike, b: ArrayLike, delta: float) -> bool:
     """Whether the straight motion from ``a`` to ``b`` (unwrapped) is collision-free.
+
+    One motion of :func:`motions_are_free`.
 
     Parameters
     ----------
@@ -56,15 +103,23 @@ def motion_is_free(world: World, a: ArrayLike, b: ArrayLike, delta: float) -> bo
     delta : float
         Largest joint step between checked samples (radians).
     """
-    arm = require_arm(world)
     pa, pb = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    count = max(1, math.ceil(float(np.abs(pb - pa).max()) / delta))
-    t = (np.arange(count) + 0.5) / count
-    samples = pa + t[:, None] * (pb - pa)
-    step = np.abs(pb - pa) / count
-    l1, l2 = arm.links
-    margins = (arm.width + l1 * step[0] / 2, arm.width + l1 * step[0] / 2 + l2 * step.sum())
-    return not bool(collides_many(world, samples, widths=margins).any())
+    return bool(motions_are_free(world, pa[None], pb[None], delta)[0])
+
+
+def _motions_hit(world: World, a: FloatArray, b: FloatArray, spacing: float) -> BoolArray:
+    """Whether some sample (at most ``spacing`` apart) of each motion collides, exactly.
+
+    A hit proves the motion collides, so :func:`motions_are_free` would
+    reject it too: a cheap first filter with the same answers.
+    """
+    d = b - a
+    counts = np.maximum(1, np.ceil(np.abs(d).max(axis=1) / spacing)).astype(int) + 1
+    owner = np.repeat(np.arange(len(a)), counts)
+    first = np.cumsum(counts) - counts
+    t = (np.arange(int(counts.sum())) - first[owner]) / (counts[owner] - 1)
+    hit = collides_many(world, a[owner] + t[:, None] * d[owner]).any(axis=1)
+    return np.logical_or.reduceat(hit, first)
 
 
 def _graph(free: NDArray[np.bool_], h: float) -> object:
@@ -105,6 +160,117 @@ def _attach(world: World, occupied: NDArray[np.bool_], q: FloatArray, delta: flo
     return None
 
 
+class _BudgetSpent(Exception):
+    """Raised by :class:`_Checks` when the budget of motion checks is spent."""
+
+
+class _Checks:
+    """Motion checks of one world with a shared budget (``steps`` counts motions checked).
+
+    ``spacings`` are the sample spacings of the exact (unwidened) filters run
+    before the certified check, coarsest first: a sample in collision proves
+    that the motion collides, so the filters only save work and never change
+    an answer of :func:`motions_are_free`.
+    """
+
+    def __init__(
+        self, world: World, delta: float, spacings: tuple[float, ...], budget: int
+    ) -> None:
+        self.world, self.delta, self.spacings, self.budget = world, delta, spacings, budget
+        self.steps = 0
+
+    def free(self, a: FloatArray, b: FloatArray, *, filtered: bool = True) -> BoolArray:
+        """Certified freedom of each motion ``a[m] -> b[m]``."""
+        self.steps += len(a)
+        if self.steps > self.budget:
+            raise _BudgetSpent
+        out = np.ones(len(a), dtype=bool)
+        for spacing in self.spacings if filtered else ():
+            out[out] = ~_motions_hit(self.world, a[out], b[out], spacing)
+        if out.any():
+            out[out] = motions_are_free(self.world, a[out], b[out], self.delta)
+        return out
+
+
+def _greedy_shortcut(points: FloatArray, checks: _Checks) -> list[int]:
+    """From each kept vertex, extend the jump while the next vertex stays reachable."""
+    kept = [0]
+    i = 0
+    while i < len(points) - 1:
+        j = i + 1
+        while j + 1 < len(points):
+            if not checks.free(points[i : i + 1], points[j + 1 : j + 2], filtered=False)[0]:
+                break
+            j += 1
+        kept.append(j)
+        i = j
+    return kept
+
+
+def _chain_dp(
+    points: FloatArray, allowed: Callable[[int], BoolArray]
+) -> tuple[FloatArray, IntArray]:
+    """Shortest chains from vertex 0 over the edges ``i -> j`` with ``allowed(j)[i]``.
+
+    The DAG is in topological (index) order, so this is a plain dynamic
+    programme over ``j`` (by hand: SciPy's graph routines would need the
+    ``K^2`` edges stored and drop zero-length ones).
+    """
+    k = len(points)
+    g = np.zeros(k)
+    pred = np.zeros(k, dtype=int)
+    for j in range(1, k):
+        cost = np.where(allowed(j), g[:j] + np.hypot(*(points[j] - points[:j]).T), math.inf)
+        pred[j] = int(np.argmin(cost))
+        g[j] = cost[pred[j]]
+    return g, pred
+
+
+def _optimal_shortcut(points: FloatArray, checks: _Checks) -> list[int]:
+    """Shortest chain ``0 = i_0 < i_1 < ... = K - 1`` whose straight motions are free.
+
+    Lazy shortest path (Dellin & Srinivasa 2016, "A unifying formalism for
+    shortest path problems with expensive edge evaluations via lazy best-first
+    search over paths with edge selectors") on the DAG of vertex pairs
+    ``i < j`` weighted by the straight length. Each round takes the shortest
+    chains (to every vertex) over the edges not known to be blocked; when the
+    chain to the last vertex is known free it is the shortest over all free
+    edges (the blocked edges only grow), else the unchecked edges of the whole
+    shortest-chain tree are checked in one batch. Edges between consecutive
+    vertices are free already. An edge ``i -> j`` with
+    ``|p_i - p_0| + |p_j - p_i| + |p_K - p_j|`` above the length ``U`` of the
+    best chain known free can lie on no chain shorter than ``U`` and is never
+    checked.
+    """
+    k = len(points)
+    to_start = np.hypot(*(points - points[0]).T)
+    to_goal = np.hypot(*(points[-1] - points).T)
+    status = [np.zeros(j, dtype=np.int8) for j in range(k)]  # 1 free, -1 blocked
+    for j in range(1, k):
+        status[j][j - 1] = 1
+    while True:
+        g, pred = _chain_dp(points, lambda j: status[j] >= 0)
+        chain = [k - 1]
+        while chain[-1] != 0:
+            chain.append(int(pred[chain[-1]]))
+        if all(status[j][i] == 1 for j, i in itertools.pairwise(chain)):
+            return chain[::-1]
+        bound = _chain_dp(points, lambda j: status[j] == 1)[0][-1] * (1 + 1e-9)
+        todo = [
+            (int(pred[j]), j)
+            for j in range(1, k)
+            if status[j][pred[j]] == 0
+            and to_start[pred[j]] + g[j] - g[pred[j]] + to_goal[j] <= bound
+        ]
+        ii, jj = np.array(todo).reshape(-1, 2).T
+        free = checks.free(points[ii], points[jj])
+        for i, j, ok in zip(ii, jj, free, strict=True):
+            status[j][i] = 1 if ok else -1
+        for j in range(1, k):
+            lower = to_start[:j] + np.hypot(*(points[j] - points[:j]).T) + to_goal[j]
+            status[j][(status[j] == 0) & (lower > bound)] = -1
+
+
 def torus_path(
     world: World,
     start: Sequence[float] | None = None,
@@ -112,6 +278,7 @@ def torus_path(
     *,
     resolution: int = 256,
     max_steps: int = 10_000,
+    shortcut: str = "optimal",
 ) -> PlanResult:
     """Shortest collision-free motion of the arm from ``start`` to ``goal`` on the torus.
 
@@ -124,7 +291,12 @@ def torus_path(
     resolution : int
         Raster size ``N``.
     max_steps : int
-        Budget of straight-motion checks for attaching and shortening.
+        Budget of straight-motion checks for shortening.
+    shortcut : {'optimal', 'greedy'}
+        How the grid path is shortened over its own vertices: ``'optimal'``
+        the shortest chain of free straight motions (lazy shortest path over
+        all vertex pairs); ``'greedy'`` string pulling, each jump extended
+        while the next vertex stays reachable (the baseline; never shorter).
 
     Returns
     -------
@@ -145,6 +317,8 @@ def torus_path(
         if collides(world, q)[0]:
             raise ParameterError(f"{name} {list(q)}: configuration collides")
     assert q_start is not None and q_goal is not None
+    if shortcut not in SHORTCUTS:
+        raise ParameterError(f"shortcut: must be one of {', '.join(SHORTCUTS)}, got {shortcut!r}")
     n = check_resolution(resolution)
     occupied = conservative_occupied(world, n)
     h = TWO_PI / n
@@ -184,21 +358,13 @@ def torus_path(
     for q in [*wrapped, b]:
         raw.append(raw[-1] + angle_difference(raw[-1], q))
     points = np.array(raw)
-    # String pulling: greedy farthest free jump (each check is one vectorised call).
-    kept = [0]
-    steps = 0
-    i = 0
-    while i < len(points) - 1:
-        j = i + 1
-        while j + 1 < len(points):
-            steps += 1
-            if steps > max_steps:
-                return failed("budget of motion checks spent", steps, Status.MAX_STEPS)
-            if not motion_is_free(world, points[i], points[j + 1], delta):
-                break
-            j += 1
-        kept.append(j)
-        i = j
+    points = points[np.r_[True, (np.diff(points, axis=0) != 0).any(axis=1)]]
+    checks = _Checks(world, delta, (4 * h, h), max_steps)
+    try:
+        kept = (_greedy_shortcut if shortcut == "greedy" else _optimal_shortcut)(points, checks)
+    except _BudgetSpent:
+        return failed("budget of motion checks spent", checks.steps, Status.MAX_STEPS)
+    steps = checks.steps
     path = points[kept]
     length = float(np.hypot(*np.diff(path, axis=0).T).sum())
     return PlanResult(
