@@ -6,9 +6,11 @@ import itertools
 
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 from motionlab.cspace.intervals import collides_many
-from motionlab.cspace.path import torus_path
+from motionlab.cspace.path import motion_is_free, torus_path
 from motionlab.cspace.torus import torus_distance
 from motionlab.errors import ParameterError
 from motionlab.geometry.shapes import Circle
@@ -16,7 +18,7 @@ from motionlab.planners.result import Status
 from motionlab.worlds import World, load_world
 from motionlab.worlds.world import RRArm
 
-from .reference import brute_collides
+from .reference import arm_worlds, brute_collides
 
 
 def _dense(path: np.ndarray, step: float = 2e-3) -> np.ndarray:
@@ -67,3 +69,87 @@ def test_colliding_start_is_rejected() -> None:
     world = World(obstacles=[Circle((1.5, 0.0), 0.2)], arm=RRArm((0, 0), (1, 1)))
     with pytest.raises(ParameterError, match="start"):
         torus_path(world, (0.0, 0.0), (3.0, 0.0), resolution=32)
+
+
+def _assert_free_motion(world: World, result, start, goal) -> None:  # type: ignore[no-untyped-def]
+    path = result.path
+    np.testing.assert_allclose(path[0], start)
+    assert torus_distance(path[-1], goal) < 1e-12
+    dense = _dense(path)
+    assert not collides_many(world, dense).any()
+    assert not brute_collides(world, dense).any()
+    assert result.length == pytest.approx(np.hypot(*np.diff(path, axis=0).T).sum(), rel=1e-14)
+
+
+def _all_pairs_optimum(world: World, points: np.ndarray, delta: float) -> float:
+    """Slow reference: every vertex pair checked, then the DAG shortest chain by brute force."""
+    k = len(points)
+    best = np.full(k, np.inf)
+    best[0] = 0.0
+    for j in range(1, k):
+        for i in range(j):
+            if i == j - 1 or motion_is_free(world, points[i], points[j], delta):
+                best[j] = min(best[j], best[i] + float(np.hypot(*(points[j] - points[i]))))
+    return float(best[-1])
+
+
+def test_problem1_optimal_is_no_longer_than_greedy(examples_dir) -> None:  # type: ignore[no-untyped-def]
+    world = load_world(examples_dir / "problem1_rr_arm.yaml")
+    greedy = torus_path(world, resolution=96, shortcut="greedy")
+    optimal = torus_path(world, resolution=96)
+    assert greedy.status is Status.REACHED and optimal.status is Status.REACHED
+    assert optimal.length <= greedy.length
+    assert optimal.length < greedy.length - 0.05  # the greedy pass is not taut here
+    _assert_free_motion(world, optimal, world.arm.start, world.arm.goal)
+    # Every vertex of the optimal path is one of the greedy pass's grid path.
+    assert optimal.info["cells"] == greedy.info["cells"]
+
+
+@settings(max_examples=8)
+@given(world=arm_worlds(), q=st.lists(st.floats(0, 2 * np.pi), min_size=4, max_size=4))
+def test_random_worlds_optimal_shortcut(world: World, q: list[float]) -> None:
+    start, goal = q[:2], q[2:]
+    assume(not collides_many(world, np.array([start, goal])).any())
+    greedy = torus_path(world, start, goal, resolution=24, shortcut="greedy")
+    optimal = torus_path(world, start, goal, resolution=24)
+    assert greedy.status is optimal.status
+    if optimal.status is not Status.REACHED:
+        return
+    assert optimal.length <= greedy.length
+    _assert_free_motion(world, optimal, start, goal)
+    for a, b in itertools.pairwise(optimal.path):
+        assert motion_is_free(world, a, b, 2 * np.pi / 24 / 8)
+
+
+def test_lazy_shortcut_matches_all_pairs_reference(examples_dir) -> None:  # type: ignore[no-untyped-def]
+    world = load_world(examples_dir / "problem1_rr_arm.yaml")
+    n = 32
+    greedy = torus_path(world, resolution=n, shortcut="greedy")
+    optimal = torus_path(world, resolution=n)
+    points = optimal.info["grid_points"]
+    reference = _all_pairs_optimum(world, points, 2 * np.pi / n / 8)
+    assert optimal.length == pytest.approx(reference, rel=1e-12)
+    assert reference <= greedy.length
+
+
+@settings(max_examples=10)
+@given(
+    start=st.tuples(st.floats(0, 2 * np.pi), st.floats(0, 2 * np.pi)),
+    step=st.tuples(st.floats(-2.5, 2.5), st.floats(-2.5, 2.5)),
+)
+def test_free_torus_gives_the_straight_geodesic(
+    start: tuple[float, float], step: tuple[float, float]
+) -> None:
+    world = World(obstacles=[], arm=RRArm((0, 0), (1, 1)))
+    goal = np.mod(np.add(start, step), 2 * np.pi)
+    result = torus_path(world, start, goal, resolution=32)
+    assert result.status is Status.REACHED
+    assert len(result.path) == 2
+    assert result.length == pytest.approx(float(torus_distance(start, goal)), rel=1e-12, abs=1e-15)
+    np.testing.assert_allclose(result.path[-1] - result.path[0], step, atol=1e-12)
+
+
+def test_unknown_shortcut_is_rejected() -> None:
+    world = World(obstacles=[Circle((1.5, 0.0), 0.2)], arm=RRArm((0, 0), (1, 1)))
+    with pytest.raises(ParameterError, match="shortcut"):
+        torus_path(world, (0.0, 1.0), (3.0, 0.0), resolution=32, shortcut="taut")

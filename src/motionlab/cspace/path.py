@@ -375,5 +375,5 @@ def torus_path(
         params=params,
         elapsed_s=time.perf_counter() - t0,
         steps=steps,
-        info={"grid_length": float(dist[g_node]), "cells": len(nodes)},
+        info={"grid_length": float(dist[g_node]), "cells": len(nodes), "grid_points": points},
     )
