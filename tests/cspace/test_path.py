@@ -153,3 +153,16 @@ def test_unknown_shortcut_is_rejected() -> None:
     world = World(obstacles=[Circle((1.5, 0.0), 0.2)], arm=RRArm((0, 0), (1, 1)))
     with pytest.raises(ParameterError, match="shortcut"):
         torus_path(world, (0.0, 1.0), (3.0, 0.0), resolution=32, shortcut="taut")
+
+
+def test_greedy_chain_stands_when_the_optimal_pass_runs_out_of_budget(examples_dir) -> None:
+    world = load_world(examples_dir / "problem1_rr_arm.yaml")
+    greedy = torus_path(world, resolution=96, shortcut="greedy")
+    # Enough motion checks for the greedy pass, too few for the optimal one.
+    limited = torus_path(world, resolution=96, max_steps=greedy.steps + 5)
+    assert limited.status is Status.REACHED
+    assert limited.info["shortcut"].startswith("greedy")
+    assert limited.length == pytest.approx(greedy.length, rel=1e-12)
+    full = torus_path(world, resolution=96)
+    assert full.info["shortcut"] == "optimal"
+    assert full.length <= greedy.length

@@ -226,7 +226,9 @@ def _chain_dp(
     return g, pred
 
 
-def _optimal_shortcut(points: FloatArray, checks: _Checks) -> list[int]:
+def _optimal_shortcut(
+    points: FloatArray, checks: _Checks, known_free: Sequence[int] = ()
+) -> list[int]:
     """Shortest chain ``0 = i_0 < i_1 < ... = K - 1`` whose straight motions are free.
 
     Lazy shortest path (Dellin & Srinivasa 2016, "A unifying formalism for
@@ -240,7 +242,8 @@ def _optimal_shortcut(points: FloatArray, checks: _Checks) -> list[int]:
     vertices are free already. An edge ``i -> j`` with
     ``|p_i - p_0| + |p_j - p_i| + |p_K - p_j|`` above the length ``U`` of the
     best chain known free can lie on no chain shorter than ``U`` and is never
-    checked.
+    checked. ``known_free`` is a chain of vertex indices already known free
+    (the greedy pass's), whose length starts the bound ``U``.
     """
     k = len(points)
     to_start = np.hypot(*(points - points[0]).T)
@@ -248,6 +251,8 @@ def _optimal_shortcut(points: FloatArray, checks: _Checks) -> list[int]:
     status = [np.zeros(j, dtype=np.int8) for j in range(k)]  # 1 free, -1 blocked
     for j in range(1, k):
         status[j][j - 1] = 1
+    for i, j in itertools.pairwise(known_free):
+        status[j][i] = 1
     while True:
         g, pred = _chain_dp(points, lambda j: status[j] >= 0)
         chain = [k - 1]
@@ -361,10 +366,18 @@ def torus_path(
     points = points[np.r_[True, (np.diff(points, axis=0) != 0).any(axis=1)]]
     checks = _Checks(world, delta, (4 * h, h), max_steps)
     try:
-        kept = (_greedy_shortcut if shortcut == "greedy" else _optimal_shortcut)(points, checks)
+        kept = _greedy_shortcut(points, checks)
     except _BudgetSpent:
         return failed("budget of motion checks spent", checks.steps, Status.MAX_STEPS)
-    steps = checks.steps
+    used = shortcut
+    if shortcut == "optimal":
+        # The greedy chain is free and bounds the optimum from the start; if
+        # the optimal pass spends the rest of the budget, the greedy chain stands.
+        try:
+            kept = _optimal_shortcut(points, checks, known_free=kept)
+        except _BudgetSpent:
+            used = "greedy (the optimal pass ran out of budget)"
+    steps = min(checks.steps, max_steps)
     path = points[kept]
     length = float(np.hypot(*np.diff(path, axis=0).T).sum())
     return PlanResult(
@@ -375,5 +388,10 @@ def torus_path(
         params=params,
         elapsed_s=time.perf_counter() - t0,
         steps=steps,
-        info={"grid_length": float(dist[g_node]), "cells": len(nodes), "grid_points": points},
+        info={
+            "grid_length": float(dist[g_node]),
+            "cells": len(nodes),
+            "grid_points": points,
+            "shortcut": used,
+        },
     )
