@@ -25,7 +25,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from motionlab.errors import WorldError
-from motionlab.geometry.shapes import Circle, Polygon
+from motionlab.geometry.shapes import MAX_COORDINATE, Circle, Polygon
 from motionlab.planners.result import Status
 from motionlab.planners.shortest import shortest_path
 from motionlab.worlds import BoxBoundary, DiskBoundary, PolygonBoundary, World, default_world
@@ -360,6 +360,16 @@ def test_unbounded_plane_straight_line() -> None:
     result = shortest_path(world)
     assert result.length == pytest.approx(6.0, rel=1e-15)
     assert result.info["touched"] == []
+
+
+def test_largest_allowed_world_is_exact() -> None:
+    """Coordinates at the world limit: no overflow, the tangent-arc-tangent length by hand."""
+    d, r = MAX_COORDINATE, MAX_COORDINATE / 10
+    world = World((Circle((0, 0), r),), None, (-d, 0), (d, 0))
+    hand = 2 * math.sqrt(d**2 - r**2) + r * (math.pi - 2 * math.acos(r / d))
+    result = shortest_path(world)
+    assert result.length == pytest.approx(hand, rel=1e-12)
+    check_path(world, result)
 
 
 def test_budget_gives_max_steps() -> None:

@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 from motionlab.errors import WorldError
 
 __all__ = [
+    "MAX_COORDINATE",
     "Circle",
     "Outside",
     "Point",
@@ -25,10 +26,50 @@ __all__ = [
     "Region",
     "Shape",
     "as_point",
+    "check_length",
+    "check_positive",
     "ring_signed_area",
 ]
 
 Point = tuple[float, float]
+
+# Largest coordinate or length a world may hold. Squared distances of larger
+# numbers overflow (1e154 squared is past the float range) and a world's
+# extent sets its tolerances, so worlds stay far inside that range.
+MAX_COORDINATE = 1e12
+
+
+def check_positive(
+    value: object, field: str, *, allow_zero: bool = False, maximum: float = math.inf
+) -> float:
+    """Return ``value`` as a finite float in ``(0, maximum]`` or raise :class:`WorldError`.
+
+    Parameters
+    ----------
+    value : float
+        The candidate number (a radius, length or gain).
+    field : str
+        Name used in the error message.
+    allow_zero : bool
+        Accept 0 as well (the range becomes ``[0, maximum]``).
+    maximum : float
+        Largest value allowed; lengths use :data:`MAX_COORDINATE`.
+    """
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise WorldError(f"{field}: expected a number, got {value!r}")
+    number = float(value)
+    ok = number >= 0 if allow_zero else number > 0
+    if not (math.isfinite(number) and ok and number <= maximum):
+        rule = ">= 0" if allow_zero else "> 0"
+        if math.isfinite(maximum):
+            rule += f" and <= {maximum:g}"
+        raise WorldError(f"{field}: must be a finite number {rule}, got {value!r}")
+    return number
+
+
+def check_length(value: object, field: str, *, allow_zero: bool = False) -> float:
+    """A radius or length: :func:`check_positive` up to :data:`MAX_COORDINATE`."""
+    return check_positive(value, field, allow_zero=allow_zero, maximum=MAX_COORDINATE)
 
 
 def as_point(value: object, field: str = "point") -> Point:
@@ -55,6 +96,10 @@ def as_point(value: object, field: str = "point") -> Point:
         number = float(item)
         if not math.isfinite(number):
             raise WorldError(f"{field}: coordinates must be finite, got {item!r}")
+        if abs(number) > MAX_COORDINATE:
+            raise WorldError(
+                f"{field}: coordinates must lie within ±{MAX_COORDINATE:g}, got {item!r}"
+            )
         coords.append(number)
     return (coords[0], coords[1])
 
@@ -92,14 +137,7 @@ class Circle:
 
     def __init__(self, center: Sequence[float] | NDArray[np.float64], radius: float) -> None:
         object.__setattr__(self, "center", as_point(center, "circle center"))
-        if isinstance(radius, bool) or not isinstance(
-            radius, (int, float, np.integer, np.floating)
-        ):
-            raise WorldError(f"circle radius: expected a number, got {radius!r}")
-        r = float(radius)
-        if not math.isfinite(r) or r <= 0:
-            raise WorldError(f"circle radius: must be a finite number > 0, got {radius!r}")
-        object.__setattr__(self, "radius", r)
+        object.__setattr__(self, "radius", check_length(radius, "circle radius"))
 
     @property
     def center_array(self) -> NDArray[np.float64]:

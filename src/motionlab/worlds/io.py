@@ -10,7 +10,7 @@ from __future__ import annotations
 import ast
 import difflib
 import json
-import math
+import re
 from collections.abc import Callable, Mapping
 from functools import partial
 from pathlib import Path
@@ -45,6 +45,25 @@ T = TypeVar("T")
 TOP_KEYS = ("name", "boundary", "start", "goal", "obstacles", "potential", "navigation", "arm")
 
 PROBLEM4_CIRCLES = "[((-7,2),2), ((0,-5),3), ((4,1),4)]"
+
+SUFFIXES = (".yaml", ".yml", ".json")
+
+
+class _Loader(yaml.SafeLoader):
+    """PyYAML's safe loader, reading numbers like ``1e-3`` as floats.
+
+    PyYAML follows YAML 1.1, where a float needs a dot (``1.0e-3``) and
+    ``1e-3`` or ``1e308`` are strings; YAML 1.2 and JSON read them as
+    numbers, and so do users. The float rule of the YAML 1.2 core schema is
+    added after PyYAML's own, so integers stay integers.
+    """
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?$"),
+    list("-+0123456789."),
+)
 
 
 def _check_keys(mapping: Mapping[str, Any], allowed: tuple[str, ...], where: str) -> None:
@@ -252,6 +271,8 @@ def world_to_dict(world: World) -> dict[str, Any]:
 def load_world(path: str | Path) -> World:
     """Read and validate a world file (``.yaml``, ``.yml`` or ``.json``).
 
+    YAML numbers follow YAML 1.2 (``1e-3`` is a float), as in JSON.
+
     Raises
     ------
     WorldError
@@ -259,6 +280,11 @@ def load_world(path: str | Path) -> World:
         invalid file.
     """
     path = Path(path)
+    if path.suffix.lower() not in SUFFIXES and not path.is_dir():
+        raise WorldError(
+            f"{path}: unknown file type {path.suffix or '(no suffix)'!r}; "
+            f"a world file ends in {', '.join(SUFFIXES)}"
+        )
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
@@ -272,7 +298,7 @@ def load_world(path: str | Path) -> World:
     if not text.strip():
         raise WorldError(f"{path}: file is empty; expected a world (YAML or JSON mapping)")
     try:
-        data = json.loads(text) if path.suffix.lower() == ".json" else yaml.safe_load(text)
+        data = json.loads(text) if path.suffix.lower() == ".json" else yaml.load(text, _Loader)
     except json.JSONDecodeError as err:
         raise WorldError(
             f"{path}: not valid JSON at line {err.lineno}, column {err.colno}: {err.msg}"
@@ -329,8 +355,6 @@ def parse_circles(text: str) -> tuple[Circle, ...]:
         if not isinstance(item, (list, tuple)) or len(item) != 2:
             raise WorldError(f"--circles[{i}]: expected ((x, y), r), got {item!r}")
         center, radius = item
-        if isinstance(radius, (int, float)) and not math.isfinite(float(radius)):
-            raise WorldError(f"--circles[{i}]: radius must be finite, got {radius!r}")
         circles.append(_field(f"--circles[{i}]", partial(Circle, center, radius)))
     return tuple(circles)
 

@@ -17,7 +17,17 @@ from numpy.typing import ArrayLike, NDArray
 
 from motionlab.errors import WorldError
 from motionlab.geometry.distance import signed_distance
-from motionlab.geometry.shapes import Circle, Outside, Point, Polygon, Region, Shape, as_point
+from motionlab.geometry.shapes import (
+    Circle,
+    Outside,
+    Point,
+    Polygon,
+    Region,
+    Shape,
+    as_point,
+    check_length,
+    check_positive,
+)
 
 __all__ = [
     "Boundary",
@@ -31,17 +41,6 @@ __all__ = [
 ]
 
 
-def _positive(value: object, name: str, *, allow_zero: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise WorldError(f"{name}: expected a number, got {value!r}")
-    number = float(value)
-    ok = number >= 0 if allow_zero else number > 0
-    if not math.isfinite(number) or not ok:
-        rule = ">= 0" if allow_zero else "> 0"
-        raise WorldError(f"{name}: must be a finite number {rule}, got {value!r}")
-    return number
-
-
 @dataclass(frozen=True, slots=True)
 class DiskBoundary:
     """The world is the open disk of ``radius`` around ``center``."""
@@ -51,7 +50,7 @@ class DiskBoundary:
 
     def __init__(self, center: Sequence[float], radius: float) -> None:
         object.__setattr__(self, "center", as_point(center, "boundary.circle.center"))
-        object.__setattr__(self, "radius", _positive(radius, "boundary.circle.radius"))
+        object.__setattr__(self, "radius", check_length(radius, "boundary.circle.radius"))
 
     @property
     def shape(self) -> Circle:
@@ -119,16 +118,16 @@ class PotentialParams:
     q_star: float | tuple[float, ...] = 1.0
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "zeta", _positive(self.zeta, "potential.zeta"))
-        object.__setattr__(self, "d_star", _positive(self.d_star, "potential.d_star"))
+        object.__setattr__(self, "zeta", check_positive(self.zeta, "potential.zeta"))
+        object.__setattr__(self, "d_star", check_positive(self.d_star, "potential.d_star"))
         for name in ("eta", "q_star"):
             value = getattr(self, name)
             if isinstance(value, (list, tuple)):
                 checked: float | tuple[float, ...] = tuple(
-                    _positive(v, f"potential.{name}[{i}]") for i, v in enumerate(value)
+                    check_positive(v, f"potential.{name}[{i}]") for i, v in enumerate(value)
                 )
             else:
-                checked = _positive(value, f"potential.{name}")
+                checked = check_positive(value, f"potential.{name}")
             object.__setattr__(self, name, checked)
 
     def per_obstacle(self, name: str, count: int) -> tuple[float, ...]:
@@ -155,7 +154,7 @@ class NavigationParams:
 
     def __post_init__(self) -> None:
         if self.kappa is not None:
-            object.__setattr__(self, "kappa", _positive(self.kappa, "navigation.kappa"))
+            object.__setattr__(self, "kappa", check_positive(self.kappa, "navigation.kappa"))
 
 
 @dataclass(frozen=True, slots=True)
@@ -180,9 +179,9 @@ class RRArm:
         object.__setattr__(
             self,
             "links",
-            (_positive(links[0], "arm.links[0]"), _positive(links[1], "arm.links[1]")),
+            (check_length(links[0], "arm.links[0]"), check_length(links[1], "arm.links[1]")),
         )
-        object.__setattr__(self, "width", _positive(self.width, "arm.width", allow_zero=True))
+        object.__setattr__(self, "width", check_length(self.width, "arm.width", allow_zero=True))
         for name in ("start", "goal"):
             value = getattr(self, name)
             if value is not None:
