@@ -108,13 +108,15 @@ def draw_world(world: World, ax: Any = None, *, numbers: bool = True, alpha: flo
                 color="white",
                 bbox={"boxstyle": "circle", "fc": color, "ec": "none"},
             )
-    for point, label, color in ((world.start, "start", "#009E73"), (world.goal, "goal", "#D55E00")):
+    marks = ((world.start, "start", "#009E73", 6), (world.goal, "goal", "#D55E00", -16))
+    # The goal's label sits below its point, so the two never cover each other.
+    for point, label, color, dy in marks:
         if point is not None:
             ax.plot(*point, marker="o", color=color, markersize=9, zorder=5)
             ax.annotate(
                 label,
                 point,
-                xytext=(6, 6),
+                xytext=(6, dy),
                 textcoords="offset points",
                 fontsize=11,
                 color=color,
@@ -122,7 +124,9 @@ def draw_world(world: World, ax: Any = None, *, numbers: bool = True, alpha: flo
                 zorder=6,
             )
     x0, y0, x1, y1 = world.bounds()
-    pad = 0.05 * max(x1 - x0, y1 - y0)
+    span = max(x1 - x0, y1 - y0)
+    # A world of one point (start = goal, nothing else) still gets a unit view.
+    pad = 0.05 * span if span > 0 else 1.0
     ax.set_xlim(x0 - pad, x1 + pad)
     ax.set_ylim(y0 - pad, y1 + pad)
     ax.set_aspect("equal")
