@@ -88,6 +88,20 @@ BAD_FILES: dict[str, tuple[str, tuple[str, ...]]] = {
         ("goal", "outside the boundary"),
     ),
     "no_start.yaml": ("obstacles: []\n", ("start", "--start")),
+    "huge_radius.yaml": (
+        DISK + "obstacles: [{circle: {center: [0, 0], radius: 1e308}}]\n",
+        ("obstacles[0].circle", "radius", "<= 1e+12", "1e+308"),
+    ),
+    "huge_start.json": (
+        '{"start": [-1e300, 0], "goal": [1, 0]}',
+        ("start", "within ±1e+12", "-1e+300"),
+    ),
+    "exponent_is_a_number.yaml": (
+        DISK + "obstacles: [{circle: {center: [0, 0], radius: -2e0}}]\n",
+        ("obstacles[0].circle", "radius", "> 0", "-2.0"),
+    ),
+    "world.txt": (DISK, ("unknown file type '.txt'", ".yaml, .yml, .json")),
+    "latin1.yaml": ("name: caf\xe9\n", ("cannot read", "utf-8")),
 }
 
 BAD_FLAGS: dict[str, tuple[list[str], tuple[str, ...]]] = {
@@ -107,6 +121,11 @@ BAD_FLAGS: dict[str, tuple[list[str], tuple[str, ...]]] = {
     "start_empty": (["--start="], ("--start",)),
     "start_in_obstacle": (["--start", "-7,2"], ("start", "inside obstacle 0")),
     "goal_outside": (["--goal", "20,0"], ("goal", "outside the boundary")),
+    "goal_huge": (["--goal", "1e300,0"], ("goal", "within ±1e+12")),
+    "max_steps_zero": (["--max-steps", "0"], ("--max-steps", ">= 1", "'0'")),
+    "max_steps_nan": (["--max-steps", "nan"], ("--max-steps", "finite", "'nan'")),
+    "max_steps_fraction": (["--max-steps", "2.5"], ("--max-steps", "whole number", "'2.5'")),
+    "unknown_flag": (["--plannr", "x"], ("unrecognized arguments", "--plannr")),
 }
 
 
@@ -123,7 +142,7 @@ def assert_one_line_error(proc: subprocess.CompletedProcess[str], words: tuple[s
 @pytest.mark.parametrize("name", sorted(BAD_FILES))
 def test_bad_world_file(name: str, tmp_path: Path) -> None:
     text, words = BAD_FILES[name]
-    (tmp_path / name).write_text(text, encoding="utf-8")
+    (tmp_path / name).write_text(text, encoding="latin-1" if "latin1" in name else "utf-8")
     proc = run("plan", name, "--planner", "shortest", "--plot", "out.png", cwd=tmp_path)
     assert_one_line_error(proc, (name, *words))
     assert not (tmp_path / "out.png").exists()
@@ -144,6 +163,20 @@ def test_bad_flag(name: str, tmp_path: Path) -> None:
     proc = run("plan", *flags, "--planner", "shortest", "--plot", "out.png", cwd=tmp_path)
     assert_one_line_error(proc, words)
     assert not (tmp_path / "out.png").exists()
+
+
+@pytest.mark.parametrize(
+    ("plot", "words"),
+    [
+        ("out.jpg", ("--plot", "'out.jpg'", ".png or .svg or .pdf")),
+        ("nowhere/out.png", ("--plot", "'nowhere'", "does not exist")),
+        (".", ("--plot", "'.'", "must end in")),
+    ],
+)
+def test_bad_plot_file(plot: str, words: tuple[str, ...], tmp_path: Path) -> None:
+    proc = run("plan", "--planner", "shortest", "--plot", plot, cwd=tmp_path)
+    assert_one_line_error(proc, words)
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_check_reports_the_same_error(tmp_path: Path) -> None:

@@ -23,6 +23,9 @@ def build_parser() -> OneLineParser:
         prog="motionlab",
         description="Exact planar motion planning: RR-arm C-space, Bug algorithms, "
         "potential and navigation functions, with pictures.",
+        epilog="Run 'motionlab COMMAND --help' for a command's options. With no WORLD, "
+        "commands use the problem set's disk world. Exit codes: 0 success, 1 the planner "
+        "did not reach the goal, 2 bad input (one line on stderr).",
     )
     from motionlab import __version__
 
@@ -30,6 +33,7 @@ def build_parser() -> OneLineParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
     for module in (demo, plan, field, cspace, bench, check):
         module.register(sub)
+    parser.set_defaults(commands=tuple(sub.choices))
     return parser
 
 
@@ -39,8 +43,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         args = parser.parse_args(argv)
         if getattr(args, "run", None) is None:
+            # No command: show what there is (stdout), and fail as a usage error
+            # does, so that a script with an empty command does not pass.
             parser.print_help()
-            return 2
+            raise CommandError(f"no command given (choose from {', '.join(args.commands)})")
         code: int = args.run(args)
         return code
     except CommandError as err:

@@ -60,7 +60,9 @@ def register(sub: Any) -> None:
     fields.add_argument("--eta", metavar="E", help="repulsive gain")
     fields.add_argument("--q-star", metavar="Q", help="repulsion range")
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
-    parser.add_argument("--plot", metavar="FILE", help="draw the path over the world (PNG or SVG)")
+    parser.add_argument(
+        "--plot", metavar="FILE", help="draw the path over the world (.png, .svg or .pdf)"
+    )
     parser.add_argument("--animate", metavar="FILE", help="replay the motion as a GIF")
     parser.set_defaults(run=run)
 
