@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from motionlab._arrays import readonly
 from motionlab.cspace.arm import require_arm
 from motionlab.cspace.components import representatives, torus_clearance, torus_components
 from motionlab.cspace.intervals import AngleIntervals, link1_intervals, link2_intervals
@@ -160,11 +161,6 @@ class Component:
     clearance: float
 
 
-def _readonly(array: NDArray[Any]) -> NDArray[Any]:
-    array.setflags(write=False)
-    return array
-
-
 @dataclass(frozen=True, slots=True, eq=False)
 class CSpaceMap:
     """A raster of the RR arm's C-space with attribution and torus components.
@@ -265,8 +261,8 @@ def cspace_map(world: World, resolution: int = 256) -> CSpaceMap:
     return CSpaceMap(
         resolution=n,
         walls=tuple(i for i, _ in world.walls),
-        masks=_readonly(masks),
-        occupied=_readonly(occupied),
-        labels=_readonly(labels),
+        masks=readonly(masks),
+        occupied=readonly(occupied),
+        labels=readonly(labels),
         components=components,
     )

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from motionlab._arrays import readonly
 from motionlab.errors import WorldError
 
 __all__ = [
@@ -108,11 +109,6 @@ def ring_signed_area(ring: NDArray[np.float64]) -> float:
     """Signed area of a closed ring given as an ``(N, 2)`` array (positive when CCW)."""
     x, y = ring[:, 0], ring[:, 1]
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
-
-
-def _readonly(array: NDArray[np.float64]) -> NDArray[np.float64]:
-    array.setflags(write=False)
-    return array
 
 
 @dataclass(frozen=True, slots=True)
@@ -253,12 +249,12 @@ class Polygon:
     @property
     def rings(self) -> tuple[NDArray[np.float64], ...]:
         """Shell followed by holes, each a read-only ``(N, 2)`` array in stored order."""
-        return tuple(_readonly(np.array(r, dtype=float)) for r in (self.vertices, *self.holes))
+        return tuple(readonly(np.array(r, dtype=float)) for r in (self.vertices, *self.holes))
 
     @property
     def vertices_array(self) -> NDArray[np.float64]:
         """Shell vertices as a read-only ``(N, 2)`` array (counter-clockwise)."""
-        return _readonly(np.array(self.vertices, dtype=float))
+        return readonly(np.array(self.vertices, dtype=float))
 
     @property
     def perimeter(self) -> float:

@@ -12,6 +12,8 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from motionlab._arrays import readonly
+
 __all__ = ["Event", "EventKind", "PlanResult", "Status"]
 
 
@@ -126,8 +128,7 @@ class PlanResult:
         steps: int = 0,
         info: Mapping[str, Any] | None = None,
     ) -> None:
-        array = np.array(path, dtype=float).reshape(-1, 2)
-        array.setflags(write=False)
+        array = readonly(np.array(path, dtype=float).reshape(-1, 2))
         object.__setattr__(self, "planner", planner)
         object.__setattr__(self, "status", Status(status))
         object.__setattr__(self, "path", array)
