@@ -24,15 +24,11 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import dijkstra
 
+from grid_baseline import OFFSETS_8, OFFSETS_16, grid_graph, grid_length
 from motionlab.geometry.intersect import segments_enter
 from motionlab.planners.shortest import shortest_path
 from motionlab.worlds import DiskBoundary, World, default_world
-
-OFFSETS_8 = [(1, 0), (0, 1), (1, 1), (1, -1)]
-OFFSETS_16 = [*OFFSETS_8, (2, 1), (1, 2), (2, -1), (1, -2)]
 
 
 def best_time(fn: Callable[[], Any], repeats: int) -> tuple[float, Any]:
@@ -46,36 +42,16 @@ def best_time(fn: Callable[[], Any], repeats: int) -> tuple[float, Any]:
     return best, out
 
 
-def grid_search(world: World, h: float, offsets: list[tuple[int, int]]) -> float:
+def grid_search(world: World, h: float, offsets: tuple[tuple[int, int], ...]) -> float:
     """Shortest path length on a grid of spacing ``h`` (free nodes, free edges)."""
-    x0, y0, x1, y1 = world.bounds()
-    xs = np.arange(x0, x1 + h / 2, h)
-    ys = np.arange(y0, y1 + h / 2, h)
-    gx, gy = np.meshgrid(xs, ys, indexing="ij")
-    nodes = np.vstack([np.c_[gx.ravel(), gy.ravel()], [world.start, world.goal]])
-    nx, ny = len(xs), len(ys)
-    ii, jj = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
-    src, dst = [], []
-    for di, dj in offsets:
-        ok = (ii + di < nx) & (jj + dj >= 0) & (jj + dj < ny)
-        src.append((ii * ny + jj)[ok])
-        dst.append(((ii + di) * ny + (jj + dj))[ok])
-    n_grid = nx * ny
-    for special in (n_grid, n_grid + 1):
-        near = np.flatnonzero(np.linalg.norm(nodes[:n_grid] - nodes[special], axis=1) < 2.5 * h)
-        src.append(np.full(len(near), special))
-        dst.append(near)
-    s = np.concatenate(src)
-    d = np.concatenate(dst)
+    nodes, s, d = grid_graph(world, h, offsets)
     free_node = world.clearance(nodes) > 0
     keep = free_node[s] & free_node[d]
     s, d = s[keep], d[keep]
     for _, region in world.walls:
         clear = ~segments_enter(region, nodes[s], nodes[d], tol=0.0)
         s, d = s[clear], d[clear]
-    w = np.linalg.norm(nodes[s] - nodes[d], axis=1)
-    graph = coo_matrix((w, (s, d)), shape=(len(nodes), len(nodes))).tocsr()
-    return float(dijkstra(graph, directed=False, indices=n_grid)[n_grid + 1])
+    return grid_length(nodes, s, d)
 
 
 OMPL_SCRIPT = r"""

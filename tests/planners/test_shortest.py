@@ -21,9 +21,8 @@ import pytest
 import shapely
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import dijkstra
 
+from benchmarks.grid_baseline import OFFSETS_16, grid_graph, grid_length
 from motionlab.errors import WorldError
 from motionlab.geometry.shapes import MAX_COORDINATE, Circle, Polygon
 from motionlab.planners.result import Status
@@ -120,33 +119,10 @@ def grid_upper_bound(world: World, h: float, sides: int = 64) -> float:
         forbidden, shapely.box(x0 - 1, y0 - 1, x1 + 1, y1 + 1).difference(inside)
     )
     shapely.prepare(forbidden)
-    xs = np.arange(x0, x1 + h / 2, h)
-    ys = np.arange(y0, y1 + h / 2, h)
-    gx, gy = np.meshgrid(xs, ys, indexing="ij")
-    nodes = np.c_[gx.ravel(), gy.ravel(), np.zeros(gx.size)][:, :2]
-    nodes = np.vstack([nodes, [world.start, world.goal]])
-    nx, ny = len(xs), len(ys)
-    src, dst = [], []
-    offsets = [(1, 0), (0, 1), (1, 1), (1, -1), (2, 1), (1, 2), (2, -1), (1, -2)]
-    ii, jj = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
-    for di, dj in offsets:
-        ok = (ii + di < nx) & (jj + dj >= 0) & (jj + dj < ny)
-        src.append((ii * ny + jj)[ok])
-        dst.append(((ii + di) * ny + (jj + dj))[ok])
-    n_grid = nx * ny
-    for special in (n_grid, n_grid + 1):
-        near = np.flatnonzero(np.linalg.norm(nodes[:n_grid] - nodes[special], axis=1) < 2.5 * h)
-        src.append(np.full(len(near), special))
-        dst.append(near)
-    s = np.concatenate(src)
-    d = np.concatenate(dst)
+    nodes, s, d = grid_graph(world, h, OFFSETS_16)
     lines = shapely.linestrings(np.stack([nodes[s], nodes[d]], axis=1))
     free = ~shapely.intersects(forbidden, lines)
-    s, d = s[free], d[free]
-    w = np.linalg.norm(nodes[s] - nodes[d], axis=1)
-    graph = coo_matrix((w, (s, d)), shape=(len(nodes), len(nodes))).tocsr()
-    dist = dijkstra(graph, directed=False, indices=n_grid)
-    return float(dist[n_grid + 1])
+    return grid_length(nodes, s[free], d[free])
 
 
 def check_path(world: World, result) -> None:
