@@ -183,3 +183,13 @@ def test_check_reports_the_same_error(tmp_path: Path) -> None:
     (tmp_path / "w.yaml").write_text(DISK + "obstacels: []\n", encoding="utf-8")
     proc = run("check", "w.yaml", cwd=tmp_path)
     assert_one_line_error(proc, ("w.yaml", "did you mean 'obstacles'"))
+
+
+def test_check_accepts_the_example_world(tmp_path: Path, examples_dir: Path) -> None:
+    proc = run("check", str(examples_dir / "problem4_disk_world.yaml"), cwd=tmp_path)
+    assert proc.returncode == 0 and proc.stderr == ""
+    assert proc.stdout.strip().endswith(
+        "valid world (3 circles; boundary circle at (0, 0), r=10; start [-9.0, 0.0]; "
+        "goal [9.0, 0.0])"
+    )
+    assert list(tmp_path.iterdir()) == []

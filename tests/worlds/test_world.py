@@ -2,10 +2,20 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from motionlab import Circle, Polygon, WorldError
-from motionlab.worlds import BoxBoundary, DiskBoundary, PolygonBoundary, RRArm, World, load_world
+from motionlab.worlds import (
+    BoxBoundary,
+    DiskBoundary,
+    PolygonBoundary,
+    RRArm,
+    World,
+    load_world,
+    save_world,
+)
 
 SQUARE_RING = Polygon([(-4, -4), (4, -4), (4, 4), (-4, 4)], [[(-2, -2), (2, -2), (2, 2), (-2, 2)]])
 DISK = DiskBoundary((0, 0), 10)
@@ -99,3 +109,6 @@ def test_unknown_suffix_is_rejected_before_reading(tmp_path, name: str) -> None:
     (tmp_path / name).write_bytes(b"\x89PNG\r\n")
     with pytest.raises(WorldError, match=r"unknown file type.*\.yaml, \.yml, \.json"):
         load_world(tmp_path / name)
+    with pytest.raises(WorldError, match=r"a world file ends in \.yaml, \.yml, \.json"):
+        save_world(World(), tmp_path / f"out{Path(name).suffix}")
+    assert sorted(p.name for p in tmp_path.iterdir()) == [name]

@@ -28,6 +28,9 @@ def run(args: argparse.Namespace) -> int:
     for o in world.obstacles:
         kinds[type(o).__name__.lower()] = kinds.get(type(o).__name__.lower(), 0) + 1
     parts = ", ".join(f"{n} {k}{'s' if n != 1 else ''}" for k, n in sorted(kinds.items()))
-    boundary = type(world.boundary).__name__ if world.boundary else "no boundary"
-    print(f"{args.world}: valid world ({parts or 'no obstacles'}; {boundary})")
+    boundary = f"boundary {world.boundary.shape.describe()}" if world.boundary else "no boundary"
+    points = "".join(
+        f"; {name} {list(p)}" for name, p in (("start", world.start), ("goal", world.goal)) if p
+    )
+    print(f"{args.world}: valid world ({parts or 'no obstacles'}; {boundary}{points})")
     return 0

@@ -321,8 +321,10 @@ def _yaml_detail(err: yaml.YAMLError) -> str:
 
 
 def save_world(world: World, path: str | Path) -> None:
-    """Write ``world`` as YAML or JSON (by the file's suffix)."""
+    """Write ``world`` as YAML or JSON (by the file's suffix: .yaml, .yml or .json)."""
     path = Path(path)
+    if path.suffix.lower() not in SUFFIXES:
+        raise WorldError(f"{path}: a world file ends in {', '.join(SUFFIXES)}")
     data = world_to_dict(world)
     if path.suffix.lower() == ".json":
         path.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
