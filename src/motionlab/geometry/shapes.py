@@ -15,9 +15,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from motionlab._arrays import readonly
 from motionlab.errors import WorldError
 
 __all__ = [
+    "MAX_COORDINATE",
     "Circle",
     "Outside",
     "Point",
@@ -25,10 +27,50 @@ __all__ = [
     "Region",
     "Shape",
     "as_point",
+    "check_length",
+    "check_positive",
     "ring_signed_area",
 ]
 
 Point = tuple[float, float]
+
+# Largest coordinate or length a world may hold. Squared distances of larger
+# numbers overflow (1e154 squared is past the float range) and a world's
+# extent sets its tolerances, so worlds stay far inside that range.
+MAX_COORDINATE = 1e12
+
+
+def check_positive(
+    value: object, field: str, *, allow_zero: bool = False, maximum: float = math.inf
+) -> float:
+    """Return ``value`` as a finite float in ``(0, maximum]`` or raise :class:`WorldError`.
+
+    Parameters
+    ----------
+    value : float
+        The candidate number (a radius, length or gain).
+    field : str
+        Name used in the error message.
+    allow_zero : bool
+        Accept 0 as well (the range becomes ``[0, maximum]``).
+    maximum : float
+        Largest value allowed; lengths use :data:`MAX_COORDINATE`.
+    """
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise WorldError(f"{field}: expected a number, got {value!r}")
+    number = float(value)
+    ok = number >= 0 if allow_zero else number > 0
+    if not (math.isfinite(number) and ok and number <= maximum):
+        rule = ">= 0" if allow_zero else "> 0"
+        if math.isfinite(maximum):
+            rule += f" and <= {maximum:g}"
+        raise WorldError(f"{field}: must be a finite number {rule}, got {value!r}")
+    return number
+
+
+def check_length(value: object, field: str, *, allow_zero: bool = False) -> float:
+    """A radius or length: :func:`check_positive` up to :data:`MAX_COORDINATE`."""
+    return check_positive(value, field, allow_zero=allow_zero, maximum=MAX_COORDINATE)
 
 
 def as_point(value: object, field: str = "point") -> Point:
@@ -55,6 +97,10 @@ def as_point(value: object, field: str = "point") -> Point:
         number = float(item)
         if not math.isfinite(number):
             raise WorldError(f"{field}: coordinates must be finite, got {item!r}")
+        if abs(number) > MAX_COORDINATE:
+            raise WorldError(
+                f"{field}: coordinates must lie within ±{MAX_COORDINATE:g}, got {item!r}"
+            )
         coords.append(number)
     return (coords[0], coords[1])
 
@@ -63,11 +109,6 @@ def ring_signed_area(ring: NDArray[np.float64]) -> float:
     """Signed area of a closed ring given as an ``(N, 2)`` array (positive when CCW)."""
     x, y = ring[:, 0], ring[:, 1]
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
-
-
-def _readonly(array: NDArray[np.float64]) -> NDArray[np.float64]:
-    array.setflags(write=False)
-    return array
 
 
 @dataclass(frozen=True, slots=True)
@@ -92,14 +133,7 @@ class Circle:
 
     def __init__(self, center: Sequence[float] | NDArray[np.float64], radius: float) -> None:
         object.__setattr__(self, "center", as_point(center, "circle center"))
-        if isinstance(radius, bool) or not isinstance(
-            radius, (int, float, np.integer, np.floating)
-        ):
-            raise WorldError(f"circle radius: expected a number, got {radius!r}")
-        r = float(radius)
-        if not math.isfinite(r) or r <= 0:
-            raise WorldError(f"circle radius: must be a finite number > 0, got {radius!r}")
-        object.__setattr__(self, "radius", r)
+        object.__setattr__(self, "radius", check_length(radius, "circle radius"))
 
     @property
     def center_array(self) -> NDArray[np.float64]:
@@ -215,12 +249,12 @@ class Polygon:
     @property
     def rings(self) -> tuple[NDArray[np.float64], ...]:
         """Shell followed by holes, each a read-only ``(N, 2)`` array in stored order."""
-        return tuple(_readonly(np.array(r, dtype=float)) for r in (self.vertices, *self.holes))
+        return tuple(readonly(np.array(r, dtype=float)) for r in (self.vertices, *self.holes))
 
     @property
     def vertices_array(self) -> NDArray[np.float64]:
         """Shell vertices as a read-only ``(N, 2)`` array (counter-clockwise)."""
-        return _readonly(np.array(self.vertices, dtype=float))
+        return readonly(np.array(self.vertices, dtype=float))
 
     @property
     def perimeter(self) -> float:

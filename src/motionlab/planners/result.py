@@ -11,6 +11,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from motionlab._arrays import readonly
 from motionlab.jsonable import to_jsonable
 
 __all__ = ["Event", "EventKind", "PlanResult", "Status"]
@@ -118,8 +119,7 @@ class PlanResult:
         steps: int = 0,
         info: Mapping[str, Any] | None = None,
     ) -> None:
-        array = np.array(path, dtype=float).reshape(-1, 2)
-        array.setflags(write=False)
+        array = readonly(np.array(path, dtype=float).reshape(-1, 2))
         object.__setattr__(self, "planner", planner)
         object.__setattr__(self, "status", Status(status))
         object.__setattr__(self, "path", array)
