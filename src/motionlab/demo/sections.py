@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from motionlab.demo.report import Check, Figure, Section, SectionSpec, close_check
-from motionlab.errors import ParameterError
+from motionlab.planners.registry import run_planner
 from motionlab.planners.result import PlanResult, Status
 from motionlab.worlds import World, load_world
 
@@ -58,22 +58,6 @@ def _status_check(
     name: str, expected: Status, result: PlanResult, *, sheet: str | None = None
 ) -> Check:
     return Check(name, expected.value, result.status.value, result.status is expected, sheet=sheet)
-
-
-def _available(name: str, world: World, **options: Any) -> tuple[PlanResult | None, str]:
-    """Run a registered planner, or say why it cannot run in this build."""
-    from motionlab.planners.registry import run_planner
-
-    try:
-        return run_planner(name, world, **options), ""
-    except ParameterError as err:
-        if "not available" not in str(err):
-            raise
-        return None, str(err)
-
-
-def _missing(reason: str) -> str:
-    return f"Not computed in this build: {reason}."
 
 
 # --------------------------------------------------------------------- problem 1
@@ -281,7 +265,7 @@ def build_2b(out: Path) -> Section:
 
     world = example_world("problem2_polygons")
     two = bug2(world)
-    tangent, why = _available("tangent-bug", world, sensor_range=0.0)
+    tangent = run_planner("tangent-bug", world, sensor_range=0.0)
     panels = [PathPanel(world, "Bug2", (two,), ("bug2",))]
     numbers: dict[str, Any] = {"bug2": _bug_numbers(two)}
     checks = [_status_check("Bug2 reaches the goal", Status.REACHED, two)]
@@ -290,14 +274,9 @@ def build_2b(out: Path) -> Section:
         "hit point; zero-range Tangent Bug keeps d_followed and d_reach while following and "
         "leaves as soon as d_reach < d_followed."
     ]
-    if tangent is not None:
-        panels.append(PathPanel(world, "Tangent Bug, sensor range 0", (tangent,), ("tangent",)))
-        numbers["tangent bug, range 0"] = _bug_numbers(tangent)
-        checks.append(
-            _status_check("Tangent Bug (R = 0) reaches the goal", Status.REACHED, tangent)
-        )
-    else:
-        text.append(_missing(why))
+    panels.append(PathPanel(world, "Tangent Bug, sensor range 0", (tangent,), ("tangent",)))
+    numbers["tangent bug, range 0"] = _bug_numbers(tangent)
+    checks.append(_status_check("Tangent Bug (R = 0) reaches the goal", Status.REACHED, tangent))
     file, fig = _figure(
         out, "2b_bug2_vs_tangent0.png", "Bug2 (left) and zero-range Tangent Bug (right)."
     )
@@ -319,9 +298,7 @@ def build_2c(out: Path) -> Section:
 
     world = example_world("problem2_polygons")
     best = shortest_path(world)
-    tangent, why = _available("tangent-bug", world, sensor_range=math.inf)
-    results: tuple[PlanResult, ...] = (best,)
-    labels: tuple[str, ...] = ("exact shortest path",)
+    tangent = run_planner("tangent-bug", world, sensor_range=math.inf)
     numbers: dict[str, Any] = {"shortest path length": best.length}
     checks: list[Check] = []
     text = [
@@ -329,16 +306,11 @@ def build_2c(out: Path) -> Section:
         "discontinuity point n minimising d(x, n) + d(n, q_goal), without following "
         "boundaries; the exact shortest path (tangent visibility graph) is drawn for comparison."
     ]
-    if tangent is not None:
-        results = (tangent, best)
-        labels = ("tangent bug, R = ∞", "exact shortest path")
-        numbers["tangent bug, range inf"] = _bug_numbers(tangent)
-        numbers["tangent / shortest"] = tangent.length / best.length
-        checks.append(
-            _status_check("Tangent Bug (R = ∞) reaches the goal", Status.REACHED, tangent)
-        )
-    else:
-        text.append(_missing(why))
+    results = (tangent, best)
+    labels = ("tangent bug, R = ∞", "exact shortest path")
+    numbers["tangent bug, range inf"] = _bug_numbers(tangent)
+    numbers["tangent / shortest"] = tangent.length / best.length
+    checks.append(_status_check("Tangent Bug (R = ∞) reaches the goal", Status.REACHED, tangent))
     file, fig = _figure(
         out,
         "2c_tangent_inf.png",
@@ -473,24 +445,20 @@ def build_3c(out: Path) -> Section:
     ]
     numbers: dict[str, Any] = {"critical points": [p.to_dict() for p in points]}
     for start in ((6.0, 0.5), (6.0, 0.0)):
-        result, why = _available("potential", replace(world, start=start))
-        if result is None:
-            text.append(_missing(why + " (descents from (6, 0.5) and (6, 0))"))
-            break
+        result = run_planner("potential", replace(world, start=start))
         descents.append(result)
         numbers[f"descent from {start}"] = {
             "status": result.status.value,
             "steps": result.steps,
             "stopped at": result.path[-1].tolist(),
         }
-    if len(descents) == 2:
-        end = descents[1].path[-1]
-        text.append(
-            f"Its kind is {beyond[0].kind if beyond else 'unknown'}: the potential descent "
-            f"from (6, 0.5) is {descents[0].status.value} after {descents[0].steps} steps, "
-            f"while from (6, 0), on the axis, it is {descents[1].status.value} after "
-            f"{descents[1].steps} steps, stopped at ({end[0]:.4f}, {end[1]:.4f})."
-        )
+    end = descents[1].path[-1]
+    text.append(
+        f"Its kind is {beyond[0].kind if beyond else 'unknown'}: the potential descent "
+        f"from (6, 0.5) is {descents[0].status.value} after {descents[0].steps} steps, "
+        f"while from (6, 0), on the axis, it is {descents[1].status.value} after "
+        f"{descents[1].steps} steps, stopped at ({end[0]:.4f}, {end[1]:.4f})."
+    )
     file, fig = _figure(
         out,
         "3c_critical_points.png",
@@ -822,28 +790,23 @@ def build_4_3a(out: Path) -> Section:
     groups: list[tuple[PlanResult, list[tuple[str, PlanResult]]]] = [(adaptive, runs[1:])]
 
     p_world = example_world("problem3_potential")
-    p_adaptive, why = _available("potential", p_world, max_steps=DESCENT_BUDGET)
-    if p_adaptive is not None:
-        field = PotentialField.from_world(p_world)
-        p_runs: list[tuple[str, PlanResult]] = [("adaptive (potential descent)", p_adaptive)]
-        for alpha in (0.05, 0.5, 2.5):
-            fixed = fixed_step_descent(
-                p_world, field.gradient, step=alpha, max_steps=DESCENT_BUDGET
-            )
-            p_runs.append((f"fixed α = {alpha:g}", fixed))
-        numbers["potential, problem 3"] = _step_rows(p_world, p_runs)
-        groups.append((p_adaptive, p_runs[1:]))
-        text.append(f"The same on problem 3's potential: {_measured(p_runs)}.")
-        p_file, p_fig = _figure(
-            out,
-            "4.3a_potential_fixed_vs_adaptive.png",
-            "Problem 3's potential: the adaptive descent and fixed-step descents (left), their "
-            "step lengths (right).",
-        )
-        plot_step_lengths(p_world, [r for _, r in p_runs], [lb for lb, _ in p_runs], p_file)
-        figures.append(p_fig)
-    else:
-        text.append(_missing(why + " (the adaptive potential descent of problem 3)"))
+    p_adaptive = run_planner("potential", p_world, max_steps=DESCENT_BUDGET)
+    field = PotentialField.from_world(p_world)
+    p_runs: list[tuple[str, PlanResult]] = [("adaptive (potential descent)", p_adaptive)]
+    for alpha in (0.05, 0.5, 2.5):
+        fixed = fixed_step_descent(p_world, field.gradient, step=alpha, max_steps=DESCENT_BUDGET)
+        p_runs.append((f"fixed α = {alpha:g}", fixed))
+    numbers["potential, problem 3"] = _step_rows(p_world, p_runs)
+    groups.append((p_adaptive, p_runs[1:]))
+    text.append(f"The same on problem 3's potential: {_measured(p_runs)}.")
+    p_file, p_fig = _figure(
+        out,
+        "4.3a_potential_fixed_vs_adaptive.png",
+        "Problem 3's potential: the adaptive descent and fixed-step descents (left), their "
+        "step lengths (right).",
+    )
+    plot_step_lengths(p_world, [r for _, r in p_runs], [lb for lb, _ in p_runs], p_file)
+    figures.append(p_fig)
     text.append(
         "The adaptive descents grow the step in the open and shrink it where the flow bends or "
         "the goal is near, as problem 4.3 (a) recommends."
