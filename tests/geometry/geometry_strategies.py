@@ -9,7 +9,10 @@ from hypothesis import strategies as st
 from motionlab.errors import WorldError
 from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
 
-coordinate = st.floats(-6.0, 6.0, allow_nan=False)
+# No subnormal coordinates: GEOS, the reference, loses its way there (a ray
+# along y = 5e-324 meets a circle at y = -3e-4 in shapely), while motionlab's
+# kernels are checked on subnormals directly in test_intersect.py.
+coordinate = st.floats(-6.0, 6.0, allow_nan=False, allow_subnormal=False)
 point = st.tuples(coordinate, coordinate)
 
 
