@@ -12,10 +12,15 @@ from hypothesis import HealthCheck, settings
 matplotlib.use("Agg")
 os.environ.setdefault("MPLBACKEND", "Agg")
 
-settings.register_profile(
-    "ci", max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow]
-)
-settings.load_profile("ci")
+# "dev" explores new random examples on every run; "ci" (chosen when CI is set,
+# as on the CI machine) draws the same examples every time, so that a
+# submission's CI result does not depend on luck. Run with
+# HYPOTHESIS_PROFILE=deep for a longer search.
+_common = {"deadline": None, "suppress_health_check": [HealthCheck.too_slow]}
+settings.register_profile("dev", max_examples=60, **_common)
+settings.register_profile("ci", max_examples=60, derandomize=True, **_common)
+settings.register_profile("deep", max_examples=600, **_common)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci" if os.environ.get("CI") else "dev"))
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
