@@ -6,34 +6,15 @@ import os
 import signal
 import sqlite3
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import pytest
 
-import motionlab
 from motionlab.bench.storage import BenchDB
 from motionlab.cli import main
 
-# The commands run in a scratch folder, so the package's folder goes on the path by value.
-ENV = {
-    **os.environ,
-    "PYTHONPATH": os.pathsep.join(
-        [str(Path(motionlab.__file__).resolve().parents[1]), os.environ.get("PYTHONPATH", "")]
-    ),
-}
-
-
-def _bench(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "motionlab", "bench", *args],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        env=ENV,
-        timeout=300,
-    )
+from ..cli_run import command, environment, run
 
 
 @pytest.mark.parametrize(
@@ -80,7 +61,7 @@ def test_bad_flags_exit_2_with_one_line_and_write_nothing(
 
 def test_the_real_command_exits_2_without_a_traceback(tmp_path) -> None:
     for args in (["--worlds", "0"], ["--engine", "spark"], ["report", "--db", "none.sqlite"]):
-        done = _bench(*args, cwd=tmp_path)
+        done = run("bench", *args, cwd=tmp_path)
         assert done.returncode == 2 and done.stdout == ""
         assert len(done.stderr.splitlines()) == 1 and "Traceback" not in done.stderr
     assert list(tmp_path.iterdir()) == []
@@ -96,7 +77,8 @@ def test_the_real_command_exits_2_without_a_traceback(tmp_path) -> None:
 )
 def test_an_unreachable_scheduler_fails_fast_in_one_line(tmp_path, scheduler, needle) -> None:
     """Nothing listens on port 1: one line naming the 3 s timeout, exit 2, no database."""
-    done = _bench(
+    done = run(
+        "bench",
         "--worlds", "2", "--planners", "bug2", "--engine", "dask", "--scheduler", scheduler,
         cwd=tmp_path,
     )  # fmt: skip
@@ -122,9 +104,9 @@ def test_a_killed_run_leaves_a_consistent_database_and_resumes(
     args = ["--worlds", str(worlds), "--planners", planners, "--seed", "9", "--db", db.name]
     # Its own session, so that the run and its worker processes die together.
     proc = subprocess.Popen(
-        [sys.executable, "-m", "motionlab", "bench", *args, "--workers", "1"],
+        command("bench", *args, "--workers", "1"),
         cwd=tmp_path,
-        env=ENV,
+        env=environment(),
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
         start_new_session=True,
@@ -153,7 +135,7 @@ def test_a_killed_run_leaves_a_consistent_database_and_resumes(
     before = conn.execute("SELECT * FROM runs ORDER BY world_id, planner").fetchall()
     conn.close()
 
-    done = _bench(*args, "--workers", "2", "--no-progress", cwd=tmp_path)
+    done = run("bench", *args, "--workers", "2", "--no-progress", cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     assert f"{total - stored} runs stored, {stored} already stored" in done.stdout
     with BenchDB(db) as bench:
@@ -168,5 +150,5 @@ def test_a_killed_run_leaves_a_consistent_database_and_resumes(
     ).fetchall()
     assert kept == before
     conn.close()
-    again = _bench(*args, "--no-progress", cwd=tmp_path)
+    again = run("bench", *args, "--no-progress", cwd=tmp_path)
     assert again.returncode == 0 and f"0 runs stored, {total} already stored" in again.stdout

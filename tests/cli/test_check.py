@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from .cli_run import run
+from ..cli_run import run
 
 ARM_WORLD = """
 boundary: {circle: {center: [0, 0], radius: 10}}

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from .cli_run import run
+from ..cli_run import run
 
 DISK = "boundary: {circle: {center: [0, 0], radius: 10}}\nstart: [-9, 0]\ngoal: [9, 0]\n"
 

@@ -3,21 +3,15 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
-
-def motionlab(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "motionlab", *args], capture_output=True, text=True, timeout=120
-    )
+from ..cli_run import run
 
 
 def test_at_prints_problem3_numbers(examples_dir) -> None:
-    out = motionlab(
+    out = run(
         "field",
         str(examples_dir / "problem3_potential.yaml"),
         "--kind",
@@ -36,7 +30,7 @@ def test_at_prints_problem3_numbers(examples_dir) -> None:
 
 
 def test_at_on_a_kink_reports_no_hessian(examples_dir) -> None:
-    out = motionlab(
+    out = run(
         "field",
         str(examples_dir / "problem3_potential.yaml"),
         "--kind",
@@ -51,7 +45,7 @@ def test_at_on_a_kink_reports_no_hessian(examples_dir) -> None:
 
 
 def test_critical_points_json(examples_dir) -> None:
-    out = motionlab(
+    out = run(
         "field",
         str(examples_dir / "problem3_potential.yaml"),
         "--kind",
@@ -73,7 +67,7 @@ def test_critical_points_json(examples_dir) -> None:
 
 
 def test_flags_override_world_parameters(examples_dir) -> None:
-    out = motionlab(
+    out = run(
         "field",
         str(examples_dir / "problem3_potential.yaml"),
         "--kind",
@@ -88,7 +82,7 @@ def test_flags_override_world_parameters(examples_dir) -> None:
 
 
 def test_region_restricts_the_search(examples_dir) -> None:
-    out = motionlab(
+    out = run(
         "field",
         str(examples_dir / "problem3_potential.yaml"),
         "--kind",
@@ -103,7 +97,7 @@ def test_region_restricts_the_search(examples_dir) -> None:
 
 def test_plot_writes_a_png(examples_dir, tmp_path) -> None:
     target = tmp_path / "field.png"
-    out = motionlab(
+    out = run(
         "field",
         str(examples_dir / "problem3_potential.yaml"),
         "--kind",
@@ -127,9 +121,7 @@ def test_plot_writes_a_png(examples_dir, tmp_path) -> None:
     ],
 )
 def test_bad_input_is_one_line_exit_2(examples_dir, tmp_path, args, needle) -> None:
-    out = motionlab(
-        "field", str(examples_dir / "problem3_potential.yaml"), "--kind", "potential", *args
-    )
+    out = run("field", str(examples_dir / "problem3_potential.yaml"), "--kind", "potential", *args)
     assert out.returncode == 2
     assert needle in out.stderr and len(out.stderr.strip().splitlines()) == 1
     assert out.stdout == ""

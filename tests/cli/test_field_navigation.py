@@ -4,23 +4,17 @@ as real commands."""
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 
 from motionlab.fields.navigation import navigation_function
 from motionlab.worlds import default_world
 
-
-def motionlab(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "motionlab", *args], capture_output=True, text=True, timeout=300
-    )
+from ..cli_run import run
 
 
 def test_at_prints_value_gradient_hessian() -> None:
-    out = motionlab("field", "--kind", "navigation", "--kappa", "3", "--at=-3,6", "--json")
+    out = run("field", "--kind", "navigation", "--kappa", "3", "--at=-3,6", "--json")
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
     nav = navigation_function(default_world(), 3)
@@ -32,7 +26,7 @@ def test_at_prints_value_gradient_hessian() -> None:
 
 
 def test_morse_reports_the_relation() -> None:
-    out = motionlab("field", "--kind", "navigation", "--kappa", "2", "--morse", "--json")
+    out = run("field", "--kind", "navigation", "--kappa", "2", "--morse", "--json")
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
     kinds = [c["kind"] for c in data["critical_points"]]
@@ -44,7 +38,7 @@ def test_morse_reports_the_relation() -> None:
     goal = data["critical_points"][0]
     assert (goal["point"], goal["kind"], goal["value"]) == ([9.0, 0.0], "minimum", 0.0)
     assert all(c["smooth"] for c in data["critical_points"])  # phi is smooth in free space
-    text = motionlab("field", "--kind", "navigation", "--kappa", "2", "--morse")
+    text = run("field", "--kind", "navigation", "--kappa", "2", "--morse")
     assert text.returncode == 0, text.stderr
     lines = text.stdout.splitlines()
     assert lines[:3] == ["minima    2", "saddles   4", "maxima    0"]
@@ -54,13 +48,13 @@ def test_morse_reports_the_relation() -> None:
 
 def test_critical_points_json_is_the_section6_list() -> None:
     # DESIGN.md section 6: a list of {point, kind, value} for every field kind.
-    out = motionlab("field", "--kind", "navigation", "--kappa", "6", "--critical-points", "--json")
+    out = run("field", "--kind", "navigation", "--kappa", "6", "--critical-points", "--json")
     assert out.returncode == 0, out.stderr
     points = json.loads(out.stdout)
     assert isinstance(points, list)
     assert all({"point", "kind", "value"} <= set(p) for p in points)
     assert [p["kind"] for p in points] == ["minimum", "saddle", "saddle", "saddle"]
-    text = motionlab("field", "--kind", "navigation", "--kappa", "6", "--critical-points")
+    text = run("field", "--kind", "navigation", "--kappa", "6", "--critical-points")
     assert text.returncode == 0, text.stderr
     lines = text.stdout.splitlines()
     assert [line.split()[0] for line in lines[:-1]] == [p["kind"] for p in points]
@@ -70,7 +64,7 @@ def test_critical_points_json_is_the_section6_list() -> None:
 
 
 def test_morse_on_part_of_the_disk_is_not_a_check() -> None:
-    out = motionlab(
+    out = run(
         "field", "--kind", "navigation", "--kappa", "6", "--morse", "--region", "0,10,-10,10",
         "--json",
     )  # fmt: skip
@@ -81,12 +75,12 @@ def test_morse_on_part_of_the_disk_is_not_a_check() -> None:
 
 def test_field_and_plan_pictures(examples_dir, tmp_path) -> None:
     field_png = tmp_path / "field.png"
-    out = motionlab("field", "--kind", "navigation", "--kappa", "2", "--plot", str(field_png))
+    out = run("field", "--kind", "navigation", "--kappa", "2", "--plot", str(field_png))
     assert out.returncode == 0, out.stderr
     assert field_png.stat().st_size > 10_000
     plan_png, gif = tmp_path / "plan.png", tmp_path / "plan.gif"
     world = str(examples_dir / "problem4_2_2.yaml")
-    out = motionlab(
+    out = run(
         "plan", world, "--planner", "navigation", "--kappa", "2",
         "--plot", str(plan_png), "--animate", str(gif),
     )  # fmt: skip
@@ -108,10 +102,10 @@ def test_bad_input_exits_2_with_one_line(tmp_path) -> None:
         ("field", "--kind", "navigation", "--morse", "--at", "0,0"),
     ]
     for args in cases:
-        out = motionlab(*args)
+        out = run(*args)
         assert out.returncode == 2, args
         lines = out.stderr.strip().splitlines()
         assert len(lines) == 1 and "Traceback" not in out.stderr, args
     png = tmp_path / "never.png"
-    out = motionlab("plan", str(box), "--planner", "navigation", "--plot", str(png))
+    out = run("plan", str(box), "--planner", "navigation", "--plot", str(png))
     assert out.returncode == 2 and "sphere world" in out.stderr and not png.exists()

@@ -8,7 +8,7 @@ import pytest
 
 from motionlab.planners.registry import PLANNERS
 
-from .cli_run import run
+from ..cli_run import run
 
 COMMANDS = ("demo", "plan", "field", "cspace", "bench", "check")
 

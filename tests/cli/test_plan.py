@@ -11,7 +11,7 @@ import pytest
 from motionlab.planners.shortest import shortest_path
 from motionlab.worlds import default_world, load_world
 
-from .cli_run import run
+from ..cli_run import run
 
 
 def test_json_keys_and_optimum(tmp_path: Path) -> None:

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import json
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+
+from ..cli_run import run as motionlab
 
 RING_WORLD = """\
 boundary: {box: {min: [-10, -10], max: [10, 10]}}
@@ -21,17 +21,8 @@ obstacles:
 """
 
 
-def plan(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "motionlab", "plan", *args],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-
-
 def test_bug2_turn_right_json() -> None:
-    run = plan("--planner", "bug2", "--turn", "right", "--json")
+    run = motionlab("plan", "--planner", "bug2", "--turn", "right", "--json")
     assert run.returncode == 0, run.stderr
     out = json.loads(run.stdout)
     x_hit, x_leave = 4 - math.sqrt(15), 4 + math.sqrt(15)
@@ -55,7 +46,7 @@ def test_bug2_turn_right_json() -> None:
 def test_goal_in_a_ring_exits_1(tmp_path: Path, args: list[str]) -> None:
     world = tmp_path / "ring.yaml"
     world.write_text(RING_WORLD)
-    run = plan(str(world), *args, "--json")
+    run = motionlab("plan", str(world), *args, "--json")
     assert run.returncode == 1, run.stderr
     out = json.loads(run.stdout)
     assert out["status"] == "unreachable"
@@ -63,7 +54,9 @@ def test_goal_in_a_ring_exits_1(tmp_path: Path, args: list[str]) -> None:
 
 
 def test_bug1_return_reverse_is_passed() -> None:
-    run = plan("--planner", "bug1", "--bug1-return", "reverse", "--turn", "right", "--json")
+    run = motionlab(
+        "plan", "--planner", "bug1", "--bug1-return", "reverse", "--turn", "right", "--json"
+    )
     assert run.returncode == 0
     assert json.loads(run.stdout)["params"]["return_mode"] == "reverse"
 
@@ -78,7 +71,9 @@ def test_bug1_return_reverse_is_passed() -> None:
     ],
 )
 def test_flags_of_other_planners_are_rejected(tmp_path: Path, args: list[str], flag: str) -> None:
-    run = plan(*(a.format(tmp=tmp_path) for a in args), "--plot", str(tmp_path / "p.png"))
+    run = motionlab(
+        "plan", *(a.format(tmp=tmp_path) for a in args), "--plot", str(tmp_path / "p.png")
+    )
     assert run.returncode == 2
     lines = run.stderr.strip().splitlines()
     assert len(lines) == 1 and flag in lines[0] and "Traceback" not in run.stderr
@@ -87,7 +82,8 @@ def test_flags_of_other_planners_are_rejected(tmp_path: Path, args: list[str], f
 
 def test_pictures_are_written(tmp_path: Path) -> None:
     files = [tmp_path / n for n in ("path.png", "replay.gif", "field.png")]
-    run = plan(
+    run = motionlab(
+        "plan",
         "--planner",
         "bug2",
         "--plot",

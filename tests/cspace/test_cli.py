@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -13,18 +11,11 @@ from motionlab.cspace.intervals import collides
 from motionlab.cspace.raster import cspace_map
 from motionlab.worlds import load_world
 
-
-def _run(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "motionlab", "cspace", *args],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
+from ..cli_run import run
 
 
 def test_problem1_certified_three_components(examples_dir: Path) -> None:
-    out = _run(str(examples_dir / "problem1_rr_arm.yaml"), "--certify", "--json")
+    out = run("cspace", str(examples_dir / "problem1_rr_arm.yaml"), "--certify", "--json")
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
     assert len(data["components"]) == 3
@@ -39,13 +30,13 @@ def test_at_and_save(examples_dir: Path, tmp_path: Path) -> None:
     world_file = examples_dir / "problem1_rr_arm.yaml"
     world = load_world(world_file)
     q = (4.0, 1.0)
-    out = _run(str(world_file), "--at", "4.0,1.0", "--json")
+    out = run("cspace", str(world_file), "--at", "4.0,1.0", "--json")
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
     hit, walls = collides(world, q)
     assert data["collides"] == hit and data["obstacles"] == list(walls) and hit
     npz = tmp_path / "c.npz"
-    out = _run(str(world_file), "--resolution", "64", "--save", str(npz))
+    out = run("cspace", str(world_file), "--resolution", "64", "--save", str(npz))
     assert out.returncode == 0, out.stderr
     saved = np.load(npz)
     cmap = cspace_map(world, 64)
@@ -55,7 +46,8 @@ def test_at_and_save(examples_dir: Path, tmp_path: Path) -> None:
 
 def test_path_and_pictures(examples_dir: Path, tmp_path: Path) -> None:
     files = [tmp_path / "c.png", tmp_path / "t.png", tmp_path / "a.gif"]
-    out = _run(
+    out = run(
+        "cspace",
         str(examples_dir / "problem1_rr_arm.yaml"),
         "--resolution", "64", "--path", "--json",
         "--plot", str(files[0]), "--torus", str(files[1]), "--animate", str(files[2]),
@@ -68,29 +60,31 @@ def test_path_and_pictures(examples_dir: Path, tmp_path: Path) -> None:
 
 
 def test_bad_input_exits_2(tmp_path: Path, examples_dir: Path) -> None:
-    out = _run()  # the default world has no arm
+    out = run("cspace")  # the default world has no arm
     assert out.returncode == 2 and "arm" in out.stderr and "Traceback" not in out.stderr
     assert len(out.stderr.strip().splitlines()) == 1
     for bad in ("0", "3", "-5", "abc", "2.5", "99999", "1e9", "nan", "inf", ""):
-        out = _run(str(examples_dir / "problem1_rr_arm.yaml"), "--resolution", bad)
+        out = run("cspace", str(examples_dir / "problem1_rr_arm.yaml"), "--resolution", bad)
         assert out.returncode == 2 and "--resolution" in out.stderr, (bad, out.stderr)
         assert len(out.stderr.strip().splitlines()) == 1 and not out.stdout
     for bad in ("1,2,3", "1", "", "nan,1", "a,b"):
-        out = _run(str(examples_dir / "problem1_rr_arm.yaml"), "--at", bad)
+        out = run("cspace", str(examples_dir / "problem1_rr_arm.yaml"), "--at", bad)
         assert out.returncode == 2 and "--at" in out.stderr, (bad, out.stderr)
         assert len(out.stderr.strip().splitlines()) == 1 and not out.stdout
     # The path graph is bounded: a huge resolution with --path is refused up front.
-    out = _run(str(examples_dir / "problem1_rr_arm.yaml"), "--resolution", "8192", "--path")
+    out = run(
+        "cspace", str(examples_dir / "problem1_rr_arm.yaml"), "--resolution", "8192", "--path"
+    )
     assert out.returncode == 2 and "2048" in out.stderr
     world = tmp_path / "w.yaml"
     world.write_text(
         "arm: {base: [0, 0], links: [1, 1], start: [0, 0]}\n"
         "obstacles:\n  - {circle: {center: [1.5, 0], radius: 0.2}}\n"
     )
-    out = _run(str(world))
+    out = run("cspace", str(world))
     assert out.returncode == 2 and "arm.start" in out.stderr
     png = tmp_path / "x.jpg"
-    out = _run(str(world), "--plot", str(png))
+    out = run("cspace", str(world), "--plot", str(png))
     assert out.returncode == 2 and not png.exists()
 
 
@@ -100,7 +94,7 @@ def test_nothing_occupied_gives_null_clearance(tmp_path: Path) -> None:
         "arm: {base: [0, 0], links: [1, 1]}\n"
         "obstacles:\n  - {circle: {center: [5, 0], radius: 0.5}}\n"
     )
-    out = _run(str(world), "--resolution", "16", "--json", "--certify")
+    out = run("cspace", str(world), "--resolution", "16", "--json", "--certify")
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
     assert data["free_fraction"] == 1.0 and data["certified"] is True

@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import subprocess
-import sys
 from html.parser import HTMLParser
 from pathlib import Path
 from typing import Any
@@ -16,19 +14,11 @@ from PIL import Image
 
 from motionlab.demo.sections import SECTIONS
 
-SRC = str(Path(__file__).resolve().parents[2] / "src")
+from ..cli_run import run
+
+# The whole report takes minutes on a busy machine: its runs have no time limit.
+AGG = {"MPLBACKEND": "Agg"}
 KEYS = ["1a", "1b", "1c", "2a", "2b", "2c", "3a", "3b", "3c", "4.1", "4.2", "4.3a", "4.3b"]
-
-
-def _demo(*args: str) -> subprocess.CompletedProcess[str]:
-    env = {**os.environ, "MPLBACKEND": "Agg"}
-    return subprocess.run(
-        [sys.executable, "-m", "motionlab", "demo", *args],
-        capture_output=True,
-        text=True,
-        env=env,
-        check=False,
-    )
 
 
 class _Page(HTMLParser):
@@ -59,7 +49,7 @@ def _page(out: Path) -> _Page:
 @pytest.fixture(scope="module")
 def demo(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, subprocess.CompletedProcess[str]]:
     out = tmp_path_factory.mktemp("demo") / "report"
-    return out, _demo("--out", str(out))
+    return out, run("demo", "--out", str(out), timeout=None, env=AGG)
 
 
 @pytest.fixture(scope="module")
@@ -174,7 +164,7 @@ def test_fixed_versus_adaptive_is_measured(results: dict[str, Any]) -> None:
 def test_only_some_parts(tmp_path: Path) -> None:
     out = tmp_path / "some"
     # Given out of order and with a space: the report keeps the problem set's order.
-    proc = _demo("--out", str(out), "--only", "4.1, 3b")
+    proc = run("demo", "--out", str(out), "--only", "4.1, 3b", timeout=None, env=AGG)
     assert proc.returncode == 0, proc.stderr
     assert _page(out).sections == ["3b", "4.1"]
     data = json.loads((out / "results.json").read_text(encoding="utf-8"))
@@ -214,7 +204,7 @@ def test_bad_flags_exit_2_in_one_line_in_process(
 
 def test_unknown_part_is_one_line_and_writes_nothing(tmp_path: Path) -> None:
     out = tmp_path / "none"
-    proc = _demo("--out", str(out), "--only", "3b,9z")
+    proc = run("demo", "--out", str(out), "--only", "3b,9z", timeout=None, env=AGG)
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1
@@ -280,15 +270,7 @@ def test_a_failing_own_check_also_fails_the_demo(tmp_path: Path) -> None:
 
 def test_runs_from_any_folder_with_the_default_out(tmp_path: Path) -> None:
     """Worlds come from the package data, not ./examples; --out defaults to ./motionlab-demo."""
-    env = {**os.environ, "MPLBACKEND": "Agg", "PYTHONPATH": SRC}
-    proc = subprocess.run(
-        [sys.executable, "-m", "motionlab", "demo", "--only", "3b"],
-        capture_output=True,
-        text=True,
-        env=env,
-        cwd=tmp_path,
-        check=False,
-    )
+    proc = run("demo", "--only", "3b", cwd=tmp_path, timeout=None, env=AGG)
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "motionlab-demo" / "index.html").is_file()
     assert (tmp_path / "motionlab-demo" / "3b_gradient.png").is_file()

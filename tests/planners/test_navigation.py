@@ -5,8 +5,6 @@ fixed-step reference."""
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -19,6 +17,7 @@ from motionlab.planners.navigation import navigation_descent
 from motionlab.planners.result import Status
 from motionlab.worlds import BoxBoundary, World, default_world, load_world
 
+from ..cli_run import run
 from ..sphere_worlds import sphere_worlds
 
 
@@ -201,14 +200,8 @@ def test_bad_input() -> None:
         navigation_descent(default_world(), max_steps=0)
 
 
-def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "motionlab", *args], capture_output=True, text=True, check=False
-    )
-
-
 def test_cli_plan_navigation(examples_dir, tmp_path) -> None:
-    ok = run_cli(
+    ok = run(
         "plan",
         str(examples_dir / "problem4_2_2.yaml"),
         "--planner",
@@ -220,16 +213,16 @@ def test_cli_plan_navigation(examples_dir, tmp_path) -> None:
     assert ok.returncode == 0, ok.stderr
     data = json.loads(ok.stdout)
     assert data["status"] == "reached" and data["params"]["kappa"] == 2.0
-    stuck = run_cli(
+    stuck = run(
         "plan", str(examples_dir / "problem4_2_2.yaml"), "--planner", "navigation", "--json"
     )
     assert stuck.returncode == 1
     assert json.loads(stuck.stdout)["status"] == "local_minimum"
     for bad in ("0.5", "abc", "nan"):
-        r = run_cli("plan", "--planner", "navigation", "--kappa", bad)
+        r = run("plan", "--planner", "navigation", "--kappa", bad)
         assert r.returncode == 2 and "--kappa" in r.stderr and "Traceback" not in r.stderr
         assert len(r.stderr.strip().splitlines()) == 1
     box = tmp_path / "box.yaml"
     box.write_text("boundary: {box: {min: [-5, -5], max: [5, 5]}}\nstart: [-4, 0]\ngoal: [4, 0]\n")
-    r = run_cli("plan", str(box), "--planner", "navigation")
+    r = run("plan", str(box), "--planner", "navigation")
     assert r.returncode == 2 and "sphere world" in r.stderr and "Traceback" not in r.stderr

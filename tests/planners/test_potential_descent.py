@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from dataclasses import replace
 
 import numpy as np
@@ -19,6 +17,8 @@ from motionlab.geometry.shapes import Circle, Polygon
 from motionlab.planners.potential import potential_descent
 from motionlab.planners.result import Status
 from motionlab.worlds import PotentialParams, World, default_world, load_world
+
+from ..cli_run import run
 
 
 @pytest.fixture
@@ -109,15 +109,9 @@ def test_random_worlds_descent_invariants(start, centre, radius, square) -> None
         assert result.info["final_gradient_norm"] <= 1e-6
 
 
-def motionlab(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "motionlab", *args], capture_output=True, text=True, timeout=120
-    )
-
-
 def test_cli_plan_reaches_and_plots(examples_dir, tmp_path) -> None:
     target = tmp_path / "descent.png"
-    out = motionlab(
+    out = run(
         "plan",
         str(examples_dir / "problem3_potential.yaml"),
         "--planner",
@@ -134,7 +128,7 @@ def test_cli_plan_reaches_and_plots(examples_dir, tmp_path) -> None:
 
 
 def test_cli_plan_on_axis_exits_1(examples_dir) -> None:
-    out = motionlab(
+    out = run(
         "plan",
         str(examples_dir / "problem3_potential.yaml"),
         "--planner",
@@ -150,7 +144,7 @@ def test_cli_plan_on_axis_exits_1(examples_dir) -> None:
 
 
 def test_cli_plan_flags(examples_dir) -> None:
-    out = motionlab(
+    out = run(
         "plan",
         str(examples_dir / "problem3_potential.yaml"),
         "--planner",
@@ -160,7 +154,7 @@ def test_cli_plan_flags(examples_dir) -> None:
         "--json",
     )
     assert json.loads(out.stdout)["params"]["zeta"] == 2.0
-    bad = motionlab("plan", "--planner", "potential", "--kappa", "2")
+    bad = run("plan", "--planner", "potential", "--kappa", "2")
     assert bad.returncode == 2 and "--kappa" in bad.stderr
-    bad = motionlab("plan", "--planner", "potential", "--eta", "-1")
+    bad = run("plan", "--planner", "potential", "--eta", "-1")
     assert bad.returncode == 2 and "--eta" in bad.stderr

@@ -5,8 +5,6 @@ from __future__ import annotations
 import itertools
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -20,6 +18,7 @@ from motionlab.planners.shortest import shortest_path
 from motionlab.planners.tangent_bug import tangent_bug
 from motionlab.worlds import BoxBoundary, World, default_world, load_world
 
+from ..cli_run import run as motionlab
 from .bug_worlds import bug_worlds
 from .tangent_worlds import worlds
 
@@ -301,26 +300,16 @@ def test_bad_options(options) -> None:
         tangent_bug(default_world(), **options)
 
 
-CLI = [sys.executable, "-m", "motionlab", "plan", "--planner", "tangent-bug"]
+CLI = ("plan", "--planner", "tangent-bug")
 
 
 def test_cli_plan_tangent_bug(tmp_path) -> None:
     out = tmp_path / "t.png"
-    run = subprocess.run(
-        [*CLI, "--sensor-range", "inf", "--json", "--plot", str(out)],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
+    run = motionlab(*CLI, "--sensor-range", "inf", "--json", "--plot", str(out))
     assert run.returncode == 0, run.stderr
     data = json.loads(run.stdout)
     assert data["status"] == "reached" and data["params"]["sensor_range"] == "inf"
     assert out.stat().st_size > 0
-    bad = subprocess.run(
-        [*CLI, "--sensor-range", "-2"],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
+    bad = motionlab(*CLI, "--sensor-range", "-2")
     assert bad.returncode == 2 and bad.stdout == ""
     assert bad.stderr.count("\n") == 1 and "--sensor-range" in bad.stderr
