@@ -68,7 +68,7 @@ def test_leave_label_next_to_the_goal_goes_below() -> None:
     """Disk world, Bug2 right: the leave (7.87, 0) is just left of the goal (9, 0)."""
     import matplotlib.pyplot as plt
 
-    from motionlab.plotting.bugs import draw_events
+    from motionlab.plotting.world import draw_events
 
     world = default_world()
     result = bug2(world, turn="right")

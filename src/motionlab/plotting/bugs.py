@@ -17,12 +17,10 @@ from numpy.typing import NDArray
 
 from motionlab.planners.result import PlanResult
 from motionlab.plotting.animation import save_animation
-from motionlab.plotting.world import draw_path, draw_world, new_axes, save_figure
+from motionlab.plotting.world import M_LINE_COLOR, draw_path, draw_world, new_axes, save_figure
 from motionlab.worlds import World
 
-__all__ = ["animate_plan", "draw_events", "draw_m_line", "plot_bug", "plot_bug2_vector_field"]
-
-M_LINE_COLOR = "#7B2CBF"  # purple, as in the problem set's Bug 2 figure
+__all__ = ["animate_plan", "draw_m_line", "plot_bug", "plot_bug2_vector_field"]
 
 
 def draw_m_line(world: World, ax: Any) -> Any:
@@ -40,54 +38,6 @@ def draw_m_line(world: World, ax: Any) -> Any:
     return ax
 
 
-# Label offsets (points) per event kind: hits below left, leaves above right,
-# so that a leave and the next hit close by stay readable.
-_EVENT_STYLE = {
-    "hit": ("X", "#000000", (-8, -14), "right"),
-    "leave": ("D", M_LINE_COLOR, (6, 7), "left"),
-}
-# A label within this fraction of the world's width left of the goal would
-# run into the goal's label (drawn above right): it goes below instead.
-_NEAR_GOAL = 0.12
-
-
-def draw_events(result: PlanResult, ax: Any, world: World | None = None) -> Any:
-    """Mark and number the ``hit`` and ``leave`` events of ``result`` on ``ax``.
-
-    With ``world``, a leave label just left of the goal is drawn below its point.
-    """
-    counts: dict[str, int] = {}
-    goal = None if world is None else world.goal
-    near = 0.0
-    if world is not None:
-        x0, _, x1, _ = world.bounds()
-        near = _NEAR_GOAL * (x1 - x0)
-    for event in result.events:
-        if event.kind not in _EVENT_STYLE:
-            continue
-        counts[event.kind] = counts.get(event.kind, 0) + 1
-        marker, color, offset, align = _EVENT_STYLE[event.kind]
-        if (
-            goal is not None
-            and align == "left"
-            and 0 <= goal[0] - event.point[0] < near
-            and abs(goal[1] - event.point[1]) < near
-        ):
-            offset = (offset[0], -2 * offset[1])
-        ax.plot(*event.point, marker=marker, color=color, markersize=9, zorder=7)
-        ax.annotate(
-            f"{event.kind} {counts[event.kind]}",
-            event.point,
-            xytext=offset,
-            textcoords="offset points",
-            ha=align,
-            fontsize=9,
-            color=color,
-            zorder=8,
-        )
-    return ax
-
-
 def plot_bug(world: World, result: PlanResult, path: str | Path) -> None:
     """Save the path of a Bug planner over ``world``: m-line, hit/leave marked and labelled.
 
@@ -101,10 +51,7 @@ def plot_bug(world: World, result: PlanResult, path: str | Path) -> None:
     fig, ax = new_axes()
     draw_world(world, ax)
     draw_m_line(world, ax)
-    for event in result.events_of("closest"):
-        ax.plot(*event.point, marker="*", color="#E69F00", markersize=13, zorder=7)
-    draw_path(result, ax, events=False)
-    draw_events(result, ax, world)
+    draw_path(result, ax, world=world)
     # Placed after the event labels, so that the legend avoids them.
     ax.legend(loc="best", fontsize=9, framealpha=0.9)
     turn = result.params.get("turn")
@@ -220,7 +167,6 @@ def plot_bug2_vector_field(
             color="#D55E00",
             **style,
         )
-    draw_path(result, ax, color="#BBBBBB", label=f"bug2 path, turn {turn}", events=False)
-    draw_events(result, ax, world)
+    draw_path(result, ax, color="#BBBBBB", label=f"bug2 path, turn {turn}", world=world)
     ax.set_title(f"{world.name or 'motionlab'}: Bug2 vector field, turn {turn}")
     save_figure(fig, path)

@@ -18,8 +18,8 @@ from numpy.typing import NDArray
 
 from motionlab.cspace.raster import CSpaceMap
 from motionlab.planners.result import PlanResult
-from motionlab.plotting.bugs import draw_events, draw_m_line
-from motionlab.plotting.world import draw_path, draw_world, save_figure
+from motionlab.plotting.bugs import draw_m_line
+from motionlab.plotting.world import draw_events, draw_path, draw_world, save_figure
 from motionlab.worlds import World
 
 __all__ = [

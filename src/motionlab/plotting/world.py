@@ -11,7 +11,16 @@ from motionlab.geometry.shapes import Circle, Polygon
 from motionlab.planners.result import PlanResult
 from motionlab.worlds import BoxBoundary, DiskBoundary, World
 
-__all__ = ["OBSTACLE_COLORS", "draw_path", "draw_world", "new_axes", "plot_plan", "save_figure"]
+__all__ = [
+    "M_LINE_COLOR",
+    "OBSTACLE_COLORS",
+    "draw_events",
+    "draw_path",
+    "draw_world",
+    "new_axes",
+    "plot_plan",
+    "save_figure",
+]
 
 # Colour-blind-safe palette (Okabe & Ito); obstacle i keeps colour i everywhere,
 # in the workspace and in C-space.
@@ -25,6 +34,19 @@ OBSTACLE_COLORS = (
     "#F0E442",
     "#999999",
 )
+
+M_LINE_COLOR = "#7B2CBF"  # purple, as in the problem set's Bug 2 figure
+CLOSEST_COLOR = "#E69F00"
+# Marker, colour, label offset (points) and alignment per event kind: hits
+# below left, leaves above right, so that a leave and the next hit close by
+# stay readable.
+_EVENT_STYLE = {
+    "hit": ("X", "#000000", (-8, -14), "right"),
+    "leave": ("D", M_LINE_COLOR, (6, 7), "left"),
+}
+# A label within this fraction of the world's width left of the goal would
+# run into the goal's label (drawn above right): it goes below instead.
+_NEAR_GOAL = 0.12
 
 
 def obstacle_color(index: int) -> str:
@@ -144,31 +166,59 @@ def draw_path(
     color: str = "#D55E00",
     label: str | None = None,
     events: bool = True,
+    world: World | None = None,
 ) -> Any:
-    """Draw ``result.path`` and (optionally) its hit/leave events on ``ax``."""
+    """Draw ``result.path`` and (optionally) its events on ``ax``.
+
+    With ``events``, :func:`draw_events` marks them (``world`` passed on).
+    """
     path = np.asarray(result.path)
     text = label or f"{result.planner}: {result.status.value}, length {result.length:.4f}"
     if len(path):
         ax.plot(path[:, 0], path[:, 1], color=color, linewidth=2.2, label=text, zorder=4)
     if events:
-        markers = {"hit": ("X", "#000000"), "leave": ("D", "#7B2CBF")}
-        counts: dict[str, int] = {}
-        for event in result.events:
-            if event.kind not in markers:
-                continue
-            counts[event.kind] = counts.get(event.kind, 0) + 1
-            marker, c = markers[event.kind]
-            ax.plot(*event.point, marker=marker, color=c, markersize=9, zorder=7)
-            ax.annotate(
-                f"{event.kind} {counts[event.kind]}",
-                event.point,
-                xytext=(5, -12),
-                textcoords="offset points",
-                fontsize=9,
-                color=c,
-                zorder=8,
-            )
+        draw_events(result, ax, world)
     ax.legend(loc="upper left", fontsize=9, framealpha=0.9)
+    return ax
+
+
+def draw_events(result: PlanResult, ax: Any, world: World | None = None) -> Any:
+    """Star the ``closest`` points (Bug1) and mark and number the ``hit`` and
+    ``leave`` events of ``result`` on ``ax``.
+
+    With ``world``, a leave label just left of the goal is drawn below its point.
+    """
+    for event in result.events_of("closest"):
+        ax.plot(*event.point, marker="*", color=CLOSEST_COLOR, markersize=13, zorder=7)
+    counts: dict[str, int] = {}
+    goal = None if world is None else world.goal
+    near = 0.0
+    if world is not None:
+        x0, _, x1, _ = world.bounds()
+        near = _NEAR_GOAL * (x1 - x0)
+    for event in result.events:
+        if event.kind not in _EVENT_STYLE:
+            continue
+        counts[event.kind] = counts.get(event.kind, 0) + 1
+        marker, color, offset, align = _EVENT_STYLE[event.kind]
+        if (
+            goal is not None
+            and align == "left"
+            and 0 <= goal[0] - event.point[0] < near
+            and abs(goal[1] - event.point[1]) < near
+        ):
+            offset = (offset[0], -2 * offset[1])
+        ax.plot(*event.point, marker=marker, color=color, markersize=9, zorder=7)
+        ax.annotate(
+            f"{event.kind} {counts[event.kind]}",
+            event.point,
+            xytext=offset,
+            textcoords="offset points",
+            ha=align,
+            fontsize=9,
+            color=color,
+            zorder=8,
+        )
     return ax
 
 
@@ -184,6 +234,6 @@ def plot_plan(world: World, result: PlanResult, path: str | Path) -> None:
     """Draw ``world`` with ``result``'s path and save it to ``path``."""
     fig, ax = new_axes()
     draw_world(world, ax)
-    draw_path(result, ax)
+    draw_path(result, ax, world=world)
     ax.set_title(world.name or "motionlab")
     save_figure(fig, path)
