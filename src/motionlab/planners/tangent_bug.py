@@ -149,6 +149,13 @@ class _Run:
             self.contact = True
             self.hits += 1
 
+    def strike(self, point: FloatArray, wall: int) -> None:
+        """Move head-on into ``wall`` at ``point`` and open a hit; the heading is
+        forgotten, so the turn direction decides the way round."""
+        self.move_to(point, wall)
+        self.heading = None
+        self.touch(wall)
+
     def depart(self) -> None:
         """The robot moves off its wall: close the hit with a leave."""
         if self.contact:
@@ -329,9 +336,7 @@ def tangent_bug(
             # The blocking wall is beyond the range: advance until it enters
             # the range (R = 0: until contact).
             if r == 0:
-                run.move_to(np.asarray(hit.point), hit.wall)
-                run.heading = None  # a head-on contact: the turn direction decides
-                run.touch(hit.wall)
+                run.strike(np.asarray(hit.point), hit.wall)
             else:
                 advance = d_hit - r * (1 - 1e-9)
                 run.move_to(x + advance * (g - x) / d_goal, None)
@@ -349,9 +354,7 @@ def tangent_bug(
                     best, best_h = e, value
         if best is None or best_h > h_prev + tol:
             # A local minimum of the heuristic: go to the blocking point and follow.
-            run.move_to(np.asarray(hit.point), hit.wall)
-            run.heading = None
-            run.touch(hit.wall)
+            run.strike(np.asarray(hit.point), hit.wall)
             run.switch("boundary-following", hit.wall)
             outcome = _follow(run, hit.wall, run.direction, switched=True)
             if outcome is not None:
