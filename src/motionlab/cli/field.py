@@ -88,12 +88,7 @@ def _potential_handle(args: argparse.Namespace, world: World) -> FieldHandle:
         evaluate=potential.evaluate,
         length_scale=potential.length_scale,
         margin=2 * max(potential.q_star, default=potential.d_star),
-        params={
-            "zeta": potential.zeta,
-            "d_star": potential.d_star,
-            "eta": list(potential.eta),
-            "q_star": list(potential.q_star),
-        },
+        params=potential.parameters(),
     )
 
 

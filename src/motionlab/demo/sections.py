@@ -360,12 +360,7 @@ def build_3a(out: Path) -> Section:
             "The conic/quadratic attraction to the goal (0, 0) (ζ = 1, d* = 1) plus the repulsion "
             "of the disk at (2, 0), radius 1 (η = 1, Q* = 1), from the exact distance to it.",
         ),
-        numbers={
-            "zeta": field.zeta,
-            "d_star": field.d_star,
-            "eta": list(field.eta),
-            "q_star": list(field.q_star),
-        },
+        numbers=field.parameters(),
         figures=(fig,),
     )
 

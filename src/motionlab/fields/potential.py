@@ -148,6 +148,16 @@ class PotentialField:
             tol=1e-9 * world.scale if tol is None else float(tol),
         )
 
+    def parameters(self) -> dict[str, float | list[float]]:
+        """The resolved ``zeta``, ``d_star``, ``eta`` and ``q_star`` as JSON-ready values
+        (per-obstacle lists), as results and reports show them."""
+        return {
+            "zeta": self.zeta,
+            "d_star": self.d_star,
+            "eta": list(self.eta),
+            "q_star": list(self.q_star),
+        }
+
     @property
     def length_scale(self) -> float:
         """The shortest length over which the field's shape changes.

@@ -153,10 +153,7 @@ def potential_descent(
     if status is Status.LOCAL_MINIMUM:
         info["critical_kind"] = _kind(hess)
     params = {
-        "zeta": field.zeta,
-        "d_star": field.d_star,
-        "eta": list(field.eta),
-        "q_star": list(field.q_star),
+        **field.parameters(),
         "max_steps": max_steps,
         "tol": tol,
         "grad_tol": grad_tol,
