@@ -25,13 +25,12 @@ from motionlab.cli.common import (
     parse_point,
     world_from_args,
 )
-from motionlab.fields.result import FieldValue
+from motionlab.fields.result import Box, FieldValue
 from motionlab.worlds import World
 
 __all__ = ["FIELD_KINDS", "FieldHandle", "default_region", "register"]
 
 FloatArray = NDArray[np.float64]
-Box = tuple[float, float, float, float]
 
 
 @dataclass(frozen=True, slots=True)

@@ -71,11 +71,11 @@ from numpy.typing import NDArray
 from scipy.optimize import minimize, root
 
 from motionlab.errors import ParameterError
+from motionlab.fields.result import Box, FieldFn
 
 __all__ = ["CriticalKind", "CriticalPoint", "find_critical_points"]
 
 FloatArray = NDArray[np.float64]
-FieldFn = Callable[[FloatArray], FloatArray]
 MaskFn = Callable[[FloatArray], NDArray[np.bool_]]
 CriticalKind = Literal["minimum", "saddle", "maximum"]
 
@@ -121,9 +121,7 @@ def _wrap(angle: FloatArray) -> FloatArray:
     return np.asarray((angle + np.pi) % (2 * np.pi) - np.pi)
 
 
-def _seeds(
-    gradient: FieldFn, free: MaskFn, region: tuple[float, float, float, float], h: float
-) -> tuple[FloatArray, FloatArray]:
+def _seeds(gradient: FieldFn, free: MaskFn, region: Box, h: float) -> tuple[FloatArray, FloatArray]:
     """Newton seeds ``(S, 2)`` and the centres ``(C, 2)`` of cells of winding number +1."""
     xmin, xmax, ymin, ymax = region
     # Counted in floats first: a huge box over a small scale overflows an int.
@@ -211,7 +209,7 @@ def find_critical_points(
     value: FieldFn,
     gradient: FieldFn,
     hessian: FieldFn,
-    region: tuple[float, float, float, float],
+    region: Box,
     free: MaskFn,
     length_scale: float,
     *,

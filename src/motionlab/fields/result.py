@@ -1,13 +1,19 @@
-"""What a field evaluation returns: :class:`FieldValue`."""
+"""What a field evaluation returns, :class:`FieldValue`, and the types ``FieldFn`` (a field
+or its gradient as a function of points) and ``Box`` (a region ``(xmin, xmax, ymin, ymax)``)
+that the kernels, the command and the pictures share."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["FieldValue"]
+__all__ = ["Box", "FieldFn", "FieldValue"]
+
+FieldFn = Callable[[NDArray[np.float64]], NDArray[np.float64]]
+Box = tuple[float, float, float, float]
 
 
 @dataclass(frozen=True, slots=True)

@@ -8,7 +8,7 @@ saves one file; none computes anything beyond what it is given.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motionlab.cspace.raster import CSpaceMap
+from motionlab.fields.result import Box, FieldFn
 from motionlab.planners.result import PlanResult
 from motionlab.plotting.bugs import draw_m_line
 from motionlab.plotting.world import draw_events, draw_path, draw_world, save_figure
@@ -33,8 +34,6 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
-FieldFn = Callable[[FloatArray], FloatArray]
-Box = tuple[float, float, float, float]
 
 # Paths drawn together on one panel get these colours in turn.
 PATH_COLORS = ("#D55E00", "#0072B2", "#009E73", "#CC79A7", "#E69F00", "#000000")

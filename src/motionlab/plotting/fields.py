@@ -6,7 +6,7 @@ Generic over the field: every function takes vectorised callables over
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motionlab.fields.critical import CriticalPoint
+from motionlab.fields.result import Box, FieldFn
 from motionlab.plotting.world import draw_world, new_axes, save_figure
 from motionlab.worlds import World
 
@@ -29,8 +30,6 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
-FieldFn = Callable[[FloatArray], FloatArray]
-Box = tuple[float, float, float, float]
 
 # Marker and colour per critical-point kind (same in every picture).
 KIND_STYLE = {

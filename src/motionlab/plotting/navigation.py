@@ -23,6 +23,7 @@ from motionlab.fields.navigation import (
     navigation_critical_points,
     navigation_function,
 )
+from motionlab.fields.result import Box
 from motionlab.planners.result import PlanResult
 from motionlab.plotting.fields import draw_field_contours, draw_field_surface
 from motionlab.plotting.world import draw_world, new_axes, save_figure
@@ -31,7 +32,6 @@ from motionlab.worlds import DiskBoundary, World
 __all__ = ["animate_navigation", "plot_navigation_kappas", "plot_navigation_plan"]
 
 FloatArray = NDArray[np.float64]
-Box = tuple[float, float, float, float]
 
 
 def _region(world: World) -> Box:
