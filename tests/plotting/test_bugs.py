@@ -64,24 +64,29 @@ def test_animation_draws_the_sensor_disk_only_when_finite(tmp_path: Path) -> Non
     assert counts[0] > 300 and counts[1] < 50
 
 
-def test_leave_label_next_to_the_goal_goes_below() -> None:
+def test_leave_label_next_to_the_goal_stays_clear_of_the_goal_label() -> None:
     """Disk world, Bug2 right: the leave (7.87, 0) is just left of the goal (9, 0)."""
     import matplotlib.pyplot as plt
 
-    from motionlab.plotting.world import draw_events
+    from motionlab.plotting.world import draw_events, draw_world
 
     world = default_world()
     result = bug2(world, turn="right")
     fig, ax = plt.subplots()
     try:
-        draw_events(result, ax, world)
+        draw_world(world, ax)
+        draw_events(result, ax)
         labels = {t.get_text(): t for t in ax.texts}
-        assert set(labels) == {"hit 1", "leave 1"}
-        # offsets in points: the hit's label below left, the leave's below right
+        assert {"hit 1", "leave 1", "goal"} <= set(labels)
+        # offsets in points: the hit's label below left, the leave's above right,
+        # the goal's below its point: the leave and goal labels are on opposite sides.
         assert labels["hit 1"].xyann[1] < 0 and labels["hit 1"].get_ha() == "right"
-        assert labels["leave 1"].xyann[1] < 0 and labels["leave 1"].get_ha() == "left"
-        ax.cla()
-        draw_events(result, ax)  # without the world: the default, above right
-        assert {t.get_text(): t.xyann[1] > 0 for t in ax.texts}["leave 1"]
+        assert labels["leave 1"].xyann[1] > 0 and labels["leave 1"].get_ha() == "left"
+        assert labels["goal"].xyann[1] < 0
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        leave_box = labels["leave 1"].get_window_extent(renderer)
+        goal_box = labels["goal"].get_window_extent(renderer)
+        assert not leave_box.overlaps(goal_box)
     finally:
         plt.close(fig)

@@ -44,9 +44,6 @@ _EVENT_STYLE = {
     "hit": ("X", "#000000", (-8, -14), "right"),
     "leave": ("D", M_LINE_COLOR, (6, 7), "left"),
 }
-# A label within this fraction of the world's width left of the goal would
-# run into the goal's label (drawn above right): it goes below instead.
-_NEAR_GOAL = 0.12
 
 
 def obstacle_color(index: int) -> str:
@@ -177,37 +174,26 @@ def draw_path(
     if len(path):
         ax.plot(path[:, 0], path[:, 1], color=color, linewidth=2.2, label=text, zorder=4)
     if events:
-        draw_events(result, ax, world)
+        draw_events(result, ax)
     ax.legend(loc="upper left", fontsize=9, framealpha=0.9)
     return ax
 
 
-def draw_events(result: PlanResult, ax: Any, world: World | None = None) -> Any:
+def draw_events(result: PlanResult, ax: Any) -> Any:
     """Star the ``closest`` points (Bug1) and mark and number the ``hit`` and
     ``leave`` events of ``result`` on ``ax``.
 
-    With ``world``, a leave label just left of the goal is drawn below its point.
+    Leave labels sit above right and the goal's label below its point, so a
+    leave just before the goal (Bug2's last leave, often) stays readable.
     """
     for event in result.events_of("closest"):
         ax.plot(*event.point, marker="*", color=CLOSEST_COLOR, markersize=13, zorder=7)
     counts: dict[str, int] = {}
-    goal = None if world is None else world.goal
-    near = 0.0
-    if world is not None:
-        x0, _, x1, _ = world.bounds()
-        near = _NEAR_GOAL * (x1 - x0)
     for event in result.events:
         if event.kind not in _EVENT_STYLE:
             continue
         counts[event.kind] = counts.get(event.kind, 0) + 1
         marker, color, offset, align = _EVENT_STYLE[event.kind]
-        if (
-            goal is not None
-            and align == "left"
-            and 0 <= goal[0] - event.point[0] < near
-            and abs(goal[1] - event.point[1]) < near
-        ):
-            offset = (offset[0], -2 * offset[1])
         ax.plot(*event.point, marker=marker, color=color, markersize=9, zorder=7)
         ax.annotate(
             f"{event.kind} {counts[event.kind]}",
