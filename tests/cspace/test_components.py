@@ -15,6 +15,7 @@ from motionlab.geometry.shapes import Circle
 from motionlab.worlds import World, load_world
 from motionlab.worlds.world import RRArm
 
+from ..budget import examples
 from .reference import arm_worlds
 
 
@@ -41,7 +42,7 @@ def _reference_count(free: np.ndarray) -> int:
     return count
 
 
-@settings(max_examples=40)
+@settings(max_examples=examples(40))
 @given(st.integers(0, 2**32 - 1), st.floats(0.2, 0.8))
 def test_labels_match_flood_fill(seed: int, density: float) -> None:
     free = np.random.default_rng(seed).random((13, 11)) > density
@@ -110,7 +111,7 @@ def _first_argmax(field: np.ndarray, labels: np.ndarray, count: int) -> list[tup
     return out
 
 
-@settings(max_examples=40)
+@settings(max_examples=examples(40))
 @given(st.integers(0, 2**32 - 1), st.integers(4, 40), st.integers(4, 40), st.floats(0.001, 0.9))
 def test_clearance_and_representatives_match_brute_force(
     seed: int, n1: int, n2: int, density: float
@@ -194,7 +195,7 @@ def test_problem1_has_three_certified_components(examples_dir) -> None:  # type:
     assert cmap.labels[cmap.cell_of(world.arm.start)] == cmap.labels[cmap.cell_of(world.arm.goal)]
 
 
-@settings(max_examples=10)
+@settings(max_examples=examples(10))
 @given(arm_worlds())
 def test_certification_brackets_the_sampled_raster(world: World) -> None:
     n = 32

@@ -18,6 +18,7 @@ from motionlab.planners.result import Status
 from motionlab.worlds import World, load_world
 from motionlab.worlds.world import RRArm
 
+from ..budget import examples
 from .reference import arm_worlds, brute_collides
 
 
@@ -105,7 +106,7 @@ def test_problem1_optimal_is_no_longer_than_greedy(examples_dir) -> None:  # typ
     assert optimal.info["cells"] == greedy.info["cells"]
 
 
-@settings(max_examples=8)
+@settings(max_examples=examples(8))
 @given(world=arm_worlds(), q=st.lists(st.floats(0, 2 * np.pi), min_size=4, max_size=4))
 def test_random_worlds_optimal_shortcut(world: World, q: list[float]) -> None:
     start, goal = q[:2], q[2:]
@@ -132,7 +133,7 @@ def test_lazy_shortcut_matches_all_pairs_reference(examples_dir) -> None:  # typ
     assert reference <= greedy.length
 
 
-@settings(max_examples=10)
+@settings(max_examples=examples(10))
 @given(
     start=st.tuples(st.floats(0, 2 * np.pi), st.floats(0, 2 * np.pi)),
     step=st.tuples(st.floats(-2.5, 2.5), st.floats(-2.5, 2.5)),

@@ -14,6 +14,7 @@ from motionlab.geometry.shapes import Circle
 from motionlab.worlds import World
 from motionlab.worlds.world import RRArm
 
+from ..budget import examples
 from .reference import arm_worlds, brute_collides, unambiguous
 
 
@@ -22,7 +23,7 @@ def _grid(n: int) -> np.ndarray:
     return np.stack(np.meshgrid(c, c, indexing="ij"), axis=-1).reshape(-1, 2)
 
 
-@settings(max_examples=25)
+@settings(max_examples=examples(25))
 @given(arm_worlds())
 def test_raster_equals_brute_force(world: World) -> None:
     n = 48
@@ -37,7 +38,7 @@ def test_raster_equals_brute_force(world: World) -> None:
     assert ok.mean() > 0.9
 
 
-@settings(max_examples=8)
+@settings(max_examples=examples(8))
 @given(arm_worlds(boundary=True))
 def test_raster_with_box_boundary_equals_brute_force(world: World) -> None:
     n = 40

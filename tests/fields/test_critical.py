@@ -14,12 +14,14 @@ from motionlab.fields.potential import PotentialField
 from motionlab.geometry.shapes import Circle, Polygon
 from motionlab.worlds import PotentialParams, World, load_world
 
+from ..budget import examples
+
 
 def everywhere(pts: np.ndarray) -> np.ndarray:
     return np.ones(np.asarray(pts).shape[:-1], dtype=bool)
 
 
-@settings(max_examples=25)
+@settings(max_examples=examples(25))
 @given(
     st.floats(0.5, 2.0),
     st.floats(0.5, 2.0),
@@ -206,7 +208,7 @@ def _potential_points(world: World, region: tuple[float, float, float, float]):
     )
 
 
-@settings(max_examples=40)
+@settings(max_examples=examples(40))
 @given(st.integers(1, 6), st.integers(0, 10_000))
 def test_morse_count_on_random_circle_worlds(n: int, seed: int) -> None:
     # The free plane minus n disjoint disks has Euler characteristic 1 - n; the

@@ -16,6 +16,7 @@ from motionlab.fields.navigation import navigation_function
 from motionlab.geometry.shapes import Polygon
 from motionlab.worlds import BoxBoundary, DiskBoundary, World, default_world
 
+from ..budget import examples
 from ..sphere_worlds import free_points, sphere_worlds
 
 KAPPAS = (1, 2, 5, 20, 50)
@@ -55,7 +56,7 @@ def mp_reference(world: World, kappa: float, p: np.ndarray) -> tuple[mp.mpf, mp.
 
 
 @pytest.mark.parametrize("kappa", KAPPAS)
-@settings(max_examples=12)
+@settings(max_examples=examples(12))
 @given(data=st.data())
 def test_value_and_gradient_match_mpmath(kappa: int, data: st.DataObject) -> None:
     world = data.draw(sphere_worlds())
@@ -91,7 +92,7 @@ def test_default_world_points_match_mpmath(kappa: int) -> None:
 
 
 @pytest.mark.parametrize("kappa", KAPPAS)
-@settings(max_examples=15)
+@settings(max_examples=examples(15))
 @given(data=st.data())
 def test_zero_at_goal_one_on_boundaries_between_inside(kappa: int, data: st.DataObject) -> None:
     world = data.draw(sphere_worlds())
@@ -126,7 +127,7 @@ def test_zero_at_goal_one_on_boundaries_between_inside(kappa: int, data: st.Data
 
 
 @pytest.mark.parametrize("kappa", KAPPAS)
-@settings(max_examples=12)
+@settings(max_examples=examples(12))
 @given(data=st.data())
 def test_hessian_matches_finite_differences_of_gradient(kappa: int, data: st.DataObject) -> None:
     world = data.draw(sphere_worlds())

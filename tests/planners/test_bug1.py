@@ -14,6 +14,7 @@ from motionlab.planners.result import Status
 from motionlab.planners.shortest import shortest_path
 from motionlab.worlds import World, default_world, load_world
 
+from ..budget import examples
 from .bug_worlds import bug_worlds, check_path
 from .test_bug2 import X_HIT, ring_world
 
@@ -84,7 +85,7 @@ def test_bad_options() -> None:
     assert bug1(default_world(), max_steps=1).status is Status.MAX_STEPS
 
 
-@settings(max_examples=30)
+@settings(max_examples=examples(30))
 @given(world=bug_worlds())
 def test_random_worlds(world: World) -> None:
     start, goal = world.require_start_goal()

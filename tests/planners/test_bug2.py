@@ -14,6 +14,7 @@ from motionlab.planners.result import Status
 from motionlab.planners.shortest import shortest_path
 from motionlab.worlds import BoxBoundary, World, default_world, load_world
 
+from ..budget import examples
 from .bug_worlds import bug_worlds, check_path, m_line_crossings
 
 # Circle 2 of the disk world, ((4, 1), 4), meets the m-line y = 0 where (x - 4)^2 + 1 = 16.
@@ -87,7 +88,7 @@ def test_budget() -> None:
         bug2(default_world(), turn="up")
 
 
-@settings(max_examples=30)
+@settings(max_examples=examples(30))
 @given(world=bug_worlds())
 def test_random_worlds(world: World) -> None:
     start, goal = world.require_start_goal()

@@ -24,6 +24,7 @@ from motionlab.planners.shortest import shortest_path
 from motionlab.planners.tangent_bug import tangent_bug
 from motionlab.worlds import BoxBoundary, PolygonBoundary, World
 
+from ..budget import examples
 from .bug_worlds import check_path
 
 BUDGET = 200
@@ -124,7 +125,7 @@ def _runs(world: World) -> list[PlanResult]:
     ]
 
 
-@settings(max_examples=25)
+@settings(max_examples=examples(25))
 @given(world=adversarial)
 def test_every_planner_terminates_with_the_right_answer(world: World) -> None:
     reachable = shortest_path(world).status is Status.REACHED

@@ -16,6 +16,7 @@ from motionlab.geometry.shapes import Circle, Outside, Polygon
 from motionlab.planners.follow import Contour, Walk, first_wall_hit, turn_direction
 from motionlab.worlds import World, default_world
 
+from ..budget import examples
 from .bug_worlds import bug_worlds
 
 L_SHAPE = Polygon([(0, 0), (4, 0), (4, 1), (1, 1), (1, 3), (0, 3)])
@@ -116,7 +117,7 @@ def test_collinear_edge_meets_at_both_ends() -> None:
 polygons = st.sampled_from([L_SHAPE, RING, Polygon([(0, 0), (3, 1), (1, 4)])])
 
 
-@settings(max_examples=40)
+@settings(max_examples=examples(40))
 @given(
     polygon=polygons,
     s0=st.floats(0, 20),
@@ -145,7 +146,7 @@ def test_polygon_meetings_equal_shapely(
         assert walk.point(np.array(m.u)) == pytest.approx(m.point, abs=1e-9)
 
 
-@settings(max_examples=40)
+@settings(max_examples=examples(40))
 @given(
     shape=st.sampled_from([L_SHAPE, RING, Circle((1, 1), 2)]),
     s0=st.floats(0, 20),
@@ -199,7 +200,7 @@ def test_closest_ties_go_first_along_the_walk() -> None:
     assert best.u == pytest.approx(1.0)
 
 
-@settings(max_examples=40)
+@settings(max_examples=examples(40))
 @given(
     world=bug_worlds(),
     a=st.tuples(st.integers(-900, 900), st.integers(-900, 900)),

@@ -13,10 +13,11 @@ from motionlab.geometry.shapes import Circle, Polygon
 from motionlab.planners.follow import Contour, Walk, first_local_minimum
 from motionlab.worlds import World
 
+from ..budget import examples
 from .tangent_worlds import worlds
 
 
-@settings(max_examples=40)
+@settings(max_examples=examples(40))
 @given(worlds(max_obstacles=3, nonconvex=True), st.floats(0, 1), st.sampled_from([-1, 1]))
 def test_first_local_minimum_matches_dense_samples(
     world: World, fraction: float, direction: int

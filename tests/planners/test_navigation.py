@@ -17,6 +17,7 @@ from motionlab.planners.navigation import navigation_descent
 from motionlab.planners.result import Status
 from motionlab.worlds import BoxBoundary, World, default_world, load_world
 
+from ..budget import examples
 from ..cli_run import run
 from ..sphere_worlds import sphere_worlds
 
@@ -39,7 +40,7 @@ def check_descent_invariants(world: World, result, kappa: float) -> None:
     assert result.length == pytest.approx(steps.sum(), rel=1e-12)
 
 
-@settings(max_examples=25)
+@settings(max_examples=examples(25))
 @given(world=sphere_worlds(with_start=True), kappa=st.sampled_from([1, 2, 3, 6, 20]))
 def test_descent_invariants_on_random_sphere_worlds(world: World, kappa: int) -> None:
     result = navigation_descent(world, kappa=kappa, max_steps=5000)

@@ -18,6 +18,7 @@ from motionlab.planners.potential import potential_descent
 from motionlab.planners.result import Status
 from motionlab.worlds import PotentialParams, World, default_world, load_world
 
+from ..budget import examples
 from ..cli_run import run
 
 
@@ -83,7 +84,7 @@ def coord(lo: float, hi: float) -> st.SearchStrategy[float]:
     return st.floats(lo, hi, allow_subnormal=False)
 
 
-@settings(max_examples=15)
+@settings(max_examples=examples(15))
 @given(
     st.tuples(coord(-8, 8), coord(-8, 8)),
     st.tuples(coord(-3, 3), coord(-3, 3)),

@@ -16,6 +16,7 @@ from motionlab.geometry.shapes import Circle, Polygon
 from motionlab.planners.sensing import sense
 from motionlab.worlds import BoxBoundary, World, default_world
 
+from ..budget import examples
 from .tangent_worlds import worlds
 
 FAN = 2048
@@ -43,7 +44,7 @@ def away_from_critical(sensing, theta: np.ndarray, margin: float = 1e-6) -> np.n
 ranges = st.sampled_from([0.0, 1.5, 4.0, math.inf])
 
 
-@settings(max_examples=30)
+@settings(max_examples=examples(30))
 @given(worlds(), ranges)
 def test_rho_equals_dense_fan(world: World, sensor_range: float) -> None:
     x = np.array(world.start)
@@ -90,7 +91,7 @@ def real_jumps(world: World, x: np.ndarray, sensor_range: float) -> list[tuple[f
     return out
 
 
-@settings(max_examples=15)
+@settings(max_examples=examples(15))
 @given(worlds(max_obstacles=3), st.sampled_from([2.0, 5.0, math.inf]))
 def test_every_fan_jump_has_an_endpoint(world: World, sensor_range: float) -> None:
     x = np.array(world.start)
@@ -101,7 +102,7 @@ def test_every_fan_jump_has_an_endpoint(world: World, sensor_range: float) -> No
         assert len(angles) and gap.min() <= (b - a) + 1e-9, (a, b, angles)
 
 
-@settings(max_examples=25)
+@settings(max_examples=examples(25))
 @given(worlds(max_obstacles=3), st.sampled_from([2.0, 5.0, math.inf]))
 def test_every_endpoint_is_a_seen_discontinuity(world: World, sensor_range: float) -> None:
     x = np.array(world.start)
@@ -116,7 +117,7 @@ def test_every_endpoint_is_a_seen_discontinuity(world: World, sensor_range: floa
         assert abs(float(world.clearance(e.point))) <= 1e-9 * world.scale
 
 
-@settings(max_examples=20)
+@settings(max_examples=examples(20))
 @given(worlds(max_obstacles=3), ranges)
 def test_closest_visible_point_against_sampled_visible_set(
     world: World, sensor_range: float
@@ -143,7 +144,7 @@ def test_closest_visible_point_against_sampled_visible_set(
         assert math.dist(x, p) <= sensor_range + 1e-9
 
 
-@settings(max_examples=25)
+@settings(max_examples=examples(25))
 @given(worlds(max_obstacles=3), ranges, st.floats(0.0, 1.0))
 def test_rho_from_a_boundary_point_equals_dense_fan(
     world: World, sensor_range: float, fraction: float

@@ -29,6 +29,8 @@ from motionlab.planners.result import Status
 from motionlab.planners.shortest import shortest_path
 from motionlab.worlds import BoxBoundary, DiskBoundary, PolygonBoundary, World, default_world
 
+from ..budget import examples
+
 # ---------------------------------------------------------------- references
 
 
@@ -215,7 +217,7 @@ def disk_worlds(draw, max_circles: int = 3) -> World:
         raise
 
 
-@settings(max_examples=40)
+@settings(max_examples=examples(40))
 @given(disk_worlds())
 def test_random_disk_worlds_match_brute_force(world: World) -> None:
     result = shortest_path(world)
@@ -273,7 +275,7 @@ def polygon_worlds(draw) -> World:
         raise
 
 
-@settings(max_examples=12)
+@settings(max_examples=examples(12))
 @given(polygon_worlds())
 def test_polygon_worlds_never_longer_than_grid(world: World) -> None:
     result = shortest_path(world)

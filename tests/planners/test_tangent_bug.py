@@ -18,6 +18,7 @@ from motionlab.planners.shortest import shortest_path
 from motionlab.planners.tangent_bug import tangent_bug
 from motionlab.worlds import BoxBoundary, World, default_world, load_world
 
+from ..budget import examples
 from ..cli_run import run as motionlab
 from .bug_worlds import bug_worlds
 from .tangent_worlds import worlds
@@ -200,7 +201,7 @@ def test_goal_in_the_hole_of_a_ring_is_unreachable(sensor_range: float) -> None:
     check_path(world, result)
 
 
-@settings(max_examples=40)
+@settings(max_examples=examples(40))
 @given(
     worlds(max_obstacles=5),
     st.sampled_from([0.0, 2.5, math.inf]),
@@ -213,7 +214,7 @@ def test_random_worlds(world: World, sensor_range: float, turn: str) -> None:
     check_path(world, result)
 
 
-@settings(max_examples=25)
+@settings(max_examples=examples(25))
 @given(
     worlds(max_obstacles=5, nonconvex=True),
     st.sampled_from([0.0, 2.5, math.inf]),
@@ -225,7 +226,7 @@ def test_random_worlds_with_u_shapes(world: World, sensor_range: float, turn: st
     check_path(world, result)
 
 
-@settings(max_examples=20)
+@settings(max_examples=examples(20))
 @given(
     bug_worlds(),
     st.sampled_from([0.0, 2.5, math.inf]),
@@ -243,7 +244,7 @@ def test_random_worlds_with_stars_and_rings(world: World, sensor_range: float, t
     check_path(world, result)
 
 
-@settings(max_examples=15)
+@settings(max_examples=examples(15))
 @given(
     st.floats(1.5, 4.0),
     st.floats(0.2, 0.6),

@@ -13,6 +13,8 @@ from motionlab import Circle, ParameterError, Polygon, World
 from motionlab.worlds import world_from_dict, world_to_dict
 from motionlab.worlds.random import random_disk_world, random_polygon_world, random_world
 
+from ..budget import examples
+
 seeds = st.integers(min_value=0, max_value=2**32 - 1)
 
 
@@ -38,7 +40,7 @@ def _gaps(world: World) -> list[float]:
     return out
 
 
-@settings(max_examples=15)
+@settings(max_examples=examples(15))
 @given(seed=seeds, gap=st.sampled_from([0.1, 0.3, 0.8]))
 def test_disk_world_is_valid_and_respects_gap(seed: int, gap: float) -> None:
     world = random_disk_world(seed, n_obstacles=(1, 6), radius_range=(0.5, 2.0), min_gap=gap)
@@ -53,7 +55,7 @@ def test_disk_world_is_valid_and_respects_gap(seed: int, gap: float) -> None:
     world.validate()
 
 
-@settings(max_examples=10)
+@settings(max_examples=examples(10))
 @given(seed=seeds, gap=st.sampled_from([0.2, 0.5]))
 def test_polygon_world_is_valid_and_respects_gap(seed: int, gap: float) -> None:
     world = random_polygon_world(seed, n_obstacles=(1, 5), size_range=(1.0, 2.5), min_gap=gap)
