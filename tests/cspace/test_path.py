@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import math
 
 import numpy as np
 import pytest
@@ -167,3 +168,13 @@ def test_greedy_chain_stands_when_the_optimal_pass_runs_out_of_budget(examples_d
     full = torus_path(world, resolution=96)
     assert full.info["shortcut"] == "optimal"
     assert full.length <= greedy.length
+
+
+def test_a_cell_centre_on_the_straight_line_is_not_kept() -> None:
+    # Found by the deep hypothesis profile: from (0, 0) to (1, 1) the grid path
+    # passes through the cell centre (pi/32, pi/32), exactly on the diagonal,
+    # and a rounding tie in the shortcut kept it as a vertex.
+    world = World(obstacles=[], arm=RRArm((0, 0), (1, 1)))
+    result = torus_path(world, (0.0, 0.0), (1.0, 1.0), resolution=32)
+    np.testing.assert_array_equal(result.path, [[0.0, 0.0], [1.0, 1.0]])
+    assert result.length == pytest.approx(math.sqrt(2), rel=1e-15)

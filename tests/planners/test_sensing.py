@@ -235,3 +235,20 @@ def test_robot_at_a_square_corner_sees_the_material_wedge() -> None:
     assert float(sensing.rho(math.pi + 0.1)) == 0.0
     assert math.isinf(float(sensing.rho(math.pi / 4)))
     assert math.isinf(float(sensing.rho(math.pi - 0.1)))
+
+
+@pytest.mark.parametrize("wall", ["edge", "circle"])
+def test_a_range_circle_tangent_to_a_wall_sees_no_sliver(wall: str) -> None:
+    # Found by the deep hypothesis profile: the robot 2 above the box's bottom
+    # edge with R = 2. The range circle touches the wall at one point; rounding
+    # in the discriminant used to open a visible sliver 2.7e-7 wide there, with
+    # two endpoints that no ray sees.
+    x = (2.309772, -8.0)
+    if wall == "edge":
+        world = World([Circle((-6, -6), 1)], BoxBoundary((-10, -10), (10, 10)), x, (0, 0))
+    else:
+        world = World([Circle((2.309772, -11.0), 1.0)], None, x, (0, 0))
+    sensing = sense(world, x, 2.0)
+    assert sensing.endpoints == ()
+    down = 1.5 * math.pi + np.linspace(-1e-6, 1e-6, 41)
+    assert np.all(np.isinf(sensing.rho(down)))

@@ -276,6 +276,24 @@ def _optimal_shortcut(
             status[j][(status[j] == 0) & (lower > bound)] = -1
 
 
+def _drop_collinear(path: FloatArray) -> FloatArray:
+    """``path`` without interior vertices lying on the segment between their neighbours.
+
+    The motion through such a vertex is the straight motion between its
+    neighbours, already checked free piece by piece; a tie in the shortcut's
+    lengths (a cell centre exactly on the straight line) can keep one.
+    """
+    keep = [0]
+    for k in range(1, len(path) - 1):
+        a, b, c = path[keep[-1]], path[k], path[k + 1]
+        u, v = b - a, c - b
+        cross = abs(u[0] * v[1] - u[1] * v[0])
+        if not (cross <= 1e-12 * float(np.hypot(*u) * np.hypot(*v)) and float(u @ v) > 0):
+            keep.append(k)
+    keep.append(len(path) - 1)
+    return path[keep]
+
+
 def torus_path(
     world: World,
     start: Sequence[float] | None = None,
@@ -378,7 +396,7 @@ def torus_path(
         except _BudgetSpent:
             used = "greedy (the optimal pass ran out of budget)"
     steps = min(checks.steps, max_steps)
-    path = points[kept]
+    path = _drop_collinear(points[kept])
     length = float(np.hypot(*np.diff(path, axis=0).T).sum())
     return PlanResult(
         "cspace-path",

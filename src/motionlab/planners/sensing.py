@@ -326,12 +326,12 @@ def _critical_angles(
                 beta = math.asin(shape.radius / d)
                 angles.extend([alpha - beta, alpha + beta])
             if finite_range:
-                towards(_circle_circle(x, sensor_range, c, shape.radius))
+                towards(_circle_circle(x, sensor_range, c, shape.radius, tol))
         else:
             starts, ends = polygon_edges(shape)
             towards(starts)
             if finite_range:
-                towards(_circle_segments(x, sensor_range, starts, ends))
+                towards(_circle_segments(x, sensor_range, starts, ends, tol))
         if index in contact:
             # The wall under the robot: its tangent directions bound the blocked cone.
             if isinstance(shape, Circle):
@@ -358,34 +358,51 @@ def _critical_angles(
     return a
 
 
-def _circle_circle(x: FloatArray, r0: float, c: FloatArray, r1: float) -> FloatArray:
-    """Intersection points ``(K, 2)`` of circles ``(x, r0)`` and ``(c, r1)``."""
+def _circle_circle(x: FloatArray, r0: float, c: FloatArray, r1: float, tol: float) -> FloatArray:
+    """Intersection points ``(K, 2)`` of circles ``(x, r0)`` and ``(c, r1)``.
+
+    Circles that overlap by less than ``tol`` (measured as a depth, like every
+    graze, DESIGN.md section 7) touch: the single point of contact is
+    returned, so that rounding cannot open a visible sliver of the range
+    circle.
+    """
     d = float(np.linalg.norm(c - x))
-    if d == 0 or d > r0 + r1 or d < abs(r0 - r1):
+    if d == 0 or d > r0 + r1 + tol or d < abs(r0 - r1) - tol:
         return np.empty((0, 2))
-    a = (r0 * r0 - r1 * r1 + d * d) / (2 * d)
-    h = math.sqrt(max(r0 * r0 - a * a, 0.0))
     u = (c - x) / d
+    a = (r0 * r0 - r1 * r1 + d * d) / (2 * d)
     m = x + a * u
+    if min(r0 + r1 - d, d - abs(r0 - r1)) < tol:
+        return m[None, :]
+    h = math.sqrt(max(r0 * r0 - a * a, 0.0))
     perp = np.array([-u[1], u[0]])
     return np.array([m + h * perp, m - h * perp])
 
 
-def _circle_segments(x: FloatArray, r: float, starts: FloatArray, ends: FloatArray) -> FloatArray:
-    """Points ``(K, 2)`` where the circle ``(x, r)`` crosses the segments."""
+def _circle_segments(
+    x: FloatArray, r: float, starts: FloatArray, ends: FloatArray, tol: float
+) -> FloatArray:
+    """Points ``(K, 2)`` where the circle ``(x, r)`` crosses the segments.
+
+    The chord is found from the exact perpendicular distance ``h`` of ``x``
+    to each edge's line (a cross product, free of the cancellation in the
+    quadratic's discriminant); an edge within ``tol`` of tangency touches the
+    circle at the foot of the perpendicular only (see :func:`_circle_circle`).
+    """
     e = ends - starts
-    f = starts - x
-    a = np.einsum("ij,ij->i", e, e)
-    b = np.einsum("ij,ij->i", f, e)
-    c = np.einsum("ij,ij->i", f, f) - r * r
-    disc = b * b - a * c
-    ok = disc >= 0
-    root = np.sqrt(np.where(ok, disc, 0.0))
+    length = np.hypot(e[:, 0], e[:, 1])
+    unit = e / length[:, None]
+    f = x - starts
+    along = np.einsum("ij,ij->i", f, unit)
+    h = np.abs(unit[:, 0] * f[:, 1] - unit[:, 1] * f[:, 0])
+    depth = r - h
+    touch = np.abs(depth) < tol
+    half = np.sqrt(np.clip(depth, 0.0, None) * (r + h))
     out = []
-    for sign in (-1.0, 1.0):
-        t = (-b + sign * root) / a
-        good = ok & (t >= 0) & (t <= 1)
-        out.append(starts[good] + t[good, None] * e[good])
+    for sign, keep in ((-1.0, depth >= tol), (1.0, depth >= tol), (0.0, touch)):
+        t = along + sign * half
+        good = keep & (t >= 0) & (t <= length)
+        out.append(starts[good] + t[good, None] * unit[good])
     return np.concatenate(out)
 
 
