@@ -16,7 +16,13 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 # as on the CI machine) draws the same examples every time, so that a
 # submission's CI result does not depend on luck. Run with
 # HYPOTHESIS_PROFILE=deep for a longer search.
-_common = {"deadline": None, "suppress_health_check": [HealthCheck.too_slow]}
+# Random worlds are drawn by rejection (a candidate that breaks a World rule is
+# discarded with assume), so how much is filtered depends on the draw; that
+# health check is about generation speed, not about what a test asserts.
+_common = {
+    "deadline": None,
+    "suppress_health_check": [HealthCheck.too_slow, HealthCheck.filter_too_much],
+}
 settings.register_profile("dev", max_examples=60, **_common)
 settings.register_profile("ci", max_examples=60, derandomize=True, **_common)
 settings.register_profile("deep", max_examples=600, **_common)

@@ -239,15 +239,11 @@ def polygon_worlds(draw) -> World:
         else:
             # A star-shaped (often non-convex) polygon round (cx, cy).
             k = draw(st.integers(3, 7))
-            angles = np.sort(
-                np.array(
-                    draw(st.lists(st.floats(0, 2 * np.pi), min_size=k, max_size=k, unique=True))
-                )
-            )
-            gaps = np.diff(np.append(angles, angles[0] + 2 * np.pi))
-            # Vertices sorted by angle round the centre form a simple polygon
-            # only when no angular gap reaches pi.
-            assume(np.min(gaps) > 0.2 and np.max(gaps) < np.pi)
+            # Vertex i at angle (i + jitter_i) 2 pi / k, jitter in [0, 0.45]: the
+            # angular gaps lie in [0.55, 1.45] 2 pi / k, never reaching pi, so the
+            # vertices sorted by angle round the centre form a simple polygon.
+            jitter = np.array(draw(st.lists(st.floats(0, 0.45), min_size=k, max_size=k)))
+            angles = (np.arange(k) + jitter) * 2 * np.pi / k
             radii = np.array(draw(st.lists(st.floats(0.3, 1.5), min_size=k, max_size=k)))
             shape = Polygon(np.c_[cx + radii * np.cos(angles), cy + radii * np.sin(angles)])
         geom = (
