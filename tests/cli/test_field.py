@@ -10,12 +10,14 @@ import pytest
 from ..cli_run import run
 
 
+def problem3_field(examples_dir, *args: str):
+    """``motionlab field examples/problem3_potential.yaml --kind potential ARGS``."""
+    return run("field", str(examples_dir / "problem3_potential.yaml"), "--kind", "potential", *args)
+
+
 def test_at_prints_problem3_numbers(examples_dir) -> None:
-    out = run(
-        "field",
-        str(examples_dir / "problem3_potential.yaml"),
-        "--kind",
-        "potential",
+    out = problem3_field(
+        examples_dir,
         "--at",
         "0.5,0",
         "--json",
@@ -30,11 +32,8 @@ def test_at_prints_problem3_numbers(examples_dir) -> None:
 
 
 def test_at_on_a_kink_reports_no_hessian(examples_dir) -> None:
-    out = run(
-        "field",
-        str(examples_dir / "problem3_potential.yaml"),
-        "--kind",
-        "potential",
+    out = problem3_field(
+        examples_dir,
         "--at",
         "0,-1",
         "--json",
@@ -45,11 +44,8 @@ def test_at_on_a_kink_reports_no_hessian(examples_dir) -> None:
 
 
 def test_critical_points_json(examples_dir) -> None:
-    out = run(
-        "field",
-        str(examples_dir / "problem3_potential.yaml"),
-        "--kind",
-        "potential",
+    out = problem3_field(
+        examples_dir,
         "--critical-points",
         "--json",
     )
@@ -67,11 +63,8 @@ def test_critical_points_json(examples_dir) -> None:
 
 
 def test_flags_override_world_parameters(examples_dir) -> None:
-    out = run(
-        "field",
-        str(examples_dir / "problem3_potential.yaml"),
-        "--kind",
-        "potential",
+    out = problem3_field(
+        examples_dir,
         "--at",
         "0.5,0",
         "--eta",
@@ -82,11 +75,8 @@ def test_flags_override_world_parameters(examples_dir) -> None:
 
 
 def test_region_restricts_the_search(examples_dir) -> None:
-    out = run(
-        "field",
-        str(examples_dir / "problem3_potential.yaml"),
-        "--kind",
-        "potential",
+    out = problem3_field(
+        examples_dir,
         "--critical-points",
         "--region",
         "3,5,-1,1",
@@ -97,11 +87,8 @@ def test_region_restricts_the_search(examples_dir) -> None:
 
 def test_plot_writes_a_png(examples_dir, tmp_path) -> None:
     target = tmp_path / "field.png"
-    out = run(
-        "field",
-        str(examples_dir / "problem3_potential.yaml"),
-        "--kind",
-        "potential",
+    out = problem3_field(
+        examples_dir,
         "--plot",
         str(target),
     )
