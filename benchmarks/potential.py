@@ -63,7 +63,7 @@ def random_world(n: int, seed: int = 7) -> World:
 
 def box_of(world: World) -> tuple[float, float, float, float]:
     x0, y0, x1, y1 = world.bounds()
-    return (x0 - 2, x1 + 2, y0 - 2, y1 + 2)
+    return (x0 - 2, y0 - 2, x1 + 2, y1 + 2)
 
 
 def loop_value_and_gradient(
@@ -96,7 +96,7 @@ def grid_planner(world: World, resolution: float, max_steps: int = 100_000) -> d
     t0 = time.perf_counter()
     circles = [(c.center[0], c.center[1], c.radius) for c in world.obstacles]
     assert world.start is not None and world.goal is not None
-    xmin, xmax, ymin, ymax = box_of(world)
+    xmin, ymin, xmax, ymax = box_of(world)
     nx = int((xmax - xmin) / resolution) + 1
     ny = int((ymax - ymin) / resolution) + 1
     pmap = [[0.0] * ny for _ in range(nx)]
@@ -140,7 +140,7 @@ def grid_planner(world: World, resolution: float, max_steps: int = 100_000) -> d
 
 def bench_grid(world: World) -> dict[str, object]:
     field = PotentialField.from_world(world)
-    xmin, xmax, ymin, ymax = box_of(world)
+    xmin, ymin, xmax, ymax = box_of(world)
     xs, ys = np.meshgrid(np.linspace(xmin, xmax, GRID), np.linspace(ymin, ymax, GRID))
     pts = np.stack([xs, ys], axis=-1)
     times = []

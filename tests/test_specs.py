@@ -11,7 +11,7 @@ import pytest
 from motionlab.errors import ParameterError, WorldError
 from motionlab.fields.registry import FIELDS, KAPPA, POTENTIAL_OPTIONS
 from motionlab.planners.registry import PLANNERS
-from motionlab.specs import OptionSpec, check_choice, check_number, check_whole
+from motionlab.specs import OptionSpec, check_box, check_choice, check_number, check_whole
 
 
 def test_numpy_numbers_are_accepted_and_bools_and_strings_refused() -> None:
@@ -25,6 +25,31 @@ def test_numpy_numbers_are_accepted_and_bools_and_strings_refused() -> None:
     for bad in (False, "1", None, [1.0]):
         with pytest.raises(ParameterError, match=r"^zeta: expected a finite number > 0, got "):
             check_number(bad, "zeta", minimum=0, min_exclusive=True)
+
+
+def test_a_box_is_xmin_ymin_xmax_ymax_as_shapely_bounds() -> None:
+    import shapely
+
+    import motionlab as ml
+
+    # One order everywhere: a shape's bounds, shapely's, World.bounds and a field's
+    # default region are all (xmin, ymin, xmax, ymax), and check_box takes them as they are.
+    square = ml.Polygon([(1, -2), (4, -2), (4, 5), (1, 5)])
+    assert square.bounds() == shapely.box(1, -2, 4, 5).bounds == (1.0, -2.0, 4.0, 5.0)
+    assert check_box(square.bounds()) == (1.0, -2.0, 4.0, 5.0)
+    world = ml.World(obstacles=[square], boundary=ml.BoxBoundary([-3, -6], [9, 8]), goal=(0, 0))
+    assert ml.field("potential", world).region == world.bounds() == (-3.0, -6.0, 9.0, 8.0)
+    assert check_box(np.array([0, -1, np.float32(2), 1])) == (0.0, -1.0, 2.0, 1.0)
+    for bad in ("0,0,1,1", [0, 0, 1], [0, 0, True, 1], [0, 0, "1", 1], None):
+        with pytest.raises(ParameterError, match=r"^region: expected "):
+            check_box(bad)
+    # (xmin, xmax, ymin, ymax) read in this order is empty: refused, naming the order.
+    with pytest.raises(
+        ParameterError, match=r"^box: need xmin < xmax and ymin < ymax in \(xmin, ymin"
+    ):
+        check_box((0, 1, 0, 1), "box")
+    with pytest.raises(ParameterError, match=r"^region: must be a finite number"):
+        check_box((0, 0, math.inf, 1))
 
 
 def test_messages_state_the_range() -> None:

@@ -10,7 +10,7 @@ playground list them, and :func:`motionlab.plan` resolves a result's
 ``params`` through them.
 
 This module is the one parameter validator too (:func:`check_number`,
-:func:`check_whole`, :func:`check_choice`): NumPy integers and floats are
+:func:`check_whole`, :func:`check_choice`, :func:`check_box`): NumPy integers and floats are
 accepted wherever Python ones are, bools and strings are refused, and every
 message is one line naming the parameter, the value and what is allowed.
 
@@ -35,6 +35,7 @@ __all__ = [
     "OptionSpec",
     "OptionType",
     "PlannerSpec",
+    "check_box",
     "check_choice",
     "check_number",
     "check_whole",
@@ -147,6 +148,57 @@ def check_choice(
         choices = ", ".join(repr(a) for a in allowed)
         raise error(f"{name}: expected one of {choices}, got {value!r}")
     return value
+
+
+def check_box(
+    value: object,
+    name: str = "region",
+    *,
+    error: ErrorClass = ParameterError,
+    shown: object = None,
+) -> tuple[float, float, float, float]:
+    """``value`` as a box ``(xmin, ymin, xmax, ymax)``, else ``error`` naming ``name``.
+
+    motionlab has one box order, shapely's ``bounds``: the lower-left corner,
+    then the upper-right one, as :meth:`motionlab.World.bounds` returns it.
+    The box must be finite and not empty (``xmin < xmax``, ``ymin < ymax``).
+
+    Parameters
+    ----------
+    value : sequence of 4 numbers
+        The box; Python and NumPy numbers are accepted, bools and strings are not.
+    name : str
+        What the message calls the box.
+    error : type of MotionlabError
+        The error to raise (the command line passes its own).
+    shown : object, optional
+        What the message quotes instead of ``value`` (the text a user typed).
+
+    Returns
+    -------
+    (xmin, ymin, xmax, ymax) : tuple of float
+
+    Raises
+    ------
+    ParameterError
+        For anything else (or ``error``).
+
+    Examples
+    --------
+    >>> check_box([0, -1, np.float64(2), 1])
+    (0.0, -1.0, 2.0, 1.0)
+    """
+    got = value if shown is None else shown
+    if isinstance(value, (str, bytes)) or not isinstance(value, (Sequence, np.ndarray)):
+        raise error(f"{name}: expected 4 numbers (xmin, ymin, xmax, ymax), got {got!r}")
+    if len(value) != 4:
+        raise error(f"{name}: expected 4 numbers (xmin, ymin, xmax, ymax), got {got!r}")
+    x0, y0, x1, y1 = (check_number(v, name, error=error, shown=got) for v in value)
+    if not (x0 < x1 and y0 < y1):
+        raise error(
+            f"{name}: need xmin < xmax and ymin < ymax in (xmin, ymin, xmax, ymax), got {got!r}"
+        )
+    return (x0, y0, x1, y1)
 
 
 @dataclass(frozen=True, slots=True)

@@ -79,7 +79,7 @@ def test_region_restricts_the_search(examples_dir) -> None:
         examples_dir,
         "--critical-points",
         "--region",
-        "3,5,-1,1",
+        "3,-1,5,1",
         "--json",
     )
     assert [p["kind"] for p in json.loads(out.stdout)] == ["saddle"]
@@ -102,8 +102,8 @@ def test_plot_writes_a_png(examples_dir, tmp_path) -> None:
         (["--at", "1,x"], "--at"),
         (["--at", "1,1", "--zeta", "0"], "--zeta"),
         (["--critical-points", "--region", "1,0,0,1"], "--region"),
-        (["--critical-points", "--region", "0,1e308,0,1"], "region"),
-        (["--critical-points", "--region", "0,1000,0,1000"], "at most"),
+        (["--critical-points", "--region", "0,0,1e308,1"], "region"),
+        (["--critical-points", "--region", "0,0,1000,1000"], "at most"),
         (["--plot", "out.txt"], "--plot"),
     ],
 )

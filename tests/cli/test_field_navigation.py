@@ -65,7 +65,7 @@ def test_critical_points_json_is_the_section6_list() -> None:
 
 def test_morse_on_part_of_the_disk_is_not_a_check() -> None:
     out = run(
-        "field", "--kind", "navigation", "--kappa", "6", "--morse", "--region", "0,10,-10,10",
+        "field", "--kind", "navigation", "--kappa", "6", "--morse", "--region", "0,-10,10,10",
         "--json",
     )  # fmt: skip
     assert out.returncode == 0, out.stderr

@@ -35,7 +35,7 @@ def test_separable_cosines_every_critical_point_found(
 ) -> None:
     # f = A cos(kx x + px) + B cos(ky y + py): critical exactly where both sines vanish,
     # x = (i pi - px)/kx, y = (j pi - py)/ky; f_xx = -A kx^2 (-1)^i, f_yy = -B ky^2 (-1)^j.
-    region = (-3.0, 3.0, -2.0, 2.5)
+    region = (-3.0, -2.0, 3.0, 2.5)
 
     def value(p: np.ndarray) -> np.ndarray:
         p = np.asarray(p)
@@ -60,9 +60,9 @@ def test_separable_cosines_every_critical_point_found(
         for j in range(-10, 12):
             y = (j * np.pi - py) / ky
             # Keep the box edges clear of critical points (a root on the edge is ambiguous).
-            near_x = min(abs(x - region[0]), abs(x - region[1]))
-            near_y = min(abs(y - region[2]), abs(y - region[3]))
-            if region[0] <= x <= region[1] and region[2] <= y <= region[3]:
+            near_x = min(abs(x - region[0]), abs(x - region[2]))
+            near_y = min(abs(y - region[1]), abs(y - region[3]))
+            if region[0] <= x <= region[2] and region[1] <= y <= region[3]:
                 assume(near_x > 1e-6 and near_y > 1e-6)
                 sx, sy = -amp_x * (-1) ** i, -amp_y * (-1) ** j
                 kind = (
@@ -97,7 +97,7 @@ def test_close_minimum_saddle_pair_inside_one_cell() -> None:
         return np.stack([np.stack([hxx, zero], -1), np.stack([zero, 2 + zero], -1)], -2)
 
     found = find_critical_points(
-        value, gradient, hessian, (-1.03, 0.97, -1.01, 0.99), everywhere, 1.0
+        value, gradient, hessian, (-1.03, -1.01, 0.97, 0.99), everywhere, 1.0
     )
     x0 = eps / np.sqrt(3)
     # The grid cell [-0.03, 0.095] x [-0.01, 0.115] holds both: its winding number is 0.
@@ -134,7 +134,7 @@ def test_gaussian_sum_matches_brute_force_newton() -> None:
         outer = np.einsum("...ck,...cl->...ckl", diff, diff) / s**4 - np.eye(2) / s**2
         return np.einsum("...c,...ckl->...kl", e, outer)
 
-    region = (-4.0, 4.0, -4.0, 4.0)
+    region = (-4.0, -4.0, 4.0, 4.0)
     found = find_critical_points(value, gradient, hessian, region, everywhere, s)
     # Reference: plain damped Newton from every node of a finer grid, all at once.
     xs = np.linspace(-4, 4, 129)
@@ -161,7 +161,7 @@ def test_problem3_critical_points(examples_dir) -> None:
         return np.asarray(world.clearance(p) > 0)
 
     found = find_critical_points(
-        field.value, field.gradient, field.hessian, (-2, 8, -2, 3), free, field.length_scale
+        field.value, field.gradient, field.hessian, (-2, -2, 8, 3), free, field.length_scale
     )
     assert [c.kind for c in found] == ["minimum", "saddle"]
     goal, saddle = found
@@ -192,9 +192,9 @@ def test_bad_region_and_scale() -> None:
     with pytest.raises(ParameterError, match="region"):
         find_critical_points(np.sum, np.sum, np.sum, (1, 0, 0, 1), everywhere, 1.0)
     with pytest.raises(ParameterError, match="length_scale"):
-        find_critical_points(np.sum, np.sum, np.sum, (0, 1, 0, 1), everywhere, 0.0)
+        find_critical_points(np.sum, np.sum, np.sum, (0, 0, 1, 1), everywhere, 0.0)
     with pytest.raises(ParameterError, match="at most"):
-        find_critical_points(np.sum, np.sum, np.sum, (0, 1, 0, 1), everywhere, 1e-5)
+        find_critical_points(np.sum, np.sum, np.sum, (0, 0, 1, 1), everywhere, 1e-5)
 
 
 def _potential_points(world: World, region: tuple[float, float, float, float]):
@@ -227,7 +227,7 @@ def test_morse_count_on_random_circle_worlds(n: int, seed: int) -> None:
     eta = float(rng.uniform(0.3, 2.0))
     q = float(rng.uniform(0.5, 1.5))
     world = World(obstacles=circles, goal=(0.0, 0.0), potential=PotentialParams(eta=eta, q_star=q))
-    box = (-5.5 - q, 5.5 + q, -5.5 - q, 5.5 + q)
+    box = (-5.5 - q, -5.5 - q, 5.5 + q, 5.5 + q)
     found = _potential_points(world, box)
     kinds = [c.kind for c in found]
     assert kinds.count("minimum") - kinds.count("saddle") + kinds.count("maximum") == 1 - n
@@ -243,7 +243,7 @@ def test_kink_minimum_in_a_hole_corner() -> None:
     frame = Polygon([(5, 0), (9, 0), (9, 4), (5, 4)], holes=[[(6, 1), (6, 3), (8, 3), (8, 1)]])
     params = PotentialParams(zeta=1.0, d_star=2.0, eta=1.0, q_star=0.8)
     world = World(obstacles=[frame], goal=(1.5, -3.0), potential=params)
-    found = [c for c in _potential_points(world, (5.5, 8.5, 0.5, 3.5)) if c.kind == "minimum"]
+    found = [c for c in _potential_points(world, (5.5, 0.5, 8.5, 3.5)) if c.kind == "minimum"]
     assert len(found) == 1 and found[0].smooth is False
 
     def du_diag(t: float) -> float:

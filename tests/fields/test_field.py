@@ -49,7 +49,7 @@ def test_critical_points_of_the_problem_set_potential(examples_dir) -> None:
     assert kinds == [("minimum", 0.0, 0.0), ("saddle", 3.6823, 0.0)]
     saddle = found.of_kind("saddle")[0]
     assert math.isclose(saddle.point[0], 3.682327803828, abs_tol=1e-9)
-    assert found.morse is None and found.region == (-2.0, 8.0, -3.0, 3.0)
+    assert found.morse is None and found.region == (-2.0, -3.0, 8.0, 3.0)
     assert "morse_holds" not in found.to_dict()
 
 

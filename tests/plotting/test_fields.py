@@ -26,7 +26,7 @@ def test_clip_cuts_the_peaks_and_keeps_the_bowl() -> None:
 
 def test_side_by_side_has_one_panel_per_field(examples_dir, tmp_path) -> None:
     world = load_world(examples_dir / "problem3_potential.yaml")
-    box = (-2.0, 8.0, -3.0, 3.0)
+    box = (-2.0, -3.0, 8.0, 3.0)
     panels = []
     for eta in (0.5, 2.0):
         field = PotentialField.from_world(world, eta=eta)

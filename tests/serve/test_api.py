@@ -296,7 +296,7 @@ def test_field_grid_gradient_descent_and_critical_points(client: TestClient) -> 
     path = EXAMPLES / "problem3_potential.yaml"
     world = world_of("problem3_potential")
     n = 41
-    region = [-2.0, 7.0, -3.0, 3.0]
+    region = [-2.0, -3.0, 7.0, 3.0]
     body = client.post(
         "/api/field", json={"world": world, "resolution": n, "region": region, "arrows": 7}
     ).json()
@@ -369,8 +369,8 @@ CRITICAL_KINDS = ("minimum", "saddle", "maximum")
         ({"params": {"zeta": -1}}, "options.zeta: must be >= 0"),
         ({"kind": "navigation", "params": {"kappa": "auto"}}, "params.kappa: the field needs"),
         ({"kind": "navigation", "params": {"kappa": 0}}, "options.kappa: must be >= 1"),
-        ({"region": [0, 1, 2]}, "region: expected [xmin, xmax, ymin, ymax]"),
-        ({"region": [1, 0, 0, 1]}, "region: need finite xmin < xmax"),
+        ({"region": [0, 1, 2]}, "region: expected 4 numbers (xmin, ymin, xmax, ymax)"),
+        ({"region": [1, 0, 0, 1]}, "region: need xmin < xmax"),
         ({"resolution": 1}, "resolution: must be >= 2"),
         ({"resolution": 10.5}, "resolution: expected a whole number"),
         ({"resolution": "many"}, "resolution: expected a whole number"),

@@ -27,20 +27,20 @@ from motionlab.cli.options import add_option_flags, options_from_args
 from motionlab.fields.field import CriticalPoints, Field, critical_points, field
 from motionlab.fields.registry import FIELDS
 from motionlab.fields.result import Box
+from motionlab.specs import check_box
 from motionlab.worlds import World
 
 __all__ = ["plot_potential_plan", "register"]
 
 
 def parse_region(text: str) -> Box:
-    """``"xmin,xmax,ymin,ymax"`` for ``--region``."""
+    """``"xmin,ymin,xmax,ymax"`` for ``--region`` (the order of ``World.bounds``)."""
     parts = text.split(",")
     if len(parts) != 4:
-        raise CommandError(f"--region: expected xmin,xmax,ymin,ymax, got {text!r}")
-    xmin, xmax, ymin, ymax = (parse_number(p, "--region") for p in parts)
-    if not (xmin < xmax and ymin < ymax):
-        raise CommandError(f"--region: need xmin < xmax and ymin < ymax, got {text!r}")
-    return (xmin, xmax, ymin, ymax)
+        raise CommandError(f"--region: expected xmin,ymin,xmax,ymax, got {text!r}")
+    return check_box(
+        [parse_number(p, "--region") for p in parts], "--region", error=CommandError, shown=text
+    )
 
 
 def register(sub: Any) -> None:
@@ -74,7 +74,7 @@ def register(sub: Any) -> None:
     )
     parser.add_argument(
         "--region",
-        metavar="XMIN,XMAX,YMIN,YMAX",
+        metavar="XMIN,YMIN,XMAX,YMAX",
         help="box for --critical-points and --plot; default: the world's boundary, else the "
         "box of start, goal and obstacles grown by 2 Q* on each side",
     )
@@ -197,8 +197,8 @@ def plot_potential_plan(world: World, result: Any, path: Any) -> None:
     # Grow the box to hold the whole path.
     box = (
         min(box[0], float(descent[:, 0].min())),
-        max(box[1], float(descent[:, 0].max())),
-        min(box[2], float(descent[:, 1].min())),
+        min(box[1], float(descent[:, 1].min())),
+        max(box[2], float(descent[:, 0].max())),
         max(box[3], float(descent[:, 1].max())),
     )
     found = critical_points(fld, box)

@@ -327,7 +327,7 @@ def build_2c(out: Path) -> Section:
 # --------------------------------------------------------------------- problem 3
 
 # The picture box of problem 3: the goal, the obstacle and the start (6, 0.5).
-_P3_REGION = (-3.0, 7.0, -4.0, 4.0)
+_P3_REGION = (-3.0, -4.0, 7.0, 4.0)
 
 
 def _potential_field() -> tuple[World, Any]:

@@ -72,6 +72,7 @@ from scipy.optimize import minimize, root
 
 from motionlab.errors import ParameterError
 from motionlab.fields.result import Box, FieldFn
+from motionlab.specs import check_box
 
 __all__ = ["CriticalKind", "CriticalPoint", "find_critical_points"]
 
@@ -128,7 +129,7 @@ def _wrap(angle: FloatArray) -> FloatArray:
 
 def _seeds(gradient: FieldFn, free: MaskFn, region: Box, h: float) -> tuple[FloatArray, FloatArray]:
     """Newton seeds ``(S, 2)`` and the centres ``(C, 2)`` of cells of winding number +1."""
-    xmin, xmax, ymin, ymax = region
+    xmin, ymin, xmax, ymax = region
     # Counted in floats first: a huge box over a small scale overflows an int.
     fx = max(float(np.ceil((xmax - xmin) / h)), 2.0) + 1.0
     fy = max(float(np.ceil((ymax - ymin) / h)), 2.0) + 1.0
@@ -228,7 +229,7 @@ def find_critical_points(
     ----------
     value, gradient, hessian : callable
         ``(..., 2) -> (...)``, ``(..., 2)``, ``(..., 2, 2)``; vectorised.
-    region : (xmin, xmax, ymin, ymax)
+    region : (xmin, ymin, xmax, ymax)
     free : callable
         ``(..., 2) -> (...)`` bool, true in free space.
     length_scale : float
@@ -252,15 +253,13 @@ def find_critical_points(
     ParameterError
         For an empty region, a non-positive scale or a grid too large.
     """
-    xmin, xmax, ymin, ymax = (float(v) for v in region)
-    if not (np.isfinite([xmin, xmax, ymin, ymax]).all() and xmin < xmax and ymin < ymax):
-        raise ParameterError(f"region: expected xmin < xmax and ymin < ymax, got {region!r}")
+    xmin, ymin, xmax, ymax = check_box(region, "region")
     if not (np.isfinite(length_scale) and length_scale > 0):
         raise ParameterError(f"length_scale: must be a finite number > 0, got {length_scale!r}")
     size = max(xmax - xmin, ymax - ymin)
     h = length_scale / samples_per_scale
     xtol = 1e-10 * max(size, 1.0) if xtol is None else xtol
-    seeds, index_one = _seeds(gradient, free, (xmin, xmax, ymin, ymax), h)
+    seeds, index_one = _seeds(gradient, free, (xmin, ymin, xmax, ymax), h)
 
     found: list[FloatArray] = []
     merge = 1e-7 * max(size, 1.0)

@@ -56,13 +56,12 @@ FloatArray = NDArray[np.float64]
 def default_region(world: World, margin: float = 0.0) -> Box:
     """The world's boundary box, else the box of start, goal and obstacles grown by ``margin``.
 
-    Returns ``(xmin, xmax, ymin, ymax)``.
+    Returns ``(xmin, ymin, xmax, ymax)``.
     """
     if world.boundary is not None:
-        x0, y0, x1, y1 = world.boundary.shape.bounds()
-        return (x0, x1, y0, y1)
+        return world.boundary.shape.bounds()
     x0, y0, x1, y1 = world.bounds()
-    return (x0 - margin, x1 + margin, y0 - margin, y1 + margin)
+    return (x0 - margin, y0 - margin, x1 + margin, y1 + margin)
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -249,7 +248,7 @@ class CriticalPoints:
     ----------
     points : tuple of CriticalPoint
         Sorted by value (the navigation function's goal first).
-    region : (xmin, xmax, ymin, ymax)
+    region : (xmin, ymin, xmax, ymax)
     morse : MorseCount or None
         For a navigation function (a Morse function on a sphere world): the
         counts by kind and whether ``minima - saddles + maxima = 1 - n``
@@ -296,7 +295,7 @@ def critical_points(fld: Field, region: Box | None = None) -> CriticalPoints:
     ----------
     fld : Field
         From :func:`field`.
-    region : (xmin, xmax, ymin, ymax), optional
+    region : (xmin, ymin, xmax, ymax), optional
 
     Returns
     -------
@@ -304,7 +303,9 @@ def critical_points(fld: Field, region: Box | None = None) -> CriticalPoints:
     """
     if not isinstance(fld, Field):
         raise ParameterError(f"field: expected a motionlab Field, got {type(fld).__name__}")
-    box = fld.region if region is None else _check_region(region)
+    from motionlab.specs import check_box
+
+    box = fld.region if region is None else check_box(region, "region")
     from motionlab.fields.navigation import NavigationFunction, navigation_critical_points
 
     if isinstance(fld.implementation, NavigationFunction):
@@ -319,16 +320,3 @@ def critical_points(fld: Field, region: Box | None = None) -> CriticalPoints:
 
     found = find_critical_points(fld.value, fld.gradient, fld.hessian, box, free, fld.length_scale)
     return CriticalPoints(tuple(found), box)
-
-
-def _check_region(region: object) -> Box:
-    from motionlab.specs import check_number
-
-    if isinstance(region, (str, bytes)) or not isinstance(region, (tuple, list, np.ndarray)):
-        raise ParameterError(f"region: expected (xmin, xmax, ymin, ymax), got {region!r}")
-    if len(region) != 4:
-        raise ParameterError(f"region: expected 4 numbers (xmin, xmax, ymin, ymax), got {region!r}")
-    x0, x1, y0, y1 = (check_number(v, "region") for v in region)
-    if not (x0 < x1 and y0 < y1):
-        raise ParameterError(f"region: need xmin < xmax and ymin < ymax, got {region!r}")
-    return (x0, x1, y0, y1)

@@ -64,7 +64,7 @@ from motionlab._arrays import frozen_array
 from motionlab.errors import ParameterError, WorldError
 from motionlab.fields.registry import MAX_KAPPA
 from motionlab.geometry.shapes import Circle, as_points
-from motionlab.specs import check_number
+from motionlab.specs import check_box, check_number
 from motionlab.worlds import DiskBoundary, World, check_world
 
 if TYPE_CHECKING:
@@ -592,7 +592,7 @@ def navigation_critical_points(
     kappa : float, optional
         As in :func:`resolve_kappa`.
     region : (float, float, float, float), optional
-        The search box ``(xmin, xmax, ymin, ymax)``; by default the boundary
+        The search box ``(xmin, ymin, xmax, ymax)``; by default the boundary
         disk's box, which makes the count a check of the Morse relation.
     samples_per_scale : float
         Grid vertices per length scale of the search.
@@ -606,7 +606,6 @@ def navigation_critical_points(
 
     nav = navigation_function(world, kappa)
     assert isinstance(world.boundary, DiskBoundary)
-    (cx, cy), r0 = world.boundary.center, world.boundary.radius
 
     def free(pts: FloatArray) -> NDArray[np.bool_]:
         # Where psi is finite: strictly inside every wall (the goal, psi = -inf,
@@ -614,15 +613,15 @@ def navigation_critical_points(
         # distances alone, without psi's logarithms over the whole grid.
         return np.asarray(nav.clearance(pts) > 0)
 
-    disk_box = (cx - r0, cx + r0, cy - r0, cy + r0)
-    box = disk_box if region is None else tuple(float(v) for v in region)
-    covers = box[0] <= disk_box[0] and box[1] >= disk_box[1]
-    covers = covers and box[2] <= disk_box[2] and box[3] >= disk_box[3]
+    disk_box = world.boundary.shape.bounds()
+    box = disk_box if region is None else check_box(region, "region")
+    covers = box[0] <= disk_box[0] and box[1] <= disk_box[1]
+    covers = covers and box[2] >= disk_box[2] and box[3] >= disk_box[3]
     found = find_critical_points(
         nav.value,
         nav.psi_gradient,
         nav.psi_hessian,
-        box,  # type: ignore[arg-type]
+        box,
         free,
         nav.length_scale(),
         samples_per_scale=samples_per_scale,
@@ -636,7 +635,7 @@ def navigation_critical_points(
     # values. It is replaced by the exact goal.
     near_goal = 1e-6 * world.scale
     found = [p for p in found if math.dist(p.point, goal.point) > near_goal]
-    g_in = box[0] <= goal.point[0] <= box[1] and box[2] <= goal.point[1] <= box[3]
+    g_in = box[0] <= goal.point[0] <= box[2] and box[1] <= goal.point[1] <= box[3]
     points = (goal, *found) if g_in else tuple(found)
     counts = {
         kind: sum(p.kind == kind for p in points) for kind in ("minimum", "saddle", "maximum")

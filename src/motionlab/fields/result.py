@@ -1,6 +1,7 @@
 """What a field evaluation returns, :class:`FieldValue`, and the types ``FieldFn`` (a field
-or its gradient as a function of points) and ``Box`` (a region ``(xmin, xmax, ymin, ymax)``)
-that the kernels, the command and the pictures share."""
+or its gradient as a function of points) and ``Box`` (a region ``(xmin, ymin, xmax, ymax)``,
+the order of :meth:`motionlab.World.bounds` and shapely's ``bounds``) that the kernels, the
+command and the pictures share."""
 
 from __future__ import annotations
 

@@ -52,7 +52,7 @@ class FieldPanel:
 
 
 def _grid(region: Box, resolution: int) -> tuple[FloatArray, FloatArray, FloatArray]:
-    xmin, xmax, ymin, ymax = region
+    xmin, ymin, xmax, ymax = region
     span = max(xmax - xmin, ymax - ymin)
     nx = max(int(resolution * (xmax - xmin) / span), 2)
     ny = max(int(resolution * (ymax - ymin) / span), 2)
@@ -198,7 +198,7 @@ def draw_field_contours(
             label=label,
             zorder=8,
         )
-    xmin, xmax, ymin, ymax = region
+    xmin, ymin, xmax, ymax = region
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(ymin, ymax)
     ax.set_aspect("equal")

@@ -38,7 +38,7 @@ def _region(world: World) -> Box:
     assert isinstance(b, DiskBoundary)
     (cx, cy), r = b.center, b.radius
     pad = 0.03 * r
-    return (cx - r - pad, cx + r + pad, cy - r - pad, cy + r + pad)
+    return (cx - r - pad, cy - r - pad, cx + r + pad, cy + r + pad)
 
 
 def level_value(nav: NavigationFunction, world: World) -> Any:
@@ -218,7 +218,7 @@ def animate_navigation(
     fig, ax = new_axes((7, 7))
     nav = navigation_function(world, float(result.params["kappa"]))
     values = level_value(nav, world)
-    x0, x1, y0, y1 = _region(world)
+    x0, y0, x1, y1 = _region(world)
     xs, ys = np.meshgrid(np.linspace(x0, x1, 110), np.linspace(y0, y1, 110))
     with np.errstate(all="ignore"):
         z = values(np.stack([xs, ys], axis=-1))

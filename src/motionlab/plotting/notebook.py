@@ -70,7 +70,7 @@ def field_svg(value: FieldFn, gradient: FieldFn, world: World, title: str = "") 
 
     x0, y0, x1, y1 = world.bounds()
     pad = 0.05 * max(x1 - x0, y1 - y0)
-    region = (x0 - pad, x1 + pad, y0 - pad, y1 + pad)
+    region = (x0 - pad, y0 - pad, x1 + pad, y1 + pad)
 
     def draw(ax: Any) -> None:
         with np.errstate(all="ignore"):

@@ -12,7 +12,7 @@ rebuilt.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -22,6 +22,7 @@ from motionlab.errors import ParameterError, WorldError
 from motionlab.fields.result import FieldFn
 from motionlab.jsonable import to_jsonable
 from motionlab.serve.limits import Limits, check_world_size, over
+from motionlab.specs import check_box
 from motionlab.worlds import World, world_from_dict, world_to_dict
 from motionlab.worlds.io import parse_world_text
 
@@ -276,12 +277,7 @@ def _region(region: object, world: World, margin: float) -> tuple[float, float, 
 
     if region is None:
         return default_region(world, margin)
-    if not isinstance(region, Sequence) or isinstance(region, str) or len(region) != 4:
-        raise ParameterError(f"region: expected [xmin, xmax, ymin, ymax], got {region!r}")
-    xmin, xmax, ymin, ymax = (_number(v, "region") for v in region)
-    if not (all(map(math.isfinite, (xmin, xmax, ymin, ymax))) and xmin < xmax and ymin < ymax):
-        raise ParameterError(f"region: need finite xmin < xmax and ymin < ymax, got {region!r}")
-    return (xmin, xmax, ymin, ymax)
+    return check_box(region, "region")
 
 
 def _float32(values: FloatArray) -> list[float | None]:
@@ -308,7 +304,7 @@ def field(
     kind : {'potential', 'navigation'}
     params : mapping, optional
         ``zeta, d_star, eta, q_star`` (potential) or ``kappa`` (navigation).
-    region : [xmin, xmax, ymin, ymax], optional
+    region : [xmin, ymin, xmax, ymax], optional
         Default: as ``motionlab field``'s (the boundary's box, else the
         obstacles' box grown by 2 Q*).
     resolution : int
@@ -366,15 +362,15 @@ def field(
         scale, margin, used = nav.length_scale(), 0.0, {"kappa": nav.kappa}
     box = _region(region, parsed, margin)
     n = int(resolution)
-    xs = np.linspace(box[0], box[1], n)
-    ys = np.linspace(box[2], box[3], n)
+    xs = np.linspace(box[0], box[2], n)
+    ys = np.linspace(box[1], box[3], n)
     grid = np.stack(np.meshgrid(xs, ys), axis=-1)
     free = parsed.clearance(grid) > 0
     with np.errstate(all="ignore"):
         values = np.where(free, value(grid), np.nan)
     m = int(arrows)
-    ax = np.linspace(box[0], box[1], m + 2)[1:-1]
-    ay = np.linspace(box[2], box[3], m + 2)[1:-1]
+    ax = np.linspace(box[0], box[2], m + 2)[1:-1]
+    ay = np.linspace(box[1], box[3], m + 2)[1:-1]
     points = np.stack(np.meshgrid(ax, ay), axis=-1).reshape(-1, 2)
     points = points[parsed.clearance(points) > 0]
     with np.errstate(all="ignore"):

@@ -671,7 +671,8 @@ function drawField() {
   const data = state.field;
   const world = state.world;
   const b = worldBounds(world);
-  const [x0, x1, y0, y1] = data ? data.region : [b[0], b[2], b[1], b[3]];
+  // One box order everywhere: [xmin, ymin, xmax, ymax], as worldBounds.
+  const [x0, y0, x1, y1] = data ? data.region : b;
   const size = setViewBox(svg, [x0, y0, x1, y1]);
   if (data) {
     el("image", { href: levelImage(data.values, data.resolution), x: x0, y: -y1, width: x1 - x0, height: y1 - y0, preserveAspectRatio: "none", "data-testid": "field-image" }, svg);
