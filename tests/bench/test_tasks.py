@@ -19,8 +19,8 @@ from motionlab.bench.tasks import (
     world_seed,
 )
 from motionlab.errors import ParameterError
-from motionlab.planners.registry import PLANNERS, run_planner
-from motionlab.worlds import world_from_dict
+from motionlab.planners.registry import PLANNERS, get_planner, run_planner
+from motionlab.worlds import default_world, world_from_dict
 
 
 def test_world_seeds_are_stable_distinct_and_independent_of_count() -> None:
@@ -74,14 +74,28 @@ def test_a_planner_that_raises_becomes_an_error_row(monkeypatch) -> None:
     (row,) = run_world(WorldTask(record.world_id, record.world, ("shortest",)))
     assert row["status"] == "error" and row["optimal_length"] is None
     assert good["status"] == "reached" and good["optimal_length"] is None
-    # A planner missing from this build is an error row too, not a crash; its
-    # params are the declared defaults (the spec does not need the module).
-    monkeypatch.setattr(tasks, "run_planner", run_planner)
+
+
+def test_a_planner_that_cannot_be_imported_is_not_a_row(monkeypatch) -> None:
+    # A broken installation is reported as it is (the ImportError propagates from
+    # the registry and from bench), never stored as an error row of a world; its
+    # declared defaults are still known (the spec does not need the module).
+    (record,) = make_worlds("disk", 3, 1, (2, 2))
     ghost_spec = dataclasses.replace(PLANNERS["shortest"], name="ghost", module="no.such")
     monkeypatch.setitem(PLANNERS, "ghost", ghost_spec)
-    ghost = run_one(record.world_id, record.world, "ghost")
-    assert ghost["status"] == "error" and "not available" in ghost["message"]
-    assert json.loads(ghost["params"]) == default_params("shortest")
+    assert default_params("ghost") == default_params("shortest")
+    with pytest.raises(ModuleNotFoundError, match="'no'"):
+        get_planner("ghost")
+    with pytest.raises(ModuleNotFoundError, match="'no'"):
+        run_planner("ghost", default_world())
+    with pytest.raises(ModuleNotFoundError, match="'no'"):
+        run_one(record.world_id, record.world, "ghost")
+    # An unknown name is a one-line ParameterError listing every known planner.
+    with pytest.raises(ParameterError) as err:
+        run_planner("nope", default_world())
+    message = str(err.value)
+    assert "\n" not in message
+    assert message == f"planner: unknown planner 'nope' (allowed: {', '.join(PLANNERS)})"
 
 
 def test_the_optimum_is_computed_when_not_asked_for(monkeypatch) -> None:

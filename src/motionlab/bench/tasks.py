@@ -207,7 +207,9 @@ def run_one(world_id: str, world: Mapping[str, Any] | World, planner: str) -> di
 
     ``world`` is a world-file mapping or an already parsed :class:`World`.
     A planner that raises gives a row with status ``'error'`` and the
-    exception in ``message``, so one failure never stops an experiment.
+    exception in ``message``, so one failure never stops an experiment; an
+    ``ImportError`` (a broken installation, not a property of the world)
+    propagates.
     ``optimal_length`` is left ``None`` for :func:`run_world` to fill.
     ``elapsed_s`` is the result's, measured by the registry the same way for
     every planner; a run that raised records the time until it raised.
@@ -219,6 +221,8 @@ def run_one(world_id: str, world: Mapping[str, Any] | World, planner: str) -> di
         parsed = world if isinstance(world, World) else world_from_dict(world)
         began = time.perf_counter()
         result: PlanResult = run_planner(planner, parsed)
+    except ImportError:
+        raise  # a broken installation is not a property of the world: never a row
     except Exception as err:  # a benchmark records every failure as data
         elapsed = time.perf_counter() - began
         message = " ".join(f"{type(err).__name__}: {err}".split())

@@ -259,12 +259,27 @@ def planner_spec(name: str) -> PlannerSpec:
 
 
 def get_planner(name: str) -> Callable[..., PlanResult]:
-    """The planner function called ``name`` (imports its module)."""
-    spec = planner_spec(name)
-    try:
-        return spec.load()
-    except (ImportError, AttributeError):
-        raise ParameterError(f"planner: {name!r} is not available in this build") from None
+    """The planner function called ``name`` (imports its module).
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`PLANNERS`.
+
+    Returns
+    -------
+    callable
+        The planner function ``(world, **options) -> PlanResult``.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown name, listing the planners.
+    ImportError
+        When the planner's module cannot be imported: a broken installation
+        is reported as it is, not turned into "not available".
+    """
+    return planner_spec(name).load()
 
 
 def run_planner(name: str, world: World, **options: Any) -> PlanResult:
