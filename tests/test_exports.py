@@ -48,3 +48,24 @@ def test_importing_motionlab_does_not_import_every_planner() -> None:
     ).stdout
     for heavy in ("tangent_bug", "shortest", "raster", "critical"):
         assert heavy not in out, out
+
+
+def test_importing_motionlab_imports_no_numerical_library() -> None:
+    # ``import motionlab`` (every command's start) binds its names lazily: NumPy,
+    # YAML, shapely, SciPy and matplotlib load only when a name that needs them
+    # is first used. ``ml.cspace`` stays the entry point after its subpackage's
+    # modules are imported (which rebinds a package attribute of that name).
+    code = (
+        "import sys, motionlab as ml;"
+        "print(' '.join(sorted({m.split('.')[0] for m in sys.modules})));"
+        "import motionlab.cspace.raster;"
+        "print(callable(ml.cspace), ml.plan is ml.run_planner, ml.World.__module__)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, env=environment(), check=True
+    ).stdout.splitlines()
+    loaded = set(out[0].split())
+    assert "motionlab" in loaded
+    for library in ("numpy", "yaml", "shapely", "scipy", "matplotlib"):
+        assert library not in loaded, library
+    assert out[1] == "True True motionlab.worlds.world"

@@ -7,32 +7,56 @@ and drawn.
 
 from __future__ import annotations
 
-from motionlab.cspace import cspace
+from typing import TYPE_CHECKING
+
+from motionlab._lazy import lazy_exports
+
+# Eager: the subpackage ``motionlab.cspace`` has the entry point's name, and a
+# submodule import would rebind ``motionlab.cspace`` to the package if the
+# function were not bound first. ``cspace.entry`` imports nothing heavy.
+from motionlab.cspace.entry import cspace
 from motionlab.errors import MotionlabError, ParameterError, WorldError
-from motionlab.fields.field import CriticalPoints, Field, critical_points, field
-from motionlab.fields.registry import FIELDS
-from motionlab.fields.result import FieldValue
-from motionlab.geometry.collision import PathCheck, check_path
-from motionlab.geometry.pieces import Arc, Segment
-from motionlab.geometry.shapes import Circle, Polygon
-from motionlab.planners.registry import PLANNERS, run_planner
-from motionlab.planners.result import Event, PlanResult, Status
-from motionlab.worlds import (
-    BoxBoundary,
-    DiskBoundary,
-    PolygonBoundary,
-    RRArm,
-    World,
-    default_world,
-    load_world,
-    parse_circles,
-    save_world,
-)
 
 __version__ = "0.1.0"
 
-plan = run_planner
-"""``plan(name, world, **options)``: run a planner by name (see :data:`PLANNERS`)."""
+# Everything else is imported when first used, so that ``import motionlab``
+# (and every command's start) does not pay for NumPy, YAML, shapely or SciPy
+# before they are needed.
+_NAMES = {
+    "FIELDS": "fields.registry",
+    "PLANNERS": "planners.registry",
+    "Arc": "geometry.pieces",
+    "BoxBoundary": "worlds.world",
+    "Circle": "geometry.shapes",
+    "CriticalPoints": "fields.field",
+    "DiskBoundary": "worlds.world",
+    "Event": "planners.result",
+    "Field": "fields.field",
+    "FieldValue": "fields.result",
+    "PathCheck": "geometry.collision",
+    "PlanResult": "planners.result",
+    "Polygon": "geometry.shapes",
+    "PolygonBoundary": "worlds.world",
+    "RRArm": "worlds.world",
+    "Segment": "geometry.pieces",
+    "Status": "planners.result",
+    "World": "worlds.world",
+    "check_path": "geometry.collision",
+    "critical_points": "fields.field",
+    "default_world": "worlds.io",
+    "field": "fields.field",
+    "load_world": "worlds.io",
+    "parse_circles": "worlds.io",
+    "plan": "planners.registry:run_planner",
+    "run_planner": "planners.registry",
+    "save_world": "worlds.io",
+}
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    _NAMES,
+    eager=("MotionlabError", "ParameterError", "WorldError", "__version__", "cspace"),
+)
 
 __all__ = [
     "FIELDS",
@@ -68,3 +92,22 @@ __all__ = [
     "run_planner",
     "save_world",
 ]
+
+if TYPE_CHECKING:
+    from motionlab.fields.field import CriticalPoints, Field, critical_points, field
+    from motionlab.fields.registry import FIELDS
+    from motionlab.fields.result import FieldValue
+    from motionlab.geometry.collision import PathCheck, check_path
+    from motionlab.geometry.pieces import Arc, Segment
+    from motionlab.geometry.shapes import Circle, Polygon
+    from motionlab.planners.registry import PLANNERS, run_planner
+    from motionlab.planners.registry import run_planner as plan
+    from motionlab.planners.result import Event, PlanResult, Status
+    from motionlab.worlds.io import default_world, load_world, parse_circles, save_world
+    from motionlab.worlds.world import (
+        BoxBoundary,
+        DiskBoundary,
+        PolygonBoundary,
+        RRArm,
+        World,
+    )

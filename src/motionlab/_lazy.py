@@ -1,14 +1,16 @@
-"""Lazy re-exports: a subpackage lists its public names without importing them all.
+"""Lazy re-exports: a package lists its public names without importing them all.
 
 ``import motionlab`` must stay fast (the command line starts with it), so a
-subpackage such as :mod:`motionlab.planners` names its public functions in
+package such as :mod:`motionlab.planners` names its public functions in
 ``__all__`` and imports the module that defines one only when the name is
-first used (PEP 562 module ``__getattr__``).
+first used (PEP 562 module ``__getattr__``); the value is then kept in the
+package, so later uses cost a plain attribute read.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+import sys
+from collections.abc import Callable, Iterable, Mapping
 from importlib import import_module
 from typing import Any
 
@@ -16,30 +18,45 @@ __all__ = ["lazy_exports"]
 
 
 def lazy_exports(
-    package: str, names: Mapping[str, str]
+    package: str, names: Mapping[str, str], *, eager: Iterable[str] = ()
 ) -> tuple[Callable[[str], Any], Callable[[], list[str]]]:
     """A module ``__getattr__`` and ``__dir__`` serving ``names`` from their modules.
 
     Parameters
     ----------
     package : str
-        The subpackage's full name (``"motionlab.planners"``).
+        The package's full name (``"motionlab.planners"``).
     names : mapping of str to str
-        Each public name to the submodule that defines it (``"bug1": "bug1"``).
+        Each public name to the submodule that defines it, relative to
+        ``package`` (``"bug1": "bug1"``); ``"module:attribute"`` when the
+        public name differs from the defining one (``"plan":
+        "planners.registry:run_planner"``).
+    eager : iterable of str
+        Names the package defines itself, listed by ``dir`` too.
 
     Returns
     -------
     getattr, dir : callable
-        To assign to the subpackage's ``__getattr__`` and ``__dir__``.
+        To assign to the package's ``__getattr__`` and ``__dir__``.
+
+    Examples
+    --------
+    >>> import motionlab
+    >>> motionlab.plan.__name__
+    'run_planner'
     """
+    listed = sorted({*names, *eager})
 
     def __getattr__(name: str) -> Any:
-        module = names.get(name)
-        if module is None:
+        where = names.get(name)
+        if where is None:
             raise AttributeError(f"module {package!r} has no attribute {name!r}")
-        return getattr(import_module(f"{package}.{module}"), name)
+        module, _, attribute = where.partition(":")
+        value = getattr(import_module(f"{package}.{module}"), attribute or name)
+        setattr(sys.modules[package], name, value)
+        return value
 
     def __dir__() -> list[str]:
-        return sorted(names)
+        return listed
 
     return __getattr__, __dir__

@@ -5,10 +5,10 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from motionlab.errors import ParameterError
-from motionlab.worlds import World
 
 if TYPE_CHECKING:
     from motionlab.cspace.raster import CSpaceMap
+    from motionlab.worlds import World
 
 __all__ = ["cspace"]
 
@@ -36,6 +36,9 @@ def cspace(world: World, resolution: int = 256) -> CSpaceMap:
     .. [1] T. Lozano-Perez, "Spatial planning: a configuration space approach",
        IEEE Trans. Computers C-32(2):108-120, 1983. doi:10.1109/TC.1983.1676196
     """
+    # Imported here: ``import motionlab`` loads this module (see motionlab/__init__.py).
+    from motionlab.worlds.world import World
+
     if not isinstance(world, World):
         raise ParameterError(f"world: expected a motionlab World, got {type(world).__name__}")
     from motionlab.cspace.raster import cspace_map
