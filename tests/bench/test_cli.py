@@ -36,7 +36,7 @@ from ..cli_run import command, environment, run
         (["--engine", "spark"], "--engine: invalid choice"),
         (["--workers", "0"], "--workers: must be >= 1"),
         (["--seed", "-1"], "--seed: must be >= 0"),
-        (["--scheduler", "tcp://127.0.0.1:8786"], "--scheduler: only with --engine dask"),
+        (["--scheduler", "tcp://127.0.0.1:8786"], "--scheduler: only with engine 'dask'"),
         (["--db", "out.txt"], "--db: 'out.txt' must end in .sqlite"),
         (["--db", "missing/out.sqlite"], "does not exist"),
         (["--wolds=3"], "unrecognized arguments: --wolds=3"),

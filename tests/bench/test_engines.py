@@ -70,9 +70,9 @@ def test_serial_local_and_dask_store_identical_rows(tmp_path, check_lengths) -> 
 def test_engine_flags_are_checked(monkeypatch) -> None:
     with pytest.raises(ParameterError, match="allowed: local, dask"):
         run_tasks("spark", [], 1)
-    with pytest.raises(ParameterError, match="--workers"):
+    with pytest.raises(ParameterError, match=r"^workers: must be a whole number from 1 to 512"):
         run_tasks("local", [], 0)
-    with pytest.raises(ParameterError, match="only with --engine dask"):
+    with pytest.raises(ParameterError, match=r"^scheduler: only with engine 'dask', not 'local'$"):
         run_tasks("local", [], 1, scheduler="tcp://127.0.0.1:8786")
     # Without the optional dependency the dask engine says how to install it.
     monkeypatch.setitem(sys.modules, "distributed", None)

@@ -271,7 +271,7 @@ def _import_dask() -> Any:
         import distributed
     except ImportError:
         raise ParameterError(
-            "--engine dask: needs the optional dependency dask[distributed]; "
+            "engine 'dask': needs the optional dependency dask[distributed]; "
             "install it with: pip install 'motionlab[dask]'"
         ) from None
     return distributed
@@ -294,7 +294,7 @@ def check_scheduler_address(scheduler: str) -> None:
         get_address_host_port(scheduler)
     except ValueError as err:
         raise ParameterError(
-            f"--scheduler: {scheduler!r} is not a scheduler address "
+            f"scheduler: {scheduler!r} is not a scheduler address "
             f"(expected [tcp://]HOST:PORT; {err})"
         ) from None
 
@@ -333,14 +333,14 @@ def dask_client(workers: int, scheduler: str | None = None) -> Iterator[Any]:
         except (OSError, TimeoutError) as err:
             detail = " ".join(str(err).split())[:200] or type(err).__name__
             raise ParameterError(
-                f"--scheduler: cannot connect to {scheduler!r} within "
+                f"scheduler: cannot connect to {scheduler!r} within "
                 f"{SCHEDULER_TIMEOUT_S:g} s: {detail}"
             ) from None
         # A peer that is not a Dask scheduler makes the handshake fail with
         # anything (its bytes read as a frame length: a MemoryError).
         except Exception as err:
             raise ParameterError(
-                f"--scheduler: {scheduler!r} answered, but not as a Dask scheduler does "
+                f"scheduler: {scheduler!r} answered, but not as a Dask scheduler does "
                 f"({type(err).__name__} in the handshake); give the address of a "
                 "Dask scheduler (dask scheduler prints it)"
             ) from None
@@ -354,13 +354,13 @@ def dask_client(workers: int, scheduler: str | None = None) -> Iterator[Any]:
 def check_engine(engine: str, workers: int, scheduler: str | None = None) -> None:
     """Raise :class:`ParameterError` for an engine, worker count or scheduler that cannot run."""
     if engine not in ENGINES:
-        raise ParameterError(f"--engine: unknown engine {engine!r} (allowed: local, dask)")
+        raise ParameterError(f"engine: unknown engine {engine!r} (allowed: local, dask)")
     if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_WORKERS:
         raise ParameterError(
-            f"--workers: must be a whole number from 1 to {MAX_WORKERS}, got {workers!r}"
+            f"workers: must be a whole number from 1 to {MAX_WORKERS}, got {workers!r}"
         )
     if scheduler is not None and engine != "dask":
-        raise ParameterError(f"--scheduler: only with --engine dask, not --engine {engine}")
+        raise ParameterError(f"scheduler: only with engine 'dask', not {engine!r}")
     if engine == "dask":
         _import_dask()
         if scheduler is not None:

@@ -51,19 +51,19 @@ class BenchConfig:
             or not 1 <= self.worlds <= MAX_WORLDS
         ):
             raise ParameterError(
-                f"--worlds: must be a whole number from 1 to {MAX_WORLDS}, got {self.worlds!r}"
+                f"worlds: must be a whole number from 1 to {MAX_WORLDS}, got {self.worlds!r}"
             )
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
-            raise ParameterError(f"--seed: must be a whole number >= 0, got {self.seed!r}")
+            raise ParameterError(f"seed: must be a whole number >= 0, got {self.seed!r}")
         if not self.planners:
-            raise ParameterError("--planners: give at least one planner")
+            raise ParameterError("planners: give at least one planner")
         if len(set(self.planners)) != len(self.planners):
-            raise ParameterError(f"--planners: {','.join(self.planners)} repeats a planner")
+            raise ParameterError(f"planners: {','.join(self.planners)} repeats a planner")
         for name in (*self.planners, OPTIMUM_PLANNER):
             get_planner(name)  # unknown or missing planners fail before any work
             if name not in WORKSPACE_PLANNERS:
                 raise ParameterError(
-                    f"--planners: {name!r} plans for an arm, not on random worlds "
+                    f"planners: {name!r} plans for an arm, not on random worlds "
                     f"(allowed: {', '.join(WORKSPACE_PLANNERS)})"
                 )
 

@@ -111,13 +111,13 @@ class BenchDB:
         self.path = Path(path)
         name = str(self.path)
         if self.path.is_dir():
-            raise ParameterError(f"--db: {name!r} is a folder, expected a SQLite file")
+            raise ParameterError(f"db: {name!r} is a folder, expected a SQLite file")
         if readonly and not self.path.exists():
-            raise ParameterError(f"--db: {name!r}: no such file")
+            raise ParameterError(f"db: {name!r}: no such file")
         if readonly and self.path.stat().st_size == 0:
             raise ParameterError(
-                f"--db: {name!r} is an empty file, not a motionlab benchmark database "
-                "(motionlab bench --db FILE writes one)"
+                f"db: {name!r} is an empty file, not a motionlab benchmark database "
+                "(a benchmark run writes one)"
             )
         try:
             if readonly:
@@ -127,7 +127,7 @@ class BenchDB:
                 # Autocommit mode: every write below opens its own explicit transaction.
                 self._conn = sqlite3.connect(self.path, isolation_level=None)
         except sqlite3.DatabaseError as err:
-            raise ParameterError(f"--db: {name!r}: {err}") from None
+            raise ParameterError(f"db: {name!r}: {err}") from None
         try:
             self._prepare(name, readonly)
         except BaseException:
@@ -152,13 +152,13 @@ class BenchDB:
                 missing = sorted(_TABLES - tables)
                 why = f"no {', '.join(missing)} table" if missing else f"schema {version}"
                 raise ParameterError(
-                    f"--db: {name!r} is not a motionlab benchmark database "
+                    f"db: {name!r} is not a motionlab benchmark database "
                     f"({why}; tables {sorted(tables)})"
                 )
             if fresh and readonly:
                 raise _NoTables(
-                    f"--db: {name!r} holds no motionlab benchmark (no tables; "
-                    "motionlab bench --db FILE writes one)"
+                    f"db: {name!r} holds no motionlab benchmark (no tables; "
+                    "a benchmark run writes one)"
                 )
             if fresh:
                 # WAL lets readers (a report, a test) look while a run writes.
@@ -167,7 +167,7 @@ class BenchDB:
                     f"BEGIN; {_SCHEMA} PRAGMA user_version = {SCHEMA_VERSION}; COMMIT;"
                 )
         except sqlite3.DatabaseError as err:
-            raise ParameterError(f"--db: {name!r}: {err}") from None
+            raise ParameterError(f"db: {name!r}: {err}") from None
 
     @classmethod
     def stored_runs_in(cls, path: str | Path) -> set[tuple[str, str]]:

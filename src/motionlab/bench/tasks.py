@@ -118,7 +118,7 @@ def world_seed(seed: int, index: int) -> int:
 
     Spawned from :class:`numpy.random.SeedSequence` so that the worlds are
     independent streams and world ``index`` does not depend on how many
-    worlds are asked for (a larger ``--worlds`` extends a smaller one).
+    worlds are asked for (a larger ``worlds`` extends a smaller one).
     """
     state = np.random.SeedSequence(seed, spawn_key=(index,)).generate_state(1, np.uint32)
     return int(state[0])
@@ -149,9 +149,7 @@ def iter_worlds(
             world = random_world(kind, s, n_obstacles=obstacles)
         except ParameterError as err:
             lo, hi = obstacles
-            raise ParameterError(
-                f"--obstacles {lo}-{hi}: world {index} (seed {s}): {err}"
-            ) from None
+            raise ParameterError(f"obstacles {lo}-{hi}: world {index} (seed {s}): {err}") from None
         data = world_to_dict(world)
         data["name"] = f"random {kind} world {index} of seed {seed}"
         yield WorldRecord(world_id(data), s, kind, data, world)

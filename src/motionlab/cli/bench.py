@@ -14,7 +14,14 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
-from motionlab.cli.common import CommandError, OneLineParser, check_output, emit_json, parse_number
+from motionlab.cli.common import (
+    CommandError,
+    OneLineParser,
+    check_output,
+    emit_json,
+    flag_errors,
+    parse_number,
+)
 from motionlab.planners.registry import WORKSPACE_PLANNERS
 from motionlab.worlds.random import WORLD_KINDS
 
@@ -97,6 +104,19 @@ def _obstacles(text: str) -> tuple[int, int]:
     return pair
 
 
+# Library parameters that bench's flags of the same name set (see flag_errors).
+_FLAG_PARAMETERS = (
+    "worlds",
+    "obstacles",
+    "planners",
+    "seed",
+    "engine",
+    "workers",
+    "scheduler",
+    "db",
+)
+
+
 def _planners(text: str) -> tuple[str, ...]:
     names = tuple(n.strip() for n in text.split(",") if n.strip())
     unknown = [n for n in names if n not in WORKSPACE_PLANNERS]
@@ -115,13 +135,14 @@ def run(args: argparse.Namespace) -> int:
 
     db = check_output(args.db, "--db", (".sqlite", ".sqlite3", ".db"))
     assert db is not None
-    config = BenchConfig(
-        worlds=_int(args.worlds, "--worlds", 1, MAX_WORLDS),
-        kind=args.kind,
-        obstacles=_obstacles(args.obstacles),
-        planners=_planners(args.planners),
-        seed=_int(args.seed, "--seed", 0),
-    )
+    with flag_errors(*_FLAG_PARAMETERS):
+        config = BenchConfig(
+            worlds=_int(args.worlds, "--worlds", 1, MAX_WORLDS),
+            kind=args.kind,
+            obstacles=_obstacles(args.obstacles),
+            planners=_planners(args.planners),
+            seed=_int(args.seed, "--seed", 0),
+        )
     workers = _int(args.workers, "--workers", 1, MAX_WORKERS)
     bar: Any = None
     finished = 0
@@ -138,7 +159,7 @@ def run(args: argparse.Namespace) -> int:
         bar.update(done - bar.n)
 
     try:
-        with _sigterm_as_interrupt():
+        with _sigterm_as_interrupt(), flag_errors(*_FLAG_PARAMETERS):
             summary = run_benchmark(
                 config,
                 db,
@@ -194,7 +215,8 @@ def run_report(args: argparse.Namespace) -> int:
     from motionlab.bench.report import load_stats, stats_table
 
     plot = check_output(args.plot, "--plot", (".png", ".svg", ".pdf"))
-    stats = load_stats(args.report_db)
+    with flag_errors("db"):
+        stats = load_stats(args.report_db)
     if args.json:
         emit_json({"db": args.report_db, "planners": [s.to_dict() for s in stats]})
     else:

@@ -8,7 +8,8 @@ import math
 import os
 import re
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, NoReturn
 
@@ -23,6 +24,7 @@ __all__ = [
     "check_output",
     "check_output_folder",
     "emit_json",
+    "flag_errors",
     "parse_number",
     "parse_point",
     "world_from_args",
@@ -35,6 +37,35 @@ _NEGATIVE = re.compile(r"^-(?:[\d.(\[]|inf|nan)", re.IGNORECASE)
 
 class CommandError(MotionlabError):
     """A bad flag or flag value."""
+
+
+@contextmanager
+def flag_errors(*names: str) -> Iterator[None]:
+    """Reword a library error about one of the parameters ``names`` to name its flag.
+
+    Library messages name the parameter (``worlds: must be ...``), never a
+    flag; the command line names the flag that set it (``--worlds: must be
+    ...``, ``--circles[1]: ...``): ``name`` becomes ``--name`` with ``_`` as
+    ``-``. Any other error passes through unchanged.
+
+    Parameters
+    ----------
+    *names : str
+        The library parameters this command sets from flags of the same name.
+
+    Yields
+    ------
+    None
+    """
+    try:
+        yield
+    except MotionlabError as err:
+        message = str(err)
+        for name in names:
+            if re.match(rf"{re.escape(name)}(?![\w-])", message):
+                flag = "--" + name.replace("_", "-")
+                raise type(err)(flag + message[len(name) :]) from None
+        raise
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -137,7 +168,8 @@ def world_from_args(args: argparse.Namespace, *, need_start_goal: bool = False) 
     world = load_world(args.world) if args.world is not None else default_world()
     changes: dict[str, Any] = {}
     if getattr(args, "circles", None) is not None:
-        changes["obstacles"] = parse_circles(args.circles)
+        with flag_errors("circles"):
+            changes["obstacles"] = parse_circles(args.circles)
     for name in ("start", "goal"):
         text = getattr(args, name, None)
         if text is not None:

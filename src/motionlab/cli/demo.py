@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import Any
 
-from motionlab.cli.common import CommandError, check_output_folder
+from motionlab.cli.common import CommandError, check_output_folder, flag_errors
 
 __all__ = ["register"]
 
@@ -61,7 +61,8 @@ def run(args: argparse.Namespace) -> int:
             f"--out: {args.out!r} is not empty and holds no earlier demo report; "
             "choose an empty or new folder, or add --force to write into it"
         )
-    select_sections(SECTIONS, args.only)
+    with flag_errors("only"):
+        select_sections(SECTIONS, args.only)
     result = run_demo(out, SECTIONS, only=args.only, progress=_progress)
     # "sheet": checks against answers the problem set states; "own": motionlab's
     # own expectations (closed forms, exact re-checks) the sheet does not state.

@@ -126,12 +126,12 @@ def select_sections(specs: Sequence[SectionSpec], only: str | None) -> list[Sect
     known = {s.key for s in specs}
     if not wanted:
         raise ParameterError(
-            f"--only: no part named in {only!r} (allowed: {', '.join(s.key for s in specs)})"
+            f"only: no part named in {only!r} (allowed: {', '.join(s.key for s in specs)})"
         )
     for key in wanted:
         if key not in known:
             raise ParameterError(
-                f"--only: unknown part {key!r} (allowed: {', '.join(s.key for s in specs)})"
+                f"only: unknown part {key!r} (allowed: {', '.join(s.key for s in specs)})"
             )
     return [s for s in specs if s.key in wanted]
 

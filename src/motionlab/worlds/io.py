@@ -599,23 +599,23 @@ def parse_circles(text: str) -> tuple[Circle, ...]:
     Circle(center=(0.0, -5.0), radius=3.0)
     """
     if not isinstance(text, str):
-        raise WorldError(f"--circles: expected text like [((x, y), r), ...], got {text!r}")
+        raise WorldError(f"circles: expected text like [((x, y), r), ...], got {text!r}")
     try:
         value = ast.literal_eval(text.strip())
     except (ValueError, SyntaxError, MemoryError, RecursionError):
         raise WorldError(
-            f"--circles: cannot parse {text!r}; expected a list like [((x, y), r), ...]"
+            f"circles: cannot parse {text!r}; expected a list like [((x, y), r), ...]"
         ) from None
     if isinstance(value, tuple) and len(value) == 2 and not isinstance(value[0], tuple | list):
         value = [value]
     if not isinstance(value, (list, tuple)):
-        raise WorldError(f"--circles: expected a list of ((x, y), r), got {value!r}")
+        raise WorldError(f"circles: expected a list of ((x, y), r), got {value!r}")
     circles = []
     for i, item in enumerate(value):
         if not isinstance(item, (list, tuple)) or len(item) != 2:
-            raise WorldError(f"--circles[{i}]: expected ((x, y), r), got {item!r}")
+            raise WorldError(f"circles[{i}]: expected ((x, y), r), got {item!r}")
         center, radius = item
-        circles.append(_field(f"--circles[{i}]", partial(Circle, center, radius)))
+        circles.append(_field(f"circles[{i}]", partial(Circle, center, radius)))
     return tuple(circles)
 
 
