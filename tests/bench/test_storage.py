@@ -9,6 +9,7 @@ import pytest
 from motionlab.bench.storage import SCHEMA_VERSION, BenchDB
 from motionlab.bench.tasks import RUN_COLUMNS, make_worlds
 from motionlab.errors import ParameterError
+from motionlab.planners.registry import PLANNERS
 
 
 def _row(world_id: str, planner: str, status: str | None = "reached") -> dict:
@@ -20,6 +21,7 @@ def _row(world_id: str, planner: str, status: str | None = "reached") -> dict:
         "optimal_length": 18.0,
         "elapsed_s": 0.01,
         "steps": 3,
+        "budget_unit": PLANNERS[planner].budget_unit,
         "events": 2,
         "params": "{}",
         "message": "",
@@ -79,3 +81,63 @@ def test_foreign_files_are_refused(tmp_path) -> None:
     sqlite3.connect(other).execute("CREATE TABLE t (x)").connection.commit()
     with pytest.raises(ParameterError, match="not a motionlab benchmark database"):
         BenchDB(other)
+
+
+# The runs table of schema version 1, before budget_unit (as motionlab 0.1.0 wrote it).
+_V1_SCHEMA = """
+CREATE TABLE experiments (experiment_id INTEGER PRIMARY KEY AUTOINCREMENT,
+    version TEXT NOT NULL, machine TEXT NOT NULL, started TEXT NOT NULL, finished TEXT,
+    arguments TEXT NOT NULL);
+CREATE TABLE worlds (world_id TEXT PRIMARY KEY, seed INTEGER NOT NULL, kind TEXT NOT NULL,
+    world TEXT NOT NULL);
+CREATE TABLE runs (world_id TEXT NOT NULL REFERENCES worlds(world_id), planner TEXT NOT NULL,
+    status TEXT NOT NULL, length REAL, optimal_length REAL, elapsed_s REAL NOT NULL,
+    steps INTEGER NOT NULL, events INTEGER NOT NULL, params TEXT NOT NULL,
+    message TEXT NOT NULL,
+    experiment_id INTEGER NOT NULL REFERENCES experiments(experiment_id),
+    UNIQUE (world_id, planner));
+PRAGMA user_version = 1;
+"""
+
+
+def _version_1_database(path, world_id: str) -> None:
+    conn = sqlite3.connect(path)
+    conn.executescript(_V1_SCHEMA)
+    conn.execute("INSERT INTO experiments VALUES (1, '0.1.0', 'm', 't', 't', '{}')")
+    conn.execute("INSERT INTO worlds VALUES (?, 0, 'disk', '{}')", (world_id,))
+    for planner in ("bug2", "shortest"):
+        old = {k: v for k, v in _row(world_id, planner).items() if k != "budget_unit"}
+        conn.execute(
+            f"INSERT INTO runs ({', '.join(old)}, experiment_id) VALUES "
+            f"({', '.join('?' * len(old))}, 1)",
+            list(old.values()),
+        )
+    conn.commit()
+    conn.close()
+
+
+def test_a_version_1_database_is_read_and_upgraded_with_the_budget_units(tmp_path) -> None:
+    path = tmp_path / "old.sqlite"
+    _version_1_database(path, "w0")
+    expected = [_row("w0", "bug2"), _row("w0", "shortest")]
+    # Read-only (a report): nothing is written, the units come from the specs.
+    with BenchDB(path, readonly=True) as db:
+        assert db.runs() == expected
+        assert [r["budget_unit"] for r in db.runs(("planner", "budget_unit"))] == [
+            PLANNERS["bug2"].budget_unit,
+            PLANNERS["shortest"].budget_unit,
+        ]
+    conn = sqlite3.connect(path)
+    assert conn.execute("PRAGMA user_version").fetchone()[0] == 1
+    assert "budget_unit" not in [r[1] for r in conn.execute("PRAGMA table_info(runs)")]
+    conn.close()
+    # Opened for writing: upgraded in place to the current schema, rows kept.
+    with BenchDB(path) as db:
+        assert db.runs() == expected
+        eid = db.start_experiment("0.1.0", {})
+        assert db.add_runs([_row("w0", "bug1")], eid) == 1
+    conn = sqlite3.connect(path)
+    assert conn.execute("PRAGMA user_version").fetchone()[0] == SCHEMA_VERSION
+    stored = conn.execute("SELECT planner, budget_unit FROM runs ORDER BY planner").fetchall()
+    assert stored == [(p, PLANNERS[p].budget_unit) for p in ("bug1", "bug2", "shortest")]
+    conn.close()

@@ -31,10 +31,13 @@ from typing import Any
 
 from motionlab.bench.tasks import RUN_COLUMNS, TIMING_COLUMNS, WorldRecord
 from motionlab.errors import ParameterError
+from motionlab.planners.registry import PLANNERS
 
 __all__ = ["SCHEMA_VERSION", "BenchDB", "machine_description"]
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
+"""2 added ``runs.budget_unit``; a version-1 database is still read (and upgraded
+in place when opened for writing), its units filled in from the planners' specs."""
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS experiments (
@@ -59,6 +62,7 @@ CREATE TABLE IF NOT EXISTS runs (
     optimal_length REAL,
     elapsed_s REAL NOT NULL,
     steps INTEGER NOT NULL,
+    budget_unit TEXT NOT NULL DEFAULT '',
     events INTEGER NOT NULL,
     params TEXT NOT NULL,
     message TEXT NOT NULL,
@@ -81,6 +85,10 @@ def _now() -> str:
 
 
 _TABLES = frozenset({"experiments", "worlds", "runs"})
+
+
+# The schema version before ``runs.budget_unit`` existed.
+_WITHOUT_BUDGET_UNIT = 1
 
 
 class _NoTables(ParameterError):
@@ -109,6 +117,7 @@ class BenchDB:
 
     def __init__(self, path: str | Path, *, readonly: bool = False) -> None:
         self.path = Path(path)
+        self._legacy = False  # a version-1 file read without upgrading it
         name = str(self.path)
         if self.path.is_dir():
             raise ParameterError(f"db: {name!r} is a folder, expected a SQLite file")
@@ -148,7 +157,8 @@ class BenchDB:
                 for r in self._conn.execute("SELECT name FROM sqlite_master WHERE type='table'")
             } - {"sqlite_sequence"}
             fresh = version == 0 and not tables
-            if not fresh and (version != SCHEMA_VERSION or not _TABLES.issubset(tables)):
+            known = version in (_WITHOUT_BUDGET_UNIT, SCHEMA_VERSION)
+            if not fresh and (not known or not _TABLES.issubset(tables)):
                 missing = sorted(_TABLES - tables)
                 why = f"no {', '.join(missing)} table" if missing else f"schema {version}"
                 raise ParameterError(
@@ -166,6 +176,9 @@ class BenchDB:
                 self._conn.executescript(
                     f"BEGIN; {_SCHEMA} PRAGMA user_version = {SCHEMA_VERSION}; COMMIT;"
                 )
+            self._legacy = version == _WITHOUT_BUDGET_UNIT
+            if self._legacy and not readonly:
+                self._upgrade()
         except sqlite3.DatabaseError as err:
             raise ParameterError(f"db: {name!r}: {err}") from None
 
@@ -194,6 +207,21 @@ class BenchDB:
     def close(self) -> None:
         """Close the connection."""
         self._conn.close()
+
+    def _upgrade(self) -> None:
+        """Version 1 to 2: add ``runs.budget_unit``, filled in from the specs."""
+        with self._transaction():
+            # Another process may have upgraded the file since it was opened.
+            if self._conn.execute("PRAGMA user_version").fetchone()[0] == _WITHOUT_BUDGET_UNIT:
+                self._conn.execute(
+                    "ALTER TABLE runs ADD COLUMN budget_unit TEXT NOT NULL DEFAULT ''"
+                )
+                self._conn.executemany(
+                    "UPDATE runs SET budget_unit = ? WHERE planner = ?",
+                    [(spec.budget_unit, name) for name, spec in PLANNERS.items()],
+                )
+                self._conn.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
+        self._legacy = False
 
     @contextmanager
     def _transaction(self) -> Iterator[None]:
@@ -265,6 +293,20 @@ class BenchDB:
         unknown = [c for c in columns if c not in (*RUN_COLUMNS, "experiment_id")]
         if unknown:
             raise ParameterError(f"columns: unknown run columns {unknown}")
+        if self._legacy and "budget_unit" in columns:
+            # A version-1 file opened read-only: the unit is the planner's spec's.
+            selected = [c if c != "budget_unit" else "planner AS unit_of" for c in columns]
+            cursor = self._conn.execute(
+                f"SELECT {', '.join(selected)} FROM runs ORDER BY world_id, planner"
+            )
+            units = {name: spec.budget_unit for name, spec in PLANNERS.items()}
+            return [
+                {
+                    c: (units.get(v, "") if c == "budget_unit" else v)
+                    for c, v in zip(columns, r, strict=True)
+                }
+                for r in cursor
+            ]
         cursor = self._conn.execute(
             f"SELECT {', '.join(columns)} FROM runs ORDER BY world_id, planner"
         )

@@ -67,6 +67,7 @@ RUN_COLUMNS: tuple[str, ...] = (
     "optimal_length",
     "elapsed_s",
     "steps",
+    "budget_unit",
     "events",
     "params",
     "message",
@@ -186,6 +187,7 @@ def _row(
     params: Mapping[str, Any],
     message: str = "",
 ) -> dict[str, Any]:
+    # What one of ``steps`` is (a hit, a line search, a graph edge...): the spec's.
     return {
         "world_id": world_id,
         "planner": planner,
@@ -194,6 +196,7 @@ def _row(
         "optimal_length": None,
         "elapsed_s": elapsed_s,
         "steps": steps,
+        "budget_unit": planner_spec(planner).budget_unit,
         "events": events,
         "params": json.dumps(params, sort_keys=True),
         "message": message,

@@ -53,7 +53,7 @@ from motionlab.cspace.arm import elbow_positions, forward_kinematics, require_ar
 from motionlab.cspace.torus import TWO_PI, angle_difference, wrap_angle
 from motionlab.errors import WorldError
 from motionlab.geometry.distance import polygon_edges, signed_distance
-from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
+from motionlab.geometry.shapes import Circle, Outside, Polygon, Region, base_shape
 from motionlab.worlds import World
 from motionlab.worlds.world import RRArm
 
@@ -193,7 +193,7 @@ def shadow_intervals(
     """
     p = np.asarray(pivot, dtype=float).reshape(-1, 2)
     parts: list[tuple[FloatArray, FloatArray]] = []
-    shape = region.shape if isinstance(region, Outside) else region
+    shape = base_shape(region)
     if isinstance(region, Outside) and isinstance(shape, Circle):
         inner = shape.radius - width
         if inner <= 0:

@@ -41,9 +41,10 @@ from motionlab.cspace.arm import require_arm
 from motionlab.cspace.certify import conservative_occupied
 from motionlab.cspace.intervals import collides
 from motionlab.cspace.raster import cell_centers, check_resolution
-from motionlab.cspace.torus import TWO_PI, angle_difference
+from motionlab.cspace.torus import TWO_PI, angle_difference, wrap_angle
 from motionlab.errors import ParameterError
 from motionlab.geometry.collision import motion_is_free, motions_are_free, motions_hit
+from motionlab.geometry.polyline import polyline_length
 from motionlab.planners._checks import check_max_steps
 from motionlab.planners.registry import MAX_PATH_RESOLUTION
 from motionlab.planners.result import PlanResult, Status
@@ -83,7 +84,7 @@ def _attach(world: World, occupied: NDArray[np.bool_], q: FloatArray, delta: flo
     n = occupied.shape[0]
     centres = cell_centers(n)
     h = TWO_PI / n
-    c1, c2 = (int(np.floor(v / h)) % n for v in np.mod(q, TWO_PI))
+    c1, c2 = (int(np.floor(v / h)) % n for v in wrap_angle(q))
     candidates = []
     for d1 in range(-2, 3):
         for d2 in range(-2, 3):
@@ -342,7 +343,7 @@ def torus_path(
             used = "greedy (the optimal pass ran out of budget)"
     steps = min(checks.steps, max_steps)
     path = _drop_collinear(points[kept])
-    length = float(np.hypot(*np.diff(path, axis=0).T).sum())
+    length = polyline_length(path)
     return PlanResult(
         "cspace-path",
         Status.REACHED,

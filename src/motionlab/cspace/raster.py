@@ -33,7 +33,7 @@ from motionlab._arrays import frozen_array
 from motionlab.cspace.arm import require_arm
 from motionlab.cspace.components import representatives, torus_components
 from motionlab.cspace.intervals import EMPTY, AngleIntervals, link1_intervals, link2_intervals
-from motionlab.cspace.torus import TWO_PI
+from motionlab.cspace.torus import TWO_PI, wrap_angle
 from motionlab.errors import ParameterError
 from motionlab.geometry.shapes import Region
 from motionlab.jsonable import to_jsonable
@@ -276,9 +276,9 @@ class CSpaceMap:
     def cell_of(self, q: ArrayLike) -> tuple[int, int]:
         """The cell containing configuration ``q``."""
         h = TWO_PI / self.resolution
-        q = np.asarray(q, dtype=float)
-        i1 = math.floor((q[0] % TWO_PI) / h) % self.resolution
-        i2 = math.floor((q[1] % TWO_PI) / h) % self.resolution
+        w1, w2 = (float(v) for v in wrap_angle(q))
+        i1 = math.floor(w1 / h) % self.resolution
+        i2 = math.floor(w2 / h) % self.resolution
         return i1, i2
 
     def to_dict(self) -> dict[str, Any]:

@@ -1,6 +1,7 @@
 """The torus T^2 = SO(2) x SO(2): angle wrapping, shortest differences, distance.
 
-This module is the one home of angle wrapping in motionlab. The circle metric
+Angle wrapping itself lives in :mod:`motionlab.geometry.angles` (re-exported
+here for the C-space's callers). The circle metric
 is the one of OMPL's ``SO2StateSpace::distance`` (Sucan, Moll & Kavraki 2012):
 the length of the shorter arc between two angles; the torus metric is the
 Euclidean combination of the two circle distances (the flat metric on
@@ -9,10 +10,10 @@ Euclidean combination of the two circle distances (the flat metric on
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from motionlab.geometry.angles import TWO_PI, angle_difference, wrap_angle
 
 __all__ = [
     "TWO_PI",
@@ -23,46 +24,7 @@ __all__ = [
     "wrap_angle",
 ]
 
-TWO_PI = 2.0 * math.pi
-
 FloatArray = NDArray[np.float64]
-
-
-def wrap_angle(angle: ArrayLike) -> FloatArray:
-    """Angles mapped into ``[0, 2 pi)``.
-
-    Parameters
-    ----------
-    angle : array_like
-        Any shape.
-
-    Returns
-    -------
-    ndarray
-        Same shape, in ``[0, 2 pi)`` (``np.mod`` can return ``2 pi`` for tiny
-        negative inputs; those are folded to 0).
-    """
-    wrapped = np.mod(np.asarray(angle, dtype=float), TWO_PI)
-    return np.where(wrapped >= TWO_PI, 0.0, wrapped)
-
-
-def angle_difference(a: ArrayLike, b: ArrayLike) -> FloatArray:
-    """Shortest signed difference ``b - a`` on the circle, in ``[-pi, pi)``.
-
-    ``a + angle_difference(a, b)`` equals ``b`` modulo ``2 pi``.
-
-    Parameters
-    ----------
-    a, b : array_like
-        Angles in radians, broadcast against each other.
-
-    Returns
-    -------
-    ndarray
-        ``b - a`` wrapped into ``[-pi, pi)``.
-    """
-    d = np.asarray(b, dtype=float) - np.asarray(a, dtype=float)
-    return wrap_angle(d + math.pi) - math.pi
 
 
 def so2_distance(a: ArrayLike, b: ArrayLike) -> FloatArray:

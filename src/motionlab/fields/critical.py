@@ -64,14 +64,15 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, cast
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import minimize, root
 
 from motionlab.errors import ParameterError
-from motionlab.fields.result import Box, FieldFn
+from motionlab.fields.result import Box, FieldFn, classify_hessian
+from motionlab.geometry.angles import angle_difference
 from motionlab.specs import check_box
 
 __all__ = ["CriticalKind", "CriticalPoint", "find_critical_points"]
@@ -123,10 +124,6 @@ class CriticalPoint:
         }
 
 
-def _wrap(angle: FloatArray) -> FloatArray:
-    return np.asarray((angle + np.pi) % (2 * np.pi) - np.pi)
-
-
 def _seeds(gradient: FieldFn, free: MaskFn, region: Box, h: float) -> tuple[FloatArray, FloatArray]:
     """Newton seeds ``(S, 2)`` and the centres ``(C, 2)`` of cells of winding number +1."""
     xmin, ymin, xmax, ymax = region
@@ -151,7 +148,14 @@ def _seeds(gradient: FieldFn, free: MaskFn, region: Box, h: float) -> tuple[Floa
 
     # 1. Winding number round each cell: corners (i,j) -> (i+1,j) -> (i+1,j+1) -> (i,j+1).
     c00, c10, c11, c01 = theta[:-1, :-1], theta[1:, :-1], theta[1:, 1:], theta[:-1, 1:]
-    steps = np.stack([_wrap(c10 - c00), _wrap(c11 - c10), _wrap(c01 - c11), _wrap(c00 - c01)])
+    steps = np.stack(
+        [
+            angle_difference(c00, c10),
+            angle_difference(c10, c11),
+            angle_difference(c11, c01),
+            angle_difference(c01, c00),
+        ]
+    )
     cell_ok = ok[:-1, :-1] & ok[1:, :-1] & ok[1:, 1:] & ok[:-1, 1:]
     winding = np.rint(steps.sum(axis=0) / (2 * np.pi))
     unresolved = np.any(np.abs(steps) > np.pi / 2, axis=0)
@@ -184,22 +188,9 @@ def _seeds(gradient: FieldFn, free: MaskFn, region: Box, h: float) -> tuple[Floa
 def _classify(
     value: FieldFn, hessian: FieldFn, x: FloatArray, h: float
 ) -> tuple[CriticalKind, tuple[float, float]]:
-    hess = np.asarray(hessian(x), dtype=float)
-    if np.all(np.isfinite(hess)):
-        eig = np.linalg.eigvalsh(0.5 * (hess + hess.T))
-        size = max(float(np.max(np.abs(eig))), 1e-300)
-        if abs(eig[0]) > 1e-8 * size and abs(eig[1]) > 1e-8 * size:
-            kind: CriticalKind
-            if eig[0] > 0:
-                kind = "minimum"
-            elif eig[1] < 0:
-                kind = "maximum"
-            else:
-                kind = "saddle"
-            return kind, (float(eig[0]), float(eig[1]))
-        eigenvalues = (float(eig[0]), float(eig[1]))
-    else:
-        eigenvalues = (float("nan"), float("nan"))
+    kind, eigenvalues = classify_hessian(hessian(x), rtol=1e-8)
+    if kind in ("minimum", "maximum", "saddle"):
+        return cast(CriticalKind, kind), eigenvalues
     # No usable Hessian: compare with the values on a small circle round x.
     angles = np.linspace(0, 2 * np.pi, 64, endpoint=False)
     ring = x + 1e-3 * h * np.stack([np.cos(angles), np.sin(angles)], axis=-1)

@@ -16,7 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
+from motionlab.geometry.angles import wrap_angle
+from motionlab.geometry.shapes import Circle, Outside, Polygon, Region, base_shape
 
 __all__ = ["BoundaryFrame", "Ring", "boundary_arclength", "boundary_frame", "rings"]
 
@@ -27,7 +28,16 @@ FloatArray = NDArray[np.float64]
 class Ring:
     """One closed boundary curve: a circle (``radius > 0``) or a polyline of vertices.
 
-    ``reverse`` flips the stored orientation (used for world boundaries).
+    Parameters
+    ----------
+    vertices : (N, 2) ndarray or None
+        The closed polyline's vertices; ``None`` for a circle.
+    center : (float, float)
+        The circle's centre (unused for a polyline).
+    radius : float
+        The circle's radius; 0 for a polyline.
+    reverse : bool
+        Flips the stored orientation (used for world boundaries).
     """
 
     vertices: FloatArray | None
@@ -77,7 +87,7 @@ def rings(region: Region) -> tuple[Ring, ...]:
         One per ring, walked with the region's material on the left.
     """
     reverse = isinstance(region, Outside)
-    target = region.shape if isinstance(region, Outside) else region
+    target = base_shape(region)
     if isinstance(target, Circle):
         return (Ring(None, target.center, target.radius, reverse),)
     assert isinstance(target, Polygon)
@@ -86,7 +96,17 @@ def rings(region: Region) -> tuple[Ring, ...]:
 
 @dataclass(frozen=True, slots=True)
 class BoundaryFrame:
-    """Point, unit tangent (walking direction) and outward unit normal, each ``(..., 2)``."""
+    """Point, unit tangent (walking direction) and outward unit normal, each ``(..., 2)``.
+
+    Parameters
+    ----------
+    point : (..., 2) ndarray
+        Points on the boundary.
+    tangent : (..., 2) ndarray
+        Unit tangents in the walking direction (forbidden region on the left).
+    normal : (..., 2) ndarray
+        Unit normals pointing out of the forbidden region, into free space.
+    """
 
     point: FloatArray
     tangent: FloatArray
@@ -166,9 +186,9 @@ def boundary_arclength(
         r = all_rings[index]
         if r.vertices is None:
             rel = flat - np.asarray(r.center)
-            theta = np.mod(np.arctan2(rel[:, 1], rel[:, 0]), 2 * np.pi)
+            theta = wrap_angle(np.arctan2(rel[:, 1], rel[:, 0]))
             if r.reverse:
-                theta = np.mod(-theta, 2 * np.pi)
+                theta = wrap_angle(-theta)
             s = theta * r.radius
             d = np.abs(np.hypot(rel[:, 0], rel[:, 1]) - r.radius)
         else:

@@ -58,6 +58,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from motionlab.errors import ParameterError
+from motionlab.geometry.angles import TWO_PI, wrap_angle
 from motionlab.geometry.boundary import rings
 from motionlab.geometry.distance import polygon_edges, signed_distance
 from motionlab.geometry.intersect import (
@@ -66,7 +67,7 @@ from motionlab.geometry.intersect import (
     segments_enter,
 )
 from motionlab.geometry.pieces import Arc, Piece, Segment
-from motionlab.geometry.shapes import Circle, Outside, Polygon, Region, as_points
+from motionlab.geometry.shapes import Circle, Outside, Region, as_points, base_shape
 
 if TYPE_CHECKING:
     from motionlab.planners.result import PlanResult
@@ -91,7 +92,6 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
-TWO_PI = 2.0 * math.pi
 
 
 def _tolerance(world: World, tol: float | None) -> float:
@@ -130,10 +130,6 @@ def wall_at(world: World, point: ArrayLike, tol: float | None = None) -> int | N
     return None
 
 
-def _base_shape(region: Region) -> Circle | Polygon:
-    return region.shape if isinstance(region, Outside) else region
-
-
 def entering(region: Region, x: ArrayLike, v: ArrayLike, tol: float) -> BoolArray:
     """Which directions ``v`` ``(N, 2)`` from boundary point ``x`` go straight into ``region``.
 
@@ -157,7 +153,7 @@ def entering(region: Region, x: ArrayLike, v: ArrayLike, tol: float) -> BoolArra
     """
     x = np.asarray(x, dtype=float)
     v = np.asarray(v, dtype=float).reshape(-1, 2)
-    shape = _base_shape(region)
+    shape = base_shape(region)
     if isinstance(shape, Circle):
         radial = x - shape.center_array
         along = v @ radial
@@ -180,8 +176,8 @@ def entering(region: Region, x: ArrayLike, v: ArrayLike, tol: float) -> BoolArra
             e_out = e[k]
             e_in = e[k - 1] if at_start else e[k]
             start = math.atan2(e_out[1], e_out[0])
-            width = np.mod(math.atan2(-e_in[1], -e_in[0]) - start, TWO_PI)
-            rel = np.mod(theta - start, TWO_PI)
+            width = wrap_angle(math.atan2(-e_in[1], -e_in[0]) - start)
+            rel = wrap_angle(theta - start)
             out |= (rel > 0) & (rel < width)
     return out
 
@@ -295,13 +291,13 @@ def first_wall(world: World, a: ArrayLike, b: ArrayLike) -> WallEntry | None:
 
 def _in_sweep(arc: Arc, angles: FloatArray) -> tuple[BoolArray, FloatArray]:
     """Which polar ``angles`` the arc passes, and the arc length to the first pass."""
-    turn = np.mod((angles - arc.start_angle) * math.copysign(1.0, arc.sweep), TWO_PI)
+    turn = wrap_angle((angles - arc.start_angle) * math.copysign(1.0, arc.sweep))
     return np.asarray(turn <= abs(arc.sweep)), np.asarray(turn * arc.radius)
 
 
 def _arc_boundary_lengths(arc: Arc, region: Region) -> FloatArray:
     """Arc lengths (from the arc's start) where the arc meets ``region``'s boundary."""
-    shape = _base_shape(region)
+    shape = base_shape(region)
     c = np.asarray(arc.center)
     r = arc.radius
     if isinstance(shape, Circle):
@@ -382,8 +378,15 @@ def first_wall_on_arc(world: World, arc: Arc, tol: float | None = None) -> WallE
 class PieceClearance:
     """The least clearance over a piece: ``value`` at ``point``, against ``wall``.
 
-    ``value`` is a signed distance (negative: the piece enters ``wall`` that
-    deep); ``wall`` is ``None`` in an empty unbounded world (``value = inf``).
+    Parameters
+    ----------
+    value : float
+        A signed distance (negative: the piece enters ``wall`` that deep).
+    point : (float, float)
+        Where on the piece it is attained.
+    wall : int or None
+        The obstacle index (``-1``: the boundary); ``None`` in an empty
+        unbounded world (``value = inf``).
     """
 
     value: float
@@ -501,7 +504,7 @@ def _segments_clearance(
     region: Region, a: FloatArray, b: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
     """Least signed distance ``(S,)`` over each segment ``a[s] -> b[s]`` to ``region`` and where."""
-    shape = _base_shape(region)
+    shape = base_shape(region)
     if isinstance(shape, Circle):
         c = shape.center_array
         d = b - a
@@ -536,7 +539,7 @@ def _segments_clearance(
 
 def _arc_clearance(region: Region, arc: Arc) -> tuple[float, FloatArray]:
     """Least signed distance over ``arc`` to ``region`` and where."""
-    shape = _base_shape(region)
+    shape = base_shape(region)
     c = np.asarray(arc.center)
     if isinstance(shape, Circle):
         v = shape.center_array - c

@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from motionlab.geometry.distance import polygon_edges, signed_distance
-from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
+from motionlab.geometry.shapes import Circle, Outside, Polygon, Region, base_shape
 
 __all__ = [
     "Crossing",
@@ -29,7 +29,17 @@ FloatArray = NDArray[np.float64]
 
 @dataclass(frozen=True, slots=True)
 class Crossing:
-    """A point where a segment ``a + t (b - a)`` enters or leaves a region's interior."""
+    """A point where a segment ``a + t (b - a)`` enters or leaves a region's interior.
+
+    Parameters
+    ----------
+    t : float
+        The segment parameter, in ``[0, 1]``.
+    kind : {'enter', 'leave'}
+        Whether the segment goes into the forbidden region there or out of it.
+    point : (float, float)
+        ``a + t (b - a)``.
+    """
 
     t: float
     kind: Literal["enter", "leave"]
@@ -103,7 +113,7 @@ def segment_crossings(
     a = np.asarray(a, dtype=float)
     b = np.asarray(b, dtype=float)
     d = b - a
-    target = region.shape if isinstance(region, Outside) else region
+    target = base_shape(region)
     ts = np.unique(np.concatenate([[0.0, 1.0], _boundary_parameters(target, a, d, tol)]))
     mids = 0.5 * (ts[:-1] + ts[1:])
     inside = signed_distance(region, a + mids[:, None] * d) < -tol
@@ -183,7 +193,7 @@ def _polygon_segments_enter(
     a vertex); between cuts a piece lies on one side of the boundary, so the
     signed distance at its midpoint (and at the end points) decides it.
     """
-    target = region.shape if isinstance(region, Outside) else region
+    target = base_shape(region)
     assert isinstance(target, Polygon)
     starts, ends = polygon_edges(target)
     e = ends - starts
@@ -253,7 +263,7 @@ def segments_enter(
         c = region.shape.center_array
         far = np.maximum(np.linalg.norm(a - c, axis=1), np.linalg.norm(b - c, axis=1))
         return np.asarray(far > region.shape.radius + tol)
-    target = region.shape if isinstance(region, Outside) else region
+    target = base_shape(region)
     assert isinstance(target, Polygon)
     out = np.zeros(len(a), dtype=bool)
     near = np.ones(len(a), dtype=bool)
@@ -305,7 +315,7 @@ def ray_cast(
     o = o.reshape(-1, 2)
     v = v.reshape(-1, 2)
     v = v / np.linalg.norm(v, axis=1, keepdims=True)
-    target = region.shape if isinstance(region, Outside) else region
+    target = base_shape(region)
     if isinstance(target, Circle):
         f = o - target.center_array
         bq = np.einsum("ij,ij->i", f, v)

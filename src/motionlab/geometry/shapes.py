@@ -29,6 +29,7 @@ __all__ = [
     "Shape",
     "as_point",
     "as_points",
+    "base_shape",
     "check_length",
     "check_positive",
     "normalised_ring",
@@ -455,6 +456,11 @@ class Outside:
     Geometry kernels treat ``Outside(shape)`` like an obstacle whose interior
     is everything outside ``shape``; signed distances and normals flip, and
     arc length runs the other way round (clockwise for a disk).
+
+    Parameters
+    ----------
+    shape : Circle or Polygon
+        The boundary's shape (see :func:`base_shape`).
     """
 
     shape: Circle | Polygon
@@ -470,3 +476,23 @@ class Outside:
 
 
 Region = Circle | Polygon | Outside
+
+
+def base_shape(region: Region) -> Circle | Polygon:
+    """The circle or polygon whose boundary ``region``'s is: the shape itself, or
+    the shape an :class:`Outside` is the complement of.
+
+    Parameters
+    ----------
+    region : Circle, Polygon or Outside
+
+    Returns
+    -------
+    Circle or Polygon
+
+    Examples
+    --------
+    >>> base_shape(Outside(Circle((0, 0), 10)))
+    Circle(center=(0.0, 0.0), radius=10.0)
+    """
+    return region.shape if isinstance(region, Outside) else region

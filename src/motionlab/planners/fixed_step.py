@@ -32,6 +32,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motionlab.errors import ParameterError
+from motionlab.geometry.polyline import polyline_length
 from motionlab.planners._checks import check_max_steps
 from motionlab.planners.result import PlanResult, Status
 from motionlab.worlds import World, check_world
@@ -125,7 +126,7 @@ def fixed_step_descent(
         if math.dist(q, target) <= tol:
             status, stop = Status.REACHED, "goal"
     pts = np.array(path)
-    length = float(np.sum(np.hypot(*np.diff(pts, axis=0).T))) if len(pts) > 1 else 0.0
+    length = polyline_length(pts)
     return PlanResult(
         planner=planner,
         status=status,

@@ -89,6 +89,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from motionlab.errors import ParameterError
+from motionlab.geometry.angles import angle_difference, wrap_angle
 from motionlab.geometry.boundary import Ring, boundary_arclength, boundary_frame, rings
 from motionlab.geometry.collision import first_wall
 from motionlab.geometry.intersect import first_entry
@@ -230,11 +231,6 @@ class Nearest:
     u: float
     point: tuple[float, float]
     distance: float
-
-
-def _wrap(angle: FloatArray | float) -> FloatArray:
-    """Angles into ``[0, 2 pi)``."""
-    return np.mod(np.asarray(angle, dtype=float), 2.0 * math.pi)
 
 
 @dataclass(frozen=True, slots=True)
@@ -521,7 +517,7 @@ def _arc_u(piece: Piece, theta: float) -> list[float]:
 
     A full-lap piece meets its start angle twice (at both ends).
     """
-    turn = float(_wrap((theta - piece.theta0) * math.copysign(1.0, piece.omega)))
+    turn = float(wrap_angle((theta - piece.theta0) * math.copysign(1.0, piece.omega)))
     lap = 2.0 * math.pi / abs(piece.omega)
     tol = 1e-12 * max(lap, 1.0)
     out = []
@@ -614,8 +610,8 @@ def _piece_first_within(piece: Piece, g: FloatArray, radius: float) -> float | N
             return None
         alpha = math.acos(max(k, -1.0))
         phi = math.atan2(w[1], w[0])
-        # Angle from the direction of g, in (-pi, pi], at the piece's start.
-        delta = float(np.mod(piece.theta0 - phi + math.pi, 2 * math.pi)) - math.pi
+        # Angle from the direction of g, in [-pi, pi), at the piece's start.
+        delta = float(angle_difference(phi, piece.theta0))
         if piece.omega > 0:
             target = -alpha if delta < -alpha else 2 * math.pi - alpha
             du = (target - delta) / piece.omega

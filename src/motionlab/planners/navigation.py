@@ -68,6 +68,8 @@ from motionlab.fields.navigation import (
     navigation_function,
     resolve_kappa,
 )
+from motionlab.fields.result import classify_hessian
+from motionlab.geometry.polyline import polyline_length
 from motionlab.planners._checks import check_max_steps
 from motionlab.planners.result import PlanResult, Status
 from motionlab.worlds import World, check_world
@@ -172,8 +174,7 @@ def _stall_info(nav: NavigationFunction, q: FloatArray) -> dict[str, Any]:
     sol = root(nav.psi_gradient, q, jac=nav.psi_hessian, method="hybr")
     x = np.asarray(sol.x, dtype=float)
     if sol.success and np.all(np.isfinite(x)) and np.isfinite(nav.psi(x)):
-        eig = np.linalg.eigvalsh(nav.psi_hessian(x))
-        kind = "minimum" if eig[0] > 0 else "maximum" if eig[1] < 0 else "saddle"
+        kind = classify_hessian(nav.psi_hessian(x))[0]
         info["critical_point"] = {"point": x.tolist(), "kind": kind, "value": float(nav.value(x))}
     return info
 
@@ -352,7 +353,7 @@ def navigation_descent(
     phis = nav.value(path)
     info["phi_start"] = float(phis[0])
     info["phi_end"] = float(phis[-1])
-    length = float(np.sum(np.hypot(*np.diff(path, axis=0).T))) if len(path) > 1 else 0.0
+    length = polyline_length(path)
     return PlanResult(
         planner="navigation",
         status=status,

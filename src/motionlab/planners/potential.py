@@ -42,6 +42,8 @@ import numpy as np
 
 from motionlab.errors import ParameterError
 from motionlab.fields.potential import PotentialField
+from motionlab.fields.result import classify_hessian
+from motionlab.geometry.polyline import polyline_length
 from motionlab.planners._checks import check_max_steps
 from motionlab.planners.result import PlanResult, Status
 from motionlab.worlds import World, check_world
@@ -145,7 +147,7 @@ def potential_descent(
         path.append(x.copy())
 
     points = np.asarray(path)
-    length = float(np.sum(np.linalg.norm(np.diff(points, axis=0), axis=1)))
+    length = polyline_length(points)
     info: dict[str, object] = {
         "final_value": float(u),
         "final_gradient_norm": float(np.linalg.norm(g)),
@@ -172,11 +174,4 @@ def potential_descent(
 
 def _kind(hess: np.ndarray) -> str:
     """``minimum``, ``saddle``, ``maximum`` from the Hessian's eigenvalues (or ``unknown``)."""
-    if not np.all(np.isfinite(hess)):
-        return "unknown"
-    lo, hi = np.linalg.eigvalsh(0.5 * (hess + hess.T))
-    if lo > 0:
-        return "minimum"
-    if hi < 0:
-        return "maximum"
-    return "saddle" if lo < 0 < hi else "degenerate"
+    return classify_hessian(hess, rtol=0.0)[0]

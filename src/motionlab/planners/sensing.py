@@ -33,16 +33,16 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from motionlab.geometry.angles import TWO_PI, wrap_angle
 from motionlab.geometry.collision import entering
 from motionlab.geometry.distance import polygon_edges, signed_distance
 from motionlab.geometry.intersect import ray_cast
-from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
+from motionlab.geometry.shapes import Circle, Polygon, Region, base_shape
 from motionlab.worlds import World
 
 __all__ = ["Endpoint", "Sector", "Sensing", "sense"]
 
 FloatArray = NDArray[np.float64]
-TWO_PI = 2.0 * math.pi
 
 FeatureKind = Literal["near", "far", "edge", "range", "contact"]
 
@@ -88,10 +88,6 @@ def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
     return np.asarray(a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0])
 
 
-def _base_shape(region: Region) -> Circle | Polygon:
-    return region.shape if isinstance(region, Outside) else region
-
-
 def _circle_roots(circle: Circle, x: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Near and far ray parameters of ``x + t v`` (unit ``v``) on ``circle``.
 
@@ -130,7 +126,7 @@ class Sensing:
         if sector.kind == "contact":
             return np.zeros(t.shape)
         assert sector.wall is not None
-        shape = _base_shape(self.world.wall(sector.wall))
+        shape = base_shape(self.world.wall(sector.wall))
         v = _unit(t)
         if isinstance(shape, Circle):
             near, far = _circle_roots(shape, x, v)
@@ -156,7 +152,7 @@ class Sensing:
         felt = ~contact & np.array([kind != "range" for kind in kinds], dtype=bool)
         for wall in np.unique(walls[felt]).tolist():
             rows = np.flatnonzero(felt & (walls == wall))
-            shape = _base_shape(self.world.wall(wall))
+            shape = base_shape(self.world.wall(wall))
             v = _unit(theta[rows])
             if isinstance(shape, Circle):
                 near, far = _circle_roots(shape, x, v)
@@ -171,8 +167,8 @@ class Sensing:
 
     def _sector_index(self, theta: FloatArray) -> NDArray[np.int_]:
         starts = np.array([s.theta0 for s in self.sectors])
-        rel = np.mod(theta - starts[0], TWO_PI)
-        k = np.searchsorted(np.mod(starts - starts[0], TWO_PI), rel, side="right") - 1
+        rel = wrap_angle(theta - starts[0])
+        k = np.searchsorted(wrap_angle(starts - starts[0]), rel, side="right") - 1
         return np.asarray(np.clip(k, 0, len(self.sectors) - 1))
 
     def rho(self, theta: ArrayLike) -> FloatArray:
@@ -231,7 +227,7 @@ class Sensing:
                 center, radius = x, self.sensor_range
             else:
                 assert sector.wall is not None
-                circle = _base_shape(self.world.wall(sector.wall))
+                circle = base_shape(self.world.wall(sector.wall))
                 assert isinstance(circle, Circle)
                 center, radius = circle.center_array, circle.radius
             if math.isfinite(radius):
@@ -252,8 +248,8 @@ class Sensing:
 
     @staticmethod
     def _in_sector(sector: Sector, theta: float) -> bool:
-        width = np.mod(sector.theta1 - sector.theta0, TWO_PI) or TWO_PI
-        return bool(np.mod(theta - sector.theta0, TWO_PI) <= width)
+        width = wrap_angle(sector.theta1 - sector.theta0) or TWO_PI
+        return bool(wrap_angle(theta - sector.theta0) <= width)
 
     def closest_visible(self, target: ArrayLike) -> tuple[float, tuple[float, float]]:
         """The point of the visible set nearest ``target``, and its distance.
@@ -311,7 +307,7 @@ class Sensing:
         for sector in self.sectors:
             if sector.wall == wall and sector.kind != "range":
                 best = min(best, self._piece_closest(sector, g)[0])
-        shape = _base_shape(self.world.wall(wall))
+        shape = base_shape(self.world.wall(wall))
         if wall in self.contact and isinstance(shape, Polygon):
             x = np.asarray(self.origin)
             tol = 1e-9 * self.world.scale
@@ -345,7 +341,7 @@ def _critical_angles(
 
     finite_range = 0 < sensor_range < math.inf
     for index, region in world.walls:
-        shape = _base_shape(region)
+        shape = base_shape(region)
         if isinstance(shape, Circle):
             c = shape.center_array
             d = float(np.linalg.norm(c - x))
@@ -384,7 +380,7 @@ def _critical_angles(
                 on = np.hypot(*(foot - x).T) <= tol
                 for k in np.flatnonzero(on).tolist():
                     angles.extend([math.atan2(e[k, 1], e[k, 0]), math.atan2(-e[k, 1], -e[k, 0])])
-    a = np.sort(np.mod(np.asarray(angles, dtype=float), TWO_PI))
+    a = np.sort(wrap_angle(np.asarray(angles, dtype=float)))
     if len(a) == 0:
         return np.array([0.0])
     keep = np.concatenate([[True], np.diff(a) > 1e-12])
@@ -450,7 +446,7 @@ def _identify(
     Vectorised over the rays (``v`` is ``(K, 2)``, ``t`` is ``(K,)``): one
     ``(K, E)`` distance table finds each hit's edge on a many-edged polygon.
     """
-    shape = _base_shape(region)
+    shape = base_shape(region)
     if isinstance(shape, Circle):
         near, far = _circle_roots(shape, x, v)
         kinds: list[FeatureKind] = [
@@ -566,7 +562,7 @@ def _endpoints(sensing: Sensing, tol: float) -> tuple[Endpoint, ...]:
         if sector.wall is None or not math.isfinite(r):
             return
         q = x + r * _unit(theta)
-        shape = _base_shape(sensing.world.wall(sector.wall))
+        shape = base_shape(sensing.world.wall(sector.wall))
         if isinstance(shape, Polygon):
             # An occluding corner is the polygon's vertex itself, bit for bit.
             corners = polygon_edges(shape)[0]
@@ -582,7 +578,7 @@ def _endpoints(sensing: Sensing, tol: float) -> tuple[Endpoint, ...]:
         out.append(Endpoint((float(q[0]), float(q[1])), sector.wall, float(theta), float(r)))
 
     count = len(sectors)
-    thetas = np.mod(np.array([sec.theta1 for sec in sectors]), TWO_PI)
+    thetas = wrap_angle(np.array([sec.theta1 for sec in sectors]))
     here = np.arange(count)
     r_befores = sensing._feature_distances(here, thetas).tolist()
     r_afters = sensing._feature_distances((here + 1) % count, thetas).tolist()

@@ -47,9 +47,10 @@ from numpy.typing import NDArray
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
+from motionlab.geometry.angles import wrap_angle
 from motionlab.geometry.intersect import segments_enter
 from motionlab.geometry.pieces import Arc, Piece, Segment, pieces_length
-from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
+from motionlab.geometry.shapes import Circle, Outside, Polygon, Region, base_shape
 from motionlab.planners._checks import check_max_steps
 from motionlab.planners.result import PlanResult, Status
 from motionlab.worlds import World, check_world
@@ -77,7 +78,7 @@ def _turning_vertices(region: Region) -> list[tuple[FloatArray, FloatArray, Floa
         isinstance(region, Outside) and isinstance(region.shape, Circle)
     ):
         return []
-    target = region.shape if isinstance(region, Outside) else region
+    target = base_shape(region)
     assert isinstance(target, Polygon)
     out = []
     for ring in target.rings:
@@ -223,7 +224,7 @@ def _arcs(
             continue
         circle = world.obstacles[index]
         assert isinstance(circle, Circle)
-        angles = np.mod([g.nodes[n].angle for n in members], 2 * math.pi)
+        angles = wrap_angle([g.nodes[n].angle for n in members])
         order = np.argsort(angles)
         ordered = [members[k] for k in order]
         sorted_angles = angles[order]

@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motionlab.errors import ParameterError
+from motionlab.geometry.polyline import cumulative_lengths, polyline_length
 from motionlab.planners.result import PlanResult
 from motionlab.plotting.animation import save_animation
 from motionlab.plotting.world import (
@@ -80,7 +81,7 @@ def _along(path: NDArray[np.float64], distances: NDArray[np.float64]) -> NDArray
     """Points at the given cumulative polyline distances along ``path`` ``(N, 2)``."""
     if len(path) == 1:
         return np.repeat(path, len(distances), axis=0)
-    cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+    cum = cumulative_lengths(path)
     x = np.interp(distances, cum, path[:, 0])
     y = np.interp(distances, cum, path[:, 1])
     return np.stack([x, y], axis=-1)
@@ -104,7 +105,7 @@ def animate_plan(
         draw_m_line(world, ax)
     pts = path_points(result)
     ax.plot(pts[:, 0], pts[:, 1], color="#D55E00", alpha=0.2, linewidth=1.5)
-    total = float(np.linalg.norm(np.diff(pts, axis=0), axis=1).sum()) if len(pts) > 1 else 0.0
+    total = polyline_length(pts)
     stops = _along(pts, np.linspace(0.0, total, frames))
     (trail,) = ax.plot([], [], color="#D55E00", linewidth=2.2, zorder=4)
     (robot,) = ax.plot([], [], marker="o", color="black", markersize=8, zorder=8)
@@ -114,7 +115,7 @@ def animate_plan(
         disk = CirclePatch((0.0, 0.0), float(sensor_range), fill=True, alpha=0.15, color="#56B4E9")
         ax.add_patch(disk)
     ax.set_title(f"{result.planner}: {result.status.value}, length {result.length:.4f}")
-    cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+    cum = cumulative_lengths(pts)
 
     def update(k: int) -> Any:
         done = cum <= total * k / max(frames - 1, 1)

@@ -15,6 +15,7 @@ import numpy as np
 from motionlab.cspace.arm import forward_kinematics, require_arm
 from motionlab.cspace.raster import CSpaceMap
 from motionlab.cspace.torus import TWO_PI, wrap_angle
+from motionlab.geometry.polyline import cumulative_lengths
 from motionlab.planners.result import PlanResult
 from motionlab.plotting.world import draw_world, finish, new_axes, obstacle_color, panels
 from motionlab.worlds import World
@@ -340,8 +341,7 @@ def animate_arm(world: World, result: PlanResult, path: str | Path, *, frames: i
     from motionlab.plotting.animation import save_animation
 
     q = np.asarray(result.path)
-    seg = np.hypot(*np.diff(q, axis=0).T)
-    s = np.concatenate([[0.0], np.cumsum(seg)])
+    s = cumulative_lengths(q)
     t = np.linspace(0.0, s[-1], frames)
     samples = np.stack([np.interp(t, s, q[:, 0]), np.interp(t, s, q[:, 1])], axis=1)
     arm = require_arm(world)
@@ -354,7 +354,7 @@ def animate_arm(world: World, result: PlanResult, path: str | Path, *, frames: i
 
     def update(k: int) -> Any:
         line.set_data(pts[k, :, 0], pts[k, :, 1])
-        title.set_text(f"q = ({samples[k, 0] % TWO_PI:.2f}, {samples[k, 1] % TWO_PI:.2f})")
+        title.set_text(f"q = ({wrap_angle(samples[k, 0]):.2f}, {wrap_angle(samples[k, 1]):.2f})")
         return line
 
     save_animation(fig, update, frames, path, fps=15, artists=(line, title))

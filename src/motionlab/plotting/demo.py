@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 
 from motionlab.cspace.raster import CSpaceMap
 from motionlab.fields.result import Box, FieldFn
+from motionlab.geometry.polyline import segment_lengths
 from motionlab.planners.result import PlanResult
 from motionlab.plotting.bugs import draw_m_line
 from motionlab.plotting.world import draw_events, draw_path, draw_world, finish
@@ -293,7 +294,7 @@ def plot_step_lengths(
             zorder=6 + len(results) - k,
             label=text,
         )
-        lengths = np.hypot(*np.diff(pts, axis=0).T)
+        lengths = segment_lengths(pts)
         if len(lengths):
             # A run of one or two steps (a first step out of free space) is a marker.
             marker = "o" if len(lengths) < 3 else None

@@ -23,6 +23,7 @@ from motionlab.fields.navigation import (
     navigation_function,
 )
 from motionlab.fields.result import Box
+from motionlab.geometry.polyline import cumulative_lengths
 from motionlab.planners.result import PlanResult
 from motionlab.plotting.fields import draw_field_contours, draw_field_surface
 from motionlab.plotting.world import draw_world, finish, new_axes, panels
@@ -228,8 +229,7 @@ def animate_navigation(
     ax.contourf(xs, ys, np.where(finite, np.minimum(z, top), np.nan), levels=16, cmap="viridis")
     draw_world(world, ax, alpha=0.85)
     pts = np.asarray(result.path)
-    seg = np.hypot(*np.diff(pts, axis=0).T) if len(pts) > 1 else np.zeros(0)
-    s = np.concatenate([[0.0], np.cumsum(seg)])
+    s = cumulative_lengths(pts)
     targets = np.linspace(0.0, s[-1], frames)
     idx = np.clip(np.searchsorted(s, targets, side="right") - 1, 0, len(pts) - 1)
     (trail,) = ax.plot([], [], color="#D55E00", linewidth=2.2, zorder=6)
