@@ -69,3 +69,17 @@ def test_importing_motionlab_imports_no_numerical_library() -> None:
     for library in ("numpy", "yaml", "shapely", "scipy", "matplotlib"):
         assert library not in loaded, library
     assert out[1] == "True True motionlab.worlds.world"
+
+
+def test_a_name_its_submodule_shares_is_not_rebound_by_the_lazy_cache() -> None:
+    import types
+
+    import motionlab.planners as planners
+
+    planners.bug1  # noqa: B018 - resolve the lazy name first
+    import motionlab.planners.bug1 as module
+
+    assert isinstance(module, types.ModuleType) and callable(module.bug1)
+    # A name of its own is kept in the package after its first use.
+    run = planners.run_planner
+    assert vars(planners)["run_planner"] is run

@@ -4,7 +4,9 @@
 package such as :mod:`motionlab.planners` names its public functions in
 ``__all__`` and imports the module that defines one only when the name is
 first used (PEP 562 module ``__getattr__``); the value is then kept in the
-package, so later uses cost a plain attribute read.
+package, so later uses cost a plain attribute read (except a name its own
+submodule shares, such as ``motionlab.planners.bug1``, which stays the module
+once imported).
 """
 
 from __future__ import annotations
@@ -53,7 +55,10 @@ def lazy_exports(
             raise AttributeError(f"module {package!r} has no attribute {name!r}")
         module, _, attribute = where.partition(":")
         value = getattr(import_module(f"{package}.{module}"), attribute or name)
-        setattr(sys.modules[package], name, value)
+        if name != module.rpartition(".")[2]:
+            # Kept for later reads; not a name its own submodule has, whose
+            # import binds the package attribute to the submodule.
+            setattr(sys.modules[package], name, value)
         return value
 
     def __dir__() -> list[str]:

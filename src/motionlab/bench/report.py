@@ -28,7 +28,30 @@ __all__ = ["PlannerStats", "load_stats", "planner_stats", "stats_table"]
 
 @dataclass(frozen=True, slots=True)
 class PlannerStats:
-    """One planner's figures; ``ratios`` and ``times`` are the samples behind them."""
+    """One planner's figures; ``ratios`` and ``times`` are the samples behind them.
+
+    Parameters
+    ----------
+    planner : str
+        The registry name.
+    runs : int
+        Runs stored for it.
+    reached : int
+        Runs that reached the goal.
+    success_rate : float
+        ``reached / runs``.
+    ratio_median, ratio_p90 : float or None
+        Median and 90th percentile of length over the exact optimum, over the
+        reached runs with an optimum (``None`` without any).
+    time_median : float or None
+        Median ``elapsed_s`` in seconds (``None`` without runs).
+    statuses : mapping of str to int
+        Runs per status.
+    ratios : tuple of float
+        The length ratios behind the figures.
+    times : tuple of float
+        The times behind the figures.
+    """
 
     planner: str
     runs: int

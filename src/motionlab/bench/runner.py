@@ -72,9 +72,21 @@ class BenchConfig:
 class BenchSummary:
     """What one invocation did.
 
-    ``runs_skipped`` were stored before it started; ``runs_stored`` it
-    stored; ``runs_taken`` it computed but found stored meanwhile by another
-    process writing the same database (they are kept once, not duplicated).
+    Parameters
+    ----------
+    experiment_id : int
+        The ``experiments`` row of this invocation.
+    worlds : int
+        Worlds of the experiment.
+    runs_total : int
+        Runs the experiment has (worlds times planners).
+    runs_skipped : int
+        Runs stored before it started.
+    runs_stored : int
+        Runs it stored.
+    runs_taken : int
+        Runs it computed but found stored meanwhile by another process writing
+        the same database (they are kept once, not duplicated).
     """
 
     experiment_id: int

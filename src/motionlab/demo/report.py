@@ -29,12 +29,24 @@ __all__ = [
 class Check:
     """One computed value compared with what it should be.
 
-    ``computed`` is motionlab's value, ``expected`` what it is compared with;
-    ``ok`` says whether they agree within ``tolerance``. Where ``expected``
-    is the problem set's own answer, ``sheet`` quotes the sheet's words that
-    state it; a check with ``sheet=None`` is motionlab's own expectation (a
-    closed form, a re-check with an exact test, an invariant) that the sheet
-    does not state, and the report lists it apart from the sheet's answers.
+    Parameters
+    ----------
+    name : str
+        What is checked.
+    expected : object
+        What the value is compared with.
+    computed : object
+        motionlab's value.
+    ok : bool
+        Whether they agree within ``tolerance``.
+    tolerance : float, optional
+        The agreement allowed (``None``: exact).
+    sheet : str, optional
+        Where ``expected`` is the problem set's own answer, the sheet's words
+        that state it; a check with ``sheet=None`` is motionlab's own
+        expectation (a closed form, a re-check with an exact test, an
+        invariant) that the sheet does not state, and the report lists it
+        apart from the sheet's answers.
     """
 
     name: str
@@ -72,7 +84,15 @@ def close_check(
 
 @dataclass(frozen=True, slots=True)
 class Figure:
-    """A figure file (relative to the output folder) and its caption."""
+    """A figure file and its caption.
+
+    Parameters
+    ----------
+    file : str
+        The file name, relative to the output folder.
+    caption : str
+        The caption under it in the report.
+    """
 
     file: str
     caption: str
@@ -80,7 +100,25 @@ class Figure:
 
 @dataclass(frozen=True, slots=True)
 class Section:
-    """The outcome of one problem part: prose, numbers, checks and figures."""
+    """The outcome of one problem part: prose, numbers, checks and figures.
+
+    Parameters
+    ----------
+    key : str
+        The part's key (``"2b"``), as ``--only`` takes it.
+    title : str
+        Its heading.
+    paragraphs : tuple of str
+        The prose of the report.
+    numbers : dict
+        The computed figures, JSON-ready (``results.json``).
+    checks : tuple of Check
+        The values compared with the problem set or with exact references.
+    figures : tuple of Figure
+        The pictures drawn.
+    elapsed_s : float
+        Seconds the part took.
+    """
 
     key: str
     title: str
@@ -107,7 +145,15 @@ class SectionSpec:
 
 @dataclass(frozen=True, slots=True)
 class DemoResult:
-    """All sections, where they were written, and whether every check passed."""
+    """All sections, where they were written, and whether every check passed.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder holding ``index.html``, ``results.json`` and the figures.
+    sections : tuple of Section
+        In report order.
+    """
 
     out: Path
     sections: tuple[Section, ...]

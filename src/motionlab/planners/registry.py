@@ -290,10 +290,32 @@ def run_planner(name: str, world: World, **options: Any) -> PlanResult:
     planner itself resolved, such as an automatic kappa), ``elapsed_s`` the
     time of the call, and ``budget_unit`` what one of its ``steps`` is.
 
+    Parameters
+    ----------
+    name : str
+        A key of :data:`PLANNERS` (``motionlab planners`` lists them).
+    world : World
+        The world to plan in (a point robot from its start to its goal, or
+        the arm's configurations for ``torus-path``).
+    **options
+        The planner's options by name, as its spec declares them.
+
+    Returns
+    -------
+    PlanResult
+
     Raises
     ------
     ParameterError
         For an unknown planner or keyword, or a bad option value.
+    ImportError
+        When the planner's module cannot be imported (a broken installation).
+
+    Examples
+    --------
+    >>> import motionlab as ml
+    >>> round(ml.plan("bug2", ml.default_world(), turn="right").length, 6)
+    20.798962
     """
     spec = planner_spec(name)
     if not isinstance(world, World):

@@ -29,11 +29,20 @@ __all__ = ["Event", "EventKind", "PlanResult", "Status"]
 class Status(str, enum.Enum):
     """How a planner ended. Only ``REACHED`` is a success (``bool(result)`` is True).
 
-    ``UNREACHABLE`` is a proof that no path exists (e.g. Bug1 circled the
-    obstacle back to its hit point); ``LOCAL_MINIMUM`` a critical point of a
-    field other than the goal; ``MAX_STEPS`` the budget spent; ``COLLISION``
-    the planner's motion would leave free space -- the failure of a naive
-    fixed-step baseline, which proves nothing about reachability.
+    Attributes
+    ----------
+    REACHED
+        The path ends at the goal.
+    UNREACHABLE
+        A proof that no path exists (e.g. Bug1 circled the obstacle back to
+        its hit point).
+    LOCAL_MINIMUM
+        The descent stopped at a critical point of a field other than the goal.
+    MAX_STEPS
+        The budget (``max_steps``, in the planner's budget unit) was spent.
+    COLLISION
+        The planner's motion would leave free space -- the failure of a naive
+        fixed-step baseline, which proves nothing about reachability.
     """
 
     REACHED = "reached"

@@ -212,8 +212,26 @@ def draw_path(
     """Draw ``result``'s exact pieces and (optionally) its events on ``ax``.
 
     Arcs are drawn as arcs (:func:`path_points`: points on the circle every
-    quarter degree), not as the chords of ``result.path``. With ``events``,
-    :func:`draw_events` marks them (``world`` passed on).
+    quarter degree), not as the chords of ``result.path``.
+
+    Parameters
+    ----------
+    result : PlanResult
+    ax : matplotlib Axes
+    color : str
+        The path's colour.
+    label : str, optional
+        The legend entry (default: planner, status and length).
+    events : bool
+        Mark the events with :func:`draw_events`.
+    world : World, optional
+        Not needed to draw the path (the pieces are exact); accepted so that
+        callers can pass the world to every drawing function alike.
+
+    Returns
+    -------
+    matplotlib Axes
+        ``ax``.
     """
     path = path_points(result)
     text = label or f"{result.planner}: {result.status.value}, length {result.length:.4f}"
@@ -273,7 +291,14 @@ def path_points(result: PlanResult, max_angle: float = math.radians(0.25)) -> np
 
 
 def save_figure(fig: Any, path: str | Path) -> None:
-    """Save ``fig`` to ``path`` (format from the suffix)."""
+    """Save ``fig`` to ``path`` (format from the suffix).
+
+    Parameters
+    ----------
+    fig : matplotlib Figure
+    path : str or Path
+        PNG, SVG or PDF by the suffix.
+    """
     fig.savefig(path, dpi=110, bbox_inches="tight")
 
 

@@ -44,7 +44,14 @@ __all__ = [
 
 @dataclass(frozen=True, slots=True)
 class DiskBoundary:
-    """The world is the open disk of ``radius`` around ``center``."""
+    """The world is the open disk of ``radius`` around ``center``.
+
+    Parameters
+    ----------
+    center : (float, float)
+    radius : float
+        Greater than 0.
+    """
 
     center: Point
     radius: float
@@ -61,7 +68,15 @@ class DiskBoundary:
 
 @dataclass(frozen=True, slots=True)
 class BoxBoundary:
-    """The world is the open axis-aligned box ``min < (x, y) < max``."""
+    """The world is the open axis-aligned box ``min < (x, y) < max``.
+
+    Parameters
+    ----------
+    min : (float, float)
+        The lower-left corner.
+    max : (float, float)
+        The upper-right corner.
+    """
 
     min: Point
     max: Point
@@ -85,7 +100,13 @@ class BoxBoundary:
 
 @dataclass(frozen=True, slots=True)
 class PolygonBoundary:
-    """The world is the interior of a simple polygon."""
+    """The world is the interior of a simple polygon.
+
+    Parameters
+    ----------
+    vertices : tuple of (float, float)
+        The polygon's vertices in order (at least 3).
+    """
 
     vertices: tuple[Point, ...]
 
@@ -110,8 +131,16 @@ _BOUNDARIES = (DiskBoundary, BoxBoundary, PolygonBoundary)
 class PotentialParams:
     """Attractive/repulsive potential parameters (Choset et al. ch. 4).
 
-    ``eta`` and ``q_star`` are either one number for every obstacle or a
-    tuple with one entry per obstacle.
+    Parameters
+    ----------
+    zeta : float
+        The attraction's gain.
+    d_star : float
+        Distance to the goal at which the attraction turns from quadratic to conic.
+    eta : float or tuple of float
+        The repulsion's gain: one number for every obstacle or one per obstacle.
+    q_star : float or tuple of float
+        The repulsion's range: one number for every obstacle or one per obstacle.
     """
 
     zeta: float = 1.0
@@ -147,7 +176,11 @@ class PotentialParams:
 class NavigationParams:
     """Sphere-world navigation function parameters (Rimon & Koditschek 1992).
 
-    ``kappa`` is a number from 1 to 1e6, or ``None`` for "choose automatically".
+    Parameters
+    ----------
+    kappa : float or None
+        A number from 1 to 1e6, or ``None`` for "choose automatically"
+        (the world file's ``kappa: auto``).
     """
 
     kappa: float | None = 1.0
@@ -166,7 +199,17 @@ class RRArm:
     """A planar revolute-revolute arm.
 
     ``q1`` is link 1's absolute angle, ``q2`` link 2's angle relative to link 1.
-    Links are segments, or capsules of half-width ``width`` when it is > 0.
+
+    Parameters
+    ----------
+    base : (float, float)
+        The first joint's position.
+    links : (float, float)
+        The two link lengths, each > 0.
+    width : float
+        Links are segments, or capsules of half-width ``width`` when it is > 0.
+    start, goal : (float, float), optional
+        Configurations ``(q1, q2)`` in radians for the torus path.
     """
 
     base: Point = (0.0, 0.0)
