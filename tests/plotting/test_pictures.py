@@ -16,12 +16,13 @@ import numpy as np
 import pytest
 import shapely
 from matplotlib.figure import Figure
+from PIL import Image
 
 import motionlab as ml
 import motionlab.plotting
 from motionlab.errors import ParameterError
 from motionlab.plotting.bugs import plot_bug, plot_bug2_vector_field
-from motionlab.plotting.world import path_points, plot_plan, plot_world
+from motionlab.plotting.world import path_points, plot_plan, plot_world, save_figure
 
 from ..cli_run import environment
 
@@ -177,3 +178,33 @@ def test_matplotlib_is_imported_only_for_a_picture() -> None:
         [sys.executable, "-c", code], capture_output=True, text=True, env=environment()
     )
     assert done.returncode == 0, done.stderr
+
+
+def _tight_reference(fig: Figure, path: Path) -> np.ndarray:
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    with Image.open(path) as im:
+        return np.asarray(im.convert("RGB"), dtype=float)
+
+
+@pytest.mark.parametrize("outside", [False, True], ids=["inside", "legend-below"])
+def test_save_figure_is_savefig_tight_drawn_once(tmp_path: Path, outside: bool) -> None:
+    # save_figure crops one drawing to the tight box; matplotlib draws twice
+    # into it. Same picture: same size, same pixels up to the sub-pixel shift
+    # of the crop; a legend hung below the figure is not cut off.
+    fig = Figure(figsize=(5.0, 3.0))
+    ax = fig.subplots()
+    ax.plot([0, 1, 2], [0, 1, 0], label="a path")
+    ax.set_title("title")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.6) if outside else None)
+    reference = _tight_reference(fig, tmp_path / "reference.png")
+    save_figure(fig, tmp_path / "once.png")
+    with Image.open(tmp_path / "once.png") as im:
+        # Opaque and drawn once: written without alpha.
+        assert im.mode == ("RGBA" if outside else "RGB")
+        ours = np.asarray(im.convert("RGB"), dtype=float)
+    assert ours.shape == reference.shape
+    assert np.abs(ours - reference).mean() < 3.0
+    # Only the legend hung below makes the picture taller than the figure (3 in).
+    assert (ours.shape[0] > 3 * 110) == outside
+    # The figure is left as it was: its own canvas and resolution.
+    assert fig.dpi == 100 and type(fig.canvas).__name__ == "FigureCanvasBase"

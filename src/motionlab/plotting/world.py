@@ -50,6 +50,9 @@ OBSTACLE_COLORS = (
     "#999999",
 )
 
+# Resolution of every saved raster picture.
+SAVE_DPI = 110
+
 M_LINE_COLOR = "#7B2CBF"  # purple, as in the problem set's Bug 2 figure
 CLOSEST_COLOR = "#E69F00"
 # Marker, colour, label offset (points) and alignment per event kind: hits
@@ -273,8 +276,71 @@ def path_points(result: PlanResult, max_angle: float = math.radians(0.25)) -> np
 
 
 def save_figure(fig: Any, path: str | Path) -> None:
-    """Save ``fig`` to ``path`` (format from the suffix)."""
-    fig.savefig(path, dpi=110, bbox_inches="tight")
+    """Save ``fig`` to ``path`` (format from the suffix), cropped to what it draws.
+
+    The result is matplotlib's ``savefig(bbox_inches="tight")``. That draws
+    the figure twice (once to measure, once to render), and drawing the axes,
+    their tick labels and 3-D surfaces costs more than encoding the image. A
+    PNG is therefore drawn once: the tight box is measured on that drawing
+    and the pixels are cropped to it. Only when something is drawn past the
+    figure (a legend hung below the axes), where the pixels do not exist, is
+    the figure drawn again into the measured box.
+    """
+    from matplotlib.transforms import Bbox
+
+    path = Path(path)
+    if path.suffix.lower() != ".png":
+        fig.savefig(path, dpi=SAVE_DPI, bbox_inches="tight")
+        return
+    box = _draw_and_crop_png(fig, path)
+    if box is not None:
+        fig.savefig(path, dpi=SAVE_DPI, bbox_inches=Bbox(box), pil_kwargs={"compress_level": 3})
+
+
+def _draw_and_crop_png(fig: Any, path: Path) -> Any:
+    """Draw ``fig`` once at :data:`SAVE_DPI` and write its tight crop to ``path``.
+
+    Returns ``None`` when written, else the padded tight box in inches
+    (``[[x0, y0], [x1, y1]]``) whose content reaches past the figure.
+    """
+    import matplotlib as mpl
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.colors import to_rgba_array
+    from PIL import Image
+
+    pad = float(mpl.rcParams["savefig.pad_inches"])
+    before_canvas, before_dpi = fig.canvas, fig.dpi
+    canvas = FigureCanvasAgg(fig)
+    try:
+        fig.dpi = SAVE_DPI
+        canvas.draw()
+        content = fig.get_tightbbox(canvas.get_renderer())
+        box = content.padded(pad)
+        width, height = fig.get_size_inches()
+        if content.x0 < 0 or content.y0 < 0 or content.x1 > width or content.y1 > height:
+            return box.get_points()
+        drawn = np.asarray(canvas.buffer_rgba())
+        # The padding may reach past the figure, where savefig draws only the
+        # background: start from it and copy the drawn pixels over. Pixel
+        # rows count from the top and savefig keeps the bottom edge; its size
+        # is whole pixels of the box.
+        rows, cols = int(box.height * SAVE_DPI), int(box.width * SAVE_DPI)
+        top = round(drawn.shape[0] - rows - box.y0 * SAVE_DPI)
+        left = round(box.x0 * SAVE_DPI)
+        pixels = np.empty((rows, cols, 4), dtype=np.uint8)
+        pixels[:] = np.round(255 * to_rgba_array(fig.get_facecolor())[0]).astype(np.uint8)
+        r0, c0 = max(top, 0), max(left, 0)
+        r1, c1 = min(top + rows, drawn.shape[0]), min(left + cols, drawn.shape[1])
+        pixels[r0 - top : r1 - top, c0 - left : c1 - left] = drawn[r0:r1, c0:c1]
+        # An opaque picture is written without its alpha channel: a quarter
+        # less to compress, and zlib level 3 is a third faster than the
+        # default 6 for files of about the same size.
+        image = Image.fromarray(pixels[..., :3] if pixels[..., 3].min() == 255 else pixels)
+        image.save(path, format="png", dpi=(SAVE_DPI, SAVE_DPI), compress_level=3)
+        return None
+    finally:
+        fig.dpi = before_dpi
+        fig.set_canvas(before_canvas)
 
 
 def plot_world(world: World, path: str | Path | None = None, *, ax: Any = None) -> Any:
