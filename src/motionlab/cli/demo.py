@@ -1,14 +1,21 @@
-"""``motionlab demo [--out DIR] [--only KEYS]``: regenerate the whole problem set."""
+"""``motionlab demo [--out DIR] [--only KEYS] [--workers W]``: regenerate the whole problem set."""
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from typing import Any
 
-from motionlab.cli.common import CommandError, check_output_folder
+from motionlab.cli.common import CommandError, check_output_folder, parse_number
 
 __all__ = ["register"]
+
+# Parts run side by side in at most this many processes by default: the
+# demo's thirteen parts are uneven, so more rarely finish sooner.
+DEFAULT_WORKERS = 2
+# A bound that keeps a typo from forking thousands of processes.
+MAX_WORKERS = 64
 
 
 def register(sub: Any) -> None:
@@ -31,6 +38,13 @@ def register(sub: Any) -> None:
     parser.add_argument(
         "--only", metavar="KEYS", help="comma-separated parts to compute, e.g. 3b,4.2"
     )
+    parser.add_argument(
+        "--workers",
+        metavar="W",
+        default=None,
+        help=f"processes computing parts side by side (default: the CPU count, at most "
+        f"{DEFAULT_WORKERS}; 1 computes them one after the other)",
+    )
     parser.set_defaults(run=run)
 
 
@@ -48,11 +62,21 @@ def _tally(checks: list[Any]) -> str:
     return f"{sum(c.ok for c in checks)}/{len(checks)}" if checks else "-"
 
 
+def _workers(text: str | None) -> int:
+    if text is None:
+        return max(1, min(DEFAULT_WORKERS, os.cpu_count() or 1))
+    value = int(parse_number(text, "--workers", minimum=1, strict=False, integer=True))
+    if value > MAX_WORKERS:
+        raise CommandError(f"--workers: must be at most {MAX_WORKERS}, got {text!r}")
+    return value
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the chosen sections, print the summary table, map agreement to the exit code."""
     from motionlab.demo.report import is_demo_output, run_demo, select_sections
     from motionlab.demo.sections import SECTIONS
 
+    workers = _workers(args.workers)
     out = check_output_folder(args.out, "--out")
     if not args.force and out.is_dir() and any(out.iterdir()) and not is_demo_output(out):
         # An earlier report is replaced without asking; any other folder's
@@ -62,7 +86,7 @@ def run(args: argparse.Namespace) -> int:
             "choose an empty or new folder, or add --force to write into it"
         )
     select_sections(SECTIONS, args.only)
-    result = run_demo(out, SECTIONS, only=args.only, progress=_progress)
+    result = run_demo(out, SECTIONS, only=args.only, progress=_progress, workers=workers)
     # "sheet": checks against answers the problem set states; "own": motionlab's
     # own expectations (closed forms, exact re-checks) the sheet does not state.
     print(f"{'part':<6}{'sheet':<7}{'own':<7}{'time':>7}  title")

@@ -7,7 +7,7 @@ import json
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -98,11 +98,19 @@ class Section:
 
 @dataclass(frozen=True, slots=True)
 class SectionSpec:
-    """A problem part: its key (``"3b"``), title, and the function computing it."""
+    """A problem part: its key (``"3b"``), title, and the function computing it.
+
+    ``cost`` is the part's rough share of the demo's time (any unit). With
+    several worker processes the costly parts start first, so that no long
+    part is left to run alone at the end; it changes nothing else.
+    ``build`` must be a module-level function when parts run in workers
+    (it is sent there by name).
+    """
 
     key: str
     title: str
     build: Callable[[Path], Section]
+    cost: float = 1.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -136,12 +144,40 @@ def select_sections(specs: Sequence[SectionSpec], only: str | None) -> list[Sect
     return [s for s in specs if s.key in wanted]
 
 
+def _timed_build(spec: SectionSpec, out: Path) -> Section:
+    """``spec.build(out)`` with its wall time in ``elapsed_s`` and its numbers as plain data.
+
+    Plain data (:func:`~motionlab.jsonable.to_jsonable`: what ``results.json``
+    holds) also crosses from a worker process, where the read-only mappings
+    of a result's ``info`` do not.
+    """
+    started = time.perf_counter()
+    section = spec.build(out)
+    return replace(
+        section, numbers=to_jsonable(section.numbers), elapsed_s=time.perf_counter() - started
+    )
+
+
+def _fork_context() -> Any:
+    """The ``fork`` multiprocessing context, or ``None`` where there is none.
+
+    Forked workers inherit the imported library and need not import it again;
+    where only ``spawn`` exists the parts run in this process.
+    """
+    import multiprocessing
+
+    if "fork" not in multiprocessing.get_all_start_methods():
+        return None
+    return multiprocessing.get_context("fork")
+
+
 def run_demo(
     out: Path,
     specs: Sequence[SectionSpec],
     *,
     only: str | None = None,
     progress: Callable[[int, int, str], None] | None = None,
+    workers: int = 1,
 ) -> DemoResult:
     """Compute the chosen sections into ``out`` and write the report files.
 
@@ -154,35 +190,53 @@ def run_demo(
     only : str, optional
         Comma-separated section keys to compute.
     progress : callable, optional
-        Called as ``progress(done, total, key)`` before each section.
+        Called as ``progress(done, total, key)`` with ``done`` parts finished
+        and ``key`` a part being computed.
+    workers : int
+        Processes computing parts side by side (forked, where the platform
+        can fork; ``1`` computes them here, one after the other). Parts are
+        independent: each loads its worlds and writes its own figures.
 
     Returns
     -------
     DemoResult
-        The computed sections with their checks; ``ok`` when all hold.
+        The computed sections with their checks, in the order of ``specs``;
+        ``ok`` when all hold.
     """
     chosen = select_sections(specs, only)
+    if not (isinstance(workers, int) and workers >= 1):
+        raise ParameterError(f"workers: must be an integer >= 1, got {workers!r}")
     out.mkdir(parents=True, exist_ok=True)
-    sections = []
-    for k, spec in enumerate(chosen):
-        if progress is not None:
-            progress(k, len(chosen), spec.key)
-        started = time.perf_counter()
-        section = spec.build(out)
-        elapsed = time.perf_counter() - started
-        sections.append(
-            Section(
-                section.key,
-                section.title,
-                section.paragraphs,
-                section.numbers,
-                section.checks,
-                section.figures,
-                elapsed,
-            )
-        )
+    total = len(chosen)
+    context = _fork_context() if min(workers, total) > 1 else None
+    sections: list[Section]
+    if context is None:
+        sections = []
+        for spec in chosen:
+            if progress is not None:
+                progress(len(sections), total, spec.key)
+            sections.append(_timed_build(spec, out))
+    else:
+        from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+
+        done: dict[str, Section] = {}
+        with ProcessPoolExecutor(min(workers, total), mp_context=context) as pool:
+            # Costly parts first (a stable sort keeps report order among equals).
+            futures = {
+                pool.submit(_timed_build, spec, out): spec.key
+                for spec in sorted(chosen, key=lambda s: -s.cost)
+            }
+            pending = set(futures)
+            while pending:
+                if progress is not None:
+                    running = next(s.key for s in chosen if s.key not in done)
+                    progress(len(done), total, running)
+                finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for future in finished:
+                    done[futures[future]] = future.result()
+        sections = [done[spec.key] for spec in chosen]
     if progress is not None:
-        progress(len(chosen), len(chosen), "done")
+        progress(total, total, "done")
     result = DemoResult(out, tuple(sections))
     write_results_json(result)
     write_html(result)

@@ -64,6 +64,16 @@ def _subplots(
     return fig, np.asarray(axes, dtype=object).reshape(rows, cols)
 
 
+def _room_for_legends_below(fig: Any) -> None:
+    """Lay out a figure made here whose legends hang below its axes.
+
+    Matplotlib's constrained layout makes room for them inside the figure,
+    so that saving draws it once (see
+    :func:`motionlab.plotting.world.save_figure`).
+    """
+    fig.set_layout_engine("constrained")
+
+
 def plot_paths_grid(
     panels: Sequence[PathPanel],
     path: str | Path | None = None,
@@ -78,6 +88,7 @@ def plot_paths_grid(
     """
     rows = -(-len(panels) // cols)
     cols = min(cols, len(panels))
+    given = ax is not None
     fig, axes = _subplots(ax, rows, cols, (6.0 * cols, 6.0 * rows))
     for ax in axes.ravel()[len(panels) :]:
         ax.set_visible(False)
@@ -100,7 +111,10 @@ def plot_paths_grid(
         # Below the panel, where it covers neither the world nor the event labels.
         ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), fontsize=10, framealpha=0.9)
         ax.set_title(panel.title, fontsize=12)
-    fig.tight_layout()
+    if given:
+        fig.tight_layout()
+    else:
+        _room_for_legends_below(fig)
     return finish(fig, path)
 
 
@@ -275,6 +289,7 @@ def plot_step_lengths(
     ``path`` saves the picture; ``ax`` (two Axes) draws it there. Returns the
     matplotlib Figure.
     """
+    given = ax is not None
     fig, axes = _subplots(ax, 1, 2, (14.0, 6.0))
     ax, steps = axes[0, 0], axes[0, 1]
     draw_world(world, ax)
@@ -311,4 +326,6 @@ def plot_step_lengths(
     steps.grid(True, which="both", alpha=0.3)
     steps.legend(loc="lower left", fontsize=8)
     steps.set_title("step lengths: adaptive versus fixed")
+    if not given:
+        _room_for_legends_below(fig)
     return finish(fig, path)
