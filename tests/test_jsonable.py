@@ -34,3 +34,12 @@ def test_non_finite_numbers_become_strings_and_the_rest_plain_json() -> None:
         "tuple": [1.5, 2],
     }
     assert json.loads(json.dumps(out, allow_nan=False)) == out
+
+
+def test_float_arrays_with_and_without_non_finite_values_match_element_wise_conversion() -> None:
+    finite = np.array([[0.5, -2.0], [1e300, 3.25]])
+    mixed = np.array([1.0, np.inf, -np.inf, np.nan])
+    assert to_jsonable(finite) == [[0.5, -2.0], [1e300, 3.25]]
+    assert to_jsonable(mixed) == [1.0, "inf", "-inf", "nan"]
+    assert to_jsonable(np.array([True, False])) == [True, False]
+    assert to_jsonable([np.float32(0.5), [math.inf]]) == [0.5, ["inf"]]

@@ -25,6 +25,14 @@ def to_jsonable(value: Any) -> Any:
     >>> to_jsonable({"length": float("inf"), "path": np.zeros((1, 2))})
     {'length': 'inf', 'path': [[0.0, 0.0]]}
     """
+    kind = type(value)
+    # Exact-type fast paths first: a result's JSON is mostly floats in lists.
+    if kind is float:
+        return value if math.isfinite(value) else str(value)
+    if kind is list or kind is tuple:
+        return [to_jsonable(v) for v in value]
+    if kind is dict:
+        return {str(k): to_jsonable(v) for k, v in value.items()}
     if value is None or isinstance(value, (bool, str)):
         return value
     if isinstance(value, enum.Enum):
@@ -37,6 +45,8 @@ def to_jsonable(value: Any) -> Any:
         number = float(value)
         return number if math.isfinite(number) else str(number)
     if isinstance(value, np.ndarray):
+        if value.dtype.kind in "biu" or (value.dtype.kind == "f" and np.isfinite(value).all()):
+            return value.tolist()
         return to_jsonable(value.tolist())
     if isinstance(value, Mapping):
         return {str(k): to_jsonable(v) for k, v in value.items()}
