@@ -2,15 +2,17 @@
 
 The one home for every test that runs the command: ``run`` for a finished
 process, ``command`` and ``environment`` for a test that needs a ``Popen``,
-``assert_one_line_error`` for the bad-input contract (exit 2, one line).
+``assert_one_line_error`` for the bad-input contract (exit 2, one line),
+``unprivileged`` to run it where file permissions stop it even as root.
 """
 
 from __future__ import annotations
 
+import ctypes
 import os
 import subprocess
 import sys
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 
 SRC = Path(__file__).resolve().parents[1] / "src"
@@ -34,11 +36,51 @@ def environment(env: Mapping[str, str] | None = None) -> dict[str, str]:
     return merged
 
 
+# linux/prctl.h and linux/capability.h: the capabilities that let root write
+# where the permission bits say no.
+_PR_CAPBSET_DROP = 24
+_CAP_DAC_OVERRIDE = 1
+_CAP_DAC_READ_SEARCH = 2
+
+
+def _drop_permission_overrides() -> None:
+    """In the child before ``exec``: give up root's right to ignore permission bits.
+
+    Dropped from the bounding set, the capabilities are gone after ``exec`` too,
+    so the command meets read-only files and folders as any user does. Raises
+    ``OSError`` where the process may not drop them.
+    """
+    libc = ctypes.CDLL(None, use_errno=True)
+    for capability in (_CAP_DAC_OVERRIDE, _CAP_DAC_READ_SEARCH):
+        if libc.prctl(_PR_CAPBSET_DROP, capability, 0, 0, 0) != 0:
+            raise OSError(ctypes.get_errno(), "prctl(PR_CAPBSET_DROP) refused")
+
+
+def unprivileged() -> Callable[[], None] | None:
+    """What ``run(..., unprivileged=True)`` does before ``exec``, or ``None`` if not needed.
+
+    ``None`` for a user that is not root (permissions already apply); for root
+    on Linux, :func:`_drop_permission_overrides`. Raises ``OSError`` where root
+    cannot drop them (then permissions cannot be tested here at all).
+    """
+    if os.geteuid() != 0:
+        return None
+    if not sys.platform.startswith("linux"):
+        raise OSError("root outside Linux: cannot give up the permission overrides")
+    probe = subprocess.run(
+        [sys.executable, "-c", "pass"], preexec_fn=_drop_permission_overrides, check=False
+    )
+    if probe.returncode != 0:
+        raise OSError("root cannot give up the permission overrides here")
+    return _drop_permission_overrides
+
+
 def run(
     *args: str,
     cwd: Path | None = None,
     timeout: float | None = 300,
     env: Mapping[str, str] | None = None,
+    as_unprivileged: bool = False,
 ) -> subprocess.CompletedProcess[str]:
     """``python -m motionlab ARGS`` in ``cwd`` (default: the current folder).
 
@@ -53,6 +95,9 @@ def run(
         raised; ``None`` waits for ever.
     env
         Variables set over the inherited environment (see ``environment``).
+    as_unprivileged
+        Run the command so that permission bits stop it even when the tests run
+        as root (see ``unprivileged``).
 
     Returns
     -------
@@ -67,6 +112,7 @@ def run(
         env=environment(env),
         timeout=timeout,
         check=False,
+        preexec_fn=unprivileged() if as_unprivileged else None,
     )
 
 

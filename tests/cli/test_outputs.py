@@ -3,17 +3,15 @@
 Every command checks every file it will write (``--plot``, ``--animate``,
 ``--save``, ``--torus``, ``--vector-field``, ``--db``, ``demo --out``) before
 it loads or computes anything, so nothing is printed or written. CI runs as
-root, where permissions do not stop a write: the folder cases every user
-can meet are a missing folder and a "folder" that is a regular file; the
-read-only cases run only where permissions apply.
+root, where permissions do not stop a write: the read-only cases run the
+command without root's permission overrides (``cli_run.unprivileged``), so
+they check the same thing for every user.
 """
 
 from __future__ import annotations
 
 import json
-import os
 import shutil
-import tempfile
 from pathlib import Path
 
 import pytest
@@ -36,24 +34,6 @@ OUTPUTS: list[tuple[tuple[str, ...], str, str]] = [
     (("bench", "report", "--db", "runs.sqlite"), "--plot", ".png"),
 ]
 IDS = [f"{line[0]}-{'report-' if 'report' in line else ''}{flag[2:]}" for line, flag, _ in OUTPUTS]
-
-
-def _permissions_apply() -> bool:
-    """Whether a read-only folder stops this process from writing (not so for root)."""
-    with tempfile.TemporaryDirectory() as folder:
-        os.chmod(folder, 0o555)
-        try:
-            Path(folder, "probe").touch()
-        except PermissionError:
-            return True
-        finally:
-            os.chmod(folder, 0o755)
-    return False
-
-
-not_root = pytest.mark.skipif(
-    not _permissions_apply(), reason="permissions do not stop this user (root) from writing"
-)
 
 
 @pytest.fixture(scope="module")
@@ -114,7 +94,6 @@ def test_parent_is_a_file(
     assert _listing(tmp_path) == before
 
 
-@not_root
 @pytest.mark.parametrize(("line", "flag", "suffix"), OUTPUTS, ids=IDS)
 def test_read_only_folder_and_file(
     line: tuple[str, ...],
@@ -132,9 +111,9 @@ def test_read_only_folder_and_file(
     locked.chmod(0o555)
     try:
         before = _listing(tmp_path)
-        proc = run(*args, flag, f"locked/out{suffix}", cwd=tmp_path)
+        proc = run(*args, flag, f"locked/out{suffix}", cwd=tmp_path, as_unprivileged=True)
         assert_one_line_error(proc, (flag, "'locked/out", "folder 'locked' is not writable"))
-        proc = run(*args, flag, f"old{suffix}", cwd=tmp_path)
+        proc = run(*args, flag, f"old{suffix}", cwd=tmp_path, as_unprivileged=True)
         assert_one_line_error(proc, (flag, f"'old{suffix}'", "the file is not writable"))
         assert _listing(tmp_path) == before
     finally:
@@ -149,13 +128,14 @@ def test_demo_out_cannot_be_made(tmp_path: Path) -> None:
     assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
 
 
-@not_root
 def test_demo_out_in_a_read_only_folder(tmp_path: Path) -> None:
     locked = tmp_path / "locked"
     locked.mkdir()
     locked.chmod(0o555)
     try:
-        proc = run("demo", "--out", "locked/new/report", "--only", "3b", cwd=tmp_path)
+        proc = run(
+            "demo", "--out", "locked/new/report", "--only", "3b", cwd=tmp_path, as_unprivileged=True
+        )
         assert_one_line_error(proc, ("--out", "folder 'locked' is not writable"))
         assert list(locked.iterdir()) == []
     finally:
