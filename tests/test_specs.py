@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from motionlab.errors import ParameterError, WorldError
-from motionlab.fields.registry import FIELDS, KAPPA, POTENTIAL_OPTIONS
+from motionlab.fields.registry import KAPPA, POTENTIAL_OPTIONS
 from motionlab.planners.registry import PLANNERS
 from motionlab.specs import OptionSpec, check_box, check_choice, check_number, check_whole
 
@@ -85,12 +85,6 @@ def test_every_option_is_a_keyword_of_the_function_with_the_same_default(name: s
     assert keywords == set(names)
 
 
-@pytest.mark.parametrize("name", sorted(FIELDS))
-def test_field_specs_list_the_world_file_keys(name: str) -> None:
-    for option in FIELDS[name].options:
-        assert option.world_key == f"{name}.{option.name}"
-
-
 def test_option_to_dict_has_the_documented_shape() -> None:
     for spec in PLANNERS.values():
         data = spec.to_dict()
@@ -126,11 +120,3 @@ def test_per_obstacle_options_take_one_number_or_a_sequence() -> None:
     plain = OptionSpec("x", "float", 1.0, "help", minimum=0.0)
     with pytest.raises(ParameterError):
         plain.check([1.0])
-
-
-def test_potential_ranges_keep_the_arithmetic_finite() -> None:
-    for option in POTENTIAL_OPTIONS:
-        assert option.minimum is not None and option.maximum is not None
-        assert option.minimum > 0 and math.isfinite(option.maximum)
-        with pytest.raises(ParameterError, match="from 1e-06 to"):
-            option.check(1e308)

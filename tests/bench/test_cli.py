@@ -77,6 +77,7 @@ def test_the_real_command_exits_2_without_a_traceback(tmp_path) -> None:
 )
 def test_an_unreachable_scheduler_fails_fast_in_one_line(tmp_path, scheduler, needle) -> None:
     """Nothing listens on port 1: one line naming the 3 s timeout, exit 2, no database."""
+    pytest.importorskip("distributed")
     done = run(
         "bench",
         "--worlds", "2", "--planners", "bug2", "--engine", "dask", "--scheduler", scheduler,
@@ -206,6 +207,7 @@ def test_a_report_never_writes_and_names_a_folder(tmp_path, monkeypatch, capsys)
 
 def test_a_non_dask_server_as_scheduler_is_named_so(tmp_path) -> None:
     """A plain TCP server that answers garbage: not a scheduler, in one line."""
+    pytest.importorskip("distributed")
     import socket
     import threading
 

@@ -18,7 +18,7 @@ def test_serial_local_and_dask_store_identical_rows(tmp_path, check_lengths) -> 
     """Issue 8's acceptance command in small: the same planners, every engine, equal rows."""
     planners = ACCEPTANCE_PLANNERS
     config = BenchConfig(worlds=5, kind="disk", obstacles=(2, 6), planners=planners, seed=5)
-    from distributed import LocalCluster
+    LocalCluster = pytest.importorskip("distributed").LocalCluster
 
     results = {}
     # An existing scheduler, as a user scaling past one machine would give with --scheduler.
