@@ -23,7 +23,7 @@ from starlette.testclient import TestClient
 from motionlab.cspace.raster import cspace_map
 from motionlab.errors import MotionlabError
 from motionlab.fields.potential import PotentialField
-from motionlab.planners.registry import WORKSPACE_PLANNERS, get_planner
+from motionlab.planners.registry import PLANNERS, WORKSPACE_PLANNERS, get_planner
 from motionlab.serve import CONTENT_SECURITY_POLICY, Limits, create_app
 from motionlab.serve.compute import rle
 from motionlab.worlds import default_world, load_world, world_from_dict, world_to_dict
@@ -111,8 +111,11 @@ def test_no_request_path_reaches_the_file_system(client: TestClient, path: str) 
 
 def test_planners_are_the_registry_with_real_options(client: TestClient) -> None:
     specs = client.get("/api/planners").json()
-    # The playground plans for a point robot: every planner but the arm's torus path.
-    assert [s["name"] for s in specs] == list(WORKSPACE_PLANNERS)
+    # Exactly the registry's specs, as the command line lists them; the page keeps the
+    # point robot's planners for its selector (the torus path is the C-space view's).
+    assert specs == json.loads(run("planners", "--json").stdout)
+    assert [s["name"] for s in specs] == list(PLANNERS)
+    assert [s["name"] for s in specs if s["space"] == "workspace"] == list(WORKSPACE_PLANNERS)
     import inspect
 
     for spec in specs:
@@ -263,12 +266,24 @@ def test_plan_length_changes_with_the_goal(client: TestClient) -> None:
         ({"planner": "bug3"}, "planner: unknown planner 'bug3' (allowed: bug1, bug2"),
         ({"planner": 3}, "planner: expected a planner name, got 3"),
         ({"planner": "bug2", "options": {"sensor_range": 1}}, "options.sensor_range: not an"),
-        ({"planner": "bug2", "options": {"turn": "up"}}, "options.turn: must be one of left"),
-        ({"planner": "bug2", "options": {"max_steps": 0}}, "options.max_steps: must be >= 1"),
+        (
+            {"planner": "bug2", "options": {"turn": "up"}},
+            "options.turn: expected one of 'left', 'right', got 'up'",
+        ),
+        (
+            {"planner": "bug2", "options": {"max_steps": 0}},
+            "options.max_steps: must be a whole number >= 1, got 0",
+        ),
         ({"planner": "bug2", "options": {"max_steps": 2.5}}, "options.max_steps: expected a whole"),
-        ({"planner": "bug2", "options": {"max_steps": "x"}}, "options.max_steps: expected a num"),
+        (
+            {"planner": "bug2", "options": {"max_steps": "x"}},
+            "options.max_steps: expected a whole number >= 1, got 'x'",
+        ),
         ({"planner": "bug2", "options": [1]}, "options: expected a mapping"),
-        ({"planner": "navigation", "options": {"kappa": 0.5}}, "options.kappa: must be >= 1"),
+        (
+            {"planner": "navigation", "options": {"kappa": 0.5}},
+            "options.kappa: must be a number from 1 to 1e+06",
+        ),
         ({"planner": "tangent-bug", "options": {"sensor_range": -1}}, "options.sensor_range: mu"),
     ],
 )
@@ -363,12 +378,15 @@ CRITICAL_KINDS = ("minimum", "saddle", "maximum")
 @pytest.mark.parametrize(
     ("body", "expected"),
     [
-        ({"kind": "magnetic"}, "kind: must be one of potential, navigation"),
+        ({"kind": "magnetic"}, "kind: unknown field 'magnetic' (allowed: potential, navigation)"),
         ({"params": {"kappa": 2}}, "params.kappa: not a parameter of kind 'potential'"),
         ({"params": [1]}, "params: expected a mapping"),
-        ({"params": {"zeta": -1}}, "options.zeta: must be >= 0"),
+        ({"params": {"zeta": -1}}, "options.zeta: must be a number from 1e-06 to 1e+06, got -1"),
         ({"kind": "navigation", "params": {"kappa": "auto"}}, "params.kappa: the field needs"),
-        ({"kind": "navigation", "params": {"kappa": 0}}, "options.kappa: must be >= 1"),
+        (
+            {"kind": "navigation", "params": {"kappa": 0}},
+            "options.kappa: must be a number from 1 to 1e+06, got 0",
+        ),
         ({"region": [0, 1, 2]}, "region: expected 4 numbers (xmin, ymin, xmax, ymax)"),
         ({"region": [1, 0, 0, 1]}, "region: need xmin < xmax"),
         ({"resolution": 1}, "resolution: must be >= 2"),
@@ -553,3 +571,18 @@ def test_budget_time_limit_and_recovery() -> None:
         # The killed worker is replaced: the next request is answered.
         quick = c.post("/api/check", json={"world": default()})
         assert quick.status_code == 200 and quick.json()["valid"] is True
+
+
+def test_option_text_from_a_form_field_is_read_as_the_command_line_reads_it(
+    client: TestClient,
+) -> None:
+    # The page sends what its text fields hold: "inf", "auto", "2".
+    body = {"world": default(), "planner": "tangent-bug", "options": {"sensor_range": "inf"}}
+    got = client.post("/api/plan", json=body).json()
+    cli = run("plan", "--planner", "tangent-bug", "--sensor-range", "inf", "--json")
+    assert without_time(got) == without_time(json.loads(cli.stdout))
+    assert got["params"]["sensor_range"] == "inf"
+    nav = {"world": default(), "planner": "navigation", "options": {"kappa": "auto"}}
+    auto = client.post("/api/plan", json=nav).json()
+    cli = run("plan", "--planner", "navigation", "--kappa", "auto", "--json")
+    assert without_time(auto) == without_time(json.loads(cli.stdout))

@@ -6,8 +6,7 @@ import argparse
 from typing import Any
 
 from motionlab.cli.common import emit_json
-from motionlab.jsonable import to_jsonable
-from motionlab.planners.registry import PLANNERS
+from motionlab.planners.registry import planner_specs_json
 from motionlab.specs import describe_range
 
 __all__ = ["register"]
@@ -46,7 +45,7 @@ def _option_line(option: dict[str, Any]) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Print the specs."""
-    specs = [to_jsonable(spec.to_dict()) for spec in PLANNERS.values()]
+    specs = planner_specs_json()
     if args.json:
         emit_json(specs)
         return 0

@@ -33,6 +33,7 @@ __all__ = [
     "WORKSPACE_PLANNERS",
     "get_planner",
     "planner_spec",
+    "planner_specs_json",
     "run_planner",
 ]
 
@@ -249,6 +250,21 @@ WORKSPACE_PLANNERS: tuple[str, ...] = tuple(
     name for name, spec in PLANNERS.items() if spec.space == "workspace"
 )
 """The planners of a point robot from ``world.start`` to ``world.goal`` (bench runs these)."""
+
+
+def planner_specs_json() -> list[dict[str, Any]]:
+    """Every planner's spec as JSON-ready data: ``motionlab planners --json`` and the playground.
+
+    Returns
+    -------
+    list of dict
+        ``{name, summary, budget_unit, reference, space, pictures, options:
+        [{name, flag, type, default, choices | min | max, help}]}`` per planner,
+        in registry order; infinities as ``"inf"``.
+    """
+    from motionlab.jsonable import to_jsonable
+
+    return [to_jsonable(spec.to_dict()) for spec in PLANNERS.values()]
 
 
 def planner_spec(name: str) -> PlannerSpec:

@@ -27,7 +27,6 @@ from motionlab.worlds import World, world_from_dict, world_to_dict
 from motionlab.worlds.io import parse_world_text
 
 __all__ = [
-    "PLANNER_SPECS",
     "check",
     "cspace",
     "field",
@@ -39,178 +38,64 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
-_TURN = {
-    "name": "turn",
-    "type": "choice",
-    "default": "left",
-    "choices": ["left", "right"],
-    "help": "direction at a hit (left: obstacle on the robot's right)",
-}
-
-
-def _steps(default: int, unit: str) -> dict[str, Any]:
-    return {
-        "name": "max_steps",
-        "type": "int",
-        "default": default,
-        "min": 1,
-        "max": 100_000,
-        "help": f"budget of {unit}; status max_steps when spent",
-    }
-
-
-# The planners' declared options, in the shape of ``motionlab planners --json``.
-PLANNER_SPECS: tuple[dict[str, Any], ...] = (
-    {
-        "name": "bug1",
-        "summary": "circumnavigate each obstacle, leave at its point closest to the goal",
-        "budget_unit": "motion segments",
-        "reference": "Lumelsky & Stepanov 1987, doi:10.1007/BF01840369",
-        "options": [
-            _TURN,
-            {
-                "name": "return_mode",
-                "type": "choice",
-                "default": "shorter",
-                "choices": ["shorter", "reverse"],
-                "help": "reach the leave point the shorter way round, or by turning back",
-            },
-            _steps(10_000, "motion segments"),
-        ],
-    },
-    {
-        "name": "bug2",
-        "summary": "follow the m-line; leave an obstacle where the m-line is met closer",
-        "budget_unit": "motion segments",
-        "reference": "Lumelsky & Stepanov 1987, doi:10.1007/BF01840369",
-        "options": [_TURN, _steps(10_000, "motion segments")],
-    },
-    {
-        "name": "tangent-bug",
-        "summary": "range sensor: motion to goal via tangents, boundary following",
-        "budget_unit": "motion segments",
-        "reference": "Kamon, Rivlin & Rimon 1998, doi:10.1177/027836499801700904",
-        "options": [
-            {
-                "name": "sensor_range",
-                "type": "float",
-                "default": math.inf,
-                "min": 0,
-                "max": math.inf,
-                "help": "sensor range R: 0 (contact), a number, or inf",
-            },
-            _TURN,
-            _steps(10_000, "motion segments"),
-        ],
-    },
-    {
-        "name": "potential",
-        "summary": "gradient descent on attractive + repulsive potential",
-        "budget_unit": "descent steps",
-        "reference": "Khatib 1986, doi:10.1177/027836498600500106",
-        "options": [
-            {"name": n, "type": "float", "default": None, "min": 0, "help": h}
-            for n, h in (
-                ("zeta", "attractive gain"),
-                ("d_star", "quadratic/conic switch distance"),
-                ("eta", "repulsive gain"),
-                ("q_star", "repulsion range"),
-            )
-        ]
-        + [_steps(5_000, "descent steps")],
-    },
-    {
-        "name": "navigation",
-        "summary": "descent on the sphere-world navigation function",
-        "budget_unit": "descent steps",
-        "reference": "Rimon & Koditschek 1992, doi:10.1109/70.163777",
-        "options": [
-            {
-                "name": "kappa",
-                "type": "float",
-                "default": None,
-                "min": 1,
-                "max": 200,
-                "help": "navigation function kappa >= 1, or 'auto'",
-            },
-            _steps(20_000, "descent steps"),
-        ],
-    },
-    {
-        "name": "shortest",
-        "summary": "exact shortest path on the tangent visibility graph",
-        "budget_unit": "graph edges checked",
-        "reference": "Lozano-Perez & Wesley 1979, doi:10.1145/359156.359164",
-        "options": [_steps(200_000, "graph edges checked")],
-    },
-)
-
 
 def planner_specs() -> list[dict[str, Any]]:
-    """Every planner's spec: name, summary, budget unit, reference, options."""
-    return [to_jsonable(spec) for spec in PLANNER_SPECS]
+    """Every planner's spec, exactly the list ``motionlab planners --json`` prints.
 
+    Returns
+    -------
+    list of dict
+        ``{name, summary, budget_unit, reference, space, pictures, options}``
+        per planner, from :data:`motionlab.planners.registry.PLANNERS`.
+    """
+    from motionlab.planners.registry import planner_specs_json
 
-def _spec(name: object) -> Mapping[str, Any]:
-    for spec in PLANNER_SPECS:
-        if spec["name"] == name:
-            return spec
-    allowed = ", ".join(s["name"] for s in PLANNER_SPECS)
-    raise ParameterError(f"planner: unknown planner {name!r} (allowed: {allowed})")
-
-
-def _number(value: object, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise ParameterError(f"{where}: expected a number, got {value!r}")
-    try:
-        number = float(value)
-    except ValueError:
-        raise ParameterError(f"{where}: expected a number, got {value!r}") from None
-    if math.isnan(number):
-        raise ParameterError(f"{where}: expected a number, got {value!r}")
-    return number
-
-
-def _option(option: Mapping[str, Any], value: object, planner: str) -> object:
-    """One option value checked against its declared type and range."""
-    where = f"options.{option['name']}"
-    if "choices" in option:
-        if value not in option["choices"]:
-            allowed = ", ".join(map(str, option["choices"]))
-            raise ParameterError(f"{where}: must be one of {allowed}, got {value!r}")
-        return value
-    if option["name"] == "kappa" and value == "auto":
-        return value
-    number = _number(value, where)
-    low, high = option.get("min"), option.get("max", math.inf)
-    if low is not None and number < low:
-        raise ParameterError(f"{where}: must be >= {low:g}, got {value!r}")
-    if number > high or (math.isinf(number) and not math.isinf(high)):
-        raise ParameterError(f"{where}: must be <= {high:g}, got {value!r}")
-    if option["type"] == "int":
-        if not number.is_integer():
-            raise ParameterError(f"{where}: expected a whole number, got {value!r}")
-        return int(number)
-    return number
+    return planner_specs_json()
 
 
 def planner_options(planner: str, options: object) -> dict[str, Any]:
-    """``options`` checked against planner ``planner``'s spec; ``None`` values dropped."""
-    spec = _spec(planner)
+    """``options`` checked against planner ``planner``'s declared spec; empty values dropped.
+
+    The checks are the spec's own (:meth:`motionlab.specs.OptionSpec.check`,
+    or :meth:`~motionlab.specs.OptionSpec.parse` for text such as ``"inf"``
+    or ``"auto"`` from a form field), so a value the library refuses is
+    refused here with the library's message, named ``options.<name>``.
+
+    Parameters
+    ----------
+    planner : str
+        A registry name.
+    options : mapping or None
+        Option values by name; ``None`` or ``""`` leaves an option at its default.
+
+    Returns
+    -------
+    dict
+        The given options, checked and normalised.
+    """
+    from motionlab.planners.registry import planner_spec
+
+    spec = planner_spec(planner)
     if options is None:
         return {}
     if not isinstance(options, Mapping):
         raise ParameterError(f"options: expected a mapping, got {options!r}")
-    declared = {o["name"]: o for o in spec["options"]}
     out: dict[str, Any] = {}
     for key, value in options.items():
-        if key not in declared:
-            allowed = ", ".join(declared) or "none"
+        option = spec.option(key) if isinstance(key, str) else None
+        if option is None:
+            allowed = ", ".join(o.name for o in spec.options) or "none"
             raise ParameterError(
                 f"options.{key}: not an option of planner {planner!r} (allowed: {allowed})"
             )
-        if value is not None and value != "":
-            out[key] = _option(declared[key], value, planner)
+        if value is None or value == "":
+            continue
+        label = f"options.{key}"
+        out[key] = (
+            option.parse(value, label)
+            if isinstance(value, str) and option.type != "choice"
+            else option.check(value, label, required=True)
+        )
     return out
 
 
@@ -324,18 +209,18 @@ def field(
         ``None`` without a start), ``params``.
     """
     from motionlab.fields.critical import find_critical_points
+    from motionlab.fields.registry import field_spec
 
     parsed = parse_world(world, limits)
-    planner = {"potential": "potential", "navigation": "navigation"}.get(kind)
-    if planner is None:
-        raise ParameterError(f"kind: must be one of potential, navigation, got {kind!r}")
-    spec = {o["name"]: o for o in _spec(planner)["options"]}
+    # The field's parameters are its spec's; the descent is the planner of the same name.
+    declared = [o.name for o in field_spec(kind).options]
+    planner = kind
     given = dict(params) if isinstance(params, Mapping) else {}
     if params is not None and not isinstance(params, Mapping):
         raise ParameterError(f"params: expected a mapping, got {params!r}")
     for key in given:
-        if key not in spec or key == "max_steps":
-            allowed = ", ".join(k for k in spec if k != "max_steps")
+        if key not in declared:
+            allowed = ", ".join(declared)
             raise ParameterError(f"params.{key}: not a parameter of kind {kind!r} ({allowed})")
     options = planner_options(planner, given)
     if options.get("kappa") == "auto":

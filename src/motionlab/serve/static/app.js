@@ -291,7 +291,8 @@ function showEvent() {
 
 function optionValue(option, text) {
   if (text === "") return undefined;
-  if (option.choices) return text;
+  // Words such as "inf" or "auto" go as text: the server reads them as the CLI does.
+  if (option.type === "choice") return text;
   const n = Number(text);
   return Number.isFinite(n) ? n : text;
 }
@@ -307,7 +308,9 @@ function buildOptions() {
     label.title = option.help || "";
     label.append(option.name);
     let input;
-    if (option.choices) {
+    // A select for a choice; a text field for a number (which may also take words
+    // such as kappa's "auto", listed in its placeholder).
+    if (option.type === "choice") {
       input = document.createElement("select");
       for (const c of option.choices) {
         const o = document.createElement("option");
@@ -320,7 +323,9 @@ function buildOptions() {
       input = document.createElement("input");
       input.type = option.type === "int" ? "number" : "text";
       if (option.type === "int" && option.min !== undefined) input.min = String(option.min);
-      input.placeholder = option.default === null || option.default === undefined ? "world/default" : String(option.default);
+      const words = (option.choices || []).join(" | ");
+      const fallback = option.default === null || option.default === undefined ? "world/default" : String(option.default);
+      input.placeholder = words ? `${fallback} (or ${words})` : fallback;
       input.value = state.options[option.name] ?? "";
     }
     input.dataset.testid = `option-${option.name}`;
