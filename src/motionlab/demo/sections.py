@@ -33,8 +33,10 @@ __all__ = ["SECTIONS", "example_world"]
 CSPACE_RESOLUTION = 256
 # Step budget of every descent in the demo (adaptive and fixed alike).
 DESCENT_BUDGET = 5_000
-# Frames of the descent GIF: enough for a smooth replay, few enough to stay small.
-GIF_FRAMES = 40
+# Frames of the descent GIF (evenly spaced in arc length, 8 a second): 24
+# show the descent's course; each more costs the demo ~35 ms.
+GIF_FRAMES = 24
+GIF_FPS = 8
 # The problem set prints its answers to four decimals.
 FOUR_DECIMALS = 5e-5
 
@@ -651,7 +653,7 @@ def build_4_2(out: Path) -> Section:
     gif, fig_gif = _figure(
         out, "4.2_descent.gif", "Replay of the κ = 2 descent on world 4.2-2 (animated GIF)."
     )
-    animate_navigation(two, escape, gif, frames=GIF_FRAMES, fps=10)
+    animate_navigation(two, escape, gif, frames=GIF_FRAMES, fps=GIF_FPS)
 
     spurious = stuck.info.get("critical_point", {})
     numbers = {
