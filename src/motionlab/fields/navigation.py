@@ -257,7 +257,19 @@ class NavigationFunction:
         """:meth:`_log_terms` at one point ``(x, y)``: ``log gamma`` and the ``log beta_i``."""
         gx, gy = self._goal
         lgam = 2.0 * _log_at(math.hypot(x - gx, y - gy))
-        lb = [_log_at(s * _wall_beta_at(x, y, cx, cy, r)) for cx, cy, r, s in self._walls]
+        lb = []
+        # _wall_beta_at's plain branch inlined (a descent spends its time here);
+        # only a point next to a wall goes through the exact one.
+        for cx, cy, r, s in self._walls:
+            dx = x - cx
+            dy = y - cy
+            squares = dx * dx + dy * dy
+            r2 = r * r
+            beta = squares - r2
+            if abs(beta) < (squares + r2) / 8.0:
+                beta = _wall_beta_at(x, y, cx, cy, r)
+            v = s * beta
+            lb.append(math.log(v) if v > 0.0 else _log_at(v))
         return lgam, lb
 
     def psi_at(self, x: float, y: float) -> float:

@@ -1,0 +1,111 @@
+"""``motionlab demo``: wall time with its parts side by side and one after the other.
+
+Prints one JSON object:
+
+- ``demo``: the whole ``motionlab demo`` command (a fresh process each run,
+  imports and report files included) with ``--workers 2`` (the default on a
+  2-core machine) beside ``--workers 1``, each part's time from the report's
+  ``results.json``, and the ratio;
+- ``save``: the demo's costliest figure (problem 4.2's surfaces and descents
+  for three kappas) saved by :func:`motionlab.plotting.world.save_figure`
+  (drawn once, cropped) beside matplotlib's ``savefig(bbox_inches="tight")``
+  (drawn twice), medians of 3 in this process.
+
+Other processes' load lengthens every wall time on a shared machine, so the
+JSON records the load average at the start and at the end. Run:
+``python benchmarks/demo.py``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+
+def run_demo(workers: int, folder: Path) -> dict[str, Any]:
+    """One ``motionlab demo`` in a fresh process; its wall time and its parts' times."""
+    out = folder / f"workers-{workers}"
+    command = [sys.executable, "-m", "motionlab", "demo", "--out", str(out)]
+    began = time.perf_counter()
+    proc = subprocess.run(
+        [*command, "--workers", str(workers)],
+        capture_output=True,
+        text=True,
+        check=False,
+        env={**os.environ, "MPLBACKEND": "Agg"},
+    )
+    wall = time.perf_counter() - began
+    if proc.returncode != 0:
+        raise SystemExit(f"motionlab demo --workers {workers} failed:\n{proc.stderr}")
+    data = json.loads((out / "results.json").read_text(encoding="utf-8"))
+    parts = {key: s["elapsed_s"] for key, s in data["sections"].items()}
+    return {"wall_s": wall, "parts_s": parts, "parts_sum_s": sum(parts.values())}
+
+
+def bench_save(folder: Path) -> dict[str, Any]:
+    """save_figure beside savefig(bbox_inches="tight") on the demo's 4.2 three-kappa figure."""
+    from motionlab.demo.sections import DESCENT_BUDGET, example_world
+    from motionlab.fields.navigation import navigation_critical_points
+    from motionlab.planners.registry import run_planner
+    from motionlab.plotting.navigation import plot_navigation_kappas
+    from motionlab.plotting.world import SAVE_DPI, save_figure
+
+    world = example_world("problem4_2_2")
+    kappas = (1.0, 2.0, 1.4)
+    results = [run_planner("navigation", world, kappa=k, max_steps=DESCENT_BUDGET) for k in kappas]
+    critical = [navigation_critical_points(world, k).points for k in kappas]
+    fig = plot_navigation_kappas(world, kappas, results=results, critical=critical)
+
+    def median(save: Any) -> float:
+        times = []
+        for _ in range(3):
+            began = time.perf_counter()
+            save()
+            times.append(time.perf_counter() - began)
+        return statistics.median(times)
+
+    ours = median(lambda: save_figure(fig, folder / "once.png"))
+    tight = median(lambda: fig.savefig(folder / "tight.png", dpi=SAVE_DPI, bbox_inches="tight"))
+    return {
+        "figure": "4.2_2_kappas.png",
+        "save_figure_s": ours,
+        "savefig_tight_s": tight,
+        "time_ratio": tight / ours,
+        "bytes": (folder / "once.png").stat().st_size,
+        "bytes_savefig_tight": (folder / "tight.png").stat().st_size,
+    }
+
+
+def main() -> None:
+    load = os.getloadavg()[0]
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        two = run_demo(2, folder)
+        one = run_demo(1, folder)
+        save = bench_save(folder)
+    out = {
+        "benchmark": "demo",
+        "cpus": os.cpu_count(),
+        "load_average_1min": load,
+        "demo": {
+            "workers_2": two,
+            "workers_1": one,
+            "time_ratio": one["wall_s"] / two["wall_s"],
+            "target_wall_s": 10.0,
+        },
+        "save": save,
+        "load_average_1min_end": os.getloadavg()[0],
+    }
+    json.dump(out, sys.stdout, indent=2)
+    sys.stdout.write("\n")
+
+
+if __name__ == "__main__":
+    main()
