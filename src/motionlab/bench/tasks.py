@@ -67,6 +67,7 @@ RUN_COLUMNS: tuple[str, ...] = (
     "optimal_length",
     "elapsed_s",
     "steps",
+    "budget_unit",
     "events",
     "params",
     "message",
@@ -118,7 +119,7 @@ def world_seed(seed: int, index: int) -> int:
 
     Spawned from :class:`numpy.random.SeedSequence` so that the worlds are
     independent streams and world ``index`` does not depend on how many
-    worlds are asked for (a larger ``--worlds`` extends a smaller one).
+    worlds are asked for (a larger ``worlds`` extends a smaller one).
     """
     state = np.random.SeedSequence(seed, spawn_key=(index,)).generate_state(1, np.uint32)
     return int(state[0])
@@ -149,9 +150,7 @@ def iter_worlds(
             world = random_world(kind, s, n_obstacles=obstacles)
         except ParameterError as err:
             lo, hi = obstacles
-            raise ParameterError(
-                f"--obstacles {lo}-{hi}: world {index} (seed {s}): {err}"
-            ) from None
+            raise ParameterError(f"obstacles {lo}-{hi}: world {index} (seed {s}): {err}") from None
         data = world_to_dict(world)
         data["name"] = f"random {kind} world {index} of seed {seed}"
         yield WorldRecord(world_id(data), s, kind, data, world)
@@ -188,6 +187,7 @@ def _row(
     params: Mapping[str, Any],
     message: str = "",
 ) -> dict[str, Any]:
+    # What one of ``steps`` is (a hit, a line search, a graph edge...): the spec's.
     return {
         "world_id": world_id,
         "planner": planner,
@@ -196,6 +196,7 @@ def _row(
         "optimal_length": None,
         "elapsed_s": elapsed_s,
         "steps": steps,
+        "budget_unit": planner_spec(planner).budget_unit,
         "events": events,
         "params": json.dumps(params, sort_keys=True),
         "message": message,

@@ -215,8 +215,26 @@ def draw_path(
     """Draw ``result``'s exact pieces and (optionally) its events on ``ax``.
 
     Arcs are drawn as arcs (:func:`path_points`: points on the circle every
-    quarter degree), not as the chords of ``result.path``. With ``events``,
-    :func:`draw_events` marks them (``world`` passed on).
+    quarter degree), not as the chords of ``result.path``.
+
+    Parameters
+    ----------
+    result : PlanResult
+    ax : matplotlib Axes
+    color : str
+        The path's colour.
+    label : str, optional
+        The legend entry (default: planner, status and length).
+    events : bool
+        Mark the events with :func:`draw_events`.
+    world : World, optional
+        Not needed to draw the path (the pieces are exact); accepted so that
+        callers can pass the world to every drawing function alike.
+
+    Returns
+    -------
+    matplotlib Axes
+        ``ax``.
     """
     path = path_points(result)
     text = label or f"{result.planner}: {result.status.value}, length {result.length:.4f}"
@@ -285,6 +303,12 @@ def save_figure(fig: Any, path: str | Path) -> None:
     and the pixels are cropped to it. Only when something is drawn past the
     figure (a legend hung below the axes), where the pixels do not exist, is
     the figure drawn again into the measured box.
+
+    Parameters
+    ----------
+    fig : matplotlib Figure
+    path : str or Path
+        PNG, SVG or PDF by the suffix.
     """
     from matplotlib.transforms import Bbox
 
