@@ -92,12 +92,13 @@ def test_importing_motionlab_imports_no_planner_or_kernel_module() -> None:
     code = (
         "import json, sys, motionlab, motionlab.planners.registry, motionlab.fields.registry;"
         "prefixes = ('motionlab.planners.', 'motionlab.fields.', 'motionlab.cspace');"
-        "mods = [m for m in sys.modules if m.startswith(prefixes)];"
-        "print(json.dumps(mods))"
+        "mods = lambda: [m for m in sys.modules if m.startswith(prefixes)];"
+        "before = mods(); motionlab.field; motionlab.plan;"
+        "print(json.dumps([before, mods()]))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    loaded = set(json.loads(out.stdout))
-    # The entry points are imported; no planner module and no field or C-space kernel is.
+    lazy, used = (set(m) for m in json.loads(out.stdout))
+    # No planner module and no field or C-space kernel is imported by the entry points.
     kernels = {spec.module for spec in PLANNERS.values()} | {
         "motionlab.fields.potential",
         "motionlab.fields.navigation",
@@ -105,5 +106,9 @@ def test_importing_motionlab_imports_no_planner_or_kernel_module() -> None:
         "motionlab.cspace.raster",
         "motionlab.cspace.intervals",
     }
-    assert not loaded & kernels, loaded & kernels
-    assert "motionlab.planners.registry" in loaded and "motionlab.fields.field" in loaded
+    # The registries (imported by name) are loaded; the entry point ml.field is
+    # imported when first used (import motionlab is lazy), and even then no kernel is.
+    assert {"motionlab.planners.registry", "motionlab.fields.registry"} <= lazy
+    assert "motionlab.fields.field" not in lazy and "motionlab.fields.field" in used
+    for loaded in (lazy, used):
+        assert not loaded & kernels, loaded & kernels
