@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from motionlab.geometry.distance import (
     closest_point,
     distance_gradient,
+    segment_projection,
     signed_distance,
     signed_distance_and_closest,
 )
@@ -87,3 +88,29 @@ def test_shapes_broadcast_and_values() -> None:
     # Inside the hole is free space: positive, distance to the hole's ring.
     assert float(signed_distance(square, [1.0, 1.0])) == 0.5
     assert float(signed_distance(square, [0.25, 1.0])) == -0.25
+
+
+@given(st.lists(point, min_size=1, max_size=10), point, point)
+def test_segment_projection_is_the_nearest_point_of_the_segment(pts, a, b) -> None:
+    p = np.array(pts)
+    t, foot = segment_projection(p, np.array(a), np.array(b))
+    assert np.all((t >= 0.0) & (t <= 1.0))
+    if a == b:
+        np.testing.assert_array_equal(foot, np.broadcast_to(a, p.shape))
+        return
+    # GEOS's distance from each point to the segment is attained at the foot.
+    line = shapely.LineString([a, b])
+    reference = shapely.distance(line, shapely.points(p))
+    got = np.hypot(*(p - foot).T)
+    scale = 1.0 + np.abs(p).max() + max(map(abs, (*a, *b)))
+    np.testing.assert_allclose(got, reference, rtol=1e-9, atol=1e-9 * scale)
+    np.testing.assert_allclose(foot, np.array(a) + t[:, None] * (np.array(b) - a), atol=0)
+    # Broadcast: every point against every segment of a polygon at once.
+    square = np.array([(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)])
+    _, feet = segment_projection(p[:, None, :], square[None], np.roll(square, -1, axis=0)[None])
+    assert feet.shape == (len(p), 4, 2)
+    ring = shapely.LinearRing(square)
+    nearest = np.min(np.hypot(*np.moveaxis(p[:, None, :] - feet, -1, 0)), axis=1)
+    np.testing.assert_allclose(
+        nearest, shapely.distance(ring, shapely.points(p)), atol=1e-9 * scale
+    )

@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from motionlab.geometry.angles import wrap_angle
+from motionlab.geometry.distance import segment_projection
 from motionlab.geometry.shapes import Circle, Outside, Polygon, Region, base_shape
 
 __all__ = ["BoundaryFrame", "Ring", "boundary_arclength", "boundary_frame", "rings"]
@@ -195,9 +196,7 @@ def boundary_arclength(
             v = r.walk_vertices()
             e = np.roll(v, -1, axis=0) - v
             lengths = r._edge_lengths()
-            ap = flat[:, None, :] - v[None, :, :]
-            t = np.clip(np.einsum("pek,ek->pe", ap, e) / lengths**2, 0.0, 1.0)
-            closest = v[None] + t[..., None] * e[None]
+            t, closest = segment_projection(flat[:, None, :], v[None], (v + e)[None])
             dist = np.linalg.norm(flat[:, None, :] - closest, axis=-1)
             k = np.argmin(dist, axis=1)
             rows = np.arange(len(flat))

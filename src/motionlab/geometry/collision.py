@@ -60,7 +60,7 @@ from numpy.typing import ArrayLike, NDArray
 from motionlab.errors import ParameterError
 from motionlab.geometry.angles import TWO_PI, wrap_angle
 from motionlab.geometry.boundary import rings
-from motionlab.geometry.distance import polygon_edges, signed_distance
+from motionlab.geometry.distance import polygon_edges, segment_projection, signed_distance
 from motionlab.geometry.intersect import (
     _segment_point_distance,
     first_entry,
@@ -164,9 +164,7 @@ def entering(region: Region, x: ArrayLike, v: ArrayLike, tol: float) -> BoolArra
         # Walking order keeps the material on the left, for obstacles and boundaries alike.
         w = ring.walk_vertices()
         e = np.roll(w, -1, axis=0) - w
-        lengths = np.hypot(e[:, 0], e[:, 1])
-        u = np.einsum("ij,ij->i", x - w, e) / lengths**2
-        foot = w + np.clip(u, 0, 1)[:, None] * e
+        _, foot = segment_projection(x, w, w + e)
         on = np.flatnonzero(np.hypot(*(foot - x).T) <= tol)
         for k in on.tolist():
             at_end = np.hypot(*(x - w[(k + 1) % len(w)])) <= tol
@@ -412,12 +410,7 @@ def _segment_segment(
 
     def project(x: FloatArray, y0: FloatArray, y1: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Distance from points ``x`` to segments ``y0 y1`` and the foot, broadcast."""
-        seg = y1 - y0
-        ss = np.einsum("...k,...k->...", seg, seg)
-        lam = np.clip(
-            np.einsum("...k,...k->...", x - y0, seg) / np.where(ss > 0, ss, 1.0), 0.0, 1.0
-        )
-        foot = y0 + lam[..., None] * seg
+        _, foot = segment_projection(x, y0, y1)
         return np.asarray(np.hypot(*np.moveaxis(x - foot, -1, 0))), foot
 
     a3, b3 = a[:, None, :], b[:, None, :]
@@ -507,10 +500,7 @@ def _segments_clearance(
     shape = base_shape(region)
     if isinstance(shape, Circle):
         c = shape.center_array
-        d = b - a
-        dd = np.einsum("ij,ij->i", d, d)
-        lam = np.clip(np.einsum("ij,ij->i", c - a, d) / np.where(dd > 0, dd, 1.0), 0.0, 1.0)
-        near = a + lam[:, None] * d
+        _, near = segment_projection(c, a, b)
         if isinstance(region, Outside):
             # The disk is convex: the farther end point is the least clear.
             da, db = np.hypot(*(a - c).T), np.hypot(*(b - c).T)

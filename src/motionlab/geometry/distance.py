@@ -20,6 +20,7 @@ __all__ = [
     "closest_point",
     "distance_gradient",
     "polygon_edges",
+    "segment_projection",
     "signed_distance",
     "signed_distance_and_closest",
 ]
@@ -31,6 +32,43 @@ def polygon_edges(polygon: Polygon) -> tuple[FloatArray, FloatArray]:
     """Start and end points of every edge of every ring, each ``(E, 2)``, read-only."""
     starts, ends = _edges(polygon)
     return readonly(starts.view()), readonly(ends.view())
+
+
+def segment_projection(
+    points: ArrayLike, a: ArrayLike, b: ArrayLike
+) -> tuple[FloatArray, FloatArray]:
+    """The point of each segment ``a -> b`` closest to ``points``, broadcast over ``(..., 2)``.
+
+    The one home of point-to-segment projection in motionlab: the parameter
+    ``t = clip((p - a) . (b - a) / |b - a|^2, 0, 1)`` and the foot
+    ``a + t (b - a)``; a segment of zero length projects everything onto ``a``.
+
+    Parameters
+    ----------
+    points, a, b : (..., 2) array_like
+        Points and segment ends, broadcast against each other (``points[:, None]``
+        against ``a[None]`` gives every point against every segment).
+
+    Returns
+    -------
+    t : (...) ndarray
+        In ``[0, 1]``.
+    foot : (..., 2) ndarray
+        The closest point of each segment.
+
+    Examples
+    --------
+    >>> t, foot = segment_projection([3.0, 4.0], [0.0, 0.0], [2.0, 0.0])
+    >>> float(t), foot.tolist()
+    (1.0, [2.0, 0.0])
+    """
+    p = np.asarray(points, dtype=float)
+    a_ = np.asarray(a, dtype=float)
+    d = np.asarray(b, dtype=float) - a_
+    dd = np.einsum("...k,...k->...", d, d)
+    along = np.einsum("...k,...k->...", p - a_, d)
+    t = np.clip(along / np.where(dd > 0, dd, 1.0), 0.0, 1.0)
+    return t, a_ + t[..., None] * d
 
 
 @lru_cache(maxsize=4096)
@@ -56,22 +94,19 @@ def _polygon_inside(polygon: Polygon, pts: FloatArray) -> NDArray[np.bool_]:
 def _polygon_closest(polygon: Polygon, pts: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Unsigned distance ``(P,)`` and closest boundary point ``(P, 2)``."""
     a, b = polygon_edges(polygon)
-    ab = b - a
-    denom = np.einsum("ij,ij->i", ab, ab)
     dist = np.empty(len(pts))
     best_c = np.empty_like(pts)
     # (points x edges) tables in chunks: vectorised over both, memory bounded.
     chunk = max(1, 262_144 // len(a))
     for k in range(0, len(pts), chunk):
         part = pts[k : k + chunk]
-        ap = part[:, None, :] - a[None, :, :]
-        t = np.clip(np.einsum("pej,ej->pe", ap, ab) / denom, 0.0, 1.0)
-        gap = ap - t[..., None] * ab[None, :, :]
+        _, foot = segment_projection(part[:, None, :], a[None, :, :], b[None, :, :])
+        gap = part[:, None, :] - foot
         d2 = np.einsum("pej,pej->pe", gap, gap)
         e = np.argmin(d2, axis=1)
         rows = np.arange(len(part))
         dist[k : k + chunk] = np.sqrt(d2[rows, e])
-        best_c[k : k + chunk] = a[e] + t[rows, e][:, None] * ab[e]
+        best_c[k : k + chunk] = foot[rows, e]
     return dist, best_c
 
 

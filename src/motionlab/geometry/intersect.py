@@ -12,7 +12,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from motionlab.geometry.distance import polygon_edges, signed_distance
+from motionlab.geometry.distance import polygon_edges, segment_projection, signed_distance
 from motionlab.geometry.shapes import Circle, Outside, Polygon, Region, base_shape
 
 __all__ = [
@@ -177,10 +177,7 @@ def segment_enters(region: Region, a: ArrayLike, b: ArrayLike, *, tol: float = 1
 
 def _segment_point_distance(a: FloatArray, b: FloatArray, c: FloatArray) -> FloatArray:
     """Distance ``(S,)`` from point ``c`` ``(2,)`` to each segment ``a[k] -> b[k]``."""
-    d = b - a
-    dd = np.einsum("ij,ij->i", d, d)
-    t = np.clip(np.einsum("ij,ij->i", c - a, d) / np.where(dd > 0, dd, 1.0), 0.0, 1.0)
-    nearest = a + t[:, None] * d
+    _, nearest = segment_projection(c, a, b)
     return np.asarray(np.hypot(nearest[:, 0] - c[0], nearest[:, 1] - c[1]))
 
 

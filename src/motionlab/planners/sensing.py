@@ -35,7 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from motionlab.geometry.angles import TWO_PI, wrap_angle
 from motionlab.geometry.collision import entering
-from motionlab.geometry.distance import polygon_edges, signed_distance
+from motionlab.geometry.distance import polygon_edges, segment_projection, signed_distance
 from motionlab.geometry.intersect import ray_cast
 from motionlab.geometry.shapes import Circle, Polygon, Region, base_shape
 from motionlab.worlds import World
@@ -374,9 +374,7 @@ def _critical_angles(
             else:
                 starts, ends = polygon_edges(shape)
                 e = ends - starts
-                lengths = np.hypot(e[:, 0], e[:, 1])
-                u = np.einsum("ij,ij->i", x - starts, e) / lengths**2
-                foot = starts + np.clip(u, 0, 1)[:, None] * e
+                _, foot = segment_projection(x, starts, ends)
                 on = np.hypot(*(foot - x).T) <= tol
                 for k in np.flatnonzero(on).tolist():
                     angles.extend([math.atan2(e[k, 1], e[k, 0]), math.atan2(-e[k, 1], -e[k, 0])])
@@ -455,10 +453,8 @@ def _identify(
         return kinds, np.full(len(t), -1)
     starts, ends = polygon_edges(shape)
     p = x + t[:, None] * v
-    e = ends - starts
-    rel = p[:, None, :] - starts[None, :, :]
-    u = np.clip(np.einsum("kej,ej->ke", rel, e) / np.einsum("ij,ij->i", e, e), 0.0, 1.0)
-    gap = rel - u[..., None] * e[None, :, :]
+    _, foot = segment_projection(p[:, None, :], starts[None, :, :], ends[None, :, :])
+    gap = p[:, None, :] - foot
     edge = np.argmin(np.hypot(gap[..., 0], gap[..., 1]), axis=1)
     return ["edge"] * len(t), np.asarray(edge)
 
