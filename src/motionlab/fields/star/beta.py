@@ -59,6 +59,7 @@ References
 from __future__ import annotations
 
 from dataclasses import dataclass
+from dataclasses import field as dataclass_field
 from typing import Any
 
 import numpy as np
@@ -68,10 +69,14 @@ from motionlab.errors import ParameterError
 from motionlab.fields.star.jet import Jet, coordinates
 
 __all__ = [
+    "ALPHAS",
     "CircleFunction",
     "ObstacleFunction",
     "PolygonFunction",
+    "drop_collinear",
+    "monotone_polygon",
     "r_conjunction",
+    "radial_slope",
     "segment_functions",
 ]
 
@@ -129,12 +134,17 @@ def segment_functions(points: FloatArray, a: FloatArray, b: FloatArray, second: 
     return Jet(phi, gx, gy, hxx, hxy, hyy)
 
 
-def r_conjunction(a: Jet, b: Jet) -> Jet:
-    """``a ^ b = a + b - sqrt(a^2 + b^2)``, as ``2 a b / (a + b + sqrt(a^2 + b^2))``.
+def r_conjunction(a: Jet, b: Jet, alpha: float = 0.0) -> Jet:
+    """Rvachev's ``R_alpha`` conjunction ``(a + b - sqrt(a^2 + b^2 - 2 alpha a b)) / (1 + alpha)``,
+    as ``2 a b / (a + b + sqrt(a^2 + b^2 - 2 alpha a b))``.
 
-    ``0`` where either is ``0`` (with undefined derivatives where both are).
+    ``0`` where either is ``0`` (with undefined derivatives where both are);
+    ``alpha = 0`` is ``R_0``, and ``alpha -> 1`` tends to ``min(a, b)``.
     """
-    c = (a * b * 2.0) / (a + b + (a.square() + b.square()).sqrt())
+    root = a.square() + b.square()
+    if alpha != 0.0:
+        root = root - a * b * (2.0 * alpha)
+    c = (a * b * 2.0) / (a + b + root.sqrt())
     value = np.where((a.v == 0) | (b.v == 0), 0.0, c.v)
     return Jet(value, c.gx, c.gy, c.hxx, c.hxy, c.hyy)
 
@@ -223,6 +233,20 @@ class PolygonFunction(ObstacleFunction):
     """``beta = +-w``, ``w`` the R-conjunction of the edges' segment functions (module notes)."""
 
     vertices: FloatArray
+    alpha: float = 0.0
+    _shape: Any = dataclass_field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        # A vertex between collinear edges is no corner, but the conjunction of
+        # its two segment terms dips there (to about 0.59 of the distance at the
+        # vertex's side) and is not increasing along rays from the centre: the
+        # radial map would fold (det Dh < 0 next to it). The edges are merged.
+        object.__setattr__(self, "vertices", drop_collinear(self.vertices))
+        import shapely
+
+        shape = shapely.Polygon(self.vertices)
+        shapely.prepare(shape)
+        object.__setattr__(self, "_shape", shape)
 
     def unsigned(self, points: FloatArray, second: bool = True) -> Jet:
         """``w >= 0``, zero exactly on the polygon's boundary."""
@@ -231,16 +255,15 @@ class PolygonFunction(ObstacleFunction):
             segs = segment_functions(points, self.vertices, ends, second)
             w = segs.take(0)
             for k in range(1, len(ends)):
-                w = r_conjunction(w, segs.take(k))
+                w = r_conjunction(w, segs.take(k), self.alpha)
         return w
 
     def inside(self, points: FloatArray) -> NDArray[np.bool_]:
-        """True strictly inside the polygon (GEOS's point-in-polygon)."""
+        """True strictly inside the polygon (GEOS's point-in-polygon, prepared once)."""
         import shapely
 
-        poly = shapely.Polygon(self.vertices)
         flat = points.reshape(-1, 2)
-        return np.asarray(shapely.contains_xy(poly, flat[:, 0], flat[:, 1])).reshape(
+        return np.asarray(shapely.contains_xy(self._shape, flat[:, 0], flat[:, 1])).reshape(
             points.shape[:-1]
         )
 
@@ -288,6 +311,78 @@ class PolygonFunction(ObstacleFunction):
             s = np.linspace(0.0, 1.0, k, endpoint=False)[:, None]
             out.append(a + s * (b - a))
         return np.concatenate(out)
+
+
+# The conjunction's alpha ladder tried by :func:`monotone_polygon`, smallest first.
+ALPHAS = (0.0, 0.9, 0.99, 0.999, 0.9999)
+
+
+def radial_slope(wall: PolygonFunction, points: FloatArray) -> FloatArray:
+    """``+-grad beta . (q - c) / |q - c|`` at free ``points (K, 2)``: the slope of
+    ``beta`` along the rays from the centre, signed so that ``> 0`` is what the
+    radial map needs (``beta`` increasing outward for an obstacle, decreasing
+    outward for the boundary)."""
+    with np.errstate(all="ignore"):
+        jet = wall.jet(points, second=False)
+    d = points - wall.center
+    slope = (jet.gx * d[:, 0] + jet.gy * d[:, 1]) / np.hypot(d[:, 0], d[:, 1])
+    return np.asarray(-slope if wall.outer else slope)
+
+
+def monotone_polygon(vertices: FloatArray, center: FloatArray, outer: bool) -> PolygonFunction:
+    """The polygon's ``beta`` with the smallest ``alpha`` of ``ALPHAS`` that is monotone
+    along the rays from ``center`` next to every vertex.
+
+    The radial map ``T_i`` moves each point along its ray from the centre by
+    ``beta``, so it is one-to-one only where ``beta`` is monotone along those
+    rays. Next to a convex corner seen from the centre at a grazing angle,
+    ``R_0``'s conjunction is not: it dips below the distance where both
+    segment terms are comparable, and in a wedge at the corner (scale-free,
+    so no lambda keeps the switch out of it) ``beta`` decreases along the ray,
+    and ``det Dh < 0`` there. A larger ``alpha`` follows ``min`` more closely
+    (the exact distance to a star is monotone along rays from its kernel) and
+    removes the wedge. Tested on rosettes round each vertex (radii from
+    ``1e-6`` to ``0.25`` of the shortest edge, 720 directions) in free space;
+    if no ``alpha`` passes, the last is returned and the certificate's
+    ``det Dh`` check decides.
+    """
+    ring = drop_collinear(vertices)
+    ends = np.roll(ring, -1, axis=0)
+    shortest = float(np.min(np.hypot(*(ends - ring).T)))
+    radii = np.geomspace(1e-6, 0.25, 12) * shortest
+    angles = np.linspace(0.0, 2.0 * np.pi, 720, endpoint=False)
+    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    rose = (ring[:, None, None, :] + radii[None, :, None, None] * dirs[None, None]).reshape(-1, 2)
+    wall = PolygonFunction(center=center, outer=outer, vertices=ring)
+    # free side, beyond a hair from the walls (the rays along an edge lie on it)
+    import shapely
+
+    off = shapely.distance(shapely.Polygon(ring).exterior, shapely.points(rose))
+    free = (wall.inside(rose) == outer) & (off > 1e-9 * shortest)
+    rose = rose[free]
+    for alpha in ALPHAS:
+        wall = PolygonFunction(center=center, outer=outer, vertices=ring, alpha=alpha)
+        if bool(np.all(radial_slope(wall, rose) > 0)):
+            return wall
+    return wall
+
+
+def drop_collinear(vertices: ArrayLike, rtol: float = 1e-12) -> FloatArray:
+    """The ring ``(K, 2)`` without the vertices whose two edges lie on one line
+    (same direction), to ``rtol`` of the squared edge lengths."""
+    ring = np.asarray(vertices, dtype=float)
+    while len(ring) > 3:
+        before, after = ring - np.roll(ring, 1, axis=0), np.roll(ring, -1, axis=0) - ring
+        cross = before[:, 0] * after[:, 1] - before[:, 1] * after[:, 0]
+        dot = np.sum(before * after, axis=1)
+        size = np.hypot(*before.T) * np.hypot(*after.T)
+        straight = (np.abs(cross) <= rtol * size) & (dot > 0)
+        if not np.any(straight):
+            break
+        ring = ring[~straight] if not np.all(straight) else ring
+        if np.all(straight):
+            break
+    return ring
 
 
 def _clip(convex: FloatArray, a: FloatArray, n: FloatArray) -> FloatArray:
@@ -344,4 +439,11 @@ def kernel_center(vertices: FloatArray, field: str) -> FloatArray:
             "decomposed into a tree of stars"
         )
     point = polylabel(kernel, tolerance=1e-6 * scale)
+    # The pole is not unique where the kernel has a ridge (a box: any point of its
+    # midline); the kernel's centroid, when nearly as clear of the polygon's
+    # walls, is the symmetric choice, and the radial maps then stretch least.
+    ring_shape = shapely.Polygon(vertices).exterior
+    mid = kernel.centroid
+    if ring_shape.distance(mid) >= (1.0 - 1e-9) * ring_shape.distance(point):
+        point = mid
     return np.array([point.x, point.y], dtype=float)

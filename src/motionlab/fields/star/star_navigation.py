@@ -88,6 +88,7 @@ from motionlab.fields.star.beta import (
     ObstacleFunction,
     PolygonFunction,
     kernel_center,
+    monotone_polygon,
 )
 from motionlab.fields.star.jet import Jet, compose
 from motionlab.fields.star.star_map import StarMap, model_world, saturation_lengths
@@ -133,11 +134,15 @@ class StarWorld:
         sampling its boundaries.
     trees : dict of int to StarTree
         The obstacles (by index) decomposed into trees of stars.
+    pieces : dict of int to tuple of PolygonFunction
+        Each tree's pieces' obstacle functions (a leaf's with its tip), the
+        root's the one in ``walls``.
     """
 
     walls: tuple[ObstacleFunction, ...]
     original: tuple[ObstacleFunction, ...]
     trees: dict[int, StarTree]
+    pieces: dict[int, tuple[PolygonFunction, ...]]
 
     def purges(
         self, saturation: FloatArray, goal: FloatArray, goal_saturation: float, lam: float
@@ -148,27 +153,17 @@ class StarWorld:
         }
         out = []
         for i, tree in self.trees.items():
-            pieces = [
-                PolygonFunction(center=c, outer=False, vertices=v)
-                for v, c in zip(tree.pieces, tree.centers, strict=True)
-            ]
+            pieces = self.pieces[i]
             for leaf in tree.purge_order():
                 stage: list[ObstacleFunction] = [self.walls[0]]
                 sat = [saturation[0]]
                 index = -1
                 for j in range(1, len(self.walls)):
                     if j - 1 in self.trees:
-                        tj = self.trees[j - 1]
                         for k in present[j - 1]:
                             if j - 1 == i and k == leaf:
                                 index = len(stage)
-                            stage.append(
-                                pieces[k]
-                                if j - 1 == i
-                                else PolygonFunction(
-                                    center=tj.centers[k], outer=False, vertices=tj.pieces[k]
-                                )
-                            )
+                            stage.append(self.pieces[j - 1][k])
                             sat.append(saturation[j])
                     else:
                         stage.append(self.walls[j])
@@ -213,6 +208,7 @@ def star_walls(world: World) -> StarWorld:
     walls: list[ObstacleFunction] = []
     original: list[ObstacleFunction] = []
     trees: dict[int, StarTree] = {}
+    pieces: dict[int, tuple[PolygonFunction, ...]] = {}
     if b is None:
         raise ParameterError(
             "boundary: a star-world navigation function needs a bounded workspace "
@@ -223,9 +219,7 @@ def star_walls(world: World) -> StarWorld:
     else:
         assert isinstance(b, (BoxBoundary, PolygonBoundary))
         verts = np.array(b.shape.vertices, dtype=float)
-        walls.append(
-            PolygonFunction(center=kernel_center(verts, "boundary"), outer=True, vertices=verts)
-        )
+        walls.append(monotone_polygon(verts, kernel_center(verts, "boundary"), True))
     original.append(walls[0])
     for i, shape in enumerate(world.obstacles):
         name = f"obstacles[{i}] ({shape.describe()})"
@@ -244,14 +238,17 @@ def star_walls(world: World) -> StarWorld:
             tree = decompose(verts, name)
             trees[i] = tree
             r = tree.root
-            walls.append(
-                PolygonFunction(center=tree.centers[r], outer=False, vertices=tree.pieces[r])
+            funcs = tuple(
+                monotone_polygon(v, c, False)
+                for v, c in zip(tree.pieces, tree.centers, strict=True)
             )
+            pieces[i] = funcs
+            walls.append(funcs[r])
             original.append(PolygonFunction(center=tree.centers[r], outer=False, vertices=verts))
             continue
-        walls.append(PolygonFunction(center=center, outer=False, vertices=verts))
+        walls.append(monotone_polygon(verts, center, False))
         original.append(walls[-1])
-    return StarWorld(tuple(walls), tuple(original), trees)
+    return StarWorld(tuple(walls), tuple(original), trees, pieces)
 
 
 @dataclass(frozen=True, slots=True, eq=False)

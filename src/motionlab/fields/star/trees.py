@@ -47,19 +47,20 @@ every other boundary exactly (``sigma_L = 0`` there) and ``T_L`` on the
 leaf's. Its image of the tree minus the leaf is the tree with ``P`` in place
 of ``P u L``.
 
-Known limitation
-----------------
-At a *junction*, where the leaf's free boundary meets the parent's (problem
-2's U: ``(13.5, 9)``, straight, and ``(13.5, 7.5)``, a concave corner), the
-purge has to open the free space's angle (the straight boundary becomes the
-parent's convex corner). Both ``beta_L`` and ``beta_P`` vanish there and the
-switch depends on their ratio: ``det Df < 0`` next to the junction (found
-by the certificate at ``(13.45, 9.0015)`` for lambda = 32, at ``(13.475,
-9.0001)`` for lambda = 256, and, with the vertex rosettes, ``det D(h o f)``
-down to ``-1.7e3`` next to ``(13.5, 7.5)`` for lambda = 16777). So problem 2's
-world is reported as not certified (``certificate.holds`` false) rather than
-given a map that is not a diffeomorphism; a purge that stays one at
-junctions is future work.
+Junctions
+---------
+Where the leaf's free boundary meets the parent's (problem 2's U: ``(13.5,
+9)``, straight, and ``(13.5, 7.5)``, a concave corner) both ``beta_L`` and
+``beta_P`` vanish, but ``T_L`` fixes the junction itself, so the purge's
+displacement vanishes there and ``det Df`` stays positive (checked on
+rosettes round each junction down to ``1e-7`` of the world's size). The fold
+that once kept problem 2 from certifying was not the purge's: the cut leaves
+the root with a vertex between collinear edges (the chord and the rest of
+its side), where the R-conjunction dips, and the root's centre sees its far
+corners at grazing angles, where ``R_0``'s conjunction is not monotone along
+the rays; :class:`~motionlab.fields.star.beta.PolygonFunction` merges
+collinear edges and :func:`~motionlab.fields.star.beta.monotone_polygon`
+picks a conjunction that is monotone along the rays.
 
 References
 ----------
