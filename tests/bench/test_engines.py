@@ -18,7 +18,7 @@ def test_serial_local_and_dask_store_identical_rows(tmp_path, check_lengths) -> 
     """Issue 8's acceptance command in small: the same planners, every engine, equal rows."""
     planners = ACCEPTANCE_PLANNERS
     config = BenchConfig(worlds=5, kind="disk", obstacles=(2, 6), planners=planners, seed=5)
-    from distributed import LocalCluster
+    LocalCluster = pytest.importorskip("distributed").LocalCluster
 
     results = {}
     # An existing scheduler, as a user scaling past one machine would give with --scheduler.
@@ -70,9 +70,9 @@ def test_serial_local_and_dask_store_identical_rows(tmp_path, check_lengths) -> 
 def test_engine_flags_are_checked(monkeypatch) -> None:
     with pytest.raises(ParameterError, match="allowed: local, dask"):
         run_tasks("spark", [], 1)
-    with pytest.raises(ParameterError, match="--workers"):
+    with pytest.raises(ParameterError, match=r"^workers: must be a whole number from 1 to 512"):
         run_tasks("local", [], 0)
-    with pytest.raises(ParameterError, match="only with --engine dask"):
+    with pytest.raises(ParameterError, match=r"^scheduler: only with engine 'dask', not 'local'$"):
         run_tasks("local", [], 1, scheduler="tcp://127.0.0.1:8786")
     # Without the optional dependency the dask engine says how to install it.
     monkeypatch.setitem(sys.modules, "distributed", None)

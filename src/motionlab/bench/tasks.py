@@ -67,6 +67,7 @@ RUN_COLUMNS: tuple[str, ...] = (
     "optimal_length",
     "elapsed_s",
     "steps",
+    "budget_unit",
     "events",
     "params",
     "message",
@@ -118,7 +119,7 @@ def world_seed(seed: int, index: int) -> int:
 
     Spawned from :class:`numpy.random.SeedSequence` so that the worlds are
     independent streams and world ``index`` does not depend on how many
-    worlds are asked for (a larger ``--worlds`` extends a smaller one).
+    worlds are asked for (a larger ``worlds`` extends a smaller one).
     """
     state = np.random.SeedSequence(seed, spawn_key=(index,)).generate_state(1, np.uint32)
     return int(state[0])
@@ -149,9 +150,7 @@ def iter_worlds(
             world = random_world(kind, s, n_obstacles=obstacles)
         except ParameterError as err:
             lo, hi = obstacles
-            raise ParameterError(
-                f"--obstacles {lo}-{hi}: world {index} (seed {s}): {err}"
-            ) from None
+            raise ParameterError(f"obstacles {lo}-{hi}: world {index} (seed {s}): {err}") from None
         data = world_to_dict(world)
         data["name"] = f"random {kind} world {index} of seed {seed}"
         yield WorldRecord(world_id(data), s, kind, data, world)
@@ -188,6 +187,7 @@ def _row(
     params: Mapping[str, Any],
     message: str = "",
 ) -> dict[str, Any]:
+    # What one of ``steps`` is (a hit, a line search, a graph edge...): the spec's.
     return {
         "world_id": world_id,
         "planner": planner,
@@ -196,6 +196,7 @@ def _row(
         "optimal_length": None,
         "elapsed_s": elapsed_s,
         "steps": steps,
+        "budget_unit": planner_spec(planner).budget_unit,
         "events": events,
         "params": json.dumps(params, sort_keys=True),
         "message": message,
@@ -207,7 +208,9 @@ def run_one(world_id: str, world: Mapping[str, Any] | World, planner: str) -> di
 
     ``world`` is a world-file mapping or an already parsed :class:`World`.
     A planner that raises gives a row with status ``'error'`` and the
-    exception in ``message``, so one failure never stops an experiment.
+    exception in ``message``, so one failure never stops an experiment; an
+    ``ImportError`` (a broken installation, not a property of the world)
+    propagates.
     ``optimal_length`` is left ``None`` for :func:`run_world` to fill.
     ``elapsed_s`` is the result's, measured by the registry the same way for
     every planner; a run that raised records the time until it raised.
@@ -219,6 +222,8 @@ def run_one(world_id: str, world: Mapping[str, Any] | World, planner: str) -> di
         parsed = world if isinstance(world, World) else world_from_dict(world)
         began = time.perf_counter()
         result: PlanResult = run_planner(planner, parsed)
+    except ImportError:
+        raise  # a broken installation is not a property of the world: never a row
     except Exception as err:  # a benchmark records every failure as data
         elapsed = time.perf_counter() - began
         message = " ".join(f"{type(err).__name__}: {err}".split())

@@ -64,7 +64,7 @@ from motionlab._arrays import frozen_array
 from motionlab.errors import ParameterError, WorldError
 from motionlab.fields.registry import MAX_KAPPA
 from motionlab.geometry.shapes import Circle, as_points
-from motionlab.specs import check_number
+from motionlab.specs import check_box, check_number
 from motionlab.worlds import DiskBoundary, World, check_world
 
 if TYPE_CHECKING:
@@ -257,7 +257,19 @@ class NavigationFunction:
         """:meth:`_log_terms` at one point ``(x, y)``: ``log gamma`` and the ``log beta_i``."""
         gx, gy = self._goal
         lgam = 2.0 * _log_at(math.hypot(x - gx, y - gy))
-        lb = [_log_at(s * _wall_beta_at(x, y, cx, cy, r)) for cx, cy, r, s in self._walls]
+        lb = []
+        # _wall_beta_at's plain branch inlined (a descent spends its time here);
+        # only a point next to a wall goes through the exact one.
+        for cx, cy, r, s in self._walls:
+            dx = x - cx
+            dy = y - cy
+            squares = dx * dx + dy * dy
+            r2 = r * r
+            beta = squares - r2
+            if abs(beta) < (squares + r2) / 8.0:
+                beta = _wall_beta_at(x, y, cx, cy, r)
+            v = s * beta
+            lb.append(math.log(v) if v > 0.0 else _log_at(v))
         return lgam, lb
 
     def psi_at(self, x: float, y: float) -> float:
@@ -592,7 +604,7 @@ def navigation_critical_points(
     kappa : float, optional
         As in :func:`resolve_kappa`.
     region : (float, float, float, float), optional
-        The search box ``(xmin, xmax, ymin, ymax)``; by default the boundary
+        The search box ``(xmin, ymin, xmax, ymax)``; by default the boundary
         disk's box, which makes the count a check of the Morse relation.
     samples_per_scale : float
         Grid vertices per length scale of the search.
@@ -606,7 +618,6 @@ def navigation_critical_points(
 
     nav = navigation_function(world, kappa)
     assert isinstance(world.boundary, DiskBoundary)
-    (cx, cy), r0 = world.boundary.center, world.boundary.radius
 
     def free(pts: FloatArray) -> NDArray[np.bool_]:
         # Where psi is finite: strictly inside every wall (the goal, psi = -inf,
@@ -614,15 +625,15 @@ def navigation_critical_points(
         # distances alone, without psi's logarithms over the whole grid.
         return np.asarray(nav.clearance(pts) > 0)
 
-    disk_box = (cx - r0, cx + r0, cy - r0, cy + r0)
-    box = disk_box if region is None else tuple(float(v) for v in region)
-    covers = box[0] <= disk_box[0] and box[1] >= disk_box[1]
-    covers = covers and box[2] <= disk_box[2] and box[3] >= disk_box[3]
+    disk_box = world.boundary.shape.bounds()
+    box = disk_box if region is None else check_box(region, "region")
+    covers = box[0] <= disk_box[0] and box[1] <= disk_box[1]
+    covers = covers and box[2] >= disk_box[2] and box[3] >= disk_box[3]
     found = find_critical_points(
         nav.value,
         nav.psi_gradient,
         nav.psi_hessian,
-        box,  # type: ignore[arg-type]
+        box,
         free,
         nav.length_scale(),
         samples_per_scale=samples_per_scale,
@@ -636,7 +647,7 @@ def navigation_critical_points(
     # values. It is replaced by the exact goal.
     near_goal = 1e-6 * world.scale
     found = [p for p in found if math.dist(p.point, goal.point) > near_goal]
-    g_in = box[0] <= goal.point[0] <= box[1] and box[2] <= goal.point[1] <= box[3]
+    g_in = box[0] <= goal.point[0] <= box[2] and box[1] <= goal.point[1] <= box[3]
     points = (goal, *found) if g_in else tuple(found)
     counts = {
         kind: sum(p.kind == kind for p in points) for kind in ("minimum", "saddle", "maximum")

@@ -259,12 +259,27 @@ def planner_spec(name: str) -> PlannerSpec:
 
 
 def get_planner(name: str) -> Callable[..., PlanResult]:
-    """The planner function called ``name`` (imports its module)."""
-    spec = planner_spec(name)
-    try:
-        return spec.load()
-    except (ImportError, AttributeError):
-        raise ParameterError(f"planner: {name!r} is not available in this build") from None
+    """The planner function called ``name`` (imports its module).
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`PLANNERS`.
+
+    Returns
+    -------
+    callable
+        The planner function ``(world, **options) -> PlanResult``.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown name, listing the planners.
+    ImportError
+        When the planner's module cannot be imported: a broken installation
+        is reported as it is, not turned into "not available".
+    """
+    return planner_spec(name).load()
 
 
 def run_planner(name: str, world: World, **options: Any) -> PlanResult:
@@ -275,10 +290,32 @@ def run_planner(name: str, world: World, **options: Any) -> PlanResult:
     planner itself resolved, such as an automatic kappa), ``elapsed_s`` the
     time of the call, and ``budget_unit`` what one of its ``steps`` is.
 
+    Parameters
+    ----------
+    name : str
+        A key of :data:`PLANNERS` (``motionlab planners`` lists them).
+    world : World
+        The world to plan in (a point robot from its start to its goal, or
+        the arm's configurations for ``torus-path``).
+    **options
+        The planner's options by name, as its spec declares them.
+
+    Returns
+    -------
+    PlanResult
+
     Raises
     ------
     ParameterError
         For an unknown planner or keyword, or a bad option value.
+    ImportError
+        When the planner's module cannot be imported (a broken installation).
+
+    Examples
+    --------
+    >>> import motionlab as ml
+    >>> round(ml.plan("bug2", ml.default_world(), turn="right").length, 6)
+    20.798962
     """
     spec = planner_spec(name)
     if not isinstance(world, World):
