@@ -22,7 +22,7 @@ def test_at_prints_value_gradient_hessian() -> None:
     assert data["value"] == float(nav.value(q))
     assert data["gradient"] == nav.gradient(q).tolist()
     assert data["hessian"] == nav.hessian(q).tolist()
-    assert data["params"] == {"kappa": 3.0}
+    assert data["params"] == {"kappa": 3.0, "lam": None}
 
 
 def test_morse_reports_the_relation() -> None:
@@ -89,8 +89,12 @@ def test_field_and_plan_pictures(examples_dir, tmp_path) -> None:
 
 
 def test_bad_input_exits_2_with_one_line(tmp_path) -> None:
-    box = tmp_path / "box.yaml"
-    box.write_text("boundary: {box: {min: [-5, -5], max: [5, 5]}}\nstart: [-4, 0]\ngoal: [4, 0]\n")
+    # a box world is a star world now; a comb-shaped boundary is out of the method's reach
+    box = tmp_path / "comb.yaml"
+    box.write_text(
+        "boundary: {polygon: [[0, 0], [5, 0], [5, 3], [4, 3], [4, 1], [3, 1], [3, 3], [2, 3], "
+        "[2, 1], [0, 1]]}\nstart: [0.5, 0.5]\ngoal: [4.5, 2.5]\n"
+    )
     cases = [
         ("field", "--kind", "navigation", "--kappa", "xyz", "--at", "0,0"),
         ("field", "--kind", "navigation", "--kappa", "0.5", "--at", "0,0"),
@@ -108,4 +112,4 @@ def test_bad_input_exits_2_with_one_line(tmp_path) -> None:
         assert len(lines) == 1 and "Traceback" not in out.stderr, args
     png = tmp_path / "never.png"
     out = run("plan", str(box), "--planner", "navigation", "--plot", str(png))
-    assert out.returncode == 2 and "sphere world" in out.stderr and not png.exists()
+    assert out.returncode == 2 and "not star-shaped" in out.stderr and not png.exists()

@@ -11,11 +11,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from motionlab.errors import ParameterError, WorldError
+from motionlab.errors import ParameterError
 from motionlab.fields.navigation import navigation_function
 from motionlab.planners.navigation import navigation_descent
 from motionlab.planners.result import Status
-from motionlab.worlds import BoxBoundary, World, default_world, load_world
+from motionlab.worlds import BoxBoundary, PolygonBoundary, World, default_world, load_world
 
 from ..budget import examples
 from ..cli_run import run
@@ -188,11 +188,30 @@ def test_problem_4_2_examples(examples_dir) -> None:
     assert navigation_descent(trap, kappa="auto").params["kappa"] <= 2.0
 
 
+def test_box_worlds_use_the_star_construction() -> None:
+    # A box world is no sphere world: its navigation function is phi_model o h_lambda,
+    # with lambda grown until the certificate holds (fields/star).
+    box = World(boundary=BoxBoundary((-1, -1), (1, 1)), start=(0, 0), goal=(0.5, 0))
+    result = navigation_descent(box)
+    assert result.status is Status.REACHED
+    assert result.info["certified"] is True and result.info["certificate"]["holds"] is True
+    lam = result.params["lam"]
+    assert isinstance(lam, float) and lam == result.info["certificate"]["lambda"]
+    assert result.info["lambda_search"][-1]["lambda"] == lam
+    assert np.all(box.clearance(result.path) > 0)
+    assert np.hypot(*(result.path[-1] - np.array(box.goal))) <= result.params["tol"]
+
+
+def test_worlds_out_of_the_star_construction_reach() -> None:
+    comb = [[0, 0], [5, 0], [5, 3], [4, 3], [4, 1], [3, 1], [3, 3], [2, 3], [2, 1], [0, 1]]
+    world = World(boundary=PolygonBoundary(comb), start=(0.5, 0.5), goal=(4.5, 2.5))
+    with pytest.raises(ParameterError, match=r"boundary.*not star-shaped"):
+        navigation_descent(world)
+    with pytest.raises(ParameterError, match="bounded workspace"):
+        navigation_descent(World(start=(0, 0), goal=(1, 0)))
+
+
 def test_bad_input() -> None:
-    with pytest.raises(WorldError, match="sphere world"):
-        navigation_descent(
-            World(boundary=BoxBoundary((-1, -1), (1, 1)), start=(0, 0), goal=(0.5, 0))
-        )
     with pytest.raises(ParameterError, match="kappa"):
         navigation_descent(default_world(), kappa="big")
     with pytest.raises(ParameterError, match="kappa"):
@@ -225,8 +244,26 @@ def test_cli_plan_navigation(examples_dir, tmp_path) -> None:
         assert len(r.stderr.strip().splitlines()) == 1
     box = tmp_path / "box.yaml"
     box.write_text("boundary: {box: {min: [-5, -5], max: [5, 5]}}\nstart: [-4, 0]\ngoal: [4, 0]\n")
-    r = run("plan", str(box), "--planner", "navigation")
-    assert r.returncode == 2 and "sphere world" in r.stderr and "Traceback" not in r.stderr
+    r = run("plan", str(box), "--planner", "navigation", "--json")
+    assert r.returncode == 0, r.stderr
+    data = json.loads(r.stdout)
+    assert data["status"] == "reached" and data["info"]["certified"] is True
+    assert data["params"]["lam"] == data["info"]["certificate"]["lambda"] > 0
+    fixed = run("plan", str(box), "--planner", "navigation", "--lambda", "2", "--json")
+    assert fixed.returncode == 0, fixed.stderr
+    assert json.loads(fixed.stdout)["params"]["lam"] == 2.0
+    for bad in ("0", "-1", "abc"):
+        r = run("plan", str(box), "--planner", "navigation", "--lambda", bad)
+        assert r.returncode == 2 and "--lambda" in r.stderr and "Traceback" not in r.stderr
+    comb = tmp_path / "comb.yaml"
+    comb.write_text(
+        "boundary: {polygon: [[0, 0], [5, 0], [5, 3], [4, 3], [4, 1], [3, 1], [3, 3], [2, 3], "
+        "[2, 1], [0, 1]]}\nstart: [0.5, 0.5]\ngoal: [4.5, 2.5]\n"
+    )
+    r = run("plan", str(comb), "--planner", "navigation")
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "boundary" in r.stderr and "not star-shaped" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
 
 
 def _reference_descent(world: World, kappa: float, max_steps: int = 20_000):  # type: ignore[no-untyped-def]

@@ -33,6 +33,9 @@ def test_params_hold_every_option_resolved(name: str, examples_dir) -> None:
         if option.name in ("step", "tol", "grad_tol", "zeta", "d_star", "eta", "q_star", "kappa"):
             # Resolved by the planner from the world: a number, never None.
             assert value is not None, option.name
+        elif option.name == "lam":
+            # a sphere world (the default world) has no star-to-sphere map
+            assert value is None
         else:
             assert value == option.default or option.name == "max_steps", option.name
     assert result.budget_unit == spec.budget_unit and result.elapsed_s > 0

@@ -29,7 +29,7 @@ def nav() -> StarNavigationFunction:
 def test_descent_stays_free_and_decreases(nav: StarNavigationFunction) -> None:
     result = star_navigation_descent(WORLD, nav=nav, max_steps=60)
     assert result.info["certified"] is True
-    assert result.params["lambda"] == nav.lam
+    assert result.params["lam"] == nav.lam
     path = result.path
     assert np.all(WORLD.clearance(path) > 0)
     psi = nav.psi(path)

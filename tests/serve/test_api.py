@@ -299,9 +299,28 @@ def test_plan_bad_worlds(client: TestClient) -> None:
     no_goal = {k: v for k, v in default().items() if k != "goal"}
     message = error_of(client.post("/api/plan", json={"world": no_goal, "planner": "bug2"}))
     assert message.startswith("world: goal:")
-    polygons = world_of("problem2_polygons")
-    message = error_of(client.post("/api/plan", json={"world": polygons, "planner": "navigation"}))
-    assert message.startswith("boundary: a navigation function needs a sphere world")
+    # A polygon world is planned through the star-world construction now; a comb-shaped
+    # boundary is out of its reach (not star-shaped), with the library's message.
+    comb = {
+        "boundary": {
+            "polygon": [
+                [0, 0],
+                [5, 0],
+                [5, 3],
+                [4, 3],
+                [4, 1],
+                [3, 1],
+                [3, 3],
+                [2, 3],
+                [2, 1],
+                [0, 1],
+            ]
+        },
+        "start": [0.5, 0.5],
+        "goal": [4.5, 2.5],
+    }
+    message = error_of(client.post("/api/plan", json={"world": comb, "planner": "navigation"}))
+    assert message.startswith("boundary: not star-shaped")
 
 
 # ------------------------------------------------------------------ field

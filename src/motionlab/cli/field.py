@@ -111,7 +111,9 @@ def _at(fld: Field, point: tuple[float, float], as_json: bool) -> None:
 
 
 def _plot(fld: Field, found: CriticalPoints, path: Path) -> None:
-    if fld.kind == "navigation":
+    from motionlab.fields.navigation import NavigationFunction
+
+    if isinstance(fld.implementation, NavigationFunction):
         from motionlab.plotting.navigation import plot_navigation_kappas
 
         kappa = float(fld.parameters()["kappa"])
@@ -131,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
     region = parse_region(args.region) if args.region else None
     if args.morse and args.kind != "navigation":
         raise CommandError(
-            f"--morse: the Morse-relation check is for --kind navigation (a sphere world), "
+            f"--morse: the Morse-relation check is for --kind navigation, "
             f"not --kind {args.kind}; use --critical-points"
         )
     options = options_from_args(args, FIELDS[args.kind], FIELDS.values(), what="field")

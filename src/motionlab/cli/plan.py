@@ -69,8 +69,12 @@ def _plot_navigation(world: World, result: PlanResult, path: Path) -> None:
     from motionlab.fields.field import critical_points, field
     from motionlab.plotting.navigation import plot_navigation_plan
 
-    phi = field("navigation", world, kappa=float(result.params["kappa"]))
-    plot_navigation_plan(world, result, path, critical_points=critical_points(phi).points)
+    phi = field(
+        "navigation", world, kappa=float(result.params["kappa"]), lam=result.params.get("lam")
+    )
+    plot_navigation_plan(
+        world, result, path, critical_points=critical_points(phi).points, nav=phi.implementation
+    )
 
 
 def _plot_cspace(world: World, result: PlanResult, path: Path) -> None:

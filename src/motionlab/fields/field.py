@@ -39,6 +39,7 @@ if TYPE_CHECKING:
     from motionlab.fields.critical import CriticalPoint
     from motionlab.fields.navigation import MorseCount, NavigationFunction
     from motionlab.fields.potential import PotentialField
+    from motionlab.fields.star.star_navigation import StarNavigationFunction
 
 __all__ = [
     "CriticalPoints",
@@ -74,7 +75,7 @@ class Field:
     ----------
     kind : {'potential', 'navigation'}
     world : World
-    implementation : PotentialField or NavigationFunction
+    implementation : PotentialField, NavigationFunction or StarNavigationFunction
         The kernel that computes it.
     resolution : mapping
         How parameters were resolved beyond their values (for ``kappa='auto'``:
@@ -83,7 +84,7 @@ class Field:
 
     kind: str
     world: World
-    implementation: PotentialField | NavigationFunction
+    implementation: PotentialField | NavigationFunction | StarNavigationFunction
     resolution: Mapping[str, Any] = dataclass_field(default_factory=dict)
 
     @property
@@ -160,10 +161,16 @@ class Field:
     def parameters(self) -> dict[str, Any]:
         """The resolved parameters (every option of the field's spec), JSON-ready."""
         from motionlab.fields.potential import PotentialField
+        from motionlab.fields.star.star_navigation import StarNavigationFunction
 
         if isinstance(self.implementation, PotentialField):
             return dict(self.implementation.parameters())
-        return {"kappa": float(self.implementation.kappa)}
+        if isinstance(self.implementation, StarNavigationFunction):
+            star = self.implementation.parameters()
+            out: dict[str, Any] = {"kappa": float(star["kappa"]), "lam": float(star["lambda"])}
+            out["certificate"] = star.get("certificate")
+            return out
+        return {"kappa": float(self.implementation.kappa), "lam": None}
 
 
 def potential_field(
@@ -187,16 +194,32 @@ def potential_field(
     return Field("potential", world, implementation)
 
 
-def navigation_field(world: World, *, kappa: float | str | None = None) -> Field:
-    """The sphere-world navigation function of ``world`` (Rimon & Koditschek 1992).
+def navigation_field(
+    world: World, *, kappa: float | str | None = None, lam: float | str | None = None
+) -> Field:
+    """The navigation function of ``world`` (Rimon & Koditschek 1992).
 
-    ``kappa`` a number from 1 to 1e6, ``'auto'``, or None for the world's
-    ``navigation.kappa`` (``auto`` there too), else 1. ``'auto'`` is
-    resolved by :func:`motionlab.planners.navigation.resolve_kappa_choice`,
-    the rule ``plan('navigation', ...)`` uses.
+    On a sphere world: the sphere-world function; ``kappa`` a number from 1
+    to 1e6, ``'auto'``, or None for the world's ``navigation.kappa``
+    (``auto`` there too), else 1. ``'auto'`` is resolved by
+    :func:`motionlab.planners.navigation.resolve_kappa_choice`, the rule
+    ``plan('navigation', ...)`` uses; ``lam`` is ignored. On any other world
+    of stars and trees of stars: ``phi_model o h_lambda``
+    (:func:`motionlab.fields.star.star_navigation.star_navigation_function`),
+    ``kappa`` and ``lam`` None meaning the world's ``navigation`` values, else
+    ``'auto'`` (lambda grown until the certificate holds), exactly as
+    ``plan('navigation', ...)`` builds it.
     """
+    from motionlab.planners.navigation import is_sphere_world, resolve_kappa_choice
+
+    if not is_sphere_world(world):
+        from motionlab.fields.star.star_navigation import star_navigation_function
+        from motionlab.planners.star_navigation import resolve_star_choices
+
+        k, lam_choice = resolve_star_choices(world, kappa, lam)
+        star = star_navigation_function(world, lam=lam_choice, kappa=k)
+        return Field("navigation", world, star, {"lambda_search": list(star.trials)})
     from motionlab.fields.navigation import navigation_function
-    from motionlab.planners.navigation import resolve_kappa_choice
 
     navigation_function(world, 1.0)  # the sphere-world check before any search
     k, info = resolve_kappa_choice(world, kappa)
@@ -310,6 +333,11 @@ def critical_points(fld: Field, region: Box | None = None) -> CriticalPoints:
 
     if isinstance(fld.implementation, NavigationFunction):
         morse = navigation_critical_points(fld.world, fld.implementation.kappa, region=box)
+        return CriticalPoints(tuple(morse.points), box, morse)
+    from motionlab.fields.star.star_navigation import StarNavigationFunction, star_morse_count
+
+    if isinstance(fld.implementation, StarNavigationFunction):
+        morse = star_morse_count(fld.implementation, box)
         return CriticalPoints(tuple(morse.points), box, morse)
     from motionlab.fields.critical import find_critical_points
 

@@ -24,6 +24,7 @@ from motionlab.specs import FieldSpec, OptionSpec
 __all__ = [
     "FIELDS",
     "KAPPA",
+    "LAMBDA",
     "MAX_GAIN",
     "MAX_KAPPA",
     "MAX_RANGE",
@@ -106,6 +107,21 @@ KAPPA = OptionSpec(
     world_key="navigation.kappa",
 )
 
+LAMBDA = OptionSpec(
+    "lam",
+    "float",
+    None,
+    "lambda of the star-to-sphere map on a world of stars (box or polygon boundary, polygon "
+    "obstacles), a number > 0 or 'auto' (grown until the certificate holds); default: the "
+    "world's navigation.lam, else auto; a sphere world has no map and ignores it",
+    choices=("auto",),
+    minimum=0.0,
+    min_exclusive=True,
+    maximum=1e12,
+    world_key="navigation.lam",
+    flag="--lambda",
+)
+
 FIELDS: dict[str, FieldSpec] = {
     spec.name: spec
     for spec in (
@@ -121,8 +137,9 @@ FIELDS: dict[str, FieldSpec] = {
             "navigation",
             "motionlab.fields.field",
             "navigation_field",
-            "sphere-world navigation function phi = gamma / (gamma^kappa + beta)^(1/kappa)",
-            (KAPPA,),
+            "navigation function: phi = gamma / (gamma^kappa + beta)^(1/kappa) on a sphere "
+            "world, phi_model o h_lambda on a world of stars and trees of stars",
+            (KAPPA, LAMBDA),
             NAVIGATION_REFERENCE,
         ),
     )

@@ -79,6 +79,7 @@ __all__ = [
     "AUTO_KAPPA_RESOLUTION",
     "auto_kappa",
     "is_automatic",
+    "is_sphere_world",
     "navigation_descent",
     "resolve_kappa_choice",
 ]
@@ -290,19 +291,36 @@ def resolve_kappa_choice(
     return k, info
 
 
+def is_sphere_world(world: World) -> bool:
+    """A disk boundary and circular obstacles only (the sphere-world function's domain)."""
+    from motionlab.geometry.shapes import Circle
+    from motionlab.worlds import DiskBoundary
+
+    return isinstance(world.boundary, DiskBoundary) and all(
+        isinstance(o, Circle) for o in world.obstacles
+    )
+
+
 def navigation_descent(
     world: World,
     *,
     kappa: float | str | None = None,
     max_steps: int = 20_000,
     tol: float | None = None,
+    lam: float | str | None = None,
 ) -> PlanResult:
-    """Descend the navigation function of a sphere world from start to goal.
+    """Descend the navigation function of a world from start to goal.
+
+    A sphere world (disk boundary, circular obstacles) uses its own
+    sphere-world function (below). Any other bounded world whose boundary and
+    obstacles are stars or trees of stars (box or polygon boundaries, polygon
+    obstacles) uses the star-world construction, ``phi_model o h_lambda`` with
+    a certified lambda: :func:`motionlab.planners.star_navigation.star_navigation_descent`.
 
     Parameters
     ----------
     world : World
-        A sphere world (disk boundary, circular obstacles) with start and goal.
+        With start and goal: a sphere world, or a world of stars and trees of stars.
     kappa : float, 'auto' or None
         ``>= 1``; ``None``: the world's ``navigation.kappa`` (``auto`` there
         means automatic), else 1. ``'auto'``: the smallest kappa to 0.1 whose
@@ -313,24 +331,34 @@ def navigation_descent(
         Line-search steps per descent.
     tol : float, optional
         Goal tolerance, default ``1e-6 * world.scale``.
+    lam : float, 'auto' or None
+        The star-to-sphere map's lambda (star worlds only; None: the world's
+        ``navigation.lam``, else ``'auto'``, grown until the certificate
+        holds). A sphere world has no map: ``params['lam']`` is None there.
 
     Returns
     -------
     PlanResult
         ``path`` the accepted iterates (straight steps; ``length`` their exact
         sum), ``steps`` the accepted steps, ``info['evaluations']`` the psi
-        evaluations, ``info['phi_start']``/``info['phi_end']``.
+        evaluations, ``info['phi_start']``/``info['phi_end']``; for a star
+        world also ``info['certificate']``.
 
     Raises
     ------
     WorldError
-        Not a sphere world, or no start/goal.
+        No start/goal.
     ParameterError
-        A bad kappa, max_steps or tol.
+        A bad kappa, lam, max_steps or tol, or a world out of the star
+        construction's reach (naming the wall and why).
     """
     t0 = time.perf_counter()
     max_steps = check_max_steps(max_steps)
     check_world(world).require_start_goal()
+    if not is_sphere_world(world):
+        from motionlab.planners.star_navigation import star_navigation_descent
+
+        return star_navigation_descent(world, kappa=kappa, lam=lam, max_steps=max_steps, tol=tol)
     navigation_function(world, 1.0)  # sphere-world check before any search
     tol = 1e-6 * world.scale if tol is None else tol
     if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
@@ -359,7 +387,7 @@ def navigation_descent(
         status=status,
         path=path,
         length=length,
-        params={"kappa": k, "tol": tol, "max_steps": max_steps},
+        params={"kappa": k, "tol": tol, "max_steps": max_steps, "lam": None},
         elapsed_s=time.perf_counter() - t0,
         steps=steps,
         info=info,

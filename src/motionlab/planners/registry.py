@@ -19,6 +19,7 @@ from typing import Any
 from motionlab.errors import ParameterError
 from motionlab.fields.registry import (
     KAPPA,
+    LAMBDA,
     NAVIGATION_REFERENCE,
     POTENTIAL_OPTIONS,
     POTENTIAL_REFERENCE,
@@ -196,8 +197,9 @@ PLANNERS: dict[str, PlannerSpec] = {
             "navigation",
             "motionlab.planners.navigation",
             "navigation_descent",
-            "descent of the sphere-world navigation function (kappa a number or auto)",
-            options=(KAPPA, _tol("")),
+            "descent of the navigation function (sphere worlds; star worlds through a "
+            "certified star-to-sphere map)",
+            options=(KAPPA, _tol(""), LAMBDA),
             max_steps=20_000,
             reference=NAVIGATION_REFERENCE,
             plot="navigation",

@@ -33,14 +33,28 @@ from motionlab.planners.navigation import _descend
 from motionlab.planners.result import PlanResult
 from motionlab.worlds import World
 
-__all__ = ["star_navigation_descent"]
+__all__ = ["resolve_star_choices", "star_navigation_descent"]
+
+
+def resolve_star_choices(
+    world: World, kappa: float | str | None, lam: float | str | None
+) -> tuple[float | str, float | str]:
+    """``(kappa, lam)`` with None replaced by the world's ``navigation`` values, else ``'auto'``."""
+    nav = world.navigation
+    if kappa is None:
+        given = nav.kappa if nav is not None else None
+        kappa = "auto" if given is None else given
+    if lam is None:
+        given = nav.lam if nav is not None else None
+        lam = "auto" if given is None else given
+    return kappa, lam
 
 
 def star_navigation_descent(
     world: World,
     *,
     kappa: float | str | None = None,
-    lam: float | str = "auto",
+    lam: float | str | None = None,
     max_steps: int = 20_000,
     tol: float | None = None,
     resolution: int = 100,
@@ -56,8 +70,9 @@ def star_navigation_descent(
     kappa : float, 'auto' or None
         The model sphere world's kappa (None: the world's ``navigation.kappa``,
         else ``'auto'``).
-    lam : float or 'auto'
-        Lambda of the map; ``'auto'`` grows it until the certificate holds.
+    lam : float, 'auto' or None
+        Lambda of the map (None: the world's ``navigation.lam``, else
+        ``'auto'``); ``'auto'`` grows it until the certificate holds.
     max_steps : int
         Line-search steps.
     tol : float, optional
@@ -71,7 +86,8 @@ def star_navigation_descent(
     Returns
     -------
     PlanResult
-        ``params`` the resolved lambda and kappa; ``info['certificate']``.
+        ``params`` the resolved ``lam`` (lambda) and ``kappa``; ``info['certificate']``
+        the certificate's numbers, ``info['lambda_search']`` every lambda tried.
     """
     t0 = time.perf_counter()
     if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1:
@@ -80,9 +96,7 @@ def star_navigation_descent(
     tol = 1e-6 * world.scale if tol is None else tol
     if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
         raise ParameterError(f"tol: must be a finite number > 0, got {tol!r}")
-    if kappa is None:
-        given = world.navigation.kappa if world.navigation is not None else None
-        kappa = "auto" if given is None else given
+    kappa, lam = resolve_star_choices(world, kappa, lam)
     if nav is None:
         nav = star_navigation_function(world, lam=lam, kappa=kappa, resolution=resolution)
     star = nav
@@ -124,7 +138,7 @@ def star_navigation_descent(
         status=status,
         path=path,
         length=length,
-        params={"kappa": nav.kappa, "lambda": nav.lam, "tol": tol, "max_steps": max_steps},
+        params={"kappa": nav.kappa, "lam": nav.lam, "tol": tol, "max_steps": max_steps},
         elapsed_s=time.perf_counter() - t0,
         steps=steps,
         info=info,

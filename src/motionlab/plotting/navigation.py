@@ -180,13 +180,14 @@ def plot_navigation_plan(
     *,
     ax: Any = None,
     critical_points: Sequence[CriticalPoint] = (),
+    nav: Any = None,
 ) -> Any:
     """Contours of phi's level sets, descent arrows, critical points and the path.
 
     Parameters
     ----------
     world : World
-        A sphere world.
+        A sphere world, or a star world with ``nav`` given.
     result : PlanResult
         A ``navigation`` result (its ``params['kappa']`` picks the function).
     path : str or Path, optional
@@ -195,13 +196,16 @@ def plot_navigation_plan(
         Draw there instead of on a new figure.
     critical_points : sequence of CriticalPoint
         Found by the caller (``ml.critical_points``); none by default.
+    nav : NavigationFunction or StarNavigationFunction, optional
+        The function descended (default: the sphere world's at ``params['kappa']``).
 
     Returns
     -------
     matplotlib.figure.Figure
     """
     fig, ax = new_axes((8.5, 7.5), ax=ax)
-    nav = navigation_function(world, float(result.params["kappa"]))
+    if nav is None:
+        nav = navigation_function(world, float(result.params["kappa"]))
     _draw_contours(world, nav, ax, result, critical_points)
     ax.set_title(f"navigation, kappa = {nav.kappa:g}{_status_text(result)}")
     return finish(fig, path)

@@ -302,9 +302,10 @@ def _navigation(entry: object) -> NavigationParams | None:
     if entry is None:
         return None
     data = _mapping(entry, "navigation")
-    _check_keys(data, ("kappa",), "navigation")
+    _check_keys(data, ("kappa", "lam"), "navigation")
     kappa = data.get("kappa", 1.0)
-    return NavigationParams(None if kappa == "auto" else kappa)
+    lam = data.get("lam")
+    return NavigationParams(None if kappa == "auto" else kappa, None if lam == "auto" else lam)
 
 
 def _arm(entry: object) -> RRArm | None:
@@ -414,6 +415,8 @@ def world_to_dict(world: World) -> dict[str, Any]:
     if world.navigation is not None:
         kappa = world.navigation.kappa
         out["navigation"] = {"kappa": "auto" if kappa is None else kappa}
+        if world.navigation.lam is not None:
+            out["navigation"]["lam"] = world.navigation.lam
     if world.arm is not None:
         arm = world.arm
         arm_dict: dict[str, Any] = {"base": list(arm.base), "links": list(arm.links)}

@@ -181,17 +181,25 @@ class NavigationParams:
     kappa : float or None
         A number from 1 to 1e6, or ``None`` for "choose automatically"
         (the world file's ``kappa: auto``).
+    lam : float or None
+        A world of stars only: the star-to-sphere map's lambda (``> 0``), or
+        ``None`` for "grow it until the certificate holds" (``lam: auto``, the
+        default).
     """
 
     kappa: float | None = 1.0
+    lam: float | None = None
 
     def __post_init__(self) -> None:
-        # The same rule as --kappa and the kappa keyword (motionlab.fields.registry).
-        from motionlab.fields.registry import KAPPA
+        # The same rules as --kappa/--lambda and the keywords (motionlab.fields.registry).
+        from motionlab.fields.registry import KAPPA, LAMBDA
 
         if self.kappa is not None:
             kappa = KAPPA.check(self.kappa, "navigation.kappa", error=WorldError)
             object.__setattr__(self, "kappa", None if kappa == "auto" else kappa)
+        if self.lam is not None:
+            lam = LAMBDA.check(self.lam, "navigation.lam", error=WorldError)
+            object.__setattr__(self, "lam", None if lam == "auto" else lam)
 
 
 @dataclass(frozen=True, slots=True)

@@ -7,6 +7,8 @@ import numpy as np
 import pytest
 import shapely
 
+import motionlab as ml
+from motionlab.fields.field import Field
 from motionlab.fields.star.beta import (
     PolygonFunction,
     drop_collinear,
@@ -14,6 +16,8 @@ from motionlab.fields.star.beta import (
     radial_slope,
 )
 from motionlab.fields.star.star_navigation import StarNavigationFunction, star_navigation_function
+from motionlab.planners.result import Status
+from motionlab.planners.star_navigation import star_navigation_descent
 from motionlab.worlds import load_world
 
 WORLD = load_world("examples/problem2_polygons.yaml")
@@ -79,8 +83,10 @@ def test_convex_polygons_keep_r0() -> None:
 
 @pytest.fixture(scope="module")
 def nav() -> StarNavigationFunction:
-    # a lambda that certifies (64 still folds next to the box corner (0, 12))
-    return star_navigation_function(WORLD, lam=128.0, resolution=60)
+    # the world file's lambda and kappa (64 still folds next to the box corner (0, 12))
+    nav = WORLD.navigation
+    assert nav is not None and (nav.lam, nav.kappa) == (128.0, 8.0)
+    return star_navigation_function(WORLD, lam=nav.lam, kappa=nav.kappa, resolution=60)
 
 
 def test_problem2_certificate_holds(nav: StarNavigationFunction) -> None:
@@ -99,3 +105,32 @@ def test_problem2_det_positive_on_random_free_points(nav: StarNavigationFunction
     assert np.all(np.linalg.det(jac) > 0)
     phi = nav.value(pts)
     assert np.all((phi > 0) & (phi < 1))
+
+
+def test_problem2_descent_from_the_shipped_start_reaches_the_goal(
+    nav: StarNavigationFunction,
+) -> None:
+    result = star_navigation_descent(WORLD, nav=nav)
+    assert result.status is Status.REACHED
+    assert result.info["certified"] is True
+    path = result.path
+    assert np.all(WORLD.clearance(path) > 0)
+    assert np.all(np.diff(nav.psi(path)) < 0)
+    assert np.hypot(*(path[-1] - np.array(WORLD.goal))) <= result.params["tol"]
+    # never shorter than the exact shortest path (Dijkstra on the visibility graph)
+    shortest = ml.plan("shortest", WORLD)
+    assert result.length >= shortest.length
+
+
+def test_problem2_morse_count_through_the_field_api(nav: StarNavigationFunction) -> None:
+    fld = Field("navigation", WORLD, nav)
+    found = ml.critical_points(fld)
+    assert found.morse is not None and found.morse.holds
+    assert (found.morse.minima, found.morse.saddles, found.morse.maxima) == (1, 4, 0)
+    assert found.points[0].kind == "minimum" and found.points[0].point == WORLD.goal
+    for p in found.of_kind("saddle"):
+        q = np.array(p.point)
+        g = nav.psi_gradient(q)
+        assert np.hypot(*g) <= 1e-6 * np.max(np.abs(nav.psi_hessian(q)))
+    params = fld.parameters()
+    assert params["lam"] == 128.0 and params["certificate"]["holds"] is True

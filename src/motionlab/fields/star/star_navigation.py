@@ -103,6 +103,7 @@ __all__ = [
     "ComposedMap",
     "StarNavigationFunction",
     "StarWorld",
+    "star_morse_count",
     "star_navigation_function",
     "star_walls",
 ]
@@ -934,3 +935,38 @@ def star_navigation_function(
         if cert.holds or lam_value * 2 > lambda_max:
             return StarNavigationFunction(world, nav.star_map, model, cert, tuple(trials))
         lam_value *= 2.0
+
+
+def star_morse_count(
+    nav: StarNavigationFunction, region: tuple[float, float, float, float] | None = None
+) -> MorseCount:
+    """Every critical point of ``phi`` in ``region`` ``(xmin, ymin, xmax, ymax)`` (default:
+    the world's bounds), with the
+    Morse check ``minima - saddles + maxima = 1 - M``.
+
+    With a certificate that holds, ``h`` is a diffeomorphism and the points are the
+    model's pulled back and classified by the composed Hessian (module notes,
+    check 3); otherwise they are searched on the composed function directly
+    (:func:`motionlab.fields.critical.find_critical_points`), which may miss
+    points inside switching layers thinner than its grid.
+    """
+    from motionlab.fields.critical import find_critical_points
+
+    x0, y0, x1, y1 = nav.world.bounds()
+    box = (x0, y0, x1, y1) if region is None else region
+    cert = nav.certificate
+    if cert is not None and cert.holds:
+        found: list[CriticalPoint] = list(cert.critical_points)
+    else:
+        found = find_critical_points(
+            nav.value, nav.gradient, nav.hessian, box, nav.free, nav.length_scale()
+        )
+    inside = [p for p in found if box[0] <= p.point[0] <= box[2] and box[1] <= p.point[1] <= box[3]]
+    inside.sort(key=lambda p: p.value)
+    mins = sum(p.kind == "minimum" for p in inside)
+    sads = sum(p.kind == "saddle" for p in inside)
+    maxs = sum(p.kind == "maximum" for p in inside)
+    expected = 1 - nav.obstacle_count
+    covers = box[0] <= x0 and box[1] <= y0 and box[2] >= x1 and box[3] >= y1
+    holds = covers and mins - sads + maxs == expected
+    return MorseCount(tuple(inside), mins, sads, maxs, expected, holds, covers)
