@@ -164,3 +164,35 @@ def test_subnormal_coordinates_do_not_overflow() -> None:
     assert segment_crossings(square, (2e-308, -1), (2e-308, 2)) == []
     assert ray_cast(square, [[2e-308, -1]], [[1e-308, 1]]).tolist() == [1.0]
     assert segments_enter(square, np.array([[2e-308, -1]]), np.array([[0.5, 2]])).tolist() == [True]
+
+
+# A wedge between C -> D and C -> B, then the edge B -> A with the material above it.
+NOTCH = Polygon([(1, 1), (-2, -1), (0, 0), (1, 0)])
+
+
+def test_a_segment_through_a_wedge_then_a_hair_above_an_edge_enters() -> None:
+    # Enters through C -> D near x = -0.5, runs up to 0.12 deep through the
+    # wedge, then passes B 1.05e-9 above it (just beyond the tolerance, so B
+    # is no break point) and leaves through D -> A 0.55e-9 above A: the piece
+    # between the two crossings has its middle within the tolerance of B -> A.
+    tol = 1e-9
+    a = np.array([-0.6, 1.35e-9])
+    b = np.array([5.0, -1.45e-9])
+    y_at = lambda x: 1.05e-9 - 5e-10 * x  # noqa: E731
+    assert y_at(0.0) > tol and 0 < y_at(0.25) < tol
+    crossing = first_entry(NOTCH, a, b, tol=tol)
+    assert crossing is not None
+    # on C -> D: y = (2 / 3) (x + 0.5)
+    assert crossing.point[0] == pytest.approx(-0.5, abs=1e-8)
+    assert segment_enters(NOTCH, a, b, tol=tol)
+    # the same with shapely: the segment cuts the wedge 0.1 deep
+    cut = shapely.LineString([a, b]).intersection(shapely.Polygon(NOTCH.vertices))
+    assert cut.length > 0.4
+
+
+def test_a_segment_a_hair_above_the_edge_alone_grazes() -> None:
+    # within the tolerance of B -> A all along: a touch, not an entry
+    tol = 1e-9
+    a, b = np.array([0.1, 0.5e-9]), np.array([0.9, 0.9e-9])
+    assert first_entry(NOTCH, a, b, tol=tol) is None
+    assert not segment_enters(NOTCH, a, b, tol=tol)

@@ -154,12 +154,12 @@ def m_line_contact(draw: st.DrawFn) -> World:
 
 @st.composite
 def hair_from_walls(draw: st.DrawFn) -> World:
-    """A start or goal inside the tolerance (a fraction of 1e-9 * scale) of a wall, or just past it.
+    """A start or goal within the tolerance (a fraction of 1e-9 * scale) of a wall, at it, past it.
 
-    Exactly at the tolerance (1e-9 * scale) is left out: there Tangent Bug
-    with an unlimited range can cut through a circle (open defect, reported).
+    Exactly at the tolerance (1e-9 * scale, within rounding either side) is
+    where the wall stops counting as touched.
     """
-    eps = EDGE_SCALE * draw(st.sampled_from([1e-10, 5e-10, 3e-9]))
+    eps = EDGE_SCALE * draw(st.sampled_from([1e-10, 5e-10, 1e-9, 1e-9 * (1 + 1e-8), 3e-9]))
     theta = draw(st.floats(0, 2 * math.pi))
     shape: Shape
     if draw(st.booleans()):

@@ -18,6 +18,7 @@ from hypothesis import strategies as st
 from motionlab import plan
 from motionlab.geometry.shapes import Circle, Polygon
 from motionlab.planners.result import PlanResult, Status
+from motionlab.planners.sensing import sense
 from motionlab.worlds import BoxBoundary, DiskBoundary, World, default_world
 
 from ..budget import examples
@@ -144,6 +145,84 @@ def test_an_m_line_grazing_a_circle_is_passed(sensor_range: float) -> None:
     assert_exact_path(world, result)
 
 
+def test_a_start_just_past_the_tolerance_sees_the_circle_it_nearly_touches() -> None:
+    # 2e-8 (the tolerance, to rounding) off a unit circle: the robot is not on
+    # the wall, so the circle's tangent directions bound what it sees; without
+    # them the sensor took the whole circle for one near side, chose a
+    # "corner" behind the robot and cut 0.141 deep through the circle.
+    start = (1.00000002, 0.0)
+    goal = (-3.3291746923771393, 7.274379414605454)
+    world = World([Circle((0, 0), 1)], BOX, start, goal)
+    optimum = plan("shortest", world)
+    for turn in ("left", "right"):
+        result = plan("tangent-bug", world, sensor_range=math.inf, turn=turn)
+        assert result.status is Status.REACHED
+        assert_exact_path(world, result)
+        # to the tangent point seen from the start, round the rim, then the
+        # tangent from the goal: the optimum
+        assert result.length == pytest.approx(optimum.length, abs=1e-9 * world.scale)
+    sensing = sense(world, np.array(start), math.inf)
+    assert sensing.contact == ()
+    assert all(e.distance > 0 for e in sensing.endpoints)
+    # the two tangent points: sqrt(d^2 - 1) from the start
+    tangent = math.sqrt(start[0] ** 2 - 1)
+    near = sorted(e.distance for e in sensing.endpoints if e.wall == 0)
+    assert near == pytest.approx([tangent, tangent], rel=1e-6)
+
+
+def _notch(x0: float, side: float, phi: float) -> World:
+    # issue 11 point 2's notch turned by phi: an edge on the m-line and an
+    # edge the m-line crosses, met obliquely
+    pts = np.array([(x0 + 1, 0.0), (x0, 0.0), (x0 - 2, side), (x0 + 1, -side)])
+    rot = np.array([[math.cos(phi), -math.sin(phi)], [math.sin(phi), math.cos(phi)]])
+    ends = np.array([(-9.0, 0.0), (9.0, 0.0)]) @ rot.T
+    return World([Polygon(pts @ rot.T)], BOX, tuple(ends[0]), tuple(ends[1]))
+
+
+@pytest.mark.parametrize(
+    ("x0", "side", "phi"),
+    [
+        # the robot stopped R short of an oblique edge, within the tolerance
+        # of it, and crept forward by rounding errors into max_steps
+        (4.504636963259353, -1.0, 0.9057815605287021),
+        (-4.604071233357971, 1.0, 3.3212242924482505),
+        # a sliver sector along the edge under the robot gave visible points
+        # 0.8 beyond a range of 1e-6, and the follower reported unreachable
+        (-2.7479281000940814, 1.0, 1.8860003910648933),
+    ],
+)
+@pytest.mark.parametrize("sensor_range", [3e-8, 1e-7, 1e-6])
+def test_a_tiny_range_on_a_notch_reaches_in_few_steps(
+    x0: float, side: float, phi: float, sensor_range: float
+) -> None:
+    world = _notch(x0, side, phi)
+    optimum = plan("shortest", world)
+    result = plan("tangent-bug", world, sensor_range=sensor_range, max_steps=1000)
+    assert result.status is Status.REACHED
+    # the approach to a wall is about R / step = 128 integration steps, not
+    # 128 ln(R / tolerance) (and never a creep of rounding errors)
+    assert result.steps <= 300
+    assert result.length >= optimum.length - 1e-9 * world.scale
+    assert_exact_path(world, result)
+
+
+def test_the_range_sensor_never_sees_beyond_its_range() -> None:
+    world = _notch(-2.7479281000940814, 1.0, 1.8860003910648933)
+    # on the crossed edge, a rounding hair off its line, 1.3e-6 from the m-line
+    hit = plan("tangent-bug", world, sensor_range=1e-6).events[0]
+    assert hit.kind == "hit"
+    x = np.array(hit.point)
+    g = np.array(world.goal)
+    rounding = 1e-12 * world.scale  # coordinates near 3 carry about 4e-16 of rounding
+    for sensor_range in (1e-7, 1e-6, 1e-3):
+        sensing = sense(world, x, sensor_range, contact=(0,))
+        d_reach, q = sensing.closest_visible(g)
+        far = float(np.linalg.norm(g - x)) - sensor_range - rounding
+        assert float(np.linalg.norm(np.array(q) - x)) <= sensor_range + rounding
+        assert d_reach >= far
+        assert sensing.closest_on_wall(g, 0) >= far
+
+
 # -- the whole class: adversarial worlds for every planner --------------------
 
 BUDGET = 200
@@ -187,11 +266,9 @@ def _check_against_optimum(world: World, results: list[PlanResult]) -> None:
             assert result.length >= optimum.length - tol, label
 
 
-# R from below the tolerance (contact) to far beyond the world (unlimited in
-# effect). Ranges just above the tolerance (3e-8 ... 1e-6 here) are held to
-# the same rules on the disk world above; on these worlds they can crawl
-# along a wall in integration steps of R / 128 and spend the budget.
-sensor_ranges = st.sampled_from([2e-10, 1e-9, 0.5, 3.0, 1e3, 1e9])
+# R from below the tolerance (contact) through just above it (3e-8 ... 1e-6
+# here) to far beyond the world (unlimited in effect).
+sensor_ranges = st.sampled_from([2e-10, 1e-9, 3e-8, 1e-7, 1e-6, 0.5, 3.0, 1e3, 1e9])
 
 
 @settings(max_examples=examples(8))

@@ -266,6 +266,46 @@ def test_budget_gives_max_steps() -> None:
     assert result.steps == 1
 
 
+# A U open to the right with the goal in its pocket: turning left, the
+# contact follower passes the top arm (closer to the goal than the hit, but
+# the goal behind it), so its leave search takes a second round.
+U_POCKET = Polygon([(-2, -2), (2, -2), (2, -1), (-1, -1), (-1, 1), (2, 1), (2, 2), (-2, 2)])
+
+
+def test_the_contact_leave_search_draws_on_the_budget() -> None:
+    world = World([U_POCKET], BoxBoundary((-10, -10), (10, 10)), (-9, 0.5), (0, 0.5))
+    full = tangent_bug(world, sensor_range=0.0, turn="left")
+    assert full.status is Status.REACHED
+    # the move to the U, the slide that ends in boundary following, the
+    # leave search's second round, the move into the pocket to the goal
+    assert full.steps == 4
+    # 7 to the U, 1.5 up, 4 over the top, 1 down the arm's end, along the
+    # inner edge y = 1 to x = sqrt(2) (distance 1.5 to the goal, the record
+    # set on the top arm), then 1.5 straight to the goal
+    tol = 1e-9 * world.scale
+    assert full.length == pytest.approx(7 + 1.5 + 4 + 1 + (2 - math.sqrt(2)) + 1.5, abs=10 * tol)
+    assert_exact_path(world, full)
+    for budget in range(1, full.steps):
+        result = tangent_bug(world, sensor_range=0.0, turn="left", max_steps=budget)
+        # running out inside the search is the budget's answer, never a proof
+        assert result.status is Status.MAX_STEPS
+        assert result.steps == budget
+    # with 2 decisions the second round is refused: the robot stays at the hit point
+    stopped = tangent_bug(world, sensor_range=0.0, turn="left", max_steps=2)
+    np.testing.assert_array_equal(stopped.path[-1], (-2.0, 0.5))
+
+
+@pytest.mark.parametrize("sensor_range", [0.0, 2.0, math.inf])
+def test_an_unproven_ring_ends_in_max_steps(sensor_range: float) -> None:
+    world = World([RING], BoxBoundary((-10, -10), (10, 10)), (-6, 0.3), (0.2, 0.1))
+    proof = tangent_bug(world, sensor_range=sensor_range)
+    assert proof.status is Status.UNREACHABLE
+    for budget in range(1, proof.steps):
+        result = tangent_bug(world, sensor_range=sensor_range, max_steps=budget)
+        assert result.status is Status.MAX_STEPS
+        assert result.steps == budget
+
+
 @pytest.mark.parametrize(
     "options",
     [{"sensor_range": -1.0}, {"sensor_range": "far"}, {"sensor_range": math.nan}, {"turn": "up"}],

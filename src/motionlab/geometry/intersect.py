@@ -80,6 +80,65 @@ def _boundary_parameters(
     return ts[(ts >= 0.0) & (ts <= 1.0)]
 
 
+def _covered(
+    target: Polygon, a: FloatArray, d: FloatArray, t0: float, t1: float, tol: float
+) -> bool:
+    """Whether ``a + t d`` for every ``t`` in ``[t0, t1]`` lies within ``tol`` of an edge.
+
+    Exact: the line meets each edge's ``tol``-capsule (a convex stadium) in
+    one interval of ``t``, found in closed form from its two end disks and
+    its rectangle; the piece is covered when the union of those intervals
+    holds ``[t0, t1]``.
+    """
+    starts, ends = polygon_edges(target)
+    dd = float(d @ d)
+    if dd == 0:
+        return True
+    lo = np.full(len(starts), np.inf)
+    hi = np.full(len(starts), -np.inf)
+    for centre in (starts, ends):
+        f = a - centre
+        b = f @ d
+        c = np.einsum("ij,ij->i", f, f) - tol * tol
+        disc = b * b - dd * c
+        root = np.sqrt(np.maximum(disc, 0.0))
+        ok = disc >= 0
+        lo = np.where(ok, np.minimum(lo, (-b - root) / dd), lo)
+        hi = np.where(ok, np.maximum(hi, (-b + root) / dd), hi)
+    e = ends - starts
+    length = np.hypot(e[:, 0], e[:, 1])
+    u = e / length[:, None]
+    w = a - starts
+    # Along the edge: 0 <= (p - s) . u <= L; across it: |(p - s) x u| <= tol.
+    rect_lo = np.full(len(starts), -np.inf)
+    rect_hi = np.full(len(starts), np.inf)
+    empty = np.zeros(len(starts), dtype=bool)
+    for offset, rate, low, high in (
+        (np.einsum("ij,ij->i", w, u), u @ d, 0.0 * length, length),
+        (w[:, 0] * u[:, 1] - w[:, 1] * u[:, 0], d[0] * u[:, 1] - d[1] * u[:, 0], -tol, tol),
+    ):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ta = (low - offset) / rate
+            tb = (high - offset) / rate
+        moving = rate != 0
+        first = np.where(moving, np.minimum(ta, tb), -np.inf)
+        last = np.where(moving, np.maximum(ta, tb), np.inf)
+        empty |= ~moving & ((offset < low) | (offset > high))
+        rect_lo = np.maximum(rect_lo, first)
+        rect_hi = np.minimum(rect_hi, last)
+    rect = ~empty & (rect_lo <= rect_hi)
+    lo = np.where(rect, np.minimum(lo, rect_lo), lo)
+    hi = np.where(rect, np.maximum(hi, rect_hi), hi)
+    reach = t0
+    for k in np.argsort(lo).tolist():
+        if lo[k] > reach:
+            break
+        reach = max(reach, float(hi[k]))
+        if reach >= t1:
+            return True
+    return reach >= t1
+
+
 def segment_crossings(
     region: Region, a: ArrayLike, b: ArrayLike, *, tol: float = 1e-9
 ) -> list[Crossing]:
@@ -106,7 +165,15 @@ def segment_crossings(
     target = region.shape if isinstance(region, Outside) else region
     ts = np.unique(np.concatenate([[0.0, 1.0], _boundary_parameters(target, a, d, tol)]))
     mids = 0.5 * (ts[:-1] + ts[1:])
-    inside = signed_distance(region, a + mids[:, None] * d) < -tol
+    depth = signed_distance(region, a + mids[:, None] * d)
+    inside = depth < -tol
+    if isinstance(target, Polygon):
+        # A piece inside whose middle is shallow may still be deep elsewhere
+        # (a segment that cuts through a wedge and then runs a hair above an
+        # edge): it is a graze only if the tol-neighbourhoods of the edges
+        # cover all of it.
+        for k in np.flatnonzero((depth < 0) & ~inside).tolist():
+            inside[k] = not _covered(target, a, d, float(ts[k]), float(ts[k + 1]), tol)
     out: list[Crossing] = []
     previous = bool(signed_distance(region, a) < -tol)
     for k, now in enumerate(inside.tolist()):

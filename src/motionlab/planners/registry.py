@@ -80,8 +80,8 @@ def _tol(what: str) -> OptionSpec:
 _UNITS = {
     "bug1": "hit (the move to an obstacle, its circumnavigation and the return to the leave point)",
     "bug2": "segment (an m-line stretch and the boundary following after it)",
-    "tangent-bug": "decision (a straight move, a slide, a boundary-following episode or an "
-    "integration step)",
+    "tangent-bug": "decision (a straight move, a slide, a boundary-following episode, an "
+    "integration step or a further round of the contact leave search)",
     "potential": "descent iteration (one accepted step with its line search)",
     "navigation": "descent iteration (per descent; kappa 'auto' gives each trial descent "
     "this budget)",

@@ -203,10 +203,17 @@ class Sensing:
     # -- the visible set ----------------------------------------------------
 
     def _radius(self, sector: Sector, theta: float) -> float:
-        """Outer radius of the visible set in direction ``theta`` (``R`` for ``range``)."""
+        """Outer radius of the visible set in direction ``theta`` (``R`` for ``range``).
+
+        Clamped to ``[0, R]``: at the end of a sliver sector (directions
+        within rounding of the edge under the robot) the edge's closed form
+        is evaluated nearly along its own line and can give any value, but
+        nothing beyond the range is ever seen.
+        """
         if sector.kind == "range":
             return self.sensor_range
-        return float(self._feature_distance(sector, theta))
+        rho = float(self._feature_distance(sector, theta))
+        return min(max(rho, 0.0), self.sensor_range) if not math.isnan(rho) else 0.0
 
     def _piece_closest(self, sector: Sector, target: FloatArray) -> tuple[float, FloatArray]:
         """Closest point to ``target`` on the outer boundary piece of one sector."""
@@ -349,8 +356,11 @@ def _critical_angles(
         if isinstance(shape, Circle):
             c = shape.center_array
             d = float(np.linalg.norm(c - x))
-            if d > shape.radius + tol:
-                # Tangent directions: angle to the centre +- asin(r / d).
+            if d > shape.radius and index not in contact:
+                # Tangent directions: angle to the centre +- asin(r / d). Off
+                # contact they are needed however close the circle is: a robot
+                # just past the tolerance sees the circle's near side only
+                # between them (the wall under the robot has its own below).
                 alpha = math.atan2(c[1] - x[1], c[0] - x[0])
                 beta = math.asin(shape.radius / d)
                 angles.extend([alpha - beta, alpha + beta])

@@ -44,11 +44,26 @@ a fixed endpoint (a tangent point or a vertex inside the range) are one
 segment, cut short where the goal first comes into view (bisection). The
 only integrated motion is toward an endpoint on the range circle (finite
 ``R``), which moves with the robot: there the robot advances in steps of
-``step`` (default ``min(R, world.scale) / 128``) toward the current endpoint.
+``step`` (default ``min(R, world.scale) / 128``) toward the current endpoint,
+lengthened to ``step * R / d`` at a distance ``d`` from the endpoint's wall
+(heading for a point of the range circle on a wall, the path turns at a rate
+of about ``d / R^2``, so it is nearly straight there); within one step of the
+wall the robot moves onto it and slides along it exactly. The approach to a
+wall therefore takes about ``R / step`` steps whatever ``R`` is, not
+``(R / step) ln(R / tol)``.
 ``tests/planners/test_tangent_bug.py`` runs such worlds with the default
 step and with half of it and checks the lengths agree within ``1e-3``
 relative (on the problem set's disk world with R = 2 and R = 5 they agree
-to about ``3e-5``; the error is first order in the step).
+to about ``4e-5``; the error is first order in the step).
+
+Budget
+------
+One ``max_steps`` step is one decision: a straight move, a slide, a
+boundary-following episode, an integration step, and each further round of
+the contact-sensor leave search. A run that spends its budget inside a
+search ends in ``max_steps``, never in ``unreachable`` (a proof); the
+range-sensor leave search and the bisections are bounded by their sample
+count and the floating-point precision.
 
 Known limitations
 -----------------
@@ -92,6 +107,7 @@ from numpy.typing import NDArray
 
 from motionlab.errors import ParameterError
 from motionlab.geometry.collision import entering, wall_at
+from motionlab.geometry.distance import signed_distance
 from motionlab.planners._checks import check_choice, check_max_steps
 from motionlab.planners._path import PathBuilder
 from motionlab.planners.follow import (
@@ -139,6 +155,10 @@ def _check_range(sensor_range: object) -> float:
     return r
 
 
+class _Spent(Exception):
+    """The run's ``max_steps`` budget ran out inside a search (never a proof of anything)."""
+
+
 @dataclass
 class _Run:
     """The mutable state of one run (position, wall contact, the path so far)."""
@@ -151,11 +171,20 @@ class _Run:
     path: PathBuilder
     x: FloatArray
     tol: float
+    max_steps: int = 10_000
+    steps: int = 0  # decisions taken so far, inner searches included
     on: int | None = None  # wall under the robot
     contact: bool = False  # a hit event is open (a leave will close it)
     heading: FloatArray | None = None
     hits: int = 0
     switches: int = 0
+
+    # ------------------------------------------------------------ budget
+    def charge(self) -> None:
+        """Take one decision from the budget; :class:`_Spent` when none is left."""
+        if self.steps >= self.max_steps:
+            raise _Spent
+        self.steps += 1
 
     # ------------------------------------------------------------ events
     def touch(self, wall: int) -> None:
@@ -271,10 +300,16 @@ def tangent_bug(
         way it came.
     max_steps : int
         Budget of decisions (each straight move, slide, boundary-following
-        episode and integration step counts one); ``Status.MAX_STEPS`` when spent.
+        episode, integration step and each further round of the contact
+        leave search counts one); ``Status.MAX_STEPS`` when spent, also when
+        it runs out inside a boundary-following episode (never
+        ``unreachable``, which is a proof).
     step : float, optional
         Integration step toward a moving range-circle endpoint (finite ``R``
-        only); default ``min(R, world.scale) / 128``.
+        only); default ``min(R, world.scale) / 128``. At a distance ``d`` from
+        the endpoint's wall the step grows to ``step * R / d`` (the motion is
+        nearly straight there), and within one step of the wall the robot
+        moves onto it.
 
     Returns
     -------
@@ -309,24 +344,40 @@ def tangent_bug(
         # A range not above the geometric tolerance sees nothing that is not
         # a touch already (DESIGN.md section 7): it is the contact sensor.
         r = 0.0
-    run = _Run(world, g, r, direction, h, PathBuilder(start), np.asarray(start, dtype=float), tol)
+    x0 = np.asarray(start, dtype=float)
+    run = _Run(world, g, r, direction, h, PathBuilder(start), x0, tol, max_steps)
     run.on = run.wall_at(run.x)
-    h_prev = math.inf  # heuristic at the previous integration step
 
-    def finish(status: Status, steps: int) -> PlanResult:
+    def finish(status: Status) -> PlanResult:
         info = {"hits": run.hits, "switches": run.switches}
-        return run.path.result("tangent-bug", status, params, steps=steps, info=info)
+        return run.path.result("tangent-bug", status, params, steps=run.steps, info=info)
 
-    steps = 0
-    while steps < max_steps:
-        steps += 1
+    try:
+        return finish(_loop(run))
+    except _Spent:
+        # Spent inside a search (the contact-leave rounds): the budget's answer.
+        return finish(Status.MAX_STEPS)
+
+
+def _loop(run: _Run) -> Status:
+    """Motion to goal and boundary following until the goal, a proof, or the budget."""
+    world, g, r, tol = run.world, run.goal, run.sensor_range, run.tol
+    h_prev = math.inf  # heuristic at the previous integration step
+    while run.steps < run.max_steps:
+        run.charge()
         x = run.x
+        if run.on is None:
+            # Arrived within the tolerance of a wall (an integration step, an
+            # advance into range): the robot touches it, so that the goal
+            # direction is judged from the wall's tangent cone and not by a
+            # segment test that takes a start on a wall for a graze.
+            run.on = run.wall_at(x)
         d_goal = float(np.linalg.norm(g - x))
         if d_goal <= tol:
             # Within the tolerance of the goal (a goal a hair from a wall is
             # met on the wall): the last hair is a straight step.
             run.move_to(g, None)
-            return finish(Status.REACHED, steps)
+            return Status.REACHED
         # Motion to goal, step 1: on a wall that blocks the goal direction at
         # once, slide along it (the contact point is the best O_i).
         if run.on is not None and run.blocked(run.on, x):
@@ -352,14 +403,14 @@ def tangent_bug(
                 continue
             outcome = _follow(run, wall, walk_dir)
             if outcome is not None:
-                return finish(outcome, steps)
+                return outcome
             h_prev = math.inf
             continue
         # Step 2: the goal direction is free within range: head for the goal.
         hit = first_wall_hit(world, x, g)
         if hit is None:
             run.move_to(g, None)
-            return finish(Status.REACHED, steps)
+            return Status.REACHED
         d_hit = hit.t * d_goal
         if d_hit > r:
             # The blocking wall is beyond the range: advance until it enters
@@ -367,8 +418,14 @@ def tangent_bug(
             if r == 0:
                 run.strike(np.asarray(hit.point), hit.wall)
             else:
-                advance = d_hit - r * (1 - 1e-9)
-                run.move_to(x + advance * (g - x) / d_goal, None)
+                # Stop a margin inside the range that rounding cannot undo (a
+                # relative 1e-9 of a tiny R is below the coordinates' ulp, and
+                # the robot would creep forward by rounding errors for ever).
+                advance = d_hit - r + max(1e-9 * r, 0.5 * tol)
+                point = x + advance * (g - x) / d_goal
+                # A wall met obliquely can come within the tolerance first:
+                # the robot then touches it.
+                run.move_to(point, run.wall_at(point))
             h_prev = math.inf
             continue
         # Step 3: blocked within range: the endpoints O_i of the sensed intervals.
@@ -387,18 +444,25 @@ def tangent_bug(
             run.switch("boundary-following", hit.wall)
             outcome = _follow(run, hit.wall, run.direction, switched=True)
             if outcome is not None:
-                return finish(outcome, steps)
+                return outcome
             h_prev = math.inf
             continue
         target = np.asarray(best.point)
         moving = math.isfinite(r) and best.distance >= r * (1 - 1e-6)
         if moving:
             # The endpoint lies on the range circle and moves with the robot:
-            # integrate with step h.
-            if best.distance <= run.step:
+            # integrate. Heading for a point of the range circle on a wall
+            # at distance d from it, the robot turns at a rate of about
+            # d / R^2 (the wall's own bend aside), so the step h may grow as
+            # R / d: the approach then takes about R / h steps, not
+            # (R / h) ln(R / tol), and within one step of the wall the robot
+            # steps straight onto it (then it slides along it exactly).
+            gap = abs(float(signed_distance(world.wall(best.wall), x)))
+            length = run.step * max(1.0, r / max(gap, run.step))
+            if best.distance <= length:
                 run.move_to(target, best.wall)
             else:
-                run.move_to(x + run.step * (target - x) / best.distance, None)
+                run.move_to(x + length * (target - x) / best.distance, None)
             h_prev = best_h
             continue
         # A fixed endpoint (tangent point, vertex): one straight segment, cut
@@ -411,7 +475,7 @@ def tangent_bug(
         else:
             run.move_to(stop, None)
         h_prev = math.inf
-    return finish(Status.MAX_STEPS, max_steps)
+    return Status.MAX_STEPS
 
 
 def _snap_to_corner(walk: Walk, u: float, tol: float) -> float:
@@ -511,7 +575,13 @@ def _contact_leave(run: _Run, walk: Walk, wall: int, d_followed: float) -> float
         return np.array([not run.blocked(wall, p) for p in pts])
 
     after = 0.0
-    for _ in range(10_000):
+    first = True
+    while True:
+        # Every round after the first (a lower point passed with the goal
+        # direction blocked) is a decision of its own, drawn from the budget.
+        if not first:
+            run.charge()
+        first = False
         u_in = walk.first_within(g, d_followed - run.tol, after=after, u_max=loop)
         if u_in is None:
             return None
