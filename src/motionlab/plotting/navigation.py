@@ -23,6 +23,7 @@ from motionlab.fields.navigation import (
     navigation_function,
 )
 from motionlab.fields.result import Box
+from motionlab.geometry.polyline import cumulative_lengths
 from motionlab.planners.result import PlanResult
 from motionlab.plotting.fields import draw_field_contours, draw_field_surface
 from motionlab.plotting.world import draw_world, finish, new_axes, panels
@@ -38,7 +39,7 @@ def _region(world: World) -> Box:
     assert isinstance(b, DiskBoundary)
     (cx, cy), r = b.center, b.radius
     pad = 0.03 * r
-    return (cx - r - pad, cx + r + pad, cy - r - pad, cy + r + pad)
+    return (cx - r - pad, cy - r - pad, cx + r + pad, cy + r + pad)
 
 
 def level_value(nav: NavigationFunction, world: World) -> Any:
@@ -218,7 +219,7 @@ def animate_navigation(
     fig, ax = new_axes((7, 7))
     nav = navigation_function(world, float(result.params["kappa"]))
     values = level_value(nav, world)
-    x0, x1, y0, y1 = _region(world)
+    x0, y0, x1, y1 = _region(world)
     xs, ys = np.meshgrid(np.linspace(x0, x1, 110), np.linspace(y0, y1, 110))
     with np.errstate(all="ignore"):
         z = values(np.stack([xs, ys], axis=-1))
@@ -228,8 +229,7 @@ def animate_navigation(
     ax.contourf(xs, ys, np.where(finite, np.minimum(z, top), np.nan), levels=16, cmap="viridis")
     draw_world(world, ax, alpha=0.85)
     pts = np.asarray(result.path)
-    seg = np.hypot(*np.diff(pts, axis=0).T) if len(pts) > 1 else np.zeros(0)
-    s = np.concatenate([[0.0], np.cumsum(seg)])
+    s = cumulative_lengths(pts)
     targets = np.linspace(0.0, s[-1], frames)
     idx = np.clip(np.searchsorted(s, targets, side="right") - 1, 0, len(pts) - 1)
     (trail,) = ax.plot([], [], color="#D55E00", linewidth=2.2, zorder=6)
