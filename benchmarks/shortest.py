@@ -6,8 +6,8 @@ searches (scipy) at two resolutions, run in this process, and (b) OMPL's
 RRT* with a fixed time budget, when an interpreter with the ``ompl`` package
 is given by ``--ompl-python`` (OMPL lives in its own virtual environment, so
 it runs as a child process of this run). Ratios are baseline / motionlab.
-``scaling`` times the optimum round a regular 100-gon and 1000-gon (the
-ratio of the two shows how the visibility graph grows with the vertices).
+``scaling`` times the optimum round a regular 10-, 100- and 1000-gon beside
+the all-pairs construction it replaced (ratio baseline / motionlab).
 
 Usage: ``python benchmarks/shortest.py [--ompl-python PATH] [--ompl-time 1.0]``;
 for OMPL, ``python -m venv venv-ompl && venv-ompl/bin/pip install ompl`` (the
@@ -139,27 +139,59 @@ def regular_polygon_world(n: int) -> World:
     return World([shape], BoxBoundary((-10, -10), (10, 10)), (-9, 0.3), (9, 0.1))
 
 
-def scaling() -> dict[str, Any]:
-    """Time of the optimum round a regular 100-gon and 1000-gon; ratio 1000 / 100.
+def all_pairs_length(world: World) -> float:
+    """Baseline: the graph as built before the convexity shortcut, on polygon worlds.
 
-    Ten times the vertices cost about ten times the time when the graph is
-    near-linear (supporting lines only); all vertex pairs would cost a hundred.
+    Every pair of start, goal and turning vertices goes through the
+    supporting-line filter (about ``V^2 / 2`` pairs) and every kept pair is
+    checked against every wall; then the same Dijkstra.
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    from motionlab.planners.shortest import _supporting, _turning_vertices
+
+    ends = np.array([world.start, world.goal], dtype=float)
+    xy, before, after = [ends], [ends], [ends]
+    for _, region in world.walls:
+        for ring, prev, nxt in _turning_vertices(region):
+            xy.append(ring)
+            before.append(prev)
+            after.append(nxt)
+    p, pb, pa = (np.concatenate(part) for part in (xy, before, after))
+    a, b = np.triu_indices(len(p), k=1)
+    keep = _supporting(p[a], pb[a], pa[a], p[b]) & _supporting(p[b], pb[b], pa[b], p[a])
+    a, b = a[keep], b[keep]
+    free = np.ones(len(a), dtype=bool)
+    for _, region in world.walls:
+        free &= ~segments_enter(region, p[a], p[b], tol=1e-9 * world.scale)
+    weight = np.linalg.norm(p[b] - p[a], axis=1)[free]
+    matrix = coo_matrix((weight, (a[free], b[free])), shape=(len(p), len(p))).tocsr()
+    return float(dijkstra(matrix, directed=False, indices=0)[1])
+
+
+def scaling() -> dict[str, Any]:
+    """The optimum round a regular 10-, 100- and 1000-gon, beside the all-pairs baseline.
+
+    Each row: motionlab's time and length, the baseline's (the same
+    supporting filter over all vertex pairs, every candidate checked against
+    every wall), and the time ratio baseline / motionlab; the lengths agree.
     """
     rows = {}
-    for n in (100, 1000):
+    for n in (10, 100, 1000):
         world = regular_polygon_world(n)
         t, result = best_time(lambda w=world: shortest_path(w), repeats=3)
-        rows[n] = {
+        t_base, base = best_time(lambda w=world: all_pairs_length(w), repeats=3)
+        rows[f"regular_{n}gon"] = {
             "elapsed_s": t,
             "status": result.status.value,
             "length": result.length,
-            "graph_edges": result.info.get("graph_edges"),
+            "candidate_edges": result.steps,
+            "baseline_all_pairs_s": t_base,
+            "baseline_length": base,
+            "time_ratio": t_base / t,
         }
-    return {
-        "regular_100gon": rows[100],
-        "regular_1000gon": rows[1000],
-        "time_ratio_1000_over_100": rows[1000]["elapsed_s"] / rows[100]["elapsed_s"],
-    }
+    return rows
 
 
 def main() -> None:

@@ -323,3 +323,99 @@ def test_budget_gives_max_steps() -> None:
     result = shortest_path(default_world(), max_steps=3)
     assert result.status is Status.MAX_STEPS
     assert result.steps <= 3
+
+
+# ------------------------------------------- convex polygons of many vertices
+
+
+def all_pairs_polygon_length(world: World) -> float:
+    """Dijkstra over every pair of start, goal and polygon vertices, each pair checked by shapely.
+
+    No supporting-line filter, no convexity shortcut: a pair is an edge when
+    the open segment meets no obstacle's interior (shapely's DE-9IM).
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    polygons = [shapely.Polygon(o.vertices) for o in world.obstacles]
+    nodes = np.array(
+        [world.start, world.goal, *(v for o in world.obstacles for v in o.vertices)], dtype=float
+    )
+    a, b = np.triu_indices(len(nodes), k=1)
+    lines = shapely.linestrings(np.stack([nodes[a], nodes[b]], axis=1))
+    free = np.ones(len(a), dtype=bool)
+    for polygon in polygons:
+        shapely.prepare(polygon)
+        free &= ~shapely.relate_pattern(polygon, lines, "T********")
+    weight = np.linalg.norm(nodes[b] - nodes[a], axis=1)[free]
+    n = len(nodes)
+    matrix = coo_matrix((weight, (a[free], b[free])), shape=(n, n)).tocsr()
+    return float(dijkstra(matrix, directed=False, indices=0)[1])
+
+
+@st.composite
+def convex_polygon_worlds(draw) -> World:
+    """Up to 3 convex polygons (regular 3- to 300-gons, turned and squashed) and a star."""
+    shapes: list[Polygon] = []
+    for _ in range(draw(st.integers(1, 3))):
+        cx, cy = draw(st.floats(-3.0, 3.0)), draw(st.floats(-3.0, 3.0))
+        n = draw(st.sampled_from([3, 4, 7, 40, 300]))
+        th = draw(st.floats(0, 1)) + 2 * np.pi * np.arange(n) / n
+        rx, ry = draw(st.floats(0.4, 1.5)), draw(st.floats(0.4, 1.5))
+        shapes.append(Polygon(np.c_[cx + rx * np.cos(th), cy + ry * np.sin(th)]))
+    if draw(st.booleans()):
+        # one non-convex polygon among them: its corners go the all-pairs way
+        cx, cy = draw(st.floats(-3.0, 3.0)), draw(st.floats(-3.0, 3.0))
+        th = np.arange(10) * np.pi / 5
+        r = np.where(np.arange(10) % 2 == 0, 1.2, 0.5)
+        shapes.append(Polygon(np.c_[cx + r * np.cos(th), cy + r * np.sin(th)]))
+    for k, shape in enumerate(shapes):
+        for other in shapes[:k]:
+            assume(shape.to_shapely().distance(other.to_shapely()) > 0.3)
+    try:
+        return World(
+            tuple(shapes),
+            BoxBoundary((-5, -5), (5, 5)),
+            (-4.6, draw(st.floats(-4.5, 4.5))),
+            (4.6, draw(st.floats(-4.5, 4.5))),
+        )
+    except WorldError:
+        assume(False)
+        raise
+
+
+@settings(max_examples=examples(12))
+@given(convex_polygon_worlds())
+def test_convex_polygons_match_all_pairs_brute_force(world: World) -> None:
+    # the graph keeps only convex polygons' edges and tangent corners; the
+    # brute force keeps every vertex pair shapely finds free
+    result = shortest_path(world)
+    assert result.status is Status.REACHED
+    assert_exact_path(world, result)
+    assert result.length == pytest.approx(all_pairs_polygon_length(world), rel=1e-9)
+
+
+def test_a_1000_gon_needs_linear_candidates() -> None:
+    theta = 2 * math.pi * np.arange(1000) / 1000
+    world = World(
+        [Polygon(np.c_[2 * np.cos(theta), 2 * np.sin(theta)])],
+        BoxBoundary((-10, -10), (10, 10)),
+        (-9, 0.3),
+        (9, 0.1),
+    )
+    result = shortest_path(world)
+    assert result.status is Status.REACHED
+    # candidates: the 1000 edges, the two tangent corners from each of start
+    # and goal, and start-goal (all vertex pairs would be about 500 000)
+    assert result.steps == 1000 + 2 * 2 + 1
+    assert_exact_path(world, result)
+    # Round a convex obstacle that blocks the straight line, the optimum is
+    # the shorter of the two chains of the convex hull of the obstacle, start
+    # and goal between start and goal (shapely's hull, no graph).
+    hull = shapely.MultiPoint([*world.obstacles[0].vertices, world.start, world.goal]).convex_hull
+    ring = np.asarray(hull.exterior.coords)[:-1]
+    at = [int(np.flatnonzero((ring == p).all(axis=1))[0]) for p in (world.start, world.goal)]
+    edges = np.linalg.norm(np.roll(ring, -1, axis=0) - ring, axis=1)
+    lo, hi = sorted(at)
+    one_way = float(edges[lo:hi].sum())
+    assert result.length == pytest.approx(min(one_way, hull.length - one_way), rel=1e-12)

@@ -350,6 +350,16 @@ def segments_enter(
     return out
 
 
+def _edges_near_box(
+    starts: FloatArray, ends: FloatArray, lo: FloatArray, hi: FloatArray, reach: float
+) -> NDArray[np.bool_]:
+    """Edges whose bounding box comes within ``reach`` of the box ``[lo, hi]``."""
+    e_lo = np.minimum(starts, ends)
+    e_hi = np.maximum(starts, ends)
+    gap = np.maximum(np.maximum(e_lo - hi, lo - e_hi), 0.0)
+    return np.asarray(np.hypot(gap[:, 0], gap[:, 1]) <= reach)
+
+
 def ray_cast(
     region: Region,
     origins: ArrayLike,
@@ -392,6 +402,14 @@ def ray_cast(
         cand = np.stack([-bq - root, -bq + root], axis=1)
     else:
         starts, ends = polygon_edges(target)
+        if np.isfinite(max_range) and len(o):
+            # Edges farther than the range from every origin cannot be hit
+            # within it (exact: the distance to the origins' bounding box is
+            # a lower bound); a many-edged polygon then costs its near edges.
+            near = _edges_near_box(starts, ends, o.min(axis=0), o.max(axis=0), max_range)
+            starts, ends = starts[near], ends[near]
+            if len(starts) == 0:
+                return np.full(shape, np.inf)
         e = ends - starts
         denom = v[:, None, 0] * e[None, :, 1] - v[:, None, 1] * e[None, :, 0]
         w = starts[None, :, :] - o[:, None, :]

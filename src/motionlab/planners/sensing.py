@@ -465,11 +465,19 @@ def _identify(
         return kinds, np.full(len(t), -1)
     starts, ends = polygon_edges(shape)
     p = x + t[:, None] * v
-    e = ends - starts
-    rel = p[:, None, :] - starts[None, :, :]
+    # Only edges near the hit points can hold them (they are found exactly on
+    # an edge): the table is (K, edges near), not (K, E), on a many-edged polygon.
+    lo, hi = p.min(axis=0), p.max(axis=0)
+    e_lo, e_hi = np.minimum(starts, ends), np.maximum(starts, ends)
+    slack = 1e-6 * max(1.0, float(np.abs(p).max()))
+    index = np.flatnonzero(np.all((e_lo <= hi + slack) & (e_hi >= lo - slack), axis=1))
+    if len(index) == 0:
+        index = np.arange(len(starts))
+    a, e = starts[index], ends[index] - starts[index]
+    rel = p[:, None, :] - a[None, :, :]
     u = np.clip(np.einsum("kej,ej->ke", rel, e) / np.einsum("ij,ij->i", e, e), 0.0, 1.0)
     gap = rel - u[..., None] * e[None, :, :]
-    edge = np.argmin(np.hypot(gap[..., 0], gap[..., 1]), axis=1)
+    edge = index[np.argmin(np.hypot(gap[..., 0], gap[..., 1]), axis=1)]
     return ["edge"] * len(t), np.asarray(edge)
 
 

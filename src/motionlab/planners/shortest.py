@@ -95,6 +95,41 @@ def _turning_vertices(region: Region) -> list[tuple[FloatArray, FloatArray, Floa
     return out
 
 
+def _is_convex(region: Region) -> bool:
+    """A convex obstacle: a polygon without holes whose every vertex turns left."""
+    if not isinstance(region, Polygon) or len(region.rings) != 1:
+        return False
+    ((vertices, _, _),) = _turning_vertices(region)
+    return len(vertices) == len(region.rings[0])
+
+
+def _candidate_pairs(groups: list[tuple[NDArray[np.int_], bool]]) -> tuple[NDArray[np.int_], ...]:
+    """Point pairs ``(a, b)`` that may carry a segment of a shortest path.
+
+    ``groups`` partitions the points: each convex obstacle's vertices (in
+    ring order, flagged ``True``) and the rest. Within a convex polygon only
+    its edges can support it at both ends (any other chord has one of each
+    end's neighbours on either side), so a polygon of ``n`` vertices gives
+    ``n`` pairs, not ``n^2 / 2``; pairs across groups and within the rest
+    are all candidates (the supporting test then keeps, from each point,
+    the two tangent corners of a convex polygon).
+    """
+    firsts: list[NDArray[np.int_]] = []
+    seconds: list[NDArray[np.int_]] = []
+    for k, (members, convex) in enumerate(groups):
+        if convex:
+            firsts.append(members)
+            seconds.append(np.roll(members, -1))
+        else:
+            a, b = np.triu_indices(len(members), k=1)
+            firsts.append(members[a])
+            seconds.append(members[b])
+        for other, _ in groups[k + 1 :]:
+            firsts.append(np.repeat(members, len(other)))
+            seconds.append(np.tile(other, len(members)))
+    return np.concatenate(firsts), np.concatenate(seconds)
+
+
 def _supporting(
     p: FloatArray, before: FloatArray, after: FloatArray, q: FloatArray
 ) -> NDArray[np.bool_]:
@@ -151,6 +186,9 @@ class _Graph:
         self.nodes: list[_Node] = []
         self.seg_i: list[int] = []
         self.seg_j: list[int] = []
+        # Vertex nodes of convex obstacles, by obstacle: a candidate segment
+        # supports such an obstacle at its own corner, so it cannot enter it.
+        self.hull: dict[int, int] = {}
 
     def add(self, node: _Node) -> int:
         self.nodes.append(node)
@@ -168,17 +206,28 @@ def _build(world: World, start: FloatArray, goal: FloatArray) -> _Graph:
     points.append(g.add(_Node((float(goal[0]), float(goal[1])), "goal")))
     ends = [np.stack([start, goal]).astype(float)]
     before, after = [ends[0]], [ends[0]]
+    rest = [0, 1]
+    groups: list[tuple[NDArray[np.int_], bool]] = []
     for index, region in world.walls:
+        convex = index >= 0 and _is_convex(region)
         for ring, prev, nxt in _turning_vertices(region):
+            first = len(points)
             points += [g.add(_Node((float(x), float(y)), "vertex", index)) for x, y in ring]
+            members = list(range(first, len(points)))
+            if convex:
+                groups.append((np.array(members), True))
+                g.hull.update({points[m]: index for m in members})
+            else:
+                rest += members
             ends.append(ring)
             before.append(prev)
             after.append(nxt)
+    groups.append((np.array(rest), False))
     xy, xy_before, xy_after = (np.concatenate(part) for part in (ends, before, after))
     # Point pairs: only lines supporting the boundary at both corners can
     # carry a shortest path (a reduced visibility graph): from a point a
     # convex polygon shows 2 such corners, not all of them.
-    a, b = np.triu_indices(len(points), k=1)
+    a, b = _candidate_pairs(groups)
     keep = _supporting(xy[a], xy_before[a], xy_after[a], xy[b])
     keep &= _supporting(xy[b], xy_before[b], xy_after[b], xy[a])
     for i, j in zip(a[keep].tolist(), b[keep].tolist(), strict=True):
@@ -294,8 +343,12 @@ def shortest_path(world: World, *, max_steps: int = 200_000) -> PlanResult:
     sj = np.array(g.seg_j, dtype=int)
     free = np.ones(count, dtype=bool)
     tol = 1e-9 * world.scale
-    for _, region in world.walls:
-        open_ = np.flatnonzero(free)
+    owner = np.full(len(g.nodes), -2)
+    owner[list(g.hull)] = list(g.hull.values())
+    for index, region in world.walls:
+        # A segment from a corner of a convex obstacle, supporting it there,
+        # lies on a line with the whole obstacle on one side: no test needed.
+        open_ = np.flatnonzero(free & (owner[si] != index) & (owner[sj] != index))
         free[open_] = ~segments_enter(region, pts[si[open_]], pts[sj[open_]], tol=tol)
     si, sj = si[free], sj[free]
     sw = np.linalg.norm(pts[sj] - pts[si], axis=1)
