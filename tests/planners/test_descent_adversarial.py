@@ -1,0 +1,144 @@
+"""Adversarial worlds and gains for the potential and navigation descents (issue 11, "the class").
+
+Starts and goals within 1e-9 x scale of a wall, obstacles a hair apart,
+gains and ranges from the smallest to the largest a run accepts. For each
+run: it ends within its budget, the descended function never increases
+along the path, and the path is free (``ml.check_path`` on its pieces).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+from motionlab import check_path, plan
+from motionlab.errors import WorldError
+from motionlab.fields.navigation import navigation_function
+from motionlab.fields.potential import PotentialField
+from motionlab.fields.registry import MAX_GAIN, MAX_KAPPA, MAX_RANGE, MIN_PARAMETER
+from motionlab.geometry.shapes import Circle, Polygon, Shape
+from motionlab.planners.result import PlanResult, Status
+from motionlab.worlds import BoxBoundary, DiskBoundary, World
+
+from ..budget import examples
+
+BUDGET = 400
+GAINS = st.sampled_from([MIN_PARAMETER, 1e-3, 1.0, 1e3, MAX_GAIN])
+RANGES = st.sampled_from([MIN_PARAMETER, 1e-2, 1.0, 1e2, MAX_RANGE])
+# a hair off a wall, in units of 1e-9 x scale: inside the tolerance, at it, past it
+HAIRS = st.sampled_from([0.1, 0.5, 1.0, 3.0, 1e3])
+GAPS = st.sampled_from([1e-10, 1e-9, 1e-8, 1e-7, 1e-6])
+# centimetre grid for the far end: subnormal coordinates are no world a user draws
+COORD = st.integers(-900, 900).map(lambda k: k / 100)
+
+
+def _world(
+    obstacles: list[Shape],
+    boundary: BoxBoundary | DiskBoundary,
+    start: np.ndarray,
+    goal: np.ndarray,
+) -> World:
+    try:
+        return World(obstacles, boundary, tuple(map(float, start)), tuple(map(float, goal)))
+    except WorldError:
+        assume(False)
+        raise
+
+
+def _off(draw: st.DrawFn, centre: np.ndarray, radius: float, scale: float) -> np.ndarray:
+    """A point a hair outside the circle ``(centre, radius)``, at a random angle."""
+    phi = draw(st.floats(0, 2 * math.pi))
+    gap = draw(HAIRS) * 1e-9 * scale
+    return centre + (radius + gap) * np.array([math.cos(phi), math.sin(phi)])
+
+
+@st.composite
+def potential_worlds(draw: st.DrawFn) -> World:
+    """Box [-10, 10]^2: two obstacles a hair apart, start or goal a hair from a wall."""
+    scale = 20.0
+    gap = draw(GAPS) * scale
+    r1, r2 = draw(st.floats(0.8, 2.5)), draw(st.floats(0.8, 2.5))
+    phi = draw(st.floats(0, 2 * math.pi))
+    u = np.array([math.cos(phi), math.sin(phi)])
+    c1 = -r1 * u
+    obstacles: list[Shape] = [Circle(tuple(c1), r1)]
+    if draw(st.booleans()):
+        obstacles.append(Circle(tuple(c1 + (r1 + r2 + gap) * u), r2))
+    else:
+        # a square whose nearest edge is the gap away from the circle, across u
+        n = np.array([-u[1], u[0]])
+        near = gap * u
+        square = [
+            near + r2 * n,
+            near - r2 * n,
+            near - r2 * n + 2 * r2 * u,
+            near + r2 * n + 2 * r2 * u,
+        ]
+        obstacles.append(Polygon(square))
+    hair = _off(draw, c1, r1, scale)
+    far = draw(st.tuples(COORD, COORD))
+    if draw(st.booleans()):
+        # the goal a hair from the box's wall instead
+        hair = np.array([10.0 - draw(HAIRS) * 1e-9 * scale, draw(st.floats(-9, 9))])
+    start, goal = (hair, np.array(far)) if draw(st.booleans()) else (np.array(far), hair)
+    assume(float(np.linalg.norm(start - goal)) > 0.5)
+    return _world(obstacles, BoxBoundary((-10, -10), (10, 10)), start, goal)
+
+
+@st.composite
+def sphere_edge_worlds(draw: st.DrawFn) -> World:
+    """Disk of radius 10: two circles a hair apart, the goal or start a hair off one of them."""
+    scale = 20.0
+    gap = draw(GAPS) * scale
+    r1, r2 = draw(st.floats(0.8, 2.5)), draw(st.floats(0.8, 2.5))
+    phi = draw(st.floats(0, 2 * math.pi))
+    u = np.array([math.cos(phi), math.sin(phi)])
+    c1 = -r1 * u
+    c2 = c1 + (r1 + r2 + gap) * u
+    obstacles: list[Shape] = [Circle(tuple(c1), r1), Circle(tuple(c2), r2)]
+    centre, radius = (c2, r2) if draw(st.booleans()) else (c1, r1)
+    hair = _off(draw, centre, radius, scale)
+    if draw(st.booleans()):
+        # a hair inside the disk boundary instead
+        psi = draw(st.floats(0, 2 * math.pi))
+        hair = (10.0 - draw(HAIRS) * 1e-9 * scale) * np.array([math.cos(psi), math.sin(psi)])
+    rho, psi = draw(st.floats(0, 8.5)), draw(st.floats(0, 2 * math.pi))
+    far = rho * np.array([math.cos(psi), math.sin(psi)])
+    start, goal = (hair, far) if draw(st.booleans()) else (far, hair)
+    assume(float(np.linalg.norm(start - goal)) > 0.5)
+    return _world(obstacles, DiskBoundary((0, 0), 10.0), start, goal)
+
+
+def _check_run(world: World, result: PlanResult, values: np.ndarray) -> None:
+    label = (result.planner, dict(result.params), result.status)
+    assert 1 <= result.steps <= result.params["max_steps"], label
+    assert result.status in (Status.REACHED, Status.LOCAL_MINIMUM, Status.MAX_STEPS), label
+    assert np.all(np.isfinite(values)), label
+    assert np.all(np.diff(values) <= 0), ("the descended function increased", label)
+    checked = check_path(world, result)
+    assert checked.ok, (checked.problems, label)
+
+
+@settings(max_examples=examples(12))
+@given(world=potential_worlds(), zeta=GAINS, eta=GAINS, d_star=RANGES, q_star=RANGES)
+def test_potential_descent_at_the_edges(
+    world: World, zeta: float, eta: float, d_star: float, q_star: float
+) -> None:
+    gains = {"zeta": zeta, "eta": eta, "d_star": d_star, "q_star": q_star}
+    result = plan("potential", world, max_steps=BUDGET, **gains)
+    field = PotentialField.from_world(world, **gains)
+    _check_run(world, result, field.value(result.path))
+
+
+@settings(max_examples=examples(20))
+@given(
+    world=sphere_edge_worlds(),
+    kappa=st.sampled_from([1.0, 2.0, 10.0, 1e3, MAX_KAPPA]),
+)
+def test_navigation_descent_at_the_edges(world: World, kappa: float) -> None:
+    result = plan("navigation", world, kappa=kappa, max_steps=BUDGET)
+    nav = navigation_function(world, kappa)
+    _check_run(world, result, nav.value(result.path))
