@@ -199,10 +199,17 @@ class Sensing:
     # -- the visible set ----------------------------------------------------
 
     def _radius(self, sector: Sector, theta: float) -> float:
-        """Outer radius of the visible set in direction ``theta`` (``R`` for ``range``)."""
+        """Outer radius of the visible set in direction ``theta`` (``R`` for ``range``).
+
+        Clamped to ``[0, R]``: at the end of a sliver sector (directions
+        within rounding of the edge under the robot) the edge's closed form
+        is evaluated nearly along its own line and can give any value, but
+        nothing beyond the range is ever seen.
+        """
         if sector.kind == "range":
             return self.sensor_range
-        return float(self._feature_distance(sector, theta))
+        rho = float(self._feature_distance(sector, theta))
+        return min(max(rho, 0.0), self.sensor_range) if not math.isnan(rho) else 0.0
 
     def _piece_closest(self, sector: Sector, target: FloatArray) -> tuple[float, FloatArray]:
         """Closest point to ``target`` on the outer boundary piece of one sector."""
@@ -345,8 +352,11 @@ def _critical_angles(
         if isinstance(shape, Circle):
             c = shape.center_array
             d = float(np.linalg.norm(c - x))
-            if d > shape.radius + tol:
-                # Tangent directions: angle to the centre +- asin(r / d).
+            if d > shape.radius and index not in contact:
+                # Tangent directions: angle to the centre +- asin(r / d). Off
+                # contact they are needed however close the circle is: a robot
+                # just past the tolerance sees the circle's near side only
+                # between them (the wall under the robot has its own below).
                 alpha = math.atan2(c[1] - x[1], c[0] - x[0])
                 beta = math.asin(shape.radius / d)
                 angles.extend([alpha - beta, alpha + beta])
@@ -453,9 +463,17 @@ def _identify(
         return kinds, np.full(len(t), -1)
     starts, ends = polygon_edges(shape)
     p = x + t[:, None] * v
-    _, foot = segment_projection(p[:, None, :], starts[None, :, :], ends[None, :, :])
+    # Only edges near the hit points can hold them (they are found exactly on
+    # an edge): the table is (K, edges near), not (K, E), on a many-edged polygon.
+    lo, hi = p.min(axis=0), p.max(axis=0)
+    e_lo, e_hi = np.minimum(starts, ends), np.maximum(starts, ends)
+    slack = 1e-6 * max(1.0, float(np.abs(p).max()))
+    index = np.flatnonzero(np.all((e_lo <= hi + slack) & (e_hi >= lo - slack), axis=1))
+    if len(index) == 0:
+        index = np.arange(len(starts))
+    _, foot = segment_projection(p[:, None, :], starts[index][None], ends[index][None])
     gap = p[:, None, :] - foot
-    edge = np.argmin(np.hypot(gap[..., 0], gap[..., 1]), axis=1)
+    edge = index[np.argmin(np.hypot(gap[..., 0], gap[..., 1]), axis=1)]
     return ["edge"] * len(t), np.asarray(edge)
 
 

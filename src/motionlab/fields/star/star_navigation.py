@@ -88,6 +88,7 @@ from motionlab.fields.star.beta import (
     ObstacleFunction,
     PolygonFunction,
     kernel_center,
+    monotone_polygon,
 )
 from motionlab.fields.star.jet import Jet, compose
 from motionlab.fields.star.star_map import StarMap, model_world, saturation_lengths
@@ -102,6 +103,7 @@ __all__ = [
     "ComposedMap",
     "StarNavigationFunction",
     "StarWorld",
+    "star_morse_count",
     "star_navigation_function",
     "star_walls",
 ]
@@ -133,11 +135,15 @@ class StarWorld:
         sampling its boundaries.
     trees : dict of int to StarTree
         The obstacles (by index) decomposed into trees of stars.
+    pieces : dict of int to tuple of PolygonFunction
+        Each tree's pieces' obstacle functions (a leaf's with its tip), the
+        root's the one in ``walls``.
     """
 
     walls: tuple[ObstacleFunction, ...]
     original: tuple[ObstacleFunction, ...]
     trees: dict[int, StarTree]
+    pieces: dict[int, tuple[PolygonFunction, ...]]
 
     def purges(
         self, saturation: FloatArray, goal: FloatArray, goal_saturation: float, lam: float
@@ -148,27 +154,17 @@ class StarWorld:
         }
         out = []
         for i, tree in self.trees.items():
-            pieces = [
-                PolygonFunction(center=c, outer=False, vertices=v)
-                for v, c in zip(tree.pieces, tree.centers, strict=True)
-            ]
+            pieces = self.pieces[i]
             for leaf in tree.purge_order():
                 stage: list[ObstacleFunction] = [self.walls[0]]
                 sat = [saturation[0]]
                 index = -1
                 for j in range(1, len(self.walls)):
                     if j - 1 in self.trees:
-                        tj = self.trees[j - 1]
                         for k in present[j - 1]:
                             if j - 1 == i and k == leaf:
                                 index = len(stage)
-                            stage.append(
-                                pieces[k]
-                                if j - 1 == i
-                                else PolygonFunction(
-                                    center=tj.centers[k], outer=False, vertices=tj.pieces[k]
-                                )
-                            )
+                            stage.append(self.pieces[j - 1][k])
                             sat.append(saturation[j])
                     else:
                         stage.append(self.walls[j])
@@ -213,6 +209,7 @@ def star_walls(world: World) -> StarWorld:
     walls: list[ObstacleFunction] = []
     original: list[ObstacleFunction] = []
     trees: dict[int, StarTree] = {}
+    pieces: dict[int, tuple[PolygonFunction, ...]] = {}
     if b is None:
         raise ParameterError(
             "boundary: a star-world navigation function needs a bounded workspace "
@@ -223,9 +220,7 @@ def star_walls(world: World) -> StarWorld:
     else:
         assert isinstance(b, (BoxBoundary, PolygonBoundary))
         verts = np.array(b.shape.vertices, dtype=float)
-        walls.append(
-            PolygonFunction(center=kernel_center(verts, "boundary"), outer=True, vertices=verts)
-        )
+        walls.append(monotone_polygon(verts, kernel_center(verts, "boundary"), True))
     original.append(walls[0])
     for i, shape in enumerate(world.obstacles):
         name = f"obstacles[{i}] ({shape.describe()})"
@@ -244,14 +239,17 @@ def star_walls(world: World) -> StarWorld:
             tree = decompose(verts, name)
             trees[i] = tree
             r = tree.root
-            walls.append(
-                PolygonFunction(center=tree.centers[r], outer=False, vertices=tree.pieces[r])
+            funcs = tuple(
+                monotone_polygon(v, c, False)
+                for v, c in zip(tree.pieces, tree.centers, strict=True)
             )
+            pieces[i] = funcs
+            walls.append(funcs[r])
             original.append(PolygonFunction(center=tree.centers[r], outer=False, vertices=verts))
             continue
-        walls.append(PolygonFunction(center=center, outer=False, vertices=verts))
+        walls.append(monotone_polygon(verts, center, False))
         original.append(walls[-1])
-    return StarWorld(tuple(walls), tuple(original), trees)
+    return StarWorld(tuple(walls), tuple(original), trees, pieces)
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -937,3 +935,38 @@ def star_navigation_function(
         if cert.holds or lam_value * 2 > lambda_max:
             return StarNavigationFunction(world, nav.star_map, model, cert, tuple(trials))
         lam_value *= 2.0
+
+
+def star_morse_count(
+    nav: StarNavigationFunction, region: tuple[float, float, float, float] | None = None
+) -> MorseCount:
+    """Every critical point of ``phi`` in ``region`` ``(xmin, ymin, xmax, ymax)`` (default:
+    the world's bounds), with the
+    Morse check ``minima - saddles + maxima = 1 - M``.
+
+    With a certificate that holds, ``h`` is a diffeomorphism and the points are the
+    model's pulled back and classified by the composed Hessian (module notes,
+    check 3); otherwise they are searched on the composed function directly
+    (:func:`motionlab.fields.critical.find_critical_points`), which may miss
+    points inside switching layers thinner than its grid.
+    """
+    from motionlab.fields.critical import find_critical_points
+
+    x0, y0, x1, y1 = nav.world.bounds()
+    box = (x0, y0, x1, y1) if region is None else region
+    cert = nav.certificate
+    if cert is not None and cert.holds:
+        found: list[CriticalPoint] = list(cert.critical_points)
+    else:
+        found = find_critical_points(
+            nav.value, nav.gradient, nav.hessian, box, nav.free, nav.length_scale()
+        )
+    inside = [p for p in found if box[0] <= p.point[0] <= box[2] and box[1] <= p.point[1] <= box[3]]
+    inside.sort(key=lambda p: p.value)
+    mins = sum(p.kind == "minimum" for p in inside)
+    sads = sum(p.kind == "saddle" for p in inside)
+    maxs = sum(p.kind == "maximum" for p in inside)
+    expected = 1 - nav.obstacle_count
+    covers = box[0] <= x0 and box[1] <= y0 and box[2] >= x1 and box[3] >= y1
+    holds = covers and mins - sads + maxs == expected
+    return MorseCount(tuple(inside), mins, sads, maxs, expected, holds, covers)
