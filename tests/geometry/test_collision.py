@@ -17,9 +17,11 @@ from hypothesis import strategies as st
 
 import motionlab as ml
 from motionlab.errors import ParameterError
+from motionlab.geometry.boundary import rings
 from motionlab.geometry.collision import (
     clearance,
     entering,
+    entering_from,
     first_wall,
     first_wall_on_arc,
     is_free,
@@ -261,3 +263,39 @@ def test_check_path_bad_arguments() -> None:
         ml.check_path(world, "path")  # type: ignore[arg-type]
     with pytest.raises(ParameterError, match="world"):
         ml.check_path(None, ml.plan("bug2", world))  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    "region",
+    [
+        Polygon([(0, 0), (3, 0), (3, 1), (1, 1), (1, 2), (0, 2)]),
+        Outside(Polygon([(-5, -5), (5, -5), (5, 5), (-5, 5)])),
+        Polygon([(-3, -3), (3, -3), (3, 3), (-3, 3)], holes=[[(-1, -1), (1, -1), (1, 1), (-1, 1)]]),
+        Circle((0.5, -0.2), 1.3),
+        Outside(Circle((0, 0), 4.0)),
+    ],
+)
+def test_entering_from_many_points_is_entering_at_each(region) -> None:
+    # corners, edge points, points a hair off the boundary, with many directions each
+    rng = np.random.default_rng(7)
+    points = []
+    for ring in rings(region):
+        w = ring.walk_vertices()
+        if len(w):
+            nxt = np.roll(w, -1, axis=0)
+            for t in (0.0, 0.3, 0.5, 1.0 - 1e-12):
+                points.append(w + t * (nxt - w))
+        else:
+            phi = rng.uniform(0, 2 * math.pi, 20)
+            points.append(np.asarray(ring.center) + ring.radius * np.c_[np.cos(phi), np.sin(phi)])
+    pts = np.concatenate(points)
+    pts = pts + rng.normal(scale=1e-11, size=pts.shape)
+    for _ in range(8):
+        v = rng.normal(size=pts.shape)
+        v[::7] = 0.0
+        many = entering_from(region, pts, v, 1e-9)
+        one = [
+            bool(np.any(v[k])) and bool(entering(region, pts[k], v[k : k + 1], 1e-9)[0])
+            for k in range(len(pts))
+        ]
+        np.testing.assert_array_equal(many, one)

@@ -14,6 +14,7 @@ from motionlab.geometry.distance import signed_distance
 from motionlab.geometry.intersect import (
     first_entry,
     ray_cast,
+    ray_cast_edges,
     segment_crossings,
     segment_enters,
     segments_enter,
@@ -196,3 +197,28 @@ def test_a_segment_a_hair_above_the_edge_alone_grazes() -> None:
     a, b = np.array([0.1, 0.5e-9]), np.array([0.9, 0.9e-9])
     assert first_entry(NOTCH, a, b, tol=tol) is None
     assert not segment_enters(NOTCH, a, b, tol=tol)
+
+
+@pytest.mark.parametrize("max_range", [math.inf, 1.5, 0.5])
+def test_ray_cast_names_the_edge_it_hits(max_range: float) -> None:
+    # a 200-gon: each hit point lies on the edge named, found against shapely's exterior
+    theta = 2 * math.pi * np.arange(200) / 200
+    polygon = Polygon(np.c_[2 * np.cos(theta), 1.3 * np.sin(theta)])
+    origin = np.array([-2.2, 0.3])
+    phi = np.linspace(-1.2, 1.2, 301)
+    v = np.c_[np.cos(phi), np.sin(phi)]
+    t, edge = ray_cast_edges(polygon, np.broadcast_to(origin, v.shape), v, max_range)
+    np.testing.assert_array_equal(
+        t, ray_cast(polygon, np.broadcast_to(origin, v.shape), v, max_range)
+    )
+    exterior = shapely.Polygon(polygon.vertices).exterior
+    hits = np.isfinite(t)
+    assert hits.any() and (edge[~hits] == -1).all()
+    assert (t[hits] <= max_range).all()
+    vertices = np.asarray(polygon.vertices)
+    for k in np.flatnonzero(hits).tolist():
+        p = origin + t[k] * v[k]
+        assert exterior.distance(shapely.Point(p)) <= 1e-12
+        a, b = vertices[edge[k]], vertices[(edge[k] + 1) % len(vertices)]
+        side = shapely.LineString([a, b])
+        assert side.distance(shapely.Point(p)) <= 1e-12

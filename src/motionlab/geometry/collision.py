@@ -80,6 +80,7 @@ __all__ = [
     "check_path",
     "clearance",
     "entering",
+    "entering_from",
     "first_wall",
     "first_wall_on_arc",
     "is_free",
@@ -180,6 +181,60 @@ def entering(region: Region, x: ArrayLike, v: ArrayLike, tol: float) -> BoolArra
             rel = wrap_angle(theta - start)
             out |= (rel > 0) & (rel < width)
     return out
+
+
+def entering_from(region: Region, points: ArrayLike, v: ArrayLike, tol: float) -> BoolArray:
+    """:func:`entering` for many boundary points, one direction each: ``v[k]`` from ``points[k]``.
+
+    The same tangent-cone rule, vectorised over the points (a walk sampled
+    at every corner of a polygon of many edges costs array work, not one
+    call per point). Zero directions enter nothing.
+
+    Parameters
+    ----------
+    region : Circle, Polygon or Outside
+    points : (N, 2) array_like
+        Points on the region's boundary (within ``tol``).
+    v : (N, 2) array_like
+        One direction per point.
+    tol : float
+        Distance within which a point counts as on an edge or at a vertex.
+
+    Returns
+    -------
+    (N,) ndarray of bool
+    """
+    x = np.asarray(points, dtype=float).reshape(-1, 2)
+    v = np.asarray(v, dtype=float).reshape(-1, 2)
+    shape = base_shape(region)
+    if isinstance(shape, Circle):
+        along = np.einsum("ij,ij->i", v, x - shape.center_array)
+        return np.asarray(along > 0 if isinstance(region, Outside) else along < 0)
+    theta = np.arctan2(v[:, 1], v[:, 0])
+    out = np.zeros(len(x), dtype=bool)
+    for ring in rings(region):
+        w = ring.walk_vertices()
+        e = np.roll(w, -1, axis=0) - w
+        ee = np.hypot(e[:, 0], e[:, 1]) ** 2  # as entering, to the last bit
+        for lo in range(0, len(x), 256):
+            xs = x[lo : lo + 256]
+            rel = xs[:, None, :] - w[None, :, :]
+            u = np.clip(np.einsum("kej,ej->ke", rel, e) / ee, 0, 1)
+            gap = rel - u[..., None] * e[None, :, :]
+            row, k = np.nonzero(np.hypot(gap[..., 0], gap[..., 1]) <= tol)
+            p = xs[row]
+            nxt = (k + 1) % len(w)
+            at_end = np.hypot(*(p - w[nxt]).T) <= tol
+            at_start = np.hypot(*(p - w[k]).T) <= tol
+            keep = ~at_end  # the next edge starts there and handles the vertex
+            row, k, at_start = row[keep], k[keep], at_start[keep]
+            e_out = e[k]
+            e_in = np.where(at_start[:, None], e[k - 1], e[k])
+            start = np.arctan2(e_out[:, 1], e_out[:, 0])
+            width = wrap_angle(np.arctan2(-e_in[:, 1], -e_in[:, 0]) - start)
+            turn = wrap_angle(theta[lo + row] - start)
+            np.logical_or.at(out, lo + row, (turn > 0) & (turn < width))
+    return out & np.any(v != 0, axis=1)
 
 
 # ------------------------------------------------------------------ motions

@@ -19,6 +19,7 @@ __all__ = [
     "Crossing",
     "first_entry",
     "ray_cast",
+    "ray_cast_edges",
     "segment_crossings",
     "segment_enters",
     "segments_enter",
@@ -385,6 +386,38 @@ def ray_cast(
     (...) ndarray
         Exact distances (closed form for circles, edge intersections for polygons).
     """
+    return ray_cast_edges(region, origins, directions, max_range, min_t=min_t)[0]
+
+
+def ray_cast_edges(
+    region: Region,
+    origins: ArrayLike,
+    directions: ArrayLike,
+    max_range: float = np.inf,
+    *,
+    min_t: float = 0.0,
+) -> tuple[FloatArray, NDArray[np.int_]]:
+    """Distance along each ray to ``region``'s boundary, and the polygon edge hit.
+
+    Parameters
+    ----------
+    region : Circle, Polygon or Outside
+    origins, directions : (..., 2) array_like
+        Ray origins and directions (normalised internally).
+    max_range : float
+        Rays that meet nothing within this distance return ``inf``.
+    min_t : float
+        Ignore contacts closer than this (e.g. the boundary the robot stands on).
+
+    Returns
+    -------
+    distance : (...) ndarray
+        As :func:`ray_cast`.
+    edge : (...) ndarray of int
+        The edge hit, indexed as in
+        :func:`~motionlab.geometry.distance.polygon_edges`; ``-1`` for a
+        circle or a ray that meets nothing.
+    """
     o = np.asarray(origins, dtype=float)
     v = np.asarray(directions, dtype=float)
     o, v = np.broadcast_arrays(o, v)
@@ -400,8 +433,10 @@ def ray_cast(
         disc = bq * bq - cq
         root = np.sqrt(np.where(disc >= 0, disc, np.nan))
         cand = np.stack([-bq - root, -bq + root], axis=1)
+        index = np.full(2, -1)
     else:
         starts, ends = polygon_edges(target)
+        index = np.arange(len(starts))
         if np.isfinite(max_range) and len(o):
             # Edges farther than the range from every origin cannot be hit
             # within it (exact: the distance to the origins' bounding box is
@@ -409,7 +444,8 @@ def ray_cast(
             near = _edges_near_box(starts, ends, o.min(axis=0), o.max(axis=0), max_range)
             starts, ends = starts[near], ends[near]
             if len(starts) == 0:
-                return np.full(shape, np.inf)
+                return np.full(shape, np.inf), np.full(shape, -1)
+            index = np.flatnonzero(near)
         e = ends - starts
         denom = v[:, None, 0] * e[None, :, 1] - v[:, None, 1] * e[None, :, 0]
         w = starts[None, :, :] - o[:, None, :]
@@ -418,6 +454,9 @@ def ray_cast(
             u = (w[..., 0] * v[:, None, 1] - w[..., 1] * v[:, None, 0]) / denom
         cand = np.where((u >= 0) & (u <= 1), t, np.nan)
     cand = np.where(np.isfinite(cand) & (cand >= min_t), cand, np.inf)
-    best = cand.min(axis=1)
-    best = np.where(best <= max_range, best, np.inf)
-    return best.reshape(shape)
+    first = np.argmin(cand, axis=1)
+    best = cand[np.arange(len(cand)), first]
+    hit = np.isfinite(best) & (best <= max_range)
+    best = np.where(hit, best, np.inf)
+    edge = np.where(hit, index[first], -1)
+    return best.reshape(shape), edge.reshape(shape)

@@ -36,8 +36,8 @@ from numpy.typing import ArrayLike, NDArray
 from motionlab.geometry.angles import TWO_PI, wrap_angle
 from motionlab.geometry.collision import entering
 from motionlab.geometry.distance import polygon_edges, signed_distance
-from motionlab.geometry.intersect import ray_cast
-from motionlab.geometry.shapes import Circle, Polygon, Region, base_shape
+from motionlab.geometry.intersect import ray_cast_edges
+from motionlab.geometry.shapes import Circle, Polygon, base_shape
 from motionlab.worlds import World
 
 __all__ = ["Endpoint", "Sector", "Sensing", "sense"]
@@ -448,37 +448,14 @@ def _circle_segments(
     return np.concatenate(out)
 
 
-def _identify(
-    region: Region, x: FloatArray, v: FloatArray, t: FloatArray
-) -> tuple[list[FeatureKind], NDArray[np.int_]]:
-    """Which feature of ``region`` each ray ``x + t[k] v[k]`` hits at distance ``t[k]``.
+def _circle_sides(circle: Circle, x: FloatArray, v: FloatArray, t: FloatArray) -> list[FeatureKind]:
+    """Which side of ``circle`` each ray ``x + t[k] v[k]`` hits at distance ``t[k]``.
 
-    Vectorised over the rays (``v`` is ``(K, 2)``, ``t`` is ``(K,)``): one
-    ``(K, E)`` distance table finds each hit's edge on a many-edged polygon.
+    Vectorised over the rays (``v`` is ``(K, 2)``, ``t`` is ``(K,)``); a
+    polygon's feature, its edge, comes from the ray cast itself.
     """
-    shape = base_shape(region)
-    if isinstance(shape, Circle):
-        near, far = _circle_roots(shape, x, v)
-        kinds: list[FeatureKind] = [
-            "near" if n_ else "far" for n_ in (np.abs(near - t) <= np.abs(far - t)).tolist()
-        ]
-        return kinds, np.full(len(t), -1)
-    starts, ends = polygon_edges(shape)
-    p = x + t[:, None] * v
-    # Only edges near the hit points can hold them (they are found exactly on
-    # an edge): the table is (K, edges near), not (K, E), on a many-edged polygon.
-    lo, hi = p.min(axis=0), p.max(axis=0)
-    e_lo, e_hi = np.minimum(starts, ends), np.maximum(starts, ends)
-    slack = 1e-6 * max(1.0, float(np.abs(p).max()))
-    index = np.flatnonzero(np.all((e_lo <= hi + slack) & (e_hi >= lo - slack), axis=1))
-    if len(index) == 0:
-        index = np.arange(len(starts))
-    a, e = starts[index], ends[index] - starts[index]
-    rel = p[:, None, :] - a[None, :, :]
-    u = np.clip(np.einsum("kej,ej->ke", rel, e) / np.einsum("ij,ij->i", e, e), 0.0, 1.0)
-    gap = rel - u[..., None] * e[None, :, :]
-    edge = index[np.argmin(np.hypot(gap[..., 0], gap[..., 1]), axis=1)]
-    return ["edge"] * len(t), np.asarray(edge)
+    near, far = _circle_roots(circle, x, v)
+    return ["near" if n_ else "far" for n_ in (np.abs(near - t) <= np.abs(far - t)).tolist()]
 
 
 def sense(
@@ -529,15 +506,17 @@ def sense(
     # One exact ray cast per wall over all sector midpoints; the smallest wins.
     best = np.full(n, math.inf)
     owner = np.full(n, -2)
+    hit_edge = np.full(n, -1)  # the polygon edge each ray meets first
     for index, region in world.walls:
         if sensor_range == 0:
             break
         origins = np.broadcast_to(p, v.shape)
         min_t = 10 * tol if index in contact else 0.0
-        hit = ray_cast(region, origins, v, sensor_range, min_t=min_t)
+        hit, edge_hit = ray_cast_edges(region, origins, v, sensor_range, min_t=min_t)
         closer = hit < best
         best = np.where(closer, hit, best)
         owner = np.where(closer, index, owner)
+        hit_edge = np.where(closer, edge_hit, hit_edge)
     contact_of = np.full(n, -2)
     for index in contact:
         into = entering(world.wall(index), p, v, tol)
@@ -548,10 +527,15 @@ def sense(
     edges = np.full(n, -1)
     for wall in np.unique(owner[seen]).tolist():
         rows = np.flatnonzero(seen & (owner == wall))
-        found, edge = _identify(world.wall(wall), p, v[rows], best[rows])
+        shape = base_shape(world.wall(wall))
+        if isinstance(shape, Circle):
+            found = _circle_sides(shape, p, v[rows], best[rows])
+        else:
+            found = ["edge"] * len(rows)
         for row, kind in zip(rows.tolist(), found, strict=True):
             kinds[row] = kind
-        edges[rows] = edge
+        # The ray cast names the polygon edge each ray meets (-1 on a circle).
+        edges[rows] = hit_edge[rows]
     sectors: list[Sector] = []
     for k in range(n):
         theta0, theta1 = float(angles[k]), float(ends[k])

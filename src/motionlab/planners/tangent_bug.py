@@ -106,7 +106,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motionlab.errors import ParameterError
-from motionlab.geometry.collision import entering, wall_at
+from motionlab.geometry.collision import entering, entering_from, wall_at
 from motionlab.geometry.distance import signed_distance
 from motionlab.planners._checks import check_choice, check_max_steps
 from motionlab.planners._path import PathBuilder
@@ -256,6 +256,11 @@ class _Run:
             return False
         return bool(entering(self.world.wall(wall), p, v[None, :], self.tol)[0])
 
+    def free_along(self, wall: int, pts: FloatArray) -> NDArray[np.bool_]:
+        """Not :meth:`blocked` at each of the points ``pts`` ``(N, 2)`` on ``wall``, at once."""
+        pts = np.asarray(pts, dtype=float).reshape(-1, 2)
+        return ~entering_from(self.world.wall(wall), pts, self.goal - pts, self.tol)
+
     def wall_at(self, p: FloatArray) -> int | None:
         """The wall ``p`` lies on (within the tolerance), if any."""
         return wall_at(self.world, p, self.tol)
@@ -389,7 +394,7 @@ def _loop(run: _Run) -> Status:
             loop = walk.length
 
             def free(pts: FloatArray, wall: int = wall) -> NDArray[np.bool_]:
-                return np.array([not run.blocked(wall, p) for p in pts])
+                return run.free_along(wall, pts)
 
             u_free = walk.first_where(free, u_max=loop, per_edge=_per_edge(walk))
             u_min = first_local_minimum(walk, g, u_max=loop)
@@ -572,7 +577,7 @@ def _contact_leave(run: _Run, walk: Walk, wall: int, d_followed: float) -> float
     loop = walk.length
 
     def free(pts: FloatArray) -> NDArray[np.bool_]:
-        return np.array([not run.blocked(wall, p) for p in pts])
+        return run.free_along(wall, pts)
 
     after = 0.0
     first = True
