@@ -16,10 +16,14 @@ see Latombe 1991, ch. 4). The graph here has
   line supports the boundary at each vertex end (both of its neighbours on
   one side: any other line could cut the corner, so it carries no shortest
   path), each kept only when it enters no wall
-  (:func:`~motionlab.geometry.segments_enter`). The supporting test keeps the
-  graph near-linear in the vertex count for convex obstacles (a point sees
-  two supporting corners of a convex polygon, two convex polygons have four
-  common supporting lines), where all vertex pairs would be quadratic;
+  (:func:`~motionlab.geometry.segments_enter`). For a convex obstacle only
+  its edges pair its own corners (no other chord supports it at both ends),
+  and its corners meet every other point through the supporting (tangent)
+  test: a point sees two supporting corners of a convex polygon, two convex
+  polygons have four common supporting lines. A segment supporting a convex
+  obstacle at its own corner has the whole obstacle on one side, so it is
+  not tested against that obstacle. A regular 1000-gon thus gives about
+  1000 candidates, where all vertex pairs would be 500 000;
 * arc edges: between consecutive tangent points on one circle, weight
   ``r * dtheta``. A circle's rim is free: obstacles are disjoint and strictly
   inside the boundary.
