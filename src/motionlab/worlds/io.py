@@ -302,10 +302,38 @@ def _navigation(entry: object) -> NavigationParams | None:
     if entry is None:
         return None
     data = _mapping(entry, "navigation")
-    _check_keys(data, ("kappa", "lam"), "navigation")
+    _check_keys(data, ("kappa", "lam", "trees"), "navigation")
     kappa = data.get("kappa", 1.0)
     lam = data.get("lam")
-    return NavigationParams(None if kappa == "auto" else kappa, None if lam == "auto" else lam)
+    return NavigationParams(
+        None if kappa == "auto" else kappa,
+        None if lam == "auto" else lam,
+        _trees(data.get("trees", {})),
+    )
+
+
+def _trees(entry: object) -> tuple[tuple[int, tuple[tuple[tuple[float, float], ...], ...]], ...]:
+    """``navigation.trees``: obstacle index -> list of star pieces (rings of points)."""
+    data = _mapping(entry, "navigation.trees")
+    out = []
+    for key, pieces in data.items():
+        where = f"navigation.trees[{key!r}]"
+        index = int(key) if isinstance(key, str) and key.isdigit() else key
+        if isinstance(index, bool) or not isinstance(index, int) or index < 0:
+            raise WorldError(f"{where}: expected an obstacle index (a whole number >= 0)")
+        if not isinstance(pieces, list) or len(pieces) < 2:
+            raise WorldError(f"{where}: expected a list of at least 2 pieces (rings of points)")
+        rings = []
+        for k, ring in enumerate(pieces):
+            try:
+                pts = tuple((float(p[0]), float(p[1])) for p in ring if len(p) == 2)
+            except (TypeError, ValueError):
+                pts = ()
+            if len(pts) < 3 or len(pts) != len(ring):
+                raise WorldError(f"{where}[{k}]: expected a ring of at least 3 [x, y] points")
+            rings.append(pts)
+        out.append((index, tuple(rings)))
+    return tuple(sorted(out))
 
 
 def _arm(entry: object) -> RRArm | None:
@@ -417,6 +445,11 @@ def world_to_dict(world: World) -> dict[str, Any]:
         out["navigation"] = {"kappa": "auto" if kappa is None else kappa}
         if world.navigation.lam is not None:
             out["navigation"]["lam"] = world.navigation.lam
+        if world.navigation.trees:
+            out["navigation"]["trees"] = {
+                i: [[list(p) for p in ring] for ring in rings]
+                for i, rings in world.navigation.trees
+            }
     if world.arm is not None:
         arm = world.arm
         arm_dict: dict[str, Any] = {"base": list(arm.base), "links": list(arm.links)}

@@ -185,10 +185,15 @@ class NavigationParams:
         A world of stars only: the star-to-sphere map's lambda (``> 0``), or
         ``None`` for "grow it until the certificate holds" (``lam: auto``, the
         default).
+    trees : tuple of (int, pieces)
+        Trees of stars given explicitly: obstacle index and its star-shaped
+        pieces (each a ring of points, their union the obstacle); the others
+        are decomposed automatically.
     """
 
     kappa: float | None = 1.0
     lam: float | None = None
+    trees: tuple[tuple[int, tuple[tuple[tuple[float, float], ...], ...]], ...] = ()
 
     def __post_init__(self) -> None:
         # The same rules as --kappa/--lambda and the keywords (motionlab.fields.registry).

@@ -83,3 +83,61 @@ def test_purge_is_identity_on_other_walls_and_pushes_the_leaf_onto_its_chord() -
             np.testing.assert_allclose(jx.g[:, k], (px.v - mx.v) / (2 * e), rtol=1e-6, atol=1e-7)
             np.testing.assert_allclose(jy.g[:, k], (py.v - my.v) / (2 * e), rtol=1e-6, atol=1e-7)
             np.testing.assert_allclose(jx.H[:, :, k], (px.g - mx.g) / (2 * e), rtol=1e-5, atol=1e-5)
+
+
+ROOT_AND_LEAVES = [
+    [[13.5, 3], [15, 3], [15, 9], [13.5, 9]],
+    [[11, 3], [13.5, 3], [13.5, 4.5], [11, 4.5]],
+    [[11, 7.5], [13.5, 7.5], [13.5, 9], [11, 9]],
+]
+
+
+def test_a_world_file_may_give_the_tree(tmp_path) -> None:
+    from pathlib import Path
+
+    from motionlab.worlds import load_world, save_world
+
+    text = Path("examples/problem2_polygons.yaml").read_text(encoding="utf-8")
+    text = text.replace(
+        "navigation: {kappa: 8, lam: 128}",
+        f"navigation: {{kappa: 8, lam: 128, trees: {{2: {ROOT_AND_LEAVES}}}}}",
+    )
+    path = tmp_path / "given.yaml"
+    path.write_text(text, encoding="utf-8")
+    world = load_world(path)
+    assert world.navigation is not None and world.navigation.trees[0][0] == 2
+    sw = star_walls(world)
+    tree = sw.trees[2]
+    # the given pieces, not the automatic L + leaf: a root and two leaves
+    assert len(tree.pieces) == 3 and tree.parents[tree.root] == -1
+    assert shapely.Polygon(tree.pieces[tree.root]).equals(shapely.Polygon(ROOT_AND_LEAVES[0]))
+    # the file round-trips
+    again = tmp_path / "again.yaml"
+    save_world(world, again)
+    assert load_world(again).navigation == world.navigation
+
+
+def test_a_bad_given_tree_is_named() -> None:
+    from dataclasses import replace
+
+    from motionlab.worlds import NavigationParams
+
+    wrong_index = replace(
+        WORLD,
+        navigation=NavigationParams(
+            8.0,
+            128.0,
+            (
+                (
+                    7,
+                    ((0, 0),),
+                ),
+            ),
+        ),
+    )
+    with pytest.raises(ParameterError, match=r"navigation.trees\[7\]: no polygon obstacle 7"):
+        star_walls(wrong_index)
+    short = tuple(tuple(map(tuple, p)) for p in ROOT_AND_LEAVES[:2])
+    missing_leaf = replace(WORLD, navigation=NavigationParams(8.0, 128.0, ((2, short),)))
+    with pytest.raises(ParameterError, match="union is not the polygon"):
+        star_walls(missing_leaf)

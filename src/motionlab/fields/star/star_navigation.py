@@ -92,7 +92,7 @@ from motionlab.fields.star.beta import (
 )
 from motionlab.fields.star.jet import Jet, compose
 from motionlab.fields.star.star_map import StarMap, model_world, saturation_lengths
-from motionlab.fields.star.trees import PurgeMap, StarTree, decompose
+from motionlab.fields.star.trees import PurgeMap, StarTree, decompose, explicit_tree
 from motionlab.geometry.shapes import Circle, Polygon
 from motionlab.worlds import BoxBoundary, DiskBoundary, PolygonBoundary, World
 
@@ -203,13 +203,22 @@ def star_walls(world: World) -> StarWorld:
         For a world outside the method's reach, naming the wall and why:
         no boundary, a boundary that is not star-shaped, an obstacle that is
         neither star-shaped nor decomposed into a tree of stars, or a start or
-        goal inside an obstacle's hole.
+        goal inside an obstacle's hole; or a tree given in the world file
+        (``navigation.trees``) for no polygon obstacle, with a piece that is
+        not a star, or whose pieces' union is not the polygon.
     """
     b = world.boundary
     walls: list[ObstacleFunction] = []
     original: list[ObstacleFunction] = []
     trees: dict[int, StarTree] = {}
     pieces: dict[int, tuple[PolygonFunction, ...]] = {}
+    given = dict(world.navigation.trees) if world.navigation is not None else {}
+    for i in given:
+        if not (i < len(world.obstacles) and isinstance(world.obstacles[i], Polygon)):
+            raise ParameterError(
+                f"navigation.trees[{i}]: no polygon obstacle {i} (the world has "
+                f"{len(world.obstacles)} obstacles)"
+            )
     if b is None:
         raise ParameterError(
             "boundary: a star-world navigation function needs a bounded workspace "
@@ -233,22 +242,26 @@ def star_walls(world: World) -> StarWorld:
         assert isinstance(shape, Polygon)
         _check_holes(world, shape, name)
         verts = np.array(shape.vertices, dtype=float)
-        try:
-            center = kernel_center(verts, name)
-        except ParameterError:
-            tree = decompose(verts, name)
-            trees[i] = tree
-            r = tree.root
-            funcs = tuple(
-                monotone_polygon(v, c, False)
-                for v, c in zip(tree.pieces, tree.centers, strict=True)
-            )
-            pieces[i] = funcs
-            walls.append(funcs[r])
-            original.append(PolygonFunction(center=tree.centers[r], outer=False, vertices=verts))
+        tree: StarTree | None = None
+        if i in given:
+            tree = _given_tree(shape, given[i], name)
+        else:
+            try:
+                center = kernel_center(verts, name)
+            except ParameterError:
+                tree = decompose(verts, name)
+        if tree is None:
+            walls.append(monotone_polygon(verts, center, False))
+            original.append(walls[-1])
             continue
-        walls.append(monotone_polygon(verts, center, False))
-        original.append(walls[-1])
+        trees[i] = tree
+        r = tree.root
+        funcs = tuple(
+            monotone_polygon(v, c, False) for v, c in zip(tree.pieces, tree.centers, strict=True)
+        )
+        pieces[i] = funcs
+        walls.append(funcs[r])
+        original.append(PolygonFunction(center=tree.centers[r], outer=False, vertices=verts))
     return StarWorld(tuple(walls), tuple(original), trees, pieces)
 
 
@@ -301,6 +314,18 @@ class ComposedMap:
     def jacobian(self, points: ArrayLike) -> FloatArray:
         hx, hy = self.jets(points, second=False)
         return np.stack([hx.g, hy.g], axis=-2)
+
+
+def _given_tree(shape: Polygon, rings: Any, name: str) -> StarTree:
+    """The world file's tree for ``shape``: star pieces whose union is the polygon."""
+    import shapely
+
+    tree = explicit_tree([np.array(r, dtype=float) for r in rings], f"navigation.trees of {name}")
+    poly = shapely.Polygon(shape.vertices)
+    union = shapely.union_all([shapely.Polygon(r) for r in rings])
+    if union.symmetric_difference(poly).area > 1e-9 * poly.area:
+        raise ParameterError(f"navigation.trees of {name}: the pieces' union is not the polygon")
+    return tree
 
 
 def _check_holes(world: World, shape: Polygon, name: str) -> None:
