@@ -109,4 +109,6 @@ def test_importing_motionlab_imports_no_planner_or_kernel_module() -> None:
         "motionlab.cspace.intervals",
     }
     assert not loaded & kernels, loaded & kernels
-    assert "motionlab.planners.registry" in loaded and "motionlab.fields.field" in loaded
+    # The registries themselves are loaded; ml.field's module waits until ml.field is used.
+    assert {"motionlab.planners.registry", "motionlab.fields.registry"} <= loaded
+    assert "motionlab.fields.field" not in loaded
