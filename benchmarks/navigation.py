@@ -157,6 +157,13 @@ def bench_descent() -> dict[str, Any]:
     # Warm medians: one descent at kappa = 5, single-point kernels beside the
     # vectorised ones (the same steps, see tests/planners/test_navigation.py).
     fast_s = _median_s(lambda: navigation_descent(WORLD, kappa=5))
+    # This process's CPU time, best of 30: what the descent costs when the
+    # machine's other jobs leave it a core (the wall-time median counts them).
+    cpu = []
+    for _ in range(30):
+        t0 = time.process_time()
+        navigation_descent(WORLD, kappa=5)
+        cpu.append(time.process_time() - t0)
     vector_s = _median_s(lambda: vectorised_descent(5.0))
     baselines = [plain_descent(5, alpha) for alpha in (1e-2, 1.0, 1e2, 1e4)]
     out: dict[str, Any] = {
@@ -170,6 +177,8 @@ def bench_descent() -> dict[str, Any]:
         },
         "baselines": baselines,
         "warm_median_s": fast_s,
+        "warm_best_cpu_s": min(cpu),
+        "target_s": 0.010,
         "vectorised_kernels_median_s": vector_s,
         "speedup_vs_vectorised_kernels": vector_s / fast_s,
     }
@@ -194,12 +203,15 @@ def bench_auto() -> dict[str, Any]:
             break
     slow = time.perf_counter() - t0
     steps = sum(t["steps"] for t in tried)
-    ours = sum(t["steps"] for t in result.info["kappa_search"]) + result.steps
+    search = result.info["kappa_search"]
+    # The chosen kappa's descent is one of the search's (it is not run again).
+    again = all(t["kappa"] != result.params["kappa"] for t in search)
+    ours = sum(t["steps"] for t in search) + (result.steps if again else 0)
     return {
         "motionlab": {
             "kappa": result.params["kappa"],
             "status": result.status.value,
-            "descents": len(result.info["kappa_search"]) + 1,
+            "descents": len(search) + again,
             "steps": ours,
             "elapsed_s": result.elapsed_s,
             "warm_median_s": warm_s,
