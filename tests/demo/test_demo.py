@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import json
 import math
-import multiprocessing
 import os
 import subprocess
+import sys
 from html.parser import HTMLParser
 from pathlib import Path
 from types import MappingProxyType
@@ -298,7 +298,7 @@ def _part_failing(out: Path) -> Section:
     raise ParameterError("this part fails")
 
 
-@pytest.mark.skipif("fork" not in multiprocessing.get_all_start_methods(), reason="no fork")
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="workers are forked on Linux")
 def test_parts_in_worker_processes_come_back_in_report_order(tmp_path: Path) -> None:
     from motionlab.demo.report import SectionSpec, run_demo
 

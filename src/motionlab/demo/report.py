@@ -5,7 +5,9 @@ from __future__ import annotations
 import html
 import json
 import math
+import sys
 import time
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -205,14 +207,15 @@ def _timed_build(spec: SectionSpec, out: Path) -> Section:
 
 
 def _fork_context() -> Any:
-    """The ``fork`` multiprocessing context, or ``None`` where there is none.
+    """The ``fork`` multiprocessing context on Linux, else ``None``.
 
-    Forked workers inherit the imported library and need not import it again;
-    where only ``spawn`` exists the parts run in this process.
+    Forked workers inherit the imported library and need not import it again.
+    Elsewhere (macOS, where system libraries may not survive a fork, and
+    Windows, which cannot fork) the parts run in this process.
     """
     import multiprocessing
 
-    if "fork" not in multiprocessing.get_all_start_methods():
+    if not sys.platform.startswith("linux"):
         return None
     return multiprocessing.get_context("fork")
 
@@ -239,9 +242,9 @@ def run_demo(
         Called as ``progress(done, total, key)`` with ``done`` parts finished
         and ``key`` a part being computed.
     workers : int
-        Processes computing parts side by side (forked, where the platform
-        can fork; ``1`` computes them here, one after the other). Parts are
-        independent: each loads its worlds and writes its own figures.
+        Processes computing parts side by side (forked, on Linux; elsewhere,
+        and with ``1``, they are computed here, one after the other). Parts
+        are independent: each loads its worlds and writes its own figures.
 
     Returns
     -------
@@ -266,7 +269,18 @@ def run_demo(
         from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
         done: dict[str, Section] = {}
-        with ProcessPoolExecutor(min(workers, total), mp_context=context) as pool:
+        with (
+            warnings.catch_warnings(),
+            ProcessPoolExecutor(min(workers, total), mp_context=context) as pool,
+        ):
+            # Python 3.12+ warns at a fork while other threads exist; here they
+            # are only NumPy's idle BLAS threads, whose locks the workers (which
+            # compute and draw, nothing else) never need.
+            warnings.filterwarnings(
+                "ignore",
+                message=r".*use of fork\(\) may lead to deadlocks",
+                category=DeprecationWarning,
+            )
             # Costly parts first (a stable sort keeps report order among equals).
             futures = {
                 pool.submit(_timed_build, spec, out): spec.key
