@@ -19,6 +19,7 @@ __all__ = [
     "Crossing",
     "first_entry",
     "ray_cast",
+    "ray_cast_edges",
     "segment_crossings",
     "segment_enters",
     "segments_enter",
@@ -90,6 +91,65 @@ def _boundary_parameters(
     return ts[(ts >= 0.0) & (ts <= 1.0)]
 
 
+def _covered(
+    target: Polygon, a: FloatArray, d: FloatArray, t0: float, t1: float, tol: float
+) -> bool:
+    """Whether ``a + t d`` for every ``t`` in ``[t0, t1]`` lies within ``tol`` of an edge.
+
+    Exact: the line meets each edge's ``tol``-capsule (a convex stadium) in
+    one interval of ``t``, found in closed form from its two end disks and
+    its rectangle; the piece is covered when the union of those intervals
+    holds ``[t0, t1]``.
+    """
+    starts, ends = polygon_edges(target)
+    dd = float(d @ d)
+    if dd == 0:
+        return True
+    lo = np.full(len(starts), np.inf)
+    hi = np.full(len(starts), -np.inf)
+    for centre in (starts, ends):
+        f = a - centre
+        b = f @ d
+        c = np.einsum("ij,ij->i", f, f) - tol * tol
+        disc = b * b - dd * c
+        root = np.sqrt(np.maximum(disc, 0.0))
+        ok = disc >= 0
+        lo = np.where(ok, np.minimum(lo, (-b - root) / dd), lo)
+        hi = np.where(ok, np.maximum(hi, (-b + root) / dd), hi)
+    e = ends - starts
+    length = np.hypot(e[:, 0], e[:, 1])
+    u = e / length[:, None]
+    w = a - starts
+    # Along the edge: 0 <= (p - s) . u <= L; across it: |(p - s) x u| <= tol.
+    rect_lo = np.full(len(starts), -np.inf)
+    rect_hi = np.full(len(starts), np.inf)
+    empty = np.zeros(len(starts), dtype=bool)
+    for offset, rate, low, high in (
+        (np.einsum("ij,ij->i", w, u), u @ d, 0.0 * length, length),
+        (w[:, 0] * u[:, 1] - w[:, 1] * u[:, 0], d[0] * u[:, 1] - d[1] * u[:, 0], -tol, tol),
+    ):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ta = (low - offset) / rate
+            tb = (high - offset) / rate
+        moving = rate != 0
+        first = np.where(moving, np.minimum(ta, tb), -np.inf)
+        last = np.where(moving, np.maximum(ta, tb), np.inf)
+        empty |= ~moving & ((offset < low) | (offset > high))
+        rect_lo = np.maximum(rect_lo, first)
+        rect_hi = np.minimum(rect_hi, last)
+    rect = ~empty & (rect_lo <= rect_hi)
+    lo = np.where(rect, np.minimum(lo, rect_lo), lo)
+    hi = np.where(rect, np.maximum(hi, rect_hi), hi)
+    reach = t0
+    for k in np.argsort(lo).tolist():
+        if lo[k] > reach:
+            break
+        reach = max(reach, float(hi[k]))
+        if reach >= t1:
+            return True
+    return reach >= t1
+
+
 def segment_crossings(
     region: Region, a: ArrayLike, b: ArrayLike, *, tol: float = 1e-9
 ) -> list[Crossing]:
@@ -116,7 +176,15 @@ def segment_crossings(
     target = base_shape(region)
     ts = np.unique(np.concatenate([[0.0, 1.0], _boundary_parameters(target, a, d, tol)]))
     mids = 0.5 * (ts[:-1] + ts[1:])
-    inside = signed_distance(region, a + mids[:, None] * d) < -tol
+    depth = signed_distance(region, a + mids[:, None] * d)
+    inside = depth < -tol
+    if isinstance(target, Polygon):
+        # A piece inside whose middle is shallow may still be deep elsewhere
+        # (a segment that cuts through a wedge and then runs a hair above an
+        # edge): it is a graze only if the tol-neighbourhoods of the edges
+        # cover all of it.
+        for k in np.flatnonzero((depth < 0) & ~inside).tolist():
+            inside[k] = not _covered(target, a, d, float(ts[k]), float(ts[k + 1]), tol)
     out: list[Crossing] = []
     previous = bool(signed_distance(region, a) < -tol)
     for k, now in enumerate(inside.tolist()):
@@ -283,6 +351,16 @@ def segments_enter(
     return out
 
 
+def _edges_near_box(
+    starts: FloatArray, ends: FloatArray, lo: FloatArray, hi: FloatArray, reach: float
+) -> NDArray[np.bool_]:
+    """Edges whose bounding box comes within ``reach`` of the box ``[lo, hi]``."""
+    e_lo = np.minimum(starts, ends)
+    e_hi = np.maximum(starts, ends)
+    gap = np.maximum(np.maximum(e_lo - hi, lo - e_hi), 0.0)
+    return np.asarray(np.hypot(gap[:, 0], gap[:, 1]) <= reach)
+
+
 def ray_cast(
     region: Region,
     origins: ArrayLike,
@@ -308,6 +386,38 @@ def ray_cast(
     (...) ndarray
         Exact distances (closed form for circles, edge intersections for polygons).
     """
+    return ray_cast_edges(region, origins, directions, max_range, min_t=min_t)[0]
+
+
+def ray_cast_edges(
+    region: Region,
+    origins: ArrayLike,
+    directions: ArrayLike,
+    max_range: float = np.inf,
+    *,
+    min_t: float = 0.0,
+) -> tuple[FloatArray, NDArray[np.int_]]:
+    """Distance along each ray to ``region``'s boundary, and the polygon edge hit.
+
+    Parameters
+    ----------
+    region : Circle, Polygon or Outside
+    origins, directions : (..., 2) array_like
+        Ray origins and directions (normalised internally).
+    max_range : float
+        Rays that meet nothing within this distance return ``inf``.
+    min_t : float
+        Ignore contacts closer than this (e.g. the boundary the robot stands on).
+
+    Returns
+    -------
+    distance : (...) ndarray
+        As :func:`ray_cast`.
+    edge : (...) ndarray of int
+        The edge hit, indexed as in
+        :func:`~motionlab.geometry.distance.polygon_edges`; ``-1`` for a
+        circle or a ray that meets nothing.
+    """
     o = np.asarray(origins, dtype=float)
     v = np.asarray(directions, dtype=float)
     o, v = np.broadcast_arrays(o, v)
@@ -323,8 +433,19 @@ def ray_cast(
         disc = bq * bq - cq
         root = np.sqrt(np.where(disc >= 0, disc, np.nan))
         cand = np.stack([-bq - root, -bq + root], axis=1)
+        index = np.full(2, -1)
     else:
         starts, ends = polygon_edges(target)
+        index = np.arange(len(starts))
+        if np.isfinite(max_range) and len(o):
+            # Edges farther than the range from every origin cannot be hit
+            # within it (exact: the distance to the origins' bounding box is
+            # a lower bound); a many-edged polygon then costs its near edges.
+            near = _edges_near_box(starts, ends, o.min(axis=0), o.max(axis=0), max_range)
+            starts, ends = starts[near], ends[near]
+            if len(starts) == 0:
+                return np.full(shape, np.inf), np.full(shape, -1)
+            index = np.flatnonzero(near)
         e = ends - starts
         denom = v[:, None, 0] * e[None, :, 1] - v[:, None, 1] * e[None, :, 0]
         w = starts[None, :, :] - o[:, None, :]
@@ -333,6 +454,9 @@ def ray_cast(
             u = (w[..., 0] * v[:, None, 1] - w[..., 1] * v[:, None, 0]) / denom
         cand = np.where((u >= 0) & (u <= 1), t, np.nan)
     cand = np.where(np.isfinite(cand) & (cand >= min_t), cand, np.inf)
-    best = cand.min(axis=1)
-    best = np.where(best <= max_range, best, np.inf)
-    return best.reshape(shape)
+    first = np.argmin(cand, axis=1)
+    best = cand[np.arange(len(cand)), first]
+    hit = np.isfinite(best) & (best <= max_range)
+    best = np.where(hit, best, np.inf)
+    edge = np.where(hit, index[first], -1)
+    return best.reshape(shape), edge.reshape(shape)

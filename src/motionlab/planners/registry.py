@@ -19,6 +19,7 @@ from typing import Any
 from motionlab.errors import ParameterError
 from motionlab.fields.registry import (
     KAPPA,
+    LAMBDA,
     NAVIGATION_REFERENCE,
     POTENTIAL_OPTIONS,
     POTENTIAL_REFERENCE,
@@ -81,8 +82,8 @@ def _tol(what: str) -> OptionSpec:
 _UNITS = {
     "bug1": "hit (the move to an obstacle, its circumnavigation and the return to the leave point)",
     "bug2": "segment (an m-line stretch and the boundary following after it)",
-    "tangent-bug": "decision (a straight move, a slide, a boundary-following episode or an "
-    "integration step)",
+    "tangent-bug": "decision (a straight move, a slide, a boundary-following episode, an "
+    "integration step or a further round of the contact leave search)",
     "potential": "descent iteration (one accepted step with its line search)",
     "navigation": "descent iteration (per descent; kappa 'auto' gives each trial descent "
     "this budget)",
@@ -196,8 +197,9 @@ PLANNERS: dict[str, PlannerSpec] = {
             "navigation",
             "motionlab.planners.navigation",
             "navigation_descent",
-            "descent of the sphere-world navigation function (kappa a number or auto)",
-            options=(KAPPA, _tol("")),
+            "descent of the navigation function (sphere worlds; star worlds through a "
+            "certified star-to-sphere map)",
+            options=(KAPPA, _tol(""), LAMBDA),
             max_steps=20_000,
             reference=NAVIGATION_REFERENCE,
             plot="navigation",
