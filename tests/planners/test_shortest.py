@@ -15,6 +15,7 @@ from __future__ import annotations
 import cmath
 import itertools
 import math
+from collections.abc import Sequence
 
 import numpy as np
 import pytest
@@ -24,7 +25,7 @@ from hypothesis import strategies as st
 
 from benchmarks.grid_baseline import OFFSETS_16, grid_graph, grid_length
 from motionlab.errors import WorldError
-from motionlab.geometry.shapes import MAX_COORDINATE, Circle, Polygon
+from motionlab.geometry.shapes import MAX_COORDINATE, Circle, Polygon, Shape
 from motionlab.planners.result import Status
 from motionlab.planners.shortest import shortest_path
 from motionlab.worlds import BoxBoundary, DiskBoundary, PolygonBoundary, World, default_world
@@ -169,6 +170,21 @@ def test_disk_world_by_hand() -> None:
     assert shortest_path(default_world()).length == pytest.approx(hand, rel=1e-12)
 
 
+def _box_world(draw: st.DrawFn, shapes: Sequence[Shape]) -> World:
+    """``shapes`` in the box [-5, 5]², start and goal drawn on its left and right; invalid
+    worlds are rejected as examples."""
+    try:
+        return World(
+            tuple(shapes),
+            BoxBoundary((-5, -5), (5, 5)),
+            (-4.6, draw(st.floats(-4.5, 4.5))),
+            (4.6, draw(st.floats(-4.5, 4.5))),
+        )
+    except WorldError:
+        assume(False)
+        raise
+
+
 @st.composite
 def disk_worlds(draw, max_circles: int = 3) -> World:
     n = draw(st.integers(1, max_circles))
@@ -232,16 +248,7 @@ def polygon_worlds(draw) -> World:
             )
             assume(geom.distance(o) > 0.6)
         shapes.append(shape)
-    try:
-        return World(
-            tuple(shapes),
-            BoxBoundary((-5, -5), (5, 5)),
-            (-4.6, draw(st.floats(-4.5, 4.5))),
-            (4.6, draw(st.floats(-4.5, 4.5))),
-        )
-    except WorldError:
-        assume(False)
-        raise
+    return _box_world(draw, shapes)
 
 
 @settings(max_examples=examples(12))
@@ -372,16 +379,7 @@ def convex_polygon_worlds(draw) -> World:
     for k, shape in enumerate(shapes):
         for other in shapes[:k]:
             assume(shape.to_shapely().distance(other.to_shapely()) > 0.3)
-    try:
-        return World(
-            tuple(shapes),
-            BoxBoundary((-5, -5), (5, 5)),
-            (-4.6, draw(st.floats(-4.5, 4.5))),
-            (4.6, draw(st.floats(-4.5, 4.5))),
-        )
-    except WorldError:
-        assume(False)
-        raise
+    return _box_world(draw, shapes)
 
 
 @settings(max_examples=examples(12))
