@@ -7,7 +7,9 @@ RRT* with a fixed time budget, when an interpreter with the ``ompl`` package
 is given by ``--ompl-python`` (OMPL lives in its own virtual environment, so
 it runs as a child process of this run). Ratios are baseline / motionlab.
 ``scaling`` times the optimum round a regular 10-, 100- and 1000-gon beside
-the all-pairs construction it replaced (ratio baseline / motionlab).
+the all-pairs construction it replaced, and round non-convex stars of 100
+and 1000 vertices beside the same candidate edges each checked by GEOS's
+DE-9IM relate (ratio baseline / motionlab).
 
 Usage: ``python benchmarks/shortest.py [--ompl-python PATH] [--ompl-time 1.0]``;
 for OMPL, ``python -m venv venv-ompl && venv-ompl/bin/pip install ompl`` (the
@@ -139,17 +141,20 @@ def regular_polygon_world(n: int) -> World:
     return World([shape], BoxBoundary((-10, -10), (10, 10)), (-9, 0.3), (9, 0.1))
 
 
-def all_pairs_length(world: World) -> float:
-    """Baseline: the graph as built before the convexity shortcut, on polygon worlds.
+def star_polygon_world(n: int) -> World:
+    """A star of ``n`` vertices (radii 2 and 2.3 alternating) in the box [-10, 10]^2."""
+    from motionlab.geometry.shapes import Polygon
+    from motionlab.worlds import BoxBoundary
 
-    Every pair of start, goal and turning vertices goes through the
-    supporting-line filter (about ``V^2 / 2`` pairs) and every kept pair is
-    checked against every wall; then the same Dijkstra.
-    """
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import dijkstra
+    theta = 0.3 + 2 * math.pi * np.arange(n) / n
+    radius = 2.0 + 0.3 * (np.arange(n) % 2)
+    shape = Polygon(np.c_[radius * np.cos(theta), radius * np.sin(theta)])
+    return World([shape], BoxBoundary((-10, -10), (10, 10)), (8, 0), (-8, 0.5))
 
-    from motionlab.planners.shortest import _supporting, _turning_vertices
+
+def _turning_points(world: World) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Start, goal and every turning vertex, with each one's two ring neighbours."""
+    from motionlab.planners.shortest import _turning_vertices
 
     ends = np.array([world.start, world.goal], dtype=float)
     xy, before, after = [ends], [ends], [ends]
@@ -159,35 +164,92 @@ def all_pairs_length(world: World) -> float:
             before.append(prev)
             after.append(nxt)
     p, pb, pa = (np.concatenate(part) for part in (xy, before, after))
+    return p, pb, pa
+
+
+def _graph_length(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    weight = np.linalg.norm(p[b] - p[a], axis=1)
+    matrix = coo_matrix((weight, (a, b)), shape=(len(p), len(p))).tocsr()
+    return float(dijkstra(matrix, directed=False, indices=0)[1])
+
+
+def relate_length(world: World) -> float:
+    """Baseline: the supporting-line candidates, each checked by GEOS's DE-9IM relate.
+
+    What a user with shapely would write: every candidate segment is a free
+    graph edge when its interior meets no wall's interior
+    (``relate_pattern(..., "T********")`` false; the boundary: ``covered_by``).
+    """
+    import shapely
+
+    from motionlab.geometry.shapes import Outside
+    from motionlab.planners.shortest import _supporting
+
+    p, pb, pa = _turning_points(world)
+    a, b = np.triu_indices(len(p), k=1)
+    keep = _supporting(p[a], pb[a], pa[a], p[b]) & _supporting(p[b], pb[b], pa[b], p[a])
+    a, b = a[keep], b[keep]
+    lines = shapely.linestrings(np.stack([p[a], p[b]], axis=1))
+    free = np.ones(len(a), dtype=bool)
+    for _, region in world.walls:
+        if isinstance(region, Outside):
+            free &= shapely.covered_by(lines, region.shape.to_shapely())
+        else:
+            free &= ~shapely.relate_pattern(region.to_shapely(), lines, "T********")
+    return _graph_length(p, a[free], b[free])
+
+
+def all_pairs_length(world: World) -> float:
+    """Baseline: the graph as built before the convexity shortcut, on polygon worlds.
+
+    Every pair of start, goal and turning vertices goes through the
+    supporting-line filter (about ``V^2 / 2`` pairs) and every kept pair is
+    checked against every wall; then the same Dijkstra.
+    """
+    from motionlab.planners.shortest import _supporting
+
+    p, pb, pa = _turning_points(world)
     a, b = np.triu_indices(len(p), k=1)
     keep = _supporting(p[a], pb[a], pa[a], p[b]) & _supporting(p[b], pb[b], pa[b], p[a])
     a, b = a[keep], b[keep]
     free = np.ones(len(a), dtype=bool)
     for _, region in world.walls:
         free &= ~segments_enter(region, p[a], p[b], tol=1e-9 * world.scale)
-    weight = np.linalg.norm(p[b] - p[a], axis=1)[free]
-    matrix = coo_matrix((weight, (a[free], b[free])), shape=(len(p), len(p))).tocsr()
-    return float(dijkstra(matrix, directed=False, indices=0)[1])
+    return _graph_length(p, a[free], b[free])
 
 
 def scaling() -> dict[str, Any]:
-    """The optimum round a regular 10-, 100- and 1000-gon, beside the all-pairs baseline.
+    """The optimum round regular and star polygons of many vertices, beside a baseline.
 
-    Each row: motionlab's time and length, the baseline's (the same
-    supporting filter over all vertex pairs, every candidate checked against
-    every wall), and the time ratio baseline / motionlab; the lengths agree.
+    Each row: motionlab's time and length, the baseline's, and the time
+    ratio baseline / motionlab; the lengths agree. Regular 10-, 100- and
+    1000-gons: the same supporting filter over all vertex pairs, every
+    candidate checked against every wall by motionlab's exact test (the
+    construction before the convexity shortcut). Stars of 100 and 1000
+    vertices (non-convex: every pair of tips is a candidate): the same
+    candidates, each checked by GEOS's DE-9IM relate (:func:`relate_length`).
     """
+    cases: list[tuple[str, World, Callable[[World], float], str]] = [
+        (f"regular_{n}gon", regular_polygon_world(n), all_pairs_length, "baseline_all_pairs")
+        for n in (10, 100, 1000)
+    ]
+    cases += [
+        (f"star_{n}gon", star_polygon_world(n), relate_length, "baseline_geos_relate")
+        for n in (100, 1000)
+    ]
     rows = {}
-    for n in (10, 100, 1000):
-        world = regular_polygon_world(n)
+    for name, world, baseline, label in cases:
         t, result = best_time(lambda w=world: shortest_path(w), repeats=3)
-        t_base, base = best_time(lambda w=world: all_pairs_length(w), repeats=3)
-        rows[f"regular_{n}gon"] = {
+        t_base, base = best_time(lambda w=world, f=baseline: f(w), repeats=3)
+        rows[name] = {
             "elapsed_s": t,
             "status": result.status.value,
             "length": result.length,
             "candidate_edges": result.steps,
-            "baseline_all_pairs_s": t_base,
+            f"{label}_s": t_base,
             "baseline_length": base,
             "time_ratio": t_base / t,
         }

@@ -417,3 +417,106 @@ def test_a_1000_gon_needs_linear_candidates() -> None:
     lo, hi = sorted(at)
     one_way = float(edges[lo:hi].sum())
     assert result.length == pytest.approx(min(one_way, hull.length - one_way), rel=1e-12)
+
+
+# --------------------------------------- non-convex polygons of many vertices
+
+
+def star_world(n: int, start=(8.0, 0.0), goal=(-8.0, 0.5)) -> World:
+    """A star of ``n`` vertices, radii 2 and 2.3 alternating, in the box [-10, 10]^2."""
+    theta = 0.3 + 2 * math.pi * np.arange(n) / n
+    radius = 2.0 + 0.3 * (np.arange(n) % 2)
+    shape = Polygon(np.c_[radius * np.cos(theta), radius * np.sin(theta)])
+    return World([shape], BoxBoundary((-10, -10), (10, 10)), start, goal)
+
+
+@pytest.mark.parametrize("n", [12, 40, 200])
+def test_stars_match_all_pairs_brute_force(n: int) -> None:
+    # every pair of tips is a candidate (the star is not convex); the brute
+    # force checks every vertex pair, tips and notches, with shapely
+    world = star_world(n)
+    result = shortest_path(world)
+    assert result.status is Status.REACHED
+    assert_exact_path(world, result)
+    assert result.length == pytest.approx(all_pairs_polygon_length(world), rel=1e-12)
+
+
+@st.composite
+def concave_hull_worlds(draw) -> World:
+    """A random simple non-convex polygon: shapely's concave hull of random points."""
+    seed = draw(st.integers(0, 2**32 - 1))
+    count = draw(st.sampled_from([30, 80, 200]))
+    rng = np.random.default_rng(seed)
+    cloud = shapely.MultiPoint(rng.uniform(-3.0, 3.0, size=(count, 2)))
+    hull = shapely.concave_hull(cloud, ratio=draw(st.floats(0.05, 0.4)))
+    assume(isinstance(hull, shapely.Polygon) and not hull.is_empty)
+    ring = np.asarray(hull.exterior.coords)[:-1]
+    try:
+        shape = Polygon(ring)
+    except WorldError:
+        assume(False)
+        raise
+    assume(not shape.is_convex)
+    return _box_world(draw, [shape])
+
+
+@settings(max_examples=examples(12), deadline=None)
+@given(concave_hull_worlds())
+def test_random_non_convex_polygons_match_all_pairs_brute_force(world: World) -> None:
+    result = shortest_path(world)
+    assert result.status is Status.REACHED
+    assert_exact_path(world, result)
+    assert result.length == pytest.approx(all_pairs_polygon_length(world), rel=1e-9)
+
+
+def test_a_1000_vertex_star_is_within_the_default_budget() -> None:
+    # issue 11: a non-convex 1000-gon drawn by the 'dev' profile ran for over
+    # 10 minutes. 500 tips, start and goal: every pair supporting at both
+    # ends is a candidate (about 122 000), each decided by one indexed test.
+    world = star_world(1000)
+    result = shortest_path(world)
+    assert result.status is Status.REACHED
+    assert 100_000 < result.steps <= result.params["max_steps"]
+    assert_exact_path(world, result)
+    # the optimum round a star passes only tips: it equals the optimum round
+    # the polygon of its 500 tips (convex), which the graph takes apart
+    tips = world.obstacles[0].vertices[1::2]
+    hull = World([Polygon(tips)], world.boundary, world.start, world.goal)
+    assert result.length == pytest.approx(shortest_path(hull).length, rel=1e-12)
+
+
+def test_point_pairs_are_held_to_the_budget() -> None:
+    # 100 tips, start and goal, all in one non-convex group: C(102, 2) pairs
+    world = star_world(200)
+    result = shortest_path(world, max_steps=10)
+    assert result.status is Status.MAX_STEPS
+    assert result.steps == 0
+    assert result.info["point_pairs"] == 102 * 101 // 2
+
+
+@settings(max_examples=examples(30), deadline=None)
+@given(
+    n=st.sampled_from([12, 60]),
+    seed=st.integers(0, 2**32 - 1),
+    eps=st.sampled_from([0.0, 1e-9, 1e-8, 3e-8, 6e-8, 1e-7, 1e-6]),
+)
+def test_the_collision_prefilter_equals_the_exact_test(n: int, seed: int, eps: float) -> None:
+    # segments between vertices, vertex to random points, and chords pushed
+    # off an edge by eps (grazes either side of the tolerance 2e-8), against
+    # the star and against a star-shaped polygon boundary
+    from motionlab.geometry.intersect import segments_enter
+    from motionlab.geometry.shapes import Outside
+    from motionlab.planners.shortest import _walls_entered
+
+    world = star_world(n)
+    star = world.obstacles[0]
+    v = star.vertices_array
+    rng = np.random.default_rng(seed)
+    i, j = rng.integers(0, n, size=(2, 200))
+    a = np.concatenate([v[i], v[i], v[i] + eps * rng.normal(size=(200, 2))])
+    b = np.concatenate([v[j], rng.uniform(-4, 4, size=(200, 2)), v[(i + 1) % n]])
+    tol = 1e-9 * world.scale
+    for region in (star, Outside(star)):
+        assert np.array_equal(
+            _walls_entered(region, a, b, tol), segments_enter(region, a, b, tol=tol)
+        )

@@ -45,6 +45,8 @@ import itertools
 import math
 import time
 from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -54,6 +56,7 @@ from scipy.sparse.csgraph import dijkstra
 from motionlab.geometry.angles import wrap_angle
 from motionlab.geometry.intersect import segments_enter
 from motionlab.geometry.pieces import Arc, Piece, Segment, pieces_length
+from motionlab.geometry.prepared import shapely_polygon
 from motionlab.geometry.shapes import Circle, Outside, Polygon, Region, base_shape
 from motionlab.planners._checks import check_max_steps
 from motionlab.planners.result import PlanResult, Status
@@ -134,6 +137,15 @@ def _candidate_pairs(groups: list[tuple[NDArray[np.int_], bool]]) -> tuple[NDArr
     return np.concatenate(firsts), np.concatenate(seconds)
 
 
+def _pair_count(groups: list[tuple[NDArray[np.int_], bool]]) -> int:
+    """How many pairs :func:`_candidate_pairs` gives for ``groups``, without building them."""
+    sizes = [len(members) for members, _ in groups]
+    within = sum(len(m) if convex else len(m) * (len(m) - 1) // 2 for m, convex in groups)
+    total = sum(sizes)
+    across = (total * total - sum(n * n for n in sizes)) // 2
+    return within + across
+
+
 def _supporting(
     p: FloatArray, before: FloatArray, after: FloatArray, q: FloatArray
 ) -> NDArray[np.bool_]:
@@ -148,6 +160,79 @@ def _supporting(
     side_before = w[:, 0] * (before[:, 1] - p[:, 1]) - w[:, 1] * (before[:, 0] - p[:, 0])
     side_after = w[:, 0] * (after[:, 1] - p[:, 1]) - w[:, 1] * (after[:, 0] - p[:, 0])
     return np.asarray(side_before * side_after >= 0)
+
+
+# Point pairs the candidate scan may look at per unit of budget: the scan
+# costs a few vectorised products per pair, a collision check far more.
+PAIRS_PER_STEP = 64
+
+# The pre-filter's margin, in units of the tolerance: a point of the eroded
+# polygon is at least DEEP * cos(pi / (4 * QUAD_SEGS)) * tol > tol inside.
+DEEP = 3.0
+QUAD_SEGS = 8
+
+
+@lru_cache(maxsize=256)
+def _deep_core(region: Polygon | Outside, tol: float) -> Any:
+    """The prepared GEOS set of points deeper than ``2 tol`` in ``region``'s forbidden set.
+
+    For a polygon, the polygon eroded by ``DEEP * tol``; for a polygon world
+    boundary, the boundary polygon dilated by as much (its outside is the
+    deep set). GEOS draws round joins as chords with their ends on the
+    offset arc, so the set drawn lies within the exact offset's distance
+    ``DEEP * tol * cos(pi / (4 QUAD_SEGS))`` of the boundary, never nearer.
+    """
+    import shapely
+
+    shape = base_shape(region)
+    assert isinstance(shape, Polygon)
+    grow = DEEP * tol if isinstance(region, Outside) else -DEEP * tol
+    core = shapely.buffer(shapely_polygon(shape), grow, quad_segs=QUAD_SEGS)
+    shapely.prepare(core)
+    return core
+
+
+def _walls_entered(region: Region, a: FloatArray, b: FloatArray, tol: float) -> NDArray[np.bool_]:
+    """:func:`~motionlab.geometry.segments_enter`, with GEOS pre-filters for polygons.
+
+    Most candidate chords of a many-vertex polygon cut deep through it; the
+    exact test cuts each at every edge crossing and measures every piece
+    (``O(crossings * edges)`` per segment). Prepared GEOS predicates (an edge
+    index, robust orientation tests on the given coordinates) decide the
+    clear cases first: a segment meeting the deep core (:func:`_deep_core`)
+    enters; one whose interior misses the forbidden interior altogether
+    (``touches``/``disjoint``, or ``covered_by`` the boundary polygon) does
+    not. Only the rest, which reach into the region less than ``DEEP * tol``,
+    go through the exact test, whose tolerance rule decides them.
+    """
+    if isinstance(base_shape(region), Circle) or len(a) == 0:
+        return segments_enter(region, a, b, tol=tol)
+    import shapely
+
+    shape = base_shape(region)
+    assert isinstance(shape, Polygon)
+    core = _deep_core(region, tol)
+    polygon = shapely_polygon(shape)
+    outside = isinstance(region, Outside)
+    mid = 0.5 * (a + b)
+    enters = shapely.contains_xy(core, mid[:, 0], mid[:, 1]) != outside
+    rest = np.flatnonzero(~enters)
+    lines = shapely.linestrings(np.stack([a[rest], b[rest]], axis=1))
+    if outside:
+        enters[rest] = ~shapely.covered_by(lines, core)
+    else:
+        enters[rest] = shapely.intersects(core, lines)
+    # The clear test runs on the few shallow segments only: GEOS's relate
+    # over a chord that crosses many edges is slow.
+    shallow = ~enters[rest]
+    rest, lines = rest[shallow], lines[shallow]
+    if outside:
+        clear = shapely.covered_by(lines, polygon)
+    else:
+        clear = shapely.disjoint(polygon, lines) | shapely.touches(polygon, lines)
+    unsure = rest[~clear]
+    enters[unsure] = segments_enter(region, a[unsure], b[unsure], tol=tol)
+    return np.asarray(enters)
 
 
 def _point_tangents(p: FloatArray, circle: Circle) -> list[float]:
@@ -193,6 +278,8 @@ class _Graph:
         # Vertex nodes of convex obstacles, by obstacle: a candidate segment
         # supports such an obstacle at its own corner, so it cannot enter it.
         self.hull: dict[int, int] = {}
+        # Point pairs the supporting-line test scanned (or would have).
+        self.pairs = 0
 
     def add(self, node: _Node) -> int:
         self.nodes.append(node)
@@ -203,8 +290,12 @@ class _Graph:
         self.seg_j.append(j)
 
 
-def _build(world: World, start: FloatArray, goal: FloatArray) -> _Graph:
-    """All nodes and candidate segments (not yet checked for collisions)."""
+def _build(world: World, start: FloatArray, goal: FloatArray, max_pairs: int) -> _Graph:
+    """All nodes and candidate segments (not yet checked for collisions).
+
+    With more than ``max_pairs`` point pairs to scan, only the nodes are
+    built (``pairs`` says how many there were).
+    """
     g = _Graph()
     points = [g.add(_Node((float(start[0]), float(start[1])), "start"))]
     points.append(g.add(_Node((float(goal[0]), float(goal[1])), "goal")))
@@ -231,11 +322,15 @@ def _build(world: World, start: FloatArray, goal: FloatArray) -> _Graph:
     # Point pairs: only lines supporting the boundary at both corners can
     # carry a shortest path (a reduced visibility graph): from a point a
     # convex polygon shows 2 such corners, not all of them.
+    g.pairs = _pair_count(groups)
+    if g.pairs > max_pairs:
+        return g
     a, b = _candidate_pairs(groups)
     keep = _supporting(xy[a], xy_before[a], xy_after[a], xy[b])
     keep &= _supporting(xy[b], xy_before[b], xy_after[b], xy[a])
-    for i, j in zip(a[keep].tolist(), b[keep].tolist(), strict=True):
-        g.segment(points[i], points[j])
+    node_of = np.array(points)
+    g.seg_i += node_of[a[keep]].tolist()
+    g.seg_j += node_of[b[keep]].tolist()
     circles = [(i, o) for i, o in enumerate(world.obstacles) if isinstance(o, Circle)]
     for index, circle in circles:
         for k, p in enumerate(points):
@@ -301,7 +396,11 @@ def shortest_path(world: World, *, max_steps: int = 200_000) -> PlanResult:
         Any world: circles, polygons (with holes), any boundary or none.
     max_steps : int
         Budget of candidate graph edges to check for collisions; a larger
-        graph returns ``Status.MAX_STEPS`` without searching.
+        graph returns ``Status.MAX_STEPS`` without searching. It bounds the
+        time: the point pairs scanned for candidates are held to
+        ``PAIRS_PER_STEP * max_steps`` (a cheap vectorised test each), and
+        a candidate's check against a polygon is an indexed GEOS query
+        unless it grazes the polygon within the tolerance.
 
     Returns
     -------
@@ -324,7 +423,7 @@ def shortest_path(world: World, *, max_steps: int = 200_000) -> PlanResult:
     goal = np.array(goal_pt)
     max_steps = check_max_steps(max_steps)
     params = {"max_steps": max_steps}
-    g = _build(world, start, goal)
+    g = _build(world, start, goal, PAIRS_PER_STEP * max_steps)
     count = len(g.seg_i)
 
     def stopped(status: Status, steps: int, info: dict[str, object]) -> PlanResult:
@@ -339,8 +438,8 @@ def shortest_path(world: World, *, max_steps: int = 200_000) -> PlanResult:
             info=info,
         )
 
-    if count > max_steps:
-        return stopped(Status.MAX_STEPS, 0, {"candidate_edges": count})
+    if g.pairs > PAIRS_PER_STEP * max_steps or count > max_steps:
+        return stopped(Status.MAX_STEPS, 0, {"candidate_edges": count, "point_pairs": g.pairs})
 
     pts = np.array([n.point for n in g.nodes])
     si = np.array(g.seg_i, dtype=int)
@@ -353,7 +452,7 @@ def shortest_path(world: World, *, max_steps: int = 200_000) -> PlanResult:
         # A segment from a corner of a convex obstacle, supporting it there,
         # lies on a line with the whole obstacle on one side: no test needed.
         open_ = np.flatnonzero(free & (owner[si] != index) & (owner[sj] != index))
-        free[open_] = ~segments_enter(region, pts[si[open_]], pts[sj[open_]], tol=tol)
+        free[open_] = ~_walls_entered(region, pts[si[open_]], pts[sj[open_]], tol)
     si, sj = si[free], sj[free]
     sw = np.linalg.norm(pts[sj] - pts[si], axis=1)
     ai, aj, aw, ac, ag = _arcs(world, g)
