@@ -69,6 +69,9 @@ def frozen_array(values: ArrayLike, dtype: DTypeLike | None = None) -> NDArray[A
     return np.frombuffer(array.tobytes(), dtype=array.dtype).reshape(array.shape)
 
 
+_ATOMS = frozenset({bool, int, float, str, complex, bytes})
+
+
 def freeze(value: Any) -> Any:
     """``value`` made immutable all the way down.
 
@@ -93,6 +96,8 @@ def freeze(value: Any) -> Any:
     >>> params["eta"]
     (1, 2)
     """
+    if value is None or type(value) in _ATOMS:
+        return value  # the common case first: a number or a string is immutable
     if isinstance(value, Mapping):
         return MappingProxyType({k: freeze(v) for k, v in value.items()})
     if isinstance(value, (list, tuple)):

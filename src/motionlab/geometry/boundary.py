@@ -11,7 +11,8 @@ of the tangent.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -45,21 +46,28 @@ class Ring:
     center: tuple[float, float] = (0.0, 0.0)
     radius: float = 0.0
     reverse: bool = False
+    # Edge lengths in walking order (None for a circle), computed once: rings are frozen.
+    _edges: FloatArray | None = field(default=None, init=False, repr=False, compare=False)
+    length: float = field(default=0.0, init=False, compare=False)
+    """Total arc length of the ring."""
 
-    @property
-    def length(self) -> float:
-        """Total arc length of the ring."""
+    def __post_init__(self) -> None:
         if self.vertices is None:
-            return 2.0 * math.pi * self.radius
-        return float(self._edge_lengths().sum())
+            object.__setattr__(self, "length", 2.0 * math.pi * self.radius)
+            return
+        v = self._oriented_vertices()
+        edges = np.linalg.norm(np.roll(v, -1, axis=0) - v, axis=1)
+        edges.setflags(write=False)
+        object.__setattr__(self, "_edges", edges)
+        object.__setattr__(self, "length", float(edges.sum()))
 
     def _oriented_vertices(self) -> FloatArray:
         assert self.vertices is not None
         return self.vertices[::-1] if self.reverse else self.vertices
 
     def _edge_lengths(self) -> FloatArray:
-        v = self._oriented_vertices()
-        return np.asarray(np.linalg.norm(np.roll(v, -1, axis=0) - v, axis=1))
+        assert self._edges is not None
+        return self._edges
 
     def vertex_arclengths(self) -> FloatArray:
         """Arc length of each vertex in walking order (empty for a circle)."""
@@ -74,6 +82,7 @@ class Ring:
         return self._oriented_vertices()
 
 
+@lru_cache(maxsize=4096)
 def rings(region: Region) -> tuple[Ring, ...]:
     """The boundary rings of ``region`` in order (shell first, then holes).
 
@@ -85,7 +94,8 @@ def rings(region: Region) -> tuple[Ring, ...]:
     Returns
     -------
     tuple of Ring
-        One per ring, walked with the region's material on the left.
+        One per ring, walked with the region's material on the left (the
+        same objects for equal regions: they are frozen).
     """
     reverse = isinstance(region, Outside)
     target = base_shape(region)
@@ -137,6 +147,17 @@ def boundary_frame(region: Region, s: ArrayLike, ring: int = 0) -> BoundaryFrame
     ([0.0, 1.0], [-1.0, 0.0])
     """
     r = rings(region)[ring]
+    if r.vertices is None and isinstance(s, (int, float, np.floating, np.integer)):
+        # One point on a circle: scalar arithmetic, the same formulas as below.
+        sign = -1.0 if r.reverse else 1.0
+        theta = sign * (float(s) % r.length) / r.radius
+        c, si = math.cos(theta), math.sin(theta)
+        tx, ty = -sign * si, sign * c
+        return BoundaryFrame(
+            np.array([r.center[0] + r.radius * c, r.center[1] + r.radius * si]),
+            np.array([tx, ty]),
+            np.array([ty, -tx]),
+        )
     s_arr = np.mod(np.asarray(s, dtype=float), r.length)
     if r.vertices is None:
         sign = -1.0 if r.reverse else 1.0

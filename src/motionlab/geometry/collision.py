@@ -67,7 +67,7 @@ from motionlab.geometry.intersect import (
     segments_enter,
 )
 from motionlab.geometry.pieces import Arc, Piece, Segment
-from motionlab.geometry.shapes import Circle, Outside, Region, as_points, base_shape
+from motionlab.geometry.shapes import Circle, Outside, Polygon, Region, as_points, base_shape
 
 if TYPE_CHECKING:
     from motionlab.planners.result import PlanResult
@@ -257,13 +257,40 @@ class WallEntry:
 
 @dataclass(frozen=True, slots=True)
 class _WallIndex:
-    """Circles as arrays (for one vectorised reject per segment) and the other walls."""
+    """Circles as arrays (for one vectorised reject per segment) and the other walls.
+
+    ``hull`` is the world boundary's shape when it is convex (a disk, a box, a
+    convex polygon): a segment between two points of a convex set stays in it,
+    so such a segment cannot enter the boundary's outside.
+    """
 
     circle_walls: NDArray[np.int_]
     centres: FloatArray
     radii: FloatArray
     others: tuple[tuple[int, Region, tuple[float, float, float, float] | None], ...]
     tol: float
+    hull: Circle | Polygon | None
+
+
+def _convex_boundary(world: World) -> Circle | Polygon | None:
+    for i, region in world.walls:
+        if i == -1 and isinstance(region, Outside):
+            shape = region.shape
+            if isinstance(shape, Circle) or shape.is_convex:
+                return shape
+    return None
+
+
+def _in_convex(shape: Circle | Polygon, p: tuple[float, float]) -> bool:
+    """Whether ``p`` lies in the closed convex ``shape`` (a counter-clockwise polygon)."""
+    if isinstance(shape, Circle):
+        (cx, cy), r = shape.center, shape.radius
+        return (p[0] - cx) ** 2 + (p[1] - cy) ** 2 <= r * r
+    v = shape.vertices
+    for (x0, y0), (x1, y1) in zip(v, v[1:] + v[:1], strict=True):
+        if (x1 - x0) * (p[1] - y0) - (y1 - y0) * (p[0] - x0) < 0:
+            return False
+    return True
 
 
 @lru_cache(maxsize=32)
@@ -280,6 +307,7 @@ def _wall_index(world: World) -> _WallIndex:
         np.array([c.radius for _, c in circles], dtype=float),
         others,
         1e-9 * world.scale,
+        _convex_boundary(world),
     )
 
 
@@ -303,6 +331,12 @@ def first_wall(world: World, a: ArrayLike, b: ArrayLike) -> WallEntry | None:
     lo = np.minimum(pa, pb)
     hi = np.maximum(pa, pb)
     index = _wall_index(world)
+    # A chord of a convex boundary stays inside it: its outside is not entered.
+    hull_free = (
+        index.hull is not None
+        and _in_convex(index.hull, (float(pa[0]), float(pa[1])))
+        and _in_convex(index.hull, (float(pb[0]), float(pb[1])))
+    )
     tol = index.tol
     d = pb - pa
     dd = float(d @ d)
@@ -329,6 +363,8 @@ def first_wall(world: World, a: ArrayLike, b: ArrayLike) -> WallEntry | None:
                 float(t1[k]), (float(point[0]), float(point[1])), int(index.circle_walls[k])
             )
     for wall, region, box in index.others:
+        if wall == -1 and hull_free:
+            continue
         if box is not None and (
             box[0] > hi[0] + tol
             or box[2] < lo[0] - tol

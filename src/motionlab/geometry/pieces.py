@@ -221,17 +221,19 @@ class Arc:
             np.asarray(self.center) + self.radius * np.stack([np.cos(a), np.sin(a)], axis=-1)
         )
 
+    def _point_at_angle(self, angle: float) -> Point:
+        (cx, cy), r = self.center, self.radius
+        return (cx + r * math.cos(angle), cy + r * math.sin(angle))
+
     @property
     def start(self) -> Point:
         """The start point."""
-        p = self._at_angle(self.start_angle)
-        return (float(p[0]), float(p[1]))
+        return self._point_at_angle(self.start_angle)
 
     @property
     def end(self) -> Point:
         """The end point."""
-        p = self._at_angle(self.end_angle)
-        return (float(p[0]), float(p[1]))
+        return self._point_at_angle(self.end_angle)
 
     def point_at(self, s: ArrayLike) -> FloatArray:
         """Points ``(..., 2)`` at arc lengths ``s`` ``(...)`` from ``start`` along the piece."""

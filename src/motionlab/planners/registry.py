@@ -343,16 +343,4 @@ def run_planner(name: str, world: World, **options: Any) -> PlanResult:
     began = time.perf_counter()
     result = planner(world, **resolved)
     elapsed = time.perf_counter() - began
-    params = {**resolved, **result.params}
-    return PlanResult(
-        result.planner,
-        result.status,
-        result.pieces,
-        result.length,
-        result.events,
-        params,
-        elapsed_s=elapsed,
-        steps=result.steps,
-        info=result.info,
-        budget_unit=spec.budget_unit,
-    )
+    return result.stamped({**resolved, **result.params}, elapsed, spec.budget_unit)

@@ -132,13 +132,13 @@ class PlanResult:
         The pieces sampled for drawing (:meth:`sample` with its defaults:
         segment ends, arcs every degree with chords kept on the free side);
         read-only, and cannot be made writeable again. Kept for compatibility;
-        the pieces are the path.
+        the pieces are the path. Sampled on first use (a planner run that
+        only needs the length, such as a benchmark's, never samples).
     """
 
     planner: str
     status: Status
     pieces: tuple[Piece, ...]
-    path: NDArray[np.float64]
     length: float
     events: tuple[Event, ...] = ()
     params: Mapping[str, Any] = field(default_factory=dict)
@@ -146,6 +146,7 @@ class PlanResult:
     steps: int = 0
     info: Mapping[str, Any] = field(default_factory=dict)
     budget_unit: str = ""
+    _path: NDArray[np.float64] | None = field(default=None, init=False, repr=False)
 
     def __init__(
         self,
@@ -171,7 +172,7 @@ class PlanResult:
         object.__setattr__(self, "planner", planner)
         object.__setattr__(self, "status", Status(status))
         object.__setattr__(self, "pieces", pieces)
-        object.__setattr__(self, "path", frozen_array(sample_pieces(pieces)))
+        object.__setattr__(self, "_path", None)
         exact = pieces_length(pieces) if length is None else float(length)
         object.__setattr__(self, "length", exact)
         object.__setattr__(self, "events", tuple(events))
@@ -183,6 +184,29 @@ class PlanResult:
 
     def __bool__(self) -> bool:
         return self.status is Status.REACHED
+
+    @property
+    def path(self) -> NDArray[np.float64]:
+        """The pieces sampled for drawing, ``(N, 2)``, read-only (see the class notes)."""
+        if self._path is None:
+            object.__setattr__(self, "_path", frozen_array(sample_pieces(self.pieces)))
+        assert self._path is not None
+        return self._path
+
+    def stamped(self, params: Mapping[str, Any], elapsed_s: float, budget_unit: str) -> PlanResult:
+        """This result with ``params``, ``elapsed_s`` and ``budget_unit`` replaced.
+
+        The registry's one timer and its resolved options go on the planner's
+        result this way: the pieces, events and info are already checked and
+        frozen, so they are shared, not validated, sampled or frozen again.
+        """
+        out = object.__new__(PlanResult)
+        for name in ("planner", "status", "pieces", "length", "events", "steps", "info", "_path"):
+            object.__setattr__(out, name, getattr(self, name))
+        object.__setattr__(out, "params", freeze(dict(params)))
+        object.__setattr__(out, "elapsed_s", float(elapsed_s))
+        object.__setattr__(out, "budget_unit", str(budget_unit))
+        return out
 
     def sample(
         self, spacing: float | None = None, *, max_angle: float = ARC_SAMPLE_ANGLE

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -365,6 +366,8 @@ class World:
     navigation: NavigationParams | None = None
     arm: RRArm | None = None
     name: str | None = field(default=None, compare=False)
+    # Derived values computed once per world (bounds, scale, walls): the world is frozen.
+    _derived: dict[str, Any] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         self._check_types()
@@ -452,6 +455,12 @@ class World:
 
     def bounds(self) -> tuple[float, float, float, float]:
         """``(xmin, ymin, xmax, ymax)`` covering boundary, obstacles, start and goal."""
+        cached: tuple[float, float, float, float] | None = self._derived.get("bounds")
+        if cached is None:
+            cached = self._derived["bounds"] = self._bounds()
+        return cached
+
+    def _bounds(self) -> tuple[float, float, float, float]:
         boxes: list[tuple[float, float, float, float]] = []
         if self.boundary is not None:
             boxes.append(self.boundary.shape.bounds())
@@ -482,17 +491,20 @@ class World:
     @property
     def walls(self) -> tuple[tuple[int, Region], ...]:
         """Every forbidden region with its index: obstacles ``0..n-1``, the boundary ``-1``."""
-        out: list[tuple[int, Region]] = list(enumerate(self.obstacles))
-        if self.boundary is not None:
-            out.append((-1, Outside(self.boundary.shape)))
-        return tuple(out)
+        cached: tuple[tuple[int, Region], ...] | None = self._derived.get("walls")
+        if cached is None:
+            out: list[tuple[int, Region]] = list(enumerate(self.obstacles))
+            if self.boundary is not None:
+                out.append((-1, Outside(self.boundary.shape)))
+            cached = self._derived["walls"] = tuple(out)
+        return cached
 
     def wall(self, index: int) -> Region:
         """The region of obstacle ``index`` (``-1``: the boundary's outside)."""
         if index == -1:
             if self.boundary is None:
                 raise WorldError("this world has no boundary")
-            return Outside(self.boundary.shape)
+            return self.walls[-1][1]
         if (
             isinstance(index, bool)
             or not isinstance(index, (int, np.integer))
