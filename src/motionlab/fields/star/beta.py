@@ -78,6 +78,7 @@ __all__ = [
     "r_conjunction",
     "radial_slope",
     "segment_functions",
+    "wall_jets",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -147,6 +148,144 @@ def r_conjunction(a: Jet, b: Jet, alpha: float = 0.0) -> Jet:
     c = (a * b * 2.0) / (a + b + root.sqrt())
     value = np.where((a.v == 0) | (b.v == 0), 0.0, c.v)
     return Jet(value, c.gx, c.gy, c.hxx, c.hxy, c.hyy)
+
+
+def _conjoin(a: Jet, b: Jet, alpha: FloatArray, second: bool) -> Jet:
+    """:func:`r_conjunction` with a per-column ``alpha``, its derivatives in closed form.
+
+    The value is computed in the same floating-point order as
+    :func:`r_conjunction` (so it is the same number); the derivatives come from
+    the conjunction's partials, ``c = N / S`` with ``N = 2 a b``,
+    ``S = a + b + R`` and ``R = sqrt(a^2 + b^2 - 2 alpha a b)``: differentiating
+    ``c S = N`` once and twice gives ``c_a = (N_a - c S_a) / S``,
+    ``c_aa = -(2 c_a S_a + c R_aa) / S``,
+    ``c_ab = (2 - c_a S_b - c_b S_a - c R_ab) / S``, with ``R_a = (a - alpha b) / R``,
+    ``R_aa = (1 - R_a^2) / R`` and ``R_ab = -(alpha + R_a R_b) / R``. The chain rule
+    then needs a handful of array operations instead of the dozens a generic
+    jet expression costs.
+    """
+    av, bv = a.v, b.v
+    ab = av * bv
+    big_r = np.sqrt(av * av + bv * bv - ab * (2.0 * alpha))
+    inv = 1.0 / ((av + bv) + big_r)
+    c = (ab * 2.0) * inv
+    value = np.where((av == 0) | (bv == 0), 0.0, c)
+    r_a, r_b = (av - alpha * bv) / big_r, (bv - alpha * av) / big_r
+    s_a, s_b = 1.0 + r_a, 1.0 + r_b
+    c_a, c_b = (2.0 * bv - c * s_a) * inv, (2.0 * av - c * s_b) * inv
+    gx = c_a * a.gx + c_b * b.gx
+    gy = c_a * a.gy + c_b * b.gy
+    if not second:
+        return Jet(value, gx, gy)
+    assert a.hxx is not None and a.hxy is not None and a.hyy is not None
+    assert b.hxx is not None and b.hxy is not None and b.hyy is not None
+    c_aa = -(2.0 * c_a * s_a + c * (1.0 - r_a * r_a) / big_r) * inv
+    c_bb = -(2.0 * c_b * s_b + c * (1.0 - r_b * r_b) / big_r) * inv
+    c_ab = (2.0 - c_a * s_b - c_b * s_a + c * (alpha + r_a * r_b) / big_r) * inv
+    return Jet(
+        value,
+        gx,
+        gy,
+        c_a * a.hxx
+        + c_b * b.hxx
+        + c_aa * a.gx * a.gx
+        + 2.0 * c_ab * a.gx * b.gx
+        + c_bb * b.gx * b.gx,
+        c_a * a.hxy
+        + c_b * b.hxy
+        + c_aa * a.gx * a.gy
+        + c_ab * (a.gx * b.gy + a.gy * b.gx)
+        + c_bb * b.gx * b.gy,
+        c_a * a.hyy
+        + c_b * b.hyy
+        + c_aa * a.gy * a.gy
+        + 2.0 * c_ab * a.gy * b.gy
+        + c_bb * b.gy * b.gy,
+    )
+
+
+def _columns(jet: Jet, index: NDArray[np.intp]) -> Jet:
+    """The columns ``index`` of a jet over points ``(K, E)``."""
+
+    def pick(a: FloatArray | None) -> FloatArray | None:
+        return None if a is None else a[:, index]
+
+    return Jet(
+        jet.v[:, index],
+        jet.gx[:, index],
+        jet.gy[:, index],
+        pick(jet.hxx),
+        pick(jet.hxy),
+        pick(jet.hyy),
+    )
+
+
+def _polygon_jets(polygons: list[PolygonFunction], points: FloatArray, second: bool) -> list[Jet]:
+    """``beta`` of several polygons at ``points (K, 2)``: one :func:`segment_functions`
+    call over all their edges, then the conjunctions folded edge by edge across every
+    polygon at once (each polygon's own fold order, as in
+    :meth:`PolygonFunction.unsigned`)."""
+    rings = [p.vertices for p in polygons]
+    counts = np.array([len(r) for r in rings])
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    a = np.concatenate(rings)
+    b = np.concatenate([np.roll(r, -1, axis=0) for r in rings])
+    alphas = np.array([p.alpha for p in polygons])
+    segs = segment_functions(points, a, b, second)
+    w = _columns(segs, starts)
+    for k in range(1, int(counts.max())):
+        live = np.flatnonzero(counts > k)
+        term = _columns(segs, starts[live] + k)
+        if len(live) == len(polygons):
+            w = _conjoin(w, term, alphas, second)
+            continue
+        done = _conjoin(_columns(w, live), term, alphas[live], second)
+        parts = [w.v, w.gx, w.gy, w.hxx, w.hxy, w.hyy]
+        news = [done.v, done.gx, done.gy, done.hxx, done.hxy, done.hyy]
+        for old, new in zip(parts, news, strict=True):
+            if old is not None and new is not None:
+                old[:, live] = new
+    out = []
+    for j, poly in enumerate(polygons):
+        sign = np.where(poly.inside(points) != poly.outer, -1.0, 1.0)
+        out.append(w.take(j) * sign)
+    return out
+
+
+def wall_jets(
+    walls: tuple[ObstacleFunction, ...], points: FloatArray, second: bool = True
+) -> list[Jet]:
+    """``beta`` of every wall at ``points (..., 2)``, as :meth:`ObstacleFunction.jet` gives
+    it, with all polygons evaluated together (:func:`_polygon_jets`): the same values,
+    and derivatives equal to rounding, in a fraction of the array operations."""
+    pts = np.asarray(points, dtype=float)
+    shape = pts.shape[:-1]
+    flat = pts.reshape(-1, 2)
+    out: list[Jet | None] = [None] * len(walls)
+    polygons = [k for k, w in enumerate(walls) if isinstance(w, PolygonFunction)]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if polygons:
+            jets = _polygon_jets([walls[k] for k in polygons], flat, second)  # type: ignore[misc]
+            for k, jet in zip(polygons, jets, strict=True):
+                out[k] = jet
+    for k, wall in enumerate(walls):
+        if out[k] is None:
+            out[k] = wall.jet(flat, second)
+    return [_reshape(j, shape) for j in out if j is not None]
+
+
+def _reshape(jet: Jet, shape: tuple[int, ...]) -> Jet:
+    def r(a: FloatArray | None) -> FloatArray | None:
+        return None if a is None else a.reshape(shape)
+
+    return Jet(
+        jet.v.reshape(shape),
+        jet.gx.reshape(shape),
+        jet.gy.reshape(shape),
+        r(jet.hxx),
+        r(jet.hxy),
+        r(jet.hyy),
+    )
 
 
 @dataclass(frozen=True, slots=True, eq=False)

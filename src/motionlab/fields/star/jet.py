@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["Jet", "compose", "coordinates"]
+__all__ = ["Jet", "compose", "coordinates", "stack_chunks"]
 
 FloatArray = NDArray[np.float64]
 Scalar = float | FloatArray
@@ -173,6 +173,24 @@ class Jet:
             pick(self.hxy, other.hxy),
             pick(self.hyy, other.hyy),
         )
+
+
+def _joined(parts: list[FloatArray | None], shape: tuple[int, ...]) -> FloatArray | None:
+    if any(p is None for p in parts):
+        return None
+    return np.concatenate(parts).reshape(shape)  # type: ignore[arg-type]
+
+
+def stack_chunks(chunks: list[Jet], shape: tuple[int, ...]) -> Jet:
+    """One jet of points ``shape`` from jets over consecutive flat chunks of them."""
+    return Jet(
+        np.concatenate([c.v for c in chunks]).reshape(shape),
+        np.concatenate([c.gx for c in chunks]).reshape(shape),
+        np.concatenate([c.gy for c in chunks]).reshape(shape),
+        _joined([c.hxx for c in chunks], shape),
+        _joined([c.hxy for c in chunks], shape),
+        _joined([c.hyy for c in chunks], shape),
+    )
 
 
 def coordinates(points: FloatArray, second: bool = True) -> tuple[Jet, Jet]:

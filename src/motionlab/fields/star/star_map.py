@@ -74,10 +74,17 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from motionlab.errors import ParameterError
-from motionlab.fields.star.beta import CircleFunction, ObstacleFunction
+from motionlab.fields.star.beta import CircleFunction, ObstacleFunction, wall_jets
 from motionlab.fields.star.jet import Jet, coordinates
 
-__all__ = ["StarMap", "goal_function", "model_world", "saturation_lengths", "switch"]
+__all__ = [
+    "StarMap",
+    "goal_function",
+    "model_world",
+    "saturated",
+    "saturation_lengths",
+    "switch",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -136,12 +143,26 @@ def goal_function(points: FloatArray, goal: FloatArray, saturation: float, secon
     return g / (g + saturation**2)
 
 
-def switch(betas: list[Jet], saturation: FloatArray, gamma: Jet, i: int, lam: float) -> Jet:
+def saturated(betas: list[Jet], saturation: FloatArray) -> list[Jet]:
+    """The saturated ``b_j = beta_j / (beta_j + l_j)`` (module notes)."""
+    return [bj / (bj + float(lj)) for bj, lj in zip(betas, saturation, strict=True)]
+
+
+def switch(
+    betas: list[Jet],
+    saturation: FloatArray,
+    gamma: Jet,
+    i: int,
+    lam: float,
+    b: list[Jet] | None = None,
+) -> Jet:
     """``sigma_i = gamma bar b_i / (gamma bar b_i + lambda b_i)``.
 
-    With the saturated ``b_j = beta_j / (beta_j + l_j)`` (module notes).
+    With the saturated ``b_j = beta_j / (beta_j + l_j)`` (module notes);
+    ``b``: :func:`saturated` of ``betas``, when already computed.
     """
-    b = [bj / (bj + float(lj)) for bj, lj in zip(betas, saturation, strict=True)]
+    if b is None:
+        b = saturated(betas, saturation)
     num = gamma
     for j, bj in enumerate(b):
         if j != i:
@@ -193,12 +214,13 @@ class StarMap:
 
     def betas(self, points: FloatArray, second: bool = True) -> list[Jet]:
         """``beta_i`` for ``i = 0..M`` as jets (independent of lambda, so reusable)."""
-        return [w.jet(points, second) for w in self.walls]
+        return wall_jets(self.walls, points, second)
 
     def switches(self, points: FloatArray, betas: list[Jet], second: bool = True) -> list[Jet]:
         """``sigma_i`` for ``i = 0..M`` as jets."""
         gamma = goal_function(points, self.goal, self.goal_saturation, second)
-        return [switch(betas, self.saturation, gamma, i, self.lam) for i in range(len(betas))]
+        b = saturated(betas, self.saturation)
+        return [switch(betas, self.saturation, gamma, i, self.lam, b) for i in range(len(betas))]
 
     def jets(
         self, points: ArrayLike, second: bool = True, betas: list[Jet] | None = None

@@ -89,8 +89,9 @@ from motionlab.fields.star.beta import (
     PolygonFunction,
     kernel_center,
     monotone_polygon,
+    wall_jets,
 )
-from motionlab.fields.star.jet import Jet, compose
+from motionlab.fields.star.jet import Jet, compose, stack_chunks
 from motionlab.fields.star.star_map import StarMap, model_world, saturation_lengths
 from motionlab.fields.star.trees import PurgeMap, StarTree, decompose, explicit_tree
 from motionlab.geometry.shapes import Circle, Polygon
@@ -111,6 +112,8 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 
 LAMBDA_START = 1e-3
+# Points per evaluation pass of the map (ComposedMap.jets).
+CHUNK = 2048
 LAMBDA_MAX = 1e6
 KAPPA_MAX = 50
 # Offsets of the boundary-layer samples, as fractions of the grid spacing.
@@ -296,8 +299,25 @@ class ComposedMap:
     def jets(
         self, points: ArrayLike, second: bool = True, betas: list[Jet] | None = None
     ) -> tuple[Jet, Jet]:
-        """The composed map's jets; ``betas`` (the star stage's) only without purges."""
+        """The composed map's jets; ``betas`` (the star stage's) only without purges.
+
+        Many points are evaluated ``CHUNK`` at a time: the walls' edge terms are
+        arrays of points by edges, and in chunks they stay in the processor's
+        cache (the same numbers, several times faster than one pass).
+        """
         pts = np.asarray(points, dtype=float)
+        shape = pts.shape[:-1]
+        flat = pts.reshape(-1, 2)
+        xs, ys = [], []
+        for lo in range(0, len(flat), CHUNK):
+            part = None if betas is None else [_rows(b, lo, lo + CHUNK) for b in betas]
+            hx, hy = self._jets(flat[lo : lo + CHUNK], second, part)
+            xs.append(hx)
+            ys.append(hy)
+        return stack_chunks(xs, shape), stack_chunks(ys, shape)
+
+    def _jets(self, pts: FloatArray, second: bool, betas: list[Jet] | None) -> tuple[Jet, Jet]:
+        """The jets at flat points ``(K, 2)``."""
         if not self.purges:
             return self.star.jets(pts, second, betas)
         current = self.purges[0].jets(pts, second)
@@ -314,6 +334,18 @@ class ComposedMap:
     def jacobian(self, points: ArrayLike) -> FloatArray:
         hx, hy = self.jets(points, second=False)
         return np.stack([hx.g, hy.g], axis=-2)
+
+
+def _rows(jet: Jet, lo: int, hi: int) -> Jet:
+    """Rows ``lo:hi`` of a jet over flat points."""
+
+    def cut(a: FloatArray | None) -> FloatArray | None:
+        return None if a is None else a.reshape(-1)[lo:hi]
+
+    v = cut(jet.v)
+    gx, gy = cut(jet.gx), cut(jet.gy)
+    assert v is not None and gx is not None and gy is not None
+    return Jet(v, gx, gy, cut(jet.hxx), cut(jet.hxy), cut(jet.hyy))
 
 
 def _given_tree(shape: Polygon, rings: Any, name: str) -> StarTree:
@@ -901,7 +933,7 @@ def star_navigation_function(
     fixed_betas: list[Jet] | None = None
     if not star_world.trees:
         with np.errstate(all="ignore"):
-            fixed_betas = [w.jet(fixed.points, True) for w in walls]
+            fixed_betas = wall_jets(walls, fixed.points, True)
 
     def certify(lam_value: float) -> tuple[StarNavigationFunction, Certificate]:
         samples, betas = fixed, fixed_betas

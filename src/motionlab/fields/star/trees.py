@@ -79,7 +79,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motionlab.errors import ParameterError
-from motionlab.fields.star.beta import ObstacleFunction, PolygonFunction, kernel_center
+from motionlab.fields.star.beta import (
+    ObstacleFunction,
+    PolygonFunction,
+    kernel_center,
+    wall_jets,
+)
 from motionlab.fields.star.jet import Jet, coordinates
 from motionlab.fields.star.star_map import goal_function, switch
 
@@ -385,7 +390,7 @@ class PurgeMap:
         """``f`` at ``points (..., 2)`` as jets."""
         x, y = coordinates(points, second)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            betas = [w.jet(points, second) for w in self.walls]
+            betas = wall_jets(self.walls, points, second)
             gamma = goal_function(points, self.goal, self.goal_saturation, second)
             sigma = switch(betas, self.saturation, gamma, self.index, self.lam)
             beta = betas[self.index]
