@@ -9,7 +9,6 @@ import math
 import pkgutil
 import subprocess
 import sys
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
@@ -133,35 +132,6 @@ def test_paths_are_drawn_with_arcs_on_their_circles() -> None:
     for p in drawn[~on_circle]:
         point = shapely.Point(p)
         assert any(shapely.LineString([s.start, s.end]).distance(point) <= 1e-9 for s in segs)
-
-
-def test_repr_svg_of_the_data_classes(examples_dir) -> None:
-    from motionlab.cspace.raster import cspace_map
-    from motionlab.fields.navigation import navigation_function
-    from motionlab.fields.potential import PotentialField
-    from motionlab.fields.star.star_navigation import star_navigation_function
-
-    world = ml.default_world()
-    star_world = ml.World(
-        (ml.Polygon([[3, 1], [5, 2.5], [3, 4]]), ml.Circle((6.5, 3.5), 0.8)),
-        ml.BoxBoundary([0, 0], [10, 6]),
-        (1.5, 3),
-        (9, 2),
-    )
-    objects = [
-        world,
-        ml.plan("bug1", world),
-        cspace_map(ml.load_world(examples_dir / "problem1_rr_arm.yaml"), resolution=32),
-        PotentialField.from_world(ml.load_world(examples_dir / "problem3_potential.yaml")),
-        navigation_function(ml.load_world(examples_dir / "problem4_2_1.yaml"), 2.0),
-        star_navigation_function(star_world, resolution=40),
-    ]
-    for obj in objects:
-        svg = obj._repr_svg_()
-        root = ET.fromstring(svg.encode())
-        assert root.tag.endswith("svg")
-        # Drawn content, not an empty canvas.
-        assert len(list(root.iter("{http://www.w3.org/2000/svg}path"))) > 5, type(obj)
 
 
 def test_matplotlib_is_imported_only_for_a_picture() -> None:

@@ -1,0 +1,92 @@
+"""What ``motionlab.plotting.world`` draws: the world's shapes, the exact path, the events.
+
+(``tests/plotting/test_pictures.py`` holds the contracts every picture shares.)
+"""
+
+from __future__ import annotations
+
+import math
+
+import matplotlib.patches as mpatches
+import numpy as np
+import pytest
+
+import motionlab as ml
+from motionlab.geometry.pieces import Arc, Segment
+from motionlab.planners.result import Event, PlanResult
+from motionlab.plotting.world import draw_events, draw_path, draw_world, new_axes, path_points
+
+
+def _obstacle_patches(ax: object) -> list[mpatches.Patch]:
+    return [p for p in ax.patches if p.get_fill()]  # type: ignore[attr-defined]
+
+
+def test_the_world_is_drawn_shape_for_shape_with_numbers_and_marks(examples_dir) -> None:
+    world = ml.load_world(examples_dir / "problem2_polygons.yaml")
+    _, ax = new_axes()
+    draw_world(world, ax)
+    filled = _obstacle_patches(ax)
+    assert len(filled) == len(world.obstacles)
+    for patch, polygon in zip(filled, world.obstacles, strict=True):
+        assert isinstance(patch, mpatches.PathPatch)
+        # the patch's outline is the polygon's own vertices
+        outline = patch.get_path().vertices
+        for vertex in polygon.vertices:
+            assert np.min(np.hypot(*(outline - vertex).T)) < 1e-12
+    assert sorted(t.get_text() for t in ax.texts) == ["0", "1", "2", "3", "goal", "start"]
+    labels = {a.get_text(): a.xy for a in ax.texts if a.get_text() in ("start", "goal")}
+    assert labels == {"start": world.start, "goal": world.goal}
+    x0, y0, x1, y1 = world.bounds()
+    pad = 0.05 * max(x1 - x0, y1 - y0)
+    assert ax.get_xlim() == pytest.approx((x0 - pad, x1 + pad))
+    assert ax.get_ylim() == pytest.approx((y0 - pad, y1 + pad))
+
+
+def test_circles_are_circles_and_numbers_can_be_left_out() -> None:
+    world = ml.default_world()
+    _, ax = new_axes()
+    draw_world(world, ax, numbers=False, alpha=0.3)
+    filled = _obstacle_patches(ax)
+    for patch, circle in zip(filled, world.obstacles, strict=True):
+        assert isinstance(patch, mpatches.Circle)
+        assert patch.center == pytest.approx(circle.center) and patch.radius == circle.radius
+        assert patch.get_alpha() == 0.3
+    assert not [t for t in ax.texts if t.get_text().isdigit()]
+    boundary = [p for p in ax.patches if not p.get_fill()]
+    assert len(boundary) == 1 and boundary[0].radius == 10  # type: ignore[attr-defined]
+
+
+def test_path_points_lie_on_the_arcs_every_quarter_degree() -> None:
+    arc = Arc((1.0, 1.0), 2.0, 0.0, math.pi / 2)
+    result = PlanResult("bug1", "reached", [Segment((5.0, 1.0), (3.0, 1.0)), arc])
+    points = path_points(result)
+    np.testing.assert_array_equal(points[:2], [[5.0, 1.0], [3.0, 1.0]])
+    on_arc = points[1:]
+    np.testing.assert_allclose(np.hypot(*(on_arc - 1.0).T), 2.0, rtol=1e-15)
+    assert len(on_arc) == 1 + math.ceil(90 / 0.25)
+    np.testing.assert_allclose(on_arc[-1], (1.0, 3.0), atol=1e-15)
+    assert path_points(PlanResult("bug1", "reached", [])).shape == (0, 2)
+
+
+def test_the_drawn_path_is_the_exact_path_and_its_legend_says_the_result() -> None:
+    result = ml.plan("bug2", ml.default_world(), turn="right")
+    _, ax = new_axes()
+    draw_path(result, ax)
+    (line,) = [ln for ln in ax.lines if ln.get_label().startswith("bug2")]
+    np.testing.assert_array_equal(line.get_xydata(), path_points(result))
+    assert line.get_label() == f"bug2: reached, length {result.length:.4f}"
+
+
+def test_events_are_marked_and_numbered_per_kind() -> None:
+    events = [
+        Event("hit", (0.0, 0.0), 0, 1.0),
+        Event("leave", (1.0, 0.0), 0, 2.0),
+        Event("hit", (2.0, 0.0), 1, 3.0),
+        Event("closest", (1.5, 0.5), 0, 2.5),
+    ]
+    result = PlanResult("bug1", "reached", [Segment((-1, 0), (3, 0))], events=events)
+    _, ax = new_axes()
+    draw_events(result, ax)
+    assert sorted(t.get_text() for t in ax.texts) == ["hit 1", "hit 2", "leave 1"]
+    stars = [ln for ln in ax.lines if ln.get_marker() == "*"]
+    assert len(stars) == 1 and tuple(stars[0].get_xydata()[0]) == (1.5, 0.5)
