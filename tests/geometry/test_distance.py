@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from motionlab.geometry.distance import (
     closest_point,
     distance_gradient,
+    segment_parameter,
     segment_projection,
     signed_distance,
     signed_distance_and_closest,
@@ -114,3 +115,20 @@ def test_segment_projection_is_the_nearest_point_of_the_segment(pts, a, b) -> No
     np.testing.assert_allclose(
         nearest, shapely.distance(ring, shapely.points(p)), atol=1e-9 * scale
     )
+
+
+@given(st.lists(point, min_size=1, max_size=10), point, point)
+def test_segment_parameter_is_the_unclipped_line_parameter(pts, a, b) -> None:
+    p, a_, b_ = np.array(pts), np.array(a), np.array(b)
+    t = segment_parameter(p, a_, b_)
+    clipped, _ = segment_projection(p, a_, b_)
+    np.testing.assert_array_equal(np.clip(t, 0.0, 1.0), clipped)
+    if a == b:
+        np.testing.assert_array_equal(t, 0.0)
+        return
+    # the foot a + t (b - a) on the line is where p - foot is normal to the line
+    d = b_ - a_
+    foot = a_ + t[:, None] * d
+    scale = 1.0 + np.abs(p).max() + max(map(abs, (*a, *b)))
+    residual = np.einsum("ij,j->i", p - foot, d) / np.hypot(*d)
+    np.testing.assert_allclose(residual, 0.0, atol=1e-9 * scale)

@@ -67,7 +67,12 @@ from numpy.typing import ArrayLike, NDArray
 
 from motionlab.errors import MotionlabError, ParameterError
 from motionlab.fields.result import FieldValue
-from motionlab.geometry.distance import polygon_edges, signed_distance_and_closest
+from motionlab.geometry.distance import (
+    polygon_edges,
+    segment_parameter,
+    segment_projection,
+    signed_distance_and_closest,
+)
 from motionlab.geometry.shapes import Circle, Polygon, Shape, as_points
 from motionlab.worlds import PotentialParams, World, check_world
 
@@ -341,12 +346,9 @@ def _polygon_features(
         A different boundary point is within ``tol`` as close (medial axis).
     """
     a, b = polygon_edges(polygon)
-    ab = b - a
-    length = np.linalg.norm(ab, axis=1)
-    rel = pts[:, None, :] - a[None, :, :]
-    t_raw = np.einsum("pek,ek->pe", rel, ab) / length**2
-    t = np.clip(t_raw, 0.0, 1.0)
-    foot = a[None] + t[..., None] * ab[None]
+    length = np.linalg.norm(b - a, axis=1)
+    t_raw = segment_parameter(pts[:, None, :], a[None], b[None])
+    _, foot = segment_projection(pts[:, None, :], a[None], b[None])
     dist = np.linalg.norm(pts[:, None, :] - foot, axis=2)
     best = np.argmin(dist, axis=1)
     rows = np.arange(len(pts))

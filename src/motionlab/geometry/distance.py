@@ -20,6 +20,7 @@ __all__ = [
     "closest_point",
     "distance_gradient",
     "polygon_edges",
+    "segment_parameter",
     "segment_projection",
     "signed_distance",
     "signed_distance_and_closest",
@@ -62,13 +63,38 @@ def segment_projection(
     >>> float(t), foot.tolist()
     (1.0, [2.0, 0.0])
     """
-    p = np.asarray(points, dtype=float)
+    a_ = np.asarray(a, dtype=float)
+    t = np.clip(segment_parameter(points, a_, b), 0.0, 1.0)
+    return t, a_ + t[..., None] * (np.asarray(b, dtype=float) - a_)
+
+
+def segment_parameter(points: ArrayLike, a: ArrayLike, b: ArrayLike) -> FloatArray:
+    """Where ``points`` project on the lines through ``a -> b``, unclipped, over ``(..., 2)``.
+
+    ``t = (p - a) . (b - a) / |b - a|^2``: 0 at ``a``, 1 at ``b``, outside
+    ``[0, 1]`` beyond the ends (which :func:`segment_projection` clips); 0 for a
+    segment of zero length.
+
+    Parameters
+    ----------
+    points, a, b : (..., 2) array_like
+        Points and segment ends, broadcast against each other.
+
+    Returns
+    -------
+    (...) ndarray
+        The line parameter of each foot.
+
+    Examples
+    --------
+    >>> float(segment_parameter([3.0, 4.0], [0.0, 0.0], [2.0, 0.0]))
+    1.5
+    """
     a_ = np.asarray(a, dtype=float)
     d = np.asarray(b, dtype=float) - a_
     dd = np.einsum("...k,...k->...", d, d)
-    along = np.einsum("...k,...k->...", p - a_, d)
-    t = np.clip(along / np.where(dd > 0, dd, 1.0), 0.0, 1.0)
-    return t, a_ + t[..., None] * d
+    along = np.einsum("...k,...k->...", np.asarray(points, dtype=float) - a_, d)
+    return np.asarray(along / np.where(dd > 0, dd, 1.0))
 
 
 @lru_cache(maxsize=4096)
