@@ -232,18 +232,20 @@ def scaling() -> dict[str, Any]:
     vertices (non-convex: every pair of tips is a candidate): the same
     candidates, each checked by GEOS's DE-9IM relate (:func:`relate_length`).
     """
-    cases: list[tuple[str, World, Callable[[World], float], str]] = [
-        (f"regular_{n}gon", regular_polygon_world(n), all_pairs_length, "baseline_all_pairs")
+    # (name, world, baseline, its label, its repeats: GEOS relate over the
+    # 1000-vertex star's candidates takes about a minute, so it runs once)
+    cases: list[tuple[str, World, Callable[[World], float], str, int]] = [
+        (f"regular_{n}gon", regular_polygon_world(n), all_pairs_length, "baseline_all_pairs", 3)
         for n in (10, 100, 1000)
     ]
     cases += [
-        (f"star_{n}gon", star_polygon_world(n), relate_length, "baseline_geos_relate")
+        (f"star_{n}gon", star_polygon_world(n), relate_length, "baseline_geos_relate", 1)
         for n in (100, 1000)
     ]
     rows = {}
-    for name, world, baseline, label in cases:
+    for name, world, baseline, label, repeats in cases:
         t, result = best_time(lambda w=world: shortest_path(w), repeats=3)
-        t_base, base = best_time(lambda w=world, f=baseline: f(w), repeats=3)
+        t_base, base = best_time(lambda w=world, f=baseline: f(w), repeats=repeats)
         rows[name] = {
             "elapsed_s": t,
             "status": result.status.value,
