@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from motionlab.errors import ParameterError
 from motionlab.fields.potential import PotentialField, potential
 from motionlab.geometry.shapes import Circle, Polygon
-from motionlab.worlds import PotentialParams, World, load_world
+from motionlab.worlds import PotentialParams, World, default_world, load_world
 
 
 @pytest.fixture
@@ -198,3 +198,16 @@ def test_results_are_frozen(problem3: World) -> None:
         f.value = np.zeros(2)  # type: ignore[misc]
     with pytest.raises(ValueError, match="read-only"):
         f.gradient[0, 0] = 1.0
+
+
+@pytest.mark.parametrize("offset", [1e-320, 5e-324, 1e-310])
+def test_a_subnormal_offset_from_the_goal_is_the_quadratic_branch(offset: float) -> None:
+    # issue 11: the unused conic branch divided by a subnormal |q - goal| and
+    # overflowed (a RuntimeWarning, an error under filterwarnings = error)
+    world = default_world()
+    field = PotentialField.from_world(world, zeta=2.0)
+    q = np.array([[world.goal[0], world.goal[1] + offset]])
+    out = field.evaluate(q)
+    assert np.array_equal(out.hessian[0], 2.0 * np.eye(2))
+    assert out.value[0] == pytest.approx(0.5 * 2.0 * offset**2, abs=1e-300)
+    assert np.all(np.isfinite(out.gradient))

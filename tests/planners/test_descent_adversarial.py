@@ -142,3 +142,35 @@ def test_navigation_descent_at_the_edges(world: World, kappa: float) -> None:
     result = plan("navigation", world, kappa=kappa, max_steps=BUDGET)
     nav = navigation_function(world, kappa)
     _check_run(world, result, nav.value(result.path))
+
+
+def test_navigation_descent_from_a_start_in_a_crack() -> None:
+    """A start 6.85e-14 off one circle, in the 2e-9 crack to its neighbour (found by 'deep').
+
+    psi = kappa log gamma - log beta is not critical there: beta_1 ~ 1.4e-13
+    makes grad psi ~ 1.5e13 point straight across the crack, away from the
+    near circle. The descent used to stall at once with 0 steps, because its
+    smallest trial step (1e-12 * scale = 2e-11) was longer than the free disk
+    round the start (half the clearance, 3.4e-14): no step was ever tried.
+    Steps down to 1e-9 of the free disk now take it across to the crack's
+    centre line, where psi's curvature across the crack (~1e18) and rounding
+    (coordinates near 1 resolve 1e-16, so beta ~ 2e-9 carries a relative
+    error of 1e-7) swamp the slope along it (~2): no representable step
+    decreases psi, the honest end is a stall there (or the budget), never a
+    stall at the start.
+    """
+    world = World(
+        [Circle((-1, 0), 1), Circle((1.000000002, 0), 1)],
+        DiskBoundary((0, 0), 10),
+        (6.85e-14, 0),
+        (-0.4597, 0.8415),
+    )
+    for kappa in (1.0, 2.0, 10.0, 1e3, MAX_KAPPA):
+        result = plan("navigation", world, kappa=kappa, max_steps=BUDGET)
+        nav = navigation_function(world, kappa)
+        _check_run(world, result, nav.value(result.path))
+        end = result.path[-1]
+        # across the crack: from 6.85e-14 off circle 1 to about its middle
+        assert end[0] > 0.99e-9, kappa
+        if result.status is Status.LOCAL_MINIMUM:
+            assert abs(end[0] - 1e-9) < 1e-11, kappa

@@ -248,7 +248,10 @@ class PotentialField:
         if order >= 2:
             u = diff / safe_d[:, None]
             outer = np.einsum("pi,pj->pij", u, u)
-            conic = ds * zeta * (eye - outer) / safe_d[:, None, None]
+            # The conic branch holds beyond d_star only: inside it a subnormal
+            # offset from the goal would overflow 1 / d in the unused branch.
+            far_d = np.where(near, 1.0, d)
+            conic = ds * zeta * (eye - outer) / far_d[:, None, None]
             hess = np.where(near[:, None, None], zeta * eye, conic)
             smooth = np.ones(p, dtype=bool)
             on_sphere = np.abs(d - ds) <= tol

@@ -139,9 +139,15 @@ def _descend(
             break
         dx, dy = -gx / g_norm, -gy / g_norm
         # A straight step shorter than the clearance stays in the free disk round q.
-        t = min(2.0 * t, 0.5 * clearance(x, y), scale)
+        cap = 0.5 * clearance(x, y)
+        t = min(2.0 * t, cap, scale)
+        # No decrease down to t_min is a stall (a critical point), except
+        # where the free disk itself is smaller: a start a hair off a wall
+        # (within the tolerance, in a crack between two circles) may only
+        # step a fraction of its clearance, and psi falls steeply there.
+        floor = min(t_min, 1e-9 * cap)
         accepted = False
-        while t >= t_min:
+        while t >= floor and t > 0:
             tx, ty = x + t * dx, y + t * dy
             psi_t = psi(tx, ty)
             evaluations += 1
