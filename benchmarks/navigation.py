@@ -33,6 +33,7 @@ import numpy as np
 
 from motionlab.fields.navigation import navigation_critical_points, navigation_function
 from motionlab.planners.navigation import _descend, navigation_descent
+from motionlab.planners.registry import run_planner
 from motionlab.worlds import default_world
 
 WORLD = default_world()
@@ -153,7 +154,7 @@ def vectorised_descent(kappa: float) -> Any:
 
 
 def bench_descent() -> dict[str, Any]:
-    result = navigation_descent(WORLD, kappa=5)
+    result = run_planner("navigation", WORLD, kappa=5)  # the registry times the run
     # Warm medians: one descent at kappa = 5, single-point kernels beside the
     # vectorised ones (the same steps, see tests/planners/test_navigation.py).
     fast_s = _median_s(lambda: navigation_descent(WORLD, kappa=5))
@@ -189,7 +190,7 @@ def bench_descent() -> dict[str, Any]:
 
 
 def bench_auto() -> dict[str, Any]:
-    result = navigation_descent(WORLD, kappa="auto")
+    result = run_planner("navigation", WORLD, kappa="auto")
     warm_s = _median_s(lambda: navigation_descent(WORLD, kappa="auto"), runs=3)
     morse_s = _median_s(lambda: navigation_critical_points(WORLD, result.params["kappa"]), runs=3)
     t0 = time.perf_counter()

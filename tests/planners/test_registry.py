@@ -42,6 +42,23 @@ def test_params_hold_every_option_resolved(name: str, examples_dir) -> None:
     assert result.to_dict()["budget_unit"] == spec.budget_unit
 
 
+# Planners that no longer time themselves (shortest still does: its module is being reworked).
+UNTIMED = tuple(name for name in sorted(PLANNERS) if name != "shortest")
+
+
+@pytest.mark.parametrize("name", UNTIMED)
+def test_one_timer_in_the_registry(name: str, examples_dir) -> None:
+    world = _world(name, examples_dir)
+    direct = planner_spec(name).load()(world, max_steps=3)
+    assert direct.elapsed_s == 0.0  # the planner itself does not time the run
+    through = ml.plan(name, world, max_steps=3)
+    assert through.elapsed_s > 0
+    # The registry's stamp changes only params, time and budget unit.
+    assert through.pieces == direct.pieces and through.length == direct.length
+    assert through.events == direct.events and through.steps == direct.steps
+    assert np.array_equal(through.path, direct.path) and not through.path.flags.writeable
+
+
 def test_kappa_auto_resolves_to_a_number_in_params() -> None:
     result = ml.plan("navigation", ml.default_world(), kappa="auto")
     assert isinstance(result.params["kappa"], float) and result.params["kappa"] >= 1

@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import itertools
 import math
-import time
 from collections.abc import Callable, Sequence
 
 import numpy as np
@@ -269,7 +268,6 @@ def torus_path(
         cells do not join both ends (``info['reason']`` says why; a finer
         resolution may still find a path through a narrow passage).
     """
-    t0 = time.perf_counter()
     arm = require_arm(world)
     q_start = start if start is not None else arm.start
     q_goal = goal if goal is not None else arm.goal
@@ -303,7 +301,6 @@ def torus_path(
             np.zeros((0, 2)),
             math.inf,
             params=params,
-            elapsed_s=time.perf_counter() - t0,
             steps=steps,
             info={"reason": reason},
         )
@@ -350,7 +347,6 @@ def torus_path(
         path,
         length,
         params=params,
-        elapsed_s=time.perf_counter() - t0,
         steps=steps,
         info={
             "grid_length": float(dist[g_node]),

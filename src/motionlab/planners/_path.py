@@ -8,7 +8,6 @@ when it happened. The result's length is the exact sum of the pieces.
 
 from __future__ import annotations
 
-import time
 from collections.abc import Mapping
 from typing import Any, Literal
 
@@ -53,7 +52,6 @@ class PathBuilder:
         self._pieces: list[Piece] = []
         self._events: list[Event] = []
         self.length = 0.0
-        self._clock = time.perf_counter()
 
     @property
     def position(self) -> NDArray[np.float64]:
@@ -113,7 +111,6 @@ class PathBuilder:
             pieces_length(pieces),
             events,
             params,
-            elapsed_s=time.perf_counter() - self._clock,
             steps=steps,
             info=info,
         )

@@ -25,7 +25,6 @@ S. Thrun, *Principles of Robot Motion*, MIT Press 2005, ch. 4.2.
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable
 
 import numpy as np
@@ -95,7 +94,6 @@ def fixed_step_descent(
     >>> r.status.value, r.steps
     ('reached', 20)
     """
-    t0 = time.perf_counter()
     if not (isinstance(step, (int, float)) and math.isfinite(step) and step > 0):
         raise ParameterError(f"step: must be a finite number > 0, got {step!r}")
     max_steps = check_max_steps(max_steps)
@@ -133,7 +131,6 @@ def fixed_step_descent(
         path=pts,
         length=length,
         params={"step": step, "normalise": normalise, "tol": tol, "max_steps": max_steps},
-        elapsed_s=time.perf_counter() - t0,
         steps=len(pts) - 1,
         info={"stop": stop},
     )

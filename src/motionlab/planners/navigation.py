@@ -54,7 +54,6 @@ doi:10.1016/0196-8858(90)90017-S.
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable
 from typing import Any
 
@@ -352,7 +351,6 @@ def navigation_descent(
         A bad kappa, lam, max_steps or tol, or a world out of the star
         construction's reach (naming the wall and why).
     """
-    t0 = time.perf_counter()
     max_steps = check_max_steps(max_steps)
     check_world(world).require_start_goal()
     if not is_sphere_world(world):
@@ -388,7 +386,6 @@ def navigation_descent(
         path=path,
         length=length,
         params={"kappa": k, "tol": tol, "max_steps": max_steps, "lam": None},
-        elapsed_s=time.perf_counter() - t0,
         steps=steps,
         info=info,
     )

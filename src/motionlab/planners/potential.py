@@ -35,7 +35,6 @@ IJRR 5(1), 1986, doi:10.1177/027836498600500106. J. Nocedal and S. Wright,
 
 from __future__ import annotations
 
-import time
 from collections.abc import Sequence
 
 import numpy as np
@@ -88,7 +87,6 @@ def potential_descent(
         ``info`` has the final value and gradient norm and, at a critical point,
         its kind from the Hessian's eigenvalues.
     """
-    t0 = time.perf_counter()
     start, goal = check_world(world).require_start_goal()
     max_steps = check_max_steps(max_steps)
     field = PotentialField.from_world(world, zeta=zeta, d_star=d_star, eta=eta, q_star=q_star)
@@ -166,7 +164,6 @@ def potential_descent(
         points,
         length,
         params=params,
-        elapsed_s=time.perf_counter() - t0,
         steps=len(points) - 1,
         info=info,
     )

@@ -115,6 +115,10 @@ class PlanResult:
     params : mapping
         The parameters the planner ran with (read-only, lists as tuples).
     elapsed_s : float
+        Wall time of the run in seconds, measured by the one timer of
+        :func:`motionlab.plan` (the registry's ``run_planner``) round the
+        planner call, the same way for every planner; 0 when a planner
+        function is called directly (planners do not time themselves).
     steps : int
         Iterations, integration steps or graph expansions used.
     info : mapping

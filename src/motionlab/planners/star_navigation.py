@@ -19,7 +19,6 @@ doi:10.1109/70.163777.
 from __future__ import annotations
 
 import math
-import time
 from typing import Any, cast
 
 import numpy as np
@@ -89,7 +88,6 @@ def star_navigation_descent(
         ``params`` the resolved ``lam`` (lambda) and ``kappa``; ``info['certificate']``
         the certificate's numbers, ``info['lambda_search']`` every lambda tried.
     """
-    t0 = time.perf_counter()
     if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1:
         raise ParameterError(f"max_steps: expected a whole number >= 1, got {max_steps!r}")
     world.require_start_goal()
@@ -139,7 +137,6 @@ def star_navigation_descent(
         path=path,
         length=length,
         params={"kappa": nav.kappa, "lam": nav.lam, "tol": tol, "max_steps": max_steps},
-        elapsed_s=time.perf_counter() - t0,
         steps=steps,
         info=info,
     )
