@@ -252,3 +252,24 @@ def test_a_range_circle_tangent_to_a_wall_sees_no_sliver(wall: str) -> None:
     assert sensing.endpoints == ()
     down = 1.5 * math.pi + np.linspace(-1e-6, 1e-6, 41)
     assert np.all(np.isinf(sensing.rho(down)))
+
+
+@settings(max_examples=examples(20), deadline=None)
+@given(world=worlds(), sensor_range=st.sampled_from([0.0, 1.0, 3.0, math.inf]))
+def test_sector_arrays_say_what_the_sectors_say(world: World, sensor_range: float) -> None:
+    # the per-sector arrays the closed forms run on, against the sector objects
+    sensing = sense(world, world.start, sensor_range)
+    kinds = ("near", "far", "edge", "range", "contact")
+    assert [kinds[c] for c in sensing.codes.tolist()] == [s.kind for s in sensing.sectors]
+    assert sensing.walls.tolist() == [-2 if s.wall is None else s.wall for s in sensing.sectors]
+    assert sensing.edges.tolist() == [s.edge for s in sensing.sectors]
+
+
+def test_a_sensor_told_there_is_no_contact_sees_what_it_would_find() -> None:
+    # Tangent Bug passes contact=() when no wall is within the tolerance
+    world = default_world()
+    x = np.array([-4.5, 0.3])
+    found, told = sense(world, x, 3.0), sense(world, x, 3.0, contact=())
+    assert found.contact == ()
+    assert found.sectors == told.sectors
+    assert found.endpoints == told.endpoints

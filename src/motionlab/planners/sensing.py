@@ -27,7 +27,7 @@ ends of occlusion jumps).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import Literal
 
 import numpy as np
@@ -45,6 +45,7 @@ __all__ = ["Endpoint", "Sector", "Sensing", "sense"]
 FloatArray = NDArray[np.float64]
 
 FeatureKind = Literal["near", "far", "edge", "range", "contact"]
+_KINDS: tuple[FeatureKind, ...] = ("near", "far", "edge", "range", "contact")
 
 
 @dataclass(frozen=True, slots=True)
@@ -114,6 +115,17 @@ class Sensing:
     endpoints: tuple[Endpoint, ...]
     world: World
     contact: tuple[int, ...] = ()
+    # Per sector, as arrays (what the sectors say, for vectorised closed
+    # forms): the kind's code in ``_KINDS``, the wall (-2: none), the edge.
+    codes: NDArray[np.int_] = field(
+        default_factory=lambda: np.zeros(0, int), repr=False, compare=False
+    )
+    walls: NDArray[np.int_] = field(
+        default_factory=lambda: np.zeros(0, int), repr=False, compare=False
+    )
+    edges: NDArray[np.int_] = field(
+        default_factory=lambda: np.zeros(0, int), repr=False, compare=False
+    )
 
     # -- the range function -------------------------------------------------
 
@@ -144,20 +156,16 @@ class Sensing:
         """
         x = np.asarray(self.origin)
         out = np.full(len(index), math.inf)
-        kinds = [self.sectors[k].kind for k in index.tolist()]
-        walls = np.array([-2 if s.wall is None else s.wall for s in self.sectors])[index]
-        edge = np.array([s.edge for s in self.sectors])[index]
-        contact = np.array([kind == "contact" for kind in kinds], dtype=bool)
-        out[contact] = 0.0
-        felt = ~contact & np.array([kind != "range" for kind in kinds], dtype=bool)
+        codes, walls, edge = self.codes[index], self.walls[index], self.edges[index]
+        out[codes == _KINDS.index("contact")] = 0.0
+        felt = (codes != _KINDS.index("contact")) & (codes != _KINDS.index("range"))
         for wall in np.unique(walls[felt]).tolist():
             rows = np.flatnonzero(felt & (walls == wall))
             shape = base_shape(self.world.wall(wall))
             v = _unit(theta[rows])
             if isinstance(shape, Circle):
                 near, far = _circle_roots(shape, x, v)
-                is_near = np.array([kinds[r] == "near" for r in rows.tolist()], dtype=bool)
-                out[rows] = np.where(is_near, near, far)
+                out[rows] = np.where(codes[rows] == _KINDS.index("near"), near, far)
                 continue
             starts, ends = polygon_edges(shape)
             a, e = starts[edge[rows]], ends[edge[rows]] - starts[edge[rows]]
@@ -534,17 +542,25 @@ def sense(
             kinds[row] = kind
         # The ray cast names the polygon edge each ray meets (-1 on a circle).
         edges[rows] = hit_edge[rows]
-    sectors: list[Sector] = []
-    for k in range(n):
-        theta0, theta1 = float(angles[k]), float(ends[k])
-        if blocked[k]:
-            sectors.append(Sector(theta0, theta1, "contact", int(contact_of[k])))
-        elif not seen[k]:
-            sectors.append(Sector(theta0, theta1, "range"))
-        else:
-            sectors.append(Sector(theta0, theta1, kinds[k], int(owner[k]), int(edges[k])))
+    kinds = ["contact" if blocked[k] else kinds[k] for k in range(n)]
+    walls = np.where(blocked, contact_of, np.where(seen, owner, -2))
+    edges = np.where(seen & ~blocked, edges, -1)
+    sectors = [
+        Sector(theta0, theta1, kind, None if wall == -2 else wall, edge)
+        for theta0, theta1, kind, wall, edge in zip(
+            angles.tolist(), ends.tolist(), kinds, walls.tolist(), edges.tolist(), strict=True
+        )
+    ]
     sensing = Sensing(
-        (float(p[0]), float(p[1])), float(sensor_range), tuple(sectors), (), world, tuple(contact)
+        (float(p[0]), float(p[1])),
+        float(sensor_range),
+        tuple(sectors),
+        (),
+        world,
+        tuple(contact),
+        np.array([_KINDS.index(kind) for kind in kinds], dtype=int),
+        walls,
+        edges,
     )
     return replace(sensing, endpoints=_endpoints(sensing, tol))
 

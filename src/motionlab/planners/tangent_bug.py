@@ -434,7 +434,9 @@ def _loop(run: _Run) -> Status:
             h_prev = math.inf
             continue
         # Step 3: blocked within range: the endpoints O_i of the sensed intervals.
-        sensing = sense(world, x, r)
+        # With no wall under the robot (wall_at found none above) the sensor
+        # needs no contact search of its own.
+        sensing = sense(world, x, r, contact=() if run.on is None else None)
         best = None
         best_h = math.inf
         for e in sensing.endpoints:
