@@ -14,12 +14,19 @@ in this process (no engine, no database). For each engine and worker count:
 ``scaling`` per engine is steady throughput with 2 workers over that with 1
 (2.0 is perfect scaling; other processes on the machine lower it, so the JSON
 records the load average at the start and at the end).
+
+``cpu_s_per_run`` is the CPU time of this process and of the workers it
+started (user + system, from ``getrusage``), over the runs: on a machine
+shared with other jobs it is what a run costs end to end, and with 2 workers
+``cpus / cpu_s_per_run`` bounds the rate the machine's cores could give if
+nothing else ran.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import resource
 import sys
 import tempfile
 import time
@@ -50,9 +57,17 @@ def serial_baseline() -> float:
     return runs / (time.perf_counter() - began)
 
 
+def cpu_s() -> float:
+    """CPU seconds of this process and of its finished (waited-for) child processes."""
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
 def measure(engine: str, workers: int, folder: Path) -> dict[str, Any]:
     """One fresh experiment on ``engine``; its end-to-end and steady throughput."""
     marks: list[tuple[float, int]] = []
+    cpu_began = cpu_s()
 
     def progress(done: int, total: int) -> None:
         marks.append((time.perf_counter(), done))
@@ -66,6 +81,7 @@ def measure(engine: str, workers: int, folder: Path) -> dict[str, Any]:
         progress=progress,
     )
     elapsed = time.perf_counter() - began
+    cpu_per_run = (cpu_s() - cpu_began) / summary.runs_stored
     # marks[0] is the (0, total) call before any task; marks[1] the first task's rows.
     (t_first, n_first), (t_last, n_last) = marks[1], marks[-1]
     steady = (n_last - n_first) / (t_last - t_first) if t_last > t_first else float("nan")
@@ -74,6 +90,7 @@ def measure(engine: str, workers: int, folder: Path) -> dict[str, Any]:
         "end_to_end_s": elapsed,
         "end_to_end_runs_per_s": summary.runs_stored / elapsed,
         "steady_runs_per_s": steady,
+        "cpu_s_per_run": cpu_per_run,
     }
 
 

@@ -8,6 +8,7 @@ forms through shapely's exact point and segment distances to the centre.
 from __future__ import annotations
 
 import math
+from unittest import mock
 
 import numpy as np
 import pytest
@@ -17,6 +18,7 @@ from hypothesis import strategies as st
 
 import motionlab as ml
 from motionlab.errors import ParameterError
+from motionlab.geometry import collision
 from motionlab.geometry.boundary import rings
 from motionlab.geometry.collision import (
     clearance,
@@ -138,6 +140,20 @@ def test_segment_clearance_and_first_wall_match_shapely(world: World, a, b) -> N
         assert abs(float(signed_distance(world.wall(hit.wall), hit.point))) <= 1e-9 * world.scale
     else:
         assert got.value >= -1e-6
+
+
+@settings(max_examples=examples(60))
+@given(bug_worlds(), points, points)
+def test_first_wall_scalar_circles_agree_with_the_vectorised_step(world: World, a, b) -> None:
+    """Few circles are solved one by one in scalar arithmetic: the same entries as in one step."""
+    scalar = first_wall(world, a, b)
+    with mock.patch.object(collision, "_FEW_CIRCLES", -1):
+        vectorised = first_wall(world, a, b)
+    assert (scalar is None) == (vectorised is None)
+    if scalar is not None and vectorised is not None:
+        assert scalar.wall == vectorised.wall
+        assert scalar.t == pytest.approx(vectorised.t, rel=1e-12, abs=1e-15)
+        assert scalar.point == pytest.approx(vectorised.point, rel=1e-12, abs=1e-12)
 
 
 arcs_in_box = st.builds(

@@ -147,7 +147,7 @@ def boundary_frame(region: Region, s: ArrayLike, ring: int = 0) -> BoundaryFrame
     ([0.0, 1.0], [-1.0, 0.0])
     """
     r = rings(region)[ring]
-    if r.vertices is None and isinstance(s, (int, float, np.floating, np.integer)):
+    if r.vertices is None and np.ndim(s) == 0:
         # One point on a circle: scalar arithmetic, the same formulas as below.
         sign = -1.0 if r.reverse else 1.0
         theta = sign * (float(s) % r.length) / r.radius

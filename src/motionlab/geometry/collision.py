@@ -267,6 +267,7 @@ class _WallIndex:
     circle_walls: NDArray[np.int_]
     centres: FloatArray
     radii: FloatArray
+    circles: tuple[tuple[int, float, float, float], ...]  # (wall, cx, cy, r), for few circles
     others: tuple[tuple[int, Region, tuple[float, float, float, float] | None], ...]
     tol: float
     hull: Circle | Polygon | None
@@ -305,10 +306,49 @@ def _wall_index(world: World) -> _WallIndex:
         np.array([i for i, _ in circles], dtype=int),
         np.array([c.center for _, c in circles], dtype=float).reshape(-1, 2),
         np.array([c.radius for _, c in circles], dtype=float),
+        tuple((i, c.center[0], c.center[1], c.radius) for i, c in circles),
         others,
         1e-9 * world.scale,
         _convex_boundary(world),
     )
+
+
+# Up to this many circles, first_wall solves them one by one in scalar arithmetic
+# (the same formulas), where NumPy's per-call overhead would dominate.
+_FEW_CIRCLES = 24
+
+
+def _first_circle_entry(
+    circles: tuple[tuple[int, float, float, float], ...],
+    pa: FloatArray,
+    d: FloatArray,
+    dd: float,
+    tol: float,
+) -> WallEntry | None:
+    """The first circle the segment ``pa + t d`` enters: :func:`first_wall`'s rule, per circle."""
+    ax, ay = float(pa[0]), float(pa[1])
+    dx, dy = float(d[0]), float(d[1])
+    best: tuple[float, int] | None = None
+    for wall, cx, cy, r in circles:
+        fx, fy = ax - cx, ay - cy
+        qb = fx * dx + fy * dy
+        disc = qb * qb - dd * (fx * fx + fy * fy - r * r)
+        if not disc > 0:
+            continue
+        root = math.sqrt(disc)
+        t1 = max((-qb - root) / dd, 0.0)
+        t2 = min((-qb + root) / dd, 1.0)
+        if not t2 > t1:
+            continue
+        tm = 0.5 * (t1 + t2)
+        depth = r - math.hypot(ax + tm * dx - cx, ay + tm * dy - cy)
+        starts_inside = math.hypot(fx, fy) - r < -tol
+        if depth > tol and not starts_inside and (best is None or t1 < best[0]):
+            best = (t1, wall)
+    if best is None:
+        return None
+    t, wall = best
+    return WallEntry(t, (ax + t * dx, ay + t * dy), wall)
 
 
 def first_wall(world: World, a: ArrayLike, b: ArrayLike) -> WallEntry | None:
@@ -317,9 +357,11 @@ def first_wall(world: World, a: ArrayLike, b: ArrayLike) -> WallEntry | None:
     Tangency (a graze) and sliding along an edge are not entries; the depth
     tolerance is ``1e-9 * world.scale``, and a segment starting inside a wall
     does not enter it (:func:`~motionlab.geometry.intersect.first_entry`'s
-    rule). Circles are solved in closed form in one vectorised step and
-    polygons whose bounding box misses the segment's are skipped, so that a
-    long m-line among many obstacles stays fast.
+    rule). Circles are solved in closed form (one by one in scalar arithmetic
+    when there are few, else in one vectorised step), polygons whose bounding
+    box misses the segment's are skipped, and a convex world boundary is
+    skipped when both ends lie inside it, so that a long m-line among many
+    obstacles stays fast.
 
     Returns
     -------
@@ -328,20 +370,23 @@ def first_wall(world: World, a: ArrayLike, b: ArrayLike) -> WallEntry | None:
     """
     pa = np.asarray(a, dtype=float)
     pb = np.asarray(b, dtype=float)
-    lo = np.minimum(pa, pb)
-    hi = np.maximum(pa, pb)
+    (ax, ay), (bx, by) = pa.tolist(), pb.tolist()
+    lo = (min(ax, bx), min(ay, by))
+    hi = (max(ax, bx), max(ay, by))
     index = _wall_index(world)
     # A chord of a convex boundary stays inside it: its outside is not entered.
     hull_free = (
         index.hull is not None
-        and _in_convex(index.hull, (float(pa[0]), float(pa[1])))
-        and _in_convex(index.hull, (float(pb[0]), float(pb[1])))
+        and _in_convex(index.hull, (ax, ay))
+        and _in_convex(index.hull, (bx, by))
     )
     tol = index.tol
     d = pb - pa
-    dd = float(d @ d)
+    dd = (bx - ax) ** 2 + (by - ay) ** 2
     best: WallEntry | None = None
-    if len(index.radii) and dd > 0:
+    if len(index.circles) <= _FEW_CIRCLES and dd > 0:
+        best = _first_circle_entry(index.circles, pa, d, dd, tol)
+    elif len(index.radii) and dd > 0:
         # Circles in closed form, all at once: the chord [t1, t2] of the
         # segment's line, clipped to [0, 1], is an entry when its middle is
         # deeper than tol (the same rule as geometry.intersect.first_entry).

@@ -83,6 +83,10 @@ class Event:
     def __post_init__(self) -> None:
         # A point given as an array is kept as plain floats (frozen, JSON-ready).
         object.__setattr__(self, "point", (float(self.point[0]), float(self.point[1])))
+        # Plain Python numbers (a NumPy index or distance would not be JSON-ready).
+        if self.obstacle is not None:
+            object.__setattr__(self, "obstacle", int(self.obstacle))
+        object.__setattr__(self, "s", float(self.s))
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready mapping."""

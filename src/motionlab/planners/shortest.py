@@ -474,7 +474,9 @@ def shortest_path(world: World, *, max_steps: int = 200_000) -> PlanResult:
     first = np.ones(len(src), dtype=bool)
     first[1:] = (src[1:] != src[:-1]) | (dst[1:] != dst[:-1])
     src, dst, weight, edge = src[first], dst[first], weight[first], edge[first]
-    best_edge = {(int(a), int(b)): int(e) for a, b, e in zip(src, dst, edge, strict=True)}
+    best_edge = {
+        (a, b): e for a, b, e in zip(src.tolist(), dst.tolist(), edge.tolist(), strict=True)
+    }
     # Coincident tangent points give zero-length edges, which a sparse matrix
     # would drop; a tiny floor keeps them (the length is re-summed exactly).
     n = len(g.nodes)

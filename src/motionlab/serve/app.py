@@ -198,7 +198,7 @@ def create_app(
                 return _error(str(err))
             except RuntimeError as err:
                 return _error(f"internal error: {err}", 500)
-            return JSONResponse(data)
+            return Response(data, media_type="application/json")  # rendered by the worker
 
         return respond
 

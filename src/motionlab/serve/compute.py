@@ -153,7 +153,7 @@ def _plan(world: World, planner: str, options: Mapping[str, Any]) -> dict[str, A
     except WorldError as err:
         raise WorldError(f"world: {err}") from None
     result = run_planner(planner, world, **options)
-    data: dict[str, Any] = to_jsonable(result.to_dict())
+    data: dict[str, Any] = result.to_dict()  # JSON-ready already: not walked a second time
     return data
 
 

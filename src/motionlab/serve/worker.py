@@ -4,12 +4,14 @@ A computation that runs past its request's time limit cannot be stopped
 inside a thread, so each runs in a worker process: on time-out the process is
 killed and replaced, and the request gets a 400 naming the limit. Workers are
 started with ``spawn`` (never ``fork``: the server has threads) and import
-the library once, so a request pays only for pickling its data.
+the library once, so a request pays only for pickling its data; a reply
+comes back as the bytes of its JSON response.
 """
 
 from __future__ import annotations
 
 import asyncio
+import json
 import multiprocessing
 from collections.abc import Callable
 from multiprocessing.connection import Connection
@@ -26,6 +28,17 @@ class ComputeError(MotionlabError):
 
 class TimeLimitError(MotionlabError):
     """A computation ran past its time limit."""
+
+
+def render_json(value: Any) -> bytes:
+    """``value`` as the bytes of a JSON response, exactly as Starlette's ``JSONResponse`` renders.
+
+    Rendered in the worker, so that the server passes bytes on instead of
+    unpickling a nested reply and serialising it again on its event loop.
+    """
+    return json.dumps(
+        value, ensure_ascii=False, allow_nan=False, indent=None, separators=(",", ":")
+    ).encode("utf-8")
 
 
 def _loop(conn: Connection) -> None:
@@ -45,7 +58,7 @@ def _loop(conn: Connection) -> None:
         except (EOFError, OSError):
             return
         try:
-            reply: tuple[str, Any] = ("ok", functions[name](**kwargs))
+            reply: tuple[str, Any] = ("ok", render_json(functions[name](**kwargs)))
         except MotionlabError as err:
             reply = ("error", str(err))
         except Exception as err:  # a bug, reported as one line, never a traceback
@@ -101,6 +114,11 @@ class WorkerPool:
 
     async def run(self, name: str, kwargs: dict[str, Any], time_limit: float) -> Any:
         """``compute.<name>(**kwargs)`` in a worker, killed after ``time_limit`` seconds.
+
+        Returns
+        -------
+        bytes
+            The result as the body of a JSON response (:func:`render_json`).
 
         Raises
         ------
