@@ -147,10 +147,11 @@ def boundary_frame(region: Region, s: ArrayLike, ring: int = 0) -> BoundaryFrame
     ([0.0, 1.0], [-1.0, 0.0])
     """
     r = rings(region)[ring]
-    if r.vertices is None and np.ndim(s) == 0:
+    scalar = isinstance(s, (int, float, np.number)) or (isinstance(s, np.ndarray) and s.ndim == 0)
+    if r.vertices is None and scalar:
         # One point on a circle: scalar arithmetic, the same formulas as below.
         sign = -1.0 if r.reverse else 1.0
-        theta = sign * (float(s) % r.length) / r.radius
+        theta = sign * (float(s) % r.length) / r.radius  # type: ignore[arg-type]
         c, si = math.cos(theta), math.sin(theta)
         tx, ty = -sign * si, sign * c
         return BoundaryFrame(
