@@ -287,7 +287,6 @@ class Sensing:
         g = np.asarray(target, dtype=float)
         x = np.asarray(self.origin)
         best_d = float(np.linalg.norm(g - x))
-        best_p = x
         if best_d == 0:
             return 0.0, self.origin
         theta_g = math.atan2(g[1] - x[1], g[0] - x[0])
@@ -295,21 +294,85 @@ class Sensing:
         reach_g = min(rho_g, self.sensor_range)
         if reach_g >= best_d:
             return 0.0, (float(g[0]), float(g[1]))
-        for k, sector in enumerate(self.sectors):
-            d, p = self._piece_closest(sector, g)
-            if d < best_d:
-                best_d, best_p = d, p
-            # The radial segment at the sector's start (an occlusion or range
-            # edge) reaches the farther of the two sides' limits.
-            before = self.sectors[k - 1]
-            r = max(self._radius(sector, sector.theta0), self._radius(before, sector.theta0))
-            u = _unit(sector.theta0)
-            t = min(max(float((g - x) @ u), 0.0), r)
-            q = x + t * u
-            d = float(np.linalg.norm(g - q))
-            if d < best_d:
-                best_d, best_p = d, q
-        return best_d, (float(best_p[0]), float(best_p[1]))
+        points = self._boundary_candidates(g)
+        gaps = np.hypot(points[:, 0] - g[0], points[:, 1] - g[1])
+        # The first of the nearest, in the order the sectors go round (the
+        # robot's own position first): ties are settled as a scan would.
+        k = int(np.argmin(gaps))
+        return float(gaps[k]), (float(points[k, 0]), float(points[k, 1]))
+
+    def _radii(self, index: NDArray[np.int_], theta: FloatArray) -> FloatArray:
+        """:meth:`_radius` of sectors ``index[k]`` at ``theta[k]``, vectorised."""
+        rho = self._feature_distances(index, theta)
+        clamped = np.where(np.isnan(rho), 0.0, np.clip(rho, 0.0, self.sensor_range))
+        return np.where(self.codes[index] == _KINDS.index("range"), self.sensor_range, clamped)
+
+    def _boundary_candidates(self, g: FloatArray) -> FloatArray:
+        """Candidate nearest points to ``g`` on the visible set's boundary, ``(1 + 4 K, 2)``.
+
+        The robot's position, then per sector: the outer piece's two ends,
+        the piece's own nearest point (the clamped foot on an edge, the
+        radial point of a circle or of the range circle when the sector
+        holds it) and the nearest point of the radial segment at the
+        sector's start (an occlusion or range edge, as long as the farther
+        of the two sides' limits). Missing candidates are ``inf``.
+        """
+        x = np.asarray(self.origin)
+        count = len(self.sectors)
+        here = np.arange(count)
+        theta0 = np.array([sec.theta0 for sec in self.sectors])
+        theta1 = np.array([sec.theta1 for sec in self.sectors])
+        codes = self.codes
+        u0, u1 = _unit(theta0), _unit(theta1)
+        r0, r1 = self._radii(here, theta0), self._radii(here, theta1)
+        with np.errstate(invalid="ignore"):
+            p0 = np.where(np.isfinite(r0)[:, None], x + r0[:, None] * u0, np.inf)
+            p1 = np.where(np.isfinite(r1)[:, None], x + r1[:, None] * u1, np.inf)
+        extra = np.full((count, 2), np.inf)
+        # An edge's piece is straight: clamp the projection of the target.
+        edge = (codes == _KINDS.index("edge")) & np.isfinite(r0) & np.isfinite(r1)
+        ab = p1[edge] - p0[edge]
+        denom = np.einsum("ij,ij->i", ab, ab)
+        along = np.einsum("ij,ij->i", g - p0[edge], ab) / np.where(denom > 0, denom, 1.0)
+        along = np.where(denom > 0, np.clip(along, 0.0, 1.0), 0.0)
+        extra[edge] = p0[edge] + along[:, None] * ab
+        # An arc's piece: the circle's point nearest the target, if the sector holds it.
+        centres = np.tile(x, (count, 1))
+        radii = np.full(count, self.sensor_range)
+        for k in np.flatnonzero(
+            (codes == _KINDS.index("near")) | (codes == _KINDS.index("far"))
+        ).tolist():
+            circle = base_shape(self.world.wall(int(self.walls[k])))
+            assert isinstance(circle, Circle)
+            centres[k], radii[k] = circle.center_array, circle.radius
+        arc = (
+            (codes == _KINDS.index("near"))
+            | (codes == _KINDS.index("far"))
+            | (codes == _KINDS.index("range"))
+        ) & np.isfinite(radii)
+        w = g - centres
+        n = np.hypot(w[:, 0], w[:, 1])
+        arc &= n > 0
+        rows = np.flatnonzero(arc)
+        q = centres[rows] + radii[rows, None] * w[rows] / n[rows, None]
+        theta_q = np.arctan2(q[:, 1] - x[1], q[:, 0] - x[0])
+        width = wrap_angle(theta1[rows] - theta0[rows])
+        width = np.where(width == 0, TWO_PI, width)
+        inside = wrap_angle(theta_q - theta0[rows]) <= width
+        rq = self._radii(rows, theta_q)
+        on = np.abs(rq - np.hypot(q[:, 0] - x[0], q[:, 1] - x[1])) <= 1e-9 * self.world.scale
+        held = inside & on
+        extra[rows[held]] = q[held]
+        # A contact sector's piece is the robot's position.
+        contact = codes == _KINDS.index("contact")
+        p0[contact] = p1[contact] = extra[contact] = x
+        # The radial segment at each sector's start.
+        before = np.roll(here, 1)
+        reach = np.maximum(r0, self._radii(before, theta0))
+        t = np.minimum(np.maximum(u0 @ (g - x), 0.0), reach)
+        radial = x + t[:, None] * u0
+        per_sector = np.stack([p0, p1, extra, radial], axis=1).reshape(-1, 2)
+        return np.concatenate([x[None, :], per_sector])
 
     def closest_on_wall(self, target: ArrayLike, wall: int) -> float:
         """Smallest distance to ``target`` over the visible boundary of ``wall`` (inf if unseen).
