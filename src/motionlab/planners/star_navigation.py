@@ -23,17 +23,155 @@ import time
 from typing import Any, cast
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from motionlab.errors import ParameterError
 from motionlab.fields.star.star_navigation import (
     StarNavigationFunction,
     star_navigation_function,
 )
-from motionlab.planners.navigation import _descend
-from motionlab.planners.result import PlanResult
+from motionlab.planners.navigation import ARMIJO, COS_MAX_TURN, _stall_info
+from motionlab.planners.result import PlanResult, Status
 from motionlab.worlds import World
 
-__all__ = ["resolve_star_choices", "star_navigation_descent"]
+__all__ = ["descend_starts", "resolve_star_choices", "star_navigation_descent"]
+
+FloatArray = NDArray[np.float64]
+Descent = tuple[Status, FloatArray, int, int, dict[str, Any]]
+# Line-search candidates evaluated together per start (t, t / 2, ...), at most
+# CANDIDATE_POINTS points per batch in all.
+CANDIDATES = 8
+CANDIDATE_POINTS = 2048
+
+
+def descend_starts(
+    world: World,
+    nav: StarNavigationFunction,
+    starts: ArrayLike,
+    *,
+    max_steps: int = 20_000,
+    tol: float | None = None,
+) -> list[Descent]:
+    """The sphere-world planner's line-search descent on ``psi`` from many starts in
+    lockstep, ``(status, path, steps, evaluations, info)`` per start.
+
+    The rule is :func:`motionlab.planners.navigation._descend`'s, step for step:
+    the step ``t`` doubles, is capped by half the clearance (so the straight
+    step stays in the free disk round the point) and by the world's size, and
+    is halved until ``psi`` drops by the Armijo margin and the new gradient
+    turns by less than ``MAX_TURN``. What differs is the evaluation: every
+    start still moving evaluates its next candidates ``t, t/2, ...`` in one
+    batch with all the other starts' (``psi`` and its gradient in one pass
+    of the map), and the first candidate that passes is taken, the one the
+    sequential halving would reach. A batch costs about what one point costs
+    when the points are few, so one descent needs one evaluation per step.
+    ``evaluations`` counts the ``psi`` values the sequential rule would use.
+    """
+    pts = np.array(starts, dtype=float).reshape(-1, 2)
+    goal = np.asarray(world.goal, dtype=float)
+    scale = world.scale
+    tol = 1e-6 * scale if tol is None else tol
+    t_min = 1e-12 * scale
+    n = len(pts)
+    x = pts.copy()
+    with np.errstate(all="ignore"):
+        psi_q, g = nav.psi_and_gradient(x)
+    t = np.full(n, 0.05 * scale)
+    paths: list[list[FloatArray]] = [[p.copy()] for p in pts]
+    results: list[Descent | None] = [None] * n
+    evaluations = np.ones(n, dtype=int)
+    active = np.arange(n)
+
+    def finish(k: int, status: Status, steps: int, info: dict[str, Any]) -> None:
+        results[k] = (status, np.array(paths[k]), steps, int(evaluations[k]), info)
+
+    for step in range(max_steps):
+        near = np.hypot(*(x[active] - goal).T) <= tol
+        for k in active[near]:
+            finish(int(k), Status.REACHED, step, {})
+        active = active[~near]
+        g_norm = np.hypot(g[active, 0], g[active, 1])
+        flat = ~(np.isfinite(g_norm) & (g_norm > 0))
+        for k in active[flat]:
+            finish(
+                int(k), Status.LOCAL_MINIMUM, len(paths[k]) - 1, _stall_info(cast(Any, nav), x[k])
+            )
+        active, g_norm = active[~flat], g_norm[~flat]
+        if not len(active):
+            break
+        d = -g[active] / g_norm[:, None]
+        t[active] = np.minimum(np.minimum(2.0 * t[active], 0.5 * world.clearance(x[active])), scale)
+        moved, stuck = _line_search(nav, x, psi_q, g, t, evaluations, active, d, g_norm, t_min)
+        for k in stuck:
+            finish(
+                int(k), Status.LOCAL_MINIMUM, len(paths[k]) - 1, _stall_info(cast(Any, nav), x[k])
+            )
+        for k in moved:
+            paths[k].append(x[k].copy())
+        landed = moved[psi_q[moved] == -math.inf]
+        for k in landed:
+            finish(int(k), Status.REACHED, step + 1, {})
+        active = np.setdiff1d(moved, landed)
+        if not len(active):
+            break
+    for k in active:
+        near_goal = bool(np.hypot(*(x[k] - goal)) <= tol)
+        finish(int(k), Status.REACHED if near_goal else Status.MAX_STEPS, max_steps, {})
+    return [r for r in results if r is not None]
+
+
+def _line_search(
+    nav: StarNavigationFunction,
+    x: FloatArray,
+    psi_q: FloatArray,
+    g: FloatArray,
+    t: FloatArray,
+    evaluations: NDArray[np.int_],
+    active: NDArray[np.intp],
+    d: FloatArray,
+    g_norm: FloatArray,
+    t_min: float,
+) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """One step of every start in ``active`` (``x``, ``psi_q``, ``g``, ``t`` updated in
+    place); returns the starts that moved and those whose step fell below ``t_min``."""
+    moved: list[NDArray[np.intp]] = []
+    stuck: list[NDArray[np.intp]] = []
+    rows = np.arange(len(active))
+    step = t[active].copy()
+    while len(rows):
+        c = max(1, min(CANDIDATES, CANDIDATE_POINTS // len(rows)))
+        trial_t = step[rows, None] * 0.5 ** np.arange(c)[None, :]
+        valid = trial_t >= t_min
+        k = active[rows]
+        trial = x[k, None, :] + trial_t[..., None] * d[rows, None, :]
+        with np.errstate(all="ignore"):
+            psi_t, g_t = nav.psi_and_gradient(trial[valid])
+        psi_all = np.full(valid.shape, np.nan)
+        g_all = np.full((*valid.shape, 2), np.nan)
+        psi_all[valid], g_all[valid] = psi_t, g_t
+        q = psi_q[k, None]
+        gn = g_norm[rows, None]
+        with np.errstate(all="ignore"):
+            turn = -(g_all[..., 0] * d[rows, None, 0] + g_all[..., 1] * d[rows, None, 1]) / (
+                np.hypot(g_all[..., 0], g_all[..., 1])
+            )
+            ok = (psi_all < q) & (psi_all <= q - ARMIJO * trial_t * gn)
+            ok &= (psi_all == -math.inf) | (turn >= COS_MAX_TURN)
+        ok &= valid
+        hit = np.any(ok, axis=1)
+        first = np.argmax(ok, axis=1)
+        evaluations[k] += np.where(hit, first + 1, np.sum(valid, axis=1))
+        won = rows[hit]
+        kw, fw = active[won], first[hit]
+        x[kw] = trial[hit, fw]
+        psi_q[kw], g[kw], t[kw] = psi_all[hit, fw], g_all[hit, fw], trial_t[hit, fw]
+        moved.append(kw)
+        lost = ~hit & ~valid[:, -1]
+        stuck.append(active[rows[lost]])
+        again = ~hit & valid[:, -1]
+        step[rows[again]] = trial_t[again, -1] * 0.5
+        rows = rows[again]
+    return np.concatenate(moved), np.concatenate(stuck)
 
 
 def resolve_star_choices(
@@ -99,29 +237,10 @@ def star_navigation_descent(
     kappa, lam = resolve_star_choices(world, kappa, lam)
     if nav is None:
         nav = star_navigation_function(world, lam=lam, kappa=kappa, resolution=resolution)
-    star = nav
-
-    def psi(x: float, y: float) -> float:
-        return float(star.psi(np.array([x, y])))
-
-    def gradient(x: float, y: float) -> tuple[float, float]:
-        g = star.psi_gradient(np.array([x, y]))
-        return float(g[0]), float(g[1])
-
-    def clearance(x: float, y: float) -> float:
-        return float(world.clearance(np.array([x, y])))
-
-    # _descend reads nav only through these callables and _stall_info's vectorised
-    # psi, psi_gradient, psi_hessian and value, which both functions provide.
-    status, path, steps, evaluations, extra = _descend(
-        world,
-        cast(Any, nav),
-        max_steps=max_steps,
-        tol=tol,
-        psi=psi,
-        gradient=gradient,
-        clearance=clearance,
-    )
+    start = np.array([world.start], dtype=float)
+    status, path, steps, evaluations, extra = descend_starts(
+        world, nav, start, max_steps=max_steps, tol=tol
+    )[0]
     info: dict[str, Any] = dict(extra)
     cert = nav.certificate
     info["certified"] = bool(cert is not None and cert.holds)

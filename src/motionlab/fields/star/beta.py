@@ -58,6 +58,7 @@ References
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from dataclasses import field as dataclass_field
 from typing import Any
@@ -220,17 +221,26 @@ def _columns(jet: Jet, index: NDArray[np.intp]) -> Jet:
     )
 
 
+@functools.lru_cache(maxsize=256)
+def _edge_layout(
+    polygons: tuple[PolygonFunction, ...],
+) -> tuple[FloatArray, FloatArray, NDArray[np.intp], NDArray[np.intp], FloatArray]:
+    """Every edge's ends ``a, b``, each polygon's edge count and first edge, its ``alpha``
+    (polygon functions are immutable: one layout per tuple of them)."""
+    rings = [p.vertices for p in polygons]
+    counts = np.array([len(r) for r in rings])
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.intp)
+    a = np.concatenate(rings)
+    b = np.concatenate([np.roll(r, -1, axis=0) for r in rings])
+    return a, b, counts, starts, np.array([p.alpha for p in polygons])
+
+
 def _polygon_jets(polygons: list[PolygonFunction], points: FloatArray, second: bool) -> list[Jet]:
     """``beta`` of several polygons at ``points (K, 2)``: one :func:`segment_functions`
     call over all their edges, then the conjunctions folded edge by edge across every
     polygon at once (each polygon's own fold order, as in
     :meth:`PolygonFunction.unsigned`)."""
-    rings = [p.vertices for p in polygons]
-    counts = np.array([len(r) for r in rings])
-    starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
-    a = np.concatenate(rings)
-    b = np.concatenate([np.roll(r, -1, axis=0) for r in rings])
-    alphas = np.array([p.alpha for p in polygons])
+    a, b, counts, starts, alphas = _edge_layout(tuple(polygons))
     segs = segment_functions(points, a, b, second)
     w = _columns(segs, starts)
     for k in range(1, int(counts.max())):

@@ -535,6 +535,12 @@ class StarNavigationFunction:
         assert g is not None
         return g
 
+    def psi_and_gradient(self, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """``(psi o h, grad (psi o h))`` in one pass, ``(...)`` and ``(..., 2)``."""
+        value, grad, _ = self._pulled(q, True, 1)
+        assert grad is not None
+        return value, grad
+
     def psi_hessian(self, q: ArrayLike) -> FloatArray:
         """The Hessian of ``psi o h``, ``(..., 2, 2)``."""
         h = self._pulled(q, True, 2)[2]
