@@ -169,6 +169,31 @@ def test_vectorised_over_leading_axes() -> None:
             assert np.array_equal(out[idx], method(pts[idx]))
 
 
+@pytest.mark.parametrize("kappa", KAPPAS)
+def test_single_point_gradient_equals_the_vectorised_one(kappa: int) -> None:
+    world = default_world()
+    nav = navigation_function(world, kappa)
+    rng = np.random.default_rng(11)
+    # Random points (inside obstacles too: NaN), points within 1e-12..1e-6 of
+    # each wall (the double-double branch), the goal itself.
+    pts = [rng.uniform(-10, 10, (400, 2))]
+    for (cx, cy), r in zip(nav.centers, nav.radii, strict=True):
+        a = rng.uniform(0, 2 * np.pi, 40)
+        rr = r + rng.choice([-1, 1], 40) * 10.0 ** rng.uniform(-12, -6, 40)
+        pts.append(np.stack([cx + rr * np.cos(a), cy + rr * np.sin(a)], axis=1))
+    pts.append(nav.goal[None, :])
+    q = np.concatenate(pts)
+    grad = nav.gradient(q)
+    one = np.array([nav.gradient_at(x, y) for x, y in q.tolist()])
+    np.testing.assert_array_equal(np.isnan(one), np.isnan(grad))
+    ok = np.all(np.isfinite(grad), axis=1)
+    assert ok.sum() > 300
+    # Relative to the gradient's size (0 at the goal, where both are exactly 0).
+    norm = np.linalg.norm(grad[ok], axis=1, keepdims=True)
+    scale = np.where(norm > 0, norm, 1.0)
+    np.testing.assert_allclose(one[ok] / scale, grad[ok] / scale, rtol=0, atol=1e-12)
+
+
 def test_psi_gradient_is_a_positive_multiple_of_the_gradient() -> None:
     nav = navigation_function(default_world(), 2)
     pts = np.array([[-9.0, 0.0], [5.0, 5.0], [0.0, 2.0], [8.0, -3.0]])
@@ -239,3 +264,44 @@ def test_critical_points_of_default_world(kappa: int, spurious: int) -> None:
         above = nav.psi(ring) > nav.psi(x)
         assert (cp.kind == "minimum") == bool(np.all(above))
         assert (cp.kind == "saddle") == bool(np.any(above) and not np.all(above))
+
+
+def test_seeds_stalled_in_one_valley_are_retried_once(monkeypatch, examples_dir) -> None:
+    """Just above the kappa where world 4.2-2's spurious minimum and its saddle merge and
+    vanish, Newton seeds are drawn into the shallow valley of |grad psi| left behind; the
+    search stops them there, retries one of them, and still finds every critical point."""
+    import motionlab.fields.critical as critical
+    from motionlab.fields.navigation import navigation_critical_points
+    from motionlab.worlds import load_world
+
+    world = load_world(examples_dir / "problem4_2_2.yaml")
+    retried: list[object] = []
+    refine = critical._refine
+
+    def counted(*args, **kwargs):  # type: ignore[no-untyped-def]
+        retried.append(args[3])
+        return refine(*args, **kwargs)
+
+    monkeypatch.setattr(critical, "_refine", counted)
+    morse = navigation_critical_points(world, 1.4)
+    assert (morse.minima, morse.saddles, morse.maxima) == (1, 2, 0)
+    assert morse.holds and not morse.spurious_minima
+    assert len(retried) <= 2
+    # Every point reported (the goal aside) is a root of grad psi.
+    nav = navigation_function(world, 1.4)
+    for p in morse.points[1:]:
+        assert np.linalg.norm(nav.psi_gradient(p.point)) < 1e-9
+
+
+def test_no_extremum_is_searched_at_the_goal(monkeypatch) -> None:
+    """The goal (psi = -inf) is a cell of index +1 without a root; it is not searched from
+    values (it is added as the exact minimum phi = 0)."""
+    import motionlab.fields.critical as critical
+    from motionlab.fields.navigation import navigation_critical_points
+
+    searched: list[object] = []
+    monkeypatch.setattr(critical, "_kink_extremum", lambda *a, **k: searched.append(a[2]) or None)
+    morse = navigation_critical_points(default_world(), 2.0)
+    assert searched == []
+    assert morse.points[0].value == 0.0 and morse.points[0].point == (9.0, 0.0)
+    assert morse.holds

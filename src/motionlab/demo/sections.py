@@ -755,9 +755,15 @@ def build_4_3a(out: Path) -> Section:
     nav = navigation_function(world, 1.0)
     adaptive = run_planner("navigation", world, kappa=1.0, max_steps=DESCENT_BUDGET)
     runs: list[tuple[str, PlanResult]] = [("adaptive line search", adaptive)]
+    # The fixed steps evaluate one point at a time: the single-point kernels
+    # (equal to the vectorised ones to rounding) spare NumPy's per-call cost.
     for alpha in (1e3, 1e5):
         fixed = fixed_step_descent(
-            world, nav.gradient, step=alpha, max_steps=DESCENT_BUDGET, clearance=nav.clearance_at
+            world,
+            lambda q: np.array(nav.gradient_at(float(q[0]), float(q[1]))),
+            step=alpha,
+            max_steps=DESCENT_BUDGET,
+            clearance=nav.clearance_at,
         )
         runs.append((f"fixed α = {alpha:g}", fixed))
     for h in (0.5, 0.05):

@@ -62,12 +62,13 @@ degree of vector fields). H. Choset et al., *Principles of Robot Motion*,
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Literal, cast
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.ndimage import maximum_filter, minimum_filter
 from scipy.optimize import minimize, root
 
 from motionlab.errors import ParameterError
@@ -84,6 +85,11 @@ CriticalKind = Literal["minimum", "saddle", "maximum"]
 # Largest grid the search builds (vertices); beyond it the caller must give a
 # coarser scale or a smaller box.
 MAX_VERTICES = 4_000_000
+# Newton stops a seed as stalled when over this many iterations |g|^2 fell by
+# less than 1 - STALL_DECREASE: converging (even linearly, at a degenerate
+# root) it falls by orders of magnitude in that many steps.
+STALL_WINDOW = 10
+STALL_DECREASE = 0.99
 
 
 @dataclass(frozen=True, slots=True)
@@ -171,15 +177,11 @@ def _seeds(gradient: FieldFn, free: MaskFn, region: Box, h: float) -> tuple[Floa
     # h / sqrt2) is far below the farthest of its neighbours (beyond h).
     # Neighbours off the grid or in forbidden space count as higher for "lowest"
     # and are ignored for "highest".
-    padded = np.pad(norm2, 1, constant_values=np.inf)
-    lowest = np.full_like(norm2, np.inf)
-    highest = np.zeros_like(norm2)
-    for di in (-1, 0, 1):
-        for dj in (-1, 0, 1):
-            if di or dj:
-                neighbour = padded[1 + di : 1 + di + nx, 1 + dj : 1 + dj + ny]
-                lowest = np.minimum(lowest, neighbour)
-                highest = np.maximum(highest, np.where(np.isfinite(neighbour), neighbour, 0.0))
+    ring = np.ones((3, 3), dtype=bool)
+    ring[1, 1] = False
+    lowest = minimum_filter(norm2, footprint=ring, mode="constant", cval=np.inf)
+    finite = np.where(np.isfinite(norm2), norm2, 0.0)
+    highest = maximum_filter(finite, footprint=ring, mode="constant", cval=0.0)
     is_min = ok & (norm2 <= lowest) & (norm2 <= 0.5 * highest)
     seeds.append(grid[is_min])
     return np.concatenate(seeds), centres[cell_ok & (winding == 1)]
@@ -213,6 +215,7 @@ def find_critical_points(
     samples_per_scale: float = 8.0,
     xtol: float | None = None,
     max_newton: int = 100,
+    singular: Sequence[tuple[float, float]] = (),
 ) -> list[CriticalPoint]:
     """All critical points of a field in ``region``, classified.
 
@@ -233,6 +236,11 @@ def find_critical_points(
         the region, at least ``1e-10``).
     max_newton : int
         Newton iteration budget per seed.
+    singular : sequence of (x, y)
+        Points where the field itself is singular and which the caller
+        handles (the navigation function's goal, where ``psi = -inf``): the
+        cell of index +1 round such a point holds no root, and no extremum is
+        searched from values within ``1.5 h`` of it.
 
     Returns
     -------
@@ -301,8 +309,9 @@ def find_critical_points(
     # jumps (a kink: e.g. a potential's minimum on a medial axis, in the corner of a
     # hole). No root exists to converge to, so the extremum itself is searched.
     kinks: list[FloatArray] = []
+    skip = [np.asarray(p, dtype=float) for p in singular]
     for centre in index_one:
-        if any(np.max(np.abs(x - centre)) <= 1.5 * h for x in [*found, *kinks]):
+        if any(np.max(np.abs(x - centre)) <= 1.5 * h for x in [*found, *kinks, *skip]):
             continue
         with np.errstate(all="ignore"):
             hit = _kink_extremum(value, free, centre, h, xtol)
@@ -375,11 +384,18 @@ def _newton_all(
     """
     x = np.array(seeds, dtype=float).reshape(-1, 2)
     n = len(x)
-    state = np.zeros(n, dtype=int)  # 0 running, 1 converged, -1 failed
+    state = np.zeros(n, dtype=int)  # 0 running, 1 converged, -1 failed, 2 stalled
     lam = np.full(n, 1e-6)
     g = np.asarray(gradient(x), dtype=float).reshape(-1, 2)
     state[~np.all(np.isfinite(g), axis=1)] = -1
-    for _ in range(max_newton):
+    # |g|^2 at the last stall check, every STALL_WINDOW iterations.
+    checked = np.einsum("pk,pk->p", g, g)
+    for it in range(max_newton):
+        if it and it % STALL_WINDOW == 0:
+            now = np.einsum("pk,pk->p", g, g)
+            stalled = (state == 0) & ~(now < STALL_DECREASE * checked)
+            state[stalled] = 2
+            checked = now
         run = np.flatnonzero(state == 0)
         if run.size == 0:
             break
@@ -430,9 +446,19 @@ def _newton_all(
     # Seeds whose damping blew up sit at a local minimum of |g| that is no root
     # (e.g. along the curve behind an obstacle where attraction and repulsion
     # nearly cancel); SciPy's hybrid method minimises the same merit and would
-    # stall there too, so only seeds that ran out of budget are retried.
+    # stall there too, so only seeds that ran out of budget are retried, and
+    # of the seeds that stalled (|g| no longer falling) one per place they
+    # stalled at: seeds drawn into the same shallow valley of |g| (a critical
+    # pair that has just merged and vanished) all end there, and retrying each
+    # would run the same failing search again.
     original = np.asarray(seeds, dtype=float).reshape(-1, 2)
-    return _polish(gradient, hessian, x[state == 1]), original[state == 0]
+    retry = [original[state == 0]]
+    ends: list[FloatArray] = []
+    for i in np.flatnonzero(state == 2):
+        if not any(np.max(np.abs(x[i] - e)) <= cap for e in ends):
+            ends.append(x[i])
+            retry.append(original[i : i + 1])
+    return _polish(gradient, hessian, x[state == 1]), np.concatenate(retry)
 
 
 def _polish(gradient: FieldFn, hessian: FieldFn, x: FloatArray, rounds: int = 3) -> FloatArray:

@@ -160,6 +160,18 @@ def _wall_beta_at(x: float, y: float, cx: float, cy: float, r: float) -> float:
     return float(s2 + tail)
 
 
+def _logaddexp_at(a: float, b: float) -> float:
+    """``numpy.logaddexp`` on two floats, branch for branch."""
+    if a == b:
+        return a + math.log(2.0)
+    d = a - b
+    if d > 0:
+        return a + math.log1p(math.exp(-d))
+    if d <= 0:
+        return b + math.log1p(math.exp(d))
+    return d  # NaN
+
+
 def _log_at(v: float) -> float:
     """``numpy.log`` on one float: ``-inf`` at 0, NaN below."""
     return math.log(v) if v > 0.0 else (-math.inf if v == 0.0 else math.nan)
@@ -290,6 +302,27 @@ class NavigationFunction:
             gy -= 2.0 * s * (y - cy) * inv_beta
         return gx, gy
 
+    def gradient_at(self, x: float, y: float) -> tuple[float, float]:
+        """:meth:`gradient` (``grad phi``) at the single point ``(x, y)``.
+
+        The same logarithms and sums, in the same order, on Python floats.
+        """
+        lgam, lb = self._log_terms_at(x, y)
+        k = self.kappa
+        lbeta = sum(lb)
+        big_m = (1.0 + 1.0 / k) * _logaddexp_at(k * lgam, lbeta)
+        first = 2.0 * _exp_at(lbeta - big_m)
+        gx = first * (x - self._goal[0])
+        gy = first * (y - self._goal[1])
+        sx = sy = 0.0
+        for i, (cx, cy, _, s) in enumerate(self._walls):
+            # sum_{j != i} lb_j, summed in order as _exclusive does.
+            excl = sum(lb[:i] + lb[i + 1 :])
+            w = _exp_at(lgam + excl - big_m)
+            sx += w * (2.0 * s * (x - cx))
+            sy += w * (2.0 * s * (y - cy))
+        return gx - sx / k, gy - sy / k
+
     def clearance(self, q: ArrayLike) -> FloatArray:
         """Distance from ``q`` ``(..., 2)`` to the nearest wall (negative inside one), ``(...)``."""
         pts = as_points(q)[..., None, :]
@@ -357,11 +390,21 @@ class NavigationFunction:
 
         A positive multiple of ``grad phi`` (same direction, same zeros).
         """
-        rel, lgam, lb, grad_b = self._logs(q)
+        pts, lgam, lb = self._log_terms(q)
+        out = np.empty(pts.shape)
         with np.errstate(divide="ignore", invalid="ignore"):
-            inv_gamma = np.exp(-lgam)[..., None]
-            inv_beta = np.exp(-lb)[..., None]
-            return np.asarray(2.0 * self.kappa * rel * inv_gamma - (grad_b * inv_beta).sum(axis=-2))
+            inv_gamma = np.exp(-lgam)
+            inv_beta = np.exp(-lb)
+            rel = pts - self.goal
+            twice = 2.0 * self.signs
+            # One coordinate at a time: (..., m) temporaries, not (..., m, 2); the
+            # same products and sums as on grad beta_i = 2 s_i (q - c_i).
+            for axis in (0, 1):
+                grad_b = twice * (pts[..., axis, None] - self.centers[:, axis])
+                out[..., axis] = 2.0 * self.kappa * rel[..., axis] * inv_gamma - (
+                    grad_b * inv_beta
+                ).sum(axis=-1)
+        return out
 
     def psi_hessian(self, q: ArrayLike) -> FloatArray:
         """The Hessian of ``psi``, ``(..., 2, 2)``.
@@ -637,14 +680,16 @@ def navigation_critical_points(
         free,
         nav.length_scale(),
         samples_per_scale=samples_per_scale,
+        singular=[(float(nav.goal[0]), float(nav.goal[1]))],
     )
     eig = np.linalg.eigvalsh(nav.hessian(nav.goal))
     goal = CriticalPoint(
         (float(nav.goal[0]), float(nav.goal[1])), "minimum", 0.0, (float(eig[0]), float(eig[1]))
     )
     # The goal is psi's singularity: a cell of index +1 round it without a root
-    # of grad psi, which the finder may report as a (non-smooth) extremum from
-    # values. It is replaced by the exact goal.
+    # of grad psi, where the finder searches no extremum from values (it is
+    # told the goal is singular); anything it reports there is replaced by the
+    # exact goal.
     near_goal = 1e-6 * world.scale
     found = [p for p in found if math.dist(p.point, goal.point) > near_goal]
     g_in = box[0] <= goal.point[0] <= box[2] and box[1] <= goal.point[1] <= box[3]
