@@ -54,7 +54,6 @@ doi:10.1016/0196-8858(90)90017-S.
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable
 from typing import Any
 
@@ -139,9 +138,15 @@ def _descend(
             break
         dx, dy = -gx / g_norm, -gy / g_norm
         # A straight step shorter than the clearance stays in the free disk round q.
-        t = min(2.0 * t, 0.5 * clearance(x, y), scale)
+        cap = 0.5 * clearance(x, y)
+        t = min(2.0 * t, cap, scale)
+        # No decrease down to t_min is a stall (a critical point), except
+        # where the free disk itself is smaller: a start a hair off a wall
+        # (within the tolerance, in a crack between two circles) may only
+        # step a fraction of its clearance, and psi falls steeply there.
+        floor = min(t_min, 1e-9 * cap)
         accepted = False
-        while t >= t_min:
+        while t >= floor and t > 0:
             tx, ty = x + t * dx, y + t * dy
             psi_t = psi(tx, ty)
             evaluations += 1
@@ -352,7 +357,6 @@ def navigation_descent(
         A bad kappa, lam, max_steps or tol, or a world out of the star
         construction's reach (naming the wall and why).
     """
-    t0 = time.perf_counter()
     max_steps = check_max_steps(max_steps)
     check_world(world).require_start_goal()
     if not is_sphere_world(world):
@@ -388,7 +392,6 @@ def navigation_descent(
         path=path,
         length=length,
         params={"kappa": k, "tol": tol, "max_steps": max_steps, "lam": None},
-        elapsed_s=time.perf_counter() - t0,
         steps=steps,
         info=info,
     )
