@@ -2,6 +2,7 @@
 
 The one home for every test that runs the command: ``run`` for a finished
 process, ``command`` and ``environment`` for a test that needs a ``Popen``,
+``serving`` for a running ``motionlab serve`` stopped with Ctrl-C,
 ``assert_one_line_error`` for the bad-input contract (exit 2, one line),
 ``unprivileged`` to run it where file permissions stop it even as root.
 """
@@ -10,9 +11,12 @@ from __future__ import annotations
 
 import ctypes
 import os
+import signal
 import subprocess
 import sys
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
+from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 
 SRC = Path(__file__).resolve().parents[1] / "src"
@@ -34,6 +38,42 @@ def environment(env: Mapping[str, str] | None = None) -> dict[str, str]:
     merged = {**os.environ, **(env or {})}
     merged["PYTHONPATH"] = os.pathsep.join(p for p in (str(SRC), merged.get("PYTHONPATH")) if p)
     return merged
+
+
+@dataclass
+class Served:
+    """A running ``motionlab serve``: its URL, and after the block its exit and stderr."""
+
+    url: str
+    process: subprocess.Popen[str]
+    stderr: str = ""
+
+
+@contextmanager
+def serving(
+    argv: list[str], env: Mapping[str, str], cwd: Path | None = None, timeout: float = 60
+) -> Iterator[Served]:
+    """Start ``argv`` (a ``motionlab serve``), yield once it prints its URL, then Ctrl-C it.
+
+    After the block, ``stderr`` holds what the server wrote and
+    ``process.returncode`` how it ended; a server still alive after
+    ``timeout`` seconds (or after a failing block) is killed.
+    """
+    proc = subprocess.Popen(
+        argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=dict(env), cwd=cwd
+    )
+    try:
+        assert proc.stdout is not None
+        line = proc.stdout.readline()
+        assert line.startswith("motionlab playground on http://127.0.0.1:"), line
+        served = Served(line.split()[3], proc)
+        yield served
+        proc.send_signal(signal.SIGINT)
+        _, served.stderr = proc.communicate(timeout=timeout)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
 
 
 # linux/prctl.h and linux/capability.h: the capabilities that let root write

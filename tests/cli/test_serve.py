@@ -3,42 +3,24 @@
 from __future__ import annotations
 
 import json
-import signal
-import subprocess
 import urllib.request
 from pathlib import Path
 
-from tests.cli_run import command, environment, run
+from tests.cli_run import command, environment, run, serving
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_serve_prints_the_url_serves_the_world_and_stops_on_ctrl_c() -> None:
     world = ROOT / "examples" / "problem2_polygons.yaml"
-    proc = subprocess.Popen(
-        command("serve", str(world), "--port", "0"),
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        env=environment(),
-    )
-    try:
-        assert proc.stdout is not None
-        line = proc.stdout.readline()
-        assert line.startswith("motionlab playground on http://127.0.0.1:"), line
-        url = line.split()[3]
-        with urllib.request.urlopen(url + "api/world", timeout=30) as response:
+    with serving(command("serve", str(world), "--port", "0"), environment()) as server:
+        with urllib.request.urlopen(server.url + "api/world", timeout=30) as response:
             served = json.loads(response.read())
         assert served["name"] == "problem 2: polygon obstacles"
-        with urllib.request.urlopen(url, timeout=30) as response:
+        with urllib.request.urlopen(server.url, timeout=30) as response:
             assert "default-src 'none'" in response.headers["Content-Security-Policy"]
-        proc.send_signal(signal.SIGINT)
-        _, err = proc.communicate(timeout=60)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
-    assert proc.returncode == 0
+    assert server.process.returncode == 0
+    err = server.stderr
     assert "Traceback" not in err
     assert err.strip().endswith("motionlab: playground stopped")
 

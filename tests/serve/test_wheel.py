@@ -10,12 +10,13 @@ from __future__ import annotations
 import json
 import os
 import shutil
-import signal
 import subprocess
 import sys
 import urllib.request
 import zipfile
 from pathlib import Path
+
+from tests.cli_run import serving
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -56,32 +57,15 @@ def test_the_playground_serves_its_page_script_and_examples_from_a_wheel(tmp_pat
         check=True,
     )
     assert Path(where.stdout.strip()).is_relative_to(site), where.stdout
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "motionlab", "serve", "--port", "0"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        env=env,
-        cwd=tmp_path,
-    )
-    try:
-        assert proc.stdout is not None
-        line = proc.stdout.readline()
-        assert line.startswith("motionlab playground on http://127.0.0.1:"), line
-        url = line.split()[3]
+    argv = [sys.executable, "-m", "motionlab", "serve", "--port", "0"]
+    with serving(argv, env, cwd=tmp_path) as server:
         shipped = site / "motionlab" / "serve" / "static"
-        with urllib.request.urlopen(url, timeout=60) as response:
+        with urllib.request.urlopen(server.url, timeout=60) as response:
             assert response.read() == (shipped / "index.html").read_bytes()
-        with urllib.request.urlopen(url + "static/app.js", timeout=60) as response:
+        with urllib.request.urlopen(server.url + "static/app.js", timeout=60) as response:
             assert response.read() == (shipped / "app.js").read_bytes()
-        with urllib.request.urlopen(url + "api/examples", timeout=60) as response:
+        with urllib.request.urlopen(server.url + "api/examples", timeout=60) as response:
             names = {e["name"] for e in json.loads(response.read())}
         data = {p.stem for p in (site / "motionlab" / "data").glob("*.yaml")}
         assert "problem2_polygons" in names and names == data
-        proc.send_signal(signal.SIGINT)
-        _, err = proc.communicate(timeout=60)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
-    assert proc.returncode == 0, err
+    assert server.process.returncode == 0, server.stderr
