@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -29,7 +29,16 @@ from motionlab.plotting.fields import draw_field_contours, draw_field_surface
 from motionlab.plotting.world import draw_world, finish, new_axes, panels
 from motionlab.worlds import DiskBoundary, World
 
-__all__ = ["animate_navigation", "level_value", "plot_navigation_kappas", "plot_navigation_plan"]
+if TYPE_CHECKING:
+    from motionlab.fields.star.star_navigation import StarNavigationFunction
+
+__all__ = [
+    "animate_navigation",
+    "level_value",
+    "plot_navigation_kappas",
+    "plot_navigation_plan",
+    "surface_value",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -42,7 +51,7 @@ def _region(world: World) -> Box:
     return (cx - r - pad, cy - r - pad, cx + r + pad, cy + r + pad)
 
 
-def level_value(nav: NavigationFunction, world: World) -> Any:
+def level_value(nav: NavigationFunction | StarNavigationFunction, world: World) -> Any:
     """``psi``, floored just above the goal's ``-inf`` so the colour scale stays finite."""
     floor = float(nav.psi(nav.goal + np.array([1e-3 * world.scale, 0.0])))
 
@@ -52,7 +61,7 @@ def level_value(nav: NavigationFunction, world: World) -> Any:
     return value
 
 
-def _surface_value(nav: NavigationFunction) -> Any:
+def surface_value(nav: NavigationFunction | StarNavigationFunction) -> Any:
     """``phi`` with the obstacles as plateaus at 1, their boundary value."""
 
     def value(pts: FloatArray) -> FloatArray:
@@ -148,7 +157,7 @@ def plot_navigation_kappas(
         nav = navigation_function(world, kappa)
         ax3 = axes[col]
         draw_field_surface(
-            _surface_value(nav),
+            surface_value(nav),
             _region(world),
             ax3,
             clip=1.0,
