@@ -287,3 +287,35 @@ def test_planners_on_polygons_of_many_vertices(world: World) -> None:
         plan("tangent-bug", world, sensor_range=math.inf, max_steps=BUDGET),
     ]
     _check_against_optimum(world, runs)
+
+
+# Findings of the 'deep' profile (issue 11 point 4), kept as explicit cases.
+
+
+def test_a_goal_a_few_tolerances_off_a_circle_is_reached_from_the_slide() -> None:
+    # The goal 6e-8 (3 tolerances) off the unit circle: the free goal
+    # directions on the circle form an arc 7e-4 rad wide round (1, 0),
+    # narrower than the slide's 2-degree samples. The slide ended at the
+    # distance's local minimum (1, 0), took it for a blocked one and
+    # followed the circle: R = 0 reported 'unreachable'. At that minimum the
+    # goal direction is the circle's outward normal: the robot leaves there.
+    world = World(
+        [Circle((0, 0), 1.0)], BOX, (-3.3291746923771393, 7.274379414605454), (1.00000006, 0.0)
+    )
+    _check_against_optimum(world, _runs(world, 2e-10))
+    for turn in ("left", "right"):
+        result = plan("tangent-bug", world, sensor_range=0.0, turn=turn, max_steps=BUDGET)
+        assert result.status is Status.REACHED, turn
+
+
+def test_a_start_a_subnormal_off_the_axis_checks_its_path() -> None:
+    # A start (1 + 2e-9, 2.2e-311): the path check's segment-segment quotient
+    # divided by a subnormal cross product and overflowed (a RuntimeWarning,
+    # an error under filterwarnings = error) instead of finding no crossing.
+    world = World(
+        [Circle((0, 0), 1.0)],
+        BOX,
+        (1.000000002, 2.225073862957e-311),
+        (-3.3291746923771393, 7.274379414605454),
+    )
+    _check_against_optimum(world, _runs(world, 2e-10))

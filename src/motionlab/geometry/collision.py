@@ -537,7 +537,9 @@ def _segment_segment(
     e = (q - p)[None, :, :]
     w = p[None, :, :] - a[:, None, :]
     cross = d[..., 0] * e[..., 1] - d[..., 1] * e[..., 0]
-    with np.errstate(divide="ignore", invalid="ignore"):
+    # A subnormal cross product (an end point a subnormal away from an
+    # edge's line) overflows the quotient to inf: no crossing, as it should.
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         t = (w[..., 0] * e[..., 1] - w[..., 1] * e[..., 0]) / cross
         u = (w[..., 0] * d[..., 1] - w[..., 1] * d[..., 0]) / cross
     crossing = (cross != 0) & (t >= 0) & (t <= 1) & (u >= 0) & (u <= 1)

@@ -404,7 +404,11 @@ def _loop(run: _Run) -> Status:
             # The slide ends at a local minimum of d(x, goal): follow the boundary
             # (unless that minimum is the goal, a hair from the wall).
             run.walk_to(walk, u_min if u_min is not None else 0.0)
-            if float(np.linalg.norm(g - run.x)) <= tol:
+            if float(np.linalg.norm(g - run.x)) <= tol or not run.blocked(wall, run.x):
+                # The goal itself, a hair from the wall; or the goal direction
+                # opens at the minimum itself (it is the wall's normal there),
+                # on a free stretch narrower than the slide's samples (a goal
+                # a few tolerances off a circle): motion to goal goes on.
                 continue
             outcome = _follow(run, wall, walk_dir)
             if outcome is not None:
