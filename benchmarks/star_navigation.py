@@ -7,13 +7,18 @@ motionlab's navigation function and planned by the attractive/repulsive
 potential and by Bug2, all in this process. For each planner: the success
 rate, the mean ratio of path length to the exact optimum (the shortest
 path, Dijkstra over the tangent visibility graph) over the starts it
-reached, and the mean time per run. ``ratio`` is the navigation function's
-success rate over the potential field's (the baseline). The function is
-built once per world (``build_s``, with the certificate's numbers).
+reached, and the mean time per run (the navigation function's descents run
+in lockstep, one batched evaluation per step for all starts, so its time is
+the batch's over the starts, with the count of each final status). The
+function is built once per world (``build_s``, with the certificate's
+numbers). The baseline is the sequential descent (one point per evaluation,
+the planner's rule with single-point callables) on ``--baseline-starts``
+starts of problem 2, measured in the same process; ``ratio`` is its time per
+descent over the lockstep one.
 
 Usage: ``python benchmarks/star_navigation.py [--starts 1000] [--worlds 5]
-[--world-starts 50] [--seed 0]``. The issue's figure is ``--starts 1000`` on
-problem 2; a descent takes seconds on a loaded machine, so that run is long.
+[--world-starts 50] [--seed 0] [--max-steps 5000] [--baseline-starts 3]``.
+The issue's figure is ``--starts 1000`` on problem 2.
 """
 
 from __future__ import annotations
@@ -22,13 +27,14 @@ import argparse
 import json
 import time
 from dataclasses import replace
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
 import motionlab as ml
 from motionlab.fields.star.star_navigation import StarNavigationFunction, star_navigation_function
-from motionlab.planners.star_navigation import resolve_star_choices, star_navigation_descent
+from motionlab.planners.navigation import _descend
+from motionlab.planners.star_navigation import descend_starts, resolve_star_choices
 from motionlab.worlds import World, load_world
 from motionlab.worlds.random import random_polygon_world
 
@@ -47,26 +53,45 @@ def free_starts(world: World, n: int, seed: int) -> np.ndarray:
     return np.array(out[:n])
 
 
-def run_starts(world: World, nav: StarNavigationFunction, starts: np.ndarray) -> dict[str, Any]:
-    """Every planner from every start: success rate, length / optimum, time per run."""
+def run_starts(
+    world: World, nav: StarNavigationFunction, starts: np.ndarray, max_steps: int
+) -> dict[str, Any]:
+    """Every planner from every start: success rate, length / optimum, time per run.
+
+    The navigation function's descents run in lockstep (``descend_starts``), so
+    their time per descent is the batch's time over the starts; the other
+    planners run one start at a time through ``ml.plan``.
+    """
+    planners = ("potential", "bug2")
     stats: dict[str, dict[str, list[float]]] = {
-        p: {"reached": [], "ratio": [], "time": []} for p in ("navigation", "potential", "bug2")
+        p: {"reached": [], "ratio": [], "time": []} for p in ("navigation", *planners)
     }
+    optima: list[float | None] = []
     for start in starts:
         w = replace(world, start=(float(start[0]), float(start[1])))
         optimum = ml.plan("shortest", w)
-        for planner in stats:
+        optima.append(optimum.length if optimum.status.value == "reached" else None)
+        for planner in planners:
             began = time.perf_counter()
-            if planner == "navigation":
-                result = star_navigation_descent(w, nav=nav)
-            else:
-                result = ml.plan(planner, w)
+            result = ml.plan(planner, w)
             stats[planner]["time"].append(time.perf_counter() - began)
             reached = result.status.value == "reached"
             stats[planner]["reached"].append(float(reached))
-            if reached and optimum.status.value == "reached" and optimum.length > 0:
-                stats[planner]["ratio"].append(result.length / optimum.length)
-    return {
+            if reached and optima[-1]:
+                stats[planner]["ratio"].append(result.length / optima[-1])
+    began = time.perf_counter()
+    descents = descend_starts(world, nav, starts, max_steps=max_steps)
+    per_descent = (time.perf_counter() - began) / max(1, len(starts))
+    ends: dict[str, int] = {}
+    for (status, path, _, _, _), best in zip(descents, optima, strict=True):
+        reached = status.value == "reached"
+        ends[status.value] = ends.get(status.value, 0) + 1
+        stats["navigation"]["reached"].append(float(reached))
+        stats["navigation"]["time"].append(per_descent)
+        if reached and best:
+            length = float(np.sum(np.hypot(*np.diff(path, axis=0).T)))
+            stats["navigation"]["ratio"].append(length / best)
+    out: dict[str, Any] = {
         planner: {
             "success_rate": float(np.mean(s["reached"])) if s["reached"] else None,
             "length_over_optimum": float(np.mean(s["ratio"])) if s["ratio"] else None,
@@ -74,9 +99,12 @@ def run_starts(world: World, nav: StarNavigationFunction, starts: np.ndarray) ->
         }
         for planner, s in stats.items()
     }
+    out["navigation"]["statuses"] = ends
+    out["navigation"]["max_steps"] = max_steps
+    return out
 
 
-def one_world(world: World, starts: int, seed: int) -> dict[str, Any]:
+def one_world(world: World, starts: int, seed: int, max_steps: int) -> dict[str, Any]:
     """Build the function (timed, with its certificate), then run every start."""
     kappa, lam = resolve_star_choices(world, None, None)
     began = time.perf_counter()
@@ -91,8 +119,39 @@ def one_world(world: World, starts: int, seed: int) -> dict[str, Any]:
         "starts": starts,
     }
     if cert is not None and cert.holds and starts > 0:
-        out["planners"] = run_starts(world, nav, free_starts(world, starts, seed))
+        out["planners"] = run_starts(world, nav, free_starts(world, starts, seed), max_steps)
     return out
+
+
+def sequential_baseline(world: World, starts: np.ndarray, max_steps: int) -> float:
+    """Seconds per descent of the sequential line search (one point per evaluation,
+    ``_descend`` with single-point callables), over ``starts``, same function."""
+    kappa, lam = resolve_star_choices(world, None, None)
+    nav = star_navigation_function(world, lam=lam, kappa=kappa)
+
+    def psi(x: float, y: float) -> float:
+        return float(nav.psi(np.array([x, y])))
+
+    def gradient(x: float, y: float) -> tuple[float, float]:
+        g = nav.psi_gradient(np.array([x, y]))
+        return float(g[0]), float(g[1])
+
+    def clearance(x: float, y: float) -> float:
+        return float(world.clearance(np.array([x, y])))
+
+    began = time.perf_counter()
+    for start in starts:
+        w = replace(world, start=(float(start[0]), float(start[1])))
+        _descend(
+            w,
+            cast(Any, nav),
+            max_steps=max_steps,
+            tol=1e-6 * w.scale,
+            psi=psi,
+            gradient=gradient,
+            clearance=clearance,
+        )
+    return (time.perf_counter() - began) / max(1, len(starts))
 
 
 def main() -> None:
@@ -102,22 +161,35 @@ def main() -> None:
     parser.add_argument("--worlds", type=int, default=5, help="random convex-polygon worlds")
     parser.add_argument("--world-starts", type=int, default=50, help="starts per random world")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--max-steps", type=int, default=5000, help="descent steps")
+    parser.add_argument("--baseline-starts", type=int, default=3)
     args = parser.parse_args()
-    problem2 = one_world(load_world("examples/problem2_polygons.yaml"), args.starts, args.seed)
+    world2 = load_world("examples/problem2_polygons.yaml")
+    problem2 = one_world(world2, args.starts, args.seed, args.max_steps)
     randoms = []
     for k in range(args.worlds):
         world = random_polygon_world(args.seed + k, n_obstacles=(2, 4), nonconvex_fraction=0.0)
-        randoms.append(one_world(world, args.world_starts, args.seed + k))
-    nav_rate = problem2.get("planners", {}).get("navigation", {}).get("success_rate")
+        randoms.append(one_world(world, args.world_starts, args.seed + k, args.max_steps))
+    nav = problem2.get("planners", {}).get("navigation", {})
     pot_rate = problem2.get("planners", {}).get("potential", {}).get("success_rate")
+    few = free_starts(world2, args.baseline_starts, args.seed)
+    baseline = sequential_baseline(world2, few, args.max_steps)
+    lockstep = nav.get("time_per_run_s")
     print(
         json.dumps(
             {
                 "problem2": problem2,
                 "random_convex_worlds": randoms,
-                "motionlab": {"navigation_success_rate": nav_rate},
-                "baseline": {"potential_success_rate": pot_rate},
-                "ratio": None if not pot_rate or nav_rate is None else nav_rate / pot_rate,
+                "motionlab": {
+                    "navigation_success_rate": nav.get("success_rate"),
+                    "lockstep_s_per_descent": lockstep,
+                },
+                "baseline": {
+                    "sequential_s_per_descent": baseline,
+                    "baseline_starts": args.baseline_starts,
+                    "potential_success_rate": pot_rate,
+                },
+                "ratio": None if not lockstep else baseline / lockstep,
             }
         )
     )

@@ -194,7 +194,7 @@ def star_navigation_descent(
     lam: float | str | None = None,
     max_steps: int = 20_000,
     tol: float | None = None,
-    resolution: int = 100,
+    resolution: int = 160,
     nav: StarNavigationFunction | None = None,
 ) -> PlanResult:
     """Descend the navigation function of a world of stars (and trees of stars).
@@ -215,7 +215,9 @@ def star_navigation_descent(
     tol : float, optional
         Goal tolerance, default ``1e-6 * world.scale``.
     resolution : int
-        The certificate's grid cells along the world's longest side.
+        The certificate's grid cells along the world's longest side (the
+        field's default too, so a plan and a field of one world share the
+        function built once).
     nav : StarNavigationFunction, optional
         A function already built for this world (descents from many starts
         share one).

@@ -187,3 +187,19 @@ def test_outside_the_method_reach() -> None:
         star_navigation_function(World(obstacles=(ring,), goal=(9, 9)), lam=1.0)
     with pytest.raises(ParameterError, match="lambda"):
         star_navigation_function(WORLD, lam=-1.0, kappa=2)
+
+
+def test_one_build_per_world_and_parameters() -> None:
+    """Worlds are hashable and the function immutable: plan and field of one world in
+    one process share the function built (and certified) once."""
+    import motionlab as ml
+
+    first = star_navigation_function(WORLD, resolution=60)
+    assert star_navigation_function(WORLD, resolution=60) is first
+    field = ml.field("navigation", WORLD)
+    plan = ml.plan("navigation", WORLD, max_steps=5)
+    assert plan.params["lam"] == field.implementation.lam
+    assert star_navigation_function(WORLD) is field.implementation
+    # an argument that cannot be a cache key still gets the clean error
+    with pytest.raises(ParameterError, match="lambda"):
+        star_navigation_function(WORLD, lam=[1.0])  # type: ignore[arg-type]

@@ -68,6 +68,7 @@ References
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -104,6 +105,7 @@ __all__ = [
     "ComposedMap",
     "StarNavigationFunction",
     "StarWorld",
+    "build_star_navigation_function",
     "star_morse_count",
     "star_navigation_function",
     "star_walls",
@@ -114,6 +116,10 @@ FloatArray = NDArray[np.float64]
 LAMBDA_START = 1e-3
 # Points per evaluation pass of the map (ComposedMap.jets).
 CHUNK = 2048
+# Functions kept by star_navigation_function (one per world and parameters).
+CACHE_SIZE = 8
+# Certificate samples per block of the det Dh check (it stops at the first failing block).
+BLOCK = 8192
 LAMBDA_MAX = 1e6
 KAPPA_MAX = 50
 # Offsets of the boundary-layer samples, as fractions of the grid spacing.
@@ -681,7 +687,41 @@ def _perimeter(wall: ObstacleFunction) -> float:
 def _det_margin(
     star_map: ComposedMap, samples: _Samples, betas: list[Jet] | None
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """``(det Dh, |d_n det| r_n, |d_t det| r_t)`` at the samples."""
+    """``(det Dh, |d_n det| r_n, |d_t det| r_t)`` at the samples, ``BLOCK`` at a time.
+
+    Stops after the first block with a ``det Dh <= 0`` (or not finite): the arrays
+    returned then cover only the samples evaluated, a prefix, and the check fails
+    on them (a lambda too small fails at its first folded block, not after them all).
+    """
+    parts = []
+    for lo in range(0, len(samples.points), BLOCK):
+        cut = slice(lo, lo + BLOCK)
+        block = _Samples(
+            samples.points[cut],
+            samples.normal[cut],
+            samples.r_n[cut],
+            samples.r_t[cut],
+            samples.delta,
+        )
+        part = None if betas is None else [_rows(b, lo, lo + BLOCK) for b in betas]
+        det, d_n, d_t = _block_margin(star_map, block, part)
+        parts.append((det, d_n, d_t))
+        if not (np.all(np.isfinite(det)) and np.min(det) > 0):
+            break
+    if not parts:
+        empty = np.zeros(0)
+        return empty, empty, empty
+    return (
+        np.concatenate([p[0] for p in parts]),
+        np.concatenate([p[1] for p in parts]),
+        np.concatenate([p[2] for p in parts]),
+    )
+
+
+def _block_margin(
+    star_map: ComposedMap, samples: _Samples, betas: list[Jet] | None
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """:func:`_det_margin` of one block."""
     hx, hy = star_map.jets(samples.points, second=True, betas=betas)
     assert hx.hxx is not None and hx.hxy is not None and hx.hyy is not None
     assert hy.hxx is not None and hy.hxy is not None and hy.hyy is not None
@@ -884,6 +924,62 @@ def star_navigation_function(
     lambda_max: float = LAMBDA_MAX,
     det_budget: int = 2_000_000,
 ) -> StarNavigationFunction:
+    """The navigation function of a star world (module notes), built once per world
+    and choice of parameters in a process.
+
+    Worlds are frozen and hashable, and the function is immutable, so the last
+    ``CACHE_SIZE`` functions built are kept: ``ml.plan('navigation', world)``,
+    ``ml.field('navigation', world)`` and the critical points of one world share
+    one build and one certificate. Arguments that are not hashable are built
+    every time. Parameters, returns and raises: :func:`build_star_navigation_function`.
+    """
+    key = (world, lam, kappa, radius_fraction, resolution, lambda_max, det_budget)
+    try:
+        hash(key)
+    except TypeError:
+        return build_star_navigation_function(
+            world,
+            lam=lam,
+            kappa=kappa,
+            radius_fraction=radius_fraction,
+            resolution=resolution,
+            lambda_max=lambda_max,
+            det_budget=det_budget,
+        )
+    return _cached_build(*key)
+
+
+@functools.lru_cache(maxsize=CACHE_SIZE)
+def _cached_build(
+    world: World,
+    lam: float | str,
+    kappa: float | str,
+    radius_fraction: float,
+    resolution: int,
+    lambda_max: float,
+    det_budget: int,
+) -> StarNavigationFunction:
+    return build_star_navigation_function(
+        world,
+        lam=lam,
+        kappa=kappa,
+        radius_fraction=radius_fraction,
+        resolution=resolution,
+        lambda_max=lambda_max,
+        det_budget=det_budget,
+    )
+
+
+def build_star_navigation_function(
+    world: World,
+    *,
+    lam: float | str = "auto",
+    kappa: float | str = "auto",
+    radius_fraction: float = 0.5,
+    resolution: int = 160,
+    lambda_max: float = LAMBDA_MAX,
+    det_budget: int = 2_000_000,
+) -> StarNavigationFunction:
     """The navigation function of a star world (module notes).
 
     Parameters
@@ -986,7 +1082,10 @@ def star_navigation_function(
         return base, cert
 
     if lam != "auto":
-        if isinstance(lam, (str, bool)) or not (math.isfinite(float(lam)) and float(lam) > 0):
+        number = isinstance(lam, (int, float, np.integer, np.floating)) and not isinstance(
+            lam, bool
+        )
+        if not (number and math.isfinite(float(lam)) and float(lam) > 0):
             raise ParameterError(f"lambda: expected a number > 0 or 'auto', got {lam!r}")
         nav, cert = certify(float(lam))
         return StarNavigationFunction(world, nav.star_map, model, cert, (cert.to_dict(),))
