@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+from PIL import Image
 
 from motionlab.fields.navigation import navigation_function
 from motionlab.worlds import default_world
@@ -113,3 +114,31 @@ def test_bad_input_exits_2_with_one_line(tmp_path) -> None:
     png = tmp_path / "never.png"
     out = run("plan", str(box), "--planner", "navigation", "--plot", str(png))
     assert out.returncode == 2 and "not star-shaped" in out.stderr and not png.exists()
+
+
+def test_star_world_pictures(examples_dir, tmp_path) -> None:
+    """Polygon worlds: field --plot draws the layers and phi; plan --plot adds the descent,
+    --animate replays it in the world and the model world."""
+    world = str(examples_dir / "problem2_polygons.yaml")
+    field_png = tmp_path / "layers.png"
+    out = run("field", world, "--kind", "navigation", "--plot", str(field_png), "--json")
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    assert data["plot"] == str(field_png)
+    assert (data["minima"], data["saddles"], data["maxima"]) == (1, 4, 0)
+    with Image.open(field_png) as im:
+        width, height = im.size
+    # two rows: the three layers over the surface and the contours
+    assert width > 1500 and 0.5 * width < height < width
+    plan_png, gif = tmp_path / "plan.png", tmp_path / "plan.gif"
+    out = run(
+        "plan", world, "--planner", "navigation", "--max-steps", "25",
+        "--plot", str(plan_png), "--animate", str(gif),
+    )  # fmt: skip
+    assert out.returncode == 1, out.stderr  # 25 steps do not reach the goal: max_steps
+    assert "Traceback" not in out.stderr
+    with Image.open(plan_png) as im:
+        assert im.size == (width, height)
+    with Image.open(gif) as im:
+        # evenly spaced frames of a 26-point path: repeated frames are merged
+        assert 2 <= im.n_frames <= 24 and im.size[0] > im.size[1]

@@ -112,7 +112,13 @@ def _at(fld: Field, point: tuple[float, float], as_json: bool) -> None:
 
 def _plot(fld: Field, found: CriticalPoints, path: Path) -> None:
     from motionlab.fields.navigation import NavigationFunction
+    from motionlab.fields.star.star_navigation import StarNavigationFunction
 
+    if isinstance(fld.implementation, StarNavigationFunction):
+        from motionlab.plotting.star import plot_star_overview
+
+        plot_star_overview(fld.implementation, path, critical_points=list(found.points))
+        return
     if isinstance(fld.implementation, NavigationFunction):
         from motionlab.plotting.navigation import plot_navigation_kappas
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import functools
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -65,16 +66,27 @@ def _plot_bug(world: World, result: PlanResult, path: Path) -> None:
     plot_bug(world, result, path)
 
 
+@functools.cache
+def _navigation_field(world: World, kappa: float, lam: float | None) -> Any:
+    """The descended function, built once for both ``--plot`` and ``--animate``."""
+    from motionlab.fields.field import field
+
+    return field("navigation", world, kappa=kappa, lam=lam)
+
+
 def _plot_navigation(world: World, result: PlanResult, path: Path) -> None:
-    from motionlab.fields.field import critical_points, field
+    from motionlab.fields.field import critical_points
+    from motionlab.fields.star.star_navigation import StarNavigationFunction
     from motionlab.plotting.navigation import plot_navigation_plan
 
-    phi = field(
-        "navigation", world, kappa=float(result.params["kappa"]), lam=result.params.get("lam")
-    )
-    plot_navigation_plan(
-        world, result, path, critical_points=critical_points(phi).points, nav=phi.implementation
-    )
+    phi = _navigation_field(world, float(result.params["kappa"]), result.params.get("lam"))
+    found = critical_points(phi).points
+    if isinstance(phi.implementation, StarNavigationFunction):
+        from motionlab.plotting.star import plot_star_overview
+
+        plot_star_overview(phi.implementation, path, result=result, critical_points=found)
+        return
+    plot_navigation_plan(world, result, path, critical_points=found, nav=phi.implementation)
 
 
 def _plot_cspace(world: World, result: PlanResult, path: Path) -> None:
@@ -91,6 +103,15 @@ def _animate_path(world: World, result: PlanResult, path: Path) -> None:
 
 
 def _animate_navigation(world: World, result: PlanResult, path: Path) -> None:
+    from motionlab.fields.star.star_navigation import StarNavigationFunction
+
+    if not world.is_sphere_world:
+        from motionlab.plotting.star import animate_star_navigation
+
+        phi = _navigation_field(world, float(result.params["kappa"]), result.params.get("lam"))
+        assert isinstance(phi.implementation, StarNavigationFunction)
+        animate_star_navigation(phi.implementation, result, path)
+        return
     from motionlab.plotting.navigation import animate_navigation
 
     animate_navigation(world, result, path)
