@@ -51,6 +51,51 @@ def test_labels_match_flood_fill(seed: int, density: float) -> None:
     assert set(np.unique(labels[free])) == set(range(1, count + 1))
 
 
+def _reference_labels(free: np.ndarray) -> np.ndarray:
+    """Flood-fill labels on the torus (8-neighbours), numbered by first cell in row-major order."""
+    n1, n2 = free.shape
+    labels = np.zeros(free.shape, dtype=int)
+    count = 0
+    for s1 in range(n1):
+        for s2 in range(n2):
+            if not free[s1, s2] or labels[s1, s2]:
+                continue
+            count += 1
+            labels[s1, s2] = count
+            stack = [(s1, s2)]
+            while stack:
+                a, b = stack.pop()
+                for d1 in (-1, 0, 1):
+                    for d2 in (-1, 0, 1):
+                        c, d = (a + d1) % n1, (b + d2) % n2
+                        if free[c, d] and not labels[c, d]:
+                            labels[c, d] = count
+                            stack.append((c, d))
+    return labels
+
+
+@settings(max_examples=examples(60))
+@given(st.integers(1, 14), st.integers(1, 14), st.integers(0, 2**32 - 1), st.floats(0.05, 0.95))
+def test_labels_equal_flood_fill_cell_for_cell(n1: int, n2: int, seed: int, density: float) -> None:
+    # Row runs of every length, runs touching both wrapped edges, one-row and
+    # one-column tori: the labels and their numbering equal the flood fill's.
+    free = np.random.default_rng(seed).random((n1, n2)) > density
+    labels, count = torus_components(free)
+    reference = _reference_labels(free)
+    assert labels.dtype == np.int32 and labels.shape == free.shape
+    assert count == int(reference.max())
+    np.testing.assert_array_equal(labels, reference)
+
+
+def test_labels_of_a_large_raster_equal_flood_fill() -> None:
+    # Stripes and blobs on a 96 x 80 torus: long runs that merge across rows and edges.
+    rng = np.random.default_rng(3)
+    i, j = np.mgrid[0:96, 0:80]
+    free = (np.sin(i / 7.0) + np.cos(j / 5.0) + 0.3 * rng.standard_normal((96, 80))) > 0.4
+    labels, _ = torus_components(free)
+    np.testing.assert_array_equal(labels, _reference_labels(free))
+
+
 def test_wrap_merges_pieces_of_the_flat_square() -> None:
     # A free cross through the middle of an occupied square, plus free
     # borders: flat, the four corner blocks are separate; on the torus the

@@ -1,10 +1,11 @@
 """Connected components of free space on the torus, and their representatives.
 
-Labelling uses :func:`scipy.ndimage.label` on the flat square and then merges
-labels that touch across the two wrapped edges (``q1 = 0 ~ 2 pi`` and
-``q2 = 0 ~ 2 pi``): the touching label pairs are the edges of a small graph
-whose connected components (:func:`scipy.sparse.csgraph.connected_components`,
-a well-kept union-find) are the torus components.
+Labelling works on the free runs of each row (a C-space raster has a few
+per row): runs holding 8-neighbouring cells, across rows and across the two
+wrapped edges (``q1 = 0 ~ 2 pi`` and ``q2 = 0 ~ 2 pi``), are the edges of a
+small graph whose connected components
+(:func:`scipy.sparse.csgraph.connected_components`, a well-kept union-find)
+are the torus components.
 
 Connectivity is 8 (cells sharing an edge or a corner). This is the choice
 that makes the certification in :mod:`motionlab.cspace.certify` sound: two
@@ -30,17 +31,69 @@ IntArray = NDArray[np.int32]
 _EIGHT = np.ones((3, 3), dtype=bool)
 
 
-def _edge_pairs(labels: IntArray, axis: int) -> NDArray[np.int64]:
-    """Label pairs ``(P, 2)`` of free cells that are 8-neighbours across the wrapped edge."""
-    last = np.take(labels, -1, axis=axis)
-    first = np.take(labels, 0, axis=axis)
-    pairs = [np.stack([last, np.roll(first, s)], axis=1) for s in (-1, 0, 1)]
-    both = np.concatenate(pairs)
-    return both[(both[:, 0] > 0) & (both[:, 1] > 0)].astype(np.int64)
+def _row_runs(grid: BoolArray) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
+    """The free runs of each row (along axis 1): ``(rows, starts, ends)``, ends exclusive.
+
+    In row-major order of their first cell.
+    """
+    n1, n2 = grid.shape
+    edges = np.zeros((n1, n2 + 2), dtype=bool)
+    edges[:, 1:-1] = grid
+    flat = np.flatnonzero(edges[:, 1:] != edges[:, :-1])
+    # Transitions alternate start, end within a row: pairs in flat order.
+    rows, cols = np.divmod(flat, n2 + 1)
+    return rows[0::2], cols[0::2], cols[1::2]
+
+
+def _run_pairs(
+    rows: NDArray[np.int64], starts: NDArray[np.int64], ends: NDArray[np.int64], n1: int, n2: int
+) -> NDArray[np.int64]:
+    """Index pairs ``(P, 2)`` of runs that hold 8-neighbouring cells on the torus.
+
+    Runs of rows ``i`` and ``i + 1`` (row ``n1 - 1`` beside row 0) touch when
+    their column ranges overlap or meet at a corner; a run reaching the last
+    column touches those starting at column 0 in its own row and in the two
+    rows beside it (axis 1 wraps).
+    """
+    # Per row, runs [first[i], first[i] + count[i]) sorted by start.
+    count = np.bincount(rows, minlength=n1)
+    first = np.concatenate([[0], np.cumsum(count)[:-1]])
+    below = (rows + 1) % n1 if n1 > 1 else rows
+    # Runs of the next row overlapping [start - 1, end] (exclusive end + 1).
+    # Keys order the runs by (row, column), so searchsorted finds the range.
+    width = n2 + 2
+    start_key = rows * width + starts
+    end_key = rows * width + ends
+    lo = np.searchsorted(end_key, below * width + starts, side="left")
+    hi = np.searchsorted(start_key, below * width + ends, side="right")
+    lo = np.clip(lo, first[below], first[below] + count[below])
+    hi = np.clip(hi, first[below], first[below] + count[below])
+    size = np.maximum(hi - lo, 0)
+    left = np.repeat(np.arange(len(rows)), size)
+    right = np.arange(int(size.sum())) - np.repeat(np.cumsum(size) - size, size)
+    right = np.repeat(lo, size) + right
+    pairs = [np.stack([left, right], axis=1)]
+    # Wrap along axis 1: a run ending at the last column and one starting at column 0.
+    last = np.flatnonzero(ends == n2)
+    zero = np.full(n1, -1, dtype=np.int64)
+    at_zero = np.flatnonzero(starts == 0)
+    zero[rows[at_zero]] = at_zero
+    for shift in (-1, 0, 1):
+        other = zero[(rows[last] + shift) % n1]
+        ok = other >= 0
+        pairs.append(np.stack([last[ok], other[ok]], axis=1))
+    return np.concatenate(pairs)
 
 
 def torus_components(free: BoolArray) -> tuple[IntArray, int]:
     """Label the 8-connected components of ``free`` with both axes wrapping.
+
+    The free cells of each row are taken as runs (a C-space raster has few
+    per row: its columns are unions of intervals); runs that hold
+    8-neighbouring cells, across rows and across both wrapped edges, are the
+    edges of a graph whose connected components
+    (:func:`scipy.sparse.csgraph.connected_components`) are the torus
+    components; the labels are written back run by run.
 
     Parameters
     ----------
@@ -54,27 +107,32 @@ def torus_components(free: BoolArray) -> tuple[IntArray, int]:
         of each component's first cell in row-major order.
     count : int
     """
-    from scipy import ndimage
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
     grid = np.asarray(free, dtype=bool)
-    flat, n_flat = ndimage.label(grid, structure=_EIGHT)
-    if n_flat == 0:
-        return flat.astype(np.int32), 0
-    pairs = np.concatenate([_edge_pairs(flat, 0), _edge_pairs(flat, 1)])
+    n1, n2 = grid.shape
+    rows, starts, ends = _row_runs(grid)
+    if len(rows) == 0:
+        return np.zeros(grid.shape, dtype=np.int32), 0
+    pairs = _run_pairs(rows, starts, ends, n1, n2)
     graph = coo_matrix(
-        (np.ones(len(pairs)), (pairs[:, 0] - 1, pairs[:, 1] - 1)), shape=(n_flat, n_flat)
+        (np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(rows), len(rows))
     )
     count, merged = connected_components(graph, directed=False)
-    # Renumber so that labels follow first appearance (deterministic,
-    # row-major): ndimage.label numbers the flat pieces in that order, so a
-    # torus component first appears with its lowest flat label.
-    first_flat = np.unique(merged, return_index=True)[1]
+    # Renumber by first appearance: runs are in row-major order of their first cell.
+    first_run = np.unique(merged, return_index=True)[1]
     renumber = np.zeros(count, dtype=np.int32)
-    renumber[merged[np.sort(first_flat)]] = np.arange(1, count + 1, dtype=np.int32)
-    lookup = np.concatenate([[0], renumber[merged]]).astype(np.int32)
-    return lookup[flat], int(count)
+    renumber[merged[np.sort(first_run)]] = np.arange(1, count + 1, dtype=np.int32)
+    # The flat (row-major) raster alternates gaps (0) and runs (their label).
+    bounds = np.empty(2 * len(rows) + 2, dtype=np.int64)
+    bounds[0], bounds[-1] = 0, n1 * n2
+    bounds[1:-1:2] = rows * n2 + starts
+    bounds[2:-1:2] = rows * n2 + ends
+    values = np.zeros(2 * len(rows) + 1, dtype=np.int32)
+    values[1::2] = renumber[merged]
+    labels = np.repeat(values, np.diff(bounds)).reshape(n1, n2)
+    return labels, int(count)
 
 
 def torus_clearance(free: BoolArray) -> NDArray[np.float64]:
