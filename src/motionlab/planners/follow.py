@@ -90,6 +90,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from motionlab.errors import ParameterError
 from motionlab.geometry.angles import angle_difference, wrap_angle
+from motionlab.geometry.bisection import first_true
 from motionlab.geometry.boundary import Ring, boundary_arclength, boundary_frame, rings
 from motionlab.geometry.collision import first_wall
 from motionlab.geometry.intersect import first_entry
@@ -455,15 +456,12 @@ class Walk:
         k = int(np.argmax(ok))
         if k == 0:
             return float(u[0])
-        lo, hi = float(u[k - 1]), float(u[k])
-        eps = rtol * max(self.length, 1.0)
-        while hi - lo > eps:
-            mid = 0.5 * (lo + hi)
-            if bool(np.asarray(predicate(self.point(np.array([mid]))))[0]):
-                hi = mid
-            else:
-                lo = mid
-        return hi
+        return first_true(
+            lambda mid: bool(np.asarray(predicate(self.point(np.array([mid]))))[0]),
+            float(u[k - 1]),
+            float(u[k]),
+            rtol * max(self.length, 1.0),
+        )
 
     def minimum_of(
         self,
