@@ -292,16 +292,19 @@ def test_planners_on_polygons_of_many_vertices(world: World) -> None:
 # Findings of the 'deep' profile (issue 11 point 4), kept as explicit cases.
 
 
-def test_a_goal_a_few_tolerances_off_a_circle_is_reached_from_the_slide() -> None:
+@pytest.mark.parametrize(
+    "start", [(-3.3291746923771393, 7.274379414605454), (-4.433516211939334, -6.659124116463898)]
+)
+def test_a_goal_a_few_tolerances_off_a_circle_is_reached(start: tuple[float, float]) -> None:
     # The goal 6e-8 (3 tolerances) off the unit circle: the free goal
     # directions on the circle form an arc 7e-4 rad wide round (1, 0),
-    # narrower than the slide's 2-degree samples. The slide ended at the
-    # distance's local minimum (1, 0), took it for a blocked one and
-    # followed the circle: R = 0 reported 'unreachable'. At that minimum the
-    # goal direction is the circle's outward normal: the robot leaves there.
-    world = World(
-        [Circle((0, 0), 1.0)], BOX, (-3.3291746923771393, 7.274379414605454), (1.00000006, 0.0)
-    )
+    # narrower than the walk's 2-degree samples. From above, the slide ended
+    # at the distance's local minimum (1, 0) and took it for a blocked one;
+    # from below (turning left, away from the goal), the contact leave search
+    # sampled straight past the arc: R = 0 reported 'unreachable' both ways.
+    # At that minimum the goal direction is the circle's outward normal: the
+    # robot leaves there.
+    world = World([Circle((0, 0), 1.0)], BOX, start, (1.00000006, 0.0))
     _check_against_optimum(world, _runs(world, 2e-10))
     for turn in ("left", "right"):
         result = plan("tangent-bug", world, sensor_range=0.0, turn=turn, max_steps=BUDGET)

@@ -597,6 +597,13 @@ def _contact_leave(run: _Run, walk: Walk, wall: int, d_followed: float) -> float
         if u_in is None:
             return None
         u_free = walk.first_where(free, after=u_in, u_max=loop, per_edge=_per_edge(walk))
+        # The goal direction may open only on a stretch narrower than the
+        # samples round a local minimum of the distance (a goal a few
+        # tolerances off the wall): there it is the wall's normal, exactly.
+        u_low = first_local_minimum(walk, g, after=u_in, u_max=loop)
+        earlier = u_low is not None and (u_free is None or u_low < u_free)
+        if earlier and free(np.asarray(walk.point(np.array(u_low)), dtype=float)[None, :])[0]:
+            u_free = u_low
         if u_free is None:
             return None
         low = walk.closest_to(g, u_min=u_in, u_max=u_free)
