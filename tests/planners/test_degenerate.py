@@ -322,3 +322,17 @@ def test_a_start_a_subnormal_off_the_axis_checks_its_path() -> None:
         (-3.3291746923771393, 7.274379414605454),
     )
     _check_against_optimum(world, _runs(world, 2e-10))
+
+
+def test_a_path_just_beyond_the_tolerance_under_a_corner_is_not_a_graze() -> None:
+    # A square's top edge on the m-line, a triangle's corner 2e-9 above it,
+    # the goal 1.2e-7 below the line: Tangent Bug (R = inf) went from near
+    # the square's left corner straight to the goal, 2.09e-8 deep under the
+    # top edge (the tolerance is 2e-8). The graze test judged the piece
+    # within the tolerance of the edges because its corner disk at (1, 0),
+    # 2.24e-8 off the line, was met by rounding: b^2 - dd c cancelled.
+    square = Polygon([(-1.0, -2.0), (1.0, -2.0), (1.0, 0.0), (-1.0, 0.0)])
+    tri = Polygon([(0.0, 2e-09), (1.0, 1.000000002), (-1.0, 1.000000002)])
+    world = World([square, tri], BOX, (-9.0, 0.0), (9.0, -1.192092896e-07))
+    _check_against_optimum(world, _runs(world, 0.5))
+    _check_against_optimum(world, _runs(world, 3.0))

@@ -110,8 +110,11 @@ def _covered(
     for centre in (starts, ends):
         f = a - centre
         b = f @ d
-        c = np.einsum("ij,ij->i", f, f) - tol * tol
-        disc = b * b - dd * c
+        # b^2 - dd (|f|^2 - tol^2) in Lagrange's form dd tol^2 - (f x d)^2:
+        # the difference of squares cancels catastrophically when the line
+        # passes a corner about tol off, and a corner just beyond the
+        # tolerance would count as covering the line.
+        disc = dd * tol * tol - (f[:, 0] * d[1] - f[:, 1] * d[0]) ** 2
         root = np.sqrt(np.maximum(disc, 0.0))
         ok = disc >= 0
         lo = np.where(ok, np.minimum(lo, (-b - root) / dd), lo)
