@@ -20,6 +20,8 @@ from motionlab.planners.result import Status
 from motionlab.planners.star_navigation import star_navigation_descent
 from motionlab.worlds import load_world
 
+from .test_star_navigation import assert_phi_one_on_walls_zero_at_goal
+
 WORLD = load_world("examples/problem2_polygons.yaml")
 # The U's root piece as the decomposition cuts it: an L, with a vertex at (13.5, 7.5)
 # between two collinear edges (the chord to the leaf and the rest of x = 13.5).
@@ -134,3 +136,7 @@ def test_problem2_morse_count_through_the_field_api(nav: StarNavigationFunction)
         assert np.hypot(*g) <= 1e-6 * np.max(np.abs(nav.psi_hessian(q)))
     params = fld.parameters()
     assert params["lam"] == 128.0 and params["certificate"]["holds"] is True
+
+
+def test_problem2_phi_one_on_walls_zero_at_goal(nav: StarNavigationFunction) -> None:
+    assert_phi_one_on_walls_zero_at_goal(nav, WORLD)

@@ -203,3 +203,35 @@ def test_one_build_per_world_and_parameters() -> None:
     # an argument that cannot be a cache key still gets the clean error
     with pytest.raises(ParameterError, match="lambda"):
         star_navigation_function(WORLD, lam=[1.0])  # type: ignore[arg-type]
+
+
+def assert_phi_one_on_walls_zero_at_goal(nav: StarNavigationFunction, world: World) -> None:
+    """phi = 1 on sampled points of every wall of the world (the outer boundary and every
+    obstacle as the world gives it, a tree's whole polygon), 0 at the goal, and in (0, 1)
+    just off each wall into free space.
+
+    On a wall, ``h`` lands on the model circle to the certificate's ``1e-9 scale``, so
+    ``1 - phi`` is at most that times the model function's slope there (``|grad phi_model|``
+    just off the circle): tiny far from the goal, large next to it (``phi_model - 1``
+    scales like ``beta / gamma^kappa``)."""
+    from motionlab.fields.star.star_navigation import star_walls
+
+    model = nav.model
+    for i, wall in enumerate(star_walls(world).original):
+        on, normal = wall.sample_boundary_normals(400)
+        phi = nav.value(on)
+        p = nav.star_map(on)
+        u = (p - model.centers[i]) / np.hypot(*(p - model.centers[i]).T)[:, None]
+        side = -1e-7 if i == 0 else 1e-7
+        slope = np.hypot(*model.gradient(model.centers[i] + u * (model.radii[i] + side)).T)
+        assert np.all(phi <= 1.0)
+        assert np.all(1.0 - phi <= np.maximum(1e-9 * world.scale * slope, 1e-15))
+        off = on + 1e-4 * world.scale * normal
+        off = off[world.clearance(off) > 0.5e-4 * world.scale]
+        phi = nav.value(off)
+        assert len(off) and np.all((phi > 0) & (phi < 1))
+    assert float(nav.value(np.array(world.goal))) == 0.0
+
+
+def test_phi_one_on_walls_zero_at_goal(nav: StarNavigationFunction) -> None:
+    assert_phi_one_on_walls_zero_at_goal(nav, WORLD)
