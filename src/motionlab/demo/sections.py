@@ -870,20 +870,21 @@ def build_4_3b(out: Path) -> Section:
     )
 
 
-# ``cost``: each part's seconds of CPU as measured on a 2-core machine (only
-# their order matters: with two workers the costly parts start first).
+# ``cost``: each part's seconds of CPU, measured one after the other in one
+# process (only their order matters: with two workers the costly parts start
+# first, so that neither is left with a long part at the end).
 SECTIONS: tuple[SectionSpec, ...] = (
-    SectionSpec("1a", "C-obstacles and the obstacles they come from", build_1a, cost=2),
-    SectionSpec("1b", "Free components on the torus", build_1b, cost=2),
-    SectionSpec("1c", "A configuration in each component", build_1c, cost=1),
-    SectionSpec("2a", "Bug1 and Bug2", build_2a, cost=1.3),
+    SectionSpec("1a", "C-obstacles and the obstacles they come from", build_1a, cost=0.9),
+    SectionSpec("1b", "Free components on the torus", build_1b, cost=1.7),
+    SectionSpec("1c", "A configuration in each component", build_1c, cost=0.9),
+    SectionSpec("2a", "Bug1 and Bug2", build_2a, cost=1.4),
     SectionSpec("2b", "Bug2 versus zero-range Tangent Bug", build_2b, cost=1.5),
     SectionSpec("2c", "Infinite-range Tangent Bug", build_2c, cost=0.9),
-    SectionSpec("3a", "The potential surface", build_3a, cost=0.9),
-    SectionSpec("3b", "Potential and gradient at (0.5, 0)", build_3b, cost=0.7),
+    SectionSpec("3a", "The potential surface", build_3a, cost=0.8),
+    SectionSpec("3b", "Potential and gradient at (0.5, 0)", build_3b, cost=1.2),
     SectionSpec("3c", "The critical point beyond the obstacle", build_3c, cost=1),
-    SectionSpec("4.1", "Offline Bug 2", build_4_1, cost=3),
-    SectionSpec("4.2", "Sphere-world navigation function", build_4_2, cost=9.5),
-    SectionSpec("4.3a", "Fixed versus adaptive step size", build_4_3a, cost=6),
+    SectionSpec("4.1", "Offline Bug 2", build_4_1, cost=3.5),
+    SectionSpec("4.2", "Sphere-world navigation function", build_4_2, cost=6.4),
+    SectionSpec("4.3a", "Fixed versus adaptive step size", build_4_3a, cost=2.9),
     SectionSpec("4.3b", "Bug2 as a vector field", build_4_3b, cost=0.9),
 )
