@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 from motionlab.errors import ParameterError, WorldError
 from motionlab.fields.navigation import navigation_function
-from motionlab.geometry.shapes import Polygon
+from motionlab.geometry.shapes import Circle, Polygon
 from motionlab.worlds import BoxBoundary, DiskBoundary, World, default_world
 
 from ..budget import examples
@@ -305,3 +305,65 @@ def test_no_extremum_is_searched_at_the_goal(monkeypatch) -> None:
     assert searched == []
     assert morse.points[0].value == 0.0 and morse.points[0].point == (9.0, 0.0)
     assert morse.holds
+
+
+def _fine_grid_points(world: World, kappa: float) -> list[tuple[str, tuple[float, float]]]:
+    """The critical points from one grid over the whole disk at the narrowest gap's spacing."""
+    from motionlab.fields.critical import find_critical_points
+
+    nav = navigation_function(world, kappa)
+    assert isinstance(world.boundary, DiskBoundary)
+    found = find_critical_points(
+        nav.value,
+        nav.psi_gradient,
+        nav.psi_hessian,
+        world.boundary.shape.bounds(),
+        lambda p: np.asarray(nav.clearance(p) > 0),
+        nav.length_scale(),
+        samples_per_scale=4.0,
+        singular=[(float(nav.goal[0]), float(nav.goal[1]))],
+    )
+    near = 1e-6 * world.scale
+    return sorted((p.kind, p.point) for p in found if math.dist(p.point, tuple(nav.goal)) > near)
+
+
+NECK_WORLD = World(
+    obstacles=(Circle((-2.0, 0.0), 2.0), Circle((2.06, 0.5), 2.0), Circle((0.0, -6.0), 1.0)),
+    boundary=DiskBoundary((0.0, 0.0), 10.0),
+    start=(-8.0, 1.0),
+    goal=(8.0, -1.0),
+)
+
+
+@pytest.mark.parametrize(
+    ("world", "kappa"),
+    [(default_world(), 1.0), (default_world(), 4.4), (default_world(), 8.0)]
+    + [(NECK_WORLD, k) for k in (1.0, 2.0, 5.0)],
+)
+def test_neck_grids_find_what_one_fine_grid_finds(world: World, kappa: float) -> None:
+    """A coarse grid plus a fine one in each narrow neck finds the same critical points as
+    one grid over the whole disk at the narrowest gap's spacing."""
+    from motionlab.fields.navigation import navigation_critical_points
+
+    nav = navigation_function(world, kappa)
+    coarse = nav.length_scale(gaps=False)
+    assert nav.necks(coarse), "the world has a gap narrower than its other scales"
+    got = sorted((p.kind, p.point) for p in navigation_critical_points(world, kappa).points[1:])
+    want = _fine_grid_points(world, kappa)
+    assert [k for k, _ in got] == [k for k, _ in want]
+    for (_, a), (_, b) in zip(got, want, strict=True):
+        assert math.dist(a, b) <= 1e-8 * world.scale
+
+
+def test_neck_box_holds_every_point_near_both_obstacles() -> None:
+    nav = navigation_function(NECK_WORLD, 2.0)
+    scale = nav.length_scale(gaps=False)
+    ((x0, y0, x1, y1), gap), *_ = nav.necks(scale)
+    assert gap == pytest.approx(math.hypot(4.06, 0.5) - 4.0)
+    rng = np.random.default_rng(5)
+    pts = rng.uniform(-6, 6, (200_000, 2))
+    d1 = np.hypot(*(pts - (-2.0, 0.0)).T) - 2.0
+    d2 = np.hypot(*(pts - (2.06, 0.5)).T) - 2.0
+    near = pts[(d1 >= 0) & (d2 >= 0) & (d1 <= scale) & (d2 <= scale)]
+    assert len(near) > 100
+    assert np.all((near[:, 0] >= x0) & (near[:, 0] <= x1) & (near[:, 1] >= y0) & (near[:, 1] <= y1))

@@ -63,6 +63,7 @@ from numpy.typing import ArrayLike, NDArray
 from motionlab._arrays import frozen_array
 from motionlab.errors import ParameterError, WorldError
 from motionlab.fields.registry import MAX_KAPPA
+from motionlab.fields.result import Box
 from motionlab.geometry.shapes import Circle, as_points
 from motionlab.specs import check_box, check_number
 from motionlab.worlds import DiskBoundary, World, check_world
@@ -436,24 +437,64 @@ class NavigationFunction:
         )
         return navigation_svg(self, world, f"navigation, kappa = {self.kappa:g}")
 
-    def length_scale(self) -> float:
+    def length_scale(self, *, gaps: bool = True) -> float:
         """The shortest length over which phi's shape changes, for critical-point grids.
 
         The smallest of: obstacle radii, gaps between walls, the goal's clearance,
         and ``r_0 / kappa`` -- critical points near an obstacle sit where
         ``kappa |grad gamma| / gamma`` balances ``|grad beta_i| / beta_i``, at a
-        distance of order ``|q - q_goal| / (2 kappa)`` from it.
+        distance of order ``|q - q_goal| / (2 kappa)`` from it. With
+        ``gaps=False`` the gaps between two obstacles are left out: they set
+        the scale only in the neck between the two (:meth:`necks`).
         """
         c, r = self.centers, self.radii
         lengths = [float(r[0]) / self.kappa]
         lengths += [float(v) for v in r[1:]]
         for i in range(1, len(r)):
             lengths.append(float(r[0] - np.hypot(*(c[i] - c[0])) - r[i]))
-            for j in range(1, i):
+            for j in range(1, i) if gaps else ():
                 lengths.append(float(np.hypot(*(c[i] - c[j])) - r[i] - r[j]))
         d = np.hypot(*(self.goal - c).T)
         lengths.append(float(np.min(self.signs * (d - r))))
         return min(lengths)
+
+    def necks(self, scale: float) -> list[tuple[Box, float]]:
+        """Boxes round each gap narrower than ``scale`` between two obstacles, with the gap.
+
+        The neck of obstacles ``i`` and ``j`` is where both are within
+        ``scale`` (the lens of the disks of radii ``r_i + scale`` and
+        ``r_j + scale``); its box is the square round the lens's chord
+        midpoint that holds the lens, widened by ``scale`` on every side.
+        Outside every neck the gap's shape varies over lengths of at least
+        ``scale``, so a critical-point grid needs the gap's spacing only here.
+        """
+        c, r = self.centers, self.radii
+        out: list[tuple[Box, float]] = []
+        for i in range(1, len(r)):
+            for j in range(1, i):
+                d = float(np.hypot(*(c[i] - c[j])))
+                gap = d - float(r[i] + r[j])
+                if not gap < scale:
+                    continue
+                big_i, big_j = float(r[i]) + scale, float(r[j]) + scale
+                # The chord of the two circles: at x from c_i along the centre line.
+                x = (d * d + big_i * big_i - big_j * big_j) / (2.0 * d)
+                half_chord = math.sqrt(max(big_i * big_i - x * x, 0.0))
+                thickness = big_i + big_j - d
+                mid = c[i] + (c[j] - c[i]) * (x / d)
+                w = max(half_chord, thickness) + scale
+                out.append(
+                    (
+                        (
+                            float(mid[0] - w),
+                            float(mid[1] - w),
+                            float(mid[0] + w),
+                            float(mid[1] + w),
+                        ),
+                        gap,
+                    )
+                )
+        return out
 
     def gradient(self, q: ArrayLike) -> FloatArray:
         """``grad phi(q)``, shape ``(..., 2)``."""
@@ -672,16 +713,36 @@ def navigation_critical_points(
     box = disk_box if region is None else check_box(region, "region")
     covers = box[0] <= disk_box[0] and box[1] <= disk_box[1]
     covers = covers and box[2] >= disk_box[2] and box[3] >= disk_box[3]
-    found = find_critical_points(
-        nav.value,
-        nav.psi_gradient,
-        nav.psi_hessian,
-        box,
-        free,
-        nav.length_scale(),
-        samples_per_scale=samples_per_scale,
-        singular=[(float(nav.goal[0]), float(nav.goal[1]))],
-    )
+    # The whole box on the grid of the widest scale that resolves everything but
+    # the narrow gaps between two obstacles; each such neck on its own finer grid.
+    coarse = nav.length_scale(gaps=False)
+    singular = [(float(nav.goal[0]), float(nav.goal[1]))]
+    searches = [(box, coarse)]
+    for neck, gap in nav.necks(coarse):
+        sub = (
+            max(neck[0], box[0]),
+            max(neck[1], box[1]),
+            min(neck[2], box[2]),
+            min(neck[3], box[3]),
+        )
+        if sub[0] < sub[2] and sub[1] < sub[3]:
+            searches.append((sub, gap))
+    merge = 1e-7 * max(box[2] - box[0], box[3] - box[1], 1.0)
+    found: list[CriticalPoint] = []
+    for region_, scale in searches:
+        for p in find_critical_points(
+            nav.value,
+            nav.psi_gradient,
+            nav.psi_hessian,
+            region_,
+            free,
+            scale,
+            samples_per_scale=samples_per_scale,
+            singular=singular,
+        ):
+            if all(math.dist(p.point, q.point) > merge for q in found):
+                found.append(p)
+    found.sort(key=lambda c: (c.value, c.point))
     eig = np.linalg.eigvalsh(nav.hessian(nav.goal))
     goal = CriticalPoint(
         (float(nav.goal[0]), float(nav.goal[1])), "minimum", 0.0, (float(eig[0]), float(eig[1]))
