@@ -23,7 +23,9 @@ from ..cli_run import run
 
 # The whole report takes minutes on a busy machine: its runs have no time limit.
 AGG = {"MPLBACKEND": "Agg"}
-KEYS = ["1a", "1b", "1c", "2a", "2b", "2c", "3a", "3b", "3c", "4.1", "4.2", "4.3a", "4.3b"]
+KEYS = [
+    "1a", "1b", "1c", "2a", "2b", "2c", "2nav", "3a", "3b", "3c", "4.1", "4.2", "4.3a", "4.3b",
+]  # fmt: skip
 
 
 class _Page(HTMLParser):
@@ -72,7 +74,7 @@ def test_the_demo_agrees_with_the_problem_set(demo: tuple[Path, Any]) -> None:
     out, proc = demo
     assert proc.returncode == 0, proc.stderr
     assert "every number agrees" in proc.stdout
-    assert proc.stderr.count("13/13 finished") == 1
+    assert proc.stderr.count(f"{len(KEYS)}/{len(KEYS)} finished") == 1
     # The summary table lists every part.
     rows = [line.split()[0] for line in proc.stdout.splitlines()[1:-1]]
     assert rows == KEYS
@@ -151,6 +153,24 @@ def test_navigation_kappas_and_statuses(results: dict[str, Any]) -> None:
     assert round(kappas[3] * 10) == pytest.approx(kappas[3] * 10)
     stopped = numbers["4.2-2 kappa 1"]["stopped at"]
     assert stopped["kind"] == "minimum"
+
+
+def test_problem2_beyond_the_sheet(results: dict[str, Any]) -> None:
+    """The potential is stuck in front of the triangle; the navigation function reaches."""
+    part = results["2nav"]
+    assert part["title"].startswith("Beyond the sheet")
+    numbers = part["numbers"]
+    assert numbers["potential"]["status"] == "local_minimum"
+    assert numbers["potential"]["kind"] == "minimum"
+    assert numbers["potential"]["nearest obstacle"] == 0
+    assert numbers["navigation"]["status"] == "reached"
+    assert (numbers["lambda"], numbers["kappa"]) == (128.0, 8.0)  # as shipped
+    assert numbers["certificate"]["holds"] is True
+    assert numbers["critical points"] == {"minima": 1, "saddles": 4, "maxima": 0}
+    assert [c["ok"] for c in part["checks"]] == [True] * 6
+    assert sorted(part["figures"]) == [
+        "2nav_descent.gif", "2nav_layers.png", "2nav_potential_vs_navigation.png",
+    ]  # fmt: skip
 
 
 def test_fixed_versus_adaptive_is_measured(results: dict[str, Any]) -> None:
@@ -239,7 +259,7 @@ def test_only_the_sheets_answers_are_called_the_problem_sets(results: dict[str, 
     }
     # The sheet's 4.1 and problem 2 answers are pictures: their lengths and
     # statuses are motionlab's own expectations.
-    for key in ("2a", "2b", "2c", "4.1", "4.3a"):
+    for key in ("2a", "2b", "2c", "2nav", "4.1", "4.3a"):
         assert all(c["source"] == "motionlab" for c in results[key]["checks"]), key
 
 

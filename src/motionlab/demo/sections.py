@@ -37,6 +37,10 @@ DESCENT_BUDGET = 5_000
 # show the descent's course; each more costs the demo ~35 ms.
 GIF_FRAMES = 24
 GIF_FPS = 8
+# Problem 2 beyond the sheet: grid cells along the longer side of the star-world
+# pictures, and of the certificate's grid (the navigation planner's default).
+STAR_RESOLUTION = 90
+STAR_CERTIFICATE = 100
 # The problem set prints its answers to four decimals.
 FOUR_DECIMALS = 5e-5
 
@@ -323,6 +327,143 @@ def build_2c(out: Path) -> Section:
         numbers=numbers,
         checks=tuple(checks),
         figures=(fig,),
+    )
+
+
+# ------------------------------------------------- problem 2, beyond the sheet
+
+
+def build_2nav(out: Path) -> Section:
+    """Problem 2 with the potential field (stuck) and the star-world navigation function."""
+    from motionlab.fields.star.star_navigation import star_morse_count, star_navigation_function
+    from motionlab.geometry.distance import signed_distance
+    from motionlab.planners.star_navigation import resolve_star_choices, star_navigation_descent
+    from motionlab.plotting.demo import PathPanel, plot_paths_grid
+    from motionlab.plotting.star import animate_star_navigation, plot_star_layers
+
+    world = example_world("problem2_polygons")
+    stuck = run_planner("potential", world, max_steps=DESCENT_BUDGET)
+    # lambda and kappa as certified and shipped in the world file (no search), on
+    # the certificate grid the navigation planner uses
+    kappa, lam = resolve_star_choices(world, None, None)
+    nav = star_navigation_function(world, lam=lam, kappa=kappa, resolution=STAR_CERTIFICATE)
+    reached = star_navigation_descent(world, nav=nav)
+    morse = star_morse_count(nav)
+    cert = reached.info.get("certificate", {})
+    stop = [float(v) for v in stuck.path[-1]]
+    gaps = [
+        float(signed_distance(world.wall(i), stuck.path[-1])) for i in range(len(world.obstacles))
+    ]
+    near = int(np.argmin(gaps))
+
+    beside, fig_beside = _figure(
+        out,
+        "2nav_potential_vs_navigation.png",
+        "Problem 2: the attractive/repulsive potential's descent (left) stops in a local "
+        f"minimum in front of obstacle {near}; the navigation function's (right) reaches the goal.",
+    )
+    plot_paths_grid(
+        [
+            PathPanel(
+                world,
+                f"potential field: {stuck.status.value}",
+                (stuck,),
+                ("potential",),
+                m_line=False,
+            ),
+            PathPanel(
+                world,
+                f"navigation function: {reached.status.value}",
+                (reached,),
+                ("navigation",),
+                m_line=False,
+            ),
+        ],
+        beside,
+    )
+    layers, fig_layers = _figure(
+        out,
+        "2nav_layers.png",
+        "The construction's layers: the world with the U as a tree of two stars (pieces "
+        "dashed, centres +, tree edge), the purged star world, the model sphere world; the "
+        "same level sets of φ in each, and the descent mapped into each.",
+    )
+    plot_star_layers(nav, layers, result=reached, resolution=STAR_RESOLUTION)
+    gif, fig_gif = _figure(
+        out,
+        "2nav_descent.gif",
+        "The navigation descent on problem 2 (left) and its image under h in the model "
+        "sphere world (right), animated.",
+    )
+    animate_star_navigation(
+        nav,
+        reached,
+        gif,
+        frames=GIF_FRAMES,
+        fps=GIF_FPS,
+        resolution=STAR_RESOLUTION,
+    )
+    numbers: dict[str, Any] = {
+        "potential": {
+            "status": stuck.status.value,
+            "stopped at": stop,
+            "nearest obstacle": near,
+            "kind": stuck.info.get("critical_kind"),
+        },
+        "navigation": {
+            "status": reached.status.value,
+            "length": reached.length,
+            "steps": reached.steps,
+        },
+        "lambda": nav.lam,
+        "kappa": nav.kappa,
+        "certificate": cert,
+        "critical points": {
+            "minima": morse.minima,
+            "saddles": morse.saddles,
+            "maxima": morse.maxima,
+        },
+    }
+    checks = (
+        _status_check("potential field descent stuck", Status.LOCAL_MINIMUM, stuck),
+        Check(
+            "the potential stops where the Hessian says minimum, not at the goal",
+            "minimum",
+            stuck.info.get("critical_kind"),
+            stuck.info.get("critical_kind") == "minimum"
+            and math.dist(stop, world.goal or stop) > 1.0,
+        ),
+        _status_check("navigation function descent reaches the goal", Status.REACHED, reached),
+        Check(
+            "λ certified (det Dh > 0, boundaries, critical points)",
+            True,
+            cert.get("holds"),
+            cert.get("holds") is True,
+        ),
+        Check(
+            "critical points: 1 minimum, 4 saddles, 0 maxima",
+            [1, 4, 0],
+            [morse.minima, morse.saddles, morse.maxima],
+            (morse.minima, morse.saddles, morse.maxima) == (1, 4, 0),
+        ),
+        Check("Morse relation 1 − 4 + 0 = 1 − M holds", True, morse.holds, morse.holds),
+    )
+    return Section(
+        "2nav",
+        "Beyond the sheet: problem 2 with a navigation function",
+        (
+            "Beyond the sheet: the problem set navigates problem 2's polygons with Bug "
+            "algorithms only. Its attractive/repulsive potential descends into a local minimum "
+            f"in front of obstacle {near}. A navigation function for polygons (Rimon & "
+            "Koditschek 1991, 1992) decomposes the U into a tree of two stars, purges the leaf "
+            "into its root, maps the star world onto a sphere world by h_λ and composes the "
+            f"sphere-world function: with λ = {nav.lam:g} and κ = {nav.kappa:g} "
+            "(certified: det Dh > 0 on the free space, every boundary onto its model circle, "
+            "the goal and one saddle per obstacle) its descent reaches the goal.",
+        ),
+        numbers=numbers,
+        checks=checks,
+        figures=(fig_beside, fig_layers, fig_gif),
     )
 
 
@@ -879,6 +1020,9 @@ SECTIONS: tuple[SectionSpec, ...] = (
     SectionSpec("2a", "Bug1 and Bug2", build_2a, cost=1.3),
     SectionSpec("2b", "Bug2 versus zero-range Tangent Bug", build_2b, cost=1.5),
     SectionSpec("2c", "Infinite-range Tangent Bug", build_2c, cost=0.9),
+    SectionSpec(
+        "2nav", "Beyond the sheet: problem 2 with a navigation function", build_2nav, cost=15
+    ),
     SectionSpec("3a", "The potential surface", build_3a, cost=0.9),
     SectionSpec("3b", "Potential and gradient at (0.5, 0)", build_3b, cost=0.7),
     SectionSpec("3c", "The critical point beyond the obstacle", build_3c, cost=1),

@@ -276,11 +276,13 @@ def _draw_tree(ax: Any, pieces: Sequence[TreePiece]) -> None:
 def _level_sets(ax: Any, xs: Any, ys: Any, z: Any, levels: FloatArray) -> Any:
     """Filled bands and lines of ``z`` at ``levels`` over a (possibly curvilinear) grid."""
     masked = np.ma.masked_invalid(z)
-    # Quads with a forbidden corner are left out whole (no corner triangles):
-    # every line vertex then lies on a grid edge between two free nodes.
-    style = {"levels": levels, "corner_mask": False}
-    ax.contourf(xs, ys, masked, cmap="viridis", extend="both", alpha=0.9, **style)
-    lines = ax.contour(xs, ys, masked, colors="white", linewidths=0.8, linestyles="solid", **style)
+    ax.contourf(xs, ys, masked, levels=levels, cmap="viridis", extend="both", alpha=0.9)
+    # Lines leave out every quad with a forbidden corner (no corner triangles):
+    # each vertex then lies on a grid edge between two free nodes.
+    lines = ax.contour(
+        xs, ys, masked, levels=levels, colors="white", linewidths=0.8, linestyles="solid",
+        corner_mask=False,
+    )  # fmt: skip
     lines.set_gid(LEVEL_GID)
     return lines
 
