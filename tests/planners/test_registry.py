@@ -42,11 +42,7 @@ def test_params_hold_every_option_resolved(name: str, examples_dir) -> None:
     assert result.to_dict()["budget_unit"] == spec.budget_unit
 
 
-# Planners that no longer time themselves (shortest still does: its module is being reworked).
-UNTIMED = tuple(name for name in sorted(PLANNERS) if name != "shortest")
-
-
-@pytest.mark.parametrize("name", UNTIMED)
+@pytest.mark.parametrize("name", sorted(PLANNERS))
 def test_one_timer_in_the_registry(name: str, examples_dir) -> None:
     world = _world(name, examples_dir)
     direct = planner_spec(name).load()(world, max_steps=3)

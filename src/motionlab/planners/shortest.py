@@ -43,7 +43,6 @@ from __future__ import annotations
 
 import itertools
 import math
-import time
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
@@ -417,7 +416,6 @@ def shortest_path(world: World, *, max_steps: int = 200_000) -> PlanResult:
     >>> round(shortest_path(default_world()).length, 3)
     19.345
     """
-    began = time.perf_counter()
     start_pt, goal_pt = check_world(world).require_start_goal()
     start = np.array(start_pt)
     goal = np.array(goal_pt)
@@ -433,7 +431,6 @@ def shortest_path(world: World, *, max_steps: int = 200_000) -> PlanResult:
             start[None, :],
             0.0,
             params=params,
-            elapsed_s=time.perf_counter() - began,
             steps=steps,
             info=info,
         )
@@ -527,7 +524,6 @@ def shortest_path(world: World, *, max_steps: int = 200_000) -> PlanResult:
         pieces or [Segment(start, goal)],
         length,
         params=params,
-        elapsed_s=time.perf_counter() - began,
         steps=steps,
         info={
             "nodes": info_nodes,
