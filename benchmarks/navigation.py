@@ -15,7 +15,10 @@ Prints one JSON object, all on the problem set's disk world:
   alpha, each with a budget of 100 000 steps.
 - ``auto``: ``navigation_descent(kappa='auto')`` (integer scan, 0.1 refinement,
   critical-point check) beside the plain way of choosing kappa: try kappa =
-  1, 2, ..., 10 with the fixed-step descent until one reaches the goal.
+  1, 2, ..., 10 with the fixed-step descent until one reaches the goal; its
+  Morse check (the critical points at the chosen kappa) beside the same
+  search on one grid over the whole disk at the narrowest gap's spacing;
+  best CPU times beside the wall medians (other processes lengthen these).
 
 Ratios are baseline / motionlab (above 1: motionlab is faster or takes fewer
 steps). Run: ``python benchmarks/navigation.py``.
@@ -31,6 +34,7 @@ from typing import Any
 
 import numpy as np
 
+from motionlab.fields.critical import find_critical_points
 from motionlab.fields.navigation import navigation_critical_points, navigation_function
 from motionlab.planners.navigation import _descend, navigation_descent
 from motionlab.planners.registry import run_planner
@@ -189,10 +193,41 @@ def bench_descent() -> dict[str, Any]:
     return out
 
 
+def _best_cpu_s(fn, runs: int = 5) -> float:  # type: ignore[no-untyped-def]
+    """This process's CPU time, best of ``runs``: the cost when the machine leaves it a core."""
+    times = []
+    for _ in range(runs):
+        t0 = time.process_time()
+        fn()
+        times.append(time.process_time() - t0)
+    return min(times)
+
+
+def one_grid_morse(kappa: float) -> int:
+    """The Morse check's search on one grid over the whole disk at the narrowest gap's
+    spacing (before the necks got their own grids); the number of points found."""
+    nav = navigation_function(WORLD, kappa)
+    found = find_critical_points(
+        nav.value,
+        nav.psi_gradient,
+        nav.psi_hessian,
+        WORLD.boundary.shape.bounds(),  # type: ignore[union-attr]
+        lambda p: np.asarray(nav.clearance(p) > 0),
+        nav.length_scale(),
+        samples_per_scale=4.0,
+        singular=[(float(nav.goal[0]), float(nav.goal[1]))],
+    )
+    return len(found)
+
+
 def bench_auto() -> dict[str, Any]:
     result = run_planner("navigation", WORLD, kappa="auto")
     warm_s = _median_s(lambda: navigation_descent(WORLD, kappa="auto"), runs=3)
-    morse_s = _median_s(lambda: navigation_critical_points(WORLD, result.params["kappa"]), runs=3)
+    k = float(result.params["kappa"])
+    morse_s = _median_s(lambda: navigation_critical_points(WORLD, k), runs=3)
+    warm_cpu = _best_cpu_s(lambda: navigation_descent(WORLD, kappa="auto"))
+    morse_cpu = _best_cpu_s(lambda: navigation_critical_points(WORLD, k))
+    one_grid_cpu = _best_cpu_s(lambda: one_grid_morse(k))
     t0 = time.perf_counter()
     tried = []
     found = None
@@ -216,7 +251,12 @@ def bench_auto() -> dict[str, Any]:
             "steps": ours,
             "elapsed_s": result.elapsed_s,
             "warm_median_s": warm_s,
+            "warm_best_cpu_s": warm_cpu,
+            "target_s": 0.150,
             "morse_check_median_s": morse_s,
+            "morse_check_best_cpu_s": morse_cpu,
+            "morse_one_fine_grid_best_cpu_s": one_grid_cpu,
+            "morse_speedup_vs_one_fine_grid": one_grid_cpu / morse_cpu,
             "has_spurious_minima": result.info["has_spurious_minima"],
         },
         "baseline": {
