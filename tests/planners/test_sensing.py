@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+import shapely
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
@@ -273,3 +274,50 @@ def test_a_sensor_told_there_is_no_contact_sees_what_it_would_find() -> None:
     assert found.contact == ()
     assert found.sectors == told.sectors
     assert found.endpoints == told.endpoints
+
+
+def test_a_hair_before_a_convex_corner_no_sliver_runs_into_the_wall() -> None:
+    # A star's convex corner A = vertex 8 (-1.049, -1.818); its next edge runs
+    # to the reflex corner vertex 9. From x on the edge into A, 2e-8 before A
+    # (the tolerance is 2e-8, so the contact wedge is A's), the directions
+    # between "towards vertex 9" and the next edge's own direction run a hair
+    # inside that edge and, past vertex 9, deep into the star (shapely says
+    # 0.3 deep within the range): they are blocked, not open range.
+    star = shapely.Polygon(
+        [
+            (0.845597127752783, 0.0),
+            (1.9052558883257653, 1.0999999999999999),
+            (0.25000000000000006, 0.4330127018922193),
+            (9.79936066035289e-17, 1.6003570445250968),
+            (-1.082300789862976, 1.8745999571146021),
+            (-1.3229379512933521, 0.7637985823003887),
+            (-0.5, 6.123233995736766e-17),
+            (-1.2045620203247076, -0.695454206690069),
+            (-1.0494406090970974, -1.8176844544821997),
+            (-2.299592534506017e-16, -1.2518398698612982),
+            (0.7296414596418889, -1.2637760794084678),
+            (1.1988290906458043, -0.6921442981967103),
+        ]
+    )
+    vertices = np.asarray(star.exterior.coords)[:-1]
+    world = World([Polygon(vertices)], BoxBoundary((-10, -10), (10, 10)), (-9, -9), (2.56, 2.39))
+    x = np.array([-1.0494406118352189, -1.8176844346731817])
+    tol = 1e-9 * world.scale
+    assert star.exterior.distance(shapely.Point(x)) < 1e-15
+    assert 0.5 * tol < float(np.linalg.norm(x - vertices[8])) <= tol
+    sensor_range = 2.5
+    sensing = sense(world, x, sensor_range, contact=(0,))
+    to_reflex = math.atan2(*(vertices[9] - x)[::-1])
+    along_edge = math.atan2(*(vertices[9] - vertices[8])[::-1])
+    assert 0 < along_edge - to_reflex < 1e-7
+    for theta in np.linspace(to_reflex, along_edge, 7)[1:-1]:
+        ray = shapely.LineString(
+            [x, x + sensor_range * np.array([math.cos(theta), math.sin(theta)])]
+        )
+        assert ray.intersection(star).length > 1.0  # the ray runs through the star
+        assert float(sensing.rho(theta)) == 0.0
+    # What the sensor says it sees is never inside the star.
+    _, q = sensing.closest_visible(world.goal)
+    assert not star.buffer(-tol).contains(shapely.Point(q))
+    for e in sensing.endpoints:
+        assert not star.buffer(-tol).contains(shapely.Point(e.point))

@@ -328,3 +328,53 @@ def test_cli_plan_tangent_bug(tmp_path) -> None:
     bad = motionlab(*CLI, "--sensor-range", "-2")
     assert bad.returncode == 2 and bad.stdout == ""
     assert bad.stderr.count("\n") == 1 and "--sensor-range" in bad.stderr
+
+
+# The deep profile's star and rings world (bug_worlds): with R = 2.5, turning
+# right, the leave point round the star came out 2e-8 before its convex
+# corner (-1.049, -1.818), where the sensor saw a sliver of range along the
+# next edge, past the reflex corner at its far end, and the robot went
+# straight through the star (0.315 deep).
+STAR = Polygon(
+    [
+        (0.845597127752783, 0.0),
+        (1.9052558883257653, 1.0999999999999999),
+        (0.25000000000000006, 0.4330127018922193),
+        (9.79936066035289e-17, 1.6003570445250968),
+        (-1.082300789862976, 1.8745999571146021),
+        (-1.3229379512933521, 0.7637985823003887),
+        (-0.5, 6.123233995736766e-17),
+        (-1.2045620203247076, -0.695454206690069),
+        (-1.0494406090970974, -1.8176844544821997),
+        (-2.299592534506017e-16, -1.2518398698612982),
+        (0.7296414596418889, -1.2637760794084678),
+        (1.1988290906458043, -0.6921442981967103),
+    ]
+)
+
+
+def _star_and_rings_world() -> World:
+    lo, hi = -6.428783439071402, -3.5712165609285984
+    a, b = -5.4115543709704275, -4.5884456290295725
+    ring = Polygon(
+        [(lo, lo), (hi, lo), (hi, hi), (lo, hi)], holes=[[(a, b), (b, b), (b, a), (a, a)]]
+    )
+    circles = [
+        Circle((5.0, 5.0), 0.4),
+        STAR,
+        Circle((-5.0, 0.0), 0.4),
+        Circle((-5.0, 5.0), 1.5946834978672633),
+        Circle((0.0, -5.0), 1.9238366335160229),
+        Circle((0.0, 5.0), 0.4),
+        Circle((5.0, -5.0), 1.7305249547682826),
+        Circle((5.0, 0.0), 0.4),
+    ]
+    box = BoxBoundary((-10.0, -10.0), (10.0, 10.0))
+    return World([ring, *circles], box, (-8.38, -8.38), (2.56, 2.39))
+
+
+def test_a_leave_a_hair_before_a_star_corner_does_not_cut_through_the_star() -> None:
+    world = _star_and_rings_world()
+    result = tangent_bug(world, sensor_range=2.5, turn="right")
+    assert result.status is Status.REACHED
+    check_path(world, result)

@@ -36,8 +36,8 @@ from numpy.typing import ArrayLike, NDArray
 from motionlab.geometry.angles import TWO_PI, wrap_angle
 from motionlab.geometry.collision import entering
 from motionlab.geometry.distance import polygon_edges, segment_projection, signed_distance
-from motionlab.geometry.intersect import ray_cast_edges
-from motionlab.geometry.shapes import Circle, Polygon, base_shape
+from motionlab.geometry.intersect import first_entry, ray_cast_edges
+from motionlab.geometry.shapes import Circle, Polygon, Region, base_shape
 from motionlab.worlds import World
 
 __all__ = ["Endpoint", "Sector", "Sensing", "sense"]
@@ -46,6 +46,10 @@ FloatArray = NDArray[np.float64]
 
 FeatureKind = Literal["near", "far", "edge", "range", "contact"]
 _KINDS: tuple[FeatureKind, ...] = ("near", "far", "edge", "range", "contact")
+
+# The ray cast ignores the boundary of a wall under the robot closer than
+# this many tolerances (the robot's own contact).
+_CONTACT_SKIP = 10
 
 
 @dataclass(frozen=True, slots=True)
@@ -527,6 +531,37 @@ def _circle_sides(circle: Circle, x: FloatArray, v: FloatArray, t: FloatArray) -
     return ["near" if n_ else "far" for n_ in (np.abs(near - t) <= np.abs(far - t)).tolist()]
 
 
+def _inside_past_contact(
+    region: Region, x: FloatArray, v: FloatArray, reach: FloatArray, tol: float
+) -> NDArray[np.bool_]:
+    """Which rays ``x + t v[k]``, ``t`` up to ``reach[k]``, run inside the wall ``x`` stands on.
+
+    The ray cast skips the contact wall's boundary within ``_CONTACT_SKIP *
+    tol`` of ``x``, and :func:`~motionlab.geometry.collision.entering` takes
+    a robot within ``tol`` of a corner for the corner itself. A robot a hair
+    before a convex corner, on the edge leading to it, thus has a sliver of
+    directions just outside the corner's wedge that enter the wall from
+    where it really stands: they run a hair inside the next edge, where no
+    boundary is crossed, and past a reflex corner at that edge's far end on
+    into the wall. Beyond the skipped stretch no boundary of the wall is
+    crossed before ``reach`` (the first hit), so one depth in the middle
+    tells on which side each ray runs; a ray inside is blocked when it
+    enters the wall by more than ``tol`` (:func:`first_entry`, which takes a
+    run along an edge within the tolerance for the touch it is).
+    """
+    out = np.zeros(len(v), dtype=bool)
+    skip = _CONTACT_SKIP * tol
+    ahead = np.isfinite(reach) & (reach > skip)
+    if not ahead.any():
+        return out
+    rows = np.flatnonzero(ahead)
+    t_mid = 0.5 * (skip + reach[rows])
+    depth = signed_distance(region, x + t_mid[:, None] * v[rows])
+    for k in rows[depth < 0].tolist():
+        out[k] = first_entry(region, x, x + float(reach[k]) * v[k], tol=tol) is not None
+    return out
+
+
 def sense(
     world: World,
     x: ArrayLike,
@@ -580,7 +615,7 @@ def sense(
         if sensor_range == 0:
             break
         origins = np.broadcast_to(p, v.shape)
-        min_t = 10 * tol if index in contact else 0.0
+        min_t = _CONTACT_SKIP * tol if index in contact else 0.0
         hit, edge_hit = ray_cast_edges(region, origins, v, sensor_range, min_t=min_t)
         closer = hit < best
         best = np.where(closer, hit, best)
@@ -588,7 +623,9 @@ def sense(
         hit_edge = np.where(closer, edge_hit, hit_edge)
     contact_of = np.full(n, -2)
     for index in contact:
-        into = entering(world.wall(index), p, v, tol)
+        region = world.wall(index)
+        reach = np.minimum(best, sensor_range)
+        into = entering(region, p, v, tol) | _inside_past_contact(region, p, v, reach, tol)
         contact_of = np.where(into & (contact_of == -2), index, contact_of)
     blocked = contact_of != -2
     seen = ~blocked & np.isfinite(best)
