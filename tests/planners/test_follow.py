@@ -220,3 +220,16 @@ def test_first_wall_hit_equals_first_entry_per_wall(world: World, a: tuple, b: t
     assert hit.t == pytest.approx(t, abs=1e-9)
     assert hit.wall == wall or abs(sorted(ref)[1][0] - t) < 1e-9
     assert hit.contour.point(hit.s) == pytest.approx(hit.point, abs=1e-9)
+
+
+def test_the_minimum_at_a_kink_late_in_the_walk_is_found_to_the_bracket() -> None:
+    """A target on the L's left edge, 12.7 along the walk (found by the deep profile).
+
+    The distance has a V-shaped kink there; SciPy's bounded Brent stops within
+    sqrt(eps) |x| of it, which in the walk's own distance was 1.2e-7.
+    """
+    walk = Walk(Contour(0, 0, L_SHAPE), 0.0, 1)
+    target = np.array([0.0, 1.2648478398627312])
+    u, value = walk.minimum_of(lambda p: np.hypot(*(p - target).T))
+    assert value <= 1e-9
+    assert walk.point(np.array(u)) == pytest.approx(target, abs=1e-9)

@@ -494,14 +494,19 @@ class Walk:
             lo, hi = float(u[max(j - 1, 0)]), float(u[min(j + 1, len(u) - 1)])
             if hi <= lo:
                 continue
+            # In the bracket's own coordinate t = u - lo: SciPy's bounded
+            # Brent also stops within sqrt(eps) |x| of the minimum, which at
+            # a kink of f (a target on the walk, a corner) is an error in the
+            # value of sqrt(eps) |u| -- 1e-7 at u = 10 -- but only
+            # sqrt(eps) (hi - lo) in this coordinate.
             res = minimize_scalar(
-                lambda x: float(np.asarray(f(self.point(np.array([x]))))[0]),
-                bounds=(lo, hi),
+                lambda t, lo=lo: float(np.asarray(f(self.point(np.array([lo + t]))))[0]),
+                bounds=(0.0, hi - lo),
                 method="bounded",
                 options={"xatol": 1e-12 * max(self.length, 1.0)},
             )
             if float(res.fun) < best_v:
-                best_u, best_v = float(res.x), float(res.fun)
+                best_u, best_v = lo + float(res.x), float(res.fun)
         return best_u, best_v
 
 
