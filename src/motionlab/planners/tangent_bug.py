@@ -106,6 +106,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motionlab.errors import ParameterError
+from motionlab.geometry.bisection import first_true
 from motionlab.geometry.collision import entering, entering_from, wall_at
 from motionlab.geometry.distance import signed_distance
 from motionlab.planners._checks import check_choice, check_max_steps
@@ -517,13 +518,11 @@ def _first_view(run: _Run, a: FloatArray, b: FloatArray) -> FloatArray | None:
     prev = 0.0
     for t in ts.tolist():
         if run.goal_clear(a + t * (b - a)):
-            lo, hi = prev, t
-            while (hi - lo) * float(np.linalg.norm(b - a)) > run.tol:
-                mid = 0.5 * (lo + hi)
-                if run.goal_clear(a + mid * (b - a)):
-                    hi = mid
-                else:
-                    lo = mid
+            # to run.tol along the segment (a segment shorter than that needs none)
+            length = max(float(np.linalg.norm(b - a)), run.tol)
+            hi = first_true(
+                lambda mid: run.goal_clear(a + mid * (b - a)), prev, t, run.tol / length
+            )
             return a + hi * (b - a)
         prev = t
     return None
@@ -645,15 +644,19 @@ def _range_leave(
             break
         d_reach, seen, q = probe(u)
         if d_reach < min(record, seen) - run.tol:
-            lo, hi, best_q = prev_u, u, q
-            while hi - lo > 1e-12 * loop:
-                mid = 0.5 * (lo + hi)
+            # The closest visible point at the bracket's true end: first_true
+            # moves that end to each mid where the test holds, the last such
+            # probe's point is the answer's.
+            best_q = [q]
+
+            def closer(mid: float, record: float = record, best: list[FloatArray] = best_q) -> bool:
                 d_mid, seen_mid, q_mid = probe(mid)
                 if d_mid < min(record, seen_mid) - run.tol:
-                    hi, best_q = mid, q_mid
-                else:
-                    lo = mid
-            return hi, best_q
+                    best[0] = q_mid
+                    return True
+                return False
+
+            return first_true(closer, prev_u, u, 1e-12 * loop), best_q[0]
         record = min(record, seen)
         prev_u = u
     return None
