@@ -11,6 +11,25 @@ from motionlab.errors import WorldError
 from motionlab.geometry.shapes import Circle, Polygon
 from motionlab.worlds import BoxBoundary, DiskBoundary, World
 
+# The star of the deep profile's star-and-rings world (test_tangent_bug.py,
+# test_sensing.py): its convex corner 8 (-1.049, -1.818) is followed by an
+# edge into the reflex corner 9, where a sensor 2e-8 before corner 8 once saw
+# a sliver of open range through the star.
+DEEP_STAR_VERTICES = (
+    (0.845597127752783, 0.0),
+    (1.9052558883257653, 1.0999999999999999),
+    (0.25000000000000006, 0.4330127018922193),
+    (9.79936066035289e-17, 1.6003570445250968),
+    (-1.082300789862976, 1.8745999571146021),
+    (-1.3229379512933521, 0.7637985823003887),
+    (-0.5, 6.123233995736766e-17),
+    (-1.2045620203247076, -0.695454206690069),
+    (-1.0494406090970974, -1.8176844544821997),
+    (-2.299592534506017e-16, -1.2518398698612982),
+    (0.7296414596418889, -1.2637760794084678),
+    (1.1988290906458043, -0.6921442981967103),
+)
+
 # Obstacles sit in the cells of a 3 x 3 grid (spacing 6, jitter 0.5, size <= 2.4),
 # so they are disjoint by construction and hypothesis rarely has to reject.
 CELLS = [(x, y) for x in (-6.0, 0.0, 6.0) for y in (-6.0, 0.0, 6.0)]

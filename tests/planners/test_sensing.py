@@ -18,7 +18,7 @@ from motionlab.planners.sensing import sense
 from motionlab.worlds import BoxBoundary, World, default_world
 
 from ..budget import examples
-from .tangent_worlds import worlds
+from .tangent_worlds import DEEP_STAR_VERTICES, worlds
 
 FAN = 2048
 
@@ -283,22 +283,7 @@ def test_a_hair_before_a_convex_corner_no_sliver_runs_into_the_wall() -> None:
     # between "towards vertex 9" and the next edge's own direction run a hair
     # inside that edge and, past vertex 9, deep into the star (shapely says
     # 0.3 deep within the range): they are blocked, not open range.
-    star = shapely.Polygon(
-        [
-            (0.845597127752783, 0.0),
-            (1.9052558883257653, 1.0999999999999999),
-            (0.25000000000000006, 0.4330127018922193),
-            (9.79936066035289e-17, 1.6003570445250968),
-            (-1.082300789862976, 1.8745999571146021),
-            (-1.3229379512933521, 0.7637985823003887),
-            (-0.5, 6.123233995736766e-17),
-            (-1.2045620203247076, -0.695454206690069),
-            (-1.0494406090970974, -1.8176844544821997),
-            (-2.299592534506017e-16, -1.2518398698612982),
-            (0.7296414596418889, -1.2637760794084678),
-            (1.1988290906458043, -0.6921442981967103),
-        ]
-    )
+    star = shapely.Polygon(DEEP_STAR_VERTICES)
     vertices = np.asarray(star.exterior.coords)[:-1]
     world = World([Polygon(vertices)], BoxBoundary((-10, -10), (10, 10)), (-9, -9), (2.56, 2.39))
     x = np.array([-1.0494406118352189, -1.8176844346731817])

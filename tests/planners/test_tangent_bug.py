@@ -22,7 +22,7 @@ from ..budget import examples
 from ..cli_run import run as motionlab
 from .bug_worlds import bug_worlds
 from .path_checks import assert_exact_path
-from .tangent_worlds import worlds
+from .tangent_worlds import DEEP_STAR_VERTICES, worlds
 
 
 def check_path(world: World, result) -> None:
@@ -335,22 +335,7 @@ def test_cli_plan_tangent_bug(tmp_path) -> None:
 # corner (-1.049, -1.818), where the sensor saw a sliver of range along the
 # next edge, past the reflex corner at its far end, and the robot went
 # straight through the star (0.315 deep).
-STAR = Polygon(
-    [
-        (0.845597127752783, 0.0),
-        (1.9052558883257653, 1.0999999999999999),
-        (0.25000000000000006, 0.4330127018922193),
-        (9.79936066035289e-17, 1.6003570445250968),
-        (-1.082300789862976, 1.8745999571146021),
-        (-1.3229379512933521, 0.7637985823003887),
-        (-0.5, 6.123233995736766e-17),
-        (-1.2045620203247076, -0.695454206690069),
-        (-1.0494406090970974, -1.8176844544821997),
-        (-2.299592534506017e-16, -1.2518398698612982),
-        (0.7296414596418889, -1.2637760794084678),
-        (1.1988290906458043, -0.6921442981967103),
-    ]
-)
+STAR = Polygon(DEEP_STAR_VERTICES)
 
 
 def _star_and_rings_world() -> World:
