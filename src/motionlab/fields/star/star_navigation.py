@@ -937,20 +937,11 @@ def star_navigation_function(
     try:
         hash(key)
     except TypeError:
-        return build_star_navigation_function(
-            world,
-            lam=lam,
-            kappa=kappa,
-            radius_fraction=radius_fraction,
-            resolution=resolution,
-            lambda_max=lambda_max,
-            det_budget=det_budget,
-        )
+        return _build(*key)
     return _cached_build(*key)
 
 
-@functools.lru_cache(maxsize=CACHE_SIZE)
-def _cached_build(
+def _build(
     world: World,
     lam: float | str,
     kappa: float | str,
@@ -968,6 +959,9 @@ def _cached_build(
         lambda_max=lambda_max,
         det_budget=det_budget,
     )
+
+
+_cached_build = functools.lru_cache(maxsize=CACHE_SIZE)(_build)
 
 
 def build_star_navigation_function(
