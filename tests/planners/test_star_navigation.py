@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
-from typing import Any, cast
-
 import numpy as np
 import pytest
 
@@ -12,8 +9,9 @@ from motionlab.fields.star.star_navigation import (
     StarNavigationFunction,
     star_navigation_function,
 )
+from motionlab.geometry.intersect import segment_enters
 from motionlab.geometry.shapes import Circle, Polygon
-from motionlab.planners.navigation import _descend
+from motionlab.planners.navigation import ARMIJO, COS_MAX_TURN
 from motionlab.planners.star_navigation import descend_starts, star_navigation_descent
 from motionlab.worlds import BoxBoundary, World
 
@@ -41,33 +39,47 @@ def test_descent_stays_free_and_decreases(nav: StarNavigationFunction) -> None:
     assert result.status.value in ("reached", "max_steps")
 
 
+def _sequential(
+    nav: StarNavigationFunction, start: np.ndarray, max_steps: int, tol: float
+) -> tuple[str, np.ndarray, int, int]:
+    """The descent rule written out one point and one candidate at a time (the reference)."""
+    world = nav.world
+    scale = world.scale
+    x = np.array(start, dtype=float)
+    psi_q, g, b = (np.asarray(a) for a in nav.psi_and_model_gradient(x))
+    t, evaluations, path = 0.05 * scale, 1, [x.copy()]
+    for step in range(max_steps):
+        if np.hypot(*(x - nav.goal)) <= tol:
+            return "reached", np.array(path), step, evaluations
+        d = -b / np.hypot(*b)
+        drop = -float(g @ d)
+        t = min(2.0 * t, scale)
+        while True:
+            if t < 1e-12 * scale:
+                return "local_minimum", np.array(path), len(path) - 1, evaluations
+            y = x + t * d
+            psi_t, g_t, b_t = (np.asarray(a) for a in nav.psi_and_model_gradient(y))
+            evaluations += 1
+            turn = -float(b_t @ d) / float(np.hypot(*b_t))
+            decrease = psi_t < psi_q and psi_t <= psi_q - ARMIJO * t * drop
+            crossing = any(segment_enters(r, x, y, tol=0.0) for _, r in world.walls)
+            if decrease and (psi_t == -np.inf or turn >= COS_MAX_TURN) and not crossing:
+                break
+            t *= 0.5
+        x, psi_q, g, b = y, psi_t, g_t, b_t
+        path.append(x.copy())
+        if psi_q == -np.inf:
+            return "reached", np.array(path), step + 1, evaluations
+    return "max_steps", np.array(path), max_steps, evaluations
+
+
 def test_lockstep_descents_equal_the_sequential_rule(nav: StarNavigationFunction) -> None:
     """Many starts in lockstep, candidates batched: the same iterates, step counts and
-    evaluation counts as the sequential line search of the sphere-world planner."""
+    evaluation counts as the rule applied one start and one candidate at a time."""
     starts = np.array([[1.5, 3.0], [0.6, 0.7], [5.2, 5.4], [8.0, 4.5]])
     tol = 1e-6 * WORLD.scale
-
-    def psi(x: float, y: float) -> float:
-        return float(nav.psi(np.array([x, y])))
-
-    def gradient(x: float, y: float) -> tuple[float, float]:
-        g = nav.psi_gradient(np.array([x, y]))
-        return float(g[0]), float(g[1])
-
-    def clearance(x: float, y: float) -> float:
-        return float(WORLD.clearance(np.array([x, y])))
-
     together = descend_starts(WORLD, nav, starts, max_steps=400, tol=tol)
     for start, (status, path, steps, evaluations, _) in zip(starts, together, strict=True):
-        world = replace(WORLD, start=(float(start[0]), float(start[1])))
-        ref = _descend(
-            world,
-            cast(Any, nav),
-            max_steps=400,
-            tol=tol,
-            psi=psi,
-            gradient=gradient,
-            clearance=clearance,
-        )
-        assert (status, steps, evaluations) == (ref[0], ref[2], ref[3])
+        ref = _sequential(nav, start, 400, tol)
+        assert (status.value, steps, evaluations) == (ref[0], ref[2], ref[3])
         np.testing.assert_allclose(path, ref[1], rtol=0, atol=1e-12 * WORLD.scale)

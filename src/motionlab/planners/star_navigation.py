@@ -29,6 +29,7 @@ from motionlab.fields.star.star_navigation import (
     StarNavigationFunction,
     star_navigation_function,
 )
+from motionlab.geometry.intersect import segments_enter
 from motionlab.planners.navigation import ARMIJO, COS_MAX_TURN, _stall_info
 from motionlab.planners.result import PlanResult, Status
 from motionlab.worlds import World
@@ -51,20 +52,58 @@ def descend_starts(
     max_steps: int = 20_000,
     tol: float | None = None,
 ) -> list[Descent]:
-    """The sphere-world planner's line-search descent on ``psi`` from many starts in
-    lockstep, ``(status, path, steps, evaluations, info)`` per start.
+    """Line-search descents of ``psi o h`` along the model world's steepest descent,
+    from many starts in lockstep; ``(status, path, steps, evaluations, info)`` per start.
 
-    The rule is :func:`motionlab.planners.navigation._descend`'s, step for step:
-    the step ``t`` doubles, is capped by half the clearance (so the straight
-    step stays in the free disk round the point) and by the world's size, and
-    is halved until ``psi`` drops by the Armijo margin and the new gradient
-    turns by less than ``MAX_TURN``. What differs is the evaluation: every
-    start still moving evaluates its next candidates ``t, t/2, ...`` in one
-    batch with all the other starts' (``psi`` and its gradient in one pass
-    of the map), and the first candidate that passes is taken, the one the
-    sequential halving would reach. A batch costs about what one point costs
-    when the points are few, so one descent needs one evaluation per step.
-    ``evaluations`` counts the ``psi`` values the sequential rule would use.
+    Why the descents crept (problem 2, lambda 128, kappa 8; 100 seeded starts)
+    ---------------------------------------------------------------------------
+    The model disks are small beside their obstacles (the U's has radius
+    0.375), and outside the switching layers ``h`` is near the identity, so
+    the part of the model's free space that lies over an obstacle's footprint
+    is the image of the thin layer (width about ``1 / lambda`` and less) along
+    that obstacle's walls. A model flow line that crosses a footprint is pulled
+    back into that layer: in the workspace it hugs the wall, turns its corners
+    within ``1e-6`` of them, and ``Dh`` there is badly conditioned (singular values
+    103 and 0.15 in the U's pocket 7e-3 from its inner wall, 9e5 and 7e-4 at
+    8e-7 below the top arm), while the model function at ``h(q)`` is not
+    (Hessian eigenvalues -0.6 and 0.7). Evidence: it is neither a spurious
+    minimum (``h`` certified, ``|grad psi|`` 0.4 where the runs stall) nor a
+    wrong gradient (central differences agree to 3e-5).
+
+    1. With the sphere-world rule (step along ``-grad psi``, capped by half the
+       clearance) 20 of 100 starts were not at the goal after 3000 steps,
+       16 of them at one place in the U's pocket: the composed Hessian is
+       conditioned like ``Dh`` squared (eigenvalues 0.18 and 7.7e3), the
+       gradient turned by more than ``MAX_TURN`` within 1e-4 of a step, and
+       ``psi`` fell by 5e-5 a step.
+    2. The rule below (the model's steepest descent carried back, each step
+       tested exactly against the walls instead of capped by the clearance)
+       takes those runs out of the pocket's corner and along the arm: 14 of
+       100 after 3000 steps, all of them within 1e-6 of a corner of the U
+       (the arm's tip (11, 7.5), where ``beta`` has its kink, or the junction
+       (13.5, 7.5) of a purged leaf), where ``psi``'s decrease per step has
+       fallen to its rounding (1e-10 of ``psi`` = 13). A step budget cannot fix
+       that; a model world whose disks fill their obstacles' footprints (so no
+       flow line is pulled into a layer) would, and is not built yet.
+
+    The rule
+    --------
+    The direction is ``d = -Dh^-1 grad psi_model(h(q))``, normalised: the model
+    world's steepest descent carried back through ``h`` (no inverse map is
+    needed, only the Jacobian's). Its slope is ``grad (psi o h) . d =
+    -|grad psi_model|^2 / |Dh^-1 grad psi_model| < 0``, so it descends ``psi o h``,
+    and its flow is the image of the model's gradient flow, which reaches the
+    goal from almost every start (Rimon & Koditschek 1992) and is well
+    conditioned. The line search is the sphere-world planner's otherwise:
+    the step ``t`` doubles, is capped by half the clearance (the straight step
+    stays in the free disk round the point, so the path never leaves free
+    space) and by the world's size, and is halved until ``psi`` drops by the
+    Armijo margin ``ARMIJO * t * |slope|`` and the new direction turns by less
+    than ``MAX_TURN``; so ``psi`` (and ``phi``) strictly decrease. Every start
+    still moving evaluates its next candidates ``t, t/2, ...`` in one batch with
+    all the other starts' (one pass of the map), and the first candidate that
+    passes is taken, the one a sequential halving would reach; ``evaluations``
+    counts the ``psi`` values the sequential rule would use.
     """
     pts = np.array(starts, dtype=float).reshape(-1, 2)
     goal = np.asarray(world.goal, dtype=float)
@@ -74,7 +113,7 @@ def descend_starts(
     n = len(pts)
     x = pts.copy()
     with np.errstate(all="ignore"):
-        psi_q, g = nav.psi_and_gradient(x)
+        psi_q, g, b = nav.psi_and_model_gradient(x)
     t = np.full(n, 0.05 * scale)
     paths: list[list[FloatArray]] = [[p.copy()] for p in pts]
     results: list[Descent | None] = [None] * n
@@ -89,18 +128,19 @@ def descend_starts(
         for k in active[near]:
             finish(int(k), Status.REACHED, step, {})
         active = active[~near]
-        g_norm = np.hypot(g[active, 0], g[active, 1])
-        flat = ~(np.isfinite(g_norm) & (g_norm > 0))
+        b_norm = np.hypot(b[active, 0], b[active, 1])
+        flat = ~(np.isfinite(b_norm) & (b_norm > 0))
         for k in active[flat]:
             finish(
                 int(k), Status.LOCAL_MINIMUM, len(paths[k]) - 1, _stall_info(cast(Any, nav), x[k])
             )
-        active, g_norm = active[~flat], g_norm[~flat]
+        active, b_norm = active[~flat], b_norm[~flat]
         if not len(active):
             break
-        d = -g[active] / g_norm[:, None]
-        t[active] = np.minimum(np.minimum(2.0 * t[active], 0.5 * world.clearance(x[active])), scale)
-        moved, stuck = _line_search(nav, x, psi_q, g, t, evaluations, active, d, g_norm, t_min)
+        d = -b[active] / b_norm[:, None]
+        slope = np.einsum("ij,ij->i", g[active], d)
+        t[active] = np.minimum(2.0 * t[active], scale)
+        moved, stuck = _line_search(nav, x, psi_q, (g, b), t, evaluations, active, d, -slope, t_min)
         for k in stuck:
             finish(
                 int(k), Status.LOCAL_MINIMUM, len(paths[k]) - 1, _stall_info(cast(Any, nav), x[k])
@@ -123,16 +163,19 @@ def _line_search(
     nav: StarNavigationFunction,
     x: FloatArray,
     psi_q: FloatArray,
-    g: FloatArray,
+    slopes: tuple[FloatArray, FloatArray],
     t: FloatArray,
     evaluations: NDArray[np.int_],
     active: NDArray[np.intp],
     d: FloatArray,
-    g_norm: FloatArray,
+    drop: FloatArray,
     t_min: float,
 ) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
-    """One step of every start in ``active`` (``x``, ``psi_q``, ``g``, ``t`` updated in
-    place); returns the starts that moved and those whose step fell below ``t_min``."""
+    """One step of every start in ``active`` along ``d`` (``x``, ``psi_q``, the gradients
+    ``slopes = (grad psi, Dh^-1 grad psi_model)`` and ``t`` updated in place), ``drop``
+    the rate of decrease ``-grad psi . d``; returns the starts that moved and those whose
+    step fell below ``t_min``."""
+    g, b = slopes
     moved: list[NDArray[np.intp]] = []
     stuck: list[NDArray[np.intp]] = []
     rows = np.arange(len(active))
@@ -144,26 +187,31 @@ def _line_search(
         k = active[rows]
         trial = x[k, None, :] + trial_t[..., None] * d[rows, None, :]
         with np.errstate(all="ignore"):
-            psi_t, g_t = nav.psi_and_gradient(trial[valid])
+            psi_t, g_t, b_t = nav.psi_and_model_gradient(trial[valid])
         psi_all = np.full(valid.shape, np.nan)
         g_all = np.full((*valid.shape, 2), np.nan)
-        psi_all[valid], g_all[valid] = psi_t, g_t
+        b_all = np.full((*valid.shape, 2), np.nan)
+        psi_all[valid], g_all[valid], b_all[valid] = psi_t, g_t, b_t
         q = psi_q[k, None]
-        gn = g_norm[rows, None]
+        rate = drop[rows, None]
         with np.errstate(all="ignore"):
-            turn = -(g_all[..., 0] * d[rows, None, 0] + g_all[..., 1] * d[rows, None, 1]) / (
-                np.hypot(g_all[..., 0], g_all[..., 1])
+            turn = -(b_all[..., 0] * d[rows, None, 0] + b_all[..., 1] * d[rows, None, 1]) / (
+                np.hypot(b_all[..., 0], b_all[..., 1])
             )
-            ok = (psi_all < q) & (psi_all <= q - ARMIJO * trial_t * gn)
+            ok = (psi_all < q) & (psi_all <= q - ARMIJO * trial_t * rate)
             ok &= (psi_all == -math.inf) | (turn >= COS_MAX_TURN)
         ok &= valid
+        ok[ok] = _segments_free(
+            nav.world, np.broadcast_to(x[k, None, :], trial.shape)[ok], trial[ok]
+        )
         hit = np.any(ok, axis=1)
         first = np.argmax(ok, axis=1)
         evaluations[k] += np.where(hit, first + 1, np.sum(valid, axis=1))
         won = rows[hit]
         kw, fw = active[won], first[hit]
         x[kw] = trial[hit, fw]
-        psi_q[kw], g[kw], t[kw] = psi_all[hit, fw], g_all[hit, fw], trial_t[hit, fw]
+        psi_q[kw], t[kw] = psi_all[hit, fw], trial_t[hit, fw]
+        g[kw], b[kw] = g_all[hit, fw], b_all[hit, fw]
         moved.append(kw)
         lost = ~hit & ~valid[:, -1]
         stuck.append(active[rows[lost]])
@@ -171,6 +219,16 @@ def _line_search(
         step[rows[again]] = trial_t[again, -1] * 0.5
         rows = rows[again]
     return np.concatenate(moved), np.concatenate(stuck)
+
+
+def _segments_free(world: World, a: FloatArray, b: FloatArray) -> NDArray[np.bool_]:
+    """True where the straight step ``a[k] -> b[k]`` meets no wall (exact, every wall)."""
+    free = np.ones(len(a), dtype=bool)
+    for _, region in world.walls:
+        if not np.any(free):
+            break
+        free[free] = ~segments_enter(region, a[free], b[free], tol=0.0)
+    return free
 
 
 def resolve_star_choices(

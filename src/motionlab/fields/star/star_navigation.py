@@ -547,6 +547,35 @@ class StarNavigationFunction:
         assert grad is not None
         return value, grad
 
+    def psi_and_model_gradient(self, q: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """``(psi o h, grad (psi o h), Dh^-1 grad psi_model(h))`` in one pass.
+
+        The third is the model world's gradient carried back to the workspace by
+        the inverse Jacobian: ``-Dh^-1 grad psi_model`` is the direction whose
+        image under ``h`` is the model's steepest descent, and a descent direction
+        of ``psi o h`` (its slope is ``-|grad psi_model|^2``) wherever
+        ``det Dh != 0``. NaN where ``det Dh`` is 0 or outside free space.
+        """
+        pts = np.asarray(q, dtype=float)
+        if pts.shape[-1:] != (2,):
+            raise ParameterError(f"points: expected an array of shape (..., 2), got {pts.shape}")
+        hx, hy = self.star_map.jets(pts, second=False)
+        p = np.stack([hx.v, hy.v], axis=-1)
+        inside = self.world.is_free(pts)
+        m = self.model
+        with np.errstate(all="ignore"):
+            p = np.where(inside[..., None], p, np.nan)
+            value = m.psi(p)
+            value = np.where(inside & np.isnan(value), np.inf, value)
+            fg = m.psi_gradient(p)
+            grad = _pull_gradient(hx, hy, fg)
+            det = hx.gx * hy.gy - hx.gy * hy.gx
+            fx, fy = fg[..., 0], fg[..., 1]
+            back = np.stack(
+                [(hy.gy * fx - hx.gy * fy) / det, (hx.gx * fy - hy.gx * fx) / det], axis=-1
+            )
+        return value, grad, back
+
     def psi_hessian(self, q: ArrayLike) -> FloatArray:
         """The Hessian of ``psi o h``, ``(..., 2, 2)``."""
         h = self._pulled(q, True, 2)[2]
