@@ -18,6 +18,7 @@ from motionlab.geometry.intersect import (
     segment_crossings,
     segment_enters,
     segments_enter,
+    segments_enter_circles,
 )
 from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
 
@@ -81,6 +82,23 @@ def test_crossing_points_lie_on_the_boundary(region: Region, a, b) -> None:
     entry = first_entry(region, a, b)
     enters = [c for c in segment_crossings(region, a, b) if c.kind == "enter"]
     assert entry == (enters[0] if enters else None)
+
+
+@given(
+    st.lists(st.tuples(point, st.floats(0.1, 3.0)), min_size=0, max_size=6),
+    st.lists(st.tuples(point, point), min_size=1, max_size=15),
+    st.sampled_from([0.0, 1e-9, 1e-3]),
+)
+def test_segments_enter_circles_is_any_of_the_single_circle_tests(circles, segs, tol) -> None:
+    a = np.array([s[0] for s in segs])
+    b = np.array([s[1] for s in segs])
+    centres = np.array([c for c, _ in circles]).reshape(-1, 2)
+    radii = np.array([r for _, r in circles])
+    # The reference: the scalar crossing construction, one circle at a time.
+    expected = [
+        any(segment_enters(Circle(c, r), p, q, tol=tol) for c, r in circles) for p, q in segs
+    ]
+    assert segments_enter_circles(centres, radii, a, b, tol=tol).tolist() == expected
 
 
 @given(regions, st.lists(st.tuples(point, point), min_size=1, max_size=15))

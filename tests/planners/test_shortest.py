@@ -520,3 +520,42 @@ def test_the_collision_prefilter_equals_the_exact_test(n: int, seed: int, eps: f
         assert np.array_equal(
             _walls_entered(region, a, b, tol), segments_enter(region, a, b, tol=tol)
         )
+
+
+@settings(max_examples=examples(40))
+@given(disk_worlds(max_circles=6))
+def test_the_scalar_build_and_search_equal_the_vectorised_ones(world: World) -> None:
+    # Few circles take the scalar graph build and the heap search; the
+    # vectorised build and the sparse-matrix search must give the same graph
+    # (same nodes in the same order, same candidate segments) and optimum.
+    from motionlab.planners.shortest import (
+        _arcs,
+        _build,
+        _build_few,
+        _search,
+        _search_few,
+        _segments_free,
+    )
+
+    start, goal = np.array(world.start), np.array(world.goal)
+    few = _build_few(world, world.start, world.goal)
+    full = _build(world, start, goal, max_pairs=10**6)
+    assert np.allclose(few.xy, full.xy, rtol=0, atol=1e-12)
+    assert np.allclose(few.angle, full.angle, rtol=0, atol=1e-12)
+    for name in ("kind", "obstacle", "seg_i", "seg_j", "hull"):
+        assert np.array_equal(getattr(few, name), getattr(full, name)), name
+    assert few.pairs == full.pairs
+    free = _segments_free(world, full, full.xy[full.seg_i], full.xy[full.seg_j])
+    ai, aj, aw, _, _ = _arcs(world, full)
+    ei = np.concatenate([full.seg_i[free], ai])
+    ej = np.concatenate([full.seg_j[free], aj])
+    ew = np.concatenate([np.hypot(*(full.xy[ej[: free.sum()]] - full.xy[ei[: free.sum()]]).T), aw])
+    routes = [search(len(full.xy), ei, ej, ew) for search in (_search, _search_few)]
+    assert routes[0] is not None and routes[1] is not None
+    lengths = [math.fsum(ew[e] for e in used) for _, used in routes]
+    assert lengths[0] == pytest.approx(lengths[1], rel=1e-12)
+    assert lengths[0] == pytest.approx(shortest_path(world).length, rel=1e-12)
+    for sequence, used in routes:
+        assert (sequence[0], sequence[-1]) == (0, 1)
+        for (a, b), e in zip(itertools.pairwise(sequence), used, strict=True):
+            assert {a, b} == {int(ei[e]), int(ej[e])}

@@ -30,6 +30,7 @@ _NAMES = {
     "segment_crossings": "intersect",
     "segment_enters": "intersect",
     "segments_enter": "intersect",
+    "segments_enter_circles": "intersect",
     "Arc": "pieces",
     "Piece": "pieces",
     "Segment": "pieces",
@@ -70,6 +71,7 @@ __all__ = [
     "segment_crossings",
     "segment_enters",
     "segments_enter",
+    "segments_enter_circles",
     "signed_distance",
     "signed_distance_and_closest",
 ]
@@ -97,6 +99,7 @@ if TYPE_CHECKING:
         segment_crossings,
         segment_enters,
         segments_enter,
+        segments_enter_circles,
     )
     from motionlab.geometry.pieces import Arc, Piece, Segment
     from motionlab.geometry.shapes import Circle, Outside, Point, Polygon, Region, Shape

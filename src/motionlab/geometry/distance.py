@@ -90,10 +90,15 @@ def segment_parameter(points: ArrayLike, a: ArrayLike, b: ArrayLike) -> FloatArr
     >>> float(segment_parameter([3.0, 4.0], [0.0, 0.0], [2.0, 0.0]))
     1.5
     """
+    p = np.asarray(points, dtype=float)
     a_ = np.asarray(a, dtype=float)
-    d = np.asarray(b, dtype=float) - a_
-    dd = np.einsum("...k,...k->...", d, d)
-    along = np.einsum("...k,...k->...", np.asarray(points, dtype=float) - a_, d)
+    b_ = np.asarray(b, dtype=float)
+    # Component by component: broadcasting (S, 1) against (M,) makes no
+    # (S, M, 2) work arrays, and the sums are the same two products.
+    dx = b_[..., 0] - a_[..., 0]
+    dy = b_[..., 1] - a_[..., 1]
+    dd = dx * dx + dy * dy
+    along = (p[..., 0] - a_[..., 0]) * dx + (p[..., 1] - a_[..., 1]) * dy
     return np.asarray(along / np.where(dd > 0, dd, 1.0))
 
 

@@ -12,7 +12,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from motionlab.geometry.distance import polygon_edges, segment_projection, signed_distance
+from motionlab.geometry.distance import polygon_edges, segment_parameter, signed_distance
 from motionlab.geometry.shapes import Circle, Outside, Polygon, Region, base_shape
 
 __all__ = [
@@ -23,6 +23,7 @@ __all__ = [
     "segment_crossings",
     "segment_enters",
     "segments_enter",
+    "segments_enter_circles",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -247,9 +248,63 @@ def segment_enters(region: Region, a: ArrayLike, b: ArrayLike, *, tol: float = 1
 
 
 def _segment_point_distance(a: FloatArray, b: FloatArray, c: FloatArray) -> FloatArray:
-    """Distance ``(S,)`` from point ``c`` ``(2,)`` to each segment ``a[k] -> b[k]``."""
-    _, nearest = segment_projection(c, a, b)
-    return np.asarray(np.hypot(nearest[:, 0] - c[0], nearest[:, 1] - c[1]))
+    """Distance from each point ``c`` ``(..., 2)`` to each segment ``a[k] -> b[k]``, broadcast.
+
+    ``c`` of shape ``(2,)`` gives ``(S,)``; ``(M, 2)`` with ``a``, ``b`` of
+    shape ``(S, 1, 2)`` gives every segment against every point, ``(S, M)``.
+    """
+    # The foot a + t (b - a) of :func:`segment_projection`, one coordinate at a time.
+    t = np.clip(segment_parameter(c, a, b), 0.0, 1.0)
+    fx = a[..., 0] + t * (b[..., 0] - a[..., 0])
+    fy = a[..., 1] + t * (b[..., 1] - a[..., 1])
+    return np.asarray(np.hypot(fx - c[..., 0], fy - c[..., 1]))
+
+
+# Work-array cells (segments x circles) per chunk of segments_enter_circles.
+_CHUNK_CELLS = 200_000
+
+
+def segments_enter_circles(
+    centres: ArrayLike, radii: ArrayLike, a: ArrayLike, b: ArrayLike, *, tol: float = 1e-9
+) -> NDArray[np.bool_]:
+    """Whether each segment ``a[k] -> b[k]`` enters any of the circles, in one vectorised step.
+
+    The rule of :func:`segments_enter` for one circle (the segment comes
+    nearer the centre than ``radius - tol``), applied to every circle at
+    once: ``segments_enter_circles(c, r, a, b)[k]`` is
+    ``any(segments_enter(Circle(c[m], r[m]), a, b)[k] for m)``.
+
+    Parameters
+    ----------
+    centres : (M, 2) array_like
+    radii : (M,) array_like
+    a, b : (S, 2) array_like
+        Segment end points.
+    tol : float
+        Depth below which a segment counts as touching, not entering.
+
+    Returns
+    -------
+    (S,) ndarray of bool
+
+    Examples
+    --------
+    >>> segments_enter_circles([[0, 0], [5, 0]], [1, 1], [[-2, 0], [-2, 2]], [[2, 0], [8, 2]])
+    array([ True, False])
+    """
+    c = np.asarray(centres, dtype=float).reshape(-1, 2)
+    r = np.asarray(radii, dtype=float).reshape(-1)
+    a = np.asarray(a, dtype=float).reshape(-1, 2)
+    b = np.asarray(b, dtype=float).reshape(-1, 2)
+    out = np.zeros(len(a), dtype=bool)
+    if len(c) == 0:
+        return out
+    chunk = max(1, _CHUNK_CELLS // len(c))
+    for k in range(0, len(a), chunk):
+        part = slice(k, k + chunk)
+        near = _segment_point_distance(a[part, None, :], b[part, None, :], c) < r - tol
+        out[part] = near.any(axis=1)
+    return out
 
 
 def _polygon_segments_enter(
@@ -324,8 +379,7 @@ def segments_enter(
     if len(a) == 0:
         return np.zeros(0, dtype=bool)
     if isinstance(region, Circle):
-        c = region.center_array
-        return np.asarray(_segment_point_distance(a, b, c) < region.radius - tol)
+        return segments_enter_circles(region.center_array, region.radius, a, b, tol=tol)
     if isinstance(region, Outside) and isinstance(region.shape, Circle):
         # The disk is convex: a segment leaves it exactly when an end point does.
         c = region.shape.center_array

@@ -205,6 +205,24 @@ class Arc:
         object.__setattr__(self, "sweep", _number(sweep, "arc sweep"))
         object.__setattr__(self, "free_side", free_side)
 
+    @classmethod
+    def _checked(
+        cls,
+        center: Point,
+        radius: float,
+        start_angle: float,
+        sweep: float,
+        free_side: Literal["outside", "inside"] = "outside",
+    ) -> Arc:
+        """An arc from values already known to be valid (finite floats, ``radius > 0``)."""
+        arc = object.__new__(cls)
+        object.__setattr__(arc, "center", center)
+        object.__setattr__(arc, "radius", radius)
+        object.__setattr__(arc, "start_angle", start_angle)
+        object.__setattr__(arc, "sweep", sweep)
+        object.__setattr__(arc, "free_side", free_side)
+        return arc
+
     @property
     def length(self) -> float:
         """Exact length ``radius * |sweep|``."""

@@ -31,6 +31,13 @@ see Latombe 1991, ch. 4). The graph here has
 A disk world boundary never carries a shortest path (its inside is convex),
 so it contributes no nodes, only the collision test.
 
+Small worlds cost what NumPy's per-call overhead costs, not what the
+geometry does: start and goal among a few circles (the common case of a
+benchmark) are built one tangent at a time in scalar arithmetic, and a
+graph of a few hundred edges is searched with a binary heap in Python; the
+vectorised build and the sparse-matrix search take the rest. Both pairs give
+the same graph and the same optimum (a test holds them together).
+
 References
 ----------
 .. [1] T. Lozano-Pérez and M. A. Wesley, "An algorithm for planning
@@ -41,7 +48,7 @@ References
 
 from __future__ import annotations
 
-import itertools
+import heapq
 import math
 from dataclasses import dataclass
 from functools import lru_cache
@@ -49,14 +56,14 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse import coo_matrix
+from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from motionlab.geometry.angles import wrap_angle
-from motionlab.geometry.intersect import segments_enter
+from motionlab.geometry.angles import TWO_PI, wrap_angle
+from motionlab.geometry.intersect import segments_enter, segments_enter_circles
 from motionlab.geometry.pieces import Arc, Piece, Segment, pieces_length
 from motionlab.geometry.prepared import shapely_polygon
-from motionlab.geometry.shapes import Circle, Outside, Polygon, Region, base_shape
+from motionlab.geometry.shapes import Circle, Outside, Point, Polygon, Region, base_shape
 from motionlab.planners._checks import check_max_steps
 from motionlab.planners.result import PlanResult, Status
 from motionlab.worlds import World, check_world
@@ -64,14 +71,6 @@ from motionlab.worlds import World, check_world
 __all__ = ["shortest_path"]
 
 FloatArray = NDArray[np.float64]
-
-
-@dataclass(frozen=True, slots=True)
-class _Node:
-    point: tuple[float, float]
-    kind: str  # 'start' | 'goal' | 'vertex' | 'tangent'
-    obstacle: int | None = None  # wall index (-1: the boundary)
-    angle: float = 0.0  # polar angle on the circle, for tangent points
 
 
 def _turning_vertices(region: Region) -> list[tuple[FloatArray, FloatArray, FloatArray]]:
@@ -99,14 +98,6 @@ def _turning_vertices(region: Region) -> list[tuple[FloatArray, FloatArray, Floa
         turning = cross > 0
         out.append((v[turning], before[turning], after[turning]))
     return out
-
-
-def _is_convex(region: Region) -> bool:
-    """A convex obstacle: a polygon without holes whose every vertex turns left."""
-    if not isinstance(region, Polygon) or len(region.rings) != 1:
-        return False
-    ((vertices, _, _),) = _turning_vertices(region)
-    return len(vertices) == len(region.rings[0])
 
 
 def _candidate_pairs(groups: list[tuple[NDArray[np.int_], bool]]) -> tuple[NDArray[np.int_], ...]:
@@ -234,156 +225,390 @@ def _walls_entered(region: Region, a: FloatArray, b: FloatArray, tol: float) -> 
     return np.asarray(enters)
 
 
-def _point_tangents(p: FloatArray, circle: Circle) -> list[float]:
-    """Polar angles (on ``circle``) of the two tangent points seen from ``p``."""
-    rel = p - circle.center_array
-    d = math.hypot(rel[0], rel[1])
-    if d <= circle.radius:
-        return []
-    phi = math.atan2(rel[1], rel[0])
-    alpha = math.acos(circle.radius / d)
-    return [phi - alpha, phi + alpha]
+def _circle_arrays(world: World) -> tuple[NDArray[np.int_], FloatArray, FloatArray]:
+    """The circular obstacles' indices, centres ``(M, 2)`` and radii ``(M,)``."""
+    circles = [(i, o) for i, o in enumerate(world.obstacles) if isinstance(o, Circle)]
+    index = np.array([i for i, _ in circles], dtype=int)
+    centres = np.array([c.center for _, c in circles], dtype=np.float64).reshape(-1, 2)
+    radii = np.array([c.radius for _, c in circles], dtype=np.float64)
+    return index, centres, radii
 
 
-def _bitangents(c1: Circle, c2: Circle) -> list[tuple[float, float]]:
-    """Angle pairs ``(theta1, theta2)`` of the four bitangents of two disjoint circles."""
-    rel = c2.center_array - c1.center_array
-    d = math.hypot(rel[0], rel[1])
-    phi = math.atan2(rel[1], rel[0])
-    out = []
-    # Outer tangents: the same outward normal at both tangent points.
-    if d > abs(c1.radius - c2.radius):
-        alpha = math.acos((c1.radius - c2.radius) / d)
-        out += [(phi + alpha, phi + alpha), (phi - alpha, phi - alpha)]
-    # Inner (cross) tangents: opposite normals.
-    if d > c1.radius + c2.radius:
-        beta = math.acos((c1.radius + c2.radius) / d)
-        out += [(phi + beta, phi + beta + math.pi), (phi - beta, phi - beta + math.pi)]
-    return out
+def _segments_free(world: World, g: _Graph, a: FloatArray, b: FloatArray) -> NDArray[np.bool_]:
+    """Whether each candidate segment ``a[k] -> b[k]`` of ``g`` enters no wall.
+
+    All circles are tested in one vectorised step; each polygon wall then
+    tests the segments still free, except those supporting it at one of
+    its own corners when it is convex (the whole obstacle lies on one side).
+    """
+    tol = 1e-9 * world.scale
+    _, centres, radii = g.circles
+    free = ~segments_enter_circles(centres, radii, a, b, tol=tol)
+    si, sj = g.seg_i, g.seg_j
+    for index, region in world.walls:
+        if isinstance(region, Circle):
+            continue
+        open_ = np.flatnonzero(free & (g.hull[si] != index) & (g.hull[sj] != index))
+        free[open_] = ~_walls_entered(region, a[open_], b[open_], tol)
+    return free
 
 
-def _on_circle(circle: Circle, theta: float) -> tuple[float, float]:
-    cx, cy = circle.center
-    return (cx + circle.radius * math.cos(theta), cy + circle.radius * math.sin(theta))
+# Node kinds, as stored in _Graph.kind.
+KINDS = ("start", "goal", "vertex", "tangent")
+_VERTEX, _TANGENT = 2, 3
+# The obstacle of a node on no wall (start and goal).
+_NO_WALL = -2
 
 
+def _point_tangents(
+    points: FloatArray, centres: FloatArray, radii: FloatArray
+) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """Polar angles (on each circle) of the two tangent points seen from each point.
+
+    Returns ``theta`` ``(M, N, 2)`` for ``M`` circles and ``N`` points, and
+    whether the point lies outside the circle (else it has no tangents).
+    """
+    rel = points[None, :, :] - centres[:, None, :]
+    d = np.hypot(rel[..., 0], rel[..., 1])
+    outside = d > radii[:, None]
+    phi = np.arctan2(rel[..., 1], rel[..., 0])
+    alpha = np.arccos(np.where(outside, radii[:, None] / np.where(outside, d, 1.0), 1.0))
+    return np.stack([phi - alpha, phi + alpha], axis=-1), outside
+
+
+def _bitangents(
+    centres: FloatArray, radii: FloatArray
+) -> tuple[NDArray[np.int_], NDArray[np.int_], FloatArray, FloatArray]:
+    """The four bitangents of every pair of disjoint circles: circle pair and angles.
+
+    Per pair ``(k, l)``, ``k < l``, in order: the two outer tangents (the
+    same outward normal at both tangent points) and the two inner (cross)
+    tangents (opposite normals). Returns the circles ``k``, ``l`` and the
+    angles ``theta_k``, ``theta_l`` of each bitangent that exists.
+    """
+    k, other = np.triu_indices(len(radii), k=1)
+    rel = centres[other] - centres[k]
+    d = np.hypot(rel[:, 0], rel[:, 1])[:, None]
+    phi = np.arctan2(rel[:, 1], rel[:, 0])[:, None]
+    r1, r2 = radii[k, None], radii[other, None]
+    # Per pair: outer, outer, inner, inner (cosine of the normal's offset).
+    reach = np.concatenate([r1 - r2, r1 - r2, r1 + r2, r1 + r2], axis=1)
+    exists = d > np.abs(reach)
+    offset = np.arccos(np.where(exists, reach / np.where(exists, d, 1.0), 1.0))
+    th1 = phi + offset * _BITANGENT_SIGN
+    th2 = th1 + _BITANGENT_TURN
+    pair = np.nonzero(exists)[0]
+    return k[pair], other[pair], th1[exists], th2[exists]
+
+
+# Per bitangent of a pair (outer +, outer -, inner +, inner -): the sign of
+# the offset from the centre line, and the turn from the first circle's
+# normal to the second's.
+_SIGNS = (1.0, -1.0, 1.0, -1.0)
+_TURNS = (0.0, 0.0, math.pi, math.pi)
+_BITANGENT_SIGN = np.array(_SIGNS)
+_BITANGENT_TURN = np.array(_TURNS)
+
+
+def _on_circles(centres: FloatArray, radii: FloatArray, theta: FloatArray) -> FloatArray:
+    """Points ``(..., 2)`` at polar angles ``theta`` on the circles ``centres``, ``radii``."""
+    return np.stack(
+        [centres[..., 0] + radii * np.cos(theta), centres[..., 1] + radii * np.sin(theta)],
+        axis=-1,
+    )
+
+
+@dataclass(slots=True)
 class _Graph:
-    """Nodes and candidate edges of the tangent visibility graph."""
+    """Nodes and candidate segment edges of the tangent visibility graph, as arrays.
 
-    def __init__(self) -> None:
-        self.nodes: list[_Node] = []
-        self.seg_i: list[int] = []
-        self.seg_j: list[int] = []
-        # Vertex nodes of convex obstacles, by obstacle: a candidate segment
-        # supports such an obstacle at its own corner, so it cannot enter it.
-        self.hull: dict[int, int] = {}
-        # Point pairs the supporting-line test scanned (or would have).
-        self.pairs = 0
+    Node ``k`` is at ``xy[k]``, of kind ``KINDS[kind[k]]``, on wall
+    ``obstacle[k]`` (``_NO_WALL`` for start and goal), at polar angle
+    ``angle[k]`` on its circle (tangent points). Start and goal are nodes 0
+    and 1, then the turning vertices, then the tangent points.
+    """
 
-    def add(self, node: _Node) -> int:
-        self.nodes.append(node)
-        return len(self.nodes) - 1
+    xy: FloatArray
+    kind: NDArray[np.int8]
+    obstacle: NDArray[np.int_]
+    angle: FloatArray
+    seg_i: NDArray[np.int_]
+    seg_j: NDArray[np.int_]
+    # The convex obstacle whose corner each node is (-2: none): a candidate
+    # segment supports such an obstacle at its own corner, so cannot enter it.
+    hull: NDArray[np.int_]
+    # Point pairs the supporting-line test scanned (or would have).
+    pairs: int
+    # The circular obstacles (_circle_arrays), for the collision test.
+    circles: tuple[NDArray[np.int_], FloatArray, FloatArray]
 
-    def segment(self, i: int, j: int) -> None:
-        self.seg_i.append(i)
-        self.seg_j.append(j)
+
+# Up to this many circles, in a world with no polygon corner to turn round,
+# the graph is built one tangent at a time in scalar arithmetic (the same
+# formulas as the vectorised build), where NumPy's per-call overhead would
+# dominate; and a graph of up to _FEW_EDGES edges is searched by a heap in
+# Python rather than through a sparse matrix.
+_FEW_CIRCLES = 8
+_FEW_EDGES = 1000
+
+
+def _build_few(world: World, start: Point, goal: Point) -> _Graph:
+    """:func:`_build` for start and goal among few circles, in scalar arithmetic.
+
+    The same nodes and candidate segments in the same order: start and
+    goal, the tangents from each to each circle (circle, point, tangent),
+    then the bitangents of each pair of circles. Start and goal have no
+    corner, so every line through them supports it.
+    """
+    circles = _circle_arrays(world)
+    index_of, centres, radii = circles
+    rows = [(cx, cy, r) for (cx, cy), r in zip(centres.tolist(), radii.tolist(), strict=True)]
+    xy = [start[0], start[1], goal[0], goal[1]]
+    circle_of: list[int] = []
+    angle: list[float] = []
+    seg_i, seg_j = [0], [1]
+
+    def tangent(m: int, theta: float) -> int:
+        cx, cy, r = rows[m]
+        xy.extend((cx + r * math.cos(theta), cy + r * math.sin(theta)))
+        circle_of.append(m)
+        angle.append(theta)
+        return 1 + len(angle)
+
+    for m, (cx, cy, r) in enumerate(rows):
+        for p in (0, 1):
+            rx, ry = xy[2 * p] - cx, xy[2 * p + 1] - cy
+            d = math.hypot(rx, ry)
+            if not d > r:
+                continue
+            phi = math.atan2(ry, rx)
+            alpha = math.acos(r / d)
+            for theta in (phi - alpha, phi + alpha):
+                seg_i.append(p)
+                seg_j.append(tangent(m, theta))
+    for k, (c1x, c1y, r1) in enumerate(rows):
+        for other in range(k + 1, len(rows)):
+            c2x, c2y, r2 = rows[other]
+            rx, ry = c2x - c1x, c2y - c1y
+            d = math.hypot(rx, ry)
+            phi = math.atan2(ry, rx)
+            for reach, sign, turn in zip(
+                (r1 - r2, r1 - r2, r1 + r2, r1 + r2), _SIGNS, _TURNS, strict=True
+            ):
+                if d > abs(reach):
+                    th1 = phi + math.acos(reach / d) * sign
+                    seg_i.append(tangent(k, th1))
+                    seg_j.append(tangent(other, th1 + turn))
+    extra = len(angle)
+    return _Graph(
+        np.array(xy).reshape(-1, 2),
+        np.array([0, 1] + [_TANGENT] * extra, dtype=np.int8),
+        np.concatenate([np.full(2, _NO_WALL), index_of[circle_of]]),
+        np.array([0.0, 0.0, *angle]),
+        np.array(seg_i),
+        np.array(seg_j),
+        np.full(2 + extra, _NO_WALL),
+        1,
+        circles,
+    )
 
 
 def _build(world: World, start: FloatArray, goal: FloatArray, max_pairs: int) -> _Graph:
     """All nodes and candidate segments (not yet checked for collisions).
 
-    With more than ``max_pairs`` point pairs to scan, only the nodes are
-    built (``pairs`` says how many there were).
+    With more than ``max_pairs`` point pairs to scan, only the start, goal
+    and vertex nodes are built and no segment (``pairs`` says how many
+    there were).
     """
-    g = _Graph()
-    points = [g.add(_Node((float(start[0]), float(start[1])), "start"))]
-    points.append(g.add(_Node((float(goal[0]), float(goal[1])), "goal")))
-    ends = [np.stack([start, goal]).astype(float)]
-    before, after = [ends[0]], [ends[0]]
-    rest = [0, 1]
+    ends = np.stack([start, goal]).astype(float)
+    xy_parts, before_parts, after_parts = [ends], [ends], [ends]
+    wall_parts = [np.full(2, _NO_WALL)]
+    hull_parts = [np.full(2, _NO_WALL)]
+    rest = [np.arange(2)]
     groups: list[tuple[NDArray[np.int_], bool]] = []
+    count = 2
     for index, region in world.walls:
-        convex = index >= 0 and _is_convex(region)
-        for ring, prev, nxt in _turning_vertices(region):
-            first = len(points)
-            points += [g.add(_Node((float(x), float(y)), "vertex", index)) for x, y in ring]
-            members = list(range(first, len(points)))
+        rings = _turning_vertices(region)
+        convex = (
+            index >= 0
+            and isinstance(region, Polygon)
+            and len(region.rings) == 1
+            and len(rings[0][0]) == len(region.rings[0])
+        )
+        for ring, prev, nxt in rings:
+            members = np.arange(count, count + len(ring))
+            count += len(ring)
             if convex:
-                groups.append((np.array(members), True))
-                g.hull.update({points[m]: index for m in members})
+                groups.append((members, True))
             else:
-                rest += members
-            ends.append(ring)
-            before.append(prev)
-            after.append(nxt)
-    groups.append((np.array(rest), False))
-    xy, xy_before, xy_after = (np.concatenate(part) for part in (ends, before, after))
+                rest.append(members)
+            xy_parts.append(ring)
+            before_parts.append(prev)
+            after_parts.append(nxt)
+            wall_parts.append(np.full(len(ring), index))
+            hull_parts.append(np.full(len(ring), index if convex else _NO_WALL))
+    groups.append((np.concatenate(rest), False))
+    xy, xy_before, xy_after = (
+        np.concatenate(part) for part in (xy_parts, before_parts, after_parts)
+    )
+    kind = np.full(count, _VERTEX, dtype=np.int8)
+    kind[:2] = (0, 1)
+    obstacle = np.concatenate(wall_parts)
+    hull = np.concatenate(hull_parts)
     # Point pairs: only lines supporting the boundary at both corners can
     # carry a shortest path (a reduced visibility graph): from a point a
     # convex polygon shows 2 such corners, not all of them.
-    g.pairs = _pair_count(groups)
-    if g.pairs > max_pairs:
-        return g
+    pairs = _pair_count(groups)
+    circles = _circle_arrays(world)
+    if pairs > max_pairs:
+        no_edge = np.zeros(0, dtype=int)
+        return _Graph(xy, kind, obstacle, np.zeros(count), no_edge, no_edge, hull, pairs, circles)
     a, b = _candidate_pairs(groups)
     keep = _supporting(xy[a], xy_before[a], xy_after[a], xy[b])
     keep &= _supporting(xy[b], xy_before[b], xy_after[b], xy[a])
-    node_of = np.array(points)
-    g.seg_i += node_of[a[keep]].tolist()
-    g.seg_j += node_of[b[keep]].tolist()
-    circles = [(i, o) for i, o in enumerate(world.obstacles) if isinstance(o, Circle)]
-    for index, circle in circles:
-        for k, p in enumerate(points):
-            for theta in _point_tangents(xy[k], circle):
-                on = np.asarray(_on_circle(circle, theta))[None, :]
-                if not _supporting(xy[k : k + 1], xy_before[k : k + 1], xy_after[k : k + 1], on)[0]:
-                    continue
-                t = g.add(_Node(_on_circle(circle, theta), "tangent", index, theta))
-                g.segment(p, t)
-    for k, (i1, c1) in enumerate(circles):
-        for i2, c2 in circles[k + 1 :]:
-            for th1, th2 in _bitangents(c1, c2):
-                t1 = g.add(_Node(_on_circle(c1, th1), "tangent", i1, th1))
-                t2 = g.add(_Node(_on_circle(c2, th2), "tangent", i2, th2))
-                g.segment(t1, t2)
-    return g
+    seg_i, seg_j = [a[keep]], [b[keep]]
+    index_of, centres, radii = circles
+    # Tangents from every point to every circle, in the order (circle,
+    # point, tangent), each kept when its line supports the point's corner.
+    theta, outside = _point_tangents(xy, centres, radii)
+    on = _on_circles(centres[:, None, None, :], radii[:, None, None], theta)
+    grid = np.indices(theta.shape)
+    ok = np.broadcast_to(outside[..., None], theta.shape)
+    m, n, theta, on = grid[0][ok], grid[1][ok], theta[ok], on[ok]
+    ok = _supporting(xy[n], xy_before[n], xy_after[n], on)
+    m, n, theta, on = m[ok], n[ok], theta[ok], on[ok]
+    tangents = count + np.arange(len(m))
+    seg_i.append(n)
+    seg_j.append(tangents)
+    # Bitangents: two tangent nodes each, one per circle, joined by a segment.
+    k1, k2, th1, th2 = _bitangents(centres, radii)
+    first = count + len(m) + 2 * np.arange(len(k1))
+    seg_i.append(first)
+    seg_j.append(first + 1)
+    circle_of = np.concatenate([m, np.stack([k1, k2], axis=1).reshape(-1)])
+    angle_of = np.concatenate([theta, np.stack([th1, th2], axis=1).reshape(-1)])
+    tangent_xy = _on_circles(centres[circle_of], radii[circle_of], angle_of)
+    extra = len(circle_of)
+    return _Graph(
+        np.concatenate([xy, tangent_xy]),
+        np.concatenate([kind, np.full(extra, _TANGENT, dtype=np.int8)]),
+        np.concatenate([obstacle, index_of[circle_of]]),
+        np.concatenate([np.zeros(count), angle_of]),
+        np.concatenate(seg_i),
+        np.concatenate(seg_j),
+        np.concatenate([hull, np.full(extra, _NO_WALL)]),
+        pairs,
+        circles,
+    )
 
 
 def _arcs(
     world: World, g: _Graph
-) -> tuple[list[int], list[int], list[float], list[int], list[float]]:
+) -> tuple[NDArray[np.int_], NDArray[np.int_], FloatArray, NDArray[np.int_], FloatArray]:
     """Arc edges between angularly consecutive tangent points of each circle.
 
     Each arc runs counter-clockwise from its first node to its second through
     the angle ``gap`` (returned too, so that the path's arc turns exactly
-    through the angle its weight was computed from).
+    through the angle its weight was computed from). Returns the two nodes,
+    the weight ``r * gap``, the circle's obstacle index and ``gap``.
     """
-    ai: list[int] = []
-    aj: list[int] = []
-    aw: list[float] = []
-    ac: list[int] = []
-    ag: list[float] = []
-    by_circle: dict[int, list[int]] = {}
-    for n, node in enumerate(g.nodes):
-        if node.kind == "tangent" and node.obstacle is not None:
-            by_circle.setdefault(node.obstacle, []).append(n)
-    for index, members in by_circle.items():
-        if len(members) < 2:
+    nodes = np.flatnonzero(g.kind == _TANGENT)
+    circle = g.obstacle[nodes]
+    angles = wrap_angle(g.angle[nodes])
+    order = np.lexsort((angles, circle))
+    nodes, circle, angles = nodes[order], circle[order], angles[order]
+    last = np.ones(len(nodes), dtype=bool)
+    last[:-1] = circle[1:] != circle[:-1]
+    first = np.ones(len(nodes), dtype=bool)
+    first[1:] = last[:-1]
+    group = np.cumsum(first) - 1
+    heads = np.flatnonzero(first)
+    # Counter-clockwise from each tangent point to its successor, the last
+    # of a circle to its first once round; a circle with one point has none.
+    successor = np.arange(1, len(nodes) + 1)
+    successor[last] = heads[group[last]]
+    gaps = (angles[successor] + np.where(last, TWO_PI, 0.0)) - angles
+    keep = np.diff(np.append(heads, len(nodes)))[group] >= 2
+    radius = np.array([o.radius if isinstance(o, Circle) else 0.0 for o in world.obstacles])
+    circle, gaps = circle[keep], gaps[keep]
+    return nodes[keep], nodes[successor][keep], radius[circle] * gaps, circle, gaps
+
+
+def _search(
+    n: int, ei: NDArray[np.int_], ej: NDArray[np.int_], ew: FloatArray
+) -> tuple[list[int], list[int]] | None:
+    """Dijkstra from node 0 to node 1 over the undirected edges ``ei[e] - ej[e]``.
+
+    Returns the node sequence and the edge taken at each step (the lightest
+    of parallel edges), or ``None`` when node 1 is not reached.
+    """
+    # Both directions; for each ordered pair keep the lightest edge (two
+    # tangent points on a circle are joined by two arcs).
+    src = np.concatenate([ei, ej])
+    dst = np.concatenate([ej, ei])
+    weight = np.concatenate([ew, ew])
+    edge = np.concatenate([np.arange(len(ei)), np.arange(len(ei))])
+    order = np.lexsort((weight, dst, src))
+    src, dst, weight, edge = src[order], dst[order], weight[order], edge[order]
+    first = np.ones(len(src), dtype=bool)
+    first[1:] = (src[1:] != src[:-1]) | (dst[1:] != dst[:-1])
+    src, dst, weight, edge = src[first], dst[first], weight[first], edge[first]
+    # Coincident tangent points give zero-length edges, which a sparse matrix
+    # would drop; a tiny floor keeps them (the length is re-summed exactly).
+    # The pairs are sorted by source, then target: the CSR rows directly.
+    indptr = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(np.bincount(src, minlength=n), out=indptr[1:])
+    matrix = csr_matrix((np.maximum(weight, 1e-300), dst, indptr), shape=(n, n))
+    dist, pred = dijkstra(matrix, directed=True, indices=0, return_predecessors=True)
+    if not math.isfinite(float(dist[1])):
+        return None
+    sequence = [1]
+    while sequence[-1] != 0:
+        sequence.append(int(pred[sequence[-1]]))
+    sequence.reverse()
+    # Each step's edge, found among the sorted (source, target) pairs.
+    hops = np.array(sequence)
+    used = edge[np.searchsorted(src * n + dst, hops[:-1] * n + hops[1:])]
+    return sequence, used.tolist()
+
+
+def _search_few(
+    n: int, ei: NDArray[np.int_], ej: NDArray[np.int_], ew: FloatArray
+) -> tuple[list[int], list[int]] | None:
+    """:func:`_search` for a small graph: Dijkstra with a binary heap, in Python.
+
+    The same optimum (ties between equally short routes may be broken
+    differently); it records the edge reaching each node as it relaxes it.
+    """
+    adjacent: list[list[tuple[int, float, int]]] = [[] for _ in range(n)]
+    for e, (i, j, w) in enumerate(zip(ei.tolist(), ej.tolist(), ew.tolist(), strict=True)):
+        adjacent[i].append((j, w, e))
+        adjacent[j].append((i, w, e))
+    dist = [math.inf] * n
+    back: list[tuple[int, int]] = [(-1, -1)] * n
+    dist[0] = 0.0
+    heap = [(0.0, 0)]
+    while heap:
+        d, u = heapq.heappop(heap)
+        if d > dist[u]:
             continue
-        circle = world.obstacles[index]
-        assert isinstance(circle, Circle)
-        angles = wrap_angle([g.nodes[n].angle for n in members])
-        order = np.argsort(angles)
-        ordered = [members[k] for k in order]
-        sorted_angles = angles[order]
-        gaps = np.diff(np.append(sorted_angles, sorted_angles[0] + 2 * math.pi))
-        for k in range(len(ordered)):
-            # Counter-clockwise from ordered[k] to its successor.
-            ai.append(ordered[k])
-            aj.append(ordered[(k + 1) % len(ordered)])
-            aw.append(circle.radius * float(gaps[k]))
-            ac.append(index)
-            ag.append(float(gaps[k]))
-    return ai, aj, aw, ac, ag
+        if u == 1:
+            break
+        for v, w, e in adjacent[u]:
+            if d + w < dist[v]:
+                dist[v] = d + w
+                back[v] = (u, e)
+                heapq.heappush(heap, (d + w, v))
+    if not math.isfinite(dist[1]):
+        return None
+    sequence, used = [1], []
+    while sequence[-1] != 0:
+        u, e = back[sequence[-1]]
+        sequence.append(u)
+        used.append(e)
+    sequence.reverse()
+    used.reverse()
+    return sequence, used
 
 
 def shortest_path(world: World, *, max_steps: int = 200_000) -> PlanResult:
@@ -421,7 +646,17 @@ def shortest_path(world: World, *, max_steps: int = 200_000) -> PlanResult:
     goal = np.array(goal_pt)
     max_steps = check_max_steps(max_steps)
     params = {"max_steps": max_steps}
-    g = _build(world, start, goal, PAIRS_PER_STEP * max_steps)
+    # Start, goal and few circles: no corner to turn round (a convex
+    # boundary has none: its inside is convex).
+    few = (
+        len(world.obstacles) <= _FEW_CIRCLES
+        and all(isinstance(o, Circle) for o in world.obstacles)
+        and not any(len(v) for _, wall in world.walls for v, _, _ in _turning_vertices(wall))
+    )
+    if few:
+        g = _build_few(world, start_pt, goal_pt)
+    else:
+        g = _build(world, start, goal, PAIRS_PER_STEP * max_steps)
     count = len(g.seg_i)
 
     def stopped(status: Status, steps: int, info: dict[str, object]) -> PlanResult:
@@ -438,90 +673,69 @@ def shortest_path(world: World, *, max_steps: int = 200_000) -> PlanResult:
     if g.pairs > PAIRS_PER_STEP * max_steps or count > max_steps:
         return stopped(Status.MAX_STEPS, 0, {"candidate_edges": count, "point_pairs": g.pairs})
 
-    pts = np.array([n.point for n in g.nodes])
-    si = np.array(g.seg_i, dtype=int)
-    sj = np.array(g.seg_j, dtype=int)
-    free = np.ones(count, dtype=bool)
-    tol = 1e-9 * world.scale
-    owner = np.full(len(g.nodes), -2)
-    owner[list(g.hull)] = list(g.hull.values())
-    for index, region in world.walls:
-        # A segment from a corner of a convex obstacle, supporting it there,
-        # lies on a line with the whole obstacle on one side: no test needed.
-        open_ = np.flatnonzero(free & (owner[si] != index) & (owner[sj] != index))
-        free[open_] = ~_walls_entered(region, pts[si[open_]], pts[sj[open_]], tol)
+    si, sj = g.seg_i, g.seg_j
+    free = _segments_free(world, g, g.xy[si], g.xy[sj])
     si, sj = si[free], sj[free]
-    sw = np.linalg.norm(pts[sj] - pts[si], axis=1)
+    sw = np.linalg.norm(g.xy[sj] - g.xy[si], axis=1)
     ai, aj, aw, ac, ag = _arcs(world, g)
 
     # Edge table: segments first (circle -1), then counter-clockwise arcs.
-    ei = np.concatenate([si, np.array(ai, dtype=int)])
-    ej = np.concatenate([sj, np.array(aj, dtype=int)])
-    ew = np.concatenate([sw, np.array(aw, dtype=float)])
-    ecircle = np.concatenate([np.full(len(si), -1), np.array(ac, dtype=int)])
-    egap = np.concatenate([np.zeros(len(si)), np.array(ag, dtype=float)])
-    # Undirected: both directions; for each ordered pair keep the lightest edge
-    # (two tangent points on a circle are joined by two arcs).
-    src = np.concatenate([ei, ej])
-    dst = np.concatenate([ej, ei])
-    weight = np.concatenate([ew, ew])
-    edge = np.concatenate([np.arange(len(ei)), np.arange(len(ei))])
-    order = np.lexsort((weight, dst, src))
-    src, dst, weight, edge = src[order], dst[order], weight[order], edge[order]
-    first = np.ones(len(src), dtype=bool)
-    first[1:] = (src[1:] != src[:-1]) | (dst[1:] != dst[:-1])
-    src, dst, weight, edge = src[first], dst[first], weight[first], edge[first]
-    best_edge = {
-        (a, b): e for a, b, e in zip(src.tolist(), dst.tolist(), edge.tolist(), strict=True)
-    }
-    # Coincident tangent points give zero-length edges, which a sparse matrix
-    # would drop; a tiny floor keeps them (the length is re-summed exactly).
-    n = len(g.nodes)
-    matrix = coo_matrix((np.maximum(weight, 1e-300), (src, dst)), shape=(n, n)).tocsr()
-    dist, pred = dijkstra(matrix, directed=True, indices=0, return_predecessors=True)
+    ei = np.concatenate([si, ai])
+    ej = np.concatenate([sj, aj])
+    ew = np.concatenate([sw, aw])
+    ecircle = np.concatenate([np.full(len(si), -1), ac]).tolist()
+    egap = np.concatenate([np.zeros(len(si)), ag]).tolist()
+    n = len(g.xy)
+    search = _search_few if len(ei) <= _FEW_EDGES else _search
+    route = search(n, ei, ej, ew)
     steps = count
-    if not math.isfinite(float(dist[1])):
+    if route is None:
         return stopped(Status.UNREACHABLE, steps, {"graph_nodes": n, "graph_edges": len(ei)})
-
-    sequence = [1]
-    while sequence[-1] != 0:
-        sequence.append(int(pred[sequence[-1]]))
-    sequence.reverse()
+    sequence, used = route
+    hops = np.array(sequence)
+    xy = g.xy[hops].tolist()
+    angle = g.angle[hops].tolist()
+    weight = ew.tolist()
+    first_node = ei.tolist()
 
     pieces: list[Piece] = []
-    for a, b in itertools.pairwise(sequence):
-        e = best_edge[(a, b)]
-        circle_index = int(ecircle[e])
+    for k, e in enumerate(used):
+        circle_index = ecircle[e]
         if circle_index < 0:
-            if float(ew[e]) > 0:
-                pieces.append(Segment(pieces[-1].end if pieces else start, pts[b]))
+            if weight[e] > 0:
+                end = (xy[k + 1][0], xy[k + 1][1])
+                pieces.append(Segment._checked(pieces[-1].end if pieces else start_pt, end))
             continue
         circle = world.obstacles[circle_index]
         assert isinstance(circle, Circle)
         # The stored arc runs counter-clockwise from ei[e] to ej[e] through egap[e]
         # (never the long way round: the sweep is the edge's own angle).
-        sweep = float(egap[e]) if int(ei[e]) == a else -float(egap[e])
+        sweep = egap[e] if first_node[e] == sequence[k] else -egap[e]
         last = pieces[-1] if pieces else None
         if isinstance(last, Arc) and last.center == circle.center and last.sweep * sweep > 0:
             # Tangent points passed on the way round one circle: one arc.
-            pieces[-1] = Arc(circle.center, circle.radius, last.start_angle, last.sweep + sweep)
+            pieces[-1] = Arc._checked(
+                circle.center, circle.radius, last.start_angle, last.sweep + sweep
+            )
         elif sweep != 0:
-            pieces.append(Arc(circle.center, circle.radius, g.nodes[a].angle, sweep))
+            pieces.append(Arc._checked(circle.center, circle.radius, angle[k], sweep))
     if pieces and isinstance(pieces[-1], Segment):
-        pieces[-1] = Segment(pieces[-1].start, goal)
+        pieces[-1] = Segment._checked(pieces[-1].start, goal_pt)
     length = pieces_length(pieces)
 
     info_nodes = []
     touched: list[int] = []
-    for k in sequence:
-        node = g.nodes[k]
-        info_nodes.append({"point": list(node.point), "kind": node.kind, "obstacle": node.obstacle})
-        if node.obstacle is not None and node.obstacle not in touched:
-            touched.append(node.obstacle)
+    for k, (kind, wall) in enumerate(
+        zip(g.kind[hops].tolist(), g.obstacle[hops].tolist(), strict=True)
+    ):
+        obstacle = None if wall == _NO_WALL else wall
+        info_nodes.append({"point": xy[k], "kind": KINDS[kind], "obstacle": obstacle})
+        if obstacle is not None and obstacle not in touched:
+            touched.append(obstacle)
     return PlanResult(
         "shortest",
         Status.REACHED,
-        pieces or [Segment(start, goal)],
+        pieces or [Segment._checked(start_pt, goal_pt)],
         length,
         params=params,
         steps=steps,
