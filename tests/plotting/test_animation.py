@@ -1,0 +1,76 @@
+"""GIFs from a drawing callback: one frame per call, blitting draws what a full redraw draws."""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
+from PIL import Image, ImageSequence
+
+from motionlab.plotting.animation import save_animation
+
+
+def moving_dot() -> tuple[Figure, object, object]:
+    fig = Figure(figsize=(2, 2))
+    ax = fig.add_subplot()
+    ax.set_xlim(0, 10)
+    ax.set_ylim(0, 10)
+    ax.plot([0, 10], [5, 5], color="grey")
+    (dot,) = ax.plot([], [], "o", color="red", markersize=12)
+    title = ax.set_title("")
+    return fig, dot, title
+
+
+def frames_of(path: Path) -> list[np.ndarray]:
+    with Image.open(path) as gif:
+        return [np.asarray(f.convert("RGB")) for f in ImageSequence.Iterator(gif)]
+
+
+@pytest.mark.parametrize("blit", [False, True])
+def test_one_frame_per_update_at_the_asked_rate(tmp_path: Path, blit: bool) -> None:
+    fig, dot, title = moving_dot()
+    calls: list[int] = []
+
+    def update(k: int) -> None:
+        calls.append(k)
+        dot.set_data([k + 1], [5])
+        title.set_text(f"frame {k}")
+
+    out = tmp_path / "dot.gif"
+    save_animation(fig, update, 8, out, fps=10, artists=(dot, title) if blit else None)
+    assert calls == list(range(8))
+    frames = frames_of(out)
+    assert len(frames) == 8
+    with Image.open(out) as gif:
+        assert gif.info["duration"] == 100
+        assert gif.info["loop"] == 0
+    # the dot moves: consecutive frames differ, and the red moves right
+    reds = [np.flatnonzero(((f[..., 0] > 200) & (f[..., 1] < 80)).any(axis=0)) for f in frames]
+    centres = [r.mean() for r in reds]
+    assert all(b > a for a, b in itertools.pairwise(centres))
+
+
+def test_blitting_draws_the_same_frames_as_full_redraws(tmp_path: Path) -> None:
+    out = {}
+    for blit in (False, True):
+        fig, dot, title = moving_dot()
+
+        def update(k: int, dot=dot, title=title) -> None:
+            dot.set_data([2 * k + 1], [5])
+            title.set_text(f"frame {k}")
+
+        out[blit] = tmp_path / f"{blit}.gif"
+        save_animation(fig, update, 4, out[blit], artists=(dot, title) if blit else None)
+    for a, b in zip(frames_of(out[False]), frames_of(out[True]), strict=True):
+        # antialiased edges may differ by a palette step; the picture must not
+        assert np.mean(np.any(a != b, axis=-1)) < 0.01
+
+
+def test_no_frames_write_no_file(tmp_path: Path) -> None:
+    fig, dot, _ = moving_dot()
+    out = tmp_path / "none.gif"
+    save_animation(fig, lambda k: None, 0, out, artists=(dot,))
+    assert not out.exists()
