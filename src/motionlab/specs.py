@@ -53,14 +53,23 @@ _WHOLE = (int, np.integer)
 def describe_range(
     minimum: float | None, maximum: float | None, *, min_exclusive: bool = False
 ) -> str:
-    """The range as a message says it: ``'from 1 to 1e+06'``, ``'> 0'``, ``'>= 0'``."""
-    high = None if maximum is None or math.isinf(maximum) else f"{maximum:g}"
+    """The range as a message says it: ``'from 1 to 1e+06'``, ``'> 0'``, ``'>= 0'``.
+
+    Integer bounds are written in full (``'from 1 to 1000000'``), float bounds
+    with ``%g``.
+    """
+
+    def shown(bound: float) -> str:
+        return str(bound) if isinstance(bound, int) else f"{bound:g}"
+
+    high = None if maximum is None or math.isinf(maximum) else shown(maximum)
     if minimum is None:
         rule = "" if high is None else f"<= {high}"
     elif high is not None:
-        rule = f"> {minimum:g} and <= {high}" if min_exclusive else f"from {minimum:g} to {high}"
+        low = shown(minimum)
+        rule = f"> {low} and <= {high}" if min_exclusive else f"from {low} to {high}"
     else:
-        rule = f"> {minimum:g}" if min_exclusive else f">= {minimum:g}"
+        rule = f"> {shown(minimum)}" if min_exclusive else f">= {shown(minimum)}"
     return rule
 
 

@@ -11,10 +11,10 @@ from motionlab.bench.runner import BenchConfig, run_benchmark
 from motionlab.bench.storage import BenchDB
 from motionlab.errors import ParameterError
 
-from .conftest import ACCEPTANCE_PLANNERS
+from .checks import ACCEPTANCE_PLANNERS, check_lengths
 
 
-def test_serial_local_and_dask_store_identical_rows(tmp_path, check_lengths) -> None:
+def test_serial_local_and_dask_store_identical_rows(tmp_path) -> None:
     """Issue 8's acceptance command in small: the same planners, every engine, equal rows."""
     planners = ACCEPTANCE_PLANNERS
     config = BenchConfig(worlds=5, kind="disk", obstacles=(2, 6), planners=planners, seed=5)

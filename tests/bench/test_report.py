@@ -13,11 +13,13 @@ from motionlab.bench.runner import BenchConfig, run_benchmark
 from motionlab.bench.storage import BenchDB
 from motionlab.cli import main
 
+from .checks import CHEAP_PLANNERS, check_lengths
+
 
 @pytest.fixture
-def bench_db(tmp_path, bench_planners):
+def bench_db(tmp_path):
     path = tmp_path / "r.sqlite"
-    config = BenchConfig(worlds=12, kind="disk", obstacles=(2, 6), planners=bench_planners, seed=4)
+    config = BenchConfig(worlds=12, kind="disk", obstacles=(2, 6), planners=CHEAP_PLANNERS, seed=4)
     run_benchmark(config, path, engine="serial")
     return path
 
@@ -63,7 +65,7 @@ def test_report_plot_is_a_picture(bench_db, tmp_path, capsys) -> None:
 
 
 @pytest.mark.parametrize("kind", ["disk", "polygons"])
-def test_bug1_and_bug2_reach_the_goal_in_every_world(tmp_path, check_lengths, kind) -> None:
+def test_bug1_and_bug2_reach_the_goal_in_every_world(tmp_path, kind) -> None:
     config = BenchConfig(
         worlds=25, kind=kind, obstacles=(2, 7), planners=("bug1", "bug2", "shortest"), seed=8
     )

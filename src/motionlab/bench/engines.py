@@ -39,6 +39,7 @@ from typing import Any, Protocol
 
 from motionlab.bench.tasks import WorldTask, preload, run_batch
 from motionlab.errors import ParameterError
+from motionlab.specs import check_whole
 
 __all__ = [
     "ENGINES",
@@ -355,10 +356,7 @@ def check_engine(engine: str, workers: int, scheduler: str | None = None) -> Non
     """Raise :class:`ParameterError` for an engine, worker count or scheduler that cannot run."""
     if engine not in ENGINES:
         raise ParameterError(f"engine: unknown engine {engine!r} (allowed: local, dask)")
-    if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_WORKERS:
-        raise ParameterError(
-            f"workers: must be a whole number from 1 to {MAX_WORKERS}, got {workers!r}"
-        )
+    check_whole(workers, "workers", minimum=1, maximum=MAX_WORKERS)
     if scheduler is not None and engine != "dask":
         raise ParameterError(f"scheduler: only with engine 'dask', not {engine!r}")
     if engine == "dask":

@@ -11,6 +11,7 @@ from motionlab.bench.storage import BenchDB
 from motionlab.bench.tasks import OPTIMUM_PLANNER, WorldRecord, WorldTask, iter_worlds
 from motionlab.errors import ParameterError
 from motionlab.planners.registry import WORKSPACE_PLANNERS, get_planner
+from motionlab.specs import check_whole
 
 __all__ = ["MAX_WORLDS", "BenchConfig", "BenchSummary", "run_benchmark"]
 
@@ -45,16 +46,11 @@ class BenchConfig:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        if (
-            isinstance(self.worlds, bool)
-            or not isinstance(self.worlds, int)
-            or not 1 <= self.worlds <= MAX_WORLDS
-        ):
-            raise ParameterError(
-                f"worlds: must be a whole number from 1 to {MAX_WORLDS}, got {self.worlds!r}"
-            )
-        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
-            raise ParameterError(f"seed: must be a whole number >= 0, got {self.seed!r}")
+        # NumPy integers are whole numbers too; stored as ints (rows and JSON need them so).
+        object.__setattr__(
+            self, "worlds", check_whole(self.worlds, "worlds", minimum=1, maximum=MAX_WORLDS)
+        )
+        object.__setattr__(self, "seed", check_whole(self.seed, "seed", minimum=0))
         if not self.planners:
             raise ParameterError("planners: give at least one planner")
         if len(set(self.planners)) != len(self.planners):

@@ -37,6 +37,7 @@ from motionlab.cspace.torus import TWO_PI, wrap_angle
 from motionlab.errors import ParameterError
 from motionlab.geometry.shapes import Region
 from motionlab.jsonable import to_jsonable
+from motionlab.specs import check_whole
 from motionlab.worlds import World
 
 __all__ = [
@@ -57,15 +58,7 @@ _CHUNK_SLOTS = 1 << 20
 
 def check_resolution(resolution: object) -> int:
     """``resolution`` as an int in ``[4, 8192]``, or a :class:`ParameterError`."""
-    if (
-        isinstance(resolution, bool)
-        or not isinstance(resolution, (int, np.integer))
-        or not 4 <= int(resolution) <= MAX_RESOLUTION
-    ):
-        raise ParameterError(
-            f"resolution: must be a whole number from 4 to {MAX_RESOLUTION}, got {resolution!r}"
-        )
-    return int(resolution)
+    return check_whole(resolution, "resolution", minimum=4, maximum=MAX_RESOLUTION)
 
 
 def cell_centers(resolution: int) -> NDArray[np.float64]:

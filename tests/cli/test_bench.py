@@ -14,6 +14,7 @@ import pytest
 from motionlab.bench.storage import BenchDB
 from motionlab.cli import main
 
+from ..bench.checks import CHEAP_PLANNERS, check_lengths
 from ..cli_run import command, environment, run
 
 
@@ -98,9 +99,9 @@ def _count(db: Path) -> int:
 
 
 def test_a_killed_run_leaves_a_consistent_database_and_resumes(
-    tmp_path, bench_planners, check_lengths
+    tmp_path,
 ) -> None:
-    worlds, planners = 150, ",".join(bench_planners)
+    worlds, planners = 150, ",".join(CHEAP_PLANNERS)
     db = tmp_path / "killed.sqlite"
     args = ["--worlds", str(worlds), "--planners", planners, "--seed", "9", "--db", db.name]
     # Its own session, so that the run and its worker processes die together.
@@ -120,7 +121,7 @@ def test_a_killed_run_leaves_a_consistent_database_and_resumes(
         os.killpg(proc.pid, signal.SIGKILL)
         proc.wait()
     assert proc.returncode == -signal.SIGKILL
-    total = worlds * len(bench_planners)
+    total = worlds * len(CHEAP_PLANNERS)
     stored = _count(db)
     assert 0 < stored < total
 
@@ -129,7 +130,7 @@ def test_a_killed_run_leaves_a_consistent_database_and_resumes(
     assert conn.execute("PRAGMA foreign_key_check").fetchall() == []
     # A world's runs are committed together: no world is half done.
     per_world = conn.execute("SELECT COUNT(*) FROM runs GROUP BY world_id").fetchall()
-    assert {n for (n,) in per_world} == {len(bench_planners)}
+    assert {n for (n,) in per_world} == {len(CHEAP_PLANNERS)}
     assert conn.execute("SELECT COUNT(*) FROM worlds").fetchone()[0] == worlds
     (finished,) = conn.execute("SELECT finished FROM experiments").fetchone()
     assert finished is None

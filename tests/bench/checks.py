@@ -1,11 +1,10 @@
-"""Shared pieces of the bench tests: which planners to run and row invariants."""
+"""Shared pieces of the bench tests (``tests/bench`` and ``tests/cli/test_bench.py``):
+which planners to run and the row invariant on lengths."""
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Iterable, Mapping
 from typing import Any
-
-import pytest
 
 from motionlab.worlds import world_from_dict
 
@@ -15,7 +14,7 @@ ACCEPTANCE_PLANNERS = ("bug1", "bug2", "tangent-bug", "navigation")
 CHEAP_PLANNERS = ("shortest", "bug2")
 
 
-def _check_lengths(rows: Iterable[Mapping[str, Any]], worlds: Mapping[str, Any]) -> int:
+def check_lengths(rows: Iterable[Mapping[str, Any]], worlds: Mapping[str, Any]) -> int:
     """Every reached length is at least its world's optimum; return how many were checked.
 
     "At least" within the geometry tolerance ``1e-9 * scale`` (DESIGN section 7):
@@ -29,15 +28,3 @@ def _check_lengths(rows: Iterable[Mapping[str, Any]], worlds: Mapping[str, Any])
             assert row["length"] >= row["optimal_length"] - 1e-9 * scale, row
             checked += 1
     return checked
-
-
-@pytest.fixture
-def bench_planners() -> tuple[str, ...]:
-    """The planners of the long runs: the exact optimum and Bug2."""
-    return CHEAP_PLANNERS
-
-
-@pytest.fixture
-def check_lengths() -> Callable[[Iterable[Mapping[str, Any]], Mapping[str, Any]], int]:
-    """The invariant ``reached length >= optimal_length - 1e-9 * scale``, as a checker."""
-    return _check_lengths
