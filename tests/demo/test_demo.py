@@ -4,12 +4,9 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import subprocess
-import sys
 from html.parser import HTMLParser
 from pathlib import Path
-from types import MappingProxyType
 from typing import Any
 
 import pytest
@@ -17,7 +14,6 @@ from PIL import Image
 
 from motionlab.demo.report import Section
 from motionlab.demo.sections import SECTIONS
-from motionlab.errors import ParameterError
 
 from ..cli_run import run
 
@@ -303,44 +299,3 @@ def test_runs_from_any_folder_with_the_default_out(tmp_path: Path) -> None:
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "motionlab-demo" / "index.html").is_file()
     assert (tmp_path / "motionlab-demo" / "3b_gradient.png").is_file()
-
-
-def _part_here(out: Path) -> Section:
-    (out / "here.txt").write_text("here", encoding="utf-8")
-    return Section("here", "a part", (), numbers={"pid": os.getpid(), "info": MappingProxyType({})})
-
-
-def _part_there(out: Path) -> Section:
-    return Section("there", "another part", (), numbers={"pid": os.getpid()})
-
-
-def _part_failing(out: Path) -> Section:
-    raise ParameterError("this part fails")
-
-
-@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="workers are forked on Linux")
-def test_parts_in_worker_processes_come_back_in_report_order(tmp_path: Path) -> None:
-    from motionlab.demo.report import SectionSpec, run_demo
-
-    specs = [
-        SectionSpec("here", "a part", _part_here),
-        # Costlier: started first, still reported second.
-        SectionSpec("there", "another part", _part_there, cost=5.0),
-    ]
-    seen: list[tuple[int, int]] = []
-    result = run_demo(tmp_path, specs, workers=2, progress=lambda d, t, k: seen.append((d, t)))
-    assert [s.key for s in result.sections] == ["here", "there"]
-    pids = [s.numbers["pid"] for s in result.sections]
-    assert os.getpid() not in pids
-    # Numbers come back as plain data (results.json's), read-only mappings too.
-    assert result.sections[0].numbers["info"] == {}
-    assert (tmp_path / "here.txt").read_text(encoding="utf-8") == "here"
-    assert seen[-1] == (2, 2) and all(t == 2 for _, t in seen)
-    data = json.loads((tmp_path / "results.json").read_text(encoding="utf-8"))
-    assert list(data["sections"]) == ["here", "there"]
-    with pytest.raises(ParameterError, match="this part fails"):
-        run_demo(tmp_path, [*specs, SectionSpec("bad", "fails", _part_failing)], workers=2)
-    with pytest.raises(ParameterError, match="workers: must be an integer >= 1, got 0"):
-        run_demo(tmp_path, specs, workers=0)
-    serial = run_demo(tmp_path, specs, workers=1)
-    assert [s.numbers["pid"] for s in serial.sections] == [os.getpid(), os.getpid()]

@@ -15,6 +15,7 @@ from typing import Any
 
 from motionlab.errors import ParameterError
 from motionlab.jsonable import to_jsonable
+from motionlab.specs import check_whole
 
 __all__ = [
     "Check",
@@ -253,8 +254,7 @@ def run_demo(
         ``ok`` when all hold.
     """
     chosen = select_sections(specs, only)
-    if not (isinstance(workers, int) and workers >= 1):
-        raise ParameterError(f"workers: must be an integer >= 1, got {workers!r}")
+    workers = check_whole(workers, "workers", minimum=1)
     out.mkdir(parents=True, exist_ok=True)
     total = len(chosen)
     context = _fork_context() if min(workers, total) > 1 else None

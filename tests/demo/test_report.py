@@ -1,0 +1,195 @@
+"""The demo's report machinery on made-up parts: selection, ordering across worker processes,
+timing, ``results.json`` and an escaped, script-free ``index.html``."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+from html.parser import HTMLParser
+from pathlib import Path
+from types import MappingProxyType
+
+import numpy as np
+import pytest
+
+from motionlab.demo.report import (
+    Check,
+    Figure,
+    Section,
+    SectionSpec,
+    close_check,
+    is_demo_output,
+    run_demo,
+    select_sections,
+)
+from motionlab.errors import ParameterError
+
+
+# Module-level builders: with several workers a part is sent to its process by name.
+def build_quick(out: Path) -> Section:
+    return Section(
+        "q",
+        "quick <part>",
+        ("x < y & z",),
+        numbers={"point": np.array([1.5, 2.0]), "count": np.int64(3)},
+        checks=(close_check("one", 1.0, 1.0 + 1e-12, 1e-9, sheet="it is 1"),),
+    )
+
+
+def build_slow(out: Path) -> Section:
+    (out / "slow.png").write_bytes(b"\x89PNG")
+    total = sum(math.sqrt(k) for k in range(200_000))
+    return Section(
+        "s",
+        "slow",
+        ("a slow part",),
+        numbers={"total": total},
+        checks=(Check("own", 2, 2, True),),
+        figures=(Figure("slow.png", 'a "quoted" caption'),),
+    )
+
+
+def build_failing(out: Path) -> Section:
+    return Section("f", "failing", (), checks=(close_check("off", 1.0, 1.1, 1e-3),))
+
+
+SPECS = (
+    SectionSpec("q", "quick", build_quick, cost=1.0),
+    SectionSpec("s", "slow", build_slow, cost=5.0),
+    SectionSpec("f", "failing", build_failing, cost=1.0),
+)
+
+
+class Tags(HTMLParser):
+    def __init__(self) -> None:
+        super().__init__()
+        self.tags: list[str] = []
+        self.text: list[str] = []
+
+    def handle_starttag(self, tag: str, attrs: list) -> None:
+        self.tags.append(tag)
+
+    def handle_data(self, data: str) -> None:
+        self.text.append(data)
+
+
+def test_selection_keeps_report_order_and_names_what_is_allowed() -> None:
+    assert [s.key for s in select_sections(SPECS, None)] == ["q", "s", "f"]
+    assert [s.key for s in select_sections(SPECS, " f, q ")] == ["q", "f"]
+    with pytest.raises(ParameterError, match=r"^only: unknown part 'x' \(allowed: q, s, f\)$"):
+        select_sections(SPECS, "q,x")
+    with pytest.raises(ParameterError, match=r"^only: no part named in ' , ' \(allowed: q, s, f\)"):
+        select_sections(SPECS, " , ")
+
+
+def test_close_checks_and_their_source() -> None:
+    assert close_check("a", 1.0, 1.5, 0.5).ok and close_check("a", 1.0, 0.5, 0.5).ok
+    assert not close_check("a", 1.0, np.nextafter(1.5, 2.0), 0.5).ok
+    assert not close_check("a", 1.0, math.nan, math.inf).ok
+    assert not close_check("a", 1.0, math.inf, math.inf).ok
+    sheet = close_check("a", 1.0, 1.0, 0.0, sheet="one")
+    assert sheet.source == "problem set" and Check("b", 1, 1, True).source == "motionlab"
+    assert sheet.to_dict() == {
+        "name": "a",
+        "source": "problem set",
+        "sheet": "one",
+        "expected": 1.0,
+        "computed": 1.0,
+        "ok": True,
+        "tolerance": 0.0,
+    }
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_parts_come_back_in_report_order_timed_and_written(tmp_path: Path, workers: int) -> None:
+    calls: list[tuple[int, int, str]] = []
+    result = run_demo(
+        tmp_path, SPECS, progress=lambda d, t, k: calls.append((d, t, k)), workers=workers
+    )
+    assert [s.key for s in result.sections] == ["q", "s", "f"]
+    assert all(s.elapsed_s > 0 for s in result.sections)
+    assert not result.ok and [s.ok for s in result.sections] == [True, True, False]
+    assert calls[-1] == (3, 3, "done")
+    assert [d for d, _, _ in calls] == sorted(d for d, _, _ in calls)
+
+    data = json.loads((tmp_path / "results.json").read_text(encoding="utf-8"))
+    assert data["ok"] is False and list(data["sections"]) == ["q", "s", "f"]
+    assert data["sections"]["q"]["numbers"] == {"point": [1.5, 2.0], "count": 3}
+    assert data["sections"]["s"]["figures"] == ["slow.png"]
+    assert data["sections"]["f"]["checks"][0]["ok"] is False
+    assert is_demo_output(tmp_path)
+
+    page = (tmp_path / "index.html").read_text(encoding="utf-8")
+    parser = Tags()
+    parser.feed(page)
+    assert "script" not in parser.tags
+    assert "quick <part>" in "".join(parser.text) and "<part>" not in page
+    assert "x &lt; y &amp; z" in page
+    assert 'alt="a &quot;quoted&quot; caption"' in page
+    assert "some numbers differ" in page
+
+
+def test_only_the_chosen_parts_run(tmp_path: Path) -> None:
+    result = run_demo(tmp_path, SPECS, only="q")
+    assert [s.key for s in result.sections] == ["q"] and result.ok
+    assert "every number agrees" in (tmp_path / "index.html").read_text(encoding="utf-8")
+    assert not (tmp_path / "slow.png").exists()
+
+
+@pytest.mark.parametrize("workers", [0, -1, True, 1.5])
+def test_a_bad_worker_count_is_refused(tmp_path: Path, workers: object) -> None:
+    with pytest.raises(ParameterError, match=r"^workers: "):
+        run_demo(tmp_path / "never", SPECS, workers=workers)  # type: ignore[arg-type]
+    assert not (tmp_path / "never").exists()
+
+
+@pytest.mark.parametrize(
+    "content", [None, "", "not json", "[1, 2]", '{"motionlab": "1"}', b"\xff\xfe"]
+)
+def test_only_a_report_folder_is_a_demo_output(tmp_path: Path, content: object) -> None:
+    if isinstance(content, str):
+        (tmp_path / "results.json").write_text(content, encoding="utf-8")
+    elif isinstance(content, bytes):
+        (tmp_path / "results.json").write_bytes(content)
+    assert not is_demo_output(tmp_path)
+    (tmp_path / "results.json").write_text('{"motionlab": "1", "sections": {}}', encoding="utf-8")
+    assert is_demo_output(tmp_path)
+
+
+def _part_here(out: Path) -> Section:
+    (out / "here.txt").write_text("here", encoding="utf-8")
+    return Section("here", "a part", (), numbers={"pid": os.getpid(), "info": MappingProxyType({})})
+
+
+def _part_there(out: Path) -> Section:
+    return Section("there", "another part", (), numbers={"pid": os.getpid()})
+
+
+def _part_failing(out: Path) -> Section:
+    raise ParameterError("this part fails")
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="workers are forked on Linux")
+def test_parts_in_worker_processes_come_back_in_report_order(tmp_path: Path) -> None:
+    specs = [
+        SectionSpec("here", "a part", _part_here),
+        # Costlier: started first, still reported second.
+        SectionSpec("there", "another part", _part_there, cost=5.0),
+    ]
+    seen: list[tuple[int, int]] = []
+    result = run_demo(tmp_path, specs, workers=2, progress=lambda d, t, k: seen.append((d, t)))
+    assert [s.key for s in result.sections] == ["here", "there"]
+    pids = [s.numbers["pid"] for s in result.sections]
+    assert os.getpid() not in pids
+    # Numbers come back as plain data (results.json's), read-only mappings too.
+    assert result.sections[0].numbers["info"] == {}
+    assert (tmp_path / "here.txt").read_text(encoding="utf-8") == "here"
+    assert seen[-1] == (2, 2) and all(t == 2 for _, t in seen)
+    data = json.loads((tmp_path / "results.json").read_text(encoding="utf-8"))
+    assert list(data["sections"]) == ["here", "there"]
+    with pytest.raises(ParameterError, match="this part fails"):
+        run_demo(tmp_path, [*specs, SectionSpec("bad", "fails", _part_failing)], workers=2)
+    serial = run_demo(tmp_path, specs, workers=1)
+    assert [s.numbers["pid"] for s in serial.sections] == [os.getpid(), os.getpid()]
