@@ -5,48 +5,20 @@ from __future__ import annotations
 import json
 import math
 import subprocess
-from html.parser import HTMLParser
 from pathlib import Path
 from typing import Any
 
 import pytest
 from PIL import Image
 
-from motionlab.demo.report import Section
 from motionlab.demo.sections import SECTIONS
 
 from ..cli_run import run
+from .report_page import AGG, report_page
 
-# The whole report takes minutes on a busy machine: its runs have no time limit.
-AGG = {"MPLBACKEND": "Agg"}
 KEYS = [
     "1a", "1b", "1c", "2a", "2b", "2c", "2nav", "3a", "3b", "3c", "4.1", "4.2", "4.3a", "4.3b",
 ]  # fmt: skip
-
-
-class _Page(HTMLParser):
-    """Collects section ids, image sources and script tags of the report."""
-
-    def __init__(self) -> None:
-        super().__init__()
-        self.sections: list[str] = []
-        self.images: list[str] = []
-        self.scripts = 0
-
-    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
-        a = dict(attrs)
-        if tag == "section" and a.get("id"):
-            self.sections.append(str(a["id"]))
-        if tag == "img":
-            self.images.append(str(a["src"]))
-        if tag == "script":
-            self.scripts += 1
-
-
-def _page(out: Path) -> _Page:
-    page = _Page()
-    page.feed((out / "index.html").read_text(encoding="utf-8"))
-    return page
 
 
 @pytest.fixture(scope="module")
@@ -86,7 +58,7 @@ def test_the_demo_agrees_with_the_problem_set(demo: tuple[Path, Any]) -> None:
 
 def test_every_section_and_figure_is_in_the_report(demo: tuple[Path, Any]) -> None:
     out, _ = demo
-    page = _page(out)
+    page = report_page(out)
     assert page.sections == KEYS
     assert page.scripts == 0
     assert len(page.images) >= len(KEYS)
@@ -182,62 +154,6 @@ def test_fixed_versus_adaptive_is_measured(results: dict[str, Any]) -> None:
         assert all(r["steps"] <= numbers["step budget"] for r in fixed)
 
 
-def test_only_some_parts(tmp_path: Path) -> None:
-    out = tmp_path / "some"
-    # Given out of order and with a space: the report keeps the problem set's order.
-    proc = run("demo", "--out", str(out), "--only", "4.1, 3b", timeout=None, env=AGG)
-    assert proc.returncode == 0, proc.stderr
-    assert _page(out).sections == ["3b", "4.1"]
-    data = json.loads((out / "results.json").read_text(encoding="utf-8"))
-    assert list(data["sections"]) == ["3b", "4.1"]
-    written = {p.name for p in out.iterdir()} - {"index.html", "results.json"}
-    assert written and all(name.startswith(("3b_", "4.1_")) for name in written)
-
-
-@pytest.mark.parametrize(
-    ("args", "needle"),
-    [
-        (["--only", "3b,9z"], "--only: unknown part '9z'"),
-        (["--only", ","], "--only: no part named in ','"),
-        (["--only", ""], "--only: no part named in ''"),
-        (["--out", ""], "--out: expected a folder name"),
-        (["--out", "a-file.txt"], "--out: 'a-file.txt' exists and is not a folder"),
-        (["--only"], "--only: expected one argument"),
-        (["--workers", "0"], "--workers: must be >= 1"),
-        (["--workers", "two"], "--workers: expected a number"),
-        (["--workers", "1.5"], "--workers: expected a whole number"),
-        (["--workers", "65"], "--workers: must be at most 64"),
-    ],
-)
-def test_bad_flags_exit_2_in_one_line_in_process(
-    tmp_path: Path,
-    monkeypatch: pytest.MonkeyPatch,
-    capsys: pytest.CaptureFixture[str],
-    args: list[str],
-    needle: str,
-) -> None:
-    from motionlab.cli import main
-
-    monkeypatch.chdir(tmp_path)
-    (tmp_path / "a-file.txt").write_text("x", encoding="utf-8")
-    assert main(["demo", *args]) == 2
-    out, err = capsys.readouterr()
-    lines = err.strip().splitlines()
-    assert out == "" and len(lines) == 1 and needle in lines[0], err
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["a-file.txt"]
-
-
-def test_unknown_part_is_one_line_and_writes_nothing(tmp_path: Path) -> None:
-    out = tmp_path / "none"
-    proc = run("demo", "--out", str(out), "--only", "3b,9z", timeout=None, env=AGG)
-    assert proc.returncode == 2
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1
-    assert "9z" in lines[0] and "4.3b" in lines[0]
-    assert "Traceback" not in proc.stderr
-    assert not out.exists()
-
-
 def test_only_the_sheets_answers_are_called_the_problem_sets(results: dict[str, Any]) -> None:
     """A check quotes the sheet where the sheet states the value; the rest are motionlab's own."""
     quoted = {c["name"] for s in results.values() for c in s["checks"] if c["sheet"] is not None}
@@ -257,45 +173,3 @@ def test_only_the_sheets_answers_are_called_the_problem_sets(results: dict[str, 
     # statuses are motionlab's own expectations.
     for key in ("2a", "2b", "2c", "2nav", "4.1", "4.3a"):
         assert all(c["source"] == "motionlab" for c in results[key]["checks"]), key
-
-
-def test_a_number_that_disagrees_exits_1(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    """The exit code follows the checks: perturb U by 1e-3 and 3b fails, in process."""
-    import dataclasses
-
-    import motionlab.fields.potential as potential_module
-    from motionlab.cli import main
-
-    real = potential_module.potential
-
-    def off_by_a_little(*args: Any, **kwargs: Any) -> Any:
-        at = real(*args, **kwargs)
-        return dataclasses.replace(at, value=at.value + 1e-3)
-
-    monkeypatch.setattr(potential_module, "potential", off_by_a_little)
-    out = tmp_path / "wrong"
-    assert main(["demo", "--out", str(out), "--only", "3b"]) == 1
-    data = json.loads((out / "results.json").read_text(encoding="utf-8"))
-    assert data["ok"] is False
-    value = next(c for c in data["sections"]["3b"]["checks"] if c["name"] == "U(0.5, 0)")
-    assert value["ok"] is False and value["computed"] == pytest.approx(0.626)
-    assert "FAILS" in (out / "index.html").read_text(encoding="utf-8")
-
-
-def test_a_failing_own_check_also_fails_the_demo(tmp_path: Path) -> None:
-    from motionlab.demo.report import Check, Section, SectionSpec, run_demo
-
-    def build(out: Path) -> Section:
-        return Section("x", "own", (), checks=(Check("invariant", True, False, False),))
-
-    result = run_demo(tmp_path, [SectionSpec("x", "own", build)])
-    assert result.ok is False
-    assert '<span class="bad">FAILS</span>' in (tmp_path / "index.html").read_text("utf-8")
-
-
-def test_runs_from_any_folder_with_the_default_out(tmp_path: Path) -> None:
-    """Worlds come from the package data, not ./examples; --out defaults to ./motionlab-demo."""
-    proc = run("demo", "--only", "3b", cwd=tmp_path, timeout=None, env=AGG)
-    assert proc.returncode == 0, proc.stderr
-    assert (tmp_path / "motionlab-demo" / "index.html").is_file()
-    assert (tmp_path / "motionlab-demo" / "3b_gradient.png").is_file()

@@ -7,7 +7,6 @@ import json
 import math
 import os
 import sys
-from html.parser import HTMLParser
 from pathlib import Path
 from types import MappingProxyType
 
@@ -25,6 +24,8 @@ from motionlab.demo.report import (
     select_sections,
 )
 from motionlab.errors import ParameterError
+
+from .report_page import report_page
 
 
 # Module-level builders: with several workers a part is sent to its process by name.
@@ -60,19 +61,6 @@ SPECS = (
     SectionSpec("s", "slow", build_slow, cost=5.0),
     SectionSpec("f", "failing", build_failing, cost=1.0),
 )
-
-
-class Tags(HTMLParser):
-    def __init__(self) -> None:
-        super().__init__()
-        self.tags: list[str] = []
-        self.text: list[str] = []
-
-    def handle_starttag(self, tag: str, attrs: list) -> None:
-        self.tags.append(tag)
-
-    def handle_data(self, data: str) -> None:
-        self.text.append(data)
 
 
 def test_selection_keeps_report_order_and_names_what_is_allowed() -> None:
@@ -122,10 +110,9 @@ def test_parts_come_back_in_report_order_timed_and_written(tmp_path: Path, worke
     assert is_demo_output(tmp_path)
 
     page = (tmp_path / "index.html").read_text(encoding="utf-8")
-    parser = Tags()
-    parser.feed(page)
-    assert "script" not in parser.tags
-    assert "quick <part>" in "".join(parser.text) and "<part>" not in page
+    assert report_page(tmp_path).scripts == 0
+    assert report_page(tmp_path).sections == ["q", "s", "f"]
+    assert "quick &lt;part&gt;" in page and "<part>" not in page
     assert "x &lt; y &amp; z" in page
     assert 'alt="a &quot;quoted&quot; caption"' in page
     assert "some numbers differ" in page
@@ -193,3 +180,14 @@ def test_parts_in_worker_processes_come_back_in_report_order(tmp_path: Path) -> 
         run_demo(tmp_path, [*specs, SectionSpec("bad", "fails", _part_failing)], workers=2)
     serial = run_demo(tmp_path, specs, workers=1)
     assert [s.numbers["pid"] for s in serial.sections] == [os.getpid(), os.getpid()]
+
+
+def test_a_failing_own_check_also_fails_the_demo(tmp_path: Path) -> None:
+    from motionlab.demo.report import Check, Section, SectionSpec, run_demo
+
+    def build(out: Path) -> Section:
+        return Section("x", "own", (), checks=(Check("invariant", True, False, False),))
+
+    result = run_demo(tmp_path, [SectionSpec("x", "own", build)])
+    assert result.ok is False
+    assert '<span class="bad">FAILS</span>' in (tmp_path / "index.html").read_text("utf-8")
