@@ -1,4 +1,5 @@
-"""``motionlab demo``: the report's files, every section and figure, the key numbers, --only."""
+"""The demo's parts (demo/sections): every section and figure in the report, the key numbers
+against the problem set, and which checks quote the sheet."""
 
 from __future__ import annotations
 
