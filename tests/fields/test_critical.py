@@ -15,6 +15,7 @@ from motionlab.geometry.shapes import Circle, Polygon
 from motionlab.worlds import PotentialParams, World, load_world
 
 from ..budget import examples
+from ..sphere_worlds import sphere_worlds
 
 
 def everywhere(pts: np.ndarray) -> np.ndarray:
@@ -254,3 +255,48 @@ def test_kink_minimum_in_a_hole_corner() -> None:
     np.testing.assert_allclose(found[0].point, [6 + t, 1 + t], atol=5e-8)
     u = 2.0 * np.hypot(4.5 + t, 4.0 + t) - 2.0 + 0.5 * (1 / t - 1 / 0.8) ** 2
     assert found[0].value == pytest.approx(u, abs=1e-12)
+
+
+def _navigation_search(world: World, kappa: float, *, single_point: bool):
+    from motionlab.fields.navigation import navigation_function
+
+    nav = navigation_function(world, kappa)
+    kernels = (
+        {"gradient_at": nav.psi_gradient_at, "hessian_at": nav.psi_hessian_at}
+        if single_point
+        else {}
+    )
+    return find_critical_points(
+        nav.value,
+        nav.psi_gradient,
+        nav.psi_hessian,
+        world.boundary.shape.bounds(),  # type: ignore[union-attr]
+        lambda p: np.asarray(nav.clearance(p) > 0),
+        nav.length_scale(gaps=False),
+        samples_per_scale=4.0,
+        singular=[(float(nav.goal[0]), float(nav.goal[1]))],
+        **kernels,
+    )
+
+
+@settings(max_examples=examples(8), deadline=None)
+@given(sphere_worlds(), st.sampled_from([1.0, 2.5, 6.0]))
+def test_single_point_kernels_find_the_same_points(world: World, kappa: float) -> None:
+    # The single-point kernels equal the vectorised ones to rounding, so the
+    # search that uses them on small batches finds the same points, of the
+    # same kinds, to far below the search's own tolerance.
+    fast = _navigation_search(world, kappa, single_point=True)
+    slow = _navigation_search(world, kappa, single_point=False)
+    assert [p.kind for p in fast] == [p.kind for p in slow]
+    for a, b in zip(fast, slow, strict=True):
+        assert np.hypot(*np.subtract(a.point, b.point)) <= 1e-9 * world.scale
+
+
+def test_single_point_kernels_come_in_pairs() -> None:
+    def gradient_at(x: float, y: float) -> tuple[float, float]:
+        return x, y
+
+    with pytest.raises(ParameterError, match="gradient_at, hessian_at"):
+        find_critical_points(
+            np.sum, np.sum, np.sum, (0, 0, 1, 1), everywhere, 1.0, gradient_at=gradient_at
+        )

@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from motionlab.errors import ParameterError, WorldError
-from motionlab.fields.navigation import navigation_function
+from motionlab.fields.navigation import NavigationFunction, navigation_function
 from motionlab.geometry.shapes import Circle, Polygon
 from motionlab.worlds import BoxBoundary, DiskBoundary, World, default_world
 
@@ -169,20 +169,23 @@ def test_vectorised_over_leading_axes() -> None:
             assert np.array_equal(out[idx], method(pts[idx]))
 
 
-@pytest.mark.parametrize("kappa", KAPPAS)
-def test_single_point_gradient_equals_the_vectorised_one(kappa: int) -> None:
-    world = default_world()
-    nav = navigation_function(world, kappa)
+def _probe_points(nav: NavigationFunction) -> np.ndarray:
+    """Random points (inside obstacles too: NaN), points within 1e-12..1e-6 of
+    each wall (the double-double branch), the goal itself."""
     rng = np.random.default_rng(11)
-    # Random points (inside obstacles too: NaN), points within 1e-12..1e-6 of
-    # each wall (the double-double branch), the goal itself.
     pts = [rng.uniform(-10, 10, (400, 2))]
     for (cx, cy), r in zip(nav.centers, nav.radii, strict=True):
         a = rng.uniform(0, 2 * np.pi, 40)
         rr = r + rng.choice([-1, 1], 40) * 10.0 ** rng.uniform(-12, -6, 40)
         pts.append(np.stack([cx + rr * np.cos(a), cy + rr * np.sin(a)], axis=1))
     pts.append(nav.goal[None, :])
-    q = np.concatenate(pts)
+    return np.concatenate(pts)
+
+
+@pytest.mark.parametrize("kappa", KAPPAS)
+def test_single_point_gradient_equals_the_vectorised_one(kappa: int) -> None:
+    nav = navigation_function(default_world(), kappa)
+    q = _probe_points(nav)
     grad = nav.gradient(q)
     one = np.array([nav.gradient_at(x, y) for x, y in q.tolist()])
     np.testing.assert_array_equal(np.isnan(one), np.isnan(grad))
@@ -192,6 +195,21 @@ def test_single_point_gradient_equals_the_vectorised_one(kappa: int) -> None:
     norm = np.linalg.norm(grad[ok], axis=1, keepdims=True)
     scale = np.where(norm > 0, norm, 1.0)
     np.testing.assert_allclose(one[ok] / scale, grad[ok] / scale, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("kappa", KAPPAS)
+def test_single_point_psi_hessian_equals_the_vectorised_one(kappa: int) -> None:
+    nav = navigation_function(default_world(), kappa)
+    q = _probe_points(nav)
+    hess = nav.psi_hessian(q)
+    one = np.array([nav.psi_hessian_at(x, y) for x, y in q.tolist()])
+    assert one.shape == hess.shape
+    np.testing.assert_array_equal(np.isnan(one), np.isnan(hess))
+    ok = np.all(np.isfinite(hess), axis=(1, 2))
+    assert ok.sum() > 300
+    # Relative to the Hessian's size: next to a wall its entries reach 1e24.
+    scale = np.linalg.norm(hess[ok], axis=(1, 2))[:, None, None]
+    np.testing.assert_allclose(one[ok] / scale, hess[ok] / scale, rtol=0, atol=1e-12)
 
 
 def test_psi_gradient_is_a_positive_multiple_of_the_gradient() -> None:

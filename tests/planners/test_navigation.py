@@ -12,8 +12,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from motionlab.errors import ParameterError
-from motionlab.fields.navigation import navigation_function
-from motionlab.planners.navigation import navigation_descent
+from motionlab.fields.navigation import NavigationFunction, navigation_function
+from motionlab.planners.navigation import auto_kappa, navigation_descent
 from motionlab.planners.result import Status
 from motionlab.worlds import BoxBoundary, PolygonBoundary, World, default_world, load_world
 
@@ -350,3 +350,19 @@ def test_auto_kappa_runs_no_descent_twice(monkeypatch) -> None:
     assert calls == trials and len(set(calls)) == len(calls)
     assert result.params["kappa"] == trials[-1] and result.status is Status.REACHED
     assert result.steps == result.info["kappa_search"][-1]["steps"]
+
+
+def test_auto_kappa_descends_the_field_it_is_given() -> None:
+    # A builder of any DescentField: here the sphere-world function, counted,
+    # so the search must run on it and choose what the default search chooses.
+    world = default_world()
+    built: list[float] = []
+
+    def field(kappa: float) -> NavigationFunction:
+        built.append(kappa)
+        return navigation_function(world, kappa)
+
+    found, trials = auto_kappa(world, field=field)
+    assert (found, trials) == auto_kappa(world)
+    assert built == [t["kappa"] for t in trials]
+    assert found == trials[-1]["kappa"] == 4.4 and trials[-1]["status"] == "reached"

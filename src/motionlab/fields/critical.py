@@ -80,6 +80,9 @@ __all__ = ["CriticalKind", "CriticalPoint", "find_critical_points"]
 
 FloatArray = NDArray[np.float64]
 MaskFn = Callable[[FloatArray], NDArray[np.bool_]]
+# Single-point kernels on Python floats: (x, y) -> (gx, gy) and ((hxx, hxy), (hyx, hyy)).
+PointGradient = Callable[[float, float], tuple[float, float]]
+PointHessian = Callable[[float, float], tuple[tuple[float, float], tuple[float, float]]]
 CriticalKind = Literal["minimum", "saddle", "maximum"]
 
 # Largest grid the search builds (vertices); beyond it the caller must give a
@@ -90,6 +93,9 @@ MAX_VERTICES = 4_000_000
 # root) it falls by orders of magnitude in that many steps.
 STALL_WINDOW = 10
 STALL_DECREASE = 0.99
+# Batches of at most this many points go through the single-point kernels,
+# when given (a vectorised call on a few points costs ~100 us of NumPy overhead).
+SMALL_BATCH = 16
 
 
 @dataclass(frozen=True, slots=True)
@@ -187,6 +193,24 @@ def _seeds(gradient: FieldFn, free: MaskFn, region: Box, h: float) -> tuple[Floa
     return np.concatenate(seeds), centres[cell_ok & (winding == 1)]
 
 
+def _small_batches(
+    many: FieldFn,
+    one: Callable[[float, float], object],
+    shape: tuple[int, ...],
+) -> FieldFn:
+    """``many``, except that a batch of at most ``SMALL_BATCH`` points goes through ``one``."""
+
+    def fn(x: FloatArray) -> FloatArray:
+        pts = np.asarray(x, dtype=float)
+        flat = pts.reshape(-1, 2)
+        if len(flat) > SMALL_BATCH:
+            return np.asarray(many(pts), dtype=float)
+        out = np.array([one(p, q) for p, q in flat.tolist()], dtype=float)
+        return out.reshape(*pts.shape[:-1], *shape)
+
+    return fn
+
+
 def _classify(
     value: FieldFn, hessian: FieldFn, x: FloatArray, h: float
 ) -> tuple[CriticalKind, tuple[float, float]]:
@@ -216,6 +240,8 @@ def find_critical_points(
     xtol: float | None = None,
     max_newton: int = 100,
     singular: Sequence[tuple[float, float]] = (),
+    gradient_at: PointGradient | None = None,
+    hessian_at: PointHessian | None = None,
 ) -> list[CriticalPoint]:
     """All critical points of a field in ``region``, classified.
 
@@ -241,6 +267,14 @@ def find_critical_points(
         handles (the navigation function's goal, where ``psi = -inf``): the
         cell of index +1 round such a point holds no root, and no extremum is
         searched from values within ``1.5 h`` of it.
+    gradient_at, hessian_at : callable, optional
+        ``gradient`` and ``hessian`` at one point ``(x, y)`` on Python floats,
+        returning ``(gx, gy)`` and ``((hxx, hxy), (hyx, hyy))``; both or
+        neither. When given they replace the vectorised calls wherever the
+        search evaluates at most ``SMALL_BATCH`` points (the last seeds of
+        Newton's method, the one-by-one refinement and classification),
+        where NumPy's per-call cost outweighs the work. They must equal the
+        vectorised ones to rounding: the result is then the same.
 
     Returns
     -------
@@ -250,15 +284,21 @@ def find_critical_points(
     Raises
     ------
     ParameterError
-        For an empty region, a non-positive scale or a grid too large.
+        For an empty region, a non-positive scale, a grid too large or only one
+        of ``gradient_at`` and ``hessian_at``.
     """
     xmin, ymin, xmax, ymax = check_box(region, "region")
     if not (np.isfinite(length_scale) and length_scale > 0):
         raise ParameterError(f"length_scale: must be a finite number > 0, got {length_scale!r}")
     size = max(xmax - xmin, ymax - ymin)
     h = length_scale / samples_per_scale
+    if (gradient_at is None) != (hessian_at is None):
+        raise ParameterError("gradient_at, hessian_at: give both single-point kernels or neither")
     xtol = 1e-10 * max(size, 1.0) if xtol is None else xtol
     seeds, index_one = _seeds(gradient, free, (xmin, ymin, xmax, ymax), h)
+    if gradient_at is not None and hessian_at is not None:
+        gradient = _small_batches(gradient, gradient_at, (2,))
+        hessian = _small_batches(hessian, hessian_at, (2, 2))
 
     found: list[FloatArray] = []
     merge = 1e-7 * max(size, 1.0)

@@ -117,28 +117,35 @@ def _wall_beta(pts: FloatArray, centers: FloatArray, radii: FloatArray) -> Float
     r2 = radii * radii
     beta = squares - r2
     near = np.abs(beta) < (squares + r2) / 8.0
-    if np.any(near):
-        full = np.broadcast_to(pts, (*beta.shape, 2))[near]
-        beta[near] = _wall_beta_exact(
-            full,
-            *(np.broadcast_to(a, beta.shape)[near] for a in (centers[:, 0], centers[:, 1], radii)),
-        )
+    if not np.any(near):
+        return np.asarray(beta)
+    args = (pts[..., 0], pts[..., 1], centers[:, 0], centers[:, 1], radii)
+    if beta.size <= _SMALL_WALL_BATCH:
+        # A few points (a Newton step): every entry at once costs less than
+        # picking out the near ones; elementwise, the values are the same (far
+        # entries, whose splitting may overflow, are discarded).
+        with np.errstate(over="ignore", invalid="ignore"):
+            exact = _wall_beta_exact(*args)
+        return np.asarray(np.where(near, exact, beta))
+    beta[near] = _wall_beta_exact(*(np.broadcast_to(a, beta.shape)[near] for a in args))
     return np.asarray(beta)
 
 
-def _wall_beta_exact(
-    pts: FloatArray, cx: FloatArray, cy: FloatArray, radii: FloatArray
-) -> FloatArray:
-    """:func:`_wall_beta` in double-double arithmetic, for flat ``(k, 2)`` points."""
-    dx, ex = _two_sum(pts[:, 0], -cx)
-    dy, ey = _two_sum(pts[:, 1], -cy)
+# Up to this many (point, wall) pairs, _wall_beta's exact branch runs on all of them.
+_SMALL_WALL_BATCH = 256
+
+
+def _wall_beta_exact(x: Real, y: Real, cx: Real, cy: Real, r: Real) -> Real:
+    """:func:`_wall_beta` in double-double arithmetic, elementwise (arrays or floats)."""
+    dx, ex = _two_sum(x, -cx)
+    dy, ey = _two_sum(y, -cy)
     px, qx = _two_square(dx)
     py, qy = _two_square(dy)
-    pr, qr = _two_square(radii)
+    pr, qr = _two_square(r)
     s1, e1 = _two_sum(px, py)
     s2, e2 = _two_sum(s1, -pr)
     tail = e1 + e2 + qx + qy - qr + 2.0 * (dx * ex + dy * ey) + ex * ex + ey * ey
-    return np.asarray(s2 + tail)
+    return s2 + tail
 
 
 def _wall_beta_at(x: float, y: float, cx: float, cy: float, r: float) -> float:
@@ -150,15 +157,7 @@ def _wall_beta_at(x: float, y: float, cx: float, cy: float, r: float) -> float:
     beta = squares - r2
     if abs(beta) >= (squares + r2) / 8.0:
         return beta
-    dx, ex = _two_sum(x, -cx)
-    dy, ey = _two_sum(y, -cy)
-    px, qx = _two_square(dx)
-    py, qy = _two_square(dy)
-    pr, qr = _two_square(r)
-    s1, e1 = _two_sum(px, py)
-    s2, e2 = _two_sum(s1, -pr)
-    tail = e1 + e2 + qx + qy - qr + 2.0 * (dx * ex + dy * ey) + ex * ex + ey * ey
-    return float(s2 + tail)
+    return float(_wall_beta_exact(x, y, cx, cy, r))
 
 
 def _logaddexp_at(a: float, b: float) -> float:
@@ -303,6 +302,33 @@ class NavigationFunction:
             gy -= 2.0 * s * (y - cy) * inv_beta
         return gx, gy
 
+    def psi_hessian_at(self, x: float, y: float) -> tuple[tuple[float, float], tuple[float, float]]:
+        """:meth:`psi_hessian` at the single point ``(x, y)``, as ``((hxx, hxy), (hyx, hyy))``.
+
+        The same terms as the vectorised method, summed over the walls in the
+        same order: the critical-point search's Newton polish and the
+        descent's stall report call it one point at a time.
+        """
+        lgam, lb = self._log_terms_at(x, y)
+        inv_gamma = _exp_at(-lgam)
+        rx, ry = x - self._goal[0], y - self._goal[1]
+        two_k = 2.0 * self.kappa
+        inv_gamma2 = inv_gamma * inv_gamma
+        hxx = two_k * (inv_gamma - 2.0 * rx * rx * inv_gamma2)
+        # 0 * inv_gamma as the identity's off-diagonal gives (NaN at the goal).
+        hxy = two_k * (0.0 * inv_gamma - 2.0 * rx * ry * inv_gamma2)
+        hyy = two_k * (inv_gamma - 2.0 * ry * ry * inv_gamma2)
+        wxx = wxy = wyy = 0.0
+        for (cx, cy, _, s), lb_i in zip(self._walls, lb, strict=True):
+            inv_beta = _exp_at(-lb_i)
+            inv_beta2 = inv_beta * inv_beta
+            bx, by = 2.0 * s * (x - cx), 2.0 * s * (y - cy)
+            diag = 2.0 * s * inv_beta
+            wxx += diag - bx * bx * inv_beta2
+            wxy += 0.0 * inv_beta - bx * by * inv_beta2
+            wyy += diag - by * by * inv_beta2
+        return (hxx - wxx, hxy - wxy), (hxy - wxy, hyy - wyy)
+
     def gradient_at(self, x: float, y: float) -> tuple[float, float]:
         """:meth:`gradient` (``grad phi``) at the single point ``(x, y)``.
 
@@ -393,7 +419,9 @@ class NavigationFunction:
         """
         pts, lgam, lb = self._log_terms(q)
         out = np.empty(pts.shape)
-        with np.errstate(divide="ignore", invalid="ignore"):
+        # 1 / gamma and 1 / beta_i overflow to inf within a subnormal distance of the
+        # goal or a wall, as the single-point path does.
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             inv_gamma = np.exp(-lgam)
             inv_beta = np.exp(-lb)
             rel = pts - self.goal
@@ -739,6 +767,8 @@ def navigation_critical_points(
             scale,
             samples_per_scale=samples_per_scale,
             singular=singular,
+            gradient_at=nav.psi_gradient_at,
+            hessian_at=nav.psi_hessian_at,
         ):
             if all(math.dist(p.point, q.point) > merge for q in found):
                 found.append(p)

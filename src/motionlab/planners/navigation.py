@@ -55,14 +55,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
 from motionlab.errors import ParameterError
 from motionlab.fields.navigation import (
-    NavigationFunction,
     navigation_critical_points,
     navigation_function,
     resolve_kappa,
@@ -76,6 +75,7 @@ from motionlab.worlds import World, check_world
 __all__ = [
     "AUTO_KAPPA_MAX",
     "AUTO_KAPPA_RESOLUTION",
+    "DescentField",
     "auto_kappa",
     "is_automatic",
     "is_sphere_world",
@@ -101,9 +101,57 @@ PointFn = Callable[[float, float], float]
 GradientFn = Callable[[float, float], tuple[float, float]]
 
 
+class DescentField(Protocol):
+    """What the line-search descent and :func:`auto_kappa` need of a field.
+
+    :class:`~motionlab.fields.navigation.NavigationFunction` is one; a field
+    of another kind of world (a star world's) passes :func:`auto_kappa` a
+    builder of such objects, one per kappa. The ``*_at`` methods take one
+    point on Python floats (the descent's line search calls them thousands of
+    times); the others take ``(..., 2)`` arrays, as in
+    :mod:`motionlab.fields.navigation`. ``psi`` is any strictly increasing
+    function of the navigation function ``phi`` (its log-ratio form).
+    """
+
+    def psi_at(self, x: float, y: float) -> float:
+        """``psi`` at one point."""
+        ...
+
+    def psi_gradient_at(self, x: float, y: float) -> tuple[float, float]:
+        """``grad psi`` at one point."""
+        ...
+
+    def psi_hessian_at(self, x: float, y: float) -> tuple[tuple[float, float], tuple[float, float]]:
+        """The Hessian of ``psi`` at one point."""
+        ...
+
+    def clearance_at(self, x: float, y: float) -> float:
+        """Distance to the nearest wall (negative inside one)."""
+        ...
+
+    def psi(self, q: FloatArray) -> FloatArray:
+        """``psi``, vectorised."""
+        ...
+
+    def value(self, q: FloatArray) -> FloatArray:
+        """``phi``, vectorised."""
+        ...
+
+    def psi_gradient(self, q: FloatArray) -> FloatArray:
+        """``grad psi``, vectorised."""
+        ...
+
+    def psi_hessian(self, q: FloatArray) -> FloatArray:
+        """The Hessian of ``psi``, vectorised."""
+        ...
+
+
+FieldBuilder = Callable[[float], DescentField]
+
+
 def _descend(
     world: World,
-    nav: NavigationFunction,
+    nav: DescentField,
     *,
     max_steps: int,
     tol: float,
@@ -117,6 +165,8 @@ def _descend(
     ``clearance`` default to ``nav``'s single-point methods (a test passes
     the vectorised ones, the slow reference this must equal).
     """
+    # nav's own single-point kernels also refine a stall's critical point.
+    own = gradient is None
     psi = nav.psi_at if psi is None else psi
     gradient = nav.psi_gradient_at if gradient is None else gradient
     clearance = nav.clearance_at if clearance is None else clearance
@@ -169,18 +219,34 @@ def _descend(
         status = Status.REACHED if reached else Status.MAX_STEPS
         return status, np.array(path), max_steps, evaluations, {}
     q = np.array([x, y])
-    return Status.LOCAL_MINIMUM, np.array(path), len(path) - 1, evaluations, _stall_info(nav, q)
+    info = _stall_info(nav, q, single_point=own)
+    return Status.LOCAL_MINIMUM, np.array(path), len(path) - 1, evaluations, info
 
 
-def _stall_info(nav: NavigationFunction, q: FloatArray) -> dict[str, Any]:
-    """Where the descent stalled, and the critical point there (Newton on grad psi)."""
+def _stall_info(nav: DescentField, q: FloatArray, *, single_point: bool = False) -> dict[str, Any]:
+    """Where the descent stalled, and the critical point there (Newton on grad psi).
+
+    ``single_point``: Newton runs on ``nav``'s single-point kernels
+    (``psi_gradient_at``, ``psi_hessian_at``), equal to the vectorised ones
+    to rounding and free of NumPy's per-call cost.
+    """
     from scipy.optimize import root
 
+    gradient: Callable[[FloatArray], Any] = nav.psi_gradient
+    hessian: Callable[[FloatArray], Any] = nav.psi_hessian
+    if single_point:
+
+        def gradient(p: FloatArray) -> FloatArray:
+            return np.array(nav.psi_gradient_at(float(p[0]), float(p[1])))
+
+        def hessian(p: FloatArray) -> FloatArray:
+            return np.array(nav.psi_hessian_at(float(p[0]), float(p[1])))
+
     info: dict[str, Any] = {"stopped_at": q.tolist()}
-    sol = root(nav.psi_gradient, q, jac=nav.psi_hessian, method="hybr")
+    sol = root(gradient, q, jac=hessian, method="hybr")
     x = np.asarray(sol.x, dtype=float)
     if sol.success and np.all(np.isfinite(x)) and np.isfinite(nav.psi(x)):
-        kind = classify_hessian(nav.psi_hessian(x))[0]
+        kind = classify_hessian(hessian(x))[0]
         info["critical_point"] = {"point": x.tolist(), "kind": kind, "value": float(nav.value(x))}
     return info
 
@@ -188,19 +254,20 @@ def _stall_info(nav: NavigationFunction, q: FloatArray) -> dict[str, Any]:
 Descent = tuple[Status, FloatArray, int, int, dict[str, Any]]
 
 
-def _run(world: World, kappa: float, *, max_steps: int, tol: float) -> Descent:
-    return _descend(world, navigation_function(world, kappa), max_steps=max_steps, tol=tol)
+def _sphere_field(world: World) -> FieldBuilder:
+    """The sphere-world navigation function of ``world``, by kappa."""
+    return lambda kappa: navigation_function(world, kappa)
 
 
 def _search_kappa(
-    world: World, *, max_steps: int, tol: float, kappa_max: int
+    world: World, field: FieldBuilder, *, max_steps: int, tol: float, kappa_max: int
 ) -> tuple[float | None, list[dict[str, Any]], dict[float, Descent]]:
     """:func:`auto_kappa`, also returning every descent it ran, by kappa."""
     trials: list[dict[str, Any]] = []
     runs: dict[float, Descent] = {}
 
     def succeeds(k: float) -> bool:
-        runs[k] = _run(world, k, max_steps=max_steps, tol=tol)
+        runs[k] = _descend(world, field(k), max_steps=max_steps, tol=tol)
         status, _, steps, _, _ = runs[k]
         trials.append({"kappa": k, "status": status.value, "steps": steps})
         return status is Status.REACHED
@@ -218,6 +285,7 @@ def _search_kappa(
 def auto_kappa(
     world: World,
     *,
+    field: FieldBuilder | None = None,
     max_steps: int = 20_000,
     tol: float | None = None,
     kappa_max: int = AUTO_KAPPA_MAX,
@@ -228,7 +296,26 @@ def auto_kappa(
     succeeds, tries ``k - 0.9, k - 0.8, ..., k - 0.1`` in ascending order and
     returns the first success. Success is *checked* at every candidate, never
     assumed monotone in kappa; values below ``k - 1`` are not revisited (every
-    integer below ``k`` failed).
+    integer below ``k`` failed). Each descent is this planner's line search.
+    Whether the chosen kappa's field has spurious minima elsewhere is a
+    separate check (the sphere world's: :func:`navigation_descent` runs
+    :func:`~motionlab.fields.navigation.navigation_critical_points` on the
+    chosen kappa only).
+
+    Parameters
+    ----------
+    world : World
+        With start and goal.
+    field : callable, optional
+        ``kappa -> DescentField``: the field to descend at each kappa tried
+        (e.g. a star world's navigation function); default the sphere-world
+        navigation function of ``world``.
+    max_steps : int
+        Line-search steps per descent.
+    tol : float, optional
+        Goal tolerance, default ``1e-6 * world.scale``.
+    kappa_max : int
+        The largest integer kappa tried.
 
     Returns
     -------
@@ -236,9 +323,18 @@ def auto_kappa(
         ``None`` when no kappa up to ``kappa_max`` succeeds.
     trials : list of dict
         ``{kappa, status, steps}`` for every descent run, in order.
+
+    Examples
+    --------
+    >>> from motionlab.worlds import default_world
+    >>> auto_kappa(default_world())[0]
+    4.4
     """
     tol = 1e-6 * world.scale if tol is None else tol
-    found, trials, _ = _search_kappa(world, max_steps=max_steps, tol=tol, kappa_max=kappa_max)
+    build = _sphere_field(world) if field is None else field
+    found, trials, _ = _search_kappa(
+        world, build, max_steps=max_steps, tol=tol, kappa_max=kappa_max
+    )
     return found, trials
 
 
@@ -258,7 +354,7 @@ def _choose_kappa(
             raise ParameterError(f"kappa: expected a number >= 1 or 'auto', got {kappa!r}")
         return resolve_kappa(world, kappa), {}, {}
     found, trials, runs = _search_kappa(
-        world, max_steps=max_steps, tol=tol, kappa_max=AUTO_KAPPA_MAX
+        world, _sphere_field(world), max_steps=max_steps, tol=tol, kappa_max=AUTO_KAPPA_MAX
     )
     info: dict[str, Any] = {
         "kappa_search": trials,
