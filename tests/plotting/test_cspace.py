@@ -26,12 +26,10 @@ from motionlab.plotting.cspace import (
 )
 from motionlab.plotting.world import obstacle_color
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
-
 
 @pytest.fixture(scope="module")
-def problem1() -> ml.World:
-    return ml.load_world(EXAMPLES / "problem1_rr_arm.yaml")
+def problem1(examples_dir: Path) -> ml.World:
+    return ml.load_world(examples_dir / "problem1_rr_arm.yaml")
 
 
 @pytest.fixture(scope="module")

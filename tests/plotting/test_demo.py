@@ -20,8 +20,6 @@ from motionlab.plotting.demo import (
     plot_step_lengths,
 )
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
-
 
 @pytest.fixture(scope="module")
 def world() -> ml.World:
@@ -78,8 +76,8 @@ def test_an_unbounded_world_is_framed_round_its_paths_at_most_half_its_size_out(
         assert fig.axes[0].get_ylim() == pytest.approx((y0 - margin, shown + margin))
 
 
-def test_the_gradient_arrow_is_drawn_to_scale(world) -> None:
-    field = ml.field("potential", ml.load_world(EXAMPLES / "problem3_potential.yaml"))
+def test_the_gradient_arrow_is_drawn_to_scale(examples_dir: Path) -> None:
+    field = ml.field("potential", ml.load_world(examples_dir / "problem3_potential.yaml"))
     at = field.evaluate([0.5, 0.0])
     region = (-1.0, 5.0, -2.0, 2.0)
     fig = plot_gradient_at(
@@ -92,8 +90,8 @@ def test_the_gradient_arrow_is_drawn_to_scale(world) -> None:
     assert arrow.get_label() == f"∇U = ({at.gradient[0]:.4g}, {at.gradient[1]:.4g})"
 
 
-def test_the_attribution_shows_the_arms_reach() -> None:
-    world = ml.load_world(EXAMPLES / "problem1_rr_arm.yaml")
+def test_the_attribution_shows_the_arms_reach(examples_dir: Path) -> None:
+    world = ml.load_world(examples_dir / "problem1_rr_arm.yaml")
     fig = plot_attribution(world, ml.cspace(world, resolution=32))
     reach = next(ln for ln in fig.axes[0].lines if ln.get_label() == "reach of the arm")
     x, y = reach.get_data()
