@@ -49,11 +49,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise CommandError(f"no command given (choose from {', '.join(args.commands)})")
         code: int = args.run(args)
         return code
-    except CommandError as err:
-        print(f"motionlab: error: {err}", file=sys.stderr)
-        return 2
-    except MotionlabError as err:
-        print(f"motionlab: error: {err}", file=sys.stderr)
+    except (CommandError, MotionlabError) as err:
+        # The top-level parser's own errors already name it ("motionlab: ...").
+        print(f"motionlab: error: {str(err).removeprefix('motionlab: ')}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("motionlab: interrupted", file=sys.stderr)
