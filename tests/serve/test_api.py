@@ -25,9 +25,10 @@ from motionlab.errors import MotionlabError
 from motionlab.fields.potential import PotentialField
 from motionlab.planners.registry import PLANNERS, WORKSPACE_PLANNERS, get_planner
 from motionlab.serve import CONTENT_SECURITY_POLICY, Limits, create_app
-from motionlab.serve.compute import rle
 from motionlab.worlds import default_world, load_world, world_from_dict, world_to_dict
 from tests.cli_run import run
+
+from .test_compute import decode
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
@@ -426,20 +427,6 @@ def test_field_navigation_needs_a_sphere_world(client: TestClient) -> None:
 
 
 # ------------------------------------------------------------------ cspace
-
-
-def decode(runs: list[int], size: int) -> np.ndarray:
-    values, counts = np.array(runs[0::2]), np.array(runs[1::2])
-    assert counts.sum() == size
-    return np.repeat(values, counts)
-
-
-def test_rle_round_trip() -> None:
-    rng = np.random.default_rng(3)
-    for _ in range(20):
-        data = rng.integers(0, 3, size=int(rng.integers(1, 200)))
-        assert np.array_equal(decode(rle(data), data.size), data)
-    assert rle(np.array([], dtype=int)) == []
 
 
 def test_cspace_is_cspace_json_with_the_raster_and_path(client: TestClient) -> None:
