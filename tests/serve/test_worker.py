@@ -44,7 +44,8 @@ def test_a_pool_answers_errs_and_survives_its_time_limit() -> None:
                     time_limit=60.0,
                 )
 
-            # Tangent Bug with a tiny integration step runs for about a minute: at 0.2 s it is killed.
+            # Tangent Bug with a tiny integration step runs for about a minute:
+            # at 0.2 s it is killed.
             slow = {
                 "world": WORLD,
                 "planner": "tangent-bug",
