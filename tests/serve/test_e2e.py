@@ -268,3 +268,68 @@ def test_playground_end_to_end(server: str, tmp_path: Path) -> None:
     assert len(problems) <= 1, problems
     for name in ("plan", "fields", "cspace"):
         assert (tmp_path / f"{name}.png").stat().st_size > 10_000
+
+
+def point_along(pieces: tuple[Any, ...], s: float) -> np.ndarray:
+    """The point at arc length ``s`` along exact pieces (the library's own, not the page's)."""
+    for piece in pieces:
+        if s <= piece.length or piece is pieces[-1]:
+            return np.asarray(piece.point_at(min(s, piece.length)), dtype=float)
+        s -= piece.length
+    raise AssertionError("no pieces")
+
+
+def test_compare_four_planners_and_animate_along_the_exact_path(server: str) -> None:
+    from playwright.sync_api import expect, sync_playwright
+
+    import motionlab as ml
+
+    world = ml.default_world()
+    data = world_to_dict(world)
+    optimum = post(server, "/api/plan", {"world": data, "planner": "shortest"})
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
+        page = browser.new_page(viewport={"width": 1400, "height": 900})
+        page.set_default_timeout(TIMEOUT_MS)
+        problems: list[str] = []
+        page.on("pageerror", lambda err: problems.append(f"page error: {err}"))
+        page.on("console", lambda m: problems.append(m.text) if m.type == "error" else None)
+        page.goto(server)
+        page.wait_for_selector("body[data-ready='true']")
+
+        # Four planners side by side; a fifth cannot be ticked.
+        chosen = ("bug1", "bug2", "tangent-bug", "potential")
+        for name in chosen:
+            page.get_by_test_id(f"compare-{name}").check()
+        expect(page.get_by_test_id("compare-navigation")).to_be_disabled()
+        for name in chosen:
+            api = post(server, "/api/plan", {"world": data, "planner": name})
+            row = page.get_by_test_id(f"compare-row-{name}").locator("td")
+            expect(row.nth(1)).to_have_text(api["status"])
+            expect(row.nth(2)).to_have_text(f"{api['length']:.3f}")
+            ratio = api["length"] / optimum["length"] if api["status"] == "reached" else None
+            expect(row.nth(3)).to_have_text("–" if ratio is None else f"{ratio:.3f}")
+            expect(row.nth(4)).to_have_text(str(api["steps"]))
+        page.get_by_test_id("compare-bug1").uncheck()
+        expect(page.get_by_test_id("compare-navigation")).to_be_enabled()
+        expect(page.get_by_test_id("compare-row-bug1")).to_have_count(0)
+
+        # The animation slider puts the robot at that fraction of the exact path's length.
+        page.get_by_test_id("planner-select").select_option("bug2")
+        bug2 = ml.plan("bug2", world)
+        expect(page.get_by_test_id("length")).to_have_text(f"{bug2.length:.6f}")
+        slider = page.get_by_test_id("anim-slider")
+        for permille in (250, 500, 900):
+            slider.fill(str(permille))
+            expected = point_along(bug2.pieces, permille / 1000 * bug2.length)
+            np.testing.assert_allclose(circle_centre(page, "robot"), expected, atol=1e-6)
+
+        # Play runs to the goal and stops there.
+        play = page.get_by_test_id("play")
+        play.click()
+        expect(play).to_have_text("❚❚ pause")
+        expect(play).to_have_text("▶ play", timeout=20_000)
+        np.testing.assert_allclose(circle_centre(page, "robot"), world.goal, atol=1e-6)
+        assert slider.input_value() == "1000"
+        browser.close()
+    assert problems == [], problems
