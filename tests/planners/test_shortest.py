@@ -525,9 +525,9 @@ def test_the_collision_prefilter_equals_the_exact_test(n: int, seed: int, eps: f
 @settings(max_examples=examples(40))
 @given(disk_worlds(max_circles=6))
 def test_the_scalar_build_and_search_equal_the_vectorised_ones(world: World) -> None:
-    # Few circles take the scalar graph build and the heap search; the
-    # vectorised build and the sparse-matrix search must give the same graph
-    # (same nodes in the same order, same candidate segments) and optimum.
+    # Few circles take the scalar graph build and the A* search; the
+    # vectorised build and Dijkstra on a sparse matrix must give the same
+    # graph (same nodes in the same order, same candidate segments) and optimum.
     from motionlab.planners.shortest import (
         _arcs,
         _build,
@@ -550,7 +550,8 @@ def test_the_scalar_build_and_search_equal_the_vectorised_ones(world: World) -> 
     ei = np.concatenate([full.seg_i[free], ai])
     ej = np.concatenate([full.seg_j[free], aj])
     ew = np.concatenate([np.hypot(*(full.xy[ej[: free.sum()]] - full.xy[ei[: free.sum()]]).T), aw])
-    routes = [search(len(full.xy), ei, ej, ew) for search in (_search, _search_few)]
+    to_goal = np.hypot(*(full.xy - full.xy[1]).T)
+    routes = [_search(len(full.xy), ei, ej, ew), _search_few(len(full.xy), ei, ej, ew, to_goal)]
     assert routes[0] is not None and routes[1] is not None
     lengths = [math.fsum(ew[e] for e in used) for _, used in routes]
     assert lengths[0] == pytest.approx(lengths[1], rel=1e-12)

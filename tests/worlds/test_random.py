@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 import shapely
@@ -121,3 +123,26 @@ def test_exact_obstacle_count() -> None:
 def test_bad_parameters_and_impossible_density_raise(call, match: str) -> None:
     with pytest.raises(ParameterError, match=match):
         call()
+
+
+@settings(max_examples=examples(30))
+@given(seeds)
+def test_disk_worlds_are_the_draws_of_numpy_uniform(seed: int) -> None:
+    # The generator draws three doubles per proposal at once; the circles
+    # must be those that separate rng.uniform / rng.random calls give (so a
+    # seed keeps naming the same world): a reference rejection sampler.
+    rng = np.random.default_rng(seed)
+    count = int(rng.integers(2, 7))
+    circles: list[tuple[tuple[float, float], float]] = []
+    while len(circles) < count:
+        r = float(rng.uniform(0.8, 2.5))
+        rho = (10.0 - r - 0.3) * math.sqrt(float(rng.random()))
+        theta = float(rng.uniform(0.0, 2 * math.pi))
+        c = (rho * math.cos(theta), rho * math.sin(theta))
+        if any(math.dist(c, p) <= r + 0.3 for p in ((-9.0, 0.0), (9.0, 0.0))):
+            continue
+        if any(math.dist(c, o) <= q + r + 0.3 for o, q in circles):
+            continue
+        circles.append((c, r))
+    world = random_disk_world(seed)
+    assert [(o.center, o.radius) for o in world.obstacles] == circles

@@ -34,8 +34,9 @@ so it contributes no nodes, only the collision test.
 Small worlds cost what NumPy's per-call overhead costs, not what the
 geometry does: start and goal among a few circles (the common case of a
 benchmark) are built one tangent at a time in scalar arithmetic, and a
-graph of a few hundred edges is searched with a binary heap in Python; the
-vectorised build and the sparse-matrix search take the rest. Both pairs give
+graph of a few hundred edges is searched by A* (the straight-line distance
+to the goal as the estimate, which no edge beats) with a binary heap in
+Python; the vectorised build and Dijkstra on a sparse matrix take the rest. Both pairs give
 the same graph and the same optimum (a test holds them together).
 
 References
@@ -44,6 +45,9 @@ References
    collision-free paths among polyhedral obstacles", Comm. ACM 22(10), 1979,
    doi:10.1145/359156.359164.
 .. [2] J.-C. Latombe, *Robot Motion Planning*, Kluwer, 1991, ch. 4.
+.. [3] P. E. Hart, N. J. Nilsson and B. Raphael, "A formal basis for the
+   heuristic determination of minimum cost paths", IEEE Trans. Systems
+   Science and Cybernetics 4(2), 1968, doi:10.1109/TSSC.1968.300136.
 """
 
 from __future__ import annotations
@@ -56,8 +60,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import dijkstra
 
 from motionlab.geometry.angles import TWO_PI, wrap_angle
 from motionlab.geometry.intersect import segments_enter, segments_enter_circles
@@ -304,10 +306,8 @@ def _bitangents(
 # Per bitangent of a pair (outer +, outer -, inner +, inner -): the sign of
 # the offset from the centre line, and the turn from the first circle's
 # normal to the second's.
-_SIGNS = (1.0, -1.0, 1.0, -1.0)
-_TURNS = (0.0, 0.0, math.pi, math.pi)
-_BITANGENT_SIGN = np.array(_SIGNS)
-_BITANGENT_TURN = np.array(_TURNS)
+_BITANGENT_SIGN = np.array([1.0, -1.0, 1.0, -1.0])
+_BITANGENT_TURN = np.array([0.0, 0.0, math.pi, math.pi])
 
 
 def _on_circles(centres: FloatArray, radii: FloatArray, theta: FloatArray) -> FloatArray:
@@ -346,8 +346,8 @@ class _Graph:
 # Up to this many circles, in a world with no polygon corner to turn round,
 # the graph is built one tangent at a time in scalar arithmetic (the same
 # formulas as the vectorised build), where NumPy's per-call overhead would
-# dominate; and a graph of up to _FEW_EDGES edges is searched by a heap in
-# Python rather than through a sparse matrix.
+# dominate; and a graph of up to _FEW_EDGES edges is searched by A* with a
+# heap in Python rather than by Dijkstra through a sparse matrix.
 _FEW_CIRCLES = 8
 _FEW_EDGES = 1000
 
@@ -363,45 +363,54 @@ def _build_few(world: World, start: Point, goal: Point) -> _Graph:
     circles = _circle_arrays(world)
     index_of, centres, radii = circles
     rows = [(cx, cy, r) for (cx, cy), r in zip(centres.tolist(), radii.tolist(), strict=True)]
-    xy = [start[0], start[1], goal[0], goal[1]]
+    cos, sin, acos, atan2, hypot = math.cos, math.sin, math.acos, math.atan2, math.hypot
+    xs, ys = [start[0], goal[0]], [start[1], goal[1]]
     circle_of: list[int] = []
     angle: list[float] = []
     seg_i, seg_j = [0], [1]
-
-    def tangent(m: int, theta: float) -> int:
-        cx, cy, r = rows[m]
-        xy.extend((cx + r * math.cos(theta), cy + r * math.sin(theta)))
-        circle_of.append(m)
-        angle.append(theta)
-        return 1 + len(angle)
-
     for m, (cx, cy, r) in enumerate(rows):
         for p in (0, 1):
-            rx, ry = xy[2 * p] - cx, xy[2 * p + 1] - cy
-            d = math.hypot(rx, ry)
+            rx, ry = xs[p] - cx, ys[p] - cy
+            d = hypot(rx, ry)
             if not d > r:
                 continue
-            phi = math.atan2(ry, rx)
-            alpha = math.acos(r / d)
+            phi = atan2(ry, rx)
+            alpha = acos(r / d)
             for theta in (phi - alpha, phi + alpha):
                 seg_i.append(p)
-                seg_j.append(tangent(m, theta))
+                seg_j.append(len(xs))
+                xs.append(cx + r * cos(theta))
+                ys.append(cy + r * sin(theta))
+                circle_of.append(m)
+                angle.append(theta)
     for k, (c1x, c1y, r1) in enumerate(rows):
         for other in range(k + 1, len(rows)):
             c2x, c2y, r2 = rows[other]
             rx, ry = c2x - c1x, c2y - c1y
-            d = math.hypot(rx, ry)
-            phi = math.atan2(ry, rx)
-            for reach, sign, turn in zip(
-                (r1 - r2, r1 - r2, r1 + r2, r1 + r2), _SIGNS, _TURNS, strict=True
-            ):
-                if d > abs(reach):
-                    th1 = phi + math.acos(reach / d) * sign
-                    seg_i.append(tangent(k, th1))
-                    seg_j.append(tangent(other, th1 + turn))
+            d = hypot(rx, ry)
+            phi = atan2(ry, rx)
+            # Outer (+, -), then inner (+, -): _bitangents' order and formulas
+            # (phi + offset * sign, then + 0 or + pi on the second circle).
+            pairs = []
+            if d > abs(r1 - r2):
+                offset = acos((r1 - r2) / d)
+                pairs += [(phi + offset, phi + offset), (phi - offset, phi - offset)]
+            if d > abs(r1 + r2):
+                offset = acos((r1 + r2) / d)
+                pairs += [
+                    (phi + offset, phi + offset + math.pi),
+                    (phi - offset, phi - offset + math.pi),
+                ]
+            for th1, th2 in pairs:
+                seg_i.append(len(xs))
+                seg_j.append(len(xs) + 1)
+                xs += (c1x + r1 * cos(th1), c2x + r2 * cos(th2))
+                ys += (c1y + r1 * sin(th1), c2y + r2 * sin(th2))
+                circle_of += (k, other)
+                angle += (th1, th2)
     extra = len(angle)
     return _Graph(
-        np.array(xy).reshape(-1, 2),
+        np.column_stack((xs, ys)),
         np.array([0, 1] + [_TANGENT] * extra, dtype=np.int8),
         np.concatenate([np.full(2, _NO_WALL), index_of[circle_of]]),
         np.array([0.0, 0.0, *angle]),
@@ -542,6 +551,11 @@ def _search(
     Returns the node sequence and the edge taken at each step (the lightest
     of parallel edges), or ``None`` when node 1 is not reached.
     """
+    # Imported here: SciPy's sparse graphs take a second to import, and small
+    # graphs (a benchmark's worlds) never need them (_search_few).
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import dijkstra
+
     # Both directions; for each ordered pair keep the lightest edge (two
     # tangent points on a circle are joined by two arcs).
     src = np.concatenate([ei, ej])
@@ -573,32 +587,40 @@ def _search(
 
 
 def _search_few(
-    n: int, ei: NDArray[np.int_], ej: NDArray[np.int_], ew: FloatArray
+    n: int, ei: NDArray[np.int_], ej: NDArray[np.int_], ew: FloatArray, to_goal: FloatArray
 ) -> tuple[list[int], list[int]] | None:
-    """:func:`_search` for a small graph: Dijkstra with a binary heap, in Python.
+    """:func:`_search` for a small graph: A* with a binary heap, in Python.
 
-    The same optimum (ties between equally short routes may be broken
-    differently); it records the edge reaching each node as it relaxes it.
+    ``to_goal[k]`` is the straight-line distance from node ``k`` to the goal:
+    no edge is shorter than the chord between its ends (an arc's length
+    ``r * gap`` is at least ``2 r sin(gap / 2)``), so the estimate is
+    consistent and the first time the goal leaves the heap its distance is
+    the optimum, the same as Dijkstra's (ties between equally short routes
+    may be broken differently). Nodes farther from the goal than the optimum
+    allows are never expanded. The edge reaching each node is recorded as
+    it is relaxed.
     """
     adjacent: list[list[tuple[int, float, int]]] = [[] for _ in range(n)]
     for e, (i, j, w) in enumerate(zip(ei.tolist(), ej.tolist(), ew.tolist(), strict=True)):
         adjacent[i].append((j, w, e))
         adjacent[j].append((i, w, e))
+    rest = to_goal.tolist()
     dist = [math.inf] * n
     back: list[tuple[int, int]] = [(-1, -1)] * n
     dist[0] = 0.0
-    heap = [(0.0, 0)]
+    heap = [(rest[0], 0)]
     while heap:
-        d, u = heapq.heappop(heap)
-        if d > dist[u]:
-            continue
+        f, u = heapq.heappop(heap)
+        d = dist[u]
+        if f > d + rest[u]:
+            continue  # a stale entry: u was reached by a shorter route since
         if u == 1:
             break
         for v, w, e in adjacent[u]:
             if d + w < dist[v]:
                 dist[v] = d + w
                 back[v] = (u, e)
-                heapq.heappush(heap, (d + w, v))
+                heapq.heappush(heap, (d + w + rest[v], v))
     if not math.isfinite(dist[1]):
         return None
     sequence, used = [1], []
@@ -686,8 +708,11 @@ def shortest_path(world: World, *, max_steps: int = 200_000) -> PlanResult:
     ecircle = np.concatenate([np.full(len(si), -1), ac]).tolist()
     egap = np.concatenate([np.zeros(len(si)), ag]).tolist()
     n = len(g.xy)
-    search = _search_few if len(ei) <= _FEW_EDGES else _search
-    route = search(n, ei, ej, ew)
+    if len(ei) <= _FEW_EDGES:
+        to_goal = np.hypot(g.xy[:, 0] - g.xy[1, 0], g.xy[:, 1] - g.xy[1, 1])
+        route = _search_few(n, ei, ej, ew, to_goal)
+    else:
+        route = _search(n, ei, ej, ew)
     steps = count
     if route is None:
         return stopped(Status.UNREACHABLE, steps, {"graph_nodes": n, "graph_edges": len(ei)})

@@ -161,11 +161,16 @@ def random_disk_world(
 
     # Scalar arithmetic: a handful of comparisons per proposal, where NumPy's
     # per-call overhead would be most of the cost of drawing a world.
+    # One draw of three doubles per proposal: NumPy's uniform(low, high) is
+    # low + (high - low) * random(), so these are the values three calls drew.
+    r_top = min(r_hi, DISK_RADIUS - 2 * gap)
+
     def propose() -> Circle | None:
-        r = float(rng.uniform(r_lo, min(r_hi, DISK_RADIUS - 2 * gap)))
+        u_radius, u_rho, u_theta = rng.random(3).tolist()
+        r = r_lo + (r_top - r_lo) * u_radius
         reach = DISK_RADIUS - r - gap
-        rho = reach * math.sqrt(float(rng.random()))
-        theta = float(rng.uniform(0.0, 2 * math.pi))
+        rho = reach * math.sqrt(u_rho)
+        theta = 2 * math.pi * u_theta
         cx, cy = rho * math.cos(theta), rho * math.sin(theta)
         if any(math.hypot(px - cx, py - cy) <= r + gap for px, py in (START, GOAL)):
             return None
