@@ -8,7 +8,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from motionlab.cspace.certify import certify
-from motionlab.cspace.components import representatives, torus_clearance, torus_components
+from motionlab.cspace.components import (
+    labelled_components,
+    representatives,
+    torus_clearance,
+    torus_components,
+)
 from motionlab.cspace.intervals import collides
 from motionlab.cspace.raster import cspace_map
 from motionlab.geometry.shapes import Circle
@@ -49,6 +54,17 @@ def test_labels_match_flood_fill(seed: int, density: float) -> None:
     assert count == _reference_count(free)
     assert (labels[~free] == 0).all() and (labels[free] > 0).all()
     assert set(np.unique(labels[free])) == set(range(1, count + 1))
+
+
+@settings(max_examples=examples(40))
+@given(st.integers(0, 2**32 - 1), st.floats(0.0, 1.0))
+def test_sizes_counted_per_run_match_the_labels(seed: int, density: float) -> None:
+    free = np.random.default_rng(seed).random((9, 14)) >= density
+    labels, count, sizes = labelled_components(free)
+    expected_labels, expected_count = torus_components(free)
+    np.testing.assert_array_equal(labels, expected_labels)
+    assert count == expected_count
+    np.testing.assert_array_equal(sizes, np.bincount(labels.ravel(), minlength=count + 1))
 
 
 def _reference_labels(free: np.ndarray) -> np.ndarray:
@@ -199,6 +215,33 @@ def test_representatives_on_large_rasters_match_full_padding(seed: int) -> None:
     assert [tuple(c) for c in cells.tolist()] == _first_argmax(ref, labels, count)
     np.testing.assert_array_equal(clearance, ref[cells[:, 0], cells[:, 1]])
     np.testing.assert_array_equal(torus_clearance(free), ref)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_representatives_where_blocks_hold_two_components(seed: int) -> None:
+    # Walls one cell thick every few rows and columns (closer than the branch
+    # and bound's blocks of 4 cells at N = 512): most blocks hold cells of two
+    # or more components, whose bounds differ (the rooms have random sizes).
+    from scipy import ndimage
+
+    rng = np.random.default_rng(seed)
+    n = 512
+    occupied = np.zeros((n, n), dtype=bool)
+    occupied[np.cumsum(rng.integers(3, 90, 20))[:10] % n] = True
+    occupied[:, np.cumsum(rng.integers(3, 90, 20))[:10] % n] = True
+    free = ~occupied
+    labels, count = torus_components(free)
+    pad = n // 2 + 1
+    ref = ndimage.distance_transform_edt(np.pad(free, pad, mode="wrap"))[pad:-pad, pad:-pad]
+    cells, clearance = representatives(free, labels, count)
+    assert count >= 50
+    # Per label, the first cell (row-major) of largest value: sorted by label,
+    # then value descending, then position.
+    flat = labels.ravel()
+    order = np.lexsort((np.arange(flat.size), -ref.ravel(), flat))
+    firsts = order[np.searchsorted(flat[order], np.arange(1, count + 1))]
+    np.testing.assert_array_equal(cells, np.stack(np.unravel_index(firsts, labels.shape), axis=1))
+    np.testing.assert_array_equal(clearance, ref[cells[:, 0], cells[:, 1]])
 
 
 def test_band_world_components() -> None:

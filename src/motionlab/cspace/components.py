@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["representatives", "torus_clearance", "torus_components"]
+__all__ = ["labelled_components", "representatives", "torus_clearance", "torus_components"]
 
 BoolArray = NDArray[np.bool_]
 IntArray = NDArray[np.int32]
@@ -107,6 +107,20 @@ def torus_components(free: BoolArray) -> tuple[IntArray, int]:
         of each component's first cell in row-major order.
     count : int
     """
+    labels, count, _ = labelled_components(free)
+    return labels, count
+
+
+def labelled_components(free: BoolArray) -> tuple[IntArray, int, NDArray[np.int64]]:
+    """:func:`torus_components` and the number of cells of each label, counted per run.
+
+    Returns
+    -------
+    labels : (N1, N2) int32 ndarray
+    count : int
+    sizes : (count + 1,) int64 ndarray
+        ``sizes[k]`` cells carry label ``k`` (``sizes[0]``: the occupied ones).
+    """
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
@@ -114,7 +128,7 @@ def torus_components(free: BoolArray) -> tuple[IntArray, int]:
     n1, n2 = grid.shape
     rows, starts, ends = _row_runs(grid)
     if len(rows) == 0:
-        return np.zeros(grid.shape, dtype=np.int32), 0
+        return np.zeros(grid.shape, dtype=np.int32), 0, np.array([n1 * n2], dtype=np.int64)
     pairs = _run_pairs(rows, starts, ends, n1, n2)
     graph = coo_matrix(
         (np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(rows), len(rows))
@@ -132,7 +146,10 @@ def torus_components(free: BoolArray) -> tuple[IntArray, int]:
     values = np.zeros(2 * len(rows) + 1, dtype=np.int32)
     values[1::2] = renumber[merged]
     labels = np.repeat(values, np.diff(bounds)).reshape(n1, n2)
-    return labels, int(count)
+    sizes = np.zeros(count + 1, dtype=np.int64)
+    np.add.at(sizes, renumber[merged], ends - starts)
+    sizes[0] = n1 * n2 - sizes[1:].sum()
+    return labels, int(count), sizes
 
 
 def torus_clearance(free: BoolArray) -> NDArray[np.float64]:
@@ -327,10 +344,17 @@ def representatives(
     lower[owners] = tree.query(probes.astype(float))[0]
     # Rounded down, so that a cell tying the best exact value is never pruned.
     lower = np.nextafter(lower, np.float32(-np.inf))
-    # Blocks where some cell's bound reaches its component's lower bound;
-    # their cells, row-major.
-    floor = lower[lab]
-    b1, b2 = np.nonzero(upper >= _block_reduce(floor, block, np.minimum))
+    # Blocks where some cell's bound may reach its component's lower bound;
+    # their cells, row-major. A block of one component (and occupied cells,
+    # label 0) compares with that component's bound; a block shared by two or
+    # more with the smallest bound of all (never larger than its own, so no
+    # block that may hold a maximum is dropped). From the block's largest
+    # label and smallest positive one (label - 1 wraps 0 to the top as uint32).
+    top = _block_reduce(lab, block, np.maximum)
+    bottom = _block_reduce(lab.view(np.uint32) - np.uint32(1), block, np.minimum) + 1
+    shared = (top > 0) & (bottom != top)
+    block_floor = np.where(shared, lower[1:].min(), lower[top])
+    b1, b2 = np.nonzero(upper >= block_floor)
     size = k1[b1] * k2[b2]
     which = np.repeat(np.arange(len(b1)), size)
     local = np.arange(int(size.sum())) - np.repeat(np.cumsum(size) - size, size)
@@ -339,7 +363,7 @@ def representatives(
     order = np.argsort(i1 * shape[1] + i2, kind="stable")
     cells = np.stack([i1[order], i2[order]], axis=1)
     owner_block = upper[b1[which[order]], b2[which[order]]]
-    keep = owner_block >= floor[cells[:, 0], cells[:, 1]]
+    keep = owner_block >= lower[lab[cells[:, 0], cells[:, 1]]]
     candidates = _refine(tree, cells[keep], lab, lower)
     exact = tree.query(candidates.astype(float))[0]
     owner = lab[candidates[:, 0], candidates[:, 1]]

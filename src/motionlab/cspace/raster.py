@@ -31,7 +31,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from motionlab._arrays import frozen_array
 from motionlab.cspace.arm import require_arm
-from motionlab.cspace.components import representatives, torus_components
+from motionlab.cspace.components import labelled_components, representatives
 from motionlab.cspace.intervals import EMPTY, AngleIntervals, link1_intervals, link2_intervals
 from motionlab.cspace.torus import TWO_PI, wrap_angle
 from motionlab.errors import ParameterError
@@ -311,10 +311,10 @@ def cspace_map(world: World, resolution: int = 256) -> CSpaceMap:
     """
     n = check_resolution(resolution)
     masks = wall_masks(world, n)
-    occupied = np.asarray(masks.any(axis=0), dtype=bool)
-    labels, count = torus_components(~occupied)
-    cells, clearance = representatives(~occupied, labels, count)
-    sizes = np.bincount(labels.ravel(), minlength=count + 1)
+    occupied = np.logical_or.reduce(masks, axis=0)
+    free = ~occupied
+    labels, count, sizes = labelled_components(free)
+    cells, clearance = representatives(free, labels, count)
     centres = cell_centers(n)
     h = TWO_PI / n
     components = tuple(
