@@ -9,6 +9,7 @@ downloads a browser here.
 
 from __future__ import annotations
 
+import itertools
 import json
 import shutil
 import signal
@@ -333,3 +334,86 @@ def test_compare_four_planners_and_animate_along_the_exact_path(server: str) -> 
         assert slider.input_value() == "1000"
         browser.close()
     assert problems == [], problems
+
+
+def test_pasted_world_components_and_the_torus_path_played_in_both_views(server: str) -> None:
+    from playwright.sync_api import expect, sync_playwright
+
+    arm_world = get(server, "/api/examples/problem1_rr_arm")["world"]
+    # the page asks for a 128 x 128 raster
+    api = post(server, "/api/cspace", {"world": arm_world, "resolution": 128})
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
+        page = browser.new_page(viewport={"width": 1400, "height": 900})
+        page.set_default_timeout(TIMEOUT_MS)
+        problems: list[str] = []
+        page.on("pageerror", lambda err: problems.append(f"page error: {err}"))
+        page.on("console", lambda m: problems.append(m.text) if m.type == "error" else None)
+        page.goto(server)
+        page.wait_for_selector("body[data-ready='true']")
+
+        # A pasted world file is the world planned on.
+        text = (
+            "start: [-9, 0]\ngoal: [9, 1]\nobstacles:\n  - {circle: {center: [0, 0], radius: 2}}\n"
+        )
+        page.get_by_test_id("paste-toggle").click()
+        page.get_by_test_id("paste").fill(text)
+        page.get_by_test_id("paste-load").click()
+        planner = page.get_by_test_id("planner-select").input_value()
+        pasted = post(server, "/api/plan", {"world": text, "planner": planner})
+        expect(page.get_by_test_id("length")).to_have_text(f"{pasted['length']:.6f}")
+        assert circle_centre(page, "goal") == pytest.approx((9.0, 1.0))
+
+        # The arm world: every component listed with the API's cells and representative.
+        page.get_by_test_id("example-select").select_option("problem1_rr_arm")
+        page.get_by_test_id("tab-cspace").click()
+        expect(page.get_by_test_id("cspace-status")).to_contain_text(
+            f"{len(api['components'])} free components", timeout=60_000
+        )
+        for c in api["components"]:
+            rep = c["representative"]
+            expect(page.get_by_test_id(f"component-{c['id']}")).to_have_text(
+                f"component {c['id']}: {c['cells']} cells, "
+                f"representative ({rep[0]:.3f}, {rep[1]:.3f})"
+            )
+
+        # Playing the torus path moves the configuration along it, in both views, to its end.
+        configurations = np.array(api["path"]["configurations"])
+        arm = RRArm(base=(0.0, 0.0), links=(1.0, 1.2))
+        page.get_by_test_id("torus-play").click()
+        page.wait_for_timeout(1500)
+        # both coordinates in one read: the animation runs on between two reads
+        midway = np.array(
+            page.evaluate(
+                """() => {
+                    const c = document.querySelector("[data-testid='torus-q']");
+                    return [Number(c.getAttribute("cx")), -Number(c.getAttribute("cy"))];
+                }"""
+            )
+        )
+        # drawn on the flat torus [0, 2 pi)^2; the path's configurations are unwrapped
+        shifts = 2 * np.pi * np.array([[i, j] for i in (-1, 0, 1) for j in (-1, 0, 1)])
+        gaps = [
+            distance_to_segment(midway + shift, a, b)
+            for shift in shifts
+            for a, b in itertools.pairwise(configurations)
+        ]
+        assert min(gaps) < 1e-6
+        for ends in (configurations[0], configurations[-1]):
+            assert not np.allclose(midway, np.mod(ends, 2 * np.pi), atol=1e-3)
+        page.wait_for_timeout(4000)
+        end = circle_centre(page, "torus-q")
+        np.testing.assert_allclose(end, np.mod(configurations[-1], 2 * np.pi), atol=1e-9)
+        drawn = page.get_by_test_id("arm-pose").get_attribute("points")
+        joints = np.array([[float(v) for v in pt.split(",")] for pt in drawn.split()])
+        joints[:, 1] *= -1
+        np.testing.assert_allclose(joints, forward_kinematics(arm, end), atol=1e-9)
+        browser.close()
+    assert problems == [], problems
+
+
+def distance_to_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    """Euclidean distance from ``p`` to the segment ``ab`` (configurations unwrapped)."""
+    d = b - a
+    t = 0.0 if not d.any() else float(np.clip(np.dot(p - a, d) / np.dot(d, d), 0.0, 1.0))
+    return float(np.linalg.norm(p - (a + t * d)))
