@@ -31,12 +31,13 @@ from numpy.typing import ArrayLike, NDArray
 
 from motionlab._arrays import frozen_array
 from motionlab.cspace.arm import require_arm
-from motionlab.cspace.components import representatives, torus_components
+from motionlab.cspace.components import labelled_components, representatives
 from motionlab.cspace.intervals import EMPTY, AngleIntervals, link1_intervals, link2_intervals
 from motionlab.cspace.torus import TWO_PI, wrap_angle
 from motionlab.errors import ParameterError
 from motionlab.geometry.shapes import Region
 from motionlab.jsonable import to_jsonable
+from motionlab.specs import check_whole
 from motionlab.worlds import World
 
 __all__ = [
@@ -57,15 +58,7 @@ _CHUNK_SLOTS = 1 << 20
 
 def check_resolution(resolution: object) -> int:
     """``resolution`` as an int in ``[4, 8192]``, or a :class:`ParameterError`."""
-    if (
-        isinstance(resolution, bool)
-        or not isinstance(resolution, (int, np.integer))
-        or not 4 <= int(resolution) <= MAX_RESOLUTION
-    ):
-        raise ParameterError(
-            f"resolution: must be a whole number from 4 to {MAX_RESOLUTION}, got {resolution!r}"
-        )
-    return int(resolution)
+    return check_whole(resolution, "resolution", minimum=4, maximum=MAX_RESOLUTION)
 
 
 def cell_centers(resolution: int) -> NDArray[np.float64]:
@@ -318,10 +311,10 @@ def cspace_map(world: World, resolution: int = 256) -> CSpaceMap:
     """
     n = check_resolution(resolution)
     masks = wall_masks(world, n)
-    occupied = np.asarray(masks.any(axis=0), dtype=bool)
-    labels, count = torus_components(~occupied)
-    cells, clearance = representatives(~occupied, labels, count)
-    sizes = np.bincount(labels.ravel(), minlength=count + 1)
+    occupied = np.logical_or.reduce(masks, axis=0)
+    free = ~occupied
+    labels, count, sizes = labelled_components(free)
+    cells, clearance = representatives(free, labels, count)
     centres = cell_centers(n)
     h = TWO_PI / n
     components = tuple(
