@@ -11,10 +11,10 @@ reached, and the mean time per run (the navigation function's descents run
 in lockstep, one batched evaluation per step for all starts, so its time is
 the batch's over the starts, with the count of each final status). The
 function is built once per world (``build_s``, with the certificate's
-numbers). The baseline is the sequential descent (one point per evaluation,
-the planner's rule with single-point callables) on ``--baseline-starts``
-starts of problem 2, measured in the same process; ``ratio`` is its time per
-descent over the lockstep one.
+numbers). The baseline is the same descent one start at a time (no
+evaluation shared between starts) on ``--baseline-starts`` starts of problem
+2, measured in the same process; ``ratio`` is its time per descent over the
+lockstep one.
 
 Usage: ``python benchmarks/star_navigation.py [--starts 1000] [--worlds 5]
 [--world-starts 50] [--seed 0] [--max-steps 5000] [--baseline-starts 3]``.
@@ -27,13 +27,12 @@ import argparse
 import json
 import time
 from dataclasses import replace
-from typing import Any, cast
+from typing import Any
 
 import numpy as np
 
 import motionlab as ml
 from motionlab.fields.star.star_navigation import StarNavigationFunction, star_navigation_function
-from motionlab.planners.navigation import _descend
 from motionlab.planners.star_navigation import descend_starts, resolve_star_choices
 from motionlab.worlds import World, load_world
 from motionlab.worlds.random import random_polygon_world
@@ -124,33 +123,13 @@ def one_world(world: World, starts: int, seed: int, max_steps: int) -> dict[str,
 
 
 def sequential_baseline(world: World, starts: np.ndarray, max_steps: int) -> float:
-    """Seconds per descent of the sequential line search (one point per evaluation,
-    ``_descend`` with single-point callables), over ``starts``, same function."""
+    """Seconds per descent of the same rule one start at a time (``descend_starts``
+    called per start, so no evaluation is shared between starts), same function."""
     kappa, lam = resolve_star_choices(world, None, None)
     nav = star_navigation_function(world, lam=lam, kappa=kappa)
-
-    def psi(x: float, y: float) -> float:
-        return float(nav.psi(np.array([x, y])))
-
-    def gradient(x: float, y: float) -> tuple[float, float]:
-        g = nav.psi_gradient(np.array([x, y]))
-        return float(g[0]), float(g[1])
-
-    def clearance(x: float, y: float) -> float:
-        return float(world.clearance(np.array([x, y])))
-
     began = time.perf_counter()
     for start in starts:
-        w = replace(world, start=(float(start[0]), float(start[1])))
-        _descend(
-            w,
-            cast(Any, nav),
-            max_steps=max_steps,
-            tol=1e-6 * w.scale,
-            psi=psi,
-            gradient=gradient,
-            clearance=clearance,
-        )
+        descend_starts(world, nav, start[None, :], max_steps=max_steps)
     return (time.perf_counter() - began) / max(1, len(starts))
 
 
