@@ -2,12 +2,13 @@
 
 The function is built and its lambda certified by
 :func:`motionlab.fields.star.star_navigation.star_navigation_function`; the
-descent is the sphere-world planner's line search on ``psi``
-(:mod:`motionlab.planners.navigation`), which needs only ``psi``, its
-gradient and Hessian, and keeps each straight step inside the free disk
-round the current point. ``info['certified']`` says whether the certificate
-held; when it did not, the descent still runs (its status tells where it
-ended) but nothing guarantees the goal is the only attractor.
+descent (:func:`descend_starts`) is the sphere-world planner's line search on
+``psi`` (:mod:`motionlab.planners.navigation`) along the model world's steepest
+descent carried back by ``Dh^-1``, each straight step tested exactly against
+the walls (why, with the measurements: :func:`descend_starts`).
+``info['certified']`` says whether the certificate held; when it did not,
+the descent still runs (its status tells where it ended) but nothing
+guarantees the goal is the only attractor.
 
 References
 ----------
@@ -62,8 +63,8 @@ def descend_starts(
     the part of the model's free space that lies over an obstacle's footprint
     is the image of the thin layer (width about ``1 / lambda`` and less) along
     that obstacle's walls. A model flow line that crosses a footprint is pulled
-    back into that layer: in the workspace it hugs the wall, turns its corners
-    within ``1e-6`` of them, and ``Dh`` there is badly conditioned (singular values
+    back into that layer: in the workspace it hugs the wall (to 1e-6 and
+    closer) round the obstacle's corners, and ``Dh`` there is badly conditioned (singular values
     103 and 0.15 in the U's pocket 7e-3 from its inner wall, 9e5 and 7e-4 at
     8e-7 below the top arm), while the model function at ``h(q)`` is not
     (Hessian eigenvalues -0.6 and 0.7). Evidence: it is neither a spurious
@@ -79,12 +80,16 @@ def descend_starts(
     2. The rule below (the model's steepest descent carried back, each step
        tested exactly against the walls instead of capped by the clearance)
        takes those runs out of the pocket's corner and along the arm: 14 of
-       100 after 3000 steps, all of them within 1e-6 of a corner of the U
-       (the arm's tip (11, 7.5), where ``beta`` has its kink, or the junction
-       (13.5, 7.5) of a purged leaf), where ``psi``'s decrease per step has
-       fallen to its rounding (1e-10 of ``psi`` = 13). A step budget cannot fix
-       that; a model world whose disks fill their obstacles' footprints (so no
-       flow line is pulled into a layer) would, and is not built yet.
+       100 after 3000 steps, all of them between 8e-7 and 4e-5 from the U's
+       top arm and within 3e-3 of one of its corners (the arm's tip (11, 7.5),
+       a kink of ``beta``, or the junction (13.5, 7.5) of the purged leaf).
+       There ``Dh``'s singular values reach 9e5 and 7e-4, and either
+       ``psi``'s decrease per step has fallen to its rounding (1e-10 at
+       ``psi`` = 13: the purges' rounding, stretched by ``Dh``) or ``psi``
+       rises again beyond 3e-8 of a step. A step budget cannot fix that, nor
+       do larger model disks about the same centres (``radius_fraction`` 0.9:
+       13 of 100); a model world whose disks fill their obstacles' footprints
+       (so that no flow line is pulled into a layer) might, and is not built.
 
     The rule
     --------
@@ -95,11 +100,12 @@ def descend_starts(
     and its flow is the image of the model's gradient flow, which reaches the
     goal from almost every start (Rimon & Koditschek 1992) and is well
     conditioned. The line search is the sphere-world planner's otherwise:
-    the step ``t`` doubles, is capped by half the clearance (the straight step
-    stays in the free disk round the point, so the path never leaves free
-    space) and by the world's size, and is halved until ``psi`` drops by the
-    Armijo margin ``ARMIJO * t * |slope|`` and the new direction turns by less
-    than ``MAX_TURN``; so ``psi`` (and ``phi``) strictly decrease. Every start
+    the step ``t`` doubles, is capped by the world's size, and is halved
+    until ``psi`` drops by the Armijo margin ``ARMIJO * t * |slope|``, the new
+    direction turns by less than ``MAX_TURN`` and the straight step meets no
+    wall (exactly, :func:`motionlab.geometry.intersect.segments_enter`, so the
+    path never leaves free space and may run along a wall closer than its step);
+    so ``psi`` (and ``phi``) strictly decrease. Every start
     still moving evaluates its next candidates ``t, t/2, ...`` in one batch with
     all the other starts' (one pass of the map), and the first candidate that
     passes is taken, the one a sequential halving would reach; ``evaluations``

@@ -17,7 +17,7 @@ from motionlab.fields.star.beta import (
 )
 from motionlab.fields.star.star_navigation import StarNavigationFunction, star_navigation_function
 from motionlab.planners.result import Status
-from motionlab.planners.star_navigation import star_navigation_descent
+from motionlab.planners.star_navigation import descend_starts, star_navigation_descent
 from motionlab.worlds import load_world
 
 from .test_star_navigation import assert_phi_one_on_walls_zero_at_goal
@@ -140,3 +140,25 @@ def test_problem2_morse_count_through_the_field_api(nav: StarNavigationFunction)
 
 def test_problem2_phi_one_on_walls_zero_at_goal(nav: StarNavigationFunction) -> None:
     assert_phi_one_on_walls_zero_at_goal(nav, WORLD)
+
+
+# Starts (of the benchmark's seeded 100) from which the workspace-gradient rule did not
+# reach the goal in 3000 steps (crept along the U or the pentagon, or stalled on a wall):
+# the model-direction rule (planners.star_navigation.descend_starts) reaches it.
+CREPT = np.array(
+    [[15.155, 5.969], [15.159, 6.153], [10.586, 9.429], [9.999, 8.929], [10.149, 9.476]]
+)
+
+
+def test_problem2_descents_that_crept_now_reach_the_goal(nav: StarNavigationFunction) -> None:
+    tol = 1e-6 * WORLD.scale
+    goal = np.array(WORLD.goal)
+    for status, path, _, _, _ in descend_starts(WORLD, nav, CREPT, max_steps=3000, tol=tol):
+        assert status is Status.REACHED
+        assert np.hypot(*(path[-1] - goal)) <= tol
+        assert np.all(np.diff(nav.psi(path)) < 0)
+        # every straight step free, checked by shapely (independent of the planner's test)
+        free = shapely.Polygon(WORLD.boundary.shape.vertices)
+        for shape in WORLD.obstacles:
+            free = free.difference(shapely.Polygon(shape.vertices))
+        assert free.contains(shapely.LineString(path))
