@@ -475,6 +475,9 @@ def _build(world: World, start: FloatArray, goal: FloatArray, max_pairs: int) ->
     a, b = _candidate_pairs(groups)
     keep = _supporting(xy[a], xy_before[a], xy_after[a], xy[b])
     keep &= _supporting(xy[b], xy_before[b], xy_after[b], xy[a])
+    if not len(circles[0]):
+        # No circle: no tangent node (and none of the work that finds them).
+        return _Graph(xy, kind, obstacle, np.zeros(count), a[keep], b[keep], hull, pairs, circles)
     seg_i, seg_j = [a[keep]], [b[keep]]
     index_of, centres, radii = circles
     # Tangents from every point to every circle, in the order (circle,
