@@ -58,31 +58,32 @@ def descend_starts(
 
     Why the descents crept (problem 2, lambda 128, kappa 8; 100 seeded starts)
     ---------------------------------------------------------------------------
-    The model disks are small beside their obstacles (the U's has radius
-    0.375), and outside the switching layers ``h`` is near the identity, so
-    the part of the model's free space that lies over an obstacle's footprint
-    is the image of the thin layer (width about ``1 / lambda`` and less) along
-    that obstacle's walls. A model flow line that crosses a footprint is pulled
-    back into that layer: in the workspace it hugs the wall (to 1e-6 and
-    closer) round the obstacle's corners, and ``Dh`` there is badly conditioned (singular values
-    103 and 0.15 in the U's pocket 7e-3 from its inner wall, 9e5 and 7e-4 at
-    8e-7 below the top arm), while the model function at ``h(q)`` is not
-    (Hessian eigenvalues -0.6 and 0.7). Evidence: it is neither a spurious
-    minimum (``h`` certified, ``|grad psi|`` 0.4 where the runs stall) nor a
+    The model disks are small beside their obstacles (the U's has radius 0.375), and
+    outside the switching layers ``h`` is near the identity, so the part of the model's
+    free space that lies over an obstacle's footprint is the image of the thin layer
+    (width about ``1 / lambda`` and less) along that obstacle's walls. A model flow line
+    that crosses a footprint is pulled back into that layer: in the workspace it hugs
+    the wall (to 1e-6 and closer) round the obstacle's corners, and ``Dh`` there is
+    badly conditioned (singular values 103 and 0.15 in the U's pocket 7e-3 from its
+    inner wall, 9e5 and 7e-4 at 8e-7 below the top arm), while the model function at
+    ``h(q)`` is not (Hessian eigenvalues -0.6 and 0.7). Evidence: it is neither a
+    spurious minimum (``h`` certified, ``|grad psi|`` 0.4 where the runs stall) nor a
     wrong gradient (central differences agree to 3e-5).
 
     1. With the sphere-world rule (step along ``-grad psi``, capped by half the
        clearance) 20 of 100 starts were not at the goal after 3000 steps,
-       16 of them at one place in the U's pocket: the composed Hessian is
+       all within 7e-3 of a wall (18 along the U, 2 along the pentagon), 7
+       of them at one place by the U's inner wall: the composed Hessian is
        conditioned like ``Dh`` squared (eigenvalues 0.18 and 7.7e3), the
        gradient turned by more than ``MAX_TURN`` within 1e-4 of a step, and
        ``psi`` fell by 5e-5 a step.
     2. The rule below (the model's steepest descent carried back, each step
        tested exactly against the walls instead of capped by the clearance)
-       takes those runs out of the pocket's corner and along the arm: 14 of
-       100 after 3000 steps, all of them between 8e-7 and 4e-5 from the U's
-       top arm and within 3e-3 of one of its corners (the arm's tip (11, 7.5),
-       a kink of ``beta``, or the junction (13.5, 7.5) of the purged leaf).
+       brings 6 of those 20 to the goal and the rest out of the pocket's inner
+       corner: 14 of 100 not at the goal after 3000 steps, all within 4e-5 of
+       the underside of the U's top arm and within 3e-3 of one of its corners
+       (the arm's tip (11, 7.5), a kink of ``beta``, or the junction
+       (13.5, 7.5) of the purged leaf).
        There ``Dh``'s singular values reach 9e5 and 7e-4, and either
        ``psi``'s decrease per step has fallen to its rounding (1e-10 at
        ``psi`` = 13: the purges' rounding, stretched by ``Dh``) or ``psi``
