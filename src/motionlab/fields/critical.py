@@ -155,7 +155,9 @@ def _seeds(gradient: FieldFn, free: MaskFn, region: Box, h: float) -> tuple[Floa
     ok = np.asarray(free(grid), dtype=bool)
     g = np.where(ok[..., None], gradient(grid), np.nan)
     ok &= np.all(np.isfinite(g), axis=-1)
-    theta = np.arctan2(g[..., 1], g[..., 0])
+    # Vertices outside free space get angle 0 rather than NaN: their cells are
+    # dropped below (cell_ok), and NaN would slow the wrapping ~5x.
+    theta = np.where(ok, np.arctan2(g[..., 1], g[..., 0]), 0.0)
     norm2 = np.where(ok, np.einsum("...k,...k->...", g, g), np.inf)
 
     # 1. Winding number round each cell: corners (i,j) -> (i+1,j) -> (i+1,j+1) -> (i,j+1).
