@@ -6,6 +6,7 @@ from __future__ import annotations
 import mpmath as mp
 import numpy as np
 import pytest
+import shapely
 
 from motionlab.errors import ParameterError
 from motionlab.fields.star.star_navigation import (
@@ -13,8 +14,10 @@ from motionlab.fields.star.star_navigation import (
     star_navigation_function,
 )
 from motionlab.geometry.shapes import Circle, Polygon
+from motionlab.planners.star_navigation import descend_starts
 from motionlab.worlds import BoxBoundary, World
 
+from ...budget import examples
 from .mp_reference import mp_map
 
 WORLD = World(
@@ -235,3 +238,26 @@ def assert_phi_one_on_walls_zero_at_goal(nav: StarNavigationFunction, world: Wor
 
 def test_phi_one_on_walls_zero_at_goal(nav: StarNavigationFunction) -> None:
     assert_phi_one_on_walls_zero_at_goal(nav, WORLD)
+
+
+def test_descents_from_random_free_starts_reach_the_goal(nav: StarNavigationFunction) -> None:
+    """Every seeded random free start reaches the goal (from these 30 the workspace-gradient
+    rule brought 11 there in 3000 steps; the others crept along the walls)."""
+    starts = free_points(nav, examples(30), 11, 1e-3 * WORLD.scale)
+    tol = 1e-6 * WORLD.scale
+    free = shapely.Polygon(WORLD.boundary.shape.vertices)
+    for shape in WORLD.obstacles:
+        outline = (
+            shapely.Point(shape.center).buffer(shape.radius, 256)
+            if isinstance(shape, Circle)
+            else shapely.Polygon(shape.vertices)
+        )
+        free = free.difference(outline)
+    for status, path, _, _, _ in descend_starts(WORLD, nav, starts, max_steps=3000, tol=tol):
+        assert status.value == "reached"
+        assert np.hypot(*(path[-1] - np.array(WORLD.goal))) <= tol
+        assert np.all(np.diff(nav.psi(path)) < 0)
+        assert np.all(WORLD.clearance(path) > 0)
+        # by shapely; its circle is an inscribed 1024-gon, so the circle's side is the
+        # clearance check's above
+        assert free.contains(shapely.LineString(path))
