@@ -13,7 +13,7 @@ from unittest import mock
 import numpy as np
 import pytest
 import shapely
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 import motionlab as ml
@@ -31,12 +31,14 @@ from motionlab.geometry.collision import (
     wall_at,
 )
 from motionlab.geometry.distance import signed_distance
+from motionlab.geometry.intersect import first_entry
 from motionlab.geometry.pieces import Arc, Segment
 from motionlab.geometry.shapes import Circle, Outside, Polygon
-from motionlab.worlds import World
+from motionlab.worlds import DiskBoundary, World
 
 from ..budget import examples
 from ..planners.bug_worlds import bug_worlds
+from .geometry_strategies import graze_segments
 
 coord = st.floats(-9.5, 9.5, allow_subnormal=False)
 points = st.tuples(coord, coord)
@@ -154,6 +156,50 @@ def test_first_wall_scalar_circles_agree_with_the_vectorised_step(world: World, 
         assert scalar.wall == vectorised.wall
         assert scalar.t == pytest.approx(vectorised.t, rel=1e-12, abs=1e-15)
         assert scalar.point == pytest.approx(vectorised.point, rel=1e-12, abs=1e-12)
+
+
+@st.composite
+def grazing_circle_segments(draw: st.DrawFn) -> tuple[World, tuple, tuple]:
+    """A world of circles and a segment built to graze one of them."""
+    world = draw(bug_worlds())
+    circles = [r for _, r in world.walls if isinstance(r, Circle)]
+    assume(circles)
+    a, b = draw(graze_segments(draw(st.sampled_from(circles)), 1e-9 * world.scale))
+    return world, a, b
+
+
+@settings(max_examples=examples(60))
+@given(grazing_circle_segments())
+# ends 1.5 tol (3e-8) inside the circle, radially: deepest at its end, not the middle
+# of its clipped chord (first_wall's closed forms judged the middle)
+@example(
+    (
+        World([Circle((0, 0), 1)], DiskBoundary((0, 0), 10), (-9, 0), (9, 0)),
+        (-2.0, 0.0),
+        (-1 + 3e-8, 0.0),
+    )
+)
+def test_first_wall_judges_circle_grazes_as_first_entry(case) -> None:
+    """The closed forms for circles (one by one and in one step) keep geometry.intersect's rule."""
+    world, a, b = case
+    tol = 1e-9 * world.scale
+    # A segment exactly tol deep (the generator builds them) is decided by
+    # the last bit of the depth, which two closed forms round differently.
+    pa, d = np.asarray(a), np.subtract(b, a)
+    for _, r in world.walls:
+        if isinstance(r, Circle):
+            t = np.clip(-((pa - r.center_array) @ d) / max(float(d @ d), 1e-300), 0.0, 1.0)
+            depth = r.radius - math.dist(pa + t * d, r.center)
+            assume(abs(depth - tol) > 1e-12 * world.scale)
+    ref = [(c.t, i) for i, r in world.walls if (c := first_entry(r, a, b, tol=tol)) is not None]
+    for few in (collision._FEW_CIRCLES, -1):
+        with mock.patch.object(collision, "_FEW_CIRCLES", few):
+            hit = first_wall(world, a, b)
+        assert (hit is None) == (not ref)
+        if hit is not None:
+            t, wall = min(ref)
+            assert hit.t == pytest.approx(t, rel=1e-12, abs=1e-15)
+            assert hit.wall == wall or abs(sorted(ref)[1][0] - t) < 1e-12
 
 
 arcs_in_box = st.builds(

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import shapely
-from hypothesis import assume, given
+from hypothesis import assume, example, given
 from hypothesis import strategies as st
 
 from motionlab.geometry.distance import (
@@ -92,6 +92,7 @@ def test_shapes_broadcast_and_values() -> None:
 
 
 @given(st.lists(point, min_size=1, max_size=10), point, point)
+@example(pts=[(0.0, 0.0)], a=(0.0, 0.0), b=(0.0, 3.423137488280437e-234))
 def test_segment_projection_is_the_nearest_point_of_the_segment(pts, a, b) -> None:
     p = np.array(pts)
     t, foot = segment_projection(p, np.array(a), np.array(b))
@@ -99,12 +100,20 @@ def test_segment_projection_is_the_nearest_point_of_the_segment(pts, a, b) -> No
     if a == b:
         np.testing.assert_array_equal(foot, np.broadcast_to(a, p.shape))
         return
-    # GEOS's distance from each point to the segment is attained at the foot.
-    line = shapely.LineString([a, b])
-    reference = shapely.distance(line, shapely.points(p))
     got = np.hypot(*(p - foot).T)
     scale = 1.0 + np.abs(p).max() + max(map(abs, (*a, *b)))
-    np.testing.assert_allclose(got, reference, rtol=1e-9, atol=1e-9 * scale)
+    length = float(np.hypot(b[0] - a[0], b[1] - a[1]))
+    if length**2 < np.finfo(float).tiny:
+        # GEOS squares the length and divides by it (an invalid value once
+        # the square underflows, as for a 3.4e-234 long segment): then the
+        # distance to the segment is within its length of the distance to a.
+        reference = np.hypot(*(p - np.array(a)).T)
+        np.testing.assert_allclose(got, reference, rtol=1e-9, atol=length + 1e-9 * scale)
+    else:
+        # GEOS's distance from each point to the segment is attained at the foot.
+        line = shapely.LineString([a, b])
+        reference = shapely.distance(line, shapely.points(p))
+        np.testing.assert_allclose(got, reference, rtol=1e-9, atol=1e-9 * scale)
     np.testing.assert_allclose(foot, np.array(a) + t[:, None] * (np.array(b) - a), atol=0)
     # Broadcast: every point against every segment of a polygon at once.
     square = np.array([(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)])
@@ -118,6 +127,8 @@ def test_segment_projection_is_the_nearest_point_of_the_segment(pts, a, b) -> No
 
 
 @given(st.lists(point, min_size=1, max_size=10), point, point)
+# |b - a|^2 underflows to 0: the plain formula took the segment for a point (t = 0)
+@example(pts=[(0.0, 1.0)], a=(0.0, 0.0), b=(0.0, 2.7544293053522133e-288))
 def test_segment_parameter_is_the_unclipped_line_parameter(pts, a, b) -> None:
     p, a_, b_ = np.array(pts), np.array(a), np.array(b)
     t = segment_parameter(p, a_, b_)

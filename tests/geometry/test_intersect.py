@@ -21,7 +21,7 @@ from motionlab.geometry.intersect import (
 )
 from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
 
-from .geometry_strategies import point, regions
+from .geometry_strategies import graze_segments, point, regions
 
 FAR = 100.0
 
@@ -102,6 +102,81 @@ def test_segments_enter_matches_scalar_and_shapely(region: Region, segs) -> None
         ):
             # GEOS is exact for polygons: no interior-interior contact, no entry.
             assert not fast[k]
+
+
+# Exactly representable corners and axis-parallel edges beside the random
+# stars: a wedge with a reflex corner, an L, and a square with a hole.
+GRAZE_REGIONS = (
+    Polygon([(1, 1), (-2, -1), (0, 0), (1, 0)]),
+    Outside(Polygon([(0, 0), (4, 0), (4, 1), (1, 1), (1, 4), (0, 4)])),
+    Polygon([(0, 0), (2, 0), (2, 2), (0, 2)], [[(0.5, 0.5), (1.5, 0.5), (1.5, 1.5), (0.5, 1.5)]]),
+    Circle((0.5, -0.25), 1.5),
+    Outside(Circle((0, 0), 5)),
+)
+
+
+@st.composite
+def grazing_batches(draw: st.DrawFn) -> tuple[Region, float, list]:
+    region = draw(st.one_of(st.sampled_from(GRAZE_REGIONS), regions))
+    tol = draw(st.sampled_from((1e-9, 1e-10, 1e-6)))
+    segs = draw(st.lists(graze_segments(region, tol), min_size=1, max_size=12))
+    return region, tol, segs
+
+
+@given(grazing_batches())
+def test_segments_enter_and_segment_crossings_agree_on_grazes(batch) -> None:
+    """One graze rule: the vectorised test and the crossings agree segment by segment.
+
+    Segments tangent to circles or a hair off, through polygon corners, along
+    edges, ending a hair inside: the cases where judging a piece by its
+    middle alone went wrong. Independently of both, a segment sampled deeper
+    than ``tol`` somewhere must enter.
+    """
+    region, tol, segs = batch
+    a = np.array([s[0] for s in segs])
+    b = np.array([s[1] for s in segs])
+    fast = segments_enter(region, a, b, tol=tol)
+    scalar = [segment_enters(region, p, q, tol=tol) for p, q in segs]
+    assert fast.tolist() == scalar
+    t = np.linspace(0.0, 1.0, 2049)
+    for k, (p, q) in enumerate(segs):
+        pts = np.asarray(p) + t[:, None] * (np.asarray(q) - np.asarray(p))
+        deepest = float(signed_distance(region, pts).min())
+        # Rounding in the distance itself is a few ulps of the coordinates.
+        slack = 1e-14 * (1.0 + float(np.abs(pts).max()))
+        if deepest < -tol - slack:
+            assert fast[k], (p, q)
+
+
+def test_graze_rule_regressions() -> None:
+    """Cases where the two tests disagreed (judging a piece by its middle only)."""
+    tol = 1e-9
+    square = Polygon([(0, 0), (2, 0), (2, 2), (0, 2)])
+    circle = Circle((0, 0), 1)
+    cases = [
+        # ends 1.5 tol inside the circle: deepest at its end, not its middle
+        (circle, (-2.0, 0.0), (-1 + 1.5e-9, 0.0), True),
+        # ends 0.5 tol inside: a touch
+        (circle, (-2.0, 0.0), (-1 + 0.5e-9, 0.0), False),
+        # the wedge, then a hair above an edge (middle within tol of B -> A)
+        (NOTCH, (-0.6, 1.35e-9), (5.0, -1.45e-9), True),
+        # from a hair inside the left edge to 1.27e-9 inside, along it
+        (
+            square,
+            (8.907350955128031e-10, 1.1228538412006),
+            (1.266235445771463e-09, 2.710518843226951),
+            True,
+        ),
+        (
+            square,
+            (-0.06459823495490147, 7.301689219834145e-10),
+            (2.781788629580817, 1.3595074680849773e-09),
+            True,
+        ),
+    ]
+    for region, p, q, expected in cases:
+        assert segment_enters(region, p, q, tol=tol) is expected
+        assert segments_enter(region, [p], [q], tol=tol).tolist() == [expected]
 
 
 def test_touches_are_not_entries() -> None:

@@ -340,7 +340,9 @@ def _first_circle_entry(
         t2 = min((-qb + root) / dd, 1.0)
         if not t2 > t1:
             continue
-        tm = 0.5 * (t1 + t2)
+        # Deepest at the foot -qb / dd clamped to the chord's clipped piece
+        # (geometry.intersect's graze rule; a piece ending inside is deepest at its end).
+        tm = min(max(-qb / dd, t1), t2)
         depth = r - math.hypot(ax + tm * dx - cx, ay + tm * dy - cy)
         starts_inside = math.hypot(fx, fy) - r < -tol
         if depth > tol and not starts_inside and (best is None or t1 < best[0]):
@@ -388,8 +390,9 @@ def first_wall(world: World, a: ArrayLike, b: ArrayLike) -> WallEntry | None:
         best = _first_circle_entry(index.circles, pa, d, dd, tol)
     elif len(index.radii) and dd > 0:
         # Circles in closed form, all at once: the chord [t1, t2] of the
-        # segment's line, clipped to [0, 1], is an entry when its middle is
-        # deeper than tol (the same rule as geometry.intersect.first_entry).
+        # segment's line, clipped to [0, 1], is an entry when its deepest
+        # point (the foot -qb / dd clamped to it) is deeper than tol (the
+        # graze rule of geometry.intersect.first_entry).
         f = pa - index.centres
         qb = f @ d
         qc = np.einsum("ij,ij->i", f, f) - index.radii**2
@@ -397,7 +400,7 @@ def first_wall(world: World, a: ArrayLike, b: ArrayLike) -> WallEntry | None:
         root = np.sqrt(np.maximum(disc, 0.0))
         t1 = np.maximum((-qb - root) / dd, 0.0)
         t2 = np.minimum((-qb + root) / dd, 1.0)
-        mid = pa + (0.5 * (t1 + t2))[:, None] * d
+        mid = pa + np.minimum(np.maximum(-qb / dd, t1), t2)[:, None] * d
         depth = index.radii - np.hypot(*(mid - index.centres).T)
         starts_inside = np.hypot(*f.T) - index.radii < -tol
         enters = (disc > 0) & (t2 > t1) & (depth > tol) & ~starts_inside

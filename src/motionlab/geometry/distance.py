@@ -68,6 +68,10 @@ def segment_projection(
     return t, a_ + t[..., None] * (np.asarray(b, dtype=float) - a_)
 
 
+# The least positive normal float: below it a square has lost its precision.
+_TINY = float(np.finfo(float).tiny)
+
+
 def segment_parameter(points: ArrayLike, a: ArrayLike, b: ArrayLike) -> FloatArray:
     """Where ``points`` project on the lines through ``a -> b``, unclipped, over ``(..., 2)``.
 
@@ -92,9 +96,21 @@ def segment_parameter(points: ArrayLike, a: ArrayLike, b: ArrayLike) -> FloatArr
     """
     a_ = np.asarray(a, dtype=float)
     d = np.asarray(b, dtype=float) - a_
+    rel = np.asarray(points, dtype=float) - a_
     dd = np.einsum("...k,...k->...", d, d)
-    along = np.einsum("...k,...k->...", np.asarray(points, dtype=float) - a_, d)
-    return np.asarray(along / np.where(dd > 0, dd, 1.0))
+    if np.all(dd >= _TINY):
+        return np.asarray(np.einsum("...k,...k->...", rel, d) / dd)
+    # |b - a|^2 underflows for a segment shorter than 1.5e-154 (to 0 below
+    # 1e-162, where the plain formula would call it a point and answer 0):
+    # with d scaled by its largest component m, t = (rel . d/m) / |d/m|^2 / m,
+    # the square in [1, 2]. A t beyond the largest float is inf.
+    m = np.max(np.abs(d), axis=-1)
+    safe = np.where(m > 0, m, 1.0)
+    unit = d / safe[..., None]
+    square = np.where(m > 0, np.einsum("...k,...k->...", unit, unit), 1.0)
+    with np.errstate(over="ignore"):
+        t = np.einsum("...k,...k->...", rel, unit) / square / safe
+    return np.asarray(t)
 
 
 @lru_cache(maxsize=4096)

@@ -47,48 +47,105 @@ class Crossing:
     point: tuple[float, float]
 
 
-def _boundary_parameters(
-    target: Circle | Polygon, a: FloatArray, d: FloatArray, tol: float
-) -> FloatArray:
-    """All ``t`` in [0, 1] where ``a + t d`` meets the boundary of ``target``.
+def _cuts(target: Circle | Polygon, a: FloatArray, d: FloatArray, tol: float) -> FloatArray:
+    """Where each segment ``a[k] + t d[k]`` ``(S, 2)`` may change sides of ``target``'s boundary.
 
-    For a polygon, the feet of the vertices within ``tol`` of the segment's
-    line are included too: a segment passing a corner a hair off (or along
-    an edge's line a hair off it) meets no edge there, yet changes sides of
-    the boundary, so the pieces on either side must be judged apart.
+    Returns ``(S, K)`` parameters, sorted along each row: 0, every ``t`` in
+    ``[0, 1]`` where the segment meets the boundary, 1, then ``inf`` in the
+    unused slots (a segment meets a handful of a many-edged polygon's edges,
+    so the real cuts come first). For a polygon, the feet of the vertices
+    within ``tol`` of the segment's line are cuts too: a segment passing a
+    corner a hair off (or along an edge's line a hair off it) meets no edge
+    there, yet changes sides of the boundary, so the pieces on either side
+    must be judged apart. Extra cuts never change a verdict
+    (:func:`_deep_pieces` judges a piece by its deepest point, and a union of
+    pieces is as deep as its deepest piece); a missing one could.
     """
+    ones = np.ones((len(a), 1))
+    dd = np.einsum("ij,ij->i", d, d)
     if isinstance(target, Circle):
         f = a - target.center_array
-        qa = float(d @ d)
-        qb = 2.0 * float(f @ d)
-        qc = float(f @ f) - target.radius**2
-        disc = qb * qb - 4 * qa * qc
-        if qa == 0 or disc < 0:
-            return np.empty(0)
-        root = np.sqrt(disc)
-        # Numerically stable quadratic roots.
-        q = -0.5 * (qb + np.copysign(root, qb))
-        ts = np.array([q / qa, qc / q if q != 0 else -qb / (2 * qa)])
+        qb = np.einsum("ij,ij->i", f, d)
+        qc = np.einsum("ij,ij->i", f, f) - target.radius**2
+        disc = qb * qb - dd * qc
+        real = (dd > 0) & (disc >= 0)
+        root = np.sqrt(np.where(real, disc, 0.0))
+        # Numerically stable quadratic roots: q / dd and qc / q.
+        q = -(qb + np.copysign(root, qb))
+        safe_dd = np.where(real, dd, 1.0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            other = np.where(q != 0, qc / np.where(q != 0, q, 1.0), -qb / safe_dd)
+        ts = np.stack([q / safe_dd, other], axis=1)
+        ts = np.where(real[:, None], ts, np.inf)
     else:
         starts, ends = polygon_edges(target)
         e = ends - starts
-        denom = d[0] * e[:, 1] - d[1] * e[:, 0]
-        w = starts - a
+        w = starts[None, :, :] - a[:, None, :]
+        denom = d[:, None, 0] * e[None, :, 1] - d[:, None, 1] * e[None, :, 0]
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            t = (w[:, 0] * e[:, 1] - w[:, 1] * e[:, 0]) / denom
-            u = (w[:, 0] * d[1] - w[:, 1] * d[0]) / denom
-        ok = (denom != 0) & (u >= -1e-12) & (u <= 1 + 1e-12)
-        ts_list = [t[ok]]
+            t = (w[..., 0] * e[None, :, 1] - w[..., 1] * e[None, :, 0]) / denom
+            u = (w[..., 0] * d[:, None, 1] - w[..., 1] * d[:, None, 0]) / denom
+        # A crossing a rounding error beyond an edge's end is still a cut
+        # (the neighbouring edge may report it a rounding error short).
+        hit = (denom != 0) & (u >= -1e-12) & (u <= 1 + 1e-12)
         # Vertices on or within tol of the line (collinear edges' ends among
         # them), projected onto the segment.
-        dd = float(d @ d)
-        if dd > 0:
-            off = np.abs(w[:, 0] * d[1] - w[:, 1] * d[0]) / np.sqrt(dd)
-            near = off <= tol
-            if near.any():
-                ts_list.append((w[near] @ d) / dd)
-        ts = np.concatenate(ts_list)
-    return ts[(ts >= 0.0) & (ts <= 1.0)]
+        safe = np.where(dd > 0, dd, 1.0)[:, None]
+        tv = np.einsum("sek,sk->se", w, d) / safe
+        off = np.abs(w[..., 0] * d[:, None, 1] - w[..., 1] * d[:, None, 0]) / np.sqrt(safe)
+        near = (off <= tol) & (dd > 0)[:, None]
+        ts = np.concatenate([np.where(hit, t, np.inf), np.where(near, tv, np.inf)], axis=1)
+    ts = np.where((ts >= 0.0) & (ts <= 1.0), ts, np.inf)
+    cuts = np.concatenate([0 * ones, ts, ones], axis=1)
+    cuts.sort(axis=1)
+    return cuts
+
+
+def _deep_pieces(
+    region: Region, a: FloatArray, d: FloatArray, t0: FloatArray, t1: FloatArray, tol: float
+) -> NDArray[np.bool_]:
+    """The graze rule: whether each piece ``a[k] + t d[k]``, ``t0[k] <= t <= t1[k]``, enters.
+
+    The one home of the decision every entry test here shares: a piece
+    enters ``region`` when some point of it lies deeper than ``tol`` inside;
+    one that stays within ``tol`` of the boundary (a graze at a tangent, a
+    slide along an edge, a pass by a corner a hair off) is a touch
+    (DESIGN.md section 7). The pieces must lie on one side of the boundary
+    each (cut by :func:`_cuts`), or be whole segments of a disk or of a
+    disk's outside, which are convex: then the deepest point is found in
+    closed form.
+
+    - Circle: the point of the piece nearest the centre, the foot of the
+      perpendicular ``t = -(f . d) / |d|^2`` clamped to the piece (not its
+      middle: a piece ending inside the disk is deepest at its end).
+    - Outside a circle: the farther of the piece's two ends (distance from
+      the centre is convex along a line).
+    - Polygon (or its outside): deeper than ``tol`` at the middle decides at
+      once; a piece inside but shallow at its middle may still be deep
+      elsewhere (one that cuts through a wedge and then runs a hair above an
+      edge), and is a touch only if the ``tol``-capsules of the edges cover
+      all of it (:func:`_covered`).
+    """
+    target = base_shape(region)
+    if isinstance(target, Circle):
+        f = a - target.center_array
+        dd = np.einsum("ij,ij->i", d, d)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            foot = -np.einsum("ij,ij->i", f, d) / dd
+        if isinstance(region, Outside):
+            near = f + t0[:, None] * d
+            far = f + t1[:, None] * d
+            reach = np.maximum(np.hypot(near[:, 0], near[:, 1]), np.hypot(far[:, 0], far[:, 1]))
+            return np.asarray(reach - target.radius > tol)
+        tm = np.clip(np.where(dd > 0, foot, 0.0), t0, t1)
+        p = f + tm[:, None] * d
+        return np.asarray(target.radius - np.hypot(p[:, 0], p[:, 1]) > tol)
+    assert isinstance(target, Polygon)
+    depth = signed_distance(region, a + (0.5 * (t0 + t1))[:, None] * d)
+    deep = depth < -tol
+    for k in np.flatnonzero((depth < 0) & ~deep).tolist():
+        deep[k] = not _covered(target, a[k], d[k], float(t0[k]), float(t1[k]), tol)
+    return np.asarray(deep)
 
 
 def _covered(
@@ -164,8 +221,10 @@ def segment_crossings(
     a, b : (2,) array_like
         Segment end points.
     tol : float
-        A sub-segment counts as inside only if its midpoint is deeper than
-        ``tol`` (a graze shallower than that is a touch).
+        A piece of the segment between two boundary points counts as inside
+        only if some point of it is deeper than ``tol`` (a graze shallower
+        than that is a touch; the rule is :func:`_deep_pieces`, shared with
+        :func:`segments_enter`).
 
     Returns
     -------
@@ -176,18 +235,12 @@ def segment_crossings(
     a = np.asarray(a, dtype=float)
     b = np.asarray(b, dtype=float)
     d = b - a
-    target = base_shape(region)
-    ts = np.unique(np.concatenate([[0.0, 1.0], _boundary_parameters(target, a, d, tol)]))
-    mids = 0.5 * (ts[:-1] + ts[1:])
-    depth = signed_distance(region, a + mids[:, None] * d)
-    inside = depth < -tol
-    if isinstance(target, Polygon):
-        # A piece inside whose middle is shallow may still be deep elsewhere
-        # (a segment that cuts through a wedge and then runs a hair above an
-        # edge): it is a graze only if the tol-neighbourhoods of the edges
-        # cover all of it.
-        for k in np.flatnonzero((depth < 0) & ~inside).tolist():
-            inside[k] = not _covered(target, a, d, float(ts[k]), float(ts[k + 1]), tol)
+    cuts = _cuts(base_shape(region), a[None], d[None], tol)[0]
+    ts = np.unique(cuts[np.isfinite(cuts)])
+    n = len(ts) - 1
+    inside = _deep_pieces(
+        region, np.broadcast_to(a, (n, 2)), np.broadcast_to(d, (n, 2)), ts[:-1], ts[1:], tol
+    )
     out: list[Crossing] = []
     previous = bool(signed_distance(region, a) < -tol)
     for k, now in enumerate(inside.tolist()):
@@ -253,47 +306,21 @@ def _segment_point_distance(a: FloatArray, b: FloatArray, c: FloatArray) -> Floa
 
 
 def _polygon_segments_enter(
-    region: Polygon | Outside, a: FloatArray, b: FloatArray, tol: float
+    region: Region, a: FloatArray, b: FloatArray, tol: float
 ) -> NDArray[np.bool_]:
     """:func:`segments_enter` for a polygon or a polygon world boundary.
 
-    Each segment is cut at every parameter where it meets an edge (or passes
-    a vertex); between cuts a piece lies on one side of the boundary, so the
-    signed distance at its midpoint (and at the end points) decides it.
+    Each segment is cut where it may change sides of the boundary
+    (:func:`_cuts`); it enters when one of its pieces does (:func:`_deep_pieces`).
     """
     target = base_shape(region)
     assert isinstance(target, Polygon)
-    starts, ends = polygon_edges(target)
-    e = ends - starts
     d = b - a
-    w = starts[None, :, :] - a[:, None, :]
-    denom = d[:, None, 0] * e[None, :, 1] - d[:, None, 1] * e[None, :, 0]
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        t = (w[..., 0] * e[None, :, 1] - w[..., 1] * e[None, :, 0]) / denom
-        u = (w[..., 0] * d[:, None, 1] - w[..., 1] * d[:, None, 0]) / denom
-    hit = (denom != 0) & (u >= 0) & (u <= 1) & (t > 0) & (t < 1)
-    # Vertices lying on a segment (collinear edges give no crossing parameter).
-    dd = np.einsum("ij,ij->i", d, d)
-    safe = np.where(dd > 0, dd, 1.0)[:, None]
-    tv = np.einsum("sek,sk->se", w, d) / safe
-    off = np.abs(w[..., 0] * d[:, None, 1] - w[..., 1] * d[:, None, 0]) / np.sqrt(safe)
-    on = (off <= tol) & (tv > 0) & (tv < 1)
-    ones = np.ones((len(a), 1))
-    # Unused slots are inf, so that after sorting each row holds its few real
-    # cuts first: only those pieces' midpoints are measured (a segment meets
-    # a handful of a many-edged polygon's edges, not all of them).
-    cuts = np.concatenate(
-        [0 * ones, np.where(hit, t, np.inf), np.where(on, tv, np.inf), ones], axis=1
-    )
-    cuts.sort(axis=1)
+    cuts = _cuts(target, a, d, tol)
     lo, hi = cuts[:, :-1], cuts[:, 1:]
-    piece = np.isfinite(hi) & (hi > lo)
-    row, col = np.nonzero(piece)
-    samples = np.concatenate([0.5 * (lo[row, col] + hi[row, col]), np.zeros(len(a)), ones[:, 0]])
-    owner = np.concatenate([row, np.arange(len(a)), np.arange(len(a))])
-    points = a[owner] + samples[:, None] * d[owner]
-    deep = signed_distance(region, points) < -tol
-    return np.asarray(np.bincount(owner[deep], minlength=len(a)) > 0)
+    row, col = np.nonzero(np.isfinite(hi) & (hi > lo))
+    deep = _deep_pieces(region, a[row], d[row], lo[row, col], hi[row, col], tol)
+    return np.asarray(np.bincount(row[deep], minlength=len(a)) > 0)
 
 
 def segments_enter(
@@ -312,7 +339,9 @@ def segments_enter(
     Returns
     -------
     (S,) ndarray of bool
-        True where the segment passes deeper than ``tol`` into the region.
+        True where the segment passes deeper than ``tol`` into the region:
+        the same verdict as :func:`segment_enters` for each segment (one
+        graze rule, :func:`_deep_pieces`).
 
     Examples
     --------
@@ -323,15 +352,12 @@ def segments_enter(
     b = np.asarray(b, dtype=float).reshape(-1, 2)
     if len(a) == 0:
         return np.zeros(0, dtype=bool)
-    if isinstance(region, Circle):
-        c = region.center_array
-        return np.asarray(_segment_point_distance(a, b, c) < region.radius - tol)
-    if isinstance(region, Outside) and isinstance(region.shape, Circle):
-        # The disk is convex: a segment leaves it exactly when an end point does.
-        c = region.shape.center_array
-        far = np.maximum(np.linalg.norm(a - c, axis=1), np.linalg.norm(b - c, axis=1))
-        return np.asarray(far > region.shape.radius + tol)
     target = base_shape(region)
+    if isinstance(target, Circle):
+        # Convex (a disk, or outside it with the farthest point at an end):
+        # the deepest point of the whole segment decides, in closed form.
+        zeros, ones = np.zeros(len(a)), np.ones(len(a))
+        return _deep_pieces(region, a, b - a, zeros, ones, tol)
     assert isinstance(target, Polygon)
     out = np.zeros(len(a), dtype=bool)
     near = np.ones(len(a), dtype=bool)
