@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 import shapely
-from hypothesis import assume, given
+from hypothesis import assume, example, given
 from hypothesis import strategies as st
 
 from motionlab.geometry.distance import signed_distance
@@ -18,6 +18,7 @@ from motionlab.geometry.intersect import (
     segment_crossings,
     segment_enters,
     segments_enter,
+    segments_enter_circles,
 )
 from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
 
@@ -83,6 +84,23 @@ def test_crossing_points_lie_on_the_boundary(region: Region, a, b) -> None:
     assert entry == (enters[0] if enters else None)
 
 
+@given(
+    st.lists(st.tuples(point, st.floats(0.1, 3.0)), min_size=0, max_size=6),
+    st.lists(st.tuples(point, point), min_size=1, max_size=15),
+    st.sampled_from([0.0, 1e-9, 1e-3]),
+)
+def test_segments_enter_circles_is_any_of_the_single_circle_tests(circles, segs, tol) -> None:
+    a = np.array([s[0] for s in segs])
+    b = np.array([s[1] for s in segs])
+    centres = np.array([c for c, _ in circles]).reshape(-1, 2)
+    radii = np.array([r for _, r in circles])
+    # The reference: the scalar crossing construction, one circle at a time.
+    expected = [
+        any(segment_enters(Circle(c, r), p, q, tol=tol) for c, r in circles) for p, q in segs
+    ]
+    assert segments_enter_circles(centres, radii, a, b, tol=tol).tolist() == expected
+
+
 @given(regions, st.lists(st.tuples(point, point), min_size=1, max_size=15))
 def test_segments_enter_matches_scalar_and_shapely(region: Region, segs) -> None:
     a = np.array([s[0] for s in segs])
@@ -124,6 +142,15 @@ def grazing_batches(draw: st.DrawFn) -> tuple[Region, float, list]:
 
 
 @given(grazing_batches())
+# along the L's bottom edge, 8.9e-311 across: the capsule cover test divided
+# by a subnormal rate (an overflow warning, an error in tests)
+@example(
+    (
+        GRAZE_REGIONS[1],
+        1e-9,
+        [((0.0, 0.0), (0.0, 0.0)), ((0.0, 0.0), (8.900295434028e-311, -5e-10))],
+    )
+)
 def test_segments_enter_and_segment_crossings_agree_on_grazes(batch) -> None:
     """One graze rule: the vectorised test and the crossings agree segment by segment.
 
@@ -138,6 +165,9 @@ def test_segments_enter_and_segment_crossings_agree_on_grazes(batch) -> None:
     fast = segments_enter(region, a, b, tol=tol)
     scalar = [segment_enters(region, p, q, tol=tol) for p, q in segs]
     assert fast.tolist() == scalar
+    if isinstance(region, Circle):
+        many = segments_enter_circles([region.center], [region.radius], a, b, tol=tol)
+        assert many.tolist() == scalar
     t = np.linspace(0.0, 1.0, 2049)
     for k, (p, q) in enumerate(segs):
         pts = np.asarray(p) + t[:, None] * (np.asarray(q) - np.asarray(p))

@@ -94,22 +94,28 @@ def segment_parameter(points: ArrayLike, a: ArrayLike, b: ArrayLike) -> FloatArr
     >>> float(segment_parameter([3.0, 4.0], [0.0, 0.0], [2.0, 0.0]))
     1.5
     """
+    p = np.asarray(points, dtype=float)
     a_ = np.asarray(a, dtype=float)
-    d = np.asarray(b, dtype=float) - a_
-    rel = np.asarray(points, dtype=float) - a_
-    dd = np.einsum("...k,...k->...", d, d)
+    b_ = np.asarray(b, dtype=float)
+    # Component by component: broadcasting (S, 1) against (M,) makes no
+    # (S, M, 2) work arrays, and the sums are the same two products.
+    dx = b_[..., 0] - a_[..., 0]
+    dy = b_[..., 1] - a_[..., 1]
+    rx = p[..., 0] - a_[..., 0]
+    ry = p[..., 1] - a_[..., 1]
+    dd = dx * dx + dy * dy
     if np.all(dd >= _TINY):
-        return np.asarray(np.einsum("...k,...k->...", rel, d) / dd)
+        return np.asarray((rx * dx + ry * dy) / dd)
     # |b - a|^2 underflows for a segment shorter than 1.5e-154 (to 0 below
     # 1e-162, where the plain formula would call it a point and answer 0):
-    # with d scaled by its largest component m, t = (rel . d/m) / |d/m|^2 / m,
+    # with d scaled by its largest component m, t = (r . d/m) / |d/m|^2 / m,
     # the square in [1, 2]. A t beyond the largest float is inf.
-    m = np.max(np.abs(d), axis=-1)
+    m = np.maximum(np.abs(dx), np.abs(dy))
     safe = np.where(m > 0, m, 1.0)
-    unit = d / safe[..., None]
-    square = np.where(m > 0, np.einsum("...k,...k->...", unit, unit), 1.0)
+    ux, uy = dx / safe, dy / safe
+    square = np.where(m > 0, ux * ux + uy * uy, 1.0)
     with np.errstate(over="ignore"):
-        t = np.einsum("...k,...k->...", rel, unit) / square / safe
+        t = (rx * ux + ry * uy) / square / safe
     return np.asarray(t)
 
 

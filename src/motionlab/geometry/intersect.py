@@ -12,7 +12,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from motionlab.geometry.distance import polygon_edges, segment_projection, signed_distance
+from motionlab.geometry.distance import polygon_edges, segment_parameter, signed_distance
 from motionlab.geometry.shapes import Circle, Outside, Polygon, Region, base_shape
 
 __all__ = [
@@ -23,6 +23,7 @@ __all__ = [
     "segment_crossings",
     "segment_enters",
     "segments_enter",
+    "segments_enter_circles",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -73,9 +74,10 @@ def _cuts(target: Circle | Polygon, a: FloatArray, d: FloatArray, tol: float) ->
         # Numerically stable quadratic roots: q / dd and qc / q.
         q = -(qb + np.copysign(root, qb))
         safe_dd = np.where(real, dd, 1.0)
-        with np.errstate(divide="ignore", invalid="ignore"):
+        # Quotients that overflow (a subnormal |d|^2) lie far beyond [0, 1].
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             other = np.where(q != 0, qc / np.where(q != 0, q, 1.0), -qb / safe_dd)
-        ts = np.stack([q / safe_dd, other], axis=1)
+            ts = np.stack([q / safe_dd, other], axis=1)
         ts = np.where(real[:, None], ts, np.inf)
     else:
         starts, ends = polygon_edges(target)
@@ -91,7 +93,8 @@ def _cuts(target: Circle | Polygon, a: FloatArray, d: FloatArray, tol: float) ->
         # Vertices on or within tol of the line (collinear edges' ends among
         # them), projected onto the segment.
         safe = np.where(dd > 0, dd, 1.0)[:, None]
-        tv = np.einsum("sek,sk->se", w, d) / safe
+        with np.errstate(over="ignore"):
+            tv = np.einsum("sek,sk->se", w, d) / safe
         off = np.abs(w[..., 0] * d[:, None, 1] - w[..., 1] * d[:, None, 0]) / np.sqrt(safe)
         near = (off <= tol) & (dd > 0)[:, None]
         ts = np.concatenate([np.where(hit, t, np.inf), np.where(near, tv, np.inf)], axis=1)
@@ -101,10 +104,32 @@ def _cuts(target: Circle | Polygon, a: FloatArray, d: FloatArray, tol: float) ->
     return cuts
 
 
+def _circle_depth(
+    centre: FloatArray,
+    radius: FloatArray | float,
+    a: FloatArray,
+    b: FloatArray,
+    t0: FloatArray | float,
+    t1: FloatArray | float,
+) -> FloatArray:
+    """How deep the pieces ``a + t (b - a)``, ``t0 <= t <= t1``, reach into circles (broadcast).
+
+    The depth ``radius - |p - centre|`` of the piece's point ``p`` nearest the
+    centre: the foot of the perpendicular
+    (:func:`~motionlab.geometry.distance.segment_parameter`) clamped to the
+    piece. The one formula of the circle graze rule, so that every test
+    using it rounds alike.
+    """
+    t = np.clip(segment_parameter(centre, a, b), t0, t1)
+    px = a[..., 0] + t * (b[..., 0] - a[..., 0]) - centre[..., 0]
+    py = a[..., 1] + t * (b[..., 1] - a[..., 1]) - centre[..., 1]
+    return np.asarray(radius - np.hypot(px, py))
+
+
 def _deep_pieces(
-    region: Region, a: FloatArray, d: FloatArray, t0: FloatArray, t1: FloatArray, tol: float
+    region: Region, a: FloatArray, b: FloatArray, t0: FloatArray, t1: FloatArray, tol: float
 ) -> NDArray[np.bool_]:
-    """The graze rule: whether each piece ``a[k] + t d[k]``, ``t0[k] <= t <= t1[k]``, enters.
+    """The graze rule: whether each piece ``a + t (b - a)``, ``t0 <= t <= t1``, enters.
 
     The one home of the decision every entry test here shares: a piece
     enters ``region`` when some point of it lies deeper than ``tol`` inside;
@@ -115,9 +140,8 @@ def _deep_pieces(
     disk's outside, which are convex: then the deepest point is found in
     closed form.
 
-    - Circle: the point of the piece nearest the centre, the foot of the
-      perpendicular ``t = -(f . d) / |d|^2`` clamped to the piece (not its
-      middle: a piece ending inside the disk is deepest at its end).
+    - Circle: the point of the piece nearest the centre (:func:`_circle_depth`;
+      not its middle: a piece ending inside the disk is deepest at its end).
     - Outside a circle: the farther of the piece's two ends (distance from
       the centre is convex along a line).
     - Polygon (or its outside): deeper than ``tol`` at the middle decides at
@@ -127,19 +151,14 @@ def _deep_pieces(
       all of it (:func:`_covered`).
     """
     target = base_shape(region)
+    d = b - a
     if isinstance(target, Circle):
-        f = a - target.center_array
-        dd = np.einsum("ij,ij->i", d, d)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            foot = -np.einsum("ij,ij->i", f, d) / dd
+        c = target.center_array
         if isinstance(region, Outside):
-            near = f + t0[:, None] * d
-            far = f + t1[:, None] * d
-            reach = np.maximum(np.hypot(near[:, 0], near[:, 1]), np.hypot(far[:, 0], far[:, 1]))
+            ends = [a + t[:, None] * d - c for t in (t0, t1)]
+            reach = np.maximum(*(np.hypot(e[:, 0], e[:, 1]) for e in ends))
             return np.asarray(reach - target.radius > tol)
-        tm = np.clip(np.where(dd > 0, foot, 0.0), t0, t1)
-        p = f + tm[:, None] * d
-        return np.asarray(target.radius - np.hypot(p[:, 0], p[:, 1]) > tol)
+        return np.asarray(_circle_depth(c, target.radius, a, b, t0, t1) > tol)
     assert isinstance(target, Polygon)
     depth = signed_distance(region, a + (0.5 * (t0 + t1))[:, None] * d)
     deep = depth < -tol
@@ -174,8 +193,9 @@ def _covered(
         disc = dd * tol * tol - (f[:, 0] * d[1] - f[:, 1] * d[0]) ** 2
         root = np.sqrt(np.maximum(disc, 0.0))
         ok = disc >= 0
-        lo = np.where(ok, np.minimum(lo, (-b - root) / dd), lo)
-        hi = np.where(ok, np.maximum(hi, (-b + root) / dd), hi)
+        with np.errstate(over="ignore"):  # a subnormal |d|^2: t beyond any float is inf
+            lo = np.where(ok, np.minimum(lo, (-b - root) / dd), lo)
+            hi = np.where(ok, np.maximum(hi, (-b + root) / dd), hi)
     e = ends - starts
     length = np.hypot(e[:, 0], e[:, 1])
     u = e / length[:, None]
@@ -188,7 +208,9 @@ def _covered(
         (np.einsum("ij,ij->i", w, u), u @ d, 0.0 * length, length),
         (w[:, 0] * u[:, 1] - w[:, 1] * u[:, 0], d[0] * u[:, 1] - d[1] * u[:, 0], -tol, tol),
     ):
-        with np.errstate(divide="ignore", invalid="ignore"):
+        # A subnormal rate overflows to an infinite t: the slab holds the
+        # line that far (all of it), which is what inf says.
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             ta = (low - offset) / rate
             tb = (high - offset) / rate
         moving = rate != 0
@@ -239,7 +261,7 @@ def segment_crossings(
     ts = np.unique(cuts[np.isfinite(cuts)])
     n = len(ts) - 1
     inside = _deep_pieces(
-        region, np.broadcast_to(a, (n, 2)), np.broadcast_to(d, (n, 2)), ts[:-1], ts[1:], tol
+        region, np.broadcast_to(a, (n, 2)), np.broadcast_to(b, (n, 2)), ts[:-1], ts[1:], tol
     )
     out: list[Crossing] = []
     previous = bool(signed_distance(region, a) < -tol)
@@ -300,9 +322,63 @@ def segment_enters(region: Region, a: ArrayLike, b: ArrayLike, *, tol: float = 1
 
 
 def _segment_point_distance(a: FloatArray, b: FloatArray, c: FloatArray) -> FloatArray:
-    """Distance ``(S,)`` from point ``c`` ``(2,)`` to each segment ``a[k] -> b[k]``."""
-    _, nearest = segment_projection(c, a, b)
-    return np.asarray(np.hypot(nearest[:, 0] - c[0], nearest[:, 1] - c[1]))
+    """Distance from each point ``c`` ``(..., 2)`` to each segment ``a[k] -> b[k]``, broadcast.
+
+    ``c`` of shape ``(2,)`` gives ``(S,)``; ``(M, 2)`` with ``a``, ``b`` of
+    shape ``(S, 1, 2)`` gives every segment against every point, ``(S, M)``.
+    """
+    # The foot a + t (b - a) of :func:`segment_projection`, one coordinate at a time.
+    t = np.clip(segment_parameter(c, a, b), 0.0, 1.0)
+    fx = a[..., 0] + t * (b[..., 0] - a[..., 0])
+    fy = a[..., 1] + t * (b[..., 1] - a[..., 1])
+    return np.asarray(np.hypot(fx - c[..., 0], fy - c[..., 1]))
+
+
+# Work-array cells (segments x circles) per chunk of segments_enter_circles.
+_CHUNK_CELLS = 200_000
+
+
+def segments_enter_circles(
+    centres: ArrayLike, radii: ArrayLike, a: ArrayLike, b: ArrayLike, *, tol: float = 1e-9
+) -> NDArray[np.bool_]:
+    """Whether each segment ``a[k] -> b[k]`` enters any of the circles, in one vectorised step.
+
+    The rule of :func:`segments_enter` for one circle (the segment comes
+    nearer the centre than ``radius - tol``, :func:`_circle_depth`), applied
+    to every circle at once: ``segments_enter_circles(c, r, a, b)[k]`` is
+    ``any(segments_enter(Circle(c[m], r[m]), a, b)[k] for m)``.
+
+    Parameters
+    ----------
+    centres : (M, 2) array_like
+    radii : (M,) array_like
+    a, b : (S, 2) array_like
+        Segment end points.
+    tol : float
+        Depth below which a segment counts as touching, not entering.
+
+    Returns
+    -------
+    (S,) ndarray of bool
+
+    Examples
+    --------
+    >>> segments_enter_circles([[0, 0], [5, 0]], [1, 1], [[-2, 0], [-2, 2]], [[2, 0], [8, 2]])
+    array([ True, False])
+    """
+    c = np.asarray(centres, dtype=float).reshape(-1, 2)
+    r = np.asarray(radii, dtype=float).reshape(-1)
+    a = np.asarray(a, dtype=float).reshape(-1, 2)
+    b = np.asarray(b, dtype=float).reshape(-1, 2)
+    out = np.zeros(len(a), dtype=bool)
+    if len(c) == 0:
+        return out
+    chunk = max(1, _CHUNK_CELLS // len(c))
+    for k in range(0, len(a), chunk):
+        part = slice(k, k + chunk)
+        deep = _circle_depth(c, r, a[part, None, :], b[part, None, :], 0.0, 1.0) > tol
+        out[part] = deep.any(axis=1)
+    return out
 
 
 def _polygon_segments_enter(
@@ -319,7 +395,7 @@ def _polygon_segments_enter(
     cuts = _cuts(target, a, d, tol)
     lo, hi = cuts[:, :-1], cuts[:, 1:]
     row, col = np.nonzero(np.isfinite(hi) & (hi > lo))
-    deep = _deep_pieces(region, a[row], d[row], lo[row, col], hi[row, col], tol)
+    deep = _deep_pieces(region, a[row], b[row], lo[row, col], hi[row, col], tol)
     return np.asarray(np.bincount(row[deep], minlength=len(a)) > 0)
 
 
@@ -357,7 +433,7 @@ def segments_enter(
         # Convex (a disk, or outside it with the farthest point at an end):
         # the deepest point of the whole segment decides, in closed form.
         zeros, ones = np.zeros(len(a)), np.ones(len(a))
-        return _deep_pieces(region, a, b - a, zeros, ones, tol)
+        return _deep_pieces(region, a, b, zeros, ones, tol)
     assert isinstance(target, Polygon)
     out = np.zeros(len(a), dtype=bool)
     near = np.ones(len(a), dtype=bool)
