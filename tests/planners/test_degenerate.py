@@ -280,12 +280,22 @@ def test_every_planner_on_worlds_at_the_tolerance(world: World, sensor_range: fl
 @settings(max_examples=examples(2))
 @given(world=many_vertices())
 def test_planners_on_polygons_of_many_vertices(world: World) -> None:
-    # the runs that stay quick on a 1000-gon (Bug1's full loop and Tangent Bug's
-    # range integration are held to the same rules on the smaller worlds above)
+    # the runs that stay quick on a 1000-gon. Tangent Bug with R = 0 or a
+    # finite range takes minutes round a 1000-vertex star (a slide or an
+    # integration step per tooth), so it runs on the convex ones only; the
+    # potential descent is held to its rules there in test_descent_adversarial.
     runs = [
+        plan("bug1", world, max_steps=BUDGET),
         plan("bug2", world, max_steps=BUDGET),
         plan("tangent-bug", world, sensor_range=math.inf, max_steps=BUDGET),
     ]
+    polygon = world.obstacles[0]
+    assert isinstance(polygon, Polygon)
+    if polygon.is_convex:
+        runs.append(plan("tangent-bug", world, sensor_range=0.0, max_steps=BUDGET))
+        runs.append(
+            plan("tangent-bug", world, sensor_range=1.0, step=world.scale / 32, max_steps=BUDGET)
+        )
     _check_against_optimum(world, runs)
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
@@ -20,10 +21,13 @@ from motionlab.fields.navigation import navigation_function
 from motionlab.fields.potential import PotentialField
 from motionlab.fields.registry import MAX_GAIN, MAX_KAPPA, MAX_RANGE, MIN_PARAMETER
 from motionlab.geometry.shapes import Circle, Polygon, Shape
+from motionlab.planners.fixed_step import fixed_step_descent
 from motionlab.planners.result import PlanResult, Status
 from motionlab.worlds import BoxBoundary, DiskBoundary, World
 
 from ..budget import examples
+from .bug_worlds import edge_worlds, many_vertices
+from .path_checks import assert_exact_path
 
 BUDGET = 400
 GAINS = st.sampled_from([MIN_PARAMETER, 1e-3, 1.0, 1e3, MAX_GAIN])
@@ -120,6 +124,16 @@ def _check_run(world: World, result: PlanResult, values: np.ndarray) -> None:
     assert np.all(np.diff(values) <= 0), ("the descended function increased", label)
     checked = check_path(world, result)
     assert checked.ok, (checked.problems, label)
+    # the pieces' invariants (free, path sampled from them, length their sum),
+    # and a descent that reaches the goal is no shorter than the exact optimum:
+    # it stops within tol of the goal, at e, so by the triangle inequality its
+    # length is at least optimum(start, goal) - |e - goal|
+    assert_exact_path(world, result, goal_atol=result.params["tol"])
+    if result:
+        optimum = plan("shortest", world)
+        assert optimum.status is Status.REACHED, label
+        short = math.dist(result.pieces[-1].end, world.goal)
+        assert result.length >= optimum.length - short - 1e-9 * world.scale, label
 
 
 @settings(max_examples=examples(12))
@@ -174,3 +188,90 @@ def test_navigation_descent_from_a_start_in_a_crack() -> None:
         assert end[0] > 0.99e-9, kappa
         if result.status is Status.LOCAL_MINIMUM:
             assert abs(end[0] - 1e-9) < 1e-11, kappa
+
+
+# -- the Bug family's adversarial worlds for the descents ----------------------
+#
+# An obstacle tangent to or lying on the segment from start to goal (where the
+# potential's saddle sits), starts and goals a hair from walls, obstacles a
+# hair apart, badly written polygons, polygons of up to 1000 vertices.
+
+
+@settings(max_examples=examples(12))
+@given(world=edge_worlds, zeta=GAINS, eta=GAINS, d_star=RANGES, q_star=RANGES)
+def test_potential_descent_on_the_bug_edge_worlds(
+    world: World, zeta: float, eta: float, d_star: float, q_star: float
+) -> None:
+    gains = {"zeta": zeta, "eta": eta, "d_star": d_star, "q_star": q_star}
+    result = plan("potential", world, max_steps=BUDGET, **gains)
+    field = PotentialField.from_world(world, **gains)
+    _check_run(world, result, field.value(result.path))
+
+
+@settings(max_examples=examples(2))
+@given(world=many_vertices(), eta=GAINS, q_star=RANGES)
+def test_potential_descent_by_polygons_of_many_vertices(
+    world: World, eta: float, q_star: float
+) -> None:
+    result = plan("potential", world, max_steps=BUDGET, eta=eta, q_star=q_star)
+    field = PotentialField.from_world(world, eta=eta, q_star=q_star)
+    _check_run(world, result, field.value(result.path))
+
+
+@st.composite
+def sphere_m_line_worlds(draw: st.DrawFn) -> World:
+    """Disk of radius 10: a circle tangent to the start-goal segment (or a hair off it).
+
+    A second circle a hair from the first, across the segment, in half the draws.
+    """
+    scale = 20.0
+    phi = draw(st.floats(0, 2 * math.pi))
+    u = np.array([math.cos(phi), math.sin(phi)])
+    n = np.array([-u[1], u[0]])
+    start, goal = -8.0 * u, 8.0 * u
+    r1 = draw(st.floats(0.8, 2.5))
+    side = draw(st.sampled_from([-1.0, 1.0]))
+    hair = draw(st.sampled_from([-0.5, 0.0, 0.5, 1.0, 3.0])) * 1e-9 * scale
+    c1 = draw(st.floats(-4.0, 4.0)) * u + side * (r1 + hair) * n
+    obstacles: list[Shape] = [Circle(tuple(c1), r1)]
+    if draw(st.booleans()):
+        r2 = draw(st.floats(0.8, 2.5))
+        c2 = c1 - side * (r1 + r2 + draw(GAPS) * scale) * n
+        obstacles.append(Circle(tuple(c2), r2))
+    return _world(obstacles, DiskBoundary((0, 0), 10.0), start, goal)
+
+
+@settings(max_examples=examples(20))
+@given(world=sphere_m_line_worlds(), kappa=st.sampled_from([1.0, 2.0, 10.0, 1e3, MAX_KAPPA]))
+def test_navigation_descent_past_a_circle_tangent_to_the_m_line(world: World, kappa: float) -> None:
+    result = plan("navigation", world, kappa=kappa, max_steps=BUDGET)
+    nav = navigation_function(world, kappa)
+    _check_run(world, result, nav.value(result.path))
+
+
+@settings(max_examples=examples(12))
+@given(world=potential_worlds(), alpha=st.sampled_from([1e-3, 1e-1, 1.0, 10.0]))
+def test_the_fixed_step_baseline_at_the_edges(world: World, alpha: float) -> None:
+    """The naive baseline: within its budget, every iterate but a colliding last one free.
+
+    It does not cap its step by the clearance (that is what it is measured
+    for), so only its iterates are held to the free space, not its chords.
+    """
+    field = PotentialField.from_world(world)
+    for normalise in (False, True):
+        step = alpha * 1e-2 * world.scale if normalise else alpha
+        result = fixed_step_descent(
+            world, field.gradient, step=step, normalise=normalise, max_steps=BUDGET
+        )
+        label = (step, normalise, result.status)
+        assert result.steps == len(result.path) - 1 <= BUDGET, label
+        np.testing.assert_array_equal(result.path[0], world.start)
+        clear = world.clearance(result.path)
+        if result.status is Status.COLLISION:
+            assert clear[-1] <= 0 and np.all(clear[:-1] > 0), label
+        else:
+            assert np.all(clear > 0), label
+        if result:
+            assert math.dist(result.path[-1], world.goal) <= result.params["tol"], label
+        polyline = math.fsum(np.hypot(*np.diff(result.path, axis=0).T))
+        assert result.length == pytest.approx(polyline, rel=1e-12, abs=1e-15), label
