@@ -31,13 +31,14 @@ see Latombe 1991, ch. 4). The graph here has
 A disk world boundary never carries a shortest path (its inside is convex),
 so it contributes no nodes, only the collision test.
 
-Small worlds cost what NumPy's per-call overhead costs, not what the
-geometry does: start and goal among a few circles (the common case of a
+On small worlds NumPy's per-call overhead, not the geometry, would set the
+cost: so start and goal among a few circles (the common case of a
 benchmark) are built one tangent at a time in scalar arithmetic, and a
-graph of a few hundred edges is searched by A* (the straight-line distance
-to the goal as the estimate, which no edge beats) with a binary heap in
-Python; the vectorised build and Dijkstra on a sparse matrix take the rest. Both pairs give
-the same graph and the same optimum (a test holds them together).
+graph of up to a thousand edges is searched by A* (the straight-line
+distance to the goal as the estimate, which no edge beats) with a binary
+heap in Python; the vectorised build and Dijkstra on a sparse matrix take
+the rest. Both pairs give the same graph and the same optimum (a test
+holds them together).
 
 References
 ----------
