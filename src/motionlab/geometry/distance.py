@@ -68,6 +68,10 @@ def segment_projection(
     return t, a_ + t[..., None] * (np.asarray(b, dtype=float) - a_)
 
 
+# The least positive normal float: below it a square has lost its precision.
+_TINY = float(np.finfo(float).tiny)
+
+
 def segment_parameter(points: ArrayLike, a: ArrayLike, b: ArrayLike) -> FloatArray:
     """Where ``points`` project on the lines through ``a -> b``, unclipped, over ``(..., 2)``.
 
@@ -97,9 +101,22 @@ def segment_parameter(points: ArrayLike, a: ArrayLike, b: ArrayLike) -> FloatArr
     # (S, M, 2) work arrays, and the sums are the same two products.
     dx = b_[..., 0] - a_[..., 0]
     dy = b_[..., 1] - a_[..., 1]
+    rx = p[..., 0] - a_[..., 0]
+    ry = p[..., 1] - a_[..., 1]
     dd = dx * dx + dy * dy
-    along = (p[..., 0] - a_[..., 0]) * dx + (p[..., 1] - a_[..., 1]) * dy
-    return np.asarray(along / np.where(dd > 0, dd, 1.0))
+    if np.all(dd >= _TINY):
+        return np.asarray((rx * dx + ry * dy) / dd)
+    # |b - a|^2 underflows for a segment shorter than 1.5e-154 (to 0 below
+    # 1e-162, where the plain formula would call it a point and answer 0):
+    # with d scaled by its largest component m, t = (r . d/m) / |d/m|^2 / m,
+    # the square in [1, 2]. A t beyond the largest float is inf.
+    m = np.maximum(np.abs(dx), np.abs(dy))
+    safe = np.where(m > 0, m, 1.0)
+    ux, uy = dx / safe, dy / safe
+    square = np.where(m > 0, ux * ux + uy * uy, 1.0)
+    with np.errstate(over="ignore"):
+        t = (rx * ux + ry * uy) / square / safe
+    return np.asarray(t)
 
 
 @lru_cache(maxsize=4096)

@@ -48,48 +48,123 @@ class Crossing:
     point: tuple[float, float]
 
 
-def _boundary_parameters(
-    target: Circle | Polygon, a: FloatArray, d: FloatArray, tol: float
-) -> FloatArray:
-    """All ``t`` in [0, 1] where ``a + t d`` meets the boundary of ``target``.
+def _cuts(target: Circle | Polygon, a: FloatArray, d: FloatArray, tol: float) -> FloatArray:
+    """Where each segment ``a[k] + t d[k]`` ``(S, 2)`` may change sides of ``target``'s boundary.
 
-    For a polygon, the feet of the vertices within ``tol`` of the segment's
-    line are included too: a segment passing a corner a hair off (or along
-    an edge's line a hair off it) meets no edge there, yet changes sides of
-    the boundary, so the pieces on either side must be judged apart.
+    Returns ``(S, K)`` parameters, sorted along each row: 0, every ``t`` in
+    ``[0, 1]`` where the segment meets the boundary, 1, then ``inf`` in the
+    unused slots (a segment meets a handful of a many-edged polygon's edges,
+    so the real cuts come first). For a polygon, the feet of the vertices
+    within ``tol`` of the segment's line are cuts too: a segment passing a
+    corner a hair off (or along an edge's line a hair off it) meets no edge
+    there, yet changes sides of the boundary, so the pieces on either side
+    must be judged apart. Extra cuts never change a verdict
+    (:func:`_deep_pieces` judges a piece by its deepest point, and a union of
+    pieces is as deep as its deepest piece); a missing one could.
     """
+    ones = np.ones((len(a), 1))
+    dd = np.einsum("ij,ij->i", d, d)
     if isinstance(target, Circle):
         f = a - target.center_array
-        qa = float(d @ d)
-        qb = 2.0 * float(f @ d)
-        qc = float(f @ f) - target.radius**2
-        disc = qb * qb - 4 * qa * qc
-        if qa == 0 or disc < 0:
-            return np.empty(0)
-        root = np.sqrt(disc)
-        # Numerically stable quadratic roots.
-        q = -0.5 * (qb + np.copysign(root, qb))
-        ts = np.array([q / qa, qc / q if q != 0 else -qb / (2 * qa)])
+        qb = np.einsum("ij,ij->i", f, d)
+        qc = np.einsum("ij,ij->i", f, f) - target.radius**2
+        disc = qb * qb - dd * qc
+        real = (dd > 0) & (disc >= 0)
+        root = np.sqrt(np.where(real, disc, 0.0))
+        # Numerically stable quadratic roots: q / dd and qc / q.
+        q = -(qb + np.copysign(root, qb))
+        safe_dd = np.where(real, dd, 1.0)
+        # Quotients that overflow (a subnormal |d|^2) lie far beyond [0, 1].
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            other = np.where(q != 0, qc / np.where(q != 0, q, 1.0), -qb / safe_dd)
+            ts = np.stack([q / safe_dd, other], axis=1)
+        ts = np.where(real[:, None], ts, np.inf)
     else:
         starts, ends = polygon_edges(target)
         e = ends - starts
-        denom = d[0] * e[:, 1] - d[1] * e[:, 0]
-        w = starts - a
+        w = starts[None, :, :] - a[:, None, :]
+        denom = d[:, None, 0] * e[None, :, 1] - d[:, None, 1] * e[None, :, 0]
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            t = (w[:, 0] * e[:, 1] - w[:, 1] * e[:, 0]) / denom
-            u = (w[:, 0] * d[1] - w[:, 1] * d[0]) / denom
-        ok = (denom != 0) & (u >= -1e-12) & (u <= 1 + 1e-12)
-        ts_list = [t[ok]]
+            t = (w[..., 0] * e[None, :, 1] - w[..., 1] * e[None, :, 0]) / denom
+            u = (w[..., 0] * d[:, None, 1] - w[..., 1] * d[:, None, 0]) / denom
+        # A crossing a rounding error beyond an edge's end is still a cut
+        # (the neighbouring edge may report it a rounding error short).
+        hit = (denom != 0) & (u >= -1e-12) & (u <= 1 + 1e-12)
         # Vertices on or within tol of the line (collinear edges' ends among
         # them), projected onto the segment.
-        dd = float(d @ d)
-        if dd > 0:
-            off = np.abs(w[:, 0] * d[1] - w[:, 1] * d[0]) / np.sqrt(dd)
-            near = off <= tol
-            if near.any():
-                ts_list.append((w[near] @ d) / dd)
-        ts = np.concatenate(ts_list)
-    return ts[(ts >= 0.0) & (ts <= 1.0)]
+        safe = np.where(dd > 0, dd, 1.0)[:, None]
+        with np.errstate(over="ignore"):
+            tv = np.einsum("sek,sk->se", w, d) / safe
+        off = np.abs(w[..., 0] * d[:, None, 1] - w[..., 1] * d[:, None, 0]) / np.sqrt(safe)
+        near = (off <= tol) & (dd > 0)[:, None]
+        ts = np.concatenate([np.where(hit, t, np.inf), np.where(near, tv, np.inf)], axis=1)
+    ts = np.where((ts >= 0.0) & (ts <= 1.0), ts, np.inf)
+    cuts = np.concatenate([0 * ones, ts, ones], axis=1)
+    cuts.sort(axis=1)
+    return cuts
+
+
+def _circle_depth(
+    centre: FloatArray,
+    radius: FloatArray | float,
+    a: FloatArray,
+    b: FloatArray,
+    t0: FloatArray | float,
+    t1: FloatArray | float,
+) -> FloatArray:
+    """How deep the pieces ``a + t (b - a)``, ``t0 <= t <= t1``, reach into circles (broadcast).
+
+    The depth ``radius - |p - centre|`` of the piece's point ``p`` nearest the
+    centre: the foot of the perpendicular
+    (:func:`~motionlab.geometry.distance.segment_parameter`) clamped to the
+    piece. The one formula of the circle graze rule, so that every test
+    using it rounds alike.
+    """
+    t = np.clip(segment_parameter(centre, a, b), t0, t1)
+    px = a[..., 0] + t * (b[..., 0] - a[..., 0]) - centre[..., 0]
+    py = a[..., 1] + t * (b[..., 1] - a[..., 1]) - centre[..., 1]
+    return np.asarray(radius - np.hypot(px, py))
+
+
+def _deep_pieces(
+    region: Region, a: FloatArray, b: FloatArray, t0: FloatArray, t1: FloatArray, tol: float
+) -> NDArray[np.bool_]:
+    """The graze rule: whether each piece ``a + t (b - a)``, ``t0 <= t <= t1``, enters.
+
+    The one home of the decision every entry test here shares: a piece
+    enters ``region`` when some point of it lies deeper than ``tol`` inside;
+    one that stays within ``tol`` of the boundary (a graze at a tangent, a
+    slide along an edge, a pass by a corner a hair off) is a touch
+    (DESIGN.md section 7). The pieces must lie on one side of the boundary
+    each (cut by :func:`_cuts`), or be whole segments of a disk or of a
+    disk's outside, which are convex: then the deepest point is found in
+    closed form.
+
+    - Circle: the point of the piece nearest the centre (:func:`_circle_depth`;
+      not its middle: a piece ending inside the disk is deepest at its end).
+    - Outside a circle: the farther of the piece's two ends (distance from
+      the centre is convex along a line).
+    - Polygon (or its outside): deeper than ``tol`` at the middle decides at
+      once; a piece inside but shallow at its middle may still be deep
+      elsewhere (one that cuts through a wedge and then runs a hair above an
+      edge), and is a touch only if the ``tol``-capsules of the edges cover
+      all of it (:func:`_covered`).
+    """
+    target = base_shape(region)
+    d = b - a
+    if isinstance(target, Circle):
+        c = target.center_array
+        if isinstance(region, Outside):
+            ends = [a + t[:, None] * d - c for t in (t0, t1)]
+            reach = np.maximum(*(np.hypot(e[:, 0], e[:, 1]) for e in ends))
+            return np.asarray(reach - target.radius > tol)
+        return np.asarray(_circle_depth(c, target.radius, a, b, t0, t1) > tol)
+    assert isinstance(target, Polygon)
+    depth = signed_distance(region, a + (0.5 * (t0 + t1))[:, None] * d)
+    deep = depth < -tol
+    for k in np.flatnonzero((depth < 0) & ~deep).tolist():
+        deep[k] = not _covered(target, a[k], d[k], float(t0[k]), float(t1[k]), tol)
+    return np.asarray(deep)
 
 
 def _covered(
@@ -118,8 +193,9 @@ def _covered(
         disc = dd * tol * tol - (f[:, 0] * d[1] - f[:, 1] * d[0]) ** 2
         root = np.sqrt(np.maximum(disc, 0.0))
         ok = disc >= 0
-        lo = np.where(ok, np.minimum(lo, (-b - root) / dd), lo)
-        hi = np.where(ok, np.maximum(hi, (-b + root) / dd), hi)
+        with np.errstate(over="ignore"):  # a subnormal |d|^2: t beyond any float is inf
+            lo = np.where(ok, np.minimum(lo, (-b - root) / dd), lo)
+            hi = np.where(ok, np.maximum(hi, (-b + root) / dd), hi)
     e = ends - starts
     length = np.hypot(e[:, 0], e[:, 1])
     u = e / length[:, None]
@@ -132,7 +208,9 @@ def _covered(
         (np.einsum("ij,ij->i", w, u), u @ d, 0.0 * length, length),
         (w[:, 0] * u[:, 1] - w[:, 1] * u[:, 0], d[0] * u[:, 1] - d[1] * u[:, 0], -tol, tol),
     ):
-        with np.errstate(divide="ignore", invalid="ignore"):
+        # A subnormal rate overflows to an infinite t: the slab holds the
+        # line that far (all of it), which is what inf says.
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             ta = (low - offset) / rate
             tb = (high - offset) / rate
         moving = rate != 0
@@ -165,8 +243,10 @@ def segment_crossings(
     a, b : (2,) array_like
         Segment end points.
     tol : float
-        A sub-segment counts as inside only if its midpoint is deeper than
-        ``tol`` (a graze shallower than that is a touch).
+        A piece of the segment between two boundary points counts as inside
+        only if some point of it is deeper than ``tol`` (a graze shallower
+        than that is a touch; the rule is :func:`_deep_pieces`, shared with
+        :func:`segments_enter`).
 
     Returns
     -------
@@ -177,18 +257,12 @@ def segment_crossings(
     a = np.asarray(a, dtype=float)
     b = np.asarray(b, dtype=float)
     d = b - a
-    target = base_shape(region)
-    ts = np.unique(np.concatenate([[0.0, 1.0], _boundary_parameters(target, a, d, tol)]))
-    mids = 0.5 * (ts[:-1] + ts[1:])
-    depth = signed_distance(region, a + mids[:, None] * d)
-    inside = depth < -tol
-    if isinstance(target, Polygon):
-        # A piece inside whose middle is shallow may still be deep elsewhere
-        # (a segment that cuts through a wedge and then runs a hair above an
-        # edge): it is a graze only if the tol-neighbourhoods of the edges
-        # cover all of it.
-        for k in np.flatnonzero((depth < 0) & ~inside).tolist():
-            inside[k] = not _covered(target, a, d, float(ts[k]), float(ts[k + 1]), tol)
+    cuts = _cuts(base_shape(region), a[None], d[None], tol)[0]
+    ts = np.unique(cuts[np.isfinite(cuts)])
+    n = len(ts) - 1
+    inside = _deep_pieces(
+        region, np.broadcast_to(a, (n, 2)), np.broadcast_to(b, (n, 2)), ts[:-1], ts[1:], tol
+    )
     out: list[Crossing] = []
     previous = bool(signed_distance(region, a) < -tol)
     for k, now in enumerate(inside.tolist()):
@@ -270,8 +344,8 @@ def segments_enter_circles(
     """Whether each segment ``a[k] -> b[k]`` enters any of the circles, in one vectorised step.
 
     The rule of :func:`segments_enter` for one circle (the segment comes
-    nearer the centre than ``radius - tol``), applied to every circle at
-    once: ``segments_enter_circles(c, r, a, b)[k]`` is
+    nearer the centre than ``radius - tol``, :func:`_circle_depth`), applied
+    to every circle at once: ``segments_enter_circles(c, r, a, b)[k]`` is
     ``any(segments_enter(Circle(c[m], r[m]), a, b)[k] for m)``.
 
     Parameters
@@ -302,53 +376,27 @@ def segments_enter_circles(
     chunk = max(1, _CHUNK_CELLS // len(c))
     for k in range(0, len(a), chunk):
         part = slice(k, k + chunk)
-        near = _segment_point_distance(a[part, None, :], b[part, None, :], c) < r - tol
-        out[part] = near.any(axis=1)
+        deep = _circle_depth(c, r, a[part, None, :], b[part, None, :], 0.0, 1.0) > tol
+        out[part] = deep.any(axis=1)
     return out
 
 
 def _polygon_segments_enter(
-    region: Polygon | Outside, a: FloatArray, b: FloatArray, tol: float
+    region: Region, a: FloatArray, b: FloatArray, tol: float
 ) -> NDArray[np.bool_]:
     """:func:`segments_enter` for a polygon or a polygon world boundary.
 
-    Each segment is cut at every parameter where it meets an edge (or passes
-    a vertex); between cuts a piece lies on one side of the boundary, so the
-    signed distance at its midpoint (and at the end points) decides it.
+    Each segment is cut where it may change sides of the boundary
+    (:func:`_cuts`); it enters when one of its pieces does (:func:`_deep_pieces`).
     """
     target = base_shape(region)
     assert isinstance(target, Polygon)
-    starts, ends = polygon_edges(target)
-    e = ends - starts
     d = b - a
-    w = starts[None, :, :] - a[:, None, :]
-    denom = d[:, None, 0] * e[None, :, 1] - d[:, None, 1] * e[None, :, 0]
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        t = (w[..., 0] * e[None, :, 1] - w[..., 1] * e[None, :, 0]) / denom
-        u = (w[..., 0] * d[:, None, 1] - w[..., 1] * d[:, None, 0]) / denom
-    hit = (denom != 0) & (u >= 0) & (u <= 1) & (t > 0) & (t < 1)
-    # Vertices lying on a segment (collinear edges give no crossing parameter).
-    dd = np.einsum("ij,ij->i", d, d)
-    safe = np.where(dd > 0, dd, 1.0)[:, None]
-    tv = np.einsum("sek,sk->se", w, d) / safe
-    off = np.abs(w[..., 0] * d[:, None, 1] - w[..., 1] * d[:, None, 0]) / np.sqrt(safe)
-    on = (off <= tol) & (tv > 0) & (tv < 1)
-    ones = np.ones((len(a), 1))
-    # Unused slots are inf, so that after sorting each row holds its few real
-    # cuts first: only those pieces' midpoints are measured (a segment meets
-    # a handful of a many-edged polygon's edges, not all of them).
-    cuts = np.concatenate(
-        [0 * ones, np.where(hit, t, np.inf), np.where(on, tv, np.inf), ones], axis=1
-    )
-    cuts.sort(axis=1)
+    cuts = _cuts(target, a, d, tol)
     lo, hi = cuts[:, :-1], cuts[:, 1:]
-    piece = np.isfinite(hi) & (hi > lo)
-    row, col = np.nonzero(piece)
-    samples = np.concatenate([0.5 * (lo[row, col] + hi[row, col]), np.zeros(len(a)), ones[:, 0]])
-    owner = np.concatenate([row, np.arange(len(a)), np.arange(len(a))])
-    points = a[owner] + samples[:, None] * d[owner]
-    deep = signed_distance(region, points) < -tol
-    return np.asarray(np.bincount(owner[deep], minlength=len(a)) > 0)
+    row, col = np.nonzero(np.isfinite(hi) & (hi > lo))
+    deep = _deep_pieces(region, a[row], b[row], lo[row, col], hi[row, col], tol)
+    return np.asarray(np.bincount(row[deep], minlength=len(a)) > 0)
 
 
 def segments_enter(
@@ -367,7 +415,9 @@ def segments_enter(
     Returns
     -------
     (S,) ndarray of bool
-        True where the segment passes deeper than ``tol`` into the region.
+        True where the segment passes deeper than ``tol`` into the region:
+        the same verdict as :func:`segment_enters` for each segment (one
+        graze rule, :func:`_deep_pieces`).
 
     Examples
     --------
@@ -378,14 +428,12 @@ def segments_enter(
     b = np.asarray(b, dtype=float).reshape(-1, 2)
     if len(a) == 0:
         return np.zeros(0, dtype=bool)
-    if isinstance(region, Circle):
-        return segments_enter_circles(region.center_array, region.radius, a, b, tol=tol)
-    if isinstance(region, Outside) and isinstance(region.shape, Circle):
-        # The disk is convex: a segment leaves it exactly when an end point does.
-        c = region.shape.center_array
-        far = np.maximum(np.linalg.norm(a - c, axis=1), np.linalg.norm(b - c, axis=1))
-        return np.asarray(far > region.shape.radius + tol)
     target = base_shape(region)
+    if isinstance(target, Circle):
+        # Convex (a disk, or outside it with the farthest point at an end):
+        # the deepest point of the whole segment decides, in closed form.
+        zeros, ones = np.zeros(len(a)), np.ones(len(a))
+        return _deep_pieces(region, a, b, zeros, ones, tol)
     assert isinstance(target, Polygon)
     out = np.zeros(len(a), dtype=bool)
     near = np.ones(len(a), dtype=bool)
