@@ -27,6 +27,7 @@ from motionlab.planners.registry import PLANNERS, WORKSPACE_PLANNERS, get_planne
 from motionlab.serve import CONTENT_SECURITY_POLICY, Limits, create_app
 from motionlab.worlds import default_world, load_world, world_from_dict, world_to_dict
 from tests.cli_run import run
+from tests.fields.star.out_of_reach import COMB
 
 from .test_compute import decode
 
@@ -303,20 +304,7 @@ def test_plan_bad_worlds(client: TestClient) -> None:
     # A polygon world is planned through the star-world construction now; a comb-shaped
     # boundary is out of its reach (not star-shaped), with the library's message.
     comb = {
-        "boundary": {
-            "polygon": [
-                [0, 0],
-                [5, 0],
-                [5, 3],
-                [4, 3],
-                [4, 1],
-                [3, 1],
-                [3, 3],
-                [2, 3],
-                [2, 1],
-                [0, 1],
-            ]
-        },
+        "boundary": {"polygon": [list(v) for v in COMB]},
         "start": [0.5, 0.5],
         "goal": [4.5, 2.5],
     }

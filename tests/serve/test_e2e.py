@@ -16,8 +16,10 @@ import signal
 import subprocess
 import urllib.request
 from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pytest
@@ -25,6 +27,9 @@ import pytest
 from motionlab.cspace.arm import forward_kinematics
 from motionlab.worlds import RRArm, load_world, world_to_dict
 from tests.cli_run import command, environment, run
+
+if TYPE_CHECKING:
+    from playwright.sync_api import Page
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="no system Chromium installed")
@@ -92,23 +97,45 @@ def circle_centre(page: Any, testid: str) -> tuple[float, float]:
     return float(loc.get_attribute("cx")), -float(loc.get_attribute("cy"))
 
 
-def test_playground_end_to_end(server: str, tmp_path: Path) -> None:
-    from playwright.sync_api import expect, sync_playwright
+@dataclass
+class Session:
+    """An open playground page, the page's errors and console errors, and every response
+    of status 400 or more."""
+
+    page: Page
+    problems: list[str] = field(default_factory=list)
+    failed: list[str] = field(default_factory=list)
+
+
+@contextmanager
+def playground(server: str) -> Iterator[Session]:
+    """The playground open in system Chromium and ready."""
+    from playwright.sync_api import sync_playwright
 
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
         page = browser.new_page(viewport={"width": 1400, "height": 900})
         page.set_default_timeout(TIMEOUT_MS)
-        problems: list[str] = []
-        failed: list[str] = []
-        page.on("pageerror", lambda err: problems.append(f"page error: {err}"))
-        page.on("console", lambda m: problems.append(m.text) if m.type == "error" else None)
+        session = Session(page)
+        page.on("pageerror", lambda err: session.problems.append(f"page error: {err}"))
+        page.on("console", lambda m: session.problems.append(m.text) if m.type == "error" else None)
         page.on(
             "response",
-            lambda r: failed.append(f"{r.status} {r.url}") if r.status >= 400 else None,
+            lambda r: session.failed.append(f"{r.status} {r.url}") if r.status >= 400 else None,
         )
         page.goto(server)
         page.wait_for_selector("body[data-ready='true']")
+        try:
+            yield session
+        finally:
+            browser.close()
+
+
+def test_playground_end_to_end(server: str, tmp_path: Path) -> None:
+    from playwright.sync_api import expect
+
+    with playground(server) as session:
+        page = session.page
         length = page.get_by_test_id("length")
 
         # Problem 2 with Bug2: the length read-out is the API's.
@@ -261,12 +288,11 @@ def test_playground_end_to_end(server: str, tmp_path: Path) -> None:
         assert world_to_dict(load_world(saved)) == world_to_dict(
             load_world(ROOT / "examples" / "problem2_polygons.yaml")
         )
-        browser.close()
 
     # The only failed request is the bad upload's check (a 400 the browser logs).
-    assert failed == [f"400 {server}api/check"], failed
-    assert all("status of 400" in text for text in problems), problems
-    assert len(problems) <= 1, problems
+    assert session.failed == [f"400 {server}api/check"], session.failed
+    assert all("status of 400" in text for text in session.problems), session.problems
+    assert len(session.problems) <= 1, session.problems
     for name in ("plan", "fields", "cspace"):
         assert (tmp_path / f"{name}.png").stat().st_size > 10_000
 
@@ -281,23 +307,15 @@ def point_along(pieces: tuple[Any, ...], s: float) -> np.ndarray:
 
 
 def test_compare_four_planners_and_animate_along_the_exact_path(server: str) -> None:
-    from playwright.sync_api import expect, sync_playwright
+    from playwright.sync_api import expect
 
     import motionlab as ml
 
     world = ml.default_world()
     data = world_to_dict(world)
     optimum = post(server, "/api/plan", {"world": data, "planner": "shortest"})
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
-        page = browser.new_page(viewport={"width": 1400, "height": 900})
-        page.set_default_timeout(TIMEOUT_MS)
-        problems: list[str] = []
-        page.on("pageerror", lambda err: problems.append(f"page error: {err}"))
-        page.on("console", lambda m: problems.append(m.text) if m.type == "error" else None)
-        page.goto(server)
-        page.wait_for_selector("body[data-ready='true']")
-
+    with playground(server) as session:
+        page = session.page
         # Four planners side by side; a fifth cannot be ticked.
         chosen = ("bug1", "bug2", "tangent-bug", "potential")
         for name in chosen:
@@ -332,26 +350,17 @@ def test_compare_four_planners_and_animate_along_the_exact_path(server: str) -> 
         expect(play).to_have_text("▶ play", timeout=20_000)
         np.testing.assert_allclose(circle_centre(page, "robot"), world.goal, atol=1e-6)
         assert slider.input_value() == "1000"
-        browser.close()
-    assert problems == [], problems
+    assert session.problems == [], session.problems
 
 
 def test_pasted_world_components_and_the_torus_path_played_in_both_views(server: str) -> None:
-    from playwright.sync_api import expect, sync_playwright
+    from playwright.sync_api import expect
 
     arm_world = get(server, "/api/examples/problem1_rr_arm")["world"]
     # the page asks for a 128 x 128 raster
     api = post(server, "/api/cspace", {"world": arm_world, "resolution": 128})
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
-        page = browser.new_page(viewport={"width": 1400, "height": 900})
-        page.set_default_timeout(TIMEOUT_MS)
-        problems: list[str] = []
-        page.on("pageerror", lambda err: problems.append(f"page error: {err}"))
-        page.on("console", lambda m: problems.append(m.text) if m.type == "error" else None)
-        page.goto(server)
-        page.wait_for_selector("body[data-ready='true']")
-
+    with playground(server) as session:
+        page = session.page
         # A pasted world file is the world planned on.
         text = (
             "start: [-9, 0]\ngoal: [9, 1]\nobstacles:\n  - {circle: {center: [0, 0], radius: 2}}\n"
@@ -408,8 +417,7 @@ def test_pasted_world_components_and_the_torus_path_played_in_both_views(server:
         joints = np.array([[float(v) for v in pt.split(",")] for pt in drawn.split()])
         joints[:, 1] *= -1
         np.testing.assert_allclose(joints, forward_kinematics(arm, end), atol=1e-9)
-        browser.close()
-    assert problems == [], problems
+    assert session.problems == [], session.problems
 
 
 def distance_to_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:

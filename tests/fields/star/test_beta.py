@@ -16,6 +16,7 @@ from motionlab.errors import ParameterError
 from motionlab.fields.star.beta import CircleFunction, PolygonFunction, kernel_center
 
 from .mp_reference import mp_beta
+from .out_of_reach import COMB
 
 
 @st.composite
@@ -131,24 +132,7 @@ def test_boundary_sign_is_flipped() -> None:
 
 
 def test_not_a_star_is_rejected() -> None:
-    # a comb: no point sees all three teeth
-    comb = np.array(
-        [
-            [0, 0],
-            [5, 0],
-            [5, 3],
-            [4, 3],
-            [4, 1],
-            [3, 1],
-            [3, 3],
-            [2, 3],
-            [2, 1],
-            [1, 1],
-            [1, 3],
-            [0, 3],
-        ],
-        dtype=float,
-    )
+    comb = np.array(COMB)
     with pytest.raises(ParameterError, match=r"obstacle 7.*not star-shaped"):
         kernel_center(comb, "obstacle 7")
     u = np.array(

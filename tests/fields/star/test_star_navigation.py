@@ -19,6 +19,7 @@ from motionlab.worlds import BoxBoundary, World
 
 from ...budget import examples
 from .mp_reference import mp_map
+from .out_of_reach import COMB
 
 WORLD = World(
     obstacles=(
@@ -165,21 +166,7 @@ def test_budget_spent_is_a_status_not_a_guess() -> None:
 def test_outside_the_method_reach() -> None:
     from motionlab.worlds import PolygonBoundary
 
-    comb = [
-        [0, 0],
-        [5, 0],
-        [5, 3],
-        [4, 3],
-        [4, 1],
-        [3, 1],
-        [3, 3],
-        [2, 3],
-        [2, 1],
-        [1, 1],
-        [1, 3],
-        [0, 3],
-    ]
-    world = World(boundary=PolygonBoundary(comb), goal=(4.5, 2.5))
+    world = World(boundary=PolygonBoundary(COMB), goal=(4.5, 2.5))
     with pytest.raises(ParameterError, match=r"boundary.*not star-shaped"):
         star_navigation_function(world, lam=1.0, kappa=2)
     ring = Polygon([[2, 1], [8, 1], [8, 5], [2, 5]], holes=[[[3, 2], [7, 2], [7, 4], [3, 4]]])
