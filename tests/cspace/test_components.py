@@ -162,13 +162,33 @@ def _brute_clearance(free: np.ndarray) -> np.ndarray:
     return out
 
 
-def _first_argmax(field: np.ndarray, labels: np.ndarray, count: int) -> list[tuple[int, int]]:
-    """Per label, the first cell (row-major) of largest value."""
-    out = []
-    for k in range(1, count + 1):
-        i = int(np.argmax(np.where(labels == k, field, -1.0)))
-        out.append(tuple(int(v) for v in np.unravel_index(i, field.shape)))
-    return out
+def _first_argmax(field: np.ndarray, labels: np.ndarray, count: int) -> np.ndarray:
+    """Per label ``1..count``, the first cell (row-major) of largest value, ``(count, 2)``:
+    cells sorted by label, then value descending, then position."""
+    flat = labels.ravel()
+    order = np.lexsort((np.arange(flat.size), -field.ravel(), flat))
+    firsts = order[np.searchsorted(flat[order], np.arange(1, count + 1))]
+    return np.stack(np.unravel_index(firsts, labels.shape), axis=1)
+
+
+def _assert_representatives_are_the_deepest_cells(free: np.ndarray, reference: np.ndarray) -> int:
+    """Each component's representative is its first deepest cell of ``reference`` (the
+    torus clearance computed independently), with that clearance; returns the count."""
+    labels, count = torus_components(free)
+    cells, clearance = representatives(free, labels, count)
+    np.testing.assert_array_equal(cells, _first_argmax(reference, labels, count))
+    np.testing.assert_array_equal(clearance, reference[cells[:, 0], cells[:, 1]])
+    return count
+
+
+def _padded_clearance(free: np.ndarray) -> np.ndarray:
+    """The torus clearance by SciPy's exact distance transform of the raster padded by
+    ``N / 2 + 1`` on every side (wrapping), where padding is always exact."""
+    from scipy import ndimage
+
+    pad = free.shape[0] // 2 + 1
+    wrapped = np.pad(free, pad, mode="wrap")
+    return np.asarray(ndimage.distance_transform_edt(wrapped)[pad:-pad, pad:-pad])
 
 
 @settings(max_examples=examples(40))
@@ -182,9 +202,7 @@ def test_clearance_and_representatives_match_brute_force(
     labels, count = torus_components(free)
     ref = _brute_clearance(free)
     np.testing.assert_array_equal(torus_clearance(free), ref)
-    cells, clearance = representatives(free, labels, count)
-    assert [tuple(c) for c in cells.tolist()] == _first_argmax(ref, labels, count)
-    np.testing.assert_array_equal(clearance, ref[cells[:, 0], cells[:, 1]])
+    _assert_representatives_are_the_deepest_cells(free, ref)
     # Labels follow the first appearance of each component in row-major order.
     values, first = np.unique(labels[free], return_index=True)
     assert values.tolist() == list(range(1, count + 1)) and (np.diff(first) > 0).all()
@@ -194,8 +212,6 @@ def test_clearance_and_representatives_match_brute_force(
 def test_representatives_on_large_rasters_match_full_padding(seed: int) -> None:
     # Large enough that the branch and bound works on blocks of several
     # cells; the reference pads by N / 2 + 1, where padding is always exact.
-    from scipy import ndimage
-
     rng = np.random.default_rng(seed)
     n = 600
     i1, i2 = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
@@ -207,13 +223,8 @@ def test_representatives_on_large_rasters_match_full_padding(seed: int) -> None:
     occupied[np.arange(row, row + 12) % n] = True  # two bands: the torus is cut in two
     occupied[np.arange(row + n // 2, row + n // 2 + 7) % n] = True
     free = ~occupied
-    labels, count = torus_components(free)
-    pad = n // 2 + 1
-    ref = ndimage.distance_transform_edt(np.pad(free, pad, mode="wrap"))[pad:-pad, pad:-pad]
-    cells, clearance = representatives(free, labels, count)
-    assert count >= 2
-    assert [tuple(c) for c in cells.tolist()] == _first_argmax(ref, labels, count)
-    np.testing.assert_array_equal(clearance, ref[cells[:, 0], cells[:, 1]])
+    ref = _padded_clearance(free)
+    assert _assert_representatives_are_the_deepest_cells(free, ref) >= 2
     np.testing.assert_array_equal(torus_clearance(free), ref)
 
 
@@ -222,26 +233,13 @@ def test_representatives_where_blocks_hold_two_components(seed: int) -> None:
     # Walls one cell thick every few rows and columns (closer than the branch
     # and bound's blocks of 4 cells at N = 512): most blocks hold cells of two
     # or more components, whose bounds differ (the rooms have random sizes).
-    from scipy import ndimage
-
     rng = np.random.default_rng(seed)
     n = 512
     occupied = np.zeros((n, n), dtype=bool)
     occupied[np.cumsum(rng.integers(3, 90, 20))[:10] % n] = True
     occupied[:, np.cumsum(rng.integers(3, 90, 20))[:10] % n] = True
     free = ~occupied
-    labels, count = torus_components(free)
-    pad = n // 2 + 1
-    ref = ndimage.distance_transform_edt(np.pad(free, pad, mode="wrap"))[pad:-pad, pad:-pad]
-    cells, clearance = representatives(free, labels, count)
-    assert count >= 50
-    # Per label, the first cell (row-major) of largest value: sorted by label,
-    # then value descending, then position.
-    flat = labels.ravel()
-    order = np.lexsort((np.arange(flat.size), -ref.ravel(), flat))
-    firsts = order[np.searchsorted(flat[order], np.arange(1, count + 1))]
-    np.testing.assert_array_equal(cells, np.stack(np.unravel_index(firsts, labels.shape), axis=1))
-    np.testing.assert_array_equal(clearance, ref[cells[:, 0], cells[:, 1]])
+    assert _assert_representatives_are_the_deepest_cells(free, _padded_clearance(free)) >= 50
 
 
 def test_band_world_components() -> None:

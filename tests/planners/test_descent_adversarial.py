@@ -136,15 +136,19 @@ def _check_run(world: World, result: PlanResult, values: np.ndarray) -> None:
         assert result.length >= optimum.length - short - 1e-9 * world.scale, label
 
 
+def _check_potential_run(world: World, **gains: float) -> None:
+    """The potential descent with ``gains`` on ``world``, held to the runs' invariants."""
+    result = plan("potential", world, max_steps=BUDGET, **gains)
+    field = PotentialField.from_world(world, **gains)
+    _check_run(world, result, field.value(result.path))
+
+
 @settings(max_examples=examples(12))
 @given(world=potential_worlds(), zeta=GAINS, eta=GAINS, d_star=RANGES, q_star=RANGES)
 def test_potential_descent_at_the_edges(
     world: World, zeta: float, eta: float, d_star: float, q_star: float
 ) -> None:
-    gains = {"zeta": zeta, "eta": eta, "d_star": d_star, "q_star": q_star}
-    result = plan("potential", world, max_steps=BUDGET, **gains)
-    field = PotentialField.from_world(world, **gains)
-    _check_run(world, result, field.value(result.path))
+    _check_potential_run(world, zeta=zeta, eta=eta, d_star=d_star, q_star=q_star)
 
 
 @settings(max_examples=examples(20))
@@ -202,10 +206,7 @@ def test_navigation_descent_from_a_start_in_a_crack() -> None:
 def test_potential_descent_on_the_bug_edge_worlds(
     world: World, zeta: float, eta: float, d_star: float, q_star: float
 ) -> None:
-    gains = {"zeta": zeta, "eta": eta, "d_star": d_star, "q_star": q_star}
-    result = plan("potential", world, max_steps=BUDGET, **gains)
-    field = PotentialField.from_world(world, **gains)
-    _check_run(world, result, field.value(result.path))
+    _check_potential_run(world, zeta=zeta, eta=eta, d_star=d_star, q_star=q_star)
 
 
 @settings(max_examples=examples(2))
@@ -213,9 +214,7 @@ def test_potential_descent_on_the_bug_edge_worlds(
 def test_potential_descent_by_polygons_of_many_vertices(
     world: World, eta: float, q_star: float
 ) -> None:
-    result = plan("potential", world, max_steps=BUDGET, eta=eta, q_star=q_star)
-    field = PotentialField.from_world(world, eta=eta, q_star=q_star)
-    _check_run(world, result, field.value(result.path))
+    _check_potential_run(world, eta=eta, q_star=q_star)
 
 
 @st.composite
