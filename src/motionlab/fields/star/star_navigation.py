@@ -489,10 +489,11 @@ class StarNavigationFunction:
         """True strictly inside the free space."""
         return np.asarray(self.world.clearance(points) > 0)
 
-    def _pulled(
+    def _model_at(
         self, points: ArrayLike, log: bool, order: int
-    ) -> tuple[FloatArray, FloatArray | None, FloatArray | None]:
-        """``(f o h, grad, Hessian)`` up to ``order`` for ``f = psi`` (log) or ``phi``."""
+    ) -> tuple[Jet, Jet, FloatArray, FloatArray | None, FloatArray | None]:
+        """``h``'s jets at ``points``, and ``f``'s value, gradient and Hessian (up to
+        ``order``) at ``h(points)`` in the model world, for ``f = psi`` (log) or ``phi``."""
         pts = np.asarray(points, dtype=float)
         if pts.shape[-1:] != (2,):
             raise ParameterError(f"points: expected an array of shape (..., 2), got {pts.shape}")
@@ -506,13 +507,21 @@ class StarNavigationFunction:
             # On a wall h(q) is on the model circle to rounding, possibly a hair
             # outside: the value there is the wall's, 1 (psi = +inf).
             value = np.where(inside & np.isnan(value), np.inf if log else 1.0, value)
-            if order == 0:
-                return value, None, None
-            fg = m.psi_gradient(p) if log else m.gradient(p)
+            fg = None if order < 1 else (m.psi_gradient(p) if log else m.gradient(p))
+            fh = None if order < 2 else (m.psi_hessian(p) if log else m.hessian(p))
+        return hx, hy, value, fg, fh
+
+    def _pulled(
+        self, points: ArrayLike, log: bool, order: int
+    ) -> tuple[FloatArray, FloatArray | None, FloatArray | None]:
+        """``(f o h, grad, Hessian)`` up to ``order`` for ``f = psi`` (log) or ``phi``."""
+        hx, hy, value, fg, fh = self._model_at(points, log, order)
+        if fg is None:
+            return value, None, None
+        with np.errstate(all="ignore"):
             grad = _pull_gradient(hx, hy, fg)
-            if order == 1:
+            if fh is None:
                 return value, grad, None
-            fh = m.psi_hessian(p) if log else m.hessian(p)
             return value, grad, _pull_hessian(hx, hy, fg, fh)
 
     def value(self, q: ArrayLike) -> FloatArray:
@@ -556,18 +565,9 @@ class StarNavigationFunction:
         of ``psi o h`` (its slope is ``-|grad psi_model|^2``) wherever
         ``det Dh != 0``. NaN where ``det Dh`` is 0 or outside free space.
         """
-        pts = np.asarray(q, dtype=float)
-        if pts.shape[-1:] != (2,):
-            raise ParameterError(f"points: expected an array of shape (..., 2), got {pts.shape}")
-        hx, hy = self.star_map.jets(pts, second=False)
-        p = np.stack([hx.v, hy.v], axis=-1)
-        inside = self.world.is_free(pts)
-        m = self.model
+        hx, hy, value, fg, _ = self._model_at(q, True, 1)
+        assert fg is not None
         with np.errstate(all="ignore"):
-            p = np.where(inside[..., None], p, np.nan)
-            value = m.psi(p)
-            value = np.where(inside & np.isnan(value), np.inf, value)
-            fg = m.psi_gradient(p)
             grad = _pull_gradient(hx, hy, fg)
             det = hx.gx * hy.gy - hx.gy * hy.gx
             fx, fy = fg[..., 0], fg[..., 1]
