@@ -361,3 +361,25 @@ def test_entering_from_many_points_is_entering_at_each(region) -> None:
             for k in range(len(pts))
         ]
         np.testing.assert_array_equal(many, one)
+
+
+def test_segments_free_is_shapely_on_a_polygon_world() -> None:
+    """Random segments in a box with two polygons: free exactly when GEOS finds the segment
+    outside every obstacle's interior and inside the box (no graze is drawn at random)."""
+    triangle = [(-4.0, -3.0), (1.0, -2.0), (-2.0, 3.0)]
+    square = [(2.0, 1.0), (6.0, 1.0), (6.0, 5.0), (2.0, 5.0)]
+    world = World(
+        [Polygon(triangle), Polygon(square)],
+        ml.BoxBoundary((-8.0, -8.0), (8.0, 8.0)),
+    )
+    rng = np.random.default_rng(4)
+    a, b = rng.uniform(-9.0, 9.0, (2, 400, 2))
+    free = collision.segments_free(world, a, b)
+    obstacles = shapely.union(shapely.Polygon(triangle), shapely.Polygon(square))
+    box = shapely.box(-8.0, -8.0, 8.0, 8.0)
+    lines = shapely.linestrings(np.stack([a, b], axis=1))
+    expected = shapely.covered_by(lines, box) & ~shapely.relate_pattern(
+        lines, obstacles, "T********"
+    )
+    np.testing.assert_array_equal(free, expected)
+    assert 0 < free.sum() < len(free)

@@ -88,6 +88,7 @@ __all__ = [
     "motions_are_free",
     "motions_hit",
     "piece_clearance",
+    "segments_free",
     "wall_at",
 ]
 
@@ -119,6 +120,21 @@ def is_free(world: World, points: ArrayLike, tol: float | None = None) -> BoolAr
     ``tol`` defaults to ``1e-9 * world.scale`` (DESIGN.md section 7).
     """
     return np.asarray(clearance(world, points) >= -_tolerance(world, tol))
+
+
+def segments_free(world: World, a: FloatArray, b: FloatArray, tol: float = 0.0) -> BoolArray:
+    """Whether each straight segment ``a[k] -> b[k]`` ``(S, 2)`` enters no wall of ``world``.
+
+    Exact, with the graze rule of :func:`~motionlab.geometry.intersect.segments_enter`
+    (a piece enters when it reaches deeper than ``tol``); each wall tests only the
+    segments still free.
+    """
+    free = np.ones(len(a), dtype=bool)
+    for _, region in world.walls:
+        if not np.any(free):
+            break
+        free[free] = ~segments_enter(region, a[free], b[free], tol=tol)
+    return free
 
 
 def wall_at(world: World, point: ArrayLike, tol: float | None = None) -> int | None:

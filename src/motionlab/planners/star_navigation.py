@@ -30,7 +30,7 @@ from motionlab.fields.star.star_navigation import (
     StarNavigationFunction,
     star_navigation_function,
 )
-from motionlab.geometry.intersect import segments_enter
+from motionlab.geometry.collision import segments_free
 from motionlab.planners.navigation import ARMIJO, COS_MAX_TURN, _stall_info
 from motionlab.planners.result import PlanResult, Status
 from motionlab.worlds import World
@@ -208,7 +208,7 @@ def _line_search(
             ok = (psi_all < q) & (psi_all <= q - ARMIJO * trial_t * rate)
             ok &= (psi_all == -math.inf) | (turn >= COS_MAX_TURN)
         ok &= valid
-        ok[ok] = _segments_free(
+        ok[ok] = segments_free(
             nav.world, np.broadcast_to(x[k, None, :], trial.shape)[ok], trial[ok]
         )
         hit = np.any(ok, axis=1)
@@ -226,16 +226,6 @@ def _line_search(
         step[rows[again]] = trial_t[again, -1] * 0.5
         rows = rows[again]
     return np.concatenate(moved), np.concatenate(stuck)
-
-
-def _segments_free(world: World, a: FloatArray, b: FloatArray) -> NDArray[np.bool_]:
-    """True where the straight step ``a[k] -> b[k]`` meets no wall (exact, every wall)."""
-    free = np.ones(len(a), dtype=bool)
-    for _, region in world.walls:
-        if not np.any(free):
-            break
-        free[free] = ~segments_enter(region, a[free], b[free], tol=0.0)
-    return free
 
 
 def resolve_star_choices(
