@@ -1,0 +1,84 @@
+"""Property-based star worlds: random convex polygons and a circle in a box.
+
+For every drawn world, lambda grown by ``lambda='auto'`` certifies (det Dh > 0 with
+its margin, boundaries onto model circles, the goal and one saddle per obstacle);
+det Dh > 0 on random free points; phi is 1 on every wall, 0 at the goal and in
+(0, 1) between; and descents from random free starts reach the goal along free
+paths on which psi strictly decreases.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from motionlab.fields.star.star_navigation import build_star_navigation_function
+from motionlab.geometry.shapes import Circle, Polygon
+from motionlab.planners.star_navigation import descend_starts
+from motionlab.worlds import World
+from motionlab.worlds.random import random_polygon_world
+
+from ...budget import examples
+from .test_star_navigation import assert_phi_one_on_walls_zero_at_goal
+
+
+@st.composite
+def convex_worlds(draw: st.DrawFn) -> World:
+    """The project's random box worlds of one to three convex polygons, with a circle
+    added where it keeps 0.5 of clearance from every wall, the start and the goal."""
+    seed = draw(st.integers(0, 2**32 - 1))
+    world = random_polygon_world(seed, n_obstacles=(1, 3), nonconvex_fraction=0.0)
+    if not draw(st.booleans()):
+        return world
+    rng = np.random.default_rng(seed)
+    for _ in range(200):
+        c, r = rng.uniform(-8, 8, 2), float(rng.uniform(0.5, 1.5))
+        ends = np.array([world.start, world.goal])
+        if world.clearance(c) > r + 0.5 and np.min(np.hypot(*(ends - c).T)) > r + 0.5:
+            circle = Circle((float(c[0]), float(c[1])), r)
+            return replace(world, obstacles=(*world.obstacles, circle))
+    return world
+
+
+def free_region(world: World) -> shapely.Geometry:
+    """The free space by shapely (a circle as an inscribed 1024-gon)."""
+    assert world.boundary is not None
+    free = shapely.Polygon(world.boundary.shape.vertices)
+    for shape in world.obstacles:
+        if isinstance(shape, Circle):
+            free = free.difference(shapely.Point(shape.center).buffer(shape.radius, 256))
+        else:
+            assert isinstance(shape, Polygon)
+            free = free.difference(shapely.Polygon(shape.vertices))
+    return free
+
+
+@settings(max_examples=examples(2), deadline=None)
+@given(convex_worlds(), st.integers(0, 2**32 - 1))
+def test_random_convex_worlds_certify_and_every_start_reaches(world: World, seed: int) -> None:
+    nav = build_star_navigation_function(world, resolution=40)
+    cert = nav.certificate
+    assert cert is not None and cert.holds, cert
+    m = len(world.obstacles)
+    assert (cert.minima, cert.saddles, cert.maxima) == (1, m, 0)
+    assert cert.det_min > 0 and cert.det_margin > 0 and cert.boundary_error <= 1e-9
+    rng = np.random.default_rng(seed)
+    pts = rng.uniform([-10, -10], [10, 10], (4000, 2))
+    pts = pts[world.clearance(pts) > 1e-9 * world.scale][:2000]
+    assert np.all(np.linalg.det(nav.star_map.jacobian(pts)) > 0)
+    phi = nav.value(pts)
+    assert np.all((phi > 0) & (phi < 1))
+    assert_phi_one_on_walls_zero_at_goal(nav, world)
+    starts = pts[world.clearance(pts) > 1e-3 * world.scale][:10]
+    tol = 1e-6 * world.scale
+    free = free_region(world)
+    for status, path, _, _, _ in descend_starts(world, nav, starts, max_steps=3000, tol=tol):
+        assert status.value == "reached"
+        assert np.hypot(*(path[-1] - np.array(world.goal))) <= tol
+        assert np.all(np.diff(nav.psi(path)) < 0)
+        assert np.all(world.clearance(path) > 0)
+        assert free.contains(shapely.LineString(path))
