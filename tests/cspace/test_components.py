@@ -9,6 +9,8 @@ from hypothesis import strategies as st
 
 from motionlab.cspace.certify import certify
 from motionlab.cspace.components import (
+    RowRuns,
+    _boundary_cells,
     labelled_components,
     representatives,
     torus_clearance,
@@ -65,6 +67,25 @@ def test_sizes_counted_per_run_match_the_labels(seed: int, density: float) -> No
     np.testing.assert_array_equal(labels, expected_labels)
     assert count == expected_count
     np.testing.assert_array_equal(sizes, np.bincount(labels.ravel(), minlength=count + 1))
+
+
+@settings(max_examples=examples(60))
+@given(st.integers(1, 12), st.integers(1, 12), st.integers(0, 2**32 - 1), st.floats(0.05, 0.95))
+def test_boundary_cells_from_the_runs(n1: int, n2: int, seed: int, density: float) -> None:
+    # The occupied cells with a free 4-neighbour on the torus, from np.roll of the raster.
+    free = np.random.default_rng(seed).random((n1, n2)) > density
+    near = np.zeros_like(free)
+    for axis in (0, 1):
+        for shift in (-1, 1):
+            near |= np.roll(free, shift, axis=axis)
+    expected = {tuple(c) for c in np.argwhere(~free & near).tolist()}
+    runs = RowRuns.of(free)
+    found = {tuple(c) for c in _boundary_cells(runs, n1, n2).astype(int).tolist()}
+    assert found == expected
+    # The runs cover exactly the free cells, in row-major order.
+    spans = zip(runs.rows.tolist(), runs.starts.tolist(), runs.ends.tolist(), strict=True)
+    cells = [(r, c) for r, s, e in spans for c in range(s, e)]
+    assert cells == [tuple(c) for c in np.argwhere(free).tolist()]
 
 
 def _reference_labels(free: np.ndarray) -> np.ndarray:

@@ -7,8 +7,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from motionlab.cspace.components import representatives, torus_components
 from motionlab.cspace.intervals import AngleIntervals
-from motionlab.cspace.raster import cell_centers, cspace_map, rasterise_intervals
+from motionlab.cspace.raster import (
+    cell_centers,
+    cspace_map,
+    occupied_mask,
+    rasterise_intervals,
+    wall_masks,
+)
 from motionlab.cspace.torus import TWO_PI
 from motionlab.errors import ParameterError
 from motionlab.geometry.shapes import Circle
@@ -109,3 +116,37 @@ def test_rasterise_equals_per_cell_contains(seed: int, n: int, k: int) -> None:
     gap = np.abs(((c[None, :, None] - ends[:, None, :]) + np.pi) % TWO_PI - np.pi).min(axis=2)
     ok = gap > 1e-9 * h
     np.testing.assert_array_equal(rasterise_intervals(iv, n)[ok], ref[ok])
+
+
+@settings(max_examples=examples(25))
+@given(arm_worlds(), st.integers(8, 90))
+def test_map_from_the_runs_equals_the_raster_path(world: World, n: int) -> None:
+    # cspace_map labels and picks representatives from the runs of the exact
+    # intervals; the same from the written raster alone must agree exactly.
+    cmap = cspace_map(world, n)
+    masks = wall_masks(world, n)
+    np.testing.assert_array_equal(cmap.masks, masks)
+    np.testing.assert_array_equal(cmap.occupied, masks.any(axis=0))
+    np.testing.assert_array_equal(occupied_mask(world, n), masks.any(axis=0))
+    labels, count = torus_components(~cmap.occupied)
+    np.testing.assert_array_equal(cmap.labels, labels)
+    cells, clearance = representatives(~cmap.occupied, labels, count)
+    assert [c.cell for c in cmap.components] == [tuple(c) for c in cells.tolist()]
+    assert [c.clearance for c in cmap.components] == (clearance * (TWO_PI / n)).tolist()
+    assert [c.cells for c in cmap.components] == np.bincount(labels.ravel())[1:].tolist()
+
+
+@settings(max_examples=examples(10))
+@given(arm_worlds(boundary=True), st.floats(0.0, 0.1), st.floats(0.0, 0.2))
+def test_occupied_mask_is_the_union_of_the_wall_masks(world: World, w1: float, w2: float) -> None:
+    n = 40
+    union = wall_masks(world, n, widths=(w1, w2)).any(axis=0)
+    np.testing.assert_array_equal(occupied_mask(world, n, widths=(w1, w2)), union)
+
+
+def test_a_world_without_walls_is_one_free_component() -> None:
+    cmap = cspace_map(World(arm=RRArm((0, 0), (1, 1))), 16)
+    assert cmap.masks.shape == (0, 16, 16) and not cmap.occupied.any()
+    assert [(c.id, c.cells, c.cell, c.clearance) for c in cmap.components] == [
+        (1, 256, (0, 0), np.inf)
+    ]

@@ -66,7 +66,7 @@ from numpy.typing import NDArray
 
 from motionlab.cspace.arm import require_arm
 from motionlab.cspace.components import torus_components
-from motionlab.cspace.raster import check_resolution, wall_masks
+from motionlab.cspace.raster import check_resolution, occupied_mask
 from motionlab.cspace.torus import TWO_PI
 from motionlab.errors import ParameterError
 from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
@@ -157,7 +157,7 @@ def conservative_occupied(world: World, resolution: int) -> NDArray[np.bool_]:
     h = TWO_PI / check_resolution(resolution)
     l1, l2 = arm.links
     widths = (arm.width + l1 * h / 2, arm.width + l1 * h / 2 + l2 * h)
-    return np.asarray(wall_masks(world, resolution, widths=widths).any(axis=0), dtype=bool)
+    return occupied_mask(world, resolution, widths=widths)
 
 
 def _one_each(outer: NDArray[np.int32], inner: NDArray[np.int32], count: int) -> bool:
@@ -197,9 +197,9 @@ def certify(
     rho1, rho2 = l1 * h / 2, l1 * h / 2 + l2 * h
     wide = conservative_occupied(world, n)
     eroded_walls = [eroded(r, rho2) for _, r in world.walls]
-    thin = np.asarray(wall_masks(world, n, regions=eroded_walls).any(axis=0), dtype=bool)
+    thin = occupied_mask(world, n, regions=eroded_walls)
     if sampled is None:
-        sampled = np.asarray(wall_masks(world, n).any(axis=0), dtype=bool)
+        sampled = occupied_mask(world, n)
     elif np.shape(sampled) != (n, n):
         raise ParameterError(f"sampled: expected shape ({n}, {n}), got {np.shape(sampled)}")
     cons_labels, cons_count = torus_components(~wide)

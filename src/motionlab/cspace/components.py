@@ -18,12 +18,21 @@ neighbourhood of the torus path search (:mod:`motionlab.cspace.path`).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["labelled_components", "representatives", "torus_clearance", "torus_components"]
+__all__ = [
+    "RowRuns",
+    "deepest_cells",
+    "label_runs",
+    "labelled_components",
+    "representatives",
+    "torus_clearance",
+    "torus_components",
+]
 
 BoolArray = NDArray[np.bool_]
 IntArray = NDArray[np.int32]
@@ -31,18 +40,35 @@ IntArray = NDArray[np.int32]
 _EIGHT = np.ones((3, 3), dtype=bool)
 
 
-def _row_runs(grid: BoolArray) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
-    """The free runs of each row (along axis 1): ``(rows, starts, ends)``, ends exclusive.
+@dataclass(frozen=True, slots=True)
+class RowRuns:
+    """The free runs of each row of a raster (along axis 1), in row-major order.
 
-    In row-major order of their first cell.
+    Run ``k`` is row ``rows[k]``, columns ``starts[k] .. ends[k] - 1``;
+    runs of one row are disjoint and do not touch (the cell before a run
+    and the cell after it are occupied, except across the wrapped edge).
     """
-    n1, n2 = grid.shape
-    edges = np.zeros((n1, n2 + 2), dtype=bool)
-    edges[:, 1:-1] = grid
-    flat = np.flatnonzero(edges[:, 1:] != edges[:, :-1])
-    # Transitions alternate start, end within a row: pairs in flat order.
-    rows, cols = np.divmod(flat, n2 + 1)
-    return rows[0::2], cols[0::2], cols[1::2]
+
+    rows: NDArray[np.int64]
+    starts: NDArray[np.int64]
+    ends: NDArray[np.int64]
+
+    @classmethod
+    def of(cls, grid: BoolArray) -> RowRuns:
+        """The runs of the True cells of ``grid`` (N1, N2)."""
+        n1, n2 = grid.shape
+        edges = np.zeros((n1, n2 + 2), dtype=bool)
+        edges[:, 1:-1] = grid
+        flat = np.flatnonzero(edges[:, 1:] != edges[:, :-1])
+        # Transitions alternate start, end within a row: pairs in flat order.
+        rows, cols = np.divmod(flat, n2 + 1)
+        return cls(rows[0::2], cols[0::2], cols[1::2])
+
+
+def _ranges(lo: NDArray[np.int64], size: NDArray[np.int64]) -> NDArray[np.int64]:
+    """``lo[k], lo[k] + 1, .., lo[k] + size[k] - 1`` for every ``k``, laid end to end."""
+    within = np.arange(int(size.sum())) - np.repeat(np.cumsum(size) - size, size)
+    return np.asarray(np.repeat(lo, size) + within, dtype=np.int64)
 
 
 def _run_pairs(
@@ -70,9 +96,7 @@ def _run_pairs(
     hi = np.clip(hi, first[below], first[below] + count[below])
     size = np.maximum(hi - lo, 0)
     left = np.repeat(np.arange(len(rows)), size)
-    right = np.arange(int(size.sum())) - np.repeat(np.cumsum(size) - size, size)
-    right = np.repeat(lo, size) + right
-    pairs = [np.stack([left, right], axis=1)]
+    pairs = [np.stack([left, _ranges(lo, size)], axis=1)]
     # Wrap along axis 1: a run ending at the last column and one starting at column 0.
     last = np.flatnonzero(ends == n2)
     zero = np.full(n1, -1, dtype=np.int64)
@@ -121,14 +145,35 @@ def labelled_components(free: BoolArray) -> tuple[IntArray, int, NDArray[np.int6
     sizes : (count + 1,) int64 ndarray
         ``sizes[k]`` cells carry label ``k`` (``sizes[0]``: the occupied ones).
     """
+    grid = np.asarray(free, dtype=bool)
+    labels, count, sizes, _ = label_runs(RowRuns.of(grid), grid.shape)
+    return labels, count, sizes
+
+
+def label_runs(
+    runs: RowRuns, shape: tuple[int, int]
+) -> tuple[IntArray, int, NDArray[np.int64], IntArray]:
+    """:func:`labelled_components` of the raster whose free cells are ``runs``.
+
+    For a caller that has the runs already (the C-space raster is written
+    from them), so that the raster is not scanned for them again.
+
+    Returns
+    -------
+    labels : (N1, N2) int32 ndarray
+    count : int
+    sizes : (count + 1,) int64 ndarray
+    run_labels : (R,) int32 ndarray
+        The label of each run.
+    """
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
-    grid = np.asarray(free, dtype=bool)
-    n1, n2 = grid.shape
-    rows, starts, ends = _row_runs(grid)
+    n1, n2 = shape
+    rows, starts, ends = runs.rows, runs.starts, runs.ends
     if len(rows) == 0:
-        return np.zeros(grid.shape, dtype=np.int32), 0, np.array([n1 * n2], dtype=np.int64)
+        empty = np.zeros(0, dtype=np.int32)
+        return np.zeros(shape, dtype=np.int32), 0, np.array([n1 * n2], dtype=np.int64), empty
     pairs = _run_pairs(rows, starts, ends, n1, n2)
     graph = coo_matrix(
         (np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(rows), len(rows))
@@ -138,18 +183,19 @@ def labelled_components(free: BoolArray) -> tuple[IntArray, int, NDArray[np.int6
     first_run = np.unique(merged, return_index=True)[1]
     renumber = np.zeros(count, dtype=np.int32)
     renumber[merged[np.sort(first_run)]] = np.arange(1, count + 1, dtype=np.int32)
+    run_labels = renumber[merged]
     # The flat (row-major) raster alternates gaps (0) and runs (their label).
     bounds = np.empty(2 * len(rows) + 2, dtype=np.int64)
     bounds[0], bounds[-1] = 0, n1 * n2
     bounds[1:-1:2] = rows * n2 + starts
     bounds[2:-1:2] = rows * n2 + ends
     values = np.zeros(2 * len(rows) + 1, dtype=np.int32)
-    values[1::2] = renumber[merged]
+    values[1::2] = run_labels
     labels = np.repeat(values, np.diff(bounds)).reshape(n1, n2)
     sizes = np.zeros(count + 1, dtype=np.int64)
-    np.add.at(sizes, renumber[merged], ends - starts)
+    np.add.at(sizes, run_labels, ends - starts)
     sizes[0] = n1 * n2 - sizes[1:].sum()
-    return labels, int(count), sizes
+    return labels, int(count), sizes, run_labels
 
 
 def torus_clearance(free: BoolArray) -> NDArray[np.float64]:
@@ -179,23 +225,57 @@ def torus_clearance(free: BoolArray) -> NDArray[np.float64]:
     )
 
 
-def _boundary_cells(free: BoolArray) -> NDArray[np.float64]:
-    """``(B, 2)`` indices of occupied cells with a free 4-neighbour on the torus.
+def _occupied_beside(runs: RowRuns, n1: int, n2: int, shift: int) -> NDArray[np.int64]:
+    """Flat indices of the occupied cells of row ``r + shift`` (rows wrap) beside runs of row ``r``.
+
+    The runs of row ``r + shift`` that overlap a run ``[b0, b1)`` are a range
+    of run indices (runs are sorted and disjoint); the cells of ``[b0, b1)``
+    between them, and before the first and after the last, are occupied.
+    """
+    rows, starts, ends = runs.rows, runs.starts, runs.ends
+    target = (rows + shift) % n1
+    width = n2 + 2
+    lo = np.searchsorted(rows * width + ends, target * width + starts, side="right")
+    hi = np.searchsorted(rows * width + starts, target * width + ends, side="left")
+    overlaps = hi - lo
+    # Per run, overlaps + 1 gaps: [b0, s_lo), [e_lo, s_lo+1), ..., [e_hi-1, b1).
+    first_gap = np.cumsum(overlaps + 1) - (overlaps + 1)
+    gap_lo = np.repeat(starts, overlaps + 1)
+    gap_hi = np.repeat(ends, overlaps + 1)
+    other = _ranges(lo, overlaps)
+    slot = _ranges(first_gap, overlaps)
+    gap_hi[slot] = starts[other]
+    gap_lo[slot + 1] = ends[other]
+    length = np.maximum(gap_hi - gap_lo, 0)
+    return _ranges(np.repeat(target * n2, overlaps + 1) + gap_lo, length)
+
+
+def _boundary_cells(runs: RowRuns, n1: int, n2: int) -> NDArray[np.float64]:
+    """``(B, 2)`` indices of occupied cells with a free 4-neighbour on the torus (some twice).
 
     The nearest occupied cell to a free cell is always one of these: an
     occupied cell whose neighbour towards the free cell is occupied too has
-    that neighbour strictly closer.
+    that neighbour strictly closer. All come from the free runs, without a
+    scan of the raster: along a row, the cells just before and just after
+    each run (unless, across the wrapped edge, another run of the row is
+    there); across rows, the occupied cells above and below each run.
     """
-    near_free = np.zeros_like(free)
-    near_free[1:] |= free[:-1]
-    near_free[0] |= free[-1]
-    near_free[:-1] |= free[1:]
-    near_free[-1] |= free[0]
-    near_free[:, 1:] |= free[:, :-1]
-    near_free[:, 0] |= free[:, -1]
-    near_free[:, :-1] |= free[:, 1:]
-    near_free[:, -1] |= free[:, 0]
-    return np.argwhere(~free & near_free).astype(float)
+    rows, starts, ends = runs.rows, runs.starts, runs.ends
+    to_edge = np.zeros(n1, dtype=bool)
+    to_edge[rows[ends == n2]] = True
+    from_zero = np.zeros(n1, dtype=bool)
+    from_zero[rows[starts == 0]] = True
+    before = (starts > 0) | ~to_edge[rows]
+    after = (ends < n2) | ~from_zero[rows]
+    cells = np.concatenate(
+        [
+            rows[before] * n2 + (starts[before] - 1) % n2,
+            rows[after] * n2 + ends[after] % n2,
+            _occupied_beside(runs, n1, n2, 1),
+            _occupied_beside(runs, n1, n2, -1),
+        ]
+    )
+    return np.stack(np.divmod(cells, n2), axis=1).astype(float)
 
 
 def _blocks(n: int, block: int) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
@@ -220,7 +300,7 @@ def _block_reduce(values: NDArray[Any], block: int, ufunc: Any) -> NDArray[Any]:
 
 
 def _block_upper_bound(
-    free: BoolArray, block: int, axes: tuple[tuple[NDArray[np.int64], NDArray[np.int64]], ...]
+    occupied: BoolArray, block: int, axes: tuple[tuple[NDArray[np.int64], NDArray[np.int64]], ...]
 ) -> NDArray[np.float32]:
     """``(M1, M2)``: an upper bound of the clearance of every cell of each block.
 
@@ -238,7 +318,6 @@ def _block_upper_bound(
     (s1, k1), (s2, k2) = axes
     m1, m2 = len(s1), len(s2)
     n1, n2 = int(s1[-1] + k1[-1]), int(s2[-1] + k2[-1])
-    occupied = ~free
     coarse = _block_reduce(occupied, block, np.logical_or)
     p1, p2 = m1 // 2 + 1, m2 // 2 + 1
     padded = np.pad(coarse, ((p1, p1), (p2, p2)), mode="wrap")
@@ -255,9 +334,13 @@ def _block_upper_bound(
 
 
 def _refine(
-    tree: Any, cells: NDArray[np.int64], lab: IntArray, lower: NDArray[np.float32], group: int = 4
-) -> NDArray[np.int64]:
-    """The ``cells`` (row-major, free) that may still hold their component's maximum.
+    tree: Any,
+    cells: NDArray[np.int64],
+    owner: IntArray,
+    lower: NDArray[np.float32],
+    group: int = 4,
+) -> NDArray[np.bool_]:
+    """Which ``cells`` (row-major, free, of components ``owner``) may still hold their maximum.
 
     Cells are grouped in ``group x group`` squares; the first cell of each
     square gets its exact clearance ``v``, a lower bound of its component's
@@ -266,16 +349,54 @@ def _refine(
     component's best lower bound cannot be its maximum.
     """
     if len(cells) == 0:
-        return cells
+        return np.zeros(0, dtype=bool)
     key = (cells[:, 0] // group) * (int(cells[:, 1].max()) // group + 1) + cells[:, 1] // group
     _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
     probes = cells[first]
     value = tree.query(probes.astype(float))[0]
     best = lower.astype(float)
-    np.maximum.at(best, lab[probes[:, 0], probes[:, 1]], value)
+    np.maximum.at(best, owner[first], value)
     offset = np.hypot(*(cells - probes[inverse]).T.astype(float))
     bound = (value[inverse] + offset) * (1 + 1e-12) + 1e-12
-    return cells[bound >= best[lab[cells[:, 0], cells[:, 1]]]]
+    return np.asarray(bound >= best[owner])
+
+
+def _candidate_cells(
+    runs: RowRuns,
+    run_lower: NDArray[np.float32],
+    upper: NDArray[np.float32],
+    block: int,
+    axes: tuple[tuple[NDArray[np.int64], NDArray[np.int64]], ...],
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """The free cells whose block's bound reaches their component's lower bound.
+
+    Each run is cut at the block columns it crosses; a piece is kept when
+    its block's bound ``upper`` is at least the run's ``run_lower``. Runs of
+    block rows whose largest bound is below theirs are dropped before they
+    are cut.
+
+    Returns
+    -------
+    cells : (C, 2) int64 ndarray
+        Row-major.
+    run : (C,) int64 ndarray
+        The run each cell belongs to.
+    """
+    (s1, _), (s2, k2) = axes
+    m1, m2 = len(s1), len(s2)
+    block_row = np.minimum(runs.rows // block, m1 - 1)
+    live = np.flatnonzero(upper.max(axis=1)[block_row] >= run_lower)
+    lo = np.minimum(runs.starts[live] // block, m2 - 1)
+    size = np.minimum((runs.ends[live] - 1) // block, m2 - 1) - lo + 1
+    run = np.repeat(live, size)
+    column = _ranges(lo, size)
+    kept = upper[block_row[run], column] >= run_lower[run]
+    run, column = run[kept], column[kept]
+    first = np.maximum(runs.starts[run], s2[column])
+    length = np.minimum(runs.ends[run], s2[column] + k2[column]) - first
+    n2 = int(s2[-1] + k2[-1])
+    cells = _ranges(runs.rows[run] * n2 + first, length)
+    return np.stack(np.divmod(cells, n2), axis=1), np.repeat(run, length)
 
 
 def representatives(
@@ -285,14 +406,9 @@ def representatives(
 
     The clearance of a free cell is the distance (in cells, on the torus)
     from its centre to the nearest occupied cell centre, the quantity that
-    :func:`torus_clearance` gives for every cell. Only each component's
-    maximum is needed, so it is found exactly without the whole field:
-    :class:`scipy.spatial.cKDTree` with ``boxsize`` (periodic, i.e. torus,
-    distances) over the occupied cells that border free ones gives exact
-    clearances at any cells; a coarse pass at block centres bounds every
-    cell from above (branch and bound), and only the cells whose bound
-    reaches the best exact value already found in their component are
-    evaluated exactly. Ties go to the first cell in row-major order.
+    :func:`torus_clearance` gives for every cell. Ties go to the first cell
+    in row-major order. :func:`deepest_cells` finds them; this finds the
+    free runs of ``free`` for it.
 
     Parameters
     ----------
@@ -309,23 +425,58 @@ def representatives(
     clearance : (count,) float ndarray
         Its clearance in cells; ``inf`` when nothing is occupied.
     """
-    from scipy.spatial import cKDTree
-
     grid = np.asarray(free, dtype=bool)
     lab = np.asarray(labels)
+    runs = RowRuns.of(grid)
+    return deepest_cells(~grid, lab, count, runs, lab[runs.rows, runs.starts])
+
+
+def deepest_cells(
+    occupied: BoolArray, labels: IntArray, count: int, runs: RowRuns, run_labels: IntArray
+) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+    """:func:`representatives` of ``~occupied``, given its free runs and each run's label.
+
+    Only each component's maximum is needed, so it is found exactly without
+    the whole clearance field: :class:`scipy.spatial.cKDTree` with
+    ``boxsize`` (periodic, i.e. torus, distances) over the occupied cells
+    that border free ones gives exact clearances at any cells; a coarse pass
+    at block centres bounds every cell from above (branch and bound), and
+    only the cells whose bound reaches the best exact value already found in
+    their component are evaluated exactly. The bordering cells and each
+    block's components come from the runs, not from scans of the raster.
+
+    Parameters
+    ----------
+    occupied : (N1, N2) bool ndarray
+    labels : (N1, N2) int ndarray
+        0 on occupied cells, ``1..count`` on free ones.
+    count : int
+    runs : RowRuns
+        The free runs (those of ``~occupied``).
+    run_labels : (R,) int ndarray
+        The label of each run.
+
+    Returns
+    -------
+    cells : (count, 2) int64 ndarray
+    clearance : (count,) float ndarray
+    """
+    from scipy.spatial import cKDTree
+
+    lab = labels
     if count == 0:
         return np.zeros((0, 2), dtype=np.int64), np.zeros(0)
-    if grid.all():
+    shape = (int(occupied.shape[0]), int(occupied.shape[1]))
+    if len(runs.rows) == shape[0] and bool((runs.ends - runs.starts == shape[1]).all()):
         # No obstacle: every cell is equally clear; keep each label's first cell.
         values, first = np.unique(lab.ravel(), return_index=True)
         cells = np.stack(np.unravel_index(first[values > 0], lab.shape), axis=1)
         return cells.astype(np.int64), np.full(count, np.inf)
-    shape = (int(grid.shape[0]), int(grid.shape[1]))
-    tree = cKDTree(_boundary_cells(grid), boxsize=shape)
+    tree = cKDTree(_boundary_cells(runs, *shape), boxsize=shape)
     block = max(1, min(shape) // 128)
     axes = tuple(_blocks(n, block) for n in shape)
     (s1, k1), (s2, k2) = axes
-    upper = _block_upper_bound(grid, block, axes)
+    upper = _block_upper_bound(occupied, block, axes)
     # A lower bound per component: the exact clearance of one of its cells,
     # the block centre of largest bound among the centres it owns
     # (np.maximum.at over the block centres only; ndimage's *_position sort).
@@ -344,30 +495,12 @@ def representatives(
     lower[owners] = tree.query(probes.astype(float))[0]
     # Rounded down, so that a cell tying the best exact value is never pruned.
     lower = np.nextafter(lower, np.float32(-np.inf))
-    # Blocks where some cell's bound may reach its component's lower bound;
-    # their cells, row-major. A block of one component (and occupied cells,
-    # label 0) compares with that component's bound; a block shared by two or
-    # more with the smallest bound of all (never larger than its own, so no
-    # block that may hold a maximum is dropped). From the block's largest
-    # label and smallest positive one (label - 1 wraps 0 to the top as uint32).
-    top = _block_reduce(lab, block, np.maximum)
-    bottom = _block_reduce(lab.view(np.uint32) - np.uint32(1), block, np.minimum) + 1
-    shared = (top > 0) & (bottom != top)
-    block_floor = np.where(shared, lower[1:].min(), lower[top])
-    b1, b2 = np.nonzero(upper >= block_floor)
-    size = k1[b1] * k2[b2]
-    which = np.repeat(np.arange(len(b1)), size)
-    local = np.arange(int(size.sum())) - np.repeat(np.cumsum(size) - size, size)
-    i1 = s1[b1][which] + local // k2[b2][which]
-    i2 = s2[b2][which] + local % k2[b2][which]
-    order = np.argsort(i1 * shape[1] + i2, kind="stable")
-    cells = np.stack([i1[order], i2[order]], axis=1)
-    owner_block = upper[b1[which[order]], b2[which[order]]]
-    keep = owner_block >= lower[lab[cells[:, 0], cells[:, 1]]]
-    candidates = _refine(tree, cells[keep], lab, lower)
+    cells, run = _candidate_cells(runs, lower[run_labels], upper, block, axes)
+    owner = run_labels[run]
+    kept = _refine(tree, cells, owner, lower)
+    candidates, owner = cells[kept], owner[kept]
     exact = tree.query(candidates.astype(float))[0]
-    owner = lab[candidates[:, 0], candidates[:, 1]]
-    # argwhere is row-major, so a stable sort on (-clearance) within owner keeps ties in order.
+    # The candidates are row-major, so sorting on (-clearance) within owner keeps ties in order.
     order = np.lexsort((-exact, owner))
     first = order[np.flatnonzero(np.diff(np.concatenate([[0], owner[order]])) != 0)]
     return candidates[first].astype(np.int64), exact[first]

@@ -22,7 +22,7 @@ Trans. Computers C-32(2) (1983) 108-120, doi:10.1109/TC.1983.1676196.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -31,7 +31,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from motionlab._arrays import frozen_array
 from motionlab.cspace.arm import require_arm
-from motionlab.cspace.components import labelled_components, representatives
+from motionlab.cspace.components import RowRuns, deepest_cells, label_runs
 from motionlab.cspace.intervals import EMPTY, AngleIntervals, link1_intervals, link2_intervals
 from motionlab.cspace.torus import TWO_PI, wrap_angle
 from motionlab.errors import ParameterError
@@ -46,6 +46,7 @@ __all__ = [
     "cell_centers",
     "check_resolution",
     "cspace_map",
+    "occupied_mask",
     "rasterise_intervals",
     "wall_masks",
 ]
@@ -124,6 +125,111 @@ def rasterise_intervals(intervals: AngleIntervals, resolution: int) -> BoolArray
     return np.repeat(blocked.ravel(), lengths.ravel()).reshape(-1, resolution)
 
 
+def _row_intervals(
+    world: World,
+    resolution: int,
+    widths: tuple[float, float] | None,
+    regions: Sequence[Sequence[Region]] | None,
+) -> Iterator[list[AngleIntervals]]:
+    """Per chunk of rows, each wall's blocked ``q2`` intervals on those rows.
+
+    Rows come in chunks of about ``_CHUNK_SLOTS`` interval slots over all
+    walls (bounded memory); row ``r`` of a chunk is the ``q1`` column of cell
+    centre ``r``. Link 1 blocks whole columns: a full-row interval there.
+    """
+    arm = require_arm(world)
+    n = resolution
+    w1, w2 = widths if widths is not None else (arm.width, arm.width)
+    per_wall = regions if regions is not None else [[r] for _, r in world.walls]
+    q1 = cell_centers(n)
+    columns = []
+    for parts in per_wall:
+        blocked = np.zeros(n, dtype=bool)
+        for region in parts:
+            blocked |= rasterise_intervals(link1_intervals(arm, region, w1), n)[0]
+        columns.append(blocked)
+    slots = sum(
+        1 + sum(link2_intervals(arm, region, q1[:1], w2).start.shape[1] for region in parts)
+        for parts in per_wall
+    )
+    chunk = max(1, _CHUNK_SLOTS // (slots + 1))
+    for lo in range(0, n, chunk):
+        rows = q1[lo : lo + chunk]
+        out = []
+        for parts, blocked in zip(per_wall, columns, strict=True):
+            full = np.where(blocked[lo : lo + len(rows)], TWO_PI, EMPTY)[:, None]
+            pieces = [link2_intervals(arm, region, rows, w2) for region in parts]
+            out.append(
+                AngleIntervals(
+                    np.concatenate([np.zeros_like(full), *(p.start for p in pieces)], axis=1),
+                    np.concatenate([full, *(p.length for p in pieces)], axis=1),
+                )
+            )
+        yield out
+
+
+def _wall_runs(
+    chunks: Sequence[Sequence[AngleIntervals]], resolution: int
+) -> tuple[list[BoolArray], list[NDArray[np.int64]]]:
+    """Each wall's runs (:func:`_runs`) on every chunk of rows, wall after wall."""
+    runs = [_runs(chunk[w], resolution) for w in range(len(chunks[0])) for chunk in chunks]
+    return [b for b, _ in runs], [k for _, k in runs]
+
+
+def _union_runs(
+    chunks: Sequence[Sequence[AngleIntervals]], resolution: int
+) -> tuple[BoolArray, NDArray[np.int64]]:
+    """The runs of the union of the walls: every wall's intervals of a row in one list.
+
+    Returns ``(N, 2P + 1)`` arrays, one row per raster row.
+    """
+    if not chunks[0]:
+        # No wall: every row is one free run.
+        return np.zeros((resolution, 1), dtype=bool), np.full((resolution, 1), resolution)
+    runs = [
+        _runs(
+            AngleIntervals(
+                np.concatenate([iv.start for iv in chunk], axis=1),
+                np.concatenate([iv.length for iv in chunk], axis=1),
+            ),
+            resolution,
+        )
+        for chunk in chunks
+    ]
+    width = max(b.shape[1] for b, _ in runs)
+    # Chunks of rows may have different numbers of runs: pad with empty ones.
+    blocked = np.concatenate([np.pad(b, ((0, 0), (0, width - b.shape[1]))) for b, _ in runs])
+    lengths = np.concatenate([np.pad(k, ((0, 0), (0, width - k.shape[1]))) for _, k in runs])
+    return blocked, lengths
+
+
+def _expand(
+    blocked: Sequence[BoolArray], lengths: Sequence[NDArray[np.int64]], resolution: int
+) -> BoolArray:
+    """The rasters whose rows' runs are laid end to end in ``blocked`` and ``lengths``."""
+    if not blocked:
+        return np.zeros((0, resolution, resolution), dtype=bool)
+    cells = np.repeat(
+        np.concatenate([b.ravel() for b in blocked]), np.concatenate([k.ravel() for k in lengths])
+    )
+    return cells.reshape(-1, resolution, resolution)
+
+
+def _free_runs(blocked: BoolArray, lengths: NDArray[np.int64]) -> RowRuns:
+    """The free runs of the raster of :func:`_runs` output ``(R, 2P + 1)`` (rows in order).
+
+    The runs of a row that :func:`_runs` gives are in order and cover it;
+    the non-empty free ones are the row's free runs. Two of them are never
+    adjacent: the depth changes by one at each interval end, and only empty
+    runs lie between ends at one cell (closes sort before opens there), so
+    from depth 0 to depth 0 again the row passes a non-empty blocked run.
+    """
+    ends = np.cumsum(lengths, axis=1)
+    rows, k = np.nonzero(~blocked & (lengths > 0))
+    found = ends[rows, k]
+    return RowRuns(rows.astype(np.int64), found - lengths[rows, k], found)
+
+
 def wall_masks(
     world: World,
     resolution: int,
@@ -144,36 +250,25 @@ def wall_masks(
         Per wall, the regions to test instead of the wall itself (used by the
         certification to pass eroded shapes); the wall's mask is their union.
     """
-    arm = require_arm(world)
     n = check_resolution(resolution)
-    w1, w2 = widths if widths is not None else (arm.width, arm.width)
-    per_wall = regions if regions is not None else [[r] for _, r in world.walls]
-    q1 = cell_centers(n)
-    blocked: list[BoolArray] = []
-    lengths: list[NDArray[np.int64]] = []
-    for parts in per_wall:
-        # Link 1 blocks whole q1 columns: a full-row interval on those rows.
-        columns = np.zeros(n, dtype=bool)
-        for region in parts:
-            columns |= rasterise_intervals(link1_intervals(arm, region, w1), n)[0]
-        # Rows in chunks of about _CHUNK_SLOTS interval slots (bounded memory).
-        slots = sum(link2_intervals(arm, region, q1[:1], w2).start.shape[1] for region in parts)
-        chunk = max(1, _CHUNK_SLOTS // (slots + 1))
-        for lo in range(0, n, chunk):
-            rows = q1[lo : lo + chunk]
-            full = np.where(columns[lo : lo + len(rows)], TWO_PI, EMPTY)[:, None]
-            pieces = [link2_intervals(arm, region, rows, w2) for region in parts]
-            merged = AngleIntervals(
-                np.concatenate([np.zeros_like(full), *(p.start for p in pieces)], axis=1),
-                np.concatenate([full, *(p.length for p in pieces)], axis=1),
-            )
-            run_blocked, run_lengths = _runs(merged, n)
-            blocked.append(run_blocked.ravel())
-            lengths.append(run_lengths.ravel())
-    if not blocked:
-        return np.zeros((0, n, n), dtype=bool)
-    masks = np.repeat(np.concatenate(blocked), np.concatenate(lengths))
-    return masks.reshape(len(per_wall), n, n)
+    return _expand(*_wall_runs(list(_row_intervals(world, n, widths, regions)), n), n)
+
+
+def occupied_mask(
+    world: World,
+    resolution: int,
+    *,
+    widths: tuple[float, float] | None = None,
+    regions: Sequence[Sequence[Region]] | None = None,
+) -> BoolArray:
+    """The union of :func:`wall_masks`, ``(N, N)`` bool, written from the union's runs.
+
+    Each row's intervals of every wall are merged into one list of runs, so
+    the union costs one pass over the raster instead of one per wall.
+    """
+    n = check_resolution(resolution)
+    blocked, lengths = _union_runs(list(_row_intervals(world, n, widths, regions)), n)
+    return _expand([blocked], [lengths], n)[0]
 
 
 @dataclass(frozen=True, slots=True)
@@ -310,11 +405,15 @@ def cspace_map(world: World, resolution: int = 256) -> CSpaceMap:
     CSpaceMap
     """
     n = check_resolution(resolution)
-    masks = wall_masks(world, n)
-    occupied = np.logical_or.reduce(masks, axis=0)
-    free = ~occupied
-    labels, count, sizes = labelled_components(free)
-    cells, clearance = representatives(free, labels, count)
+    # The exact intervals, computed once, give each wall's mask, the union's
+    # and the union's free runs for the labelling.
+    chunks = list(_row_intervals(world, n, None, None))
+    masks = _expand(*_wall_runs(chunks, n), n)
+    blocked, lengths = _union_runs(chunks, n)
+    occupied = _expand([blocked], [lengths], n)[0]
+    runs = _free_runs(blocked, lengths)
+    labels, count, sizes, run_labels = label_runs(runs, (n, n))
+    cells, clearance = deepest_cells(occupied, labels, count, runs, run_labels)
     centres = cell_centers(n)
     h = TWO_PI / n
     components = tuple(
