@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from motionlab.geometry.distance import (
     closest_point,
     distance_gradient,
+    scalar_segment_parameter,
     segment_parameter,
     segment_projection,
     signed_distance,
@@ -143,3 +144,32 @@ def test_segment_parameter_is_the_unclipped_line_parameter(pts, a, b) -> None:
     scale = 1.0 + np.abs(p).max() + max(map(abs, (*a, *b)))
     residual = np.einsum("ij,j->i", p - foot, d) / np.hypot(*d)
     np.testing.assert_allclose(residual, 0.0, atol=1e-9 * scale)
+
+
+tiny_or_far = st.one_of(
+    st.floats(-6.0, 6.0),
+    st.floats(-1e6, 1e6),
+    st.sampled_from((0.0, -0.0, 5e-324, -8.9e-311, 2.7544293053522133e-288, 1e-160, -1e-155)),
+)
+xy = st.tuples(tiny_or_far, tiny_or_far)
+
+
+@given(st.lists(st.tuples(xy, xy, xy), min_size=1, max_size=8))
+@example(
+    [((0.0, 1.0), (0.0, 0.0), (0.0, 2.7544293053522133e-288)), ((1.0, 2.0), (0.0, 0.0), (3.0, 1.0))]
+)
+def test_segment_parameter_per_element_and_scalar_form(rows) -> None:
+    """Each segment's ``t`` does not depend on the others in the call, and the float form equals it.
+
+    A batch holding a segment too short to square used to send every segment
+    through the rescaled formula (another rounding); the scalar paths of
+    ``geometry.intersect`` rely on the one-point form rounding as the batch does.
+    """
+    p, a, b = (np.array([row[k] for row in rows]) for k in range(3))
+    with np.errstate(over="ignore"):
+        batch = segment_parameter(p, a, b)
+    for k, (pk, ak, bk) in enumerate(rows):
+        with np.errstate(over="ignore"):
+            alone = float(segment_parameter(np.array(pk), np.array(ak), np.array(bk)))
+        scalar = scalar_segment_parameter(*pk, *ak, *bk)
+        assert np.array_equal([batch[k], alone], [scalar, scalar], equal_nan=True), (pk, ak, bk)

@@ -12,6 +12,8 @@ from hypothesis import strategies as st
 
 from motionlab.geometry.distance import signed_distance
 from motionlab.geometry.intersect import (
+    _array_crossings,
+    _round_crossings,
     first_entry,
     ray_cast,
     ray_cast_edges,
@@ -20,9 +22,9 @@ from motionlab.geometry.intersect import (
     segments_enter,
     segments_enter_circles,
 )
-from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
+from motionlab.geometry.shapes import Circle, Outside, Polygon, Region, base_shape
 
-from .geometry_strategies import graze_segments, point, regions
+from .geometry_strategies import circles, coordinate, graze_segments, point, regions
 
 FAR = 100.0
 
@@ -176,6 +178,65 @@ def test_segments_enter_and_segment_crossings_agree_on_grazes(batch) -> None:
         slack = 1e-14 * (1.0 + float(np.abs(pts).max()))
         if deepest < -tol - slack:
             assert fast[k], (p, q)
+
+
+ROUND_REGIONS = (
+    Circle((0.5, -0.25), 1.5),
+    Outside(Circle((0, 0), 5)),
+    Circle((1e-3, 3.0), 0.2),
+    Outside(Circle((-2.5, 1.25), 3.75)),
+)
+# Segment ends far off (a long m-line), tiny and subnormal (a point, or a
+# direction whose square underflows).
+far_or_tiny = st.one_of(
+    point,
+    st.tuples(st.floats(-1e6, 1e6), st.floats(-1e6, 1e6)),
+    st.tuples(st.sampled_from((0.0, 5e-324, -8.9e-311, 1e-160)), coordinate),
+)
+
+
+@st.composite
+def round_batches(draw: st.DrawFn) -> tuple[Region, float, tuple]:
+    region = draw(st.one_of(st.sampled_from(ROUND_REGIONS), circles, circles.map(Outside)))
+    tol = draw(st.sampled_from((1e-9, 1e-10, 1e-6, 0.0)))
+    seg = draw(
+        st.one_of(
+            graze_segments(region, tol or 1e-9),
+            st.tuples(far_or_tiny, far_or_tiny),
+            # one end on the circle's boundary, the other anywhere
+            st.tuples(st.floats(0, 2 * math.pi), far_or_tiny).map(
+                lambda x: (
+                    tuple(
+                        np.asarray(base_shape(region).center)
+                        + base_shape(region).radius * np.array([math.cos(x[0]), math.sin(x[0])])
+                    ),
+                    x[1],
+                )
+            ),
+        )
+    )
+    return region, tol, seg
+
+
+@given(round_batches())
+@example((Circle((0, 0), 1), 1e-9, ((-2.0, 0.0), (-1 + 1.5e-9, 0.0))))
+@example((Circle((0, 0), 1), 1e-9, ((0.0, 0.0), (8.900295434028e-311, -5e-10))))
+@example((Outside(Circle((0, 0), 5)), 1e-9, ((0.0, 5.0), (0.0, 5.0))))
+def test_round_crossings_are_the_vectorised_crossings(batch) -> None:
+    """The scalar path for disks gives the vectorised path's crossings, float for float.
+
+    ``segment_crossings`` answers a disk (or a disk world's outside) in float
+    arithmetic; the vectorised cuts and graze rule (``_cuts``,
+    ``_deep_pieces``) still answer polygons and every batch. Tangent, a hair
+    off, ending a hair inside, from the boundary, long, tiny and subnormal
+    segments: the same ``t``, kinds and points, bit for bit.
+    """
+    region, tol, (p, q) = batch
+    pa, pb = (float(p[0]), float(p[1])), (float(q[0]), float(q[1]))
+    fast = _round_crossings(region, pa, pb, tol)
+    slow = _array_crossings(region, np.array(pa), np.array(pb), tol)
+    assert fast == slow
+    assert segment_crossings(region, pa, pb, tol=tol) == fast
 
 
 def test_graze_rule_regressions() -> None:

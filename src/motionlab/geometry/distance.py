@@ -20,6 +20,7 @@ __all__ = [
     "closest_point",
     "distance_gradient",
     "polygon_edges",
+    "scalar_segment_parameter",
     "segment_parameter",
     "segment_projection",
     "signed_distance",
@@ -104,19 +105,59 @@ def segment_parameter(points: ArrayLike, a: ArrayLike, b: ArrayLike) -> FloatArr
     rx = p[..., 0] - a_[..., 0]
     ry = p[..., 1] - a_[..., 1]
     dd = dx * dx + dy * dy
-    if np.all(dd >= _TINY):
+    normal = dd >= _TINY
+    if np.all(normal):
         return np.asarray((rx * dx + ry * dy) / dd)
     # |b - a|^2 underflows for a segment shorter than 1.5e-154 (to 0 below
     # 1e-162, where the plain formula would call it a point and answer 0):
     # with d scaled by its largest component m, t = (r . d/m) / |d/m|^2 / m,
-    # the square in [1, 2]. A t beyond the largest float is inf.
+    # the square in [1, 2]. A t beyond the largest float is inf. Element by
+    # element, so that a segment's t does not depend on the others in the call.
     m = np.maximum(np.abs(dx), np.abs(dy))
     safe = np.where(m > 0, m, 1.0)
     ux, uy = dx / safe, dy / safe
     square = np.where(m > 0, ux * ux + uy * uy, 1.0)
-    with np.errstate(over="ignore"):
-        t = (rx * ux + ry * uy) / square / safe
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        t = np.where(normal, (rx * dx + ry * dy) / dd, (rx * ux + ry * uy) / square / safe)
     return np.asarray(t)
+
+
+def scalar_segment_parameter(
+    px: float, py: float, ax: float, ay: float, bx: float, by: float
+) -> float:
+    """:func:`segment_parameter` of one point and one segment, in float arithmetic.
+
+    The same operations in the same order (so the same rounding, a test holds
+    the two equal bit for bit), without NumPy's per-call overhead: the scalar
+    paths of :mod:`motionlab.geometry.intersect` judge one segment at a time.
+
+    Parameters
+    ----------
+    px, py : float
+        The point.
+    ax, ay, bx, by : float
+        The segment's ends.
+
+    Returns
+    -------
+    float
+        The line parameter of the foot, unclipped.
+
+    Examples
+    --------
+    >>> scalar_segment_parameter(3.0, 4.0, 0.0, 0.0, 2.0, 0.0)
+    1.5
+    """
+    dx, dy = bx - ax, by - ay
+    rx, ry = px - ax, py - ay
+    dd = dx * dx + dy * dy
+    if dd >= _TINY:
+        return (rx * dx + ry * dy) / dd
+    m = max(abs(dx), abs(dy))
+    safe = m if m > 0 else 1.0
+    ux, uy = dx / safe, dy / safe
+    square = ux * ux + uy * uy if m > 0 else 1.0
+    return (rx * ux + ry * uy) / square / safe
 
 
 @lru_cache(maxsize=4096)

@@ -6,13 +6,20 @@ boundary at one point, or slides along an edge, does not enter the region.
 
 from __future__ import annotations
 
+import itertools
+import math
 from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from motionlab.geometry.distance import polygon_edges, segment_parameter, signed_distance
+from motionlab.geometry.distance import (
+    polygon_edges,
+    scalar_segment_parameter,
+    segment_parameter,
+    signed_distance,
+)
 from motionlab.geometry.shapes import Circle, Outside, Polygon, Region, base_shape
 
 __all__ = [
@@ -63,11 +70,13 @@ def _cuts(target: Circle | Polygon, a: FloatArray, d: FloatArray, tol: float) ->
     pieces is as deep as its deepest piece); a missing one could.
     """
     ones = np.ones((len(a), 1))
-    dd = np.einsum("ij,ij->i", d, d)
+    # Sums of products written out (not einsum): :func:`_round_crossings`
+    # repeats them in float arithmetic and must round alike.
+    dd = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]
     if isinstance(target, Circle):
         f = a - target.center_array
-        qb = np.einsum("ij,ij->i", f, d)
-        qc = np.einsum("ij,ij->i", f, f) - target.radius**2
+        qb = f[:, 0] * d[:, 0] + f[:, 1] * d[:, 1]
+        qc = (f[:, 0] * f[:, 0] + f[:, 1] * f[:, 1]) - target.radius**2
         disc = qb * qb - dd * qc
         real = (dd > 0) & (disc >= 0)
         root = np.sqrt(np.where(real, disc, 0.0))
@@ -124,6 +133,67 @@ def _circle_depth(
     px = a[..., 0] + t * (b[..., 0] - a[..., 0]) - centre[..., 0]
     py = a[..., 1] + t * (b[..., 1] - a[..., 1]) - centre[..., 1]
     return np.asarray(radius - np.hypot(px, py))
+
+
+def _round_crossings(
+    region: Region, a: tuple[float, float], b: tuple[float, float], tol: float
+) -> list[Crossing]:
+    """:func:`segment_crossings` for a disk or a disk's outside, one float at a time.
+
+    Operation by operation the circle branches of :func:`_cuts` (the
+    quadratic's stable roots), :func:`_deep_pieces` (the foot clamped to
+    the piece for a disk, :func:`_circle_depth`; the farther end for its
+    outside) and the circle's signed distance (at the start), so that it
+    rounds as they do and gives the same crossings (a test holds the two to
+    it). One segment through the NumPy kernels costs tens of array calls'
+    overhead; the planners ask for one segment at a time.
+    """
+    target = base_shape(region)
+    assert isinstance(target, Circle)
+    outside = isinstance(region, Outside)
+    (ax, ay), (bx, by) = a, b
+    (cx, cy), r = target.center, target.radius
+    dx, dy = bx - ax, by - ay
+    fx, fy = ax - cx, ay - cy
+    dd = dx * dx + dy * dy
+    qb = fx * dx + fy * dy
+    qc = (fx * fx + fy * fy) - r**2
+    disc = qb * qb - dd * qc
+    ts = [0.0, 1.0]
+    if dd > 0 and disc >= 0:
+        root = math.sqrt(disc)
+        q = -(qb + math.copysign(root, qb))
+        ts += [q / dd, qc / q if q != 0 else -qb / dd]
+    ts = sorted({t for t in ts if 0.0 <= t <= 1.0})
+    foot = scalar_segment_parameter(cx, cy, ax, ay, bx, by)
+
+    def depth(t0: float, t1: float) -> float:
+        if outside:
+            reach = max(float(np.hypot(ax + t * dx - cx, ay + t * dy - cy)) for t in (t0, t1))
+            return reach - r
+        t = min(max(foot, t0), t1)
+        return r - float(np.hypot(ax + t * (bx - ax) - cx, ay + t * (by - ay) - cy))
+
+    start = float(np.hypot(fx, fy)) - r
+    inside = [depth(t0, t1) > tol for t0, t1 in itertools.pairwise(ts)]
+    return _transitions(ts, inside, (-start if outside else start) < -tol, (ax, ay), (dx, dy))
+
+
+def _transitions(
+    ts: list[float],
+    inside: list[bool],
+    start_inside: bool,
+    a: tuple[float, float],
+    d: tuple[float, float],
+) -> list[Crossing]:
+    """The crossings where the pieces ``[ts[k], ts[k + 1]]`` of ``a + t d`` change sides."""
+    out: list[Crossing] = []
+    previous = start_inside
+    for t, now in zip(ts, inside, strict=False):
+        if now != previous:
+            out.append(Crossing(t, "enter" if now else "leave", (a[0] + t * d[0], a[1] + t * d[1])))
+        previous = now
+    return out
 
 
 def _deep_pieces(
@@ -254,8 +324,14 @@ def segment_crossings(
         Sorted by ``t``, alternating ``enter``/``leave``. A segment starting
         inside begins with no ``enter``.
     """
-    a = np.asarray(a, dtype=float)
-    b = np.asarray(b, dtype=float)
+    pa, pb = np.asarray(a, dtype=float).tolist(), np.asarray(b, dtype=float).tolist()
+    if isinstance(base_shape(region), Circle):
+        return _round_crossings(region, (pa[0], pa[1]), (pb[0], pb[1]), tol)
+    return _array_crossings(region, np.asarray(pa), np.asarray(pb), tol)
+
+
+def _array_crossings(region: Region, a: FloatArray, b: FloatArray, tol: float) -> list[Crossing]:
+    """:func:`segment_crossings` through the vectorised cuts and graze rule (any region)."""
     d = b - a
     cuts = _cuts(base_shape(region), a[None], d[None], tol)[0]
     ts = np.unique(cuts[np.isfinite(cuts)])
@@ -263,15 +339,9 @@ def segment_crossings(
     inside = _deep_pieces(
         region, np.broadcast_to(a, (n, 2)), np.broadcast_to(b, (n, 2)), ts[:-1], ts[1:], tol
     )
-    out: list[Crossing] = []
-    previous = bool(signed_distance(region, a) < -tol)
-    for k, now in enumerate(inside.tolist()):
-        if now != previous:
-            t = float(ts[k])
-            p = a + t * d
-            out.append(Crossing(t, "enter" if now else "leave", (float(p[0]), float(p[1]))))
-        previous = now
-    return out
+    start_inside = bool(signed_distance(region, a) < -tol)
+    (ax, ay), (dx, dy) = a.tolist(), d.tolist()
+    return _transitions(ts.tolist(), inside.tolist(), start_inside, (ax, ay), (dx, dy))
 
 
 def first_entry(
