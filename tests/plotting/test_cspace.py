@@ -126,6 +126,17 @@ def test_the_torus_is_titled_by_what_it_shows(cmap, components: bool) -> None:
     assert title.startswith("3 free components" if components else "C-obstacles")
 
 
+@pytest.mark.parametrize(("resolution", "faces"), [(64, 64), (128, 128), (256, 128), (300, 100)])
+def test_the_torus_draws_at_most_128_faces_round_each_circle(
+    problem1, resolution: int, faces: int
+) -> None:
+    # Every step-th cell of the square is a face (step = ceil(N / 128)).
+    small = ml.cspace(problem1, resolution=resolution)
+    fig = plot_torus(small, components=True)
+    surface = fig.axes[0].collections[0]
+    assert surface.get_facecolor().shape == (faces * faces, 4)
+
+
 def test_the_arm_animation_has_the_frames_asked_for(problem1, tmp_path: Path) -> None:
     result = ml.plan("torus-path", problem1, resolution=64)
     assert result

@@ -41,6 +41,9 @@ GIF_FPS = 8
 # pictures, and of the certificate's grid (the navigation planner's default).
 STAR_RESOLUTION = 90
 STAR_CERTIFICATE = 100
+# Grid points along the longer side of problem 3's potential surface: its
+# faces (about 10^4) are what the picture costs.
+SURFACE_RESOLUTION = 100
 # The problem set prints its answers to four decimals.
 FOUR_DECIMALS = 5e-5
 
@@ -491,7 +494,9 @@ def build_3a(out: Path) -> Section:
         "U = U_att + U_rep over the plane, clipped so the repulsive peak at the obstacle "
         "shows as a plateau.",
     )
-    plot_field_surface(field.value, _P3_REGION, file, title="problem 3: U(q)")
+    plot_field_surface(
+        field.value, _P3_REGION, file, title="problem 3: U(q)", resolution=SURFACE_RESOLUTION
+    )
     return Section(
         "3a",
         "The attractive/repulsive potential",

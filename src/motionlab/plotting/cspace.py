@@ -261,8 +261,10 @@ def plot_torus(
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     big, small = 2.0, 0.9
-    m = min(cmap.resolution, 160)
-    step = max(1, cmap.resolution // m)
+    # At most 128 faces round each circle (the cap is kept for any N, so
+    # N = 256 draws 128 x 128 faces, not 256 x 256); a cell of the torus
+    # square stands for each face, every ``step``-th one.
+    step = -(-cmap.resolution // 128)
     layers = _component_layers(cmap) if components else _rgba_layers(cmap, free="#D8E2EE")
     colors = layers[::step, ::step].transpose(1, 0, 2).copy()  # [i1, i2]
     k1, k2 = colors.shape[:2]

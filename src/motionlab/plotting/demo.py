@@ -224,8 +224,10 @@ def plot_disk_surfaces(
     """
     from motionlab.plotting.fields import default_clip
 
-    r = edge * radius * np.sqrt(np.linspace(0.0, 1.0, 90))
-    theta = np.linspace(0.0, 2 * np.pi, 181)
+    # 90 x 45 faces (each one a path for matplotlib to build and fill): the
+    # relief, the saddles and the spurious minimum's bowl read as at 90 x 89.
+    r = edge * radius * np.sqrt(np.linspace(0.0, 1.0, 46))
+    theta = np.linspace(0.0, 2 * np.pi, 91)
     rr, tt = np.meshgrid(r, theta)
     x = center[0] + rr * np.cos(tt)
     y = center[1] + rr * np.sin(tt)
@@ -246,8 +248,8 @@ def plot_disk_surfaces(
             vmin=0.0,
             vmax=clip,
             linewidth=0,
-            rcount=90,
-            ccount=180,
+            rcount=x.shape[0],
+            ccount=x.shape[1],
             antialiased=False,
         )
         ax.set_xlabel("x")

@@ -215,14 +215,16 @@ def plot_field_surface(
     ax: Any = None,
     clip: float | None = None,
     title: str = "",
+    resolution: int = 160,
 ) -> Any:
     """The clipped 3-D surface of a field.
 
-    ``path`` saves the picture; ``ax`` (a 3-D Axes) draws it there. Returns
-    the matplotlib Figure.
+    ``path`` saves the picture; ``ax`` (a 3-D Axes) draws it there;
+    ``resolution`` grid points along the region's longer side (each face
+    costs matplotlib a path). Returns the matplotlib Figure.
     """
     fig, (ax,) = panels(ax, [(1, 1, 1, {"projection": "3d"})], (8, 6))
-    draw_field_surface(value, region, ax, clip=clip)
+    draw_field_surface(value, region, ax, clip=clip, resolution=resolution)
     ax.set_title(title)
     return finish(fig, path)
 
