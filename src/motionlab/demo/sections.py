@@ -1018,10 +1018,11 @@ def build_4_3b(out: Path) -> Section:
 
 # ``cost``: each part's seconds of CPU, measured one after the other in one
 # process (only their order matters: with two workers the costly parts start
-# first, so that neither is left with a long part at the end).
+# first, so that neither is left with a long part at the end). 1b and 3a
+# scaled by their CPU time after and before their pictures got cheaper.
 SECTIONS: tuple[SectionSpec, ...] = (
     SectionSpec("1a", "C-obstacles and the obstacles they come from", build_1a, cost=0.9),
-    SectionSpec("1b", "Free components on the torus", build_1b, cost=1.7),
+    SectionSpec("1b", "Free components on the torus", build_1b, cost=1.1),
     SectionSpec("1c", "A configuration in each component", build_1c, cost=0.9),
     SectionSpec("2a", "Bug1 and Bug2", build_2a, cost=1.4),
     SectionSpec("2b", "Bug2 versus zero-range Tangent Bug", build_2b, cost=1.5),
@@ -1030,7 +1031,7 @@ SECTIONS: tuple[SectionSpec, ...] = (
     SectionSpec(
         "2nav", "Beyond the sheet: problem 2 with a navigation function", build_2nav, cost=18
     ),
-    SectionSpec("3a", "The potential surface", build_3a, cost=0.8),
+    SectionSpec("3a", "The potential surface", build_3a, cost=0.5),
     SectionSpec("3b", "Potential and gradient at (0.5, 0)", build_3b, cost=1.2),
     SectionSpec("3c", "The critical point beyond the obstacle", build_3c, cost=1),
     SectionSpec("4.1", "Offline Bug 2", build_4_1, cost=3.5),

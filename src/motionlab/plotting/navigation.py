@@ -71,11 +71,12 @@ def surface_value(nav: NavigationFunction | StarNavigationFunction) -> Any:
     return value
 
 
-def _disk_mesh(world: World, rings: int = 90, spokes: int = 180) -> tuple[FloatArray, FloatArray]:
+def _disk_mesh(world: World, rings: int = 60, spokes: int = 121) -> tuple[FloatArray, FloatArray]:
     """A polar mesh of the outer disk, its last ring on the boundary (where phi = 1).
 
     Rings crowd towards the rim, where phi climbs to 1 in a thin layer that a
-    square grid would cut into spikes.
+    square grid would cut into spikes. 59 x 120 faces (each one a path for
+    matplotlib to build and fill; 89 x 179 drew the same relief at twice the cost).
     """
     b = world.boundary
     assert isinstance(b, DiskBoundary)
