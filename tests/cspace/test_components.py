@@ -80,8 +80,8 @@ def test_boundary_cells_from_the_runs(n1: int, n2: int, seed: int, density: floa
             near |= np.roll(free, shift, axis=axis)
     expected = {tuple(c) for c in np.argwhere(~free & near).tolist()}
     runs = RowRuns.of(free)
-    found = {tuple(c) for c in _boundary_cells(runs, n1, n2).astype(int).tolist()}
-    assert found == expected
+    found = [tuple(c) for c in _boundary_cells(runs, n1, n2).astype(int).tolist()]
+    assert found == sorted(expected)
     # The runs cover exactly the free cells, in row-major order.
     spans = zip(runs.rows.tolist(), runs.starts.tolist(), runs.ends.tolist(), strict=True)
     cells = [(r, c) for r, s, e in spans for c in range(s, e)]

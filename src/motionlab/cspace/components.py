@@ -251,7 +251,7 @@ def _occupied_beside(runs: RowRuns, n1: int, n2: int, shift: int) -> NDArray[np.
 
 
 def _boundary_cells(runs: RowRuns, n1: int, n2: int) -> NDArray[np.float64]:
-    """``(B, 2)`` indices of occupied cells with a free 4-neighbour on the torus (some twice).
+    """``(B, 2)`` indices of occupied cells with a free 4-neighbour on the torus, row-major.
 
     The nearest occupied cell to a free cell is always one of these: an
     occupied cell whose neighbour towards the free cell is occupied too has
@@ -267,14 +267,20 @@ def _boundary_cells(runs: RowRuns, n1: int, n2: int) -> NDArray[np.float64]:
     from_zero[rows[starts == 0]] = True
     before = (starts > 0) | ~to_edge[rows]
     after = (ends < n2) | ~from_zero[rows]
-    cells = np.concatenate(
-        [
-            rows[before] * n2 + (starts[before] - 1) % n2,
-            rows[after] * n2 + ends[after] % n2,
-            _occupied_beside(runs, n1, n2, 1),
-            _occupied_beside(runs, n1, n2, -1),
-        ]
+    cells = np.sort(
+        np.concatenate(
+            [
+                rows[before] * n2 + (starts[before] - 1) % n2,
+                rows[after] * n2 + ends[after] % n2,
+                _occupied_beside(runs, n1, n2, 1),
+                _occupied_beside(runs, n1, n2, -1),
+            ]
+        )
     )
+    # Each once (a cell beside a run and above another is found twice).
+    first = np.ones(len(cells), dtype=bool)
+    first[1:] = cells[1:] != cells[:-1]
+    cells = cells[first]
     return np.stack(np.divmod(cells, n2), axis=1).astype(float)
 
 
@@ -472,7 +478,10 @@ def deepest_cells(
         values, first = np.unique(lab.ravel(), return_index=True)
         cells = np.stack(np.unravel_index(first[values > 0], lab.shape), axis=1)
         return cells.astype(np.int64), np.full(count, np.inf)
-    tree = cKDTree(_boundary_cells(runs, *shape), boxsize=shape)
+    # Built unbalanced (median-free splits): quicker to build, as quick to query here.
+    tree = cKDTree(
+        _boundary_cells(runs, *shape), boxsize=shape, balanced_tree=False, compact_nodes=False
+    )
     block = max(1, min(shape) // 128)
     axes = tuple(_blocks(n, block) for n in shape)
     (s1, k1), (s2, k2) = axes
