@@ -89,8 +89,32 @@ def descend_starts(
        ``psi`` = 13: the purges' rounding, stretched by ``Dh``) or ``psi``
        rises again beyond 3e-8 of a step. A step budget cannot fix that, nor
        do larger model disks about the same centres (``radius_fraction`` 0.9:
-       13 of 100); a model world whose disks fill their obstacles' footprints
-       (so that no flow line is pulled into a layer) might, and is not built.
+       13 of 100).
+    3. The cause, measured: the composed switching layer along the purged leaf
+       (the U's top arm) is about 1e-5 thick. Along the normal from its
+       underside at x = 12, the model point's distance to the U's model circle
+       is 0.008 at 1e-8 from the wall, 0.70 at 1e-6, 2.8 at 1e-5 and 3.9 from
+       1e-4 on: the purge's switch leaves ``1 - sigma_L`` growing like 700 per
+       unit of distance, and the root's own layer is about 1e-2 thick in the
+       purged coordinates. The model flow lines that pass the U's model disk
+       on the leaf's side are pulled back into that layer. At one stall (start
+       (5.994, 5.072), 3000 steps): clearance 7.7e-7, the model point 0.88 from
+       its circle, ``Dh``'s singular values 9e5 and 7e-4 (``det Dh`` 674: no
+       fold), and ``psi`` along ``d`` rising again beyond 1e-6 of a step
+       (curvature about 1e4), so the accepted steps are 2e-7 long and
+       ``psi`` falls by 1e-10 a step. Two changes tried, neither enough: the purge with a
+       lambda of its own (4, certified with the star map's 128) makes the
+       layer 30 times thicker, and the same 14 stall at the leaf's corners at
+       clearance 2e-5 to 2e-4; and descending the model's own function and
+       pulling each model step back by Newton's method on ``h(q) = p`` (a prototype,
+       not kept): the underside from x = 12 to 11.00003, at clearance 2e-6,
+       is the image of a model segment 2e-3 long, and at the tip's corner the
+       accepted model steps fall to 2e-8 (Newton fails beyond: the map round
+       the corner at that distance is too nonlinear). What is left
+       is the construction: a purge that does not squeeze the leaf's whole
+       boundary into a sliver of its chord's image (a leaf centre deeper in
+       its parent, a lambda per purge) and model disks whose flow does not
+       cross a leaf's footprint.
 
     The rule
     --------
