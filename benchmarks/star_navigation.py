@@ -4,20 +4,23 @@ Prints one JSON object. On problem 2's world (its shipped kappa and lambda)
 and on seeded random worlds of convex polygons in a box (lambda grown until
 the certificate holds), the same seeded random free starts are descended by
 motionlab's navigation function and planned by the attractive/repulsive
-potential and by Bug2, all in this process. For each planner: the success
-rate, the mean ratio of path length to the exact optimum (the shortest
-path, Dijkstra over the tangent visibility graph) over the starts it
-reached, and the mean time per run (the navigation function's descents run
-in lockstep, one batched evaluation per step for all starts, so its time is
-the batch's over the starts, with the count of each final status). The
-function is built once per world (``build_s``, with the certificate's
-numbers). The baseline is the same descent one start at a time (no
-evaluation shared between starts) on ``--baseline-starts`` starts of problem
-2, measured in the same process; ``ratio`` is its time per descent over the
-lockstep one.
+potential and by Bug2, all in this process (the potential, which can take
+minutes a run on problem 2, from the first ``--potential-starts`` starts only,
+with a budget of ``--potential-steps``, both in its entry: ``runs``,
+``max_steps``). For each planner: the success rate, the mean ratio of path
+length to the exact optimum (the shortest path, Dijkstra over the tangent
+visibility graph) over the starts it reached, and the mean time per run (the
+navigation function's descents run in lockstep, one batched evaluation per
+step for all starts, so its time is the batch's over the starts, with the
+count of each final status). The function is built once per world
+(``build_s``, with the certificate's numbers). The baseline is the same
+descent one start at a time (no evaluation shared between starts) on
+``--baseline-starts`` starts of problem 2, measured in the same process;
+``ratio`` is its time per descent over the lockstep one.
 
 Usage: ``python benchmarks/star_navigation.py [--starts 1000] [--worlds 5]
-[--world-starts 50] [--seed 0] [--max-steps 5000] [--baseline-starts 3]``.
+[--world-starts 50] [--seed 0] [--max-steps 5000] [--baseline-starts 3]
+[--potential-starts 20] [--potential-steps 1000]``.
 The issue's figure is ``--starts 1000`` on problem 2.
 """
 
@@ -53,26 +56,35 @@ def free_starts(world: World, n: int, seed: int) -> np.ndarray:
 
 
 def run_starts(
-    world: World, nav: StarNavigationFunction, starts: np.ndarray, max_steps: int
+    world: World,
+    nav: StarNavigationFunction,
+    starts: np.ndarray,
+    max_steps: int,
+    potential_starts: int,
+    potential_steps: int,
 ) -> dict[str, Any]:
     """Every planner from every start: success rate, length / optimum, time per run.
 
     The navigation function's descents run in lockstep (``descend_starts``), so
     their time per descent is the batch's time over the starts; the other
-    planners run one start at a time through ``ml.plan``.
+    planners run one start at a time through ``ml.plan``, the potential from the
+    first ``potential_starts`` starts only, with ``potential_steps`` steps.
     """
     planners = ("potential", "bug2")
     stats: dict[str, dict[str, list[float]]] = {
         p: {"reached": [], "ratio": [], "time": []} for p in ("navigation", *planners)
     }
     optima: list[float | None] = []
-    for start in starts:
+    for k, start in enumerate(starts):
         w = replace(world, start=(float(start[0]), float(start[1])))
         optimum = ml.plan("shortest", w)
         optima.append(optimum.length if optimum.status.value == "reached" else None)
         for planner in planners:
+            if planner == "potential" and k >= potential_starts:
+                continue
             began = time.perf_counter()
-            result = ml.plan(planner, w)
+            budget = {"max_steps": potential_steps} if planner == "potential" else {}
+            result = ml.plan(planner, w, **budget)
             stats[planner]["time"].append(time.perf_counter() - began)
             reached = result.status.value == "reached"
             stats[planner]["reached"].append(float(reached))
@@ -95,15 +107,19 @@ def run_starts(
             "success_rate": float(np.mean(s["reached"])) if s["reached"] else None,
             "length_over_optimum": float(np.mean(s["ratio"])) if s["ratio"] else None,
             "time_per_run_s": float(np.mean(s["time"])) if s["time"] else None,
+            "runs": len(s["reached"]),
         }
         for planner, s in stats.items()
     }
     out["navigation"]["statuses"] = ends
     out["navigation"]["max_steps"] = max_steps
+    out["potential"]["max_steps"] = potential_steps
     return out
 
 
-def one_world(world: World, starts: int, seed: int, max_steps: int) -> dict[str, Any]:
+def one_world(
+    world: World, starts: int, seed: int, max_steps: int, potential: tuple[int, int]
+) -> dict[str, Any]:
     """Build the function (timed, with its certificate), then run every start."""
     kappa, lam = resolve_star_choices(world, None, None)
     began = time.perf_counter()
@@ -118,7 +134,8 @@ def one_world(world: World, starts: int, seed: int, max_steps: int) -> dict[str,
         "starts": starts,
     }
     if cert is not None and cert.holds and starts > 0:
-        out["planners"] = run_starts(world, nav, free_starts(world, starts, seed), max_steps)
+        points = free_starts(world, starts, seed)
+        out["planners"] = run_starts(world, nav, points, max_steps, *potential)
     return out
 
 
@@ -142,13 +159,20 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--max-steps", type=int, default=5000, help="descent steps")
     parser.add_argument("--baseline-starts", type=int, default=3)
+    parser.add_argument(
+        "--potential-starts", type=int, default=20, help="starts per world for the potential"
+    )
+    parser.add_argument("--potential-steps", type=int, default=1000, help="potential's budget")
     args = parser.parse_args()
+    potential = (args.potential_starts, args.potential_steps)
     world2 = load_world("examples/problem2_polygons.yaml")
-    problem2 = one_world(world2, args.starts, args.seed, args.max_steps)
+    problem2 = one_world(world2, args.starts, args.seed, args.max_steps, potential)
     randoms = []
     for k in range(args.worlds):
         world = random_polygon_world(args.seed + k, n_obstacles=(2, 4), nonconvex_fraction=0.0)
-        randoms.append(one_world(world, args.world_starts, args.seed + k, args.max_steps))
+        randoms.append(
+            one_world(world, args.world_starts, args.seed + k, args.max_steps, potential)
+        )
     nav = problem2.get("planners", {}).get("navigation", {})
     pot_rate = problem2.get("planners", {}).get("potential", {}).get("success_rate")
     few = free_starts(world2, args.baseline_starts, args.seed)
