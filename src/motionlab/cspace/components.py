@@ -311,13 +311,17 @@ def _block_upper_bound(
     """``(M1, M2)``: an upper bound of the clearance of every cell of each block.
 
     The small raster of blocks that hold an occupied cell gets an exact
-    distance transform (wrap-padded by half its size, so every image on the
-    coarse torus is in reach) with the nearest such block ``Y`` of each
-    block ``X``. For a cell ``c`` of ``X`` and an occupied cell ``s`` of
-    ``Y``, ``|c - s| <= |c - p_X| + |p_X - p_Y| + |p_Y - s|`` with ``p`` the
-    block centres, each cell at most a half-diagonal ``e`` from its block's
-    centre: the clearance is at most ``|p_X - p_Y| + 2 e`` (torus distance
-    between the real centres). Stored as float32, rounded up.
+    distance transform with, for each block ``X``, a nearest such block
+    ``Y``. For a cell ``c`` of ``X`` and an occupied cell ``s`` of ``Y``,
+    ``|c - s| <= |c - p_X| + |p_X - p_Y| + |p_Y - s|`` with ``p`` the block
+    centres, each cell at most a half-diagonal ``e`` from its block's centre:
+    the clearance is at most ``|p_X - p_Y| + 2 e`` (torus distance between the
+    real centres). That holds for *any* occupied block ``Y``, so the raster
+    is wrap-padded by an eighth of its size only (a quarter of the work of
+    padding by half, which reaches every image): ``Y`` is the torus-nearest
+    block wherever one lies within the padding, and a farther occupied block
+    elsewhere, a looser bound that is still sound. Stored as float32,
+    rounded up.
     """
     from scipy import ndimage
 
@@ -325,7 +329,7 @@ def _block_upper_bound(
     m1, m2 = len(s1), len(s2)
     n1, n2 = int(s1[-1] + k1[-1]), int(s2[-1] + k2[-1])
     coarse = _block_reduce(occupied, block, np.logical_or)
-    p1, p2 = m1 // 2 + 1, m2 // 2 + 1
+    p1, p2 = m1 // 8 + 1, m2 // 8 + 1
     padded = np.pad(coarse, ((p1, p1), (p2, p2)), mode="wrap")
     near = ndimage.distance_transform_edt(~padded, return_distances=False, return_indices=True)
     y1 = (near[0][p1 : p1 + m1, p2 : p2 + m2] - p1) % m1
