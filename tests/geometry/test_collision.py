@@ -34,7 +34,7 @@ from motionlab.geometry.distance import signed_distance
 from motionlab.geometry.intersect import first_entry
 from motionlab.geometry.pieces import Arc, Segment
 from motionlab.geometry.shapes import Circle, Outside, Polygon
-from motionlab.worlds import DiskBoundary, World
+from motionlab.worlds import BoxBoundary, DiskBoundary, World
 
 from ..budget import examples
 from ..planners.bug_worlds import bug_worlds
@@ -177,6 +177,20 @@ def grazing_circle_segments(draw: st.DrawFn) -> tuple[World, tuple, tuple]:
         World([Circle((0, 0), 1)], DiskBoundary((0, 0), 10), (-9, 0), (9, 0)),
         (-2.0, 0.0),
         (-1 + 3e-8, 0.0),
+    )
+)
+# a chord ending 1.1e-4 before the segment's end, its line 4.5e-4 from tangent:
+# the root (-qb - sqrt(disc)) / dd and the stable qc / q differed by 2e-12
+@example(
+    (
+        World(
+            [Circle((5.0, -5.0), 1.2589822205160528)],
+            BoxBoundary((-10.0, -10.0), (10.0, 10.0)),
+            (0.0, 0.0),
+            (0.0, 1.01),
+        ),
+        (3.4990160029628363, -3.1746005308962575),
+        (5.396985241674009, -3.805245255686795),
     )
 )
 def test_first_wall_judges_circle_grazes_as_first_entry(case) -> None:

@@ -63,6 +63,8 @@ from motionlab.geometry.boundary import rings
 from motionlab.geometry.distance import polygon_edges, segment_projection, signed_distance
 from motionlab.geometry.intersect import (
     _segment_point_distance,
+    circle_chord,
+    disk_piece_depth,
     first_entry,
     segments_enter,
 )
@@ -336,32 +338,31 @@ _FEW_CIRCLES = 24
 
 def _first_circle_entry(
     circles: tuple[tuple[int, float, float, float], ...],
-    pa: FloatArray,
-    d: FloatArray,
-    dd: float,
+    a: tuple[float, float],
+    b: tuple[float, float],
     tol: float,
 ) -> WallEntry | None:
-    """The first circle the segment ``pa + t d`` enters: :func:`first_wall`'s rule, per circle."""
-    ax, ay = float(pa[0]), float(pa[1])
-    dx, dy = float(d[0]), float(d[1])
+    """The first circle the segment ``a -> b`` enters: :func:`first_wall`'s rule, per circle.
+
+    The chord (:func:`~motionlab.geometry.intersect.circle_chord`) and the
+    depth (:func:`~motionlab.geometry.intersect.disk_piece_depth`) of
+    :func:`~motionlab.geometry.intersect.first_entry` itself, in floats.
+    """
+    (ax, ay), (bx, by) = a, b
+    dx, dy = bx - ax, by - ay
     best: tuple[float, int] | None = None
     for wall, cx, cy, r in circles:
-        fx, fy = ax - cx, ay - cy
-        qb = fx * dx + fy * dy
-        disc = qb * qb - dd * (fx * fx + fy * fy - r * r)
-        if not disc > 0:
+        chord = circle_chord(cx, cy, r, ax, ay, dx, dy)
+        if chord is None:
             continue
-        root = math.sqrt(disc)
-        t1 = max((-qb - root) / dd, 0.0)
-        t2 = min((-qb + root) / dd, 1.0)
-        if not t2 > t1:
+        t1, t2 = max(chord[0], 0.0), min(chord[1], 1.0)
+        if not t2 > t1 or (best is not None and t1 >= best[0]):
             continue
-        # Deepest at the foot -qb / dd clamped to the chord's clipped piece
+        # Deepest at the foot clamped to the chord's clipped piece
         # (geometry.intersect's graze rule; a piece ending inside is deepest at its end).
-        tm = min(max(-qb / dd, t1), t2)
-        depth = r - math.hypot(ax + tm * dx - cx, ay + tm * dy - cy)
-        starts_inside = math.hypot(fx, fy) - r < -tol
-        if depth > tol and not starts_inside and (best is None or t1 < best[0]):
+        depth = disk_piece_depth(cx, cy, r, a, b, t1, t2)
+        starts_inside = float(np.hypot(ax - cx, ay - cy)) - r < -tol
+        if depth > tol and not starts_inside:
             best = (t1, wall)
     if best is None:
         return None
@@ -400,26 +401,30 @@ def first_wall(world: World, a: ArrayLike, b: ArrayLike) -> WallEntry | None:
     )
     tol = index.tol
     d = pb - pa
-    dd = (bx - ax) ** 2 + (by - ay) ** 2
+    dd = (bx - ax) * (bx - ax) + (by - ay) * (by - ay)
     best: WallEntry | None = None
     if len(index.circles) <= _FEW_CIRCLES and dd > 0:
-        best = _first_circle_entry(index.circles, pa, d, dd, tol)
+        best = _first_circle_entry(index.circles, (ax, ay), (bx, by), tol)
     elif len(index.radii) and dd > 0:
         # Circles in closed form, all at once: the chord [t1, t2] of the
         # segment's line, clipped to [0, 1], is an entry when its deepest
         # point (the foot -qb / dd clamped to it) is deeper than tol (the
         # graze rule of geometry.intersect.first_entry).
+        # The chords by circle_chord's stable roots, every circle at once (the
+        # same operations, so the same t as first_entry).
         f = pa - index.centres
-        qb = f @ d
-        qc = np.einsum("ij,ij->i", f, f) - index.radii**2
+        qb = f[:, 0] * d[0] + f[:, 1] * d[1]
+        qc = (f[:, 0] * f[:, 0] + f[:, 1] * f[:, 1]) - index.radii * index.radii
         disc = qb * qb - dd * qc
-        root = np.sqrt(np.maximum(disc, 0.0))
-        t1 = np.maximum((-qb - root) / dd, 0.0)
-        t2 = np.minimum((-qb + root) / dd, 1.0)
+        q = -(qb + np.copysign(np.sqrt(np.maximum(disc, 0.0)), qb))
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            other = np.where(q != 0, qc / np.where(q != 0, q, 1.0), -qb / dd)
+        t1 = np.maximum(np.minimum(q / dd, other), 0.0)
+        t2 = np.minimum(np.maximum(q / dd, other), 1.0)
         mid = pa + np.minimum(np.maximum(-qb / dd, t1), t2)[:, None] * d
         depth = index.radii - np.hypot(*(mid - index.centres).T)
         starts_inside = np.hypot(*f.T) - index.radii < -tol
-        enters = (disc > 0) & (t2 > t1) & (depth > tol) & ~starts_inside
+        enters = (disc >= 0) & (t2 > t1) & (depth > tol) & ~starts_inside
         if enters.any():
             k = int(np.flatnonzero(enters)[np.argmin(t1[enters])])
             point = pa + t1[k] * d

@@ -76,7 +76,7 @@ def _cuts(target: Circle | Polygon, a: FloatArray, d: FloatArray, tol: float) ->
     if isinstance(target, Circle):
         f = a - target.center_array
         qb = f[:, 0] * d[:, 0] + f[:, 1] * d[:, 1]
-        qc = (f[:, 0] * f[:, 0] + f[:, 1] * f[:, 1]) - target.radius**2
+        qc = (f[:, 0] * f[:, 0] + f[:, 1] * f[:, 1]) - target.radius * target.radius
         disc = qb * qb - dd * qc
         real = (dd > 0) & (disc >= 0)
         root = np.sqrt(np.where(real, disc, 0.0))
@@ -135,6 +135,56 @@ def _circle_depth(
     return np.asarray(radius - np.hypot(px, py))
 
 
+def circle_chord(
+    cx: float, cy: float, r: float, ax: float, ay: float, dx: float, dy: float
+) -> tuple[float, float] | None:
+    """Where the line ``a + t d`` meets the circle of centre ``c`` and radius ``r``, in floats.
+
+    The two parameters, the smaller first, from the numerically stable
+    quadratic roots ``q / |d|^2`` and ``qc / q`` (the circle branch of
+    :func:`_cuts`, operation by operation); ``None`` when the line misses the
+    circle or ``d`` is zero. Every exact circle entry (:func:`segment_crossings`,
+    :func:`motionlab.geometry.collision.first_wall`) takes its ``t`` from here,
+    so that they agree to the last bit.
+
+    Examples
+    --------
+    >>> circle_chord(0.0, 0.0, 1.0, -2.0, 0.0, 4.0, 0.0)
+    (0.25, 0.75)
+    """
+    dd = dx * dx + dy * dy
+    fx, fy = ax - cx, ay - cy
+    qb = fx * dx + fy * dy
+    qc = (fx * fx + fy * fy) - r * r
+    disc = qb * qb - dd * qc
+    if not (dd > 0 and disc >= 0):
+        return None
+    root = math.sqrt(disc)
+    q = -(qb + math.copysign(root, qb))
+    t_a, t_b = q / dd, (qc / q if q != 0 else -qb / dd)
+    return (t_a, t_b) if t_a <= t_b else (t_b, t_a)
+
+
+def disk_piece_depth(
+    cx: float,
+    cy: float,
+    r: float,
+    a: tuple[float, float],
+    b: tuple[float, float],
+    t0: float,
+    t1: float,
+) -> float:
+    """:func:`_circle_depth` of one piece ``t0 <= t <= t1`` of ``a -> b``, in floats.
+
+    The same operations (the foot by
+    :func:`~motionlab.geometry.distance.scalar_segment_parameter`, clamped
+    to the piece), so the same rounding as the vectorised rule.
+    """
+    (ax, ay), (bx, by) = a, b
+    t = min(max(scalar_segment_parameter(cx, cy, ax, ay, bx, by), t0), t1)
+    return r - float(np.hypot(ax + t * (bx - ax) - cx, ay + t * (by - ay) - cy))
+
+
 def _round_crossings(
     region: Region, a: tuple[float, float], b: tuple[float, float], tol: float
 ) -> list[Crossing]:
@@ -154,27 +204,16 @@ def _round_crossings(
     (ax, ay), (bx, by) = a, b
     (cx, cy), r = target.center, target.radius
     dx, dy = bx - ax, by - ay
-    fx, fy = ax - cx, ay - cy
-    dd = dx * dx + dy * dy
-    qb = fx * dx + fy * dy
-    qc = (fx * fx + fy * fy) - r**2
-    disc = qb * qb - dd * qc
-    ts = [0.0, 1.0]
-    if dd > 0 and disc >= 0:
-        root = math.sqrt(disc)
-        q = -(qb + math.copysign(root, qb))
-        ts += [q / dd, qc / q if q != 0 else -qb / dd]
+    ts = [0.0, 1.0, *(circle_chord(cx, cy, r, ax, ay, dx, dy) or ())]
     ts = sorted({t for t in ts if 0.0 <= t <= 1.0})
-    foot = scalar_segment_parameter(cx, cy, ax, ay, bx, by)
 
     def depth(t0: float, t1: float) -> float:
         if outside:
             reach = max(float(np.hypot(ax + t * dx - cx, ay + t * dy - cy)) for t in (t0, t1))
             return reach - r
-        t = min(max(foot, t0), t1)
-        return r - float(np.hypot(ax + t * (bx - ax) - cx, ay + t * (by - ay) - cy))
+        return disk_piece_depth(cx, cy, r, a, b, t0, t1)
 
-    start = float(np.hypot(fx, fy)) - r
+    start = float(np.hypot(ax - cx, ay - cy)) - r
     inside = [depth(t0, t1) > tol for t0, t1 in itertools.pairwise(ts)]
     return _transitions(ts, inside, (-start if outside else start) < -tol, (ax, ay), (dx, dy))
 
@@ -196,8 +235,19 @@ def _transitions(
     return out
 
 
+def _middles(a: FloatArray, d: FloatArray, t0: FloatArray, t1: FloatArray) -> FloatArray:
+    """The middle points ``a + (t0 + t1) / 2 d`` of the pieces, ``(S, 2)``."""
+    return np.asarray(a + (0.5 * (t0 + t1))[:, None] * d)
+
+
 def _deep_pieces(
-    region: Region, a: FloatArray, b: FloatArray, t0: FloatArray, t1: FloatArray, tol: float
+    region: Region,
+    a: FloatArray,
+    b: FloatArray,
+    t0: FloatArray,
+    t1: FloatArray,
+    tol: float,
+    middle_depth: FloatArray | None = None,
 ) -> NDArray[np.bool_]:
     """The graze rule: whether each piece ``a + t (b - a)``, ``t0 <= t <= t1``, enters.
 
@@ -218,7 +268,8 @@ def _deep_pieces(
       once; a piece inside but shallow at its middle may still be deep
       elsewhere (one that cuts through a wedge and then runs a hair above an
       edge), and is a touch only if the ``tol``-capsules of the edges cover
-      all of it (:func:`_covered`).
+      all of it (:func:`_covered`). ``middle_depth``, the signed distance at
+      the middles (:func:`_middles`), when the caller has measured it.
     """
     target = base_shape(region)
     d = b - a
@@ -230,7 +281,9 @@ def _deep_pieces(
             return np.asarray(reach - target.radius > tol)
         return np.asarray(_circle_depth(c, target.radius, a, b, t0, t1) > tol)
     assert isinstance(target, Polygon)
-    depth = signed_distance(region, a + (0.5 * (t0 + t1))[:, None] * d)
+    depth = (
+        signed_distance(region, _middles(a, d, t0, t1)) if middle_depth is None else middle_depth
+    )
     deep = depth < -tol
     for k in np.flatnonzero((depth < 0) & ~deep).tolist():
         deep[k] = not _covered(target, a[k], d[k], float(t0[k]), float(t1[k]), tol)
@@ -336,10 +389,17 @@ def _array_crossings(region: Region, a: FloatArray, b: FloatArray, tol: float) -
     cuts = _cuts(base_shape(region), a[None], d[None], tol)[0]
     ts = np.unique(cuts[np.isfinite(cuts)])
     n = len(ts) - 1
-    inside = _deep_pieces(
-        region, np.broadcast_to(a, (n, 2)), np.broadcast_to(b, (n, 2)), ts[:-1], ts[1:], tol
-    )
-    start_inside = bool(signed_distance(region, a) < -tol)
+    pa, pb = np.broadcast_to(a, (n, 2)), np.broadcast_to(b, (n, 2))
+    middle_depth = None
+    if isinstance(base_shape(region), Polygon):
+        # The start and the middles in one distance query (each point's
+        # distance is its own: the same values as two queries).
+        depth = signed_distance(region, np.vstack([a, _middles(pa, pb - pa, ts[:-1], ts[1:])]))
+        start, middle_depth = depth[0], depth[1:]
+    else:
+        start = signed_distance(region, a)
+    inside = _deep_pieces(region, pa, pb, ts[:-1], ts[1:], tol, middle_depth)
+    start_inside = bool(start < -tol)
     (ax, ay), (dx, dy) = a.tolist(), d.tolist()
     return _transitions(ts.tolist(), inside.tolist(), start_inside, (ax, ay), (dx, dy))
 
