@@ -134,8 +134,10 @@ def _row_intervals(
     """Per chunk of rows, each wall's blocked ``q2`` intervals on those rows.
 
     Rows come in chunks of about ``_CHUNK_SLOTS`` interval slots over all
-    walls (bounded memory); row ``r`` of a chunk is the ``q1`` column of cell
-    centre ``r``. Link 1 blocks whole columns: a full-row interval there.
+    walls, which bounds the interval kernels' temporaries (a caller that
+    keeps every chunk holds ``N x slots`` starts and lengths, a few MB at
+    N = 8192); row ``r`` of a chunk is the ``q1`` column of cell centre
+    ``r``. Link 1 blocks whole columns: a full-row interval there.
     """
     arm = require_arm(world)
     n = resolution
