@@ -48,6 +48,7 @@ class Ring:
     reverse: bool = False
     # Edge lengths in walking order (None for a circle), computed once: rings are frozen.
     _edges: FloatArray | None = field(default=None, init=False, repr=False, compare=False)
+    _starts: FloatArray | None = field(default=None, init=False, repr=False, compare=False)
     length: float = field(default=0.0, init=False, compare=False)
     """Total arc length of the ring."""
 
@@ -59,6 +60,9 @@ class Ring:
         edges = np.linalg.norm(np.roll(v, -1, axis=0) - v, axis=1)
         edges.setflags(write=False)
         object.__setattr__(self, "_edges", edges)
+        starts = np.concatenate([[0.0], np.cumsum(edges)[:-1]])
+        starts.setflags(write=False)
+        object.__setattr__(self, "_starts", starts)
         object.__setattr__(self, "length", float(edges.sum()))
 
     def _oriented_vertices(self) -> FloatArray:
@@ -73,7 +77,8 @@ class Ring:
         """Arc length of each vertex in walking order (empty for a circle)."""
         if self.vertices is None:
             return np.empty(0)
-        return np.concatenate([[0.0], np.cumsum(self._edge_lengths())[:-1]])
+        assert self._starts is not None
+        return self._starts
 
     def walk_vertices(self) -> FloatArray:
         """Vertices in walking order (empty ``(0, 2)`` for a circle)."""
@@ -171,8 +176,8 @@ def boundary_frame(region: Region, s: ArrayLike, ring: int = 0) -> BoundaryFrame
         starts = r.vertex_arclengths()
         lengths = r._edge_lengths()
         k = np.clip(np.searchsorted(starts, s_arr, side="right") - 1, 0, len(v) - 1)
-        direction = (np.roll(v, -1, axis=0) - v) / lengths[:, None]
-        tangent = direction[k]
+        # The edge of each point only (the same quotient as for all edges at once).
+        tangent = (v[(k + 1) % len(v)] - v[k]) / lengths[k][..., None]
         point = v[k] + (s_arr - starts[k])[..., None] * tangent
     normal = np.stack([tangent[..., 1], -tangent[..., 0]], axis=-1)
     return BoundaryFrame(np.asarray(point), np.asarray(tangent), np.asarray(normal))

@@ -61,6 +61,7 @@ from motionlab.errors import ParameterError
 from motionlab.geometry.angles import TWO_PI, wrap_angle
 from motionlab.geometry.boundary import rings
 from motionlab.geometry.distance import polygon_edges, segment_projection, signed_distance
+from motionlab.geometry.edge_index import DENSE_EDGES, edges_near
 from motionlab.geometry.intersect import (
     _segment_point_distance,
     first_entry,
@@ -226,29 +227,67 @@ def entering_from(region: Region, points: ArrayLike, v: ArrayLike, tol: float) -
         return np.asarray(along > 0 if isinstance(region, Outside) else along < 0)
     theta = np.arctan2(v[:, 1], v[:, 0])
     out = np.zeros(len(x), dtype=bool)
+    # On a polygon of many edges the edge index proposes the (point, edge)
+    # pairs within tol (a superset) instead of the full table; the same test
+    # below decides them.
+    near = None
+    # (a query this close to the edges pays from the first point)
+    if len(polygon_edges(shape)[0]) > DENSE_EDGES and len(x):
+        near = edges_near(shape, x, tol)
+    offset = 0
     for ring in rings(region):
         w = ring.walk_vertices()
         e = np.roll(w, -1, axis=0) - w
         ee = np.hypot(e[:, 0], e[:, 1]) ** 2  # as entering, to the last bit
-        for lo in range(0, len(x), 256):
-            xs = x[lo : lo + 256]
-            rel = xs[:, None, :] - w[None, :, :]
-            u = np.clip(np.einsum("kej,ej->ke", rel, e) / ee, 0, 1)
-            gap = rel - u[..., None] * e[None, :, :]
-            row, k = np.nonzero(np.hypot(gap[..., 0], gap[..., 1]) <= tol)
-            p = xs[row]
-            nxt = (k + 1) % len(w)
-            at_end = np.hypot(*(p - w[nxt]).T) <= tol
-            at_start = np.hypot(*(p - w[k]).T) <= tol
-            keep = ~at_end  # the next edge starts there and handles the vertex
-            row, k, at_start = row[keep], k[keep], at_start[keep]
-            e_out = e[k]
-            e_in = np.where(at_start[:, None], e[k - 1], e[k])
-            start = np.arctan2(e_out[:, 1], e_out[:, 0])
-            width = wrap_angle(np.arctan2(-e_in[:, 1], -e_in[:, 0]) - start)
-            turn = wrap_angle(theta[lo + row] - start)
-            np.logical_or.at(out, lo + row, (turn > 0) & (turn < width))
+        if near is not None:
+            mine = (near[1] >= offset) & (near[1] < offset + len(w))
+            stored = near[1][mine] - offset
+            # A reversed ring walks stored edge j backwards as walk edge m - 2 - j.
+            k = (len(w) - 2 - stored) % len(w) if ring.reverse else stored
+            row = near[0][mine]
+            rel = x[row] - w[k]
+            u = np.clip(np.einsum("ij,ij->i", rel, e[k]) / ee[k], 0, 1)
+            gap = rel - u[:, None] * e[k]
+            on = np.hypot(gap[:, 0], gap[:, 1]) <= tol
+            _cone_hits(out, x, theta, w, e, row[on], k[on], tol)
+        else:
+            for lo in range(0, len(x), 256):
+                xs = x[lo : lo + 256]
+                rel = xs[:, None, :] - w[None, :, :]
+                u = np.clip(np.einsum("kej,ej->ke", rel, e) / ee, 0, 1)
+                gap = rel - u[..., None] * e[None, :, :]
+                row, k = np.nonzero(np.hypot(gap[..., 0], gap[..., 1]) <= tol)
+                _cone_hits(out, x, theta, w, e, lo + row, k, tol)
+        offset += len(w)
     return out & np.any(v != 0, axis=1)
+
+
+def _cone_hits(
+    out: BoolArray,
+    x: FloatArray,
+    theta: FloatArray,
+    w: FloatArray,
+    e: FloatArray,
+    row: NDArray[np.int_],
+    k: NDArray[np.int_],
+    tol: float,
+) -> None:
+    """Mark ``out[row]`` where direction ``theta[row]`` enters the material wedge at ``x[row]``.
+
+    ``x[row]`` lies within ``tol`` of walk edge ``k`` (``w[k] -> w[k] + e[k]``).
+    """
+    p = x[row]
+    nxt = (k + 1) % len(w)
+    at_end = np.hypot(*(p - w[nxt]).T) <= tol
+    at_start = np.hypot(*(p - w[k]).T) <= tol
+    keep = ~at_end  # the next edge starts there and handles the vertex
+    row, k, at_start = row[keep], k[keep], at_start[keep]
+    e_out = e[k]
+    e_in = np.where(at_start[:, None], e[k - 1], e[k])
+    start = np.arctan2(e_out[:, 1], e_out[:, 0])
+    width = wrap_angle(np.arctan2(-e_in[:, 1], -e_in[:, 0]) - start)
+    turn = wrap_angle(theta[row] - start)
+    np.logical_or.at(out, row, (turn > 0) & (turn < width))
 
 
 # ------------------------------------------------------------------ motions

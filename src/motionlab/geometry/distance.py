@@ -14,7 +14,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from motionlab._arrays import readonly
-from motionlab.geometry.shapes import Circle, Outside, Polygon, Region
+from motionlab.geometry.edge_index import DENSE_EDGES, DENSE_POINTS, edges_near, edges_nearest
+from motionlab.geometry.shapes import Circle, Outside, Polygon, Region, base_shape
 
 __all__ = [
     "closest_point",
@@ -24,6 +25,7 @@ __all__ = [
     "segment_projection",
     "signed_distance",
     "signed_distance_and_closest",
+    "signed_distance_within",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -140,8 +142,30 @@ def _polygon_inside(polygon: Polygon, pts: FloatArray) -> NDArray[np.bool_]:
 
 
 def _polygon_closest(polygon: Polygon, pts: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Unsigned distance ``(P,)`` and closest boundary point ``(P, 2)``."""
+    """Unsigned distance ``(P,)`` and closest boundary point ``(P, 2)``; ties to the first edge.
+
+    Many points against a polygon of many edges measure only the edges the
+    index proposes (:func:`~motionlab.geometry.edge_index.edges_nearest`),
+    with the same arithmetic as the dense table: the same answer to the bit.
+    """
     a, b = polygon_edges(polygon)
+    if _indexed(polygon, len(pts)):
+        return _polygon_closest_indexed(polygon, pts, a, b)
+    return _polygon_closest_dense(pts, a, b)
+
+
+def _indexed(polygon: Polygon, points: int) -> bool:
+    """Whether ``points`` points against ``polygon`` go through the edge index."""
+    return (
+        len(polygon_edges(polygon)[0]) > DENSE_EDGES
+        and points >= DENSE_POINTS
+        and not _has_tiny_edge(polygon)
+    )
+
+
+def _polygon_closest_dense(
+    pts: FloatArray, a: FloatArray, b: FloatArray
+) -> tuple[FloatArray, FloatArray]:
     dist = np.empty(len(pts))
     best_c = np.empty_like(pts)
     # (points x edges) tables in chunks: vectorised over both, memory bounded.
@@ -156,6 +180,28 @@ def _polygon_closest(polygon: Polygon, pts: FloatArray) -> tuple[FloatArray, Flo
         dist[k : k + chunk] = np.sqrt(d2[rows, e])
         best_c[k : k + chunk] = foot[rows, e]
     return dist, best_c
+
+
+@lru_cache(maxsize=4096)
+def _has_tiny_edge(polygon: Polygon) -> bool:
+    # segment_parameter rescales every edge when one is shorter than 1.5e-154:
+    # the indexed path measures a subset and could round otherwise.
+    a, b = polygon_edges(polygon)
+    dx, dy = (b - a).T
+    return bool(np.any(dx * dx + dy * dy < _TINY))
+
+
+def _polygon_closest_indexed(
+    polygon: Polygon, pts: FloatArray, a: FloatArray, b: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    rows, edges = edges_nearest(polygon, pts)
+    _, foot = segment_projection(pts[rows], a[edges], b[edges])
+    gap = pts[rows] - foot
+    d2 = np.einsum("ij,ij->i", gap, gap)
+    # Per point the least d2, ties to the first edge (rows and edges come sorted).
+    order = np.lexsort((edges, d2, rows))
+    first = order[np.concatenate([[True], np.diff(rows[order]) != 0])]
+    return np.sqrt(d2[first]), foot[first]
 
 
 def signed_distance_and_closest(region: Region, points: ArrayLike) -> tuple[FloatArray, FloatArray]:
@@ -219,6 +265,52 @@ def signed_distance(region: Region, points: ArrayLike) -> FloatArray:
     4.0
     """
     return signed_distance_and_closest(region, points)[0]
+
+
+def signed_distance_within(region: Region, points: ArrayLike, reach: float) -> FloatArray:
+    """:func:`signed_distance` where it lies within ``reach`` of 0, else ``+-inf`` by its sign.
+
+    For tests against a depth threshold (is a point more than ``tol`` inside?),
+    which need the distance only near the boundary. On a polygon of many
+    edges, only the edges within ``reach`` are measured
+    (:func:`~motionlab.geometry.edge_index.edges_near`): a point deep inside a
+    round polygon, about equally far from every edge, costs no more than one
+    near an edge. The values within ``reach`` are :func:`signed_distance`'s to the bit.
+
+    Parameters
+    ----------
+    region : Circle, Polygon or Outside
+    points : (..., 2) array_like
+    reach : float
+        ``>= 0``.
+
+    Returns
+    -------
+    (...) ndarray
+
+    Examples
+    --------
+    >>> points = [[1.5, 0.0], [9.0, 0.0], [0.0, 0.0]]
+    >>> signed_distance_within(Circle((0, 0), 1), points, 0.8).tolist()
+    [0.5, inf, -inf]
+    """
+    pts = np.asarray(points, dtype=float)
+    flat = pts.reshape(-1, 2)
+    target = base_shape(region)
+    if not isinstance(target, Polygon) or not _indexed(target, len(flat)):
+        dist = signed_distance(region, flat)
+    else:
+        a, b = polygon_edges(target)
+        rows, edges = edges_near(target, flat, reach)
+        _, foot = segment_projection(flat[rows], a[edges], b[edges])
+        gap = flat[rows] - foot
+        least = np.full(len(flat), np.inf)
+        np.minimum.at(least, rows, np.einsum("ij,ij->i", gap, gap))
+        unsigned = np.sqrt(least)
+        dist = np.where(_polygon_inside(target, flat), -unsigned, unsigned)
+        if isinstance(region, Outside):
+            dist = -dist
+    return np.where(np.abs(dist) <= reach, dist, np.copysign(np.inf, dist)).reshape(pts.shape[:-1])
 
 
 def closest_point(region: Region, points: ArrayLike) -> FloatArray:

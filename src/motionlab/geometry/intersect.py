@@ -12,7 +12,12 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from motionlab.geometry.distance import polygon_edges, segment_parameter, signed_distance
+from motionlab.geometry.distance import (
+    polygon_edges,
+    segment_parameter,
+    signed_distance,
+    signed_distance_within,
+)
 from motionlab.geometry.shapes import Circle, Outside, Polygon, Region, base_shape
 
 __all__ = [
@@ -160,7 +165,8 @@ def _deep_pieces(
             return np.asarray(reach - target.radius > tol)
         return np.asarray(_circle_depth(c, target.radius, a, b, t0, t1) > tol)
     assert isinstance(target, Polygon)
-    depth = signed_distance(region, a + (0.5 * (t0 + t1))[:, None] * d)
+    # Only the depth's comparison with -tol and 0 matters: measured near the boundary.
+    depth = signed_distance_within(region, a + (0.5 * (t0 + t1))[:, None] * d, tol)
     deep = depth < -tol
     for k in np.flatnonzero((depth < 0) & ~deep).tolist():
         deep[k] = not _covered(target, a[k], d[k], float(t0[k]), float(t1[k]), tol)
