@@ -82,7 +82,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -93,6 +93,7 @@ from motionlab.geometry.angles import angle_difference, wrap_angle
 from motionlab.geometry.bisection import first_true
 from motionlab.geometry.boundary import Ring, boundary_arclength, boundary_frame, rings
 from motionlab.geometry.collision import first_wall
+from motionlab.geometry.distance import segment_projection
 from motionlab.geometry.intersect import first_entry
 from motionlab.geometry.shapes import Region
 from motionlab.worlds import World
@@ -276,31 +277,49 @@ class Walk:
     # ----------------------------------------------------------------- pieces
     def pieces(self, u0: float, u1: float) -> list[Piece]:
         """The segments and arcs covering ``u0 <= u <= u1``, in walking order."""
+        return list(self.iter_pieces(u0, u1))
+
+    def iter_pieces(self, u0: float, u1: float) -> Iterator[Piece]:
+        """:meth:`pieces`, made one by one as they are asked for.
+
+        The forward searches stop at the first piece that answers: on a ring
+        of many corners a search that ends near its start makes a few pieces,
+        not the whole ring's.
+        """
         if u1 < u0:
             raise ParameterError(f"walk: end distance {u1!r} is before the start {u0!r}")
         ring = self.contour.ring
         length = self.length
         if ring.vertices is None:
-            return self._arc_pieces(ring, u0, u1)
+            yield from self._arc_pieces(ring, u0, u1)
+            return
         corners_s = ring.vertex_arclengths()
         corners = ring.walk_vertices()
         # Walk distance of each corner in the first lap, in (0, length].
         first = np.mod(self.direction * (corners_s - self.s0), length)
         first = np.where(first <= 1e-12 * length, first + length, first)
-        laps = range(math.floor(u0 / length), math.floor(u1 / length) + 1)
-        breaks = sorted(
-            (float(d + k * length), i)
-            for k in laps
-            for i, d in enumerate(first)
-            if u0 < d + k * length < u1
-        )
-        points_u = [u0, *(b[0] for b in breaks), u1]
-        pts = [self.point(u0), *(corners[b[1]] for b in breaks), self.point(u1)]
-        out = []
-        for k in range(len(points_u) - 1):
-            if points_u[k + 1] - points_u[k] > 0 or len(points_u) == 2:
-                out.append(Piece(points_u[k], points_u[k + 1], pts[k], pts[k + 1]))
-        return out
+        # Every corner of every lap met, in walking order (ties by corner index).
+        laps = np.arange(math.floor(u0 / length), math.floor(u1 / length) + 1)
+        at = (first[None, :] + laps[:, None] * length).ravel()
+        index = np.tile(np.arange(len(first)), len(laps))
+        met = (u0 < at) & (at < u1)
+        order = np.lexsort((index[met], at[met]))
+        points_u = [u0, *at[met][order].tolist(), u1]
+        inner = corners[index[met][order]]
+        ends = (self.point(u0), self.point(u1))
+        last = len(points_u) - 1
+        for k in range(last):
+            if points_u[k + 1] - points_u[k] > 0 or last == 1:
+                a = ends[0] if k == 0 else inner[k - 1]
+                b = ends[1] if k + 1 == last else inner[k]
+                yield Piece(points_u[k], points_u[k + 1], a, b)
+
+    def _chunks(self, u0: float, u1: float, size: int = 32) -> Iterator[list[Piece]]:
+        """:meth:`iter_pieces` in lists of ``size`` pieces, then twice as many, and so on."""
+        pieces = self.iter_pieces(u0, u1)
+        while chunk := list(itertools.islice(pieces, size)):
+            yield chunk
+            size *= 2
 
     def _arc_pieces(self, ring: Ring, u0: float, u1: float) -> list[Piece]:
         sign = -1.0 if ring.reverse else 1.0
@@ -336,10 +355,19 @@ class Walk:
         return np.asarray(out)
 
     def _sample(
-        self, u0: float, u1: float, max_angle: float, per_edge: int
+        self, pieces: list[Piece], max_angle: float, per_edge: int
     ) -> tuple[FloatArray, FloatArray]:
-        us = [p.sample_u(max_angle, per_edge) for p in self.pieces(u0, u1)]
-        u = np.unique(np.concatenate(us))
+        """Walk distances sampling ``pieces`` (see :meth:`Piece.sample_u`) and their points."""
+        if self.contour.ring.vertices is None:
+            u = np.unique(np.concatenate([p.sample_u(max_angle, per_edge) for p in pieces]))
+        else:
+            # Every piece is a segment: Piece.sample_u's linspace for all at once.
+            n = max(1, per_edge)
+            lo = np.array([p.u0 for p in pieces])
+            hi = np.array([p.u1 for p in pieces])
+            grid = np.arange(n + 1)[None, :] * ((hi - lo) / n)[:, None] + lo[:, None]
+            grid[:, -1] = hi
+            u = np.unique(grid)
         return u, self.point(u)
 
     # --------------------------------------------------------------- queries
@@ -402,7 +430,13 @@ class Walk:
         for piece in self.pieces(u_min, u_max):
             candidates.extend(_piece_nearest(piece, g))
         u_arr = np.array([c[0] for c in candidates])
-        pts = np.stack([self._piece_point(u) for u in u_arr]) if len(u_arr) else np.empty((0, 2))
+        if self.contour.ring.vertices is not None:
+            # A polygon's points come from one formula, vectorised or not.
+            pts = self.point(u_arr).reshape(-1, 2)
+        else:
+            pts = (
+                np.stack([self._piece_point(u) for u in u_arr]) if len(u_arr) else np.empty((0, 2))
+            )
         d = np.linalg.norm(pts - g, axis=1)
         tie = 1e-10 * max(self.length, 1.0)
         ok = d <= d.min() + tie
@@ -427,10 +461,20 @@ class Walk:
         """
         g = np.asarray(target, dtype=float)
         u_max = self.length if u_max is None else u_max
-        for piece in self.pieces(after, u_max):
-            u = _piece_first_within(piece, g, radius)
-            if u is not None:
-                return u
+        for pieces in self._chunks(after, u_max):
+            if self.contour.ring.vertices is not None and radius >= 0:
+                # Segments only: the closed form runs on the pieces that come within
+                # the radius (their distance to the target, with a rounding margin).
+                a = np.array([p.start for p in pieces])
+                b = np.array([p.end for p in pieces])
+                _, foot = segment_projection(g, a, b)
+                gap = np.hypot(foot[:, 0] - g[0], foot[:, 1] - g[1])
+                near = np.flatnonzero(gap <= radius * (1 + 1e-9) + 1e-12 * self.length)
+                pieces = [pieces[k] for k in near.tolist()]
+            for piece in pieces:
+                u = _piece_first_within(piece, g, radius)
+                if u is not None:
+                    return u
         return None
 
     def first_where(
@@ -449,12 +493,16 @@ class Walk:
         bracket where the predicate turns true to ``rtol`` times the loop length.
         """
         u_max = self.length if u_max is None else u_max
-        u, pts = self._sample(after, u_max, max_angle, per_edge)
-        ok = np.asarray(predicate(pts), dtype=bool)
-        if not ok.any():
+        for pieces in self._chunks(after, u_max):
+            u, pts = self._sample(pieces, max_angle, per_edge)
+            ok = np.asarray(predicate(pts), dtype=bool)
+            if ok.any():
+                break
+        else:
             return None
         k = int(np.argmax(ok))
         if k == 0:
+            # (a later chunk's first sample is the one before's last, where it failed)
             return float(u[0])
         return first_true(
             lambda mid: bool(np.asarray(predicate(self.point(np.array([mid]))))[0]),
@@ -482,7 +530,7 @@ class Walk:
         from scipy.optimize import minimize_scalar
 
         u_max = self.length if u_max is None else u_max
-        u, pts = self._sample(after, u_max, max_angle, per_edge)
+        u, pts = self._sample(self.pieces(after, u_max), max_angle, per_edge)
         values = np.asarray(f(pts), dtype=float)
         k = int(np.argmin(values))
         best_u, best_v = float(u[k]), float(values[k])
@@ -698,7 +746,7 @@ def first_local_minimum(
     g = np.asarray(target, dtype=float)
     u_max = walk.length if u_max is None else u_max
     tol = 1e-12 * max(walk.length, 1.0)
-    for piece in walk.pieces(after, u_max):
+    for piece in walk.iter_pieces(after, u_max):
         if piece.center is not None:
             w = g - piece.center
             phi = math.atan2(w[1], w[0])
