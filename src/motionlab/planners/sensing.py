@@ -35,7 +35,12 @@ from numpy.typing import ArrayLike, NDArray
 
 from motionlab.geometry.angles import TWO_PI, wrap_angle
 from motionlab.geometry.collision import entering
-from motionlab.geometry.distance import polygon_edges, segment_projection, signed_distance
+from motionlab.geometry.distance import (
+    polygon_edges,
+    segment_projection,
+    signed_distance,
+    signed_distance_within,
+)
 from motionlab.geometry.intersect import first_entry, ray_cast_edges
 from motionlab.geometry.shapes import Circle, Polygon, Region, base_shape
 from motionlab.worlds import World
@@ -210,66 +215,6 @@ class Sensing:
 
     # -- the visible set ----------------------------------------------------
 
-    def _radius(self, sector: Sector, theta: float) -> float:
-        """Outer radius of the visible set in direction ``theta`` (``R`` for ``range``).
-
-        Clamped to ``[0, R]``: at the end of a sliver sector (directions
-        within rounding of the edge under the robot) the edge's closed form
-        is evaluated nearly along its own line and can give any value, but
-        nothing beyond the range is ever seen.
-        """
-        if sector.kind == "range":
-            return self.sensor_range
-        rho = float(self._feature_distance(sector, theta))
-        return min(max(rho, 0.0), self.sensor_range) if not math.isnan(rho) else 0.0
-
-    def _piece_closest(self, sector: Sector, target: FloatArray) -> tuple[float, FloatArray]:
-        """Closest point to ``target`` on the outer boundary piece of one sector."""
-        x = np.asarray(self.origin)
-        ends = []
-        for theta in (sector.theta0, sector.theta1):
-            r = self._radius(sector, theta)
-            ends.append(x + r * _unit(theta) if math.isfinite(r) else None)
-        if sector.kind == "contact":
-            return float(np.linalg.norm(target - x)), x
-        candidates = [p for p in ends if p is not None]
-        if sector.kind == "edge" and len(candidates) == 2:
-            # A straight piece: clamp the projection of the target.
-            a, b = candidates
-            ab = b - a
-            denom = float(ab @ ab)
-            u = 0.0 if denom == 0 else min(max(float((target - a) @ ab) / denom, 0.0), 1.0)
-            candidates.append(a + u * ab)
-        elif sector.kind in ("near", "far", "range"):
-            # An arc: the circle's point nearest the target, if this piece holds it.
-            if sector.kind == "range":
-                center, radius = x, self.sensor_range
-            else:
-                assert sector.wall is not None
-                circle = base_shape(self.world.wall(sector.wall))
-                assert isinstance(circle, Circle)
-                center, radius = circle.center_array, circle.radius
-            if math.isfinite(radius):
-                w = target - center
-                n = float(np.linalg.norm(w))
-                if n > 0:
-                    q = center + radius * w / n
-                    theta_q = math.atan2(q[1] - x[1], q[0] - x[0])
-                    if self._in_sector(sector, theta_q):
-                        rq = self._radius(sector, theta_q)
-                        if abs(rq - float(np.linalg.norm(q - x))) <= 1e-9 * self.world.scale:
-                            candidates.append(q)
-        if not candidates:
-            return math.inf, x
-        dists = [float(np.linalg.norm(target - p)) for p in candidates]
-        k = int(np.argmin(dists))
-        return dists[k], candidates[k]
-
-    @staticmethod
-    def _in_sector(sector: Sector, theta: float) -> bool:
-        width = wrap_angle(sector.theta1 - sector.theta0) or TWO_PI
-        return bool(wrap_angle(theta - sector.theta0) <= width)
-
     def closest_visible(self, target: ArrayLike) -> tuple[float, tuple[float, float]]:
         """The point of the visible set nearest ``target``, and its distance.
 
@@ -386,15 +331,22 @@ class Sensing:
         """
         g = np.asarray(target, dtype=float)
         best = math.inf
-        for sector in self.sectors:
-            if sector.wall == wall and sector.kind != "range":
-                best = min(best, self._piece_closest(sector, g)[0])
+        # The wall's sectors' outer pieces: their ends and own nearest points
+        # (the first three candidates of each sector, the radial one aside).
+        mine = np.flatnonzero((self.walls == wall) & (self.codes != _KINDS.index("range")))
+        if len(mine):
+            pieces = self._boundary_candidates(g)[1:].reshape(-1, 4, 2)[mine, :3].reshape(-1, 2)
+            best = float(np.min(np.hypot(pieces[:, 0] - g[0], pieces[:, 1] - g[1])))
         shape = base_shape(self.world.wall(wall))
         if wall in self.contact and isinstance(shape, Polygon):
             x = np.asarray(self.origin)
             tol = 1e-9 * self.world.scale
             starts, ends = polygon_edges(shape)
-            for a, b in zip(starts, ends, strict=True):
+            # The edges under the robot (found at twice the tolerance, then
+            # decided exactly below).
+            _, foot = segment_projection(x, starts, ends)
+            under = np.flatnonzero(np.hypot(*(foot - x).T) <= 2 * tol)
+            for a, b in zip(starts[under], ends[under], strict=True):
                 e = b - a
                 u = float((x - a) @ e) / float(e @ e)
                 if not (-1e-12 <= u <= 1 + 1e-12) or np.hypot(*(a + u * e - x)) > tol:
@@ -556,7 +508,7 @@ def _inside_past_contact(
         return out
     rows = np.flatnonzero(ahead)
     t_mid = 0.5 * (skip + reach[rows])
-    depth = signed_distance(region, x + t_mid[:, None] * v[rows])
+    depth = signed_distance_within(region, x + t_mid[:, None] * v[rows], tol)
     for k in rows[depth < 0].tolist():
         out[k] = first_entry(region, x, x + float(reach[k]) * v[k], tol=tol) is not None
     return out
@@ -625,7 +577,10 @@ def sense(
     for index in contact:
         region = world.wall(index)
         reach = np.minimum(best, sensor_range)
-        into = entering(region, p, v, tol) | _inside_past_contact(region, p, v, reach, tol)
+        into = entering(region, p, v, tol)
+        # Only the rays not entering at once can run inside past the contact.
+        rest = np.flatnonzero(~into)
+        into[rest] = _inside_past_contact(region, p, v[rest], reach[rest], tol)
         contact_of = np.where(into & (contact_of == -2), index, contact_of)
     blocked = contact_of != -2
     seen = ~blocked & np.isfinite(best)

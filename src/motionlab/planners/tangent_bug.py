@@ -107,7 +107,7 @@ from numpy.typing import NDArray
 
 from motionlab.errors import ParameterError
 from motionlab.geometry.bisection import first_true
-from motionlab.geometry.collision import entering, entering_from, wall_at
+from motionlab.geometry.collision import entering, entering_from, segments_free, wall_at
 from motionlab.geometry.distance import signed_distance
 from motionlab.planners._checks import check_choice, check_max_steps
 from motionlab.planners._path import PathBuilder
@@ -244,6 +244,29 @@ class _Run:
         if hit is None:
             return True
         return hit.t * float(np.linalg.norm(self.goal - p)) > self.sensor_range
+
+    def view_samples(self, pts: FloatArray) -> list[bool | None]:
+        """:meth:`goal_clear` at each of ``pts`` ``(N, 2)`` where one vectorised test decides it.
+
+        ``None`` where only the scalar test can tell. The goal segment's stretch
+        within range entering a wall puts its first entry within range (the
+        entry comes no later than that stretch's deep point): not clear. A
+        goal segment that enters no wall at all is clear. Both are the graze
+        rule of :func:`goal_clear`'s segment test, for all points at once.
+        """
+        v = self.goal - pts
+        d = np.hypot(v[:, 0], v[:, 1])
+        near = np.ones(len(pts), dtype=bool)
+        if math.isfinite(self.sensor_range):
+            fraction = np.minimum(1.0, self.sensor_range / np.where(d > 0, d, 1.0))
+            near = segments_free(self.world, pts, pts + fraction[:, None] * v, self.tol)
+        out: list[bool | None] = [False] * len(pts)
+        rows = np.flatnonzero(near)
+        goals = np.broadcast_to(self.goal, (len(rows), 2))
+        whole = segments_free(self.world, pts[rows], goals, self.tol)
+        for k, free in zip(rows.tolist(), whole.tolist(), strict=True):
+            out[k] = True if free else None
+        return out
 
     def blocked(self, wall: int, p: FloatArray) -> bool:
         """The goal direction from ``p`` (on ``wall``) enters ``wall`` at once.
@@ -516,8 +539,11 @@ def _first_view(run: _Run, a: FloatArray, b: FloatArray) -> FloatArray | None:
     """The first point of segment ``a -> b`` (after ``a``) from which the goal is clear."""
     ts = np.linspace(0.0, 1.0, _VIEW_SAMPLES + 1)[1:]
     prev = 0.0
-    for t in ts.tolist():
-        if run.goal_clear(a + t * (b - a)):
+    known = run.view_samples(a + ts[:, None] * (b - a))
+    for t, clear in zip(ts.tolist(), known, strict=True):
+        if clear is None:
+            clear = run.goal_clear(a + t * (b - a))
+        if clear:
             # to run.tol along the segment (a segment shorter than that needs none)
             length = max(float(np.linalg.norm(b - a)), run.tol)
             hi = first_true(
