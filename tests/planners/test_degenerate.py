@@ -280,23 +280,40 @@ def test_every_planner_on_worlds_at_the_tolerance(world: World, sensor_range: fl
 @settings(max_examples=examples(2))
 @given(world=many_vertices())
 def test_planners_on_polygons_of_many_vertices(world: World) -> None:
-    # the runs that stay quick on a 1000-gon. Tangent Bug with R = 0 or a
-    # finite range takes minutes round a 1000-vertex star (a slide or an
-    # integration step per tooth), so it runs on the convex ones only; the
-    # potential descent is held to its rules there in test_descent_adversarial.
+    # Convex or a star: Tangent Bug with R = 0 slides into (nearly) every
+    # notch of a star and follows out of it, so its budget grows with the
+    # polygon (a slide and a following episode per tooth, two teeth per notch).
+    polygon = world.obstacles[0]
+    assert isinstance(polygon, Polygon)
+    budget = BUDGET + len(polygon.vertices)
     runs = [
         plan("bug1", world, max_steps=BUDGET),
         plan("bug2", world, max_steps=BUDGET),
         plan("tangent-bug", world, sensor_range=math.inf, max_steps=BUDGET),
+        plan("tangent-bug", world, sensor_range=0.0, max_steps=budget),
+        plan("tangent-bug", world, sensor_range=1.0, step=world.scale / 32, max_steps=budget),
     ]
-    polygon = world.obstacles[0]
-    assert isinstance(polygon, Polygon)
-    if polygon.is_convex:
-        runs.append(plan("tangent-bug", world, sensor_range=0.0, max_steps=BUDGET))
-        runs.append(
-            plan("tangent-bug", world, sensor_range=1.0, step=world.scale / 32, max_steps=BUDGET)
-        )
     _check_against_optimum(world, runs)
+
+
+def _round_star(n: int) -> World:
+    """A star of ``n`` vertices on radii 2 and 2.3 (a round non-convex polygon), start and
+    goal on a circle of radius 8 (the goal 3 radians round from the start)."""
+    th = 0.2 + 2 * math.pi * np.arange(n) / n
+    radius = 2.0 + 0.3 * (np.arange(n) % 2)
+    star = Polygon(np.c_[radius * np.cos(th), radius * np.sin(th)])
+    start = (8 * math.cos(0.3), 8 * math.sin(0.3))
+    goal = (8 * math.cos(3.3), 8 * math.sin(3.3))
+    return World([star], BOX, start, goal)
+
+
+@pytest.mark.parametrize("sensor_range", [0.0, 1.0, math.inf])
+def test_tangent_bug_round_a_star_of_a_thousand_vertices(sensor_range: float) -> None:
+    # Issue 11 point 7: once minutes (R = 0: 323 s, R = 1: 140 s) for a scan of
+    # every edge per sample, per step. With the default integration step.
+    world = _round_star(1000)
+    result = plan("tangent-bug", world, sensor_range=sensor_range, max_steps=BUDGET + 1000)
+    _check_against_optimum(world, [result])
 
 
 # Findings of the 'deep' profile (issue 11 point 4), kept as explicit cases.

@@ -9,6 +9,7 @@ along the path, and the path is free (``ml.check_path`` on its pieces).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 import pytest
@@ -26,7 +27,7 @@ from motionlab.planners.result import PlanResult, Status
 from motionlab.worlds import BoxBoundary, DiskBoundary, World
 
 from ..budget import examples
-from .bug_worlds import edge_worlds, many_vertices
+from .bug_worlds import edge_worlds, m_line_contact, many_vertices
 from .path_checks import assert_exact_path
 
 BUDGET = 400
@@ -248,23 +249,31 @@ def test_navigation_descent_past_a_circle_tangent_to_the_m_line(world: World, ka
     _check_run(world, result, nav.value(result.path))
 
 
-@settings(max_examples=examples(12))
-@given(world=potential_worlds(), alpha=st.sampled_from([1e-3, 1e-1, 1.0, 10.0]))
-def test_the_fixed_step_baseline_at_the_edges(world: World, alpha: float) -> None:
+def _check_fixed_step(
+    world: World, gradient: Callable[[np.ndarray], np.ndarray], alpha: float
+) -> None:
     """The naive baseline: within its budget, every iterate but a colliding last one free.
 
     It does not cap its step by the clearance (that is what it is measured
     for), so only its iterates are held to the free space, not its chords.
+    Run with the step ``alpha`` on the gradient and with the normalised step
+    ``alpha / 100`` of the world's scale.
     """
-    field = PotentialField.from_world(world)
     for normalise in (False, True):
         step = alpha * 1e-2 * world.scale if normalise else alpha
         result = fixed_step_descent(
-            world, field.gradient, step=step, normalise=normalise, max_steps=BUDGET
+            world, gradient, step=step, normalise=normalise, max_steps=BUDGET
         )
         label = (step, normalise, result.status)
-        assert result.steps == len(result.path) - 1 <= BUDGET, label
+        # one point per iterate (a run of no step is drawn as the start twice)
+        assert len(result.path) == max(result.steps, 1) + 1, label
+        assert result.steps <= BUDGET, label
         np.testing.assert_array_equal(result.path[0], world.start)
+        if result.status is Status.LOCAL_MINIMUM:
+            # where it stopped the gradient is zero in floating point (at
+            # kappa = 1e3 the navigation gradient underflows far from the goal)
+            g = np.asarray(gradient(result.path[-1]), dtype=float)
+            assert not (np.all(np.isfinite(g)) and np.any(g != 0)), label
         clear = world.clearance(result.path)
         if result.status is Status.COLLISION:
             assert clear[-1] <= 0 and np.all(clear[:-1] > 0), label
@@ -272,5 +281,40 @@ def test_the_fixed_step_baseline_at_the_edges(world: World, alpha: float) -> Non
             assert np.all(clear > 0), label
         if result:
             assert math.dist(result.path[-1], world.goal) <= result.params["tol"], label
+        if normalise and result.steps:
+            # every step is the step's length (to the rounding of the iterates)
+            hops = np.hypot(*np.diff(result.path, axis=0).T)
+            np.testing.assert_allclose(hops, step, rtol=1e-9)
         polyline = math.fsum(np.hypot(*np.diff(result.path, axis=0).T))
         assert result.length == pytest.approx(polyline, rel=1e-12, abs=1e-15), label
+
+
+ALPHAS = st.sampled_from([1e-3, 1e-1, 1.0, 10.0])
+
+
+@settings(max_examples=examples(12))
+@given(world=potential_worlds(), alpha=ALPHAS)
+def test_the_fixed_step_baseline_at_the_edges(world: World, alpha: float) -> None:
+    _check_fixed_step(world, PotentialField.from_world(world).gradient, alpha)
+
+
+@settings(max_examples=examples(12))
+@given(world=m_line_contact(), alpha=ALPHAS)
+def test_the_fixed_step_baseline_on_the_m_line_contact_worlds(world: World, alpha: float) -> None:
+    # an obstacle tangent to, lying on or cornered on the segment from start
+    # to goal: where the potential's saddle sits
+    _check_fixed_step(world, PotentialField.from_world(world).gradient, alpha)
+
+
+@settings(max_examples=examples(12))
+@given(
+    world=st.one_of(sphere_edge_worlds(), sphere_m_line_worlds()),
+    kappa=st.sampled_from([1.0, 2.0, 10.0, 1e3, MAX_KAPPA]),
+    alpha=st.sampled_from([1e-3, 1.0, 1e3, 1e5]),
+)
+def test_the_fixed_step_baseline_on_navigation_gradients(
+    world: World, kappa: float, alpha: float
+) -> None:
+    # the sphere worlds at the edges: circles a hair apart, starts and goals
+    # a hair from walls, a circle tangent to the start-goal segment
+    _check_fixed_step(world, navigation_function(world, kappa).gradient, alpha)
