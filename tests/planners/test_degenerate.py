@@ -338,6 +338,34 @@ def test_a_goal_a_few_tolerances_off_a_circle_is_reached(start: tuple[float, flo
         assert result.status is Status.REACHED, turn
 
 
+def test_a_goal_a_tenth_of_the_tolerance_off_an_edge_is_found_on_the_walk() -> None:
+    # Found by the 'deep' profile: the goal 2e-9 (a tenth of the tolerance)
+    # off the square's edge 4 long. Following the square, the closed-form
+    # "first point within the tolerance of the goal" solved its quadratic as
+    # a difference of squares (~64 each, rounding 1e-14) for a discriminant
+    # of 6e-15, found none, and with R = 0.5 and R = 1 turning left the
+    # loop ended in 'unreachable'. The discriminant is now Lagrange's form.
+    square = Polygon(
+        [
+            (1.0139100516320412, 2.6404519323781512),
+            (-2.6404519323781512, 1.0139100516320412),
+            (-1.0139100516320412, -2.6404519323781512),
+            (2.6404519323781512, -1.0139100516320412),
+        ]
+    )
+    world = World(
+        [square],
+        BOX,
+        (-1.2115448164297191, -7.907727812575637),
+        (-0.20421061051796036, 2.0982713072899624),
+    )
+    _check_against_optimum(world, _runs(world, 0.5))
+    for sensor_range in (0.5, 1.0):
+        for turn in ("left", "right"):
+            result = plan("tangent-bug", world, sensor_range=sensor_range, turn=turn)
+            assert result.status is Status.REACHED, (sensor_range, turn)
+
+
 def test_a_start_a_subnormal_off_the_axis_checks_its_path() -> None:
     # A start (1 + 2e-9, 2.2e-311): the path check's segment-segment quotient
     # divided by a subnormal cross product and overflowed (a RuntimeWarning,

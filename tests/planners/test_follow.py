@@ -11,6 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from motionlab.errors import ParameterError
+from motionlab.geometry.boundary import boundary_frame
 from motionlab.geometry.intersect import first_entry
 from motionlab.geometry.shapes import Circle, Outside, Polygon
 from motionlab.planners.follow import Contour, Walk, first_wall_hit, turn_direction
@@ -233,3 +234,37 @@ def test_the_minimum_at_a_kink_late_in_the_walk_is_found_to_the_bracket() -> Non
     u, value = walk.minimum_of(lambda p: np.hypot(*(p - target).T))
     assert value <= 1e-9
     assert walk.point(np.array(u)) == pytest.approx(target, abs=1e-9)
+
+
+@settings(max_examples=examples(60))
+@given(
+    shape=st.sampled_from(
+        [Circle((0.3, -0.2), 2.0), Polygon([(1.0, 2.6), (-2.6, 1.0), (-1.0, -2.6), (2.6, -1.0)])]
+    ),
+    s=st.floats(0, 1),
+    hair=st.sampled_from([-0.9, -0.5, 0.0, 0.1, 0.5, 0.9, 1.1, 3.0]),
+    radius=st.sampled_from([2e-9, 2e-8, 1e-6]),
+    direction=st.sampled_from([1, -1]),
+)
+def test_first_within_finds_a_target_a_hair_from_the_wall(
+    shape: Circle | Polygon, s: float, hair: float, radius: float, direction: int
+) -> None:
+    # A target hair * radius off a boundary point (outside, on, inside): the
+    # walk comes within radius of it exactly when its closest point does.
+    # The quadratic's difference of squares once lost a radius near the
+    # tolerance to rounding (the deep profile: a goal 2e-9 off an edge 4 long,
+    # Tangent Bug with R = 0.5 called it unreachable).
+    contour = Contour(0, 0, shape)
+    frame_s = s * contour.length
+    walk = Walk(contour, 0.0, direction)
+    frame = boundary_frame(shape, frame_s)
+    g = frame.point + hair * radius * frame.normal
+    loop = walk.length
+    nearest = walk.closest_to(g, u_max=loop).distance
+    found = walk.first_within(g, radius, u_max=loop)
+    # rounding of coordinates near 3: a few 1e-16
+    if nearest <= radius - 1e-14:
+        assert found is not None
+        assert float(np.linalg.norm(walk.point(np.array(found)) - g)) <= radius + 1e-14
+    elif nearest > radius + 1e-14:
+        assert found is None

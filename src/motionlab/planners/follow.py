@@ -656,10 +656,16 @@ def _piece_first_within(piece: Piece, g: FloatArray, radius: float) -> float | N
         r = piece.radius
         if dist_c == 0:
             return None  # every point is at distance r > radius
-        k = (r * r + dist_c * dist_c - radius * radius) / (2 * r * dist_c)
-        if k > 1:
+        # The half-angle of the circle's chord inside the disk (g, radius):
+        # sin^2(alpha / 2) = (radius^2 - (dist_c - r)^2) / (4 r dist_c), with the
+        # difference of squares factored. The law of cosines' form
+        # (r^2 + dist_c^2 - radius^2) / (2 r dist_c) loses a radius near the
+        # tolerance (radius^2 ~ 4e-16) to the rounding of r^2 (~1e-16 r^2).
+        off = abs(dist_c - r)
+        if off > radius:
             return None
-        alpha = math.acos(max(k, -1.0))
+        half = (radius - off) * (radius + off) / (4 * r * dist_c)
+        alpha = 2 * math.asin(min(math.sqrt(half), 1.0))
         phi = math.atan2(w[1], w[0])
         # Angle from the direction of g, in [-pi, pi), at the piece's start.
         delta = float(angle_difference(phi, piece.theta0))
@@ -677,8 +683,11 @@ def _piece_first_within(piece: Piece, g: FloatArray, radius: float) -> float | N
         return None
     f = piece.start - g
     qb = float(f @ e)
-    qc = float(f @ f) - radius * radius
-    disc = qb * qb - ee * qc
+    # qb^2 - ee (|f|^2 - radius^2) in Lagrange's form ee radius^2 - (f x e)^2:
+    # the difference of squares cancels catastrophically for a radius near
+    # the tolerance (a goal 1e-9 off an edge 4 long: qb^2 ~ 64 rounds by
+    # 1e-14, more than the 6e-15 the disc is), and no crossing was found.
+    disc = ee * radius * radius - (f[0] * e[1] - f[1] * e[0]) ** 2
     if disc < 0:
         return None
     lam = (-qb - math.sqrt(disc)) / ee
