@@ -10,8 +10,9 @@ Prints one JSON object:
   analytic time, ``d_reach_error`` is the fan's error against the exact value.
 * ``planner``: motionlab's Tangent Bug time, length and status on both worlds
   for R in {0, 3, inf}, with the exact optimum's length and the ratio.
-* ``scaling``: Tangent Bug round a regular 10-, 100- and 1000-gon for
-  R in {0, 1, inf}, and one R = 1 sensing beside the fan at each size.
+* ``scaling``: Tangent Bug round a regular 10-, 100- and 1000-gon and round
+  a non-convex star of 100 and 1000 vertices (radii 2 and 2.3) for R in
+  {0, 1, inf}, and one R = 1 sensing beside the fan at each size.
 
 Run with ``PYTHONPATH=src python benchmarks/tangent_bug.py``.
 """
@@ -121,7 +122,7 @@ def main() -> None:
 
 
 def scaling() -> dict[str, Any]:
-    """Tangent Bug round a regular 10-, 100- and 1000-gon (radius 2), R = 0, 1 and inf.
+    """Tangent Bug round regular polygons and round stars, R = 0, 1 and inf.
 
     Each planner row has the three times; ``sensing`` compares, per ``n``,
     one exact sensing with R = 1 from a point 0.5 off the polygon (the
@@ -132,17 +133,25 @@ def scaling() -> dict[str, Any]:
     from motionlab.geometry.shapes import Polygon
     from motionlab.worlds import BoxBoundary
 
+    box = BoxBoundary((-10, -10), (10, 10))
     worlds = {}
     for n in (10, 100, 1000):
         theta = 2 * math.pi * np.arange(n) / n
         shape = Polygon(np.c_[2 * np.cos(theta), 2 * np.sin(theta)])
-        worlds[n] = World([shape], BoxBoundary((-10, -10), (10, 10)), (-9, 0.3), (9, 0.1))
+        worlds[f"n{n}"] = World([shape], box, (-9, 0.3), (9, 0.1))
+    for n in (100, 1000):
+        theta = 0.2 + 2 * math.pi * np.arange(n) / n
+        radius = 2.0 + 0.3 * (np.arange(n) % 2)
+        star = Polygon(np.c_[radius * np.cos(theta), radius * np.sin(theta)])
+        start = (8 * math.cos(0.3), 8 * math.sin(0.3))
+        goal = (8 * math.cos(3.3), 8 * math.sin(3.3))
+        worlds[f"star{n}"] = World([star], box, start, goal)
     rows = []
     for sensor_range in (0.0, 1.0, math.inf):
         row: dict[str, Any] = {"sensor_range": str(sensor_range)}
-        for n, world in worlds.items():
+        for name, world in worlds.items():
             t_run, result = best_time(tangent_bug, world, repeats=1, sensor_range=sensor_range)
-            row[f"n{n}"] = {
+            row[name] = {
                 "time_s": t_run,
                 "status": result.status.value,
                 "length": result.length,
@@ -150,18 +159,18 @@ def scaling() -> dict[str, Any]:
             }
         rows.append(row)
     sensing_rows = {}
-    for n, world in worlds.items():
+    for name, world in worlds.items():
         x = np.array([-2.5, 0.1])
         g = np.asarray(world.goal, dtype=float)
         t_exact, exact = best_time(analytic_d_reach, world, x, g, 1.0)
         t_fan, approx = best_time(fan_d_reach, world, x, g, 1.0)
-        sensing_rows[f"n{n}"] = {
+        sensing_rows[name] = {
             "analytic_s": t_exact,
             "fan_s": t_fan,
             "time_ratio": t_fan / t_exact,
             "d_reach_error": approx - exact[0],
         }
-    return {"regular_polygons": rows, "sensing_R1": sensing_rows}
+    return {"polygons": rows, "sensing_R1": sensing_rows}
 
 
 if __name__ == "__main__":
