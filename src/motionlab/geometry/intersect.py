@@ -19,6 +19,7 @@ from motionlab.geometry.distance import (
     scalar_segment_parameter,
     segment_parameter,
     signed_distance,
+    signed_distance_within,
 )
 from motionlab.geometry.shapes import Circle, Outside, Polygon, Region, base_shape
 
@@ -269,7 +270,9 @@ def _deep_pieces(
       elsewhere (one that cuts through a wedge and then runs a hair above an
       edge), and is a touch only if the ``tol``-capsules of the edges cover
       all of it (:func:`_covered`). ``middle_depth``, the signed distance at
-      the middles (:func:`_middles`), when the caller has measured it.
+      the middles (:func:`_middles`) within ``tol`` of the boundary
+      (:func:`~motionlab.geometry.distance.signed_distance_within`), when the
+      caller has measured it.
     """
     target = base_shape(region)
     d = b - a
@@ -281,8 +284,11 @@ def _deep_pieces(
             return np.asarray(reach - target.radius > tol)
         return np.asarray(_circle_depth(c, target.radius, a, b, t0, t1) > tol)
     assert isinstance(target, Polygon)
+    # Only the depth's comparisons with -tol and 0 matter: measured near the boundary.
     depth = (
-        signed_distance(region, _middles(a, d, t0, t1)) if middle_depth is None else middle_depth
+        signed_distance_within(region, _middles(a, d, t0, t1), tol)
+        if middle_depth is None
+        else middle_depth
     )
     deep = depth < -tol
     for k in np.flatnonzero((depth < 0) & ~deep).tolist():
@@ -394,7 +400,9 @@ def _array_crossings(region: Region, a: FloatArray, b: FloatArray, tol: float) -
     if isinstance(base_shape(region), Polygon):
         # The start and the middles in one distance query (each point's
         # distance is its own: the same values as two queries).
-        depth = signed_distance(region, np.vstack([a, _middles(pa, pb - pa, ts[:-1], ts[1:])]))
+        # Both are compared with -tol only: measured near the boundary.
+        points = np.vstack([a, _middles(pa, pb - pa, ts[:-1], ts[1:])])
+        depth = signed_distance_within(region, points, tol)
         start, middle_depth = depth[0], depth[1:]
     else:
         start = signed_distance(region, a)
