@@ -17,10 +17,10 @@ from motionlab.fields.star.beta import (
 )
 from motionlab.fields.star.star_navigation import StarNavigationFunction, star_navigation_function
 from motionlab.planners.result import Status
-from motionlab.planners.star_navigation import descend_starts, star_navigation_descent
+from motionlab.planners.star_navigation import star_navigation_descent
 from motionlab.worlds import load_world
 
-from .test_star_navigation import assert_phi_one_on_walls_zero_at_goal
+from .checks import assert_descents_reach_the_goal, assert_phi_one_on_walls_zero_at_goal
 
 WORLD = load_world("examples/problem2_polygons.yaml")
 # The U's root piece as the decomposition cuts it: an L, with a vertex at (13.5, 7.5)
@@ -151,14 +151,4 @@ CREPT = np.array(
 
 
 def test_problem2_descents_that_crept_now_reach_the_goal(nav: StarNavigationFunction) -> None:
-    tol = 1e-6 * WORLD.scale
-    goal = np.array(WORLD.goal)
-    for status, path, _, _, _ in descend_starts(WORLD, nav, CREPT, max_steps=3000, tol=tol):
-        assert status is Status.REACHED
-        assert np.hypot(*(path[-1] - goal)) <= tol
-        assert np.all(np.diff(nav.psi(path)) < 0)
-        # every straight step free, checked by shapely (independent of the planner's test)
-        free = shapely.Polygon(WORLD.boundary.shape.vertices)
-        for shape in WORLD.obstacles:
-            free = free.difference(shapely.Polygon(shape.vertices))
-        assert free.contains(shapely.LineString(path))
+    assert_descents_reach_the_goal(WORLD, nav, CREPT)

@@ -12,18 +12,16 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
-import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from motionlab.fields.star.star_navigation import build_star_navigation_function
-from motionlab.geometry.shapes import Circle, Polygon
-from motionlab.planners.star_navigation import descend_starts
+from motionlab.geometry.shapes import Circle
 from motionlab.worlds import World
 from motionlab.worlds.random import random_polygon_world
 
 from ...budget import examples
-from .test_star_navigation import assert_phi_one_on_walls_zero_at_goal
+from .checks import assert_descents_reach_the_goal, assert_phi_one_on_walls_zero_at_goal
 
 
 @st.composite
@@ -44,19 +42,6 @@ def convex_worlds(draw: st.DrawFn) -> World:
     return world
 
 
-def free_region(world: World) -> shapely.Geometry:
-    """The free space by shapely (a circle as an inscribed 1024-gon)."""
-    assert world.boundary is not None
-    free = shapely.Polygon(world.boundary.shape.vertices)
-    for shape in world.obstacles:
-        if isinstance(shape, Circle):
-            free = free.difference(shapely.Point(shape.center).buffer(shape.radius, 256))
-        else:
-            assert isinstance(shape, Polygon)
-            free = free.difference(shapely.Polygon(shape.vertices))
-    return free
-
-
 @settings(max_examples=examples(2), deadline=None)
 @given(convex_worlds(), st.integers(0, 2**32 - 1))
 def test_random_convex_worlds_certify_and_every_start_reaches(world: World, seed: int) -> None:
@@ -74,11 +59,4 @@ def test_random_convex_worlds_certify_and_every_start_reaches(world: World, seed
     assert np.all((phi > 0) & (phi < 1))
     assert_phi_one_on_walls_zero_at_goal(nav, world)
     starts = pts[world.clearance(pts) > 1e-3 * world.scale][:10]
-    tol = 1e-6 * world.scale
-    free = free_region(world)
-    for status, path, _, _, _ in descend_starts(world, nav, starts, max_steps=3000, tol=tol):
-        assert status.value == "reached"
-        assert np.hypot(*(path[-1] - np.array(world.goal))) <= tol
-        assert np.all(np.diff(nav.psi(path)) < 0)
-        assert np.all(world.clearance(path) > 0)
-        assert free.contains(shapely.LineString(path))
+    assert_descents_reach_the_goal(world, nav, starts)

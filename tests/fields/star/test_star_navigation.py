@@ -6,7 +6,6 @@ from __future__ import annotations
 import mpmath as mp
 import numpy as np
 import pytest
-import shapely
 
 from motionlab.errors import ParameterError
 from motionlab.fields.star.star_navigation import (
@@ -14,10 +13,10 @@ from motionlab.fields.star.star_navigation import (
     star_navigation_function,
 )
 from motionlab.geometry.shapes import Circle, Polygon
-from motionlab.planners.star_navigation import descend_starts
 from motionlab.worlds import BoxBoundary, World
 
 from ...budget import examples
+from .checks import assert_descents_reach_the_goal, assert_phi_one_on_walls_zero_at_goal
 from .mp_reference import mp_map
 from .out_of_reach import COMB
 
@@ -195,34 +194,6 @@ def test_one_build_per_world_and_parameters() -> None:
         star_navigation_function(WORLD, lam=[1.0])  # type: ignore[arg-type]
 
 
-def assert_phi_one_on_walls_zero_at_goal(nav: StarNavigationFunction, world: World) -> None:
-    """phi = 1 on sampled points of every wall of the world (the outer boundary and every
-    obstacle as the world gives it, a tree's whole polygon), 0 at the goal, and in (0, 1)
-    just off each wall into free space.
-
-    On a wall, ``h`` lands on the model circle to the certificate's ``1e-9 scale``, so
-    ``1 - phi`` is at most that times the model function's slope there (``|grad phi_model|``
-    just off the circle): tiny far from the goal, large next to it (``phi_model - 1``
-    scales like ``beta / gamma^kappa``)."""
-    from motionlab.fields.star.star_navigation import star_walls
-
-    model = nav.model
-    for i, wall in enumerate(star_walls(world).original):
-        on, normal = wall.sample_boundary_normals(400)
-        phi = nav.value(on)
-        p = nav.star_map(on)
-        u = (p - model.centers[i]) / np.hypot(*(p - model.centers[i]).T)[:, None]
-        side = -1e-7 if i == 0 else 1e-7
-        slope = np.hypot(*model.gradient(model.centers[i] + u * (model.radii[i] + side)).T)
-        assert np.all(phi <= 1.0)
-        assert np.all(1.0 - phi <= np.maximum(1e-9 * world.scale * slope, 1e-15))
-        off = on + 1e-4 * world.scale * normal
-        off = off[world.clearance(off) > 0.5e-4 * world.scale]
-        phi = nav.value(off)
-        assert len(off) and np.all((phi > 0) & (phi < 1))
-    assert float(nav.value(np.array(world.goal))) == 0.0
-
-
 def test_phi_one_on_walls_zero_at_goal(nav: StarNavigationFunction) -> None:
     assert_phi_one_on_walls_zero_at_goal(nav, WORLD)
 
@@ -231,20 +202,4 @@ def test_descents_from_random_free_starts_reach_the_goal(nav: StarNavigationFunc
     """Every seeded random free start reaches the goal (from these 30 the workspace-gradient
     rule brought 11 there in 3000 steps; the others crept along the walls)."""
     starts = free_points(nav, examples(30), 11, 1e-3 * WORLD.scale)
-    tol = 1e-6 * WORLD.scale
-    free = shapely.Polygon(WORLD.boundary.shape.vertices)
-    for shape in WORLD.obstacles:
-        outline = (
-            shapely.Point(shape.center).buffer(shape.radius, 256)
-            if isinstance(shape, Circle)
-            else shapely.Polygon(shape.vertices)
-        )
-        free = free.difference(outline)
-    for status, path, _, _, _ in descend_starts(WORLD, nav, starts, max_steps=3000, tol=tol):
-        assert status.value == "reached"
-        assert np.hypot(*(path[-1] - np.array(WORLD.goal))) <= tol
-        assert np.all(np.diff(nav.psi(path)) < 0)
-        assert np.all(WORLD.clearance(path) > 0)
-        # by shapely; its circle is an inscribed 1024-gon, so the circle's side is the
-        # clearance check's above
-        assert free.contains(shapely.LineString(path))
+    assert_descents_reach_the_goal(WORLD, nav, starts)
