@@ -267,6 +267,16 @@ def occupied_mask(
 
     Each row's intervals of every wall are merged into one list of runs, so
     the union costs one pass over the raster instead of one per wall.
+
+    Parameters
+    ----------
+    world, resolution, widths, regions
+        As in :func:`wall_masks`.
+
+    Returns
+    -------
+    (N, N) ndarray of bool
+        Indexed ``[i1, i2]``: whether the arm at that cell meets any wall.
     """
     n = check_resolution(resolution)
     blocked, lengths = _union_runs(list(_row_intervals(world, n, widths, regions)), n)

@@ -219,13 +219,20 @@ def _polygon_closest_dense(
     return dist, best_c
 
 
+def _pair_feet(
+    pts: FloatArray, rows: NDArray[np.int_], edges: NDArray[np.int_], a: FloatArray, b: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Foot ``(K, 2)`` and squared distance ``(K,)`` of each proposed (point, edge) pair."""
+    _, foot = segment_projection(pts[rows], a[edges], b[edges])
+    gap = pts[rows] - foot
+    return foot, np.einsum("ij,ij->i", gap, gap)
+
+
 def _polygon_closest_indexed(
     polygon: Polygon, pts: FloatArray, a: FloatArray, b: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
     rows, edges = edges_nearest(polygon, pts)
-    _, foot = segment_projection(pts[rows], a[edges], b[edges])
-    gap = pts[rows] - foot
-    d2 = np.einsum("ij,ij->i", gap, gap)
+    foot, d2 = _pair_feet(pts, rows, edges, a, b)
     # Per point the least d2, ties to the first edge (rows and edges come sorted).
     order = np.lexsort((edges, d2, rows))
     first = order[np.concatenate([[True], np.diff(rows[order]) != 0])]
@@ -330,10 +337,8 @@ def signed_distance_within(region: Region, points: ArrayLike, reach: float) -> F
     else:
         a, b = polygon_edges(target)
         rows, edges = edges_near(target, flat, reach)
-        _, foot = segment_projection(flat[rows], a[edges], b[edges])
-        gap = flat[rows] - foot
         least = np.full(len(flat), np.inf)
-        np.minimum.at(least, rows, np.einsum("ij,ij->i", gap, gap))
+        np.minimum.at(least, rows, _pair_feet(flat, rows, edges, a, b)[1])
         unsigned = np.sqrt(least)
         dist = np.where(_polygon_inside(target, flat), -unsigned, unsigned)
         if isinstance(region, Outside):
