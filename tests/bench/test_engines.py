@@ -78,3 +78,50 @@ def test_engine_flags_are_checked(monkeypatch) -> None:
     monkeypatch.setitem(sys.modules, "distributed", None)
     with pytest.raises(ParameterError, match=r"pip install 'motionlab\[dask\]'"):
         run_tasks("dask", [], 1)
+
+
+def test_local_workers_are_forked_only_while_no_other_thread_runs() -> None:
+    import threading
+
+    from motionlab.bench.engines import local_start_method
+
+    alone = threading.active_count() == 1
+    assert local_start_method() == (
+        "fork" if sys.platform.startswith("linux") and alone else "spawn"
+    )
+    ready, release = threading.Event(), threading.Event()
+    other = threading.Thread(target=lambda: (ready.set(), release.wait(10)))
+    other.start()
+    try:
+        ready.wait(10)
+        assert local_start_method() == "spawn"
+    finally:
+        release.set()
+        other.join()
+
+
+@pytest.mark.parametrize(
+    "method",
+    [
+        pytest.param(
+            "fork",
+            marks=pytest.mark.skipif(not sys.platform.startswith("linux"), reason="forks on Linux"),
+        ),
+        "spawn",
+    ],
+)
+def test_forked_and_spawned_workers_store_the_rows_of_a_one_worker_run(
+    tmp_path, monkeypatch, method: str
+) -> None:
+    """Two workers, however started, store exactly the rows one worker stores."""
+    import motionlab.bench.engines as engines
+
+    config = BenchConfig(worlds=24, kind="disk", obstacles=(2, 6), planners=("bug2",), seed=3)
+    run_benchmark(config, tmp_path / "one.sqlite", engine="serial", workers=1)
+    monkeypatch.setattr(engines, "local_start_method", lambda: method)
+    summary = run_benchmark(config, tmp_path / "two.sqlite", engine="local", workers=2)
+    assert summary.runs_stored == 24
+    with BenchDB(tmp_path / "one.sqlite") as one, BenchDB(tmp_path / "two.sqlite") as two:
+        assert two.comparable_runs() == one.comparable_runs()
+        assert two.worlds() == one.worlds()
+        assert [r["status"] for r in one.runs()] == ["reached"] * 24

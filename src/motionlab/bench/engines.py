@@ -18,6 +18,12 @@ is still generating worlds, and then take tasks (batches of worlds, see
 soon as it finishes, in completion order; the order never reaches the
 database's content.
 
+Local workers are forked on Linux when this process runs no other Python
+thread (:func:`local_start_method`): they start in milliseconds with the
+planners already imported. Otherwise (a progress bar's or a Dask client's
+threads already running, or no ``fork`` on the platform) they are spawned
+and import the planners themselves, about a second of start-up each.
+
 Workers this process starts watch it: each runs a thread that exits the
 worker as soon as its parent process is gone (killed by any signal), so a
 killed benchmark never leaves workers behind. Leaving the engine early
@@ -30,8 +36,10 @@ import logging
 import math
 import multiprocessing
 import os
+import sys
 import threading
 import time
+import warnings
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from contextlib import contextmanager
@@ -50,6 +58,7 @@ __all__ = [
     "check_engine",
     "check_scheduler_address",
     "dask_client",
+    "local_start_method",
     "open_engine",
     "run_tasks",
 ]
@@ -85,6 +94,20 @@ def _watch_parent(parent: int) -> None:
     threading.Thread(target=watch, name="motionlab-parent-watch", daemon=True).start()
 
 
+def local_start_method() -> str:
+    """How the local engine starts its workers: ``'fork'`` when that is safe, else ``'spawn'``.
+
+    Forked on Linux while this process runs no Python thread but its main
+    one: forking a process whose other threads may hold a lock (a progress
+    bar, a Dask client) can deadlock the child. Elsewhere (macOS, where
+    system libraries may not survive a fork, and Windows, which cannot
+    fork) and whenever another thread runs, workers are spawned.
+    """
+    if sys.platform.startswith("linux") and threading.active_count() == 1:
+        return "fork"
+    return "spawn"
+
+
 def _start_worker(parent: int, planners: Sequence[str]) -> None:
     """A local worker's start: watch the parent, leave Ctrl-C to it, import the planners."""
     import signal
@@ -93,6 +116,10 @@ def _start_worker(parent: int, planners: Sequence[str]) -> None:
     # The terminal sends Ctrl-C to the whole process group; the parent alone
     # decides what it means (stop, keep what was committed).
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # A forked worker inherits the parent's handlers (the command line turns
+    # SIGTERM into KeyboardInterrupt); ending a worker must simply end it.
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    # Forked workers have the planners imported already: then this costs nothing.
     preload(planners)
 
 
@@ -195,19 +222,31 @@ def open_engine(
         yield _Serial(function)
         return
     if engine == "local":
-        # Spawned (not forked) workers: forking a process that already runs
-        # threads (a progress bar, a Dask client) can deadlock.
+        method = local_start_method()
+        if method == "fork":
+            # Forked workers run the planners of this process: import them here, once.
+            preload(planners)
         pool = ProcessPoolExecutor(
             max_workers=workers,
-            mp_context=multiprocessing.get_context("spawn"),
+            mp_context=multiprocessing.get_context(method),
             initializer=_start_worker,
             initargs=(os.getpid(), tuple(planners)),
         )
         local = _Local(pool, function)
         try:
-            # Start every worker now: each submit spawns one until there are `workers`.
-            for _ in range(workers):
-                pool.submit(os.getpid)
+            with warnings.catch_warnings():
+                # Python 3.12+ warns at any fork while other threads exist; the
+                # only ones here (local_start_method) are NumPy's idle BLAS
+                # threads, whose locks a worker (it plans, nothing else) never needs.
+                warnings.filterwarnings(
+                    "ignore",
+                    message=r".*use of fork\(\) may lead to deadlocks",
+                    category=DeprecationWarning,
+                )
+                # Start every worker now (forked: all at the first submit;
+                # spawned: one per submit until there are `workers`).
+                for _ in range(workers):
+                    pool.submit(os.getpid)
             yield local
         except BaseException:
             local.cancel()
