@@ -2,7 +2,8 @@
 
 Prints one JSON object. For each case, ``server`` is the latency of
 sequential requests on one keep-alive connection to a real server started
-with ``motionlab serve --port 0`` (median and 95th percentile, milliseconds);
+with ``motionlab serve --port 0``, from sending the request until its
+response's last byte is read (median and 95th percentile, milliseconds);
 ``in_process`` is the same computation called here directly
 (``motionlab.serve.compute``, which the server runs in its worker process);
 ``overhead_ratio`` is server median / in-process median (HTTP, JSON, the
@@ -21,6 +22,7 @@ from __future__ import annotations
 
 import http.client
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -54,6 +56,7 @@ def timed(fn: Callable[[], Any], repeats: int, warmup: int) -> list[float]:
 
 
 def main() -> None:
+    load_began = os.getloadavg()[0]
     proc = subprocess.Popen(
         [sys.executable, "-m", "motionlab", "serve", "--port", "0"],
         stdout=subprocess.PIPE,
@@ -65,13 +68,13 @@ def main() -> None:
         port = int(line.split()[3].rstrip("/").rsplit(":", 1)[1])
         conn = http.client.HTTPConnection("127.0.0.1", port, timeout=120)
 
-        def post(path: str, body: dict[str, Any]) -> Any:
-            """One request on the kept-alive connection."""
-            conn.request("POST", path, json.dumps(body), {"Content-Type": "application/json"})
+        def post(path: str, body: str) -> bytes:
+            """One request on the kept-alive connection: the response's bytes, all read."""
+            conn.request("POST", path, body, {"Content-Type": "application/json"})
             response = conn.getresponse()
-            data = json.loads(response.read())
+            data = response.read()
             if response.status != 200:
-                raise RuntimeError(f"{path}: {response.status} {data}")
+                raise RuntimeError(f"{path}: {response.status} {data!r}")
             return data
 
         disk = world_to_dict(default_world())
@@ -127,8 +130,12 @@ def main() -> None:
             # A fresh connection per case: the in-process runs outlast uvicorn's keep-alive.
             conn.close()
             conn.connect()
-            server = summary(timed(lambda p=path, b=body: post(p, b), repeats, warmup=2))
-            result = post(path, body)
+            # Encoded once, as a page sends the body it built; a request's latency
+            # ends with its response's last byte (what the client makes of the
+            # JSON is its own work, as the in-process figure leaves it out too).
+            text = json.dumps(body)
+            server = summary(timed(lambda p=path, b=text: post(p, b), repeats, warmup=2))
+            result = json.loads(post(path, text))
             here = summary(timed(local, repeats, warmup=1))
             row: dict[str, Any] = {
                 "server": server,
@@ -143,7 +150,9 @@ def main() -> None:
     finally:
         proc.terminate()
         proc.wait(timeout=30)
-    print(json.dumps({"benchmark": "serve", "frame_ms": FRAME_MS, "cases": out}, indent=2))
+    # Other processes on the machine raise every figure: the load says how much.
+    load = {"load_average_1min": load_began, "load_average_1min_end": os.getloadavg()[0]}
+    print(json.dumps({"benchmark": "serve", "frame_ms": FRAME_MS, **load, "cases": out}, indent=2))
 
 
 if __name__ == "__main__":

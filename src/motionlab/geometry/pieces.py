@@ -342,10 +342,18 @@ def sample_pieces(
     """
     if not pieces:
         return np.zeros((0, 2))
-    out: list[Sequence[float]] = [pieces[0].start]
+    # Runs of single points (segment ends) and each piece's sample array are
+    # joined once: no array goes through Python lists and back.
+    blocks: list[FloatArray] = []
+    points: list[Sequence[float]] = [pieces[0].start]
     for piece in pieces:
         if spacing is None and isinstance(piece, Segment):
-            out.append(piece.end)  # a segment's default samples are its two ends
-        else:
-            out.extend(piece.sample(spacing, max_angle=max_angle)[1:].tolist())
-    return np.array(out, dtype=float).reshape(-1, 2)
+            points.append(piece.end)  # a segment's default samples are its two ends
+            continue
+        if points:
+            blocks.append(np.array(points, dtype=float).reshape(-1, 2))
+            points = []
+        blocks.append(piece.sample(spacing, max_angle=max_angle)[1:])
+    if points:
+        blocks.append(np.array(points, dtype=float).reshape(-1, 2))
+    return np.concatenate(blocks) if len(blocks) > 1 else blocks[0]
