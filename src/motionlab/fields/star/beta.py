@@ -67,7 +67,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from motionlab.errors import ParameterError
-from motionlab.fields.star.jet import Jet, coordinates
+from motionlab.fields.star.jet import Jet, coordinates, stack_chunks
+from motionlab.geometry.distance import segment_projection
 
 __all__ = [
     "ALPHAS",
@@ -84,11 +85,16 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
+# Points per pass of :func:`wall_jets`: its arrays are points by edges, and in
+# chunks of this many points they stay in the processor's cache.
+WALL_CHUNK = 2048
+
 
 def segment_functions(points: FloatArray, a: FloatArray, b: FloatArray, second: bool) -> Jet:
     """Rvachev's trimmed-segment functions of the segments ``a[k] b[k]`` at ``points (..., 2)``.
 
-    Returns a jet of shape ``(..., E)``: ``>= 0``, zero exactly on segment ``k``.
+    Returns a jet of shape ``(E, ...)``, segment first: ``>= 0``, zero exactly on
+    segment ``k`` (row ``k`` is a contiguous array over the points).
     The derivatives are written in the segment's own variables ``(f, t)``
     (``grad f = n`` constant, ``grad t = -(q - c) / r``, ``Hess t = -I / r``),
     all segments at once: with ``R = sqrt(t^2 + f^4)`` and ``tau = R - t``,
@@ -98,12 +104,17 @@ def segment_functions(points: FloatArray, a: FloatArray, b: FloatArray, second: 
     """
     d = b - a
     length = np.hypot(d[:, 0], d[:, 1])
-    ux, uy = d[:, 0] / length, d[:, 1] / length
-    r = 0.5 * length
-    cx, cy = 0.5 * (a[:, 0] + b[:, 0]), 0.5 * (a[:, 1] + b[:, 1])
-    px, py = points[..., 0, None], points[..., 1, None]
+    column = (len(a),) + (1,) * (points.ndim - 1)
+
+    def per_edge(v: FloatArray) -> FloatArray:
+        return np.ascontiguousarray(v).reshape(column)
+
+    ux, uy = per_edge(d[:, 0] / length), per_edge(d[:, 1] / length)
+    r = per_edge(0.5 * length)
+    cx, cy = per_edge(0.5 * (a[:, 0] + b[:, 0])), per_edge(0.5 * (a[:, 1] + b[:, 1]))
+    px, py = points[..., 0], points[..., 1]
     # f: signed distance to the line (n = (-uy, ux)); t: the trimming disk.
-    f = (py - a[:, 1]) * ux - (px - a[:, 0]) * uy
+    f = (py - per_edge(a[:, 1])) * ux - (px - per_edge(a[:, 0])) * uy
     ex, ey = px - cx, py - cy
     t = (r * r - ex * ex - ey * ey) / (2.0 * r)
     f2 = f * f
@@ -205,61 +216,76 @@ def _conjoin(a: Jet, b: Jet, alpha: FloatArray, second: bool) -> Jet:
     )
 
 
-def _columns(jet: Jet, index: NDArray[np.intp]) -> Jet:
-    """The columns ``index`` of a jet over points ``(K, E)``."""
+def _rows(jet: Jet, lo: int, hi: int, drop: bool = False) -> Jet:
+    """Rows ``lo:hi`` of a jet laid out segment (or polygon) first, as views;
+    ``drop``: the one row ``lo`` without its leading axis."""
 
     def pick(a: FloatArray | None) -> FloatArray | None:
-        return None if a is None else a[:, index]
+        return None if a is None else (a[lo] if drop else a[lo:hi])
 
-    return Jet(
-        jet.v[:, index],
-        jet.gx[:, index],
-        jet.gy[:, index],
-        pick(jet.hxx),
-        pick(jet.hxy),
-        pick(jet.hyy),
-    )
+    v, gx, gy = pick(jet.v), pick(jet.gx), pick(jet.gy)
+    assert v is not None and gx is not None and gy is not None
+    return Jet(v, gx, gy, pick(jet.hxx), pick(jet.hxy), pick(jet.hyy))
+
+
+@dataclass(frozen=True, slots=True)
+class _EdgeLayout:
+    """Every edge of several polygons, slot by slot: row ``offsets[k] + j`` is edge ``k``
+    of the ``j``-th polygon in ``order`` (polygons sorted by edge count, most first),
+    so that each fold step of :func:`_polygon_jets` reads contiguous rows."""
+
+    a: FloatArray
+    b: FloatArray
+    order: NDArray[np.intp]
+    live: tuple[int, ...]
+    offsets: tuple[int, ...]
+    alphas: FloatArray
 
 
 @functools.lru_cache(maxsize=256)
-def _edge_layout(
-    polygons: tuple[PolygonFunction, ...],
-) -> tuple[FloatArray, FloatArray, NDArray[np.intp], NDArray[np.intp], FloatArray]:
-    """Every edge's ends ``a, b``, each polygon's edge count and first edge, its ``alpha``
-    (polygon functions are immutable: one layout per tuple of them)."""
-    rings = [p.vertices for p in polygons]
-    counts = np.array([len(r) for r in rings])
-    starts = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.intp)
-    a = np.concatenate(rings)
-    b = np.concatenate([np.roll(r, -1, axis=0) for r in rings])
-    return a, b, counts, starts, np.array([p.alpha for p in polygons])
+def _edge_layout(polygons: tuple[PolygonFunction, ...]) -> _EdgeLayout:
+    """The :class:`_EdgeLayout` of a tuple of polygons (they are immutable: one per tuple)."""
+    counts = np.array([len(p.vertices) for p in polygons])
+    order = np.argsort(-counts, kind="stable").astype(np.intp)
+    rings = [polygons[j].vertices for j in order]
+    live = tuple(int(np.sum(counts > k)) for k in range(int(counts.max())))
+    offsets = tuple(int(x) for x in np.concatenate([[0], np.cumsum(live)[:-1]]))
+    a = np.array([ring[k] for k in range(len(live)) for ring in rings[: live[k]]], dtype=float)
+    b = np.array(
+        [ring[(k + 1) % len(ring)] for k in range(len(live)) for ring in rings[: live[k]]],
+        dtype=float,
+    )
+    alphas = np.array([polygons[j].alpha for j in order], dtype=float)
+    return _EdgeLayout(a, b, order, live, offsets, alphas)
 
 
 def _polygon_jets(polygons: list[PolygonFunction], points: FloatArray, second: bool) -> list[Jet]:
     """``beta`` of several polygons at ``points (K, 2)``: one :func:`segment_functions`
     call over all their edges, then the conjunctions folded edge by edge across every
     polygon at once (each polygon's own fold order, as in
-    :meth:`PolygonFunction.unsigned`)."""
-    a, b, counts, starts, alphas = _edge_layout(tuple(polygons))
-    segs = segment_functions(points, a, b, second)
-    w = _columns(segs, starts)
-    for k in range(1, int(counts.max())):
-        live = np.flatnonzero(counts > k)
-        term = _columns(segs, starts[live] + k)
-        if len(live) == len(polygons):
-            w = _conjoin(w, term, alphas, second)
-            continue
-        done = _conjoin(_columns(w, live), term, alphas[live], second)
-        parts = [w.v, w.gx, w.gy, w.hxx, w.hxy, w.hyy]
-        news = [done.v, done.gx, done.gy, done.hxx, done.hxy, done.hyy]
-        for old, new in zip(parts, news, strict=True):
-            if old is not None and new is not None:
-                old[:, live] = new
-    out = []
-    for j, poly in enumerate(polygons):
+    :meth:`PolygonFunction.unsigned`), on contiguous rows of the edges
+    (:class:`_EdgeLayout`)."""
+    layout = _edge_layout(tuple(polygons))
+    segs = segment_functions(points, layout.a, layout.b, second)
+    live = layout.live
+    w = _rows(segs, 0, live[0])
+    done: dict[int, Jet] = {}
+    for k in range(1, len(live)):
+        n = live[k]
+        for j in range(n, live[k - 1]):
+            done[j] = _rows(w, j, j + 1, drop=True)
+        if n < live[k - 1]:
+            w = _rows(w, 0, n)
+        lo = layout.offsets[k]
+        w = _conjoin(w, _rows(segs, lo, lo + n), layout.alphas[:n, None], second)
+    for j in range(live[-1]):
+        done[j] = _rows(w, j, j + 1, drop=True)
+    out: list[Jet | None] = [None] * len(polygons)
+    for j, index in enumerate(layout.order):
+        poly = polygons[index]
         sign = np.where(poly.inside(points) != poly.outer, -1.0, 1.0)
-        out.append(w.take(j) * sign)
-    return out
+        out[index] = done[j] * sign
+    return [jet for jet in out if jet is not None]
 
 
 def wall_jets(
@@ -267,10 +293,17 @@ def wall_jets(
 ) -> list[Jet]:
     """``beta`` of every wall at ``points (..., 2)``, as :meth:`ObstacleFunction.jet` gives
     it, with all polygons evaluated together (:func:`_polygon_jets`): the same values,
-    and derivatives equal to rounding, in a fraction of the array operations."""
+    and derivatives equal to rounding, in a fraction of the array operations.
+    Many points are evaluated ``WALL_CHUNK`` at a time (the same numbers)."""
     pts = np.asarray(points, dtype=float)
     shape = pts.shape[:-1]
     flat = pts.reshape(-1, 2)
+    if len(flat) > WALL_CHUNK:
+        parts = [
+            wall_jets(walls, flat[lo : lo + WALL_CHUNK], second)
+            for lo in range(0, len(flat), WALL_CHUNK)
+        ]
+        return [stack_chunks([p[k] for p in parts], shape) for k in range(len(walls))]
     out: list[Jet | None] = [None] * len(walls)
     polygons = [k for k, w in enumerate(walls) if isinstance(w, PolygonFunction)]
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -402,9 +435,9 @@ class PolygonFunction(ObstacleFunction):
         ends = np.roll(self.vertices, -1, axis=0)
         with np.errstate(divide="ignore", invalid="ignore"):
             segs = segment_functions(points, self.vertices, ends, second)
-            w = segs.take(0)
+            w = _rows(segs, 0, 1, drop=True)
             for k in range(1, len(ends)):
-                w = r_conjunction(w, segs.take(k), self.alpha)
+                w = r_conjunction(w, _rows(segs, k, k + 1, drop=True), self.alpha)
         return w
 
     def inside(self, points: FloatArray) -> NDArray[np.bool_]:
@@ -472,7 +505,7 @@ def radial_slope(wall: PolygonFunction, points: FloatArray) -> FloatArray:
     radial map needs (``beta`` increasing outward for an obstacle, decreasing
     outward for the boundary)."""
     with np.errstate(all="ignore"):
-        jet = wall.jet(points, second=False)
+        jet = wall_jets((wall,), points, second=False)[0]
     d = points - wall.center
     slope = (jet.gx * d[:, 0] + jet.gy * d[:, 1]) / np.hypot(d[:, 0], d[:, 1])
     return np.asarray(-slope if wall.outer else slope)
@@ -504,9 +537,8 @@ def monotone_polygon(vertices: FloatArray, center: FloatArray, outer: bool) -> P
     rose = (ring[:, None, None, :] + radii[None, :, None, None] * dirs[None, None]).reshape(-1, 2)
     wall = PolygonFunction(center=center, outer=outer, vertices=ring)
     # free side, beyond a hair from the walls (the rays along an edge lie on it)
-    import shapely
-
-    off = shapely.distance(shapely.Polygon(ring).exterior, shapely.points(rose))
+    _, feet = segment_projection(rose[:, None, :], ring[None], ends[None])
+    off = np.min(np.hypot(*np.moveaxis(feet - rose[:, None, :], -1, 0)), axis=1)
     free = (wall.inside(rose) == outer) & (off > 1e-9 * shortest)
     rose = rose[free]
     for alpha in ALPHAS:

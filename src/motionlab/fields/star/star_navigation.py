@@ -875,13 +875,22 @@ def _model_kappa(model: World, obstacles: int, kappa: float | str) -> tuple[floa
 def _pull_back(
     nav: StarNavigationFunction, target: FloatArray, guesses: FloatArray, images: FloatArray
 ) -> FloatArray | None:
-    """The ``q`` with ``h(q) = target`` (Newton from the guess whose image is nearest), or None."""
+    """The ``q`` with ``h(q) = target`` (Newton from the guess whose image is nearest), or None.
+
+    Each iterate's residual and Jacobian come from one evaluation of ``h``'s jets,
+    the accepted trial's reused for the next step.
+    """
     tol = 1e-12 * nav.world.scale
-    q = guesses[int(np.argmin(np.hypot(*(images - target).T)))].copy()
-    for _ in range(100):
+
+    def residual(point: FloatArray) -> tuple[FloatArray, FloatArray]:
         with np.errstate(all="ignore"):
-            r = nav.star_map(q) - target
-            jac = nav.star_map.jacobian(q)
+            hx, hy = nav.star_map.jets(point, second=False)
+        jac = np.array([[hx.gx, hx.gy], [hy.gx, hy.gy]], dtype=float)
+        return np.array([hx.v, hy.v], dtype=float) - target, jac
+
+    q = guesses[int(np.argmin(np.hypot(*(images - target).T)))].copy()
+    r, jac = residual(q)
+    for _ in range(100):
         if not np.all(np.isfinite(jac)):
             return None
         step = np.linalg.solve(jac, r)
@@ -889,14 +898,13 @@ def _pull_back(
         while t > 1e-12:
             trial = q - t * step
             if bool(nav.free(trial)):
-                with np.errstate(all="ignore"):
-                    better = np.hypot(*(nav.star_map(trial) - target)) < np.hypot(*r)
-                if better:
+                r_trial, jac_trial = residual(trial)
+                if np.hypot(*r_trial) < np.hypot(*r):
                     break
             t *= 0.5
         else:
             return q if np.hypot(*r) <= tol else None
-        q = trial
+        q, r, jac = trial, r_trial, jac_trial
         if np.hypot(*(t * step)) <= tol:
             return q
     return None
@@ -1053,18 +1061,24 @@ def build_star_navigation_function(
     model = NavigationFunction(goal=goal, kappa=k, centers=centers, radii=radii, signs=signs)
     scale = world.scale
     sat, goal_sat = saturation_lengths(star_world.original, goal)
-    # Samples (and, without purges, their lambda-free betas) for every lambda <= 1.
-    fixed = _det_samples(world, star_world.original, resolution, 1.0)
-    fixed_betas: list[Jet] | None = None
-    if not star_world.trees:
-        with np.errstate(all="ignore"):
-            fixed_betas = wall_jets(walls, fixed.points, True)
+    # Samples (and, without purges, their lambda-free betas) shared by every
+    # lambda <= 1, made when the first such lambda is certified.
+    fixed: list[tuple[_Samples, list[Jet] | None]] = []
+
+    def samples_for(lam_value: float) -> tuple[_Samples, list[Jet] | None]:
+        if lam_value > 1.0:
+            return _det_samples(world, star_world.original, resolution, lam_value), None
+        if not fixed:
+            shared = _det_samples(world, star_world.original, resolution, 1.0)
+            shared_betas: list[Jet] | None = None
+            if not star_world.trees:
+                with np.errstate(all="ignore"):
+                    shared_betas = wall_jets(walls, shared.points, True)
+            fixed.append((shared, shared_betas))
+        return fixed[0]
 
     def certify(lam_value: float) -> tuple[StarNavigationFunction, Certificate]:
-        samples, betas = fixed, fixed_betas
-        if lam_value > 1.0:
-            samples = _det_samples(world, star_world.original, resolution, lam_value)
-            betas = None
+        samples, betas = samples_for(lam_value)
         smap = ComposedMap(
             star_world.purges(sat, goal, goal_sat, lam_value),
             StarMap(walls, centers, radii, goal, lam_value, sat, goal_sat),
