@@ -8,6 +8,7 @@ when it happened. The result's length is the exact sum of the pieces.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any, Literal
 
@@ -39,15 +40,27 @@ def walk_pieces(walk: Walk, u0: float, u1: float) -> list[Piece]:
     return out
 
 
+def _pair(point: ArrayLike) -> tuple[float, float]:
+    """``point`` ``(2,)`` as a pair of floats (a planner's points mostly are one already)."""
+    if type(point) is tuple and len(point) == 2:
+        x, y = point
+        if type(x) is float and type(y) is float:
+            return (x, y)
+    x, y = np.asarray(point, dtype=float).reshape(2).tolist()
+    return (x, y)
+
+
 class PathBuilder:
     """Accumulate a path from ``start``: straight segments and boundary walks.
 
     The builder is the one mutable helper of a planner run; it produces a
-    frozen :class:`PlanResult` at the end.
+    frozen :class:`PlanResult` at the end. Points are kept as float pairs:
+    a run adds a few dozen, where NumPy's per-call cost would outweigh the
+    arithmetic.
     """
 
     def __init__(self, start: ArrayLike) -> None:
-        self._start = np.asarray(start, dtype=float).reshape(2)
+        self._start = _pair(start)
         self._position = self._start
         self._pieces: list[Piece] = []
         self._events: list[Event] = []
@@ -56,14 +69,16 @@ class PathBuilder:
     @property
     def position(self) -> NDArray[np.float64]:
         """The current end of the path, ``(2,)``."""
-        return self._position
+        return np.array(self._position, dtype=float)
 
     def segment(self, end: ArrayLike) -> None:
         """Move straight from the current position to ``end``."""
-        b = np.asarray(end, dtype=float).reshape(2)
-        if np.array_equal(b, self._position):
+        b = _pair(end)
+        if b == self._position:
             return
-        piece = Segment(self._position, b)
+        # Segment() checks its points; finite pairs need no second look.
+        finite = all(math.isfinite(v) for v in (*self._position, *b))
+        piece = Segment._checked(self._position, b) if finite else Segment(self._position, b)
         self.length += piece.length
         self._pieces.append(piece)
         self._position = b
@@ -75,8 +90,7 @@ class PathBuilder:
             return
         self._pieces.extend(pieces)
         self.length += u1 - u0
-        end = pieces[-1].end
-        self._position = np.array(end, dtype=float)
+        self._position = _pair(pieces[-1].end)
 
     def event(
         self,
@@ -88,9 +102,8 @@ class PathBuilder:
         note: str = "",
     ) -> None:
         """Record an event at travelled distance ``at`` (default: now)."""
-        p = np.asarray(point, dtype=float).reshape(2)
         s = self.length if at is None else at
-        self._events.append(Event(kind, (float(p[0]), float(p[1])), obstacle, float(s), note))
+        self._events.append(Event(kind, _pair(point), obstacle, float(s), note))
 
     def result(
         self,
