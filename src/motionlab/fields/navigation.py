@@ -103,7 +103,10 @@ def _two_square(a: Real) -> tuple[Real, Real]:
 def _wall_beta(pts: FloatArray, centers: FloatArray, radii: FloatArray) -> FloatArray:
     """``|q - c|^2 - r^2`` to nearly full relative accuracy, even next to the wall.
 
-    ``pts`` is ``(..., 1, 2)`` against ``m`` walls, the result ``(..., m)``.
+    ``pts`` is ``(..., 2)`` against ``m`` walls, the result ``(m, ...)``: wall
+    first, so that every operation runs over the points of one wall in one
+    stretch of memory (with the walls last, NumPy loops over ``m`` in its
+    inner loop, about ten times slower on a grid).
     Next to a wall the three squares cancel; rounded once each they would leave
     a relative error of ``4 eps (d^2 + r^2) / |beta|``. Where that could exceed
     ``32 eps`` the differences and squares are recomputed exactly as
@@ -111,23 +114,32 @@ def _wall_beta(pts: FloatArray, centers: FloatArray, radii: FloatArray) -> Float
     multiply-add) and only the final sum is rounded. Elsewhere (most points
     of a grid) the plain sum already is that accurate.
     """
-    dx = pts[..., 0] - centers[:, 0]
-    dy = pts[..., 1] - centers[:, 1]
+    x, y = pts[..., 0], pts[..., 1]
+    # (m, 1, ..., 1): each wall's centre and radius against every point.
+    shape = (len(radii),) + (1,) * x.ndim
+    cx, cy, r = (np.reshape(v, shape) for v in (centers[:, 0], centers[:, 1], radii))
+    dx = x - cx
+    dy = y - cy
     squares = dx * dx + dy * dy
-    r2 = radii * radii
+    r2 = r * r
     beta = squares - r2
     near = np.abs(beta) < (squares + r2) / 8.0
     if not np.any(near):
         return np.asarray(beta)
-    args = (pts[..., 0], pts[..., 1], centers[:, 0], centers[:, 1], radii)
     if beta.size <= _SMALL_WALL_BATCH:
         # A few points (a Newton step): every entry at once costs less than
         # picking out the near ones; elementwise, the values are the same (far
         # entries, whose splitting may overflow, are discarded).
         with np.errstate(over="ignore", invalid="ignore"):
-            exact = _wall_beta_exact(*args)
+            exact = _wall_beta_exact(x, y, cx, cy, r)
         return np.asarray(np.where(near, exact, beta))
-    beta[near] = _wall_beta_exact(*(np.broadcast_to(a, beta.shape)[near] for a in args))
+    # The near pairs only: wall ``k // n`` against point ``k % n``.
+    flat = np.flatnonzero(near)
+    wall, point = np.divmod(flat, x.size)
+    px, py = x.reshape(-1)[point], y.reshape(-1)[point]
+    beta.reshape(-1)[flat] = _wall_beta_exact(
+        px, py, centers[wall, 0], centers[wall, 1], radii[wall]
+    )
     return np.asarray(beta)
 
 
@@ -352,9 +364,14 @@ class NavigationFunction:
 
     def clearance(self, q: ArrayLike) -> FloatArray:
         """Distance from ``q`` ``(..., 2)`` to the nearest wall (negative inside one), ``(...)``."""
-        pts = as_points(q)[..., None, :]
-        dist = np.hypot(pts[..., 0] - self.centers[:, 0], pts[..., 1] - self.centers[:, 1])
-        return np.asarray((self.signs * (dist - self.radii)).min(axis=-1))
+        pts = as_points(q)
+        x, y = pts[..., 0], pts[..., 1]
+        # Wall by wall on (...) arrays: a minimum over a short last axis costs more.
+        out: FloatArray | None = None
+        for cx, cy, r, s in self._walls:
+            d = s * (np.hypot(x - cx, y - cy) - r)
+            out = d if out is None else np.minimum(out, d)
+        return np.asarray(out)
 
     def clearance_at(self, x: float, y: float) -> float:
         """Distance from ``(x, y)`` to the nearest wall (negative inside one)."""
@@ -365,14 +382,20 @@ class NavigationFunction:
         """Number of disk obstacles (walls minus the outer boundary)."""
         return len(self.radii) - 1
 
-    def _log_terms(self, q: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """``(points, log gamma (...), log beta_i (..., m))``."""
+    def _log_walls(self, q: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """``(points, log gamma (...), log beta_i (m, ...))``, wall first (:func:`_wall_beta`)."""
         pts = as_points(q)
+        signs = self.signs.reshape((-1,) + (1,) * (pts.ndim - 1))
         with np.errstate(divide="ignore", invalid="ignore"):
             rel = pts - self.goal
             lgam = 2.0 * np.log(np.hypot(rel[..., 0], rel[..., 1]))
-            lb = np.log(self.signs * _wall_beta(pts[..., None, :], self.centers, self.radii))
+            lb = np.log(signs * _wall_beta(pts, self.centers, self.radii))
         return pts, lgam, lb
+
+    def _log_terms(self, q: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """``(points, log gamma (...), log beta_i (..., m))``."""
+        pts, lgam, lb = self._log_walls(q)
+        return pts, lgam, np.moveaxis(lb, 0, -1)
 
     def _logs(self, q: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """``(q - goal, log gamma, log beta_i (..., m), grad beta_i (..., m, 2))``."""
@@ -396,8 +419,9 @@ class NavigationFunction:
 
     def value(self, q: ArrayLike) -> FloatArray:
         """``phi(q)``, shape ``(...)``."""
-        _, lgam, lb = self._log_terms(q)
-        lbeta = lb.sum(axis=-1)
+        _, lgam, lb = self._log_walls(q)
+        # Summed wall after wall, in order (as the single-point methods do).
+        lbeta = lb.sum(axis=0)
         with np.errstate(invalid="ignore"):
             # phi = (1 + beta / gamma^kappa)^(-1/kappa): the exponent is <= 0 by
             # construction, so rounding never lifts phi above 1.
@@ -408,16 +432,16 @@ class NavigationFunction:
 
         ``-inf`` at the goal, ``+inf`` on every boundary.
         """
-        _, lgam, lb = self._log_terms(q)
+        _, lgam, lb = self._log_walls(q)
         with np.errstate(invalid="ignore"):
-            return np.asarray(self.kappa * lgam - lb.sum(axis=-1))
+            return np.asarray(self.kappa * lgam - lb.sum(axis=0))
 
     def psi_gradient(self, q: ArrayLike) -> FloatArray:
         """``grad psi = 2 kappa (q - goal) / gamma - sum_i grad beta_i / beta_i``, ``(..., 2)``.
 
         A positive multiple of ``grad phi`` (same direction, same zeros).
         """
-        pts, lgam, lb = self._log_terms(q)
+        pts, lgam, lb = self._log_walls(q)
         out = np.empty(pts.shape)
         # 1 / gamma and 1 / beta_i overflow to inf within a subnormal distance of the
         # goal or a wall, as the single-point path does.
@@ -425,14 +449,16 @@ class NavigationFunction:
             inv_gamma = np.exp(-lgam)
             inv_beta = np.exp(-lb)
             rel = pts - self.goal
-            twice = 2.0 * self.signs
-            # One coordinate at a time: (..., m) temporaries, not (..., m, 2); the
-            # same products and sums as on grad beta_i = 2 s_i (q - c_i).
+            # One coordinate and one wall at a time, on (...) arrays: the terms
+            # 2 s_i (q - c_i) / beta_i of grad beta_i / beta_i, summed in wall order.
             for axis in (0, 1):
-                grad_b = twice * (pts[..., axis, None] - self.centers[:, axis])
-                out[..., axis] = 2.0 * self.kappa * rel[..., axis] * inv_gamma - (
-                    grad_b * inv_beta
-                ).sum(axis=-1)
+                coord = pts[..., axis]
+                walls = 0.0
+                for (c, _, s), inv_b in zip(
+                    ((w[axis], w[2], w[3]) for w in self._walls), inv_beta, strict=True
+                ):
+                    walls = walls + 2.0 * s * (coord - c) * inv_b
+                out[..., axis] = 2.0 * self.kappa * rel[..., axis] * inv_gamma - walls
         return out
 
     def psi_hessian(self, q: ArrayLike) -> FloatArray:
