@@ -114,3 +114,55 @@ def test_surfaces_are_clipped_at_their_ceiling() -> None:
     bowl_ax, flat_ax = fig.axes
     assert bowl_ax.get_zlim() == (0.0, 50.0) and flat_ax.get_zlim() == (0.0, 50.0)
     assert [a.get_title() for a in fig.axes] == ["bowl", "flat"]
+
+
+def _drawn_boxes(fig):  # type: ignore[no-untyped-def]
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    return canvas.get_renderer()
+
+
+@pytest.mark.parametrize("rows", [1, 2])
+def test_legends_hung_below_fit_in_the_figure_clear_of_every_panel(world, rows) -> None:
+    # The fixed layout leaves room for each hung legend inside the figure (so
+    # saving draws once) and below its panel's tick labels and axis label,
+    # overlapping no other panel, whatever the number of entries.
+    bug2 = ml.plan("bug2", world)
+    best = ml.plan("shortest", world)
+    many = tuple(ml.plan("potential", world, max_steps=k) for k in (1, 2, 3, 4))
+    panels = [
+        PathPanel(world, "two", (bug2, best)),
+        PathPanel(world, "five", (best, *many)),
+        PathPanel(world, "one", (bug2,), m_line=False),
+        PathPanel(world, "none", ()),
+    ][: 2 * rows]
+    fig = plot_paths_grid(panels, cols=2)
+    renderer = _drawn_boxes(fig)
+    figure_box = fig.bbox
+    shown = [ax for ax in fig.axes if ax.get_visible()]
+    for ax in shown:
+        legend = ax.get_legend().get_window_extent(renderer)
+        assert figure_box.x0 <= legend.x0 and legend.x1 <= figure_box.x1
+        assert figure_box.y0 <= legend.y0 and legend.y1 <= figure_box.y1
+        below = ax.xaxis.get_tightbbox(renderer)
+        assert legend.y1 < below.y0
+        for other in shown:
+            if other is not ax:
+                assert not legend.overlaps(other.get_tightbbox(renderer))
+    assert fig.get_tightbbox(renderer).y0 >= 0
+
+
+def test_the_step_lengths_legend_fits_below_the_paths_panel(world) -> None:
+    results = [ml.plan("potential", world, max_steps=k) for k in (1, 2, 3, 4, 5, 6)]
+    fig = plot_step_lengths(world, results, [f"run {k}" for k in range(6)])
+    renderer = _drawn_boxes(fig)
+    paths, steps = fig.axes[:2]
+    legend = paths.get_legend().get_window_extent(renderer)
+    assert fig.bbox.y0 <= legend.y0 and legend.y1 < paths.xaxis.get_tightbbox(renderer).y0
+    assert not legend.overlaps(steps.get_tightbbox(renderer))
+    content = fig.get_tightbbox(renderer)
+    width, height = fig.get_size_inches()
+    assert content.x0 >= 0 and content.y0 >= 0
+    assert content.x1 <= width and content.y1 <= height

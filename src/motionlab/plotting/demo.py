@@ -39,6 +39,9 @@ FloatArray = NDArray[np.float64]
 
 # Paths drawn together on one panel get these colours in turn.
 PATH_COLORS = ("#D55E00", "#0072B2", "#009E73", "#CC79A7", "#E69F00", "#000000")
+# A legend hung below a panel starts this many points under it, clear of the
+# tick labels and the axis label.
+LEGEND_DROP = 40.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -65,14 +68,53 @@ def _subplots(
     return fig, np.asarray(axes, dtype=object).reshape(rows, cols)
 
 
-def _room_for_legends_below(fig: Any) -> None:
-    """Lay out a figure made here whose legends hang below its axes.
+# Room round each panel of a fixed layout, in inches: its title above, its
+# tick labels to the left, a margin right and one below the hung legend.
+TITLE_ROOM = 0.5
+LEFT_ROOM = 0.75
+RIGHT_ROOM = 0.25
+BELOW_ROOM = 0.15
 
-    Matplotlib's constrained layout makes room for them inside the figure,
-    so that saving draws it once (see
-    :func:`motionlab.plotting.world.save_figure`).
+
+def _hang_legend(ax: Any, fontsize: float) -> Any:
+    """A legend centred below ``ax``, ``LEGEND_DROP`` points under its bottom edge."""
+    return ax.legend(
+        loc="upper center",
+        bbox_to_anchor=(0.5, 0.0),
+        borderaxespad=LEGEND_DROP / fontsize,
+        fontsize=fontsize,
+        framealpha=0.9,
+    )
+
+
+def _room_for_legends_below(fig: Any, axes: Any, hung: Sequence[Any]) -> None:
+    """Place a grid of panels whose legends ``hung`` (:func:`_hang_legend`) hang below them.
+
+    A fixed layout from the legends' measured heights (their own text only):
+    each row's panels end where its tallest hung legend leaves room to the
+    row's bottom, so that nothing is drawn past the figure and saving draws it
+    once (see :func:`motionlab.plotting.world.save_figure`). Matplotlib's
+    constrained layout finds the same room by measuring every tick label of
+    every panel, which costs about as much as drawing the figure.
     """
-    fig.set_layout_engine("constrained")
+    from matplotlib.backends.backend_agg import RendererAgg
+
+    # Text metrics only: a renderer of one pixel at the figure's dpi.
+    renderer = RendererAgg(1, 1, fig.dpi)
+    width, height = fig.get_size_inches()
+    rows, cols = axes.shape
+    slot_w, slot_h = width / cols, height / rows
+    drop = LEGEND_DROP / 72.0
+    for i, row in enumerate(axes):
+        legends = [lg for lg in hung if any(lg.axes is ax for ax in row)]
+        below = max((lg.get_window_extent(renderer).height / fig.dpi for lg in legends), default=0)
+        below = below + drop if legends else 0.6
+        panel_h = slot_h - TITLE_ROOM - below - BELOW_ROOM
+        bottom = height - (i + 1) * slot_h + BELOW_ROOM + below
+        panel_w = slot_w - LEFT_ROOM - RIGHT_ROOM
+        for j, ax in enumerate(row):
+            left = j * slot_w + LEFT_ROOM
+            ax.set_position([left / width, bottom / height, panel_w / width, panel_h / height])
 
 
 def plot_paths_grid(
@@ -93,6 +135,7 @@ def plot_paths_grid(
     fig, axes = _subplots(ax, rows, cols, (6.0 * cols, 6.0 * rows))
     for ax in axes.ravel()[len(panels) :]:
         ax.set_visible(False)
+    hung = []
     for ax, panel in zip(axes.ravel(), panels, strict=False):
         draw_world(panel.world, ax)
         if panel.m_line:
@@ -110,12 +153,12 @@ def plot_paths_grid(
         if panel.results:
             draw_events(panel.results[0], ax)
         # Below the panel, where it covers neither the world nor the event labels.
-        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), fontsize=10, framealpha=0.9)
+        hung.append(_hang_legend(ax, 10))
         ax.set_title(panel.title, fontsize=12)
     if given:
         fig.tight_layout()
     else:
-        _room_for_legends_below(fig)
+        _room_for_legends_below(fig, axes, hung)
     return finish(fig, path)
 
 
@@ -321,7 +364,7 @@ def plot_step_lengths(
     if world.boundary is None:
         _frame_paths(world, results, ax)
     # Below the panel: inside it the legend would hide the paths it names.
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), fontsize=9, framealpha=0.9)
+    hung = _hang_legend(ax, 9)
     ax.set_title(world.name or "descents")
     steps.set_xscale("log")
     steps.set_xlabel("step number")
@@ -330,5 +373,5 @@ def plot_step_lengths(
     steps.legend(loc="lower left", fontsize=8)
     steps.set_title("step lengths: adaptive versus fixed")
     if not given:
-        _room_for_legends_below(fig)
+        _room_for_legends_below(fig, axes, [hung])
     return finish(fig, path)
