@@ -126,7 +126,7 @@ KAPPA_MAX = 50
 # The layer offsets grow by this ratio, from LAYER_LOW / max(1, lambda) of the grid
 # spacing to the spacing: the switching layers thin like 1 / lambda, and the
 # samples must reach inside them.
-LAYER_RATIO = 1.166
+LAYER_RATIO = 2.0
 LAYER_LOW = 1e-4
 
 
@@ -715,8 +715,9 @@ def _perimeter(wall: ObstacleFunction) -> float:
 
 def _det_margin(
     star_map: ComposedMap, samples: _Samples, betas: list[Jet] | None
-) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """``(det Dh, |d_n det| r_n, |d_t det| r_t)`` at the samples, ``BLOCK`` at a time.
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """``(det Dh, |d_n det| r_n, |d_t det| r_t, h)`` at the samples, ``BLOCK`` at a time
+    (``h``, ``(K, 2)``, the images, reused as the pull-back's guesses).
 
     Stops after the first block with a ``det Dh <= 0`` (or not finite): the arrays
     returned then cover only the samples evaluated, a prefix, and the check fails
@@ -733,23 +734,24 @@ def _det_margin(
             samples.delta,
         )
         part = None if betas is None else [_rows(b, lo, lo + BLOCK) for b in betas]
-        det, d_n, d_t = _block_margin(star_map, block, part)
-        parts.append((det, d_n, d_t))
+        det, d_n, d_t, image = _block_margin(star_map, block, part)
+        parts.append((det, d_n, d_t, image))
         if not (np.all(np.isfinite(det)) and np.min(det) > 0):
             break
     if not parts:
         empty = np.zeros(0)
-        return empty, empty, empty
+        return empty, empty, empty, np.zeros((0, 2))
     return (
         np.concatenate([p[0] for p in parts]),
         np.concatenate([p[1] for p in parts]),
         np.concatenate([p[2] for p in parts]),
+        np.concatenate([p[3] for p in parts]),
     )
 
 
 def _block_margin(
     star_map: ComposedMap, samples: _Samples, betas: list[Jet] | None
-) -> tuple[FloatArray, FloatArray, FloatArray]:
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """:func:`_det_margin` of one block."""
     hx, hy = star_map.jets(samples.points, second=True, betas=betas)
     assert hx.hxx is not None and hx.hxy is not None and hx.hyy is not None
@@ -761,16 +763,21 @@ def _block_margin(
     nx, ny = samples.normal[:, 0], samples.normal[:, 1]
     d_n = np.abs(ddx * nx + ddy * ny) * samples.r_n
     d_t = np.abs(-ddx * ny + ddy * nx) * samples.r_t
-    return det, d_n, d_t
+    return det, d_n, d_t, np.stack([hx.v, hy.v], axis=-1)
 
 
 @dataclass(frozen=True, slots=True)
 class _DetResult:
+    """The check's outcome; ``points`` and ``images``: the first pass's samples and
+    their images under ``h`` (finite ones), when every sample was evaluated."""
+
     holds: bool
     det_min: float
     margin: float
     evaluations: int
     worst: tuple[float, float] | None = None
+    points: FloatArray = field(default_factory=lambda: np.zeros((0, 2)), repr=False)
+    images: FloatArray = field(default_factory=lambda: np.zeros((0, 2)), repr=False)
 
 
 def _det_check(
@@ -785,8 +792,12 @@ def _det_check(
     current = samples
     cur_betas: list[Jet] | None = betas
     evaluations, det_min, margin_min = 0, math.inf, math.inf
+    first: tuple[FloatArray, FloatArray] | None = None
     while len(current.points):
-        det, d_n, d_t = _det_margin(star_map, current, cur_betas)
+        det, d_n, d_t, image = _det_margin(star_map, current, cur_betas)
+        if first is None and len(det) == len(current.points):
+            finite = np.all(np.isfinite(image), axis=1)
+            first = (current.points[finite], image[finite])
         evaluations += len(det)
         if not np.all(np.isfinite(det)) or not np.all(np.isfinite(d_n + d_t)):
             return _DetResult(False, -math.inf, -math.inf, evaluations)
@@ -824,7 +835,9 @@ def _det_check(
             samples.delta,
         )
         cur_betas = None
-    return _DetResult(True, det_min, margin_min, evaluations)
+    if first is None:
+        return _DetResult(True, det_min, margin_min, evaluations)
+    return _DetResult(True, det_min, margin_min, evaluations, None, *first)
 
 
 def _boundary_error(
@@ -873,68 +886,99 @@ def _model_kappa(model: World, obstacles: int, kappa: float | str) -> tuple[floa
 
 
 def _pull_back(
-    nav: StarNavigationFunction, target: FloatArray, guesses: FloatArray, images: FloatArray
-) -> FloatArray | None:
-    """The ``q`` with ``h(q) = target`` (Newton from the guess whose image is nearest), or None.
+    nav: StarNavigationFunction, targets: FloatArray, guesses: FloatArray, images: FloatArray
+) -> list[FloatArray | None]:
+    """The ``q`` with ``h(q) = target`` for each of ``targets (n, 2)``, or None.
 
-    Each iterate's residual and Jacobian come from one evaluation of ``h``'s jets,
-    the accepted trial's reused for the next step.
+    Newton's method from the guess whose image is nearest, with a backtracking
+    line search that keeps each iterate free and shrinks the residual; stops when
+    a step is below ``1e-12 * scale``. All targets iterate together: one
+    evaluation of ``h``'s jets per round gives every pending residual and Jacobian.
     """
     tol = 1e-12 * nav.world.scale
+    n = len(targets)
 
-    def residual(point: FloatArray) -> tuple[FloatArray, FloatArray]:
+    def residual(points: FloatArray, rows: NDArray[np.intp]) -> tuple[FloatArray, FloatArray]:
         with np.errstate(all="ignore"):
-            hx, hy = nav.star_map.jets(point, second=False)
-        jac = np.array([[hx.gx, hx.gy], [hy.gx, hy.gy]], dtype=float)
-        return np.array([hx.v, hy.v], dtype=float) - target, jac
+            hx, hy = nav.star_map.jets(points, second=False)
+        jac = np.stack([np.stack([hx.gx, hx.gy], -1), np.stack([hy.gx, hy.gy], -1)], -2)
+        return np.stack([hx.v, hy.v], axis=-1) - targets[rows], jac
 
-    q = guesses[int(np.argmin(np.hypot(*(images - target).T)))].copy()
-    r, jac = residual(q)
+    near = np.argmin(np.hypot(*(images[None] - targets[:, None]).transpose(2, 0, 1)), axis=1)
+    q = guesses[near].copy()
+    every = np.arange(n)
+    r, jac = residual(q, every)
+    out: list[FloatArray | None] = [None] * n
+    running = np.ones(n, dtype=bool)
     for _ in range(100):
-        if not np.all(np.isfinite(jac)):
-            return None
-        step = np.linalg.solve(jac, r)
-        t = 1.0
-        while t > 1e-12:
-            trial = q - t * step
-            if bool(nav.free(trial)):
-                r_trial, jac_trial = residual(trial)
-                if np.hypot(*r_trial) < np.hypot(*r):
-                    break
-            t *= 0.5
-        else:
-            return q if np.hypot(*r) <= tol else None
-        q, r, jac = trial, r_trial, jac_trial
-        if np.hypot(*(t * step)) <= tol:
-            return q
-    return None
+        for k in np.flatnonzero(running & ~np.all(np.isfinite(jac), axis=(1, 2))):
+            running[k] = False
+        rows = np.flatnonzero(running)
+        if not len(rows):
+            break
+        step = np.zeros((n, 2))
+        step[rows] = np.linalg.solve(jac[rows], r[rows][..., None])[..., 0]
+        t = np.ones(n)
+        pending = running.copy()
+        trial = q.copy()
+        while np.any(pending):
+            idx = np.flatnonzero(pending)
+            trial[idx] = q[idx] - t[idx, None] * step[idx]
+            free = np.asarray(nav.free(trial[idx]))
+            better = np.zeros(len(idx), dtype=bool)
+            if np.any(free):
+                cand = idx[free]
+                r_c, jac_c = residual(trial[cand], cand)
+                gain = np.hypot(*r_c.T) < np.hypot(*r[cand].T)
+                better[free] = gain
+                r[cand[gain]], jac[cand[gain]] = r_c[gain], jac_c[gain]
+            pending[idx[better]] = False
+            t[idx[~better]] *= 0.5
+            for k in idx[~better]:
+                if t[k] <= 1e-12:
+                    pending[k] = running[k] = False
+                    out[k] = q[k].copy() if np.hypot(*r[k]) <= tol else None
+        moved = np.flatnonzero(running)
+        q[moved] = trial[moved]
+        for k in moved:
+            if np.hypot(*(t[k] * step[k])) <= tol:
+                running[k] = False
+                out[k] = q[k].copy()
+    return out
 
 
 def _composed_critical_points(
-    nav: StarNavigationFunction, model_points: tuple[CriticalPoint, ...]
+    nav: StarNavigationFunction,
+    model_points: tuple[CriticalPoint, ...],
+    guesses: tuple[FloatArray, FloatArray] | None = None,
 ) -> list[CriticalPoint]:
     """The model's critical points pulled back through ``h``, classified by the composed Hessian.
 
     Given ``det Dh > 0`` (check 1) ``h`` is a diffeomorphism onto the model's free
     space, so these are all of ``phi``'s critical points. Each preimage is solved
-    by Newton's method on ``h(q) = p``; the kind is read from the Hessian of
-    ``psi o h`` there (``phi``'s at the goal), independently of the model's.
+    by Newton's method on ``h(q) = p`` (:func:`_pull_back`), from ``guesses``
+    (free points and their images: the certificate's samples) or, without them, a
+    200-per-side grid; the kind is read from the Hessian of ``psi o h`` there
+    (``phi``'s at the goal), independently of the model's.
     """
-    grid = _grid(nav.world, 200)
-    grid = grid[nav.free(grid)]
-    with np.errstate(all="ignore"):
-        images = nav.star_map(grid)
-    ok = np.all(np.isfinite(images), axis=1)
-    grid, images = grid[ok], images[ok]
+    if guesses is None:
+        grid = _grid(nav.world, 200)
+        grid = grid[nav.free(grid)]
+        with np.errstate(all="ignore"):
+            images = nav.star_map(grid)
+        ok = np.all(np.isfinite(images), axis=1)
+        guesses = (grid[ok], images[ok])
+    targets = [p for p in model_points if p.value != 0.0]
+    found = _pull_back(nav, np.array([p.point for p in targets]).reshape(-1, 2), *guesses)
+    preimages = dict(zip([id(p) for p in targets], found, strict=True))
     out: list[CriticalPoint] = []
     for point in model_points:
-        target = np.array(point.point)
         if point.value == 0.0:
             eig = np.linalg.eigvalsh(nav.hessian(nav.goal))
             g = (float(nav.goal[0]), float(nav.goal[1]))
             out.append(CriticalPoint(g, "minimum", 0.0, (float(eig[0]), float(eig[1]))))
             continue
-        q = _pull_back(nav, target, grid, images)
+        q = preimages[id(point)]
         if q is None:
             continue
         hess = nav.psi_hessian(q)
@@ -1093,7 +1137,8 @@ def build_star_navigation_function(
         cert = Certificate(lam_value, k, False, det_min, det_margin, n_s, delta, err)
         if not ok:
             return base, cert
-        points = _composed_critical_points(base, model_count.points)
+        guesses = (det.points, det.images) if len(det.points) else None
+        points = _composed_critical_points(base, model_count.points, guesses)
         mins = sum(p.kind == "minimum" for p in points)
         sads = sum(p.kind == "saddle" for p in points)
         maxs = sum(p.kind == "maximum" for p in points)
