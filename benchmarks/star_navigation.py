@@ -18,24 +18,45 @@ descent one start at a time (no evaluation shared between starts) on
 ``--baseline-starts`` starts of problem 2, measured in the same process;
 ``ratio`` is its time per descent over the lockstep one.
 
+The build of problem 2's function with its certificate is timed on its own
+(``build``: CPU seconds, best of ``--build-repeats``, each a cold build with no
+cache): ``build_seconds`` beside ``naive_build_seconds``, the same build with
+every wall evaluated by its own generic-jet ``beta`` (no shared edge layout, the
+reference the tests compare the fast path with) and the boundary layers at the
+earlier ratio 1.166 (157 658 det Dh evaluations instead of 89 406), run once;
+``ratio`` is naive over fast. The machine's load average is printed beside the
+times (timings under load are upper bounds).
+
 Usage: ``python benchmarks/star_navigation.py [--starts 1000] [--worlds 5]
 [--world-starts 50] [--seed 0] [--max-steps 5000] [--baseline-starts 3]
-[--potential-starts 20] [--potential-steps 1000]``.
+[--potential-starts 20] [--potential-steps 1000] [--build-repeats 3]``.
 The issue's figure is ``--starts 1000`` on problem 2.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import os
 import time
+from collections.abc import Iterator
 from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
 import motionlab as ml
-from motionlab.fields.star.star_navigation import StarNavigationFunction, star_navigation_function
+from motionlab.fields.star import beta as beta_module
+from motionlab.fields.star import star_map as star_map_module
+from motionlab.fields.star import star_navigation as star_navigation_module
+from motionlab.fields.star import trees as trees_module
+from motionlab.fields.star.jet import Jet
+from motionlab.fields.star.star_navigation import (
+    StarNavigationFunction,
+    build_star_navigation_function,
+    star_navigation_function,
+)
 from motionlab.planners.star_navigation import descend_starts, resolve_star_choices
 from motionlab.worlds import World, load_world
 from motionlab.worlds.random import random_polygon_world
@@ -150,6 +171,55 @@ def sequential_baseline(world: World, starts: np.ndarray, max_steps: int) -> flo
     return (time.perf_counter() - began) / max(1, len(starts))
 
 
+def generic_wall_jets(walls: tuple[Any, ...], points: np.ndarray, second: bool = True) -> list[Jet]:
+    """Each wall's own :meth:`jet`, one wall at a time: the naive evaluation."""
+    with np.errstate(all="ignore"):
+        return [w.jet(np.asarray(points, dtype=float), second) for w in walls]
+
+
+@contextlib.contextmanager
+def naive_build() -> Iterator[None]:
+    """The build with :func:`generic_wall_jets` and the earlier boundary-layer ratio."""
+    modules = (beta_module, star_map_module, trees_module, star_navigation_module)
+    saved = [m.wall_jets for m in modules]
+    ratio = star_navigation_module.LAYER_RATIO
+    try:
+        for m in modules:
+            m.wall_jets = generic_wall_jets  # type: ignore[attr-defined]
+        star_navigation_module.LAYER_RATIO = 1.166
+        yield
+    finally:
+        for m, f in zip(modules, saved, strict=True):
+            m.wall_jets = f  # type: ignore[attr-defined]
+        star_navigation_module.LAYER_RATIO = ratio
+
+
+def build_timing(world: World, repeats: int) -> dict[str, Any]:
+    """CPU seconds of a cold build with its certificate: best of ``repeats``, and the
+    naive build once (:func:`naive_build`), with both certificates' numbers."""
+    kappa, lam = resolve_star_choices(world, None, None)
+
+    def once() -> tuple[float, StarNavigationFunction]:
+        began = time.process_time()
+        nav = build_star_navigation_function(world, lam=lam, kappa=kappa)
+        return time.process_time() - began, nav
+
+    runs = [once() for _ in range(max(1, repeats))]
+    best, nav = min(runs, key=lambda r: r[0])
+    with naive_build():
+        naive, slow = once()
+    cert, ref = nav.certificate, slow.certificate
+    return {
+        "build_seconds": best,
+        "naive_build_seconds": naive,
+        "ratio": naive / best,
+        "repeats": len(runs),
+        "certificate": None if cert is None else cert.to_dict(),
+        "naive_certificate": None if ref is None else ref.to_dict(),
+        "load_average": list(os.getloadavg()),
+    }
+
+
 def main() -> None:
     """Parse the arguments and print the one JSON object."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -163,9 +233,11 @@ def main() -> None:
         "--potential-starts", type=int, default=20, help="starts per world for the potential"
     )
     parser.add_argument("--potential-steps", type=int, default=1000, help="potential's budget")
+    parser.add_argument("--build-repeats", type=int, default=3, help="cold builds timed")
     args = parser.parse_args()
     potential = (args.potential_starts, args.potential_steps)
     world2 = load_world("examples/problem2_polygons.yaml")
+    build = build_timing(world2, args.build_repeats)
     problem2 = one_world(world2, args.starts, args.seed, args.max_steps, potential)
     randoms = []
     for k in range(args.worlds):
@@ -181,6 +253,7 @@ def main() -> None:
     print(
         json.dumps(
             {
+                "build": build,
                 "problem2": problem2,
                 "random_convex_worlds": randoms,
                 "motionlab": {

@@ -88,3 +88,29 @@ def test_problem2_function_fast_equals_reference(monkeypatch: pytest.MonkeyPatch
     np.testing.assert_allclose(
         fast_psi_grad, nav.psi_gradient(pts), rtol=1e-12, atol=1e-12 * np.max(np.abs(fast_psi_grad))
     )
+
+
+def test_problem2_certificate_fast_equals_reference(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The whole build (walls' alphas, det Dh check, boundary check, critical points) on
+    the fast wall evaluation and on each wall's own generic jet: the same certificate."""
+    from motionlab.fields.star import star_navigation as nav_module
+    from motionlab.fields.star.star_navigation import build_star_navigation_function
+
+    fast = build_star_navigation_function(WORLD, lam=128.0, kappa=8.0, resolution=40)
+    for module in (beta_module, star_map_module, trees_module, nav_module):
+        monkeypatch.setattr(module, "wall_jets", reference_wall_jets)
+    slow = build_star_navigation_function(WORLD, lam=128.0, kappa=8.0, resolution=40)
+    a, b = fast.certificate, slow.certificate
+    assert a is not None and b is not None and a.holds and b.holds
+    assert (a.lam, a.kappa, a.samples, a.spacing) == (b.lam, b.kappa, b.samples, b.spacing)
+    assert (a.minima, a.saddles, a.maxima) == (b.minima, b.saddles, b.maxima) == (1, 4, 0)
+    assert a.det_min == pytest.approx(b.det_min, rel=1e-12, abs=0)
+    # the margin is det - 2 |grad det| r: a difference of numbers of order det_min,
+    # equal to 1e-12 of them
+    assert abs(a.det_margin - b.det_margin) <= 1e-12 * b.det_min
+    assert a.boundary_error <= 1e-9 and abs(a.boundary_error - b.boundary_error) <= 1e-12
+    scale = WORLD.scale
+    for p, q in zip(a.critical_points, b.critical_points, strict=True):
+        assert p.kind == q.kind
+        assert np.hypot(*np.subtract(p.point, q.point)) <= 1e-12 * scale
+        assert p.value == pytest.approx(q.value, rel=1e-12, abs=1e-300)
