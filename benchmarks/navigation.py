@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import statistics
 import time
 from typing import Any
@@ -222,10 +223,12 @@ def one_grid_morse(kappa: float) -> int:
 
 def bench_auto() -> dict[str, Any]:
     result = run_planner("navigation", WORLD, kappa="auto")
-    warm_s = _median_s(lambda: navigation_descent(WORLD, kappa="auto"), runs=3)
+    # Warm: the second and later calls in this process, median of 9 (wall) and
+    # best of 9 (this process's CPU time).
+    warm_s = _median_s(lambda: navigation_descent(WORLD, kappa="auto"), runs=9)
     k = float(result.params["kappa"])
     morse_s = _median_s(lambda: navigation_critical_points(WORLD, k), runs=3)
-    warm_cpu = _best_cpu_s(lambda: navigation_descent(WORLD, kappa="auto"))
+    warm_cpu = _best_cpu_s(lambda: navigation_descent(WORLD, kappa="auto"), runs=9)
     morse_cpu = _best_cpu_s(lambda: navigation_critical_points(WORLD, k))
     one_grid_cpu = _best_cpu_s(lambda: one_grid_morse(k))
     t0 = time.perf_counter()
@@ -251,8 +254,10 @@ def bench_auto() -> dict[str, Any]:
             "steps": ours,
             "elapsed_s": result.elapsed_s,
             "warm_median_s": warm_s,
+            "warm_runs": 9,
             "warm_best_cpu_s": warm_cpu,
             "target_s": 0.150,
+            "meets_target": warm_s <= 0.150,
             "morse_check_median_s": morse_s,
             "morse_check_best_cpu_s": morse_cpu,
             "morse_one_fine_grid_best_cpu_s": one_grid_cpu,
@@ -267,19 +272,23 @@ def bench_auto() -> dict[str, Any]:
             "elapsed_s": slow,
         },
         "time_ratio": slow / result.elapsed_s,
+        "warm_time_ratio": slow / warm_s,
         "step_ratio": steps / ours,
     }
 
 
 def main() -> None:
+    load = os.getloadavg()[0]
     print(
         json.dumps(
             {
                 "benchmark": "navigation",
                 "world": WORLD.name,
+                "load_average_1min": load,
                 "grid": bench_grid(),
                 "descent": bench_descent(),
                 "auto": bench_auto(),
+                "load_average_1min_end": os.getloadavg()[0],
             },
             indent=2,
         )

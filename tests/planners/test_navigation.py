@@ -12,7 +12,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from motionlab.errors import ParameterError
-from motionlab.fields.navigation import NavigationFunction, navigation_function
+from motionlab.fields.navigation import (
+    NavigationFunction,
+    navigation_critical_points,
+    navigation_function,
+)
+from motionlab.jsonable import to_jsonable
 from motionlab.planners.navigation import auto_kappa, navigation_descent
 from motionlab.planners.result import Status
 from motionlab.worlds import BoxBoundary, PolygonBoundary, World, default_world, load_world
@@ -366,3 +371,29 @@ def test_auto_kappa_descends_the_field_it_is_given() -> None:
     assert (found, trials) == auto_kappa(world)
     assert built == [t["kappa"] for t in trials]
     assert found == trials[-1]["kappa"] == 4.4 and trials[-1]["status"] == "reached"
+
+
+@pytest.mark.parametrize("name", ["default", "problem4_2_1", "problem4_2_2"])
+def test_auto_kappa_equals_the_explicit_run_at_the_kappa_it_chose(name, examples_dir) -> None:
+    # The automatic path reuses the search's descent at the chosen kappa and
+    # runs the Morse check once: its result is the explicit run's, value for
+    # value, plus the search's record and the Morse check at that kappa.
+    world = default_world() if name == "default" else load_world(examples_dir / f"{name}.yaml")
+    auto = navigation_descent(world, kappa="auto")
+    k = auto.params["kappa"]
+    explicit = navigation_descent(world, kappa=k)
+    assert auto.params == explicit.params
+    assert auto.status is explicit.status and auto.steps == explicit.steps
+    np.testing.assert_array_equal(auto.path, explicit.path)
+    assert auto.length == explicit.length
+    for key, value in explicit.info.items():
+        assert auto.info[key] == value, key
+    morse = navigation_critical_points(world, k)
+    spurious = [p.to_dict() for p in morse.spurious_minima]
+    assert to_jsonable(auto.info["spurious_minima"]) == to_jsonable(spurious)
+    assert auto.info["morse_holds"] is morse.holds
+    assert auto.info["kappa_search"][-1] == {
+        "kappa": k,
+        "status": explicit.status.value,
+        "steps": explicit.steps,
+    }
