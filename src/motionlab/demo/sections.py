@@ -33,10 +33,10 @@ __all__ = ["SECTIONS", "example_world"]
 CSPACE_RESOLUTION = 256
 # Step budget of every descent in the demo (adaptive and fixed alike).
 DESCENT_BUDGET = 5_000
-# Frames of the descent GIF (evenly spaced in arc length, 8 a second): 24
+# Frames of the descent GIF (evenly spaced in arc length, 6 a second): 16
 # show the descent's course; each more costs the demo ~35 ms.
-GIF_FRAMES = 24
-GIF_FPS = 8
+GIF_FRAMES = 16
+GIF_FPS = 6
 # Problem 2 beyond the sheet: grid cells along the longer side of the star-world
 # pictures, and of the certificate's grid (the navigation planner's default).
 STAR_RESOLUTION = 90
