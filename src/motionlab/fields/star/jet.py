@@ -31,9 +31,15 @@ FloatArray = NDArray[np.float64]
 Scalar = float | FloatArray
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True, eq=False)
 class Jet:
-    """A scalar field at points ``(...)``: value, gradient and (optionally) Hessian components."""
+    """A scalar field at points ``(...)``: value, gradient and (optionally) Hessian components.
+
+    Treated as immutable (no operation changes a jet in place); not declared
+    frozen because a frozen dataclass's ``__init__`` sets each field through
+    ``object.__setattr__``, and a deep composition makes hundreds of jets per
+    evaluation.
+    """
 
     v: FloatArray
     gx: FloatArray
