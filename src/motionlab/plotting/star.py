@@ -41,6 +41,7 @@ References
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -51,7 +52,12 @@ from numpy.typing import ArrayLike, NDArray
 
 from motionlab.errors import ParameterError
 from motionlab.fields.critical import CriticalPoint
-from motionlab.fields.star.beta import CircleFunction, ObstacleFunction, PolygonFunction
+from motionlab.fields.star.beta import (
+    CircleFunction,
+    ObstacleFunction,
+    PolygonFunction,
+    wall_jets,
+)
 from motionlab.fields.star.star_navigation import StarNavigationFunction
 from motionlab.geometry.polyline import cumulative_lengths
 from motionlab.planners.result import PlanResult
@@ -301,8 +307,17 @@ class _Grid:
     psi: FloatArray
     free: NDArray[np.bool_]
 
+    def __post_init__(self) -> None:
+        # kept by the caches of the grids below: read-only, so no caller changes them
+        for a in (self.points, self.psi, self.free):
+            a.flags.writeable = False
 
+
+@functools.lru_cache(maxsize=4)
 def _world_grid(nav: StarNavigationFunction, resolution: int) -> _Grid:
+    """``psi`` on the world's grid; kept for the last few functions (a function is
+    immutable and hashed by identity), so the layers and the GIF of one function
+    evaluate it once."""
     grid = _grid(nav.world.bounds(), resolution)
     free = nav.world.clearance(grid) > 0
     psi = np.full(free.shape, np.nan)
@@ -320,17 +335,19 @@ def _purged_grid(nav: StarNavigationFunction, resolution: int) -> _Grid:
     every wall's ``beta > 0`` (its sign is the exact point-in-polygon test).
     """
     grid = _grid(_purged_box(nav), resolution)
-    walls = nav.star_map.walls
     free = np.ones(grid.shape[:-1], dtype=bool)
-    for wall in walls:
-        free &= wall.value(grid) > 0
+    with np.errstate(all="ignore"):
+        for beta in wall_jets(nav.star_map.walls, grid, second=False):
+            free &= beta.v > 0
     psi = np.full(free.shape, np.nan)
     with np.errstate(all="ignore"):
         psi[free] = nav.model.psi(nav.star_map.star(grid[free]))
     return _Grid(grid, np.where(np.isfinite(psi), psi, np.nan), free)
 
 
+@functools.lru_cache(maxsize=4)
 def _model_grid(nav: StarNavigationFunction, resolution: int) -> _Grid:
+    """``psi_model`` on the model world's grid, kept like :func:`_world_grid`'s."""
     grid = _grid(_model_box(nav), resolution)
     free = nav.model.clearance(grid) > 0
     psi = np.full(free.shape, np.nan)
