@@ -12,7 +12,12 @@ from motionlab.fields.star.star_navigation import (
 from motionlab.geometry.intersect import segment_enters
 from motionlab.geometry.shapes import Circle, Polygon
 from motionlab.planners.navigation import ARMIJO, COS_MAX_TURN
-from motionlab.planners.star_navigation import descend_starts, star_navigation_descent
+from motionlab.planners.star_navigation import (
+    ETA,
+    NEWTON,
+    descend_starts,
+    star_navigation_descent,
+)
 from motionlab.worlds import BoxBoundary, World
 
 WORLD = World(
@@ -42,31 +47,54 @@ def test_descent_stays_free_and_decreases(nav: StarNavigationFunction) -> None:
 def _sequential(
     nav: StarNavigationFunction, start: np.ndarray, max_steps: int, tol: float
 ) -> tuple[str, np.ndarray, int, int]:
-    """The descent rule written out one point and one candidate at a time (the reference)."""
+    """The descent rule written out one point and one candidate at a time (the reference):
+    the candidate ``t`` aims at the model point ``h(x) + t Dh d``, reached by Newton's
+    method on ``h(y) = target`` from ``x + t d``."""
     world = nav.world
     scale = world.scale
+
+    def state(y: np.ndarray) -> tuple[float, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        with np.errstate(all="ignore"):
+            psi, p, jac, fm = (np.asarray(a) for a in nav.model_state(y))
+            back = np.linalg.solve(jac, fm) if np.all(np.isfinite(jac)) else np.full(2, np.nan)
+        return float(psi), p, jac, fm, back
+
     x = np.array(start, dtype=float)
-    psi_q, g, b = (np.asarray(a) for a in nav.psi_and_model_gradient(x))
+    psi_q, p, _, fm, b = state(x)
     t, evaluations, path = 0.05 * scale, 1, [x.copy()]
     for step in range(max_steps):
         if np.hypot(*(x - nav.goal)) <= tol:
             return "reached", np.array(path), step, evaluations
         d = -b / np.hypot(*b)
-        drop = -float(g @ d)
+        v = -fm / np.hypot(*b)
+        rate = float(fm @ fm) / float(np.hypot(*b))
         t = min(2.0 * t, scale)
         while True:
             if t < 1e-12 * scale:
                 return "local_minimum", np.array(path), len(path) - 1, evaluations
+            target = p + t * v
+            reach = ETA * t * float(np.hypot(*v))
             y = x + t * d
-            psi_t, g_t, b_t = (np.asarray(a) for a in nav.psi_and_model_gradient(y))
+            s = state(y)
             evaluations += 1
-            turn = -float(b_t @ d) / float(np.hypot(*b_t))
-            decrease = psi_t < psi_q and psi_t <= psi_q - ARMIJO * t * drop
+            for _ in range(NEWTON):
+                miss = s[1] - target
+                if not np.all(np.isfinite(miss)) or np.hypot(*miss) <= reach:
+                    break
+                with np.errstate(all="ignore"):
+                    y = y - np.linalg.solve(s[2], miss)
+                s = state(y)
+                evaluations += 1
+            psi_t, p_t, _, fm_t, b_t = s
+            with np.errstate(all="ignore"):
+                turn = -float(b_t @ d) / float(np.hypot(*b_t))
+                near = bool(np.hypot(*(p_t - target)) <= reach)
+            decrease = psi_t < psi_q and psi_t <= psi_q - ARMIJO * t * rate
             crossing = any(segment_enters(r, x, y, tol=0.0) for _, r in world.walls)
-            if decrease and (psi_t == -np.inf or turn >= COS_MAX_TURN) and not crossing:
+            if decrease and near and (psi_t == -np.inf or turn >= COS_MAX_TURN) and not crossing:
                 break
             t *= 0.5
-        x, psi_q, g, b = y, psi_t, g_t, b_t
+        x, psi_q, p, fm, b = y, psi_t, p_t, fm_t, b_t
         path.append(x.copy())
         if psi_q == -np.inf:
             return "reached", np.array(path), step + 1, evaluations

@@ -20,6 +20,7 @@ doi:10.1109/70.163777.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any, cast
 
 import numpy as np
@@ -43,6 +44,10 @@ Descent = tuple[Status, FloatArray, int, int, dict[str, Any]]
 # CANDIDATE_POINTS points per batch in all.
 CANDIDATES = 8
 CANDIDATE_POINTS = 2048
+# Newton corrections of one candidate, and how near its model target it must land
+# (a fraction of the model step).
+NEWTON = 4
+ETA = 0.1
 
 
 def descend_starts(
@@ -143,8 +148,7 @@ def descend_starts(
     t_min = 1e-12 * scale
     n = len(pts)
     x = pts.copy()
-    with np.errstate(all="ignore"):
-        psi_q, g, b = nav.psi_and_model_gradient(x)
+    state = _State(x, *_model_state(nav, x))
     t = np.full(n, 0.05 * scale)
     paths: list[list[FloatArray]] = [[p.copy()] for p in pts]
     results: list[Descent | None] = [None] * n
@@ -159,26 +163,28 @@ def descend_starts(
         for k in active[near]:
             finish(int(k), Status.REACHED, step, {})
         active = active[~near]
-        b_norm = np.hypot(b[active, 0], b[active, 1])
+        b = state.back[active]
+        b_norm = np.hypot(b[:, 0], b[:, 1])
         flat = ~(np.isfinite(b_norm) & (b_norm > 0))
         for k in active[flat]:
             finish(
                 int(k), Status.LOCAL_MINIMUM, len(paths[k]) - 1, _stall_info(cast(Any, nav), x[k])
             )
-        active, b_norm = active[~flat], b_norm[~flat]
+        active, b, b_norm = active[~flat], b[~flat], b_norm[~flat]
         if not len(active):
             break
-        d = -b[active] / b_norm[:, None]
-        slope = np.einsum("ij,ij->i", g[active], d)
+        d = -b / b_norm[:, None]
+        # the model step per unit of t: Dh d = -grad psi_model / |Dh^-1 grad psi_model|
+        v = -state.model_gradient[active] / b_norm[:, None]
         t[active] = np.minimum(2.0 * t[active], scale)
-        moved, stuck = _line_search(nav, x, psi_q, (g, b), t, evaluations, active, d, -slope, t_min)
+        moved, stuck = _line_search(nav, state, t, evaluations, active, d, v, t_min)
         for k in stuck:
             finish(
                 int(k), Status.LOCAL_MINIMUM, len(paths[k]) - 1, _stall_info(cast(Any, nav), x[k])
             )
         for k in moved:
             paths[k].append(x[k].copy())
-        landed = moved[psi_q[moved] == -math.inf]
+        landed = moved[state.psi[moved] == -math.inf]
         for k in landed:
             finish(int(k), Status.REACHED, step + 1, {})
         active = np.setdiff1d(moved, landed)
@@ -190,66 +196,135 @@ def descend_starts(
     return [r for r in results if r is not None]
 
 
+@dataclass(slots=True)
+class _State:
+    """Per start: the point ``x``, ``psi o h`` there, the model point ``h(x)``, ``Dh``,
+    ``grad psi_model(h(x))`` and ``back = Dh^-1 grad psi_model`` (updated in place)."""
+
+    x: FloatArray
+    psi: FloatArray
+    model_point: FloatArray
+    jacobian: FloatArray
+    model_gradient: FloatArray
+    back: FloatArray
+
+    def take(self, k: NDArray[np.intp], other: tuple[FloatArray, ...]) -> None:
+        """Rows ``k`` replaced by ``other = (x, psi, model point, Dh, gradient, back)``."""
+        self.x[k], self.psi[k], self.model_point[k] = other[0], other[1], other[2]
+        self.jacobian[k], self.model_gradient[k], self.back[k] = other[3], other[4], other[5]
+
+
+def _model_state(
+    nav: StarNavigationFunction, points: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    """``(psi, h, Dh, grad psi_model, Dh^-1 grad psi_model)`` at ``points (K, 2)``."""
+    with np.errstate(all="ignore"):
+        psi, point, jac, fm = nav.model_state(points)
+        back = _solve(jac, fm)
+    return psi, point, jac, fm, back
+
+
+def _solve(jac: FloatArray, r: FloatArray) -> FloatArray:
+    """``Dh^-1 r`` for stacks of 2 x 2 ``Dh`` (NaN where ``det Dh`` is 0)."""
+    a, b_, c, e = jac[..., 0, 0], jac[..., 0, 1], jac[..., 1, 0], jac[..., 1, 1]
+    with np.errstate(all="ignore"):
+        det = a * e - b_ * c
+        return np.stack(
+            [(e * r[..., 0] - b_ * r[..., 1]) / det, (a * r[..., 1] - c * r[..., 0]) / det], axis=-1
+        )
+
+
 def _line_search(
     nav: StarNavigationFunction,
-    x: FloatArray,
-    psi_q: FloatArray,
-    slopes: tuple[FloatArray, FloatArray],
+    state: _State,
     t: FloatArray,
     evaluations: NDArray[np.int_],
     active: NDArray[np.intp],
     d: FloatArray,
-    drop: FloatArray,
+    v: FloatArray,
     t_min: float,
 ) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
-    """One step of every start in ``active`` along ``d`` (``x``, ``psi_q``, the gradients
-    ``slopes = (grad psi, Dh^-1 grad psi_model)`` and ``t`` updated in place), ``drop``
-    the rate of decrease ``-grad psi . d``; returns the starts that moved and those whose
-    step fell below ``t_min``."""
-    g, b = slopes
+    """One step of every start in ``active`` (``state`` and ``t`` updated in place);
+    ``d`` the unit workspace direction, ``v = Dh d`` the model step per unit of ``t``;
+    returns the starts that moved and those whose step fell below ``t_min``.
+
+    A candidate ``t`` aims at the model point ``h(x) + t v``: from ``x + t d``, Newton's
+    method on ``h(y) = h(x) + t v`` (at most ``NEWTON`` corrections) until ``h(y)`` is
+    within ``ETA t |v|`` of it (descend_starts, the rule)."""
     moved: list[NDArray[np.intp]] = []
     stuck: list[NDArray[np.intp]] = []
     rows = np.arange(len(active))
     step = t[active].copy()
+    speed = np.hypot(v[:, 0], v[:, 1])
+    rate = np.einsum("ij,ij->i", state.model_gradient[active], -v)
     while len(rows):
         c = max(1, min(CANDIDATES, CANDIDATE_POINTS // len(rows)))
         trial_t = step[rows, None] * 0.5 ** np.arange(c)[None, :]
         valid = trial_t >= t_min
         k = active[rows]
-        trial = x[k, None, :] + trial_t[..., None] * d[rows, None, :]
-        with np.errstate(all="ignore"):
-            psi_t, g_t, b_t = nav.psi_and_model_gradient(trial[valid])
-        psi_all = np.full(valid.shape, np.nan)
-        g_all = np.full((*valid.shape, 2), np.nan)
-        b_all = np.full((*valid.shape, 2), np.nan)
-        psi_all[valid], g_all[valid], b_all[valid] = psi_t, g_t, b_t
-        q = psi_q[k, None]
-        rate = drop[rows, None]
-        with np.errstate(all="ignore"):
-            turn = -(b_all[..., 0] * d[rows, None, 0] + b_all[..., 1] * d[rows, None, 1]) / (
-                np.hypot(b_all[..., 0], b_all[..., 1])
+        x = state.x[k, None, :]
+        target = state.model_point[k, None, :] + trial_t[..., None] * v[rows, None, :]
+        reach = ETA * trial_t * speed[rows, None]
+        y = np.where(valid[..., None], x + trial_t[..., None] * d[rows, None, :], np.nan)
+        cand = _candidates(nav, y, valid)
+        cost = valid.astype(int)
+        for _ in range(NEWTON):
+            miss = cand[1] - target
+            far = np.all(np.isfinite(miss), axis=-1) & (
+                np.hypot(miss[..., 0], miss[..., 1]) > reach
             )
-            ok = (psi_all < q) & (psi_all <= q - ARMIJO * trial_t * rate)
-            ok &= (psi_all == -math.inf) | (turn >= COS_MAX_TURN)
+            if not np.any(far):
+                break
+            y[far] = y[far] - _solve(cand[2][far], miss[far])
+            again = _candidates(nav, y, far)
+            for mine, new in zip(cand, again, strict=True):
+                mine[far] = new[far]
+            cost += far
+        psi_y, point_y, _, _, back_y = cand
+        q = state.psi[k, None]
+        miss = point_y - target
+        with np.errstate(all="ignore"):
+            turn = -(back_y[..., 0] * d[rows, None, 0] + back_y[..., 1] * d[rows, None, 1]) / (
+                np.hypot(back_y[..., 0], back_y[..., 1])
+            )
+            ok = (psi_y < q) & (psi_y <= q - ARMIJO * trial_t * rate[rows, None])
+            ok &= (psi_y == -math.inf) | (turn >= COS_MAX_TURN)
+            ok &= np.hypot(miss[..., 0], miss[..., 1]) <= reach
         ok &= valid
-        ok[ok] = segments_free(
-            nav.world, np.broadcast_to(x[k, None, :], trial.shape)[ok], trial[ok]
-        )
+        ok[ok] = segments_free(nav.world, np.broadcast_to(x, y.shape)[ok], y[ok])
         hit = np.any(ok, axis=1)
         first = np.argmax(ok, axis=1)
-        evaluations[k] += np.where(hit, first + 1, np.sum(valid, axis=1))
+        spent = np.cumsum(cost, axis=1)
+        evaluations[k] += np.where(hit, spent[np.arange(len(rows)), first], spent[:, -1])
         won = rows[hit]
         kw, fw = active[won], first[hit]
-        x[kw] = trial[hit, fw]
-        psi_q[kw], t[kw] = psi_all[hit, fw], trial_t[hit, fw]
-        g[kw], b[kw] = g_all[hit, fw], b_all[hit, fw]
+        state.take(kw, (y[hit, fw], *(a[hit, fw] for a in cand)))
+        t[kw] = trial_t[hit, fw]
         moved.append(kw)
         lost = ~hit & ~valid[:, -1]
         stuck.append(active[rows[lost]])
-        again = ~hit & valid[:, -1]
-        step[rows[again]] = trial_t[again, -1] * 0.5
-        rows = rows[again]
+        again_rows = ~hit & valid[:, -1]
+        step[rows[again_rows]] = trial_t[again_rows, -1] * 0.5
+        rows = rows[again_rows]
     return np.concatenate(moved), np.concatenate(stuck)
+
+
+def _candidates(
+    nav: StarNavigationFunction, y: FloatArray, mask: NDArray[np.bool_]
+) -> list[FloatArray]:
+    """:func:`_model_state` at ``y[mask]``, scattered into NaN arrays of ``y``'s shape."""
+    shape = mask.shape
+    out = [
+        np.full(shape, np.nan),
+        np.full((*shape, 2), np.nan),
+        np.full((*shape, 2, 2), np.nan),
+        np.full((*shape, 2), np.nan),
+        np.full((*shape, 2), np.nan),
+    ]
+    if np.any(mask):
+        for full, part in zip(out, _model_state(nav, y[mask]), strict=True):
+            full[mask] = part
+    return out
 
 
 def resolve_star_choices(

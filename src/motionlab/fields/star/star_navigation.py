@@ -68,6 +68,7 @@ References
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import dataclass, field
@@ -114,6 +115,8 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 
 LAMBDA_START = 1e-3
+# The smallest lambda a purge's own check tries (StarWorld.purge_lambdas).
+PURGE_LAMBDA_START = 1.0 / 16.0
 # Points per evaluation pass of the map (ComposedMap.jets).
 CHUNK = 2048
 # Functions kept by star_navigation_function (one per world and parameters).
@@ -155,13 +158,18 @@ class StarWorld:
     pieces: dict[int, tuple[PolygonFunction, ...]]
 
     def purges(
-        self, saturation: FloatArray, goal: FloatArray, goal_saturation: float, lam: float
+        self,
+        saturation: FloatArray,
+        goal: FloatArray,
+        goal_saturation: float,
+        lam: float | tuple[float, ...],
     ) -> tuple[PurgeMap, ...]:
-        """Every purge in order, leaves first (each tree in turn)."""
+        """Every purge in order, leaves first (each tree in turn), with the switch
+        lambda ``lam`` (one for all, or one per purge in that order)."""
         present: dict[int, list[int]] = {
             i: list(range(len(t.pieces))) for i, t in self.trees.items()
         }
-        out = []
+        out: list[PurgeMap] = []
         for i, tree in self.trees.items():
             pieces = self.pieces[i]
             for leaf in tree.purge_order():
@@ -196,11 +204,47 @@ class StarWorld:
                         float((a - center) @ normal),
                         goal,
                         goal_saturation,
-                        lam,
+                        lam if isinstance(lam, (int, float)) else lam[len(out)],
                     )
                 )
                 present[i].remove(leaf)
         return tuple(out)
+
+    def purge_lambdas(
+        self,
+        saturation: FloatArray,
+        goal: FloatArray,
+        goal_saturation: float,
+        points: FloatArray,
+        lam_max: float,
+    ) -> tuple[float, ...]:
+        """Each purge's own lambda, in purge order: the smallest ``PURGE_LAMBDA_START *
+        2^k`` (up to ``lam_max``) whose purge has ``det Df > 0`` at every one of
+        ``points`` (free points of the world) carried through the purges before it.
+
+        The smaller a purge's lambda, the thicker its switching layer: the purge
+        moves its leaf's boundary onto the chord (a few units) within that layer, so
+        the layer's thickness sets how much ``h`` stretches next to the leaf
+        (:func:`motionlab.planners.star_navigation.descend_starts` says why that
+        matters). This is a selection rule only; the certificate checks the composed
+        map with its margin. ``lam_max`` when no lambda up to it passes.
+        """
+        template = self.purges(saturation, goal, goal_saturation, 1.0)
+        pts = np.asarray(points, dtype=float)
+        chosen: list[float] = []
+        for purge in template:
+            lam_l = PURGE_LAMBDA_START
+            while True:
+                trial = dataclasses.replace(purge, lam=min(lam_l, lam_max))
+                with np.errstate(all="ignore"):
+                    fx, fy = trial.jets(pts, second=False)
+                det = fx.gx * fy.gy - fx.gy * fy.gx
+                if lam_l >= lam_max or bool(np.all(np.isfinite(det)) and np.all(det > 0)):
+                    break
+                lam_l *= 2.0
+            chosen.append(trial.lam)
+            pts = np.stack([fx.v, fy.v], axis=-1)
+        return tuple(chosen)
 
 
 def star_walls(world: World) -> StarWorld:
@@ -576,6 +620,17 @@ class StarNavigationFunction:
             )
         return value, grad, back
 
+    def model_state(self, q: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """``(psi o h, h(q), Dh, grad psi_model(h(q)))`` in one pass, shapes ``(...)``,
+        ``(..., 2)``, ``(..., 2, 2)`` and ``(..., 2)``: what a descent controlled in
+        the model world needs (the model point, the map's Jacobian to carry model
+        steps back, and the model's gradient). NaN outside free space.
+        """
+        hx, hy, value, fg, _ = self._model_at(q, True, 1)
+        assert fg is not None
+        point = np.stack([hx.v, hy.v], axis=-1)
+        return value, point, np.stack([hx.g, hy.g], axis=-2), fg
+
     def psi_hessian(self, q: ArrayLike) -> FloatArray:
         """The Hessian of ``psi o h``, ``(..., 2, 2)``."""
         h = self._pulled(q, True, 2)[2]
@@ -602,6 +657,7 @@ class StarNavigationFunction:
             "kappa": self.kappa,
             "model_centers": self.model.centers.tolist(),
             "model_radii": self.model.radii.tolist(),
+            "purge_lambdas": [p.lam for p in self.star_map.purges],
         }
         if self.certificate is not None:
             out["certificate"] = self.certificate.to_dict()
@@ -1060,13 +1116,15 @@ def build_star_navigation_function(
         with np.errstate(all="ignore"):
             fixed_betas = wall_jets(walls, fixed.points, True)
 
+    purge_lams = star_world.purge_lambdas(sat, goal, goal_sat, fixed.points, lambda_max)
+
     def certify(lam_value: float) -> tuple[StarNavigationFunction, Certificate]:
         samples, betas = fixed, fixed_betas
         if lam_value > 1.0:
             samples = _det_samples(world, star_world.original, resolution, lam_value)
             betas = None
         smap = ComposedMap(
-            star_world.purges(sat, goal, goal_sat, lam_value),
+            star_world.purges(sat, goal, goal_sat, purge_lams),
             StarMap(walls, centers, radii, goal, lam_value, sat, goal_sat),
         )
         with np.errstate(all="ignore"):
