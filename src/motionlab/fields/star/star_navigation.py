@@ -1014,18 +1014,28 @@ def _composed_critical_points(
     space, so these are all of ``phi``'s critical points. Each preimage is solved
     by Newton's method on ``h(q) = p`` (:func:`_pull_back`), from ``guesses``
     (free points and their images: the certificate's samples) or, without them, a
-    200-per-side grid; the kind is read from the Hessian of ``psi o h`` there
+    200-per-side grid (also for the points the samples' Newton runs miss); the kind is read from the Hessian of ``psi o h`` there
     (``phi``'s at the goal), independently of the model's.
     """
-    if guesses is None:
+
+    def grid_guesses() -> tuple[FloatArray, FloatArray]:
         grid = _grid(nav.world, 200)
         grid = grid[nav.free(grid)]
         with np.errstate(all="ignore"):
             images = nav.star_map(grid)
         ok = np.all(np.isfinite(images), axis=1)
-        guesses = (grid[ok], images[ok])
+        return grid[ok], images[ok]
+
     targets = [p for p in model_points if p.value != 0.0]
-    found = _pull_back(nav, np.array([p.point for p in targets]).reshape(-1, 2), *guesses)
+    wanted = np.array([p.point for p in targets]).reshape(-1, 2)
+    found = _pull_back(nav, wanted, *(grid_guesses() if guesses is None else guesses))
+    missed = [k for k, q in enumerate(found) if q is None]
+    if guesses is not None and missed:
+        # Newton from the sample whose image is nearest can stall in a thin layer
+        # (problem 2's U saddle, 1e-3 below its bottom arm): the grid's guesses again
+        again = _pull_back(nav, wanted[missed], *grid_guesses())
+        for k, q in zip(missed, again, strict=True):
+            found[k] = q
     preimages = dict(zip([id(p) for p in targets], found, strict=True))
     out: list[CriticalPoint] = []
     for point in model_points:
@@ -1177,7 +1187,11 @@ def build_star_navigation_function(
             fixed.append((shared, shared_betas))
         return fixed[0]
 
-    purge_lams = star_world.purge_lambdas(sat, goal, goal_sat, fixed.points, lambda_max)
+    # each purge's own lambda (StarWorld.purge_lambdas), from the lambda-1 samples
+    purge_lams: tuple[float, ...] = ()
+    if star_world.trees:
+        points = samples_for(1.0)[0].points
+        purge_lams = star_world.purge_lambdas(sat, goal, goal_sat, points, lambda_max)
 
     def certify(lam_value: float) -> tuple[StarNavigationFunction, Certificate]:
         samples, betas = samples_for(lam_value)
