@@ -68,6 +68,7 @@ References
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import dataclass, field
@@ -114,6 +115,8 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 
 LAMBDA_START = 1e-3
+# The smallest lambda a purge's own check tries (StarWorld.purge_lambdas).
+PURGE_LAMBDA_START = 1.0 / 16.0
 # Points per evaluation pass of the map (ComposedMap.jets).
 CHUNK = 2048
 # Functions kept by star_navigation_function (one per world and parameters).
@@ -155,13 +158,18 @@ class StarWorld:
     pieces: dict[int, tuple[PolygonFunction, ...]]
 
     def purges(
-        self, saturation: FloatArray, goal: FloatArray, goal_saturation: float, lam: float
+        self,
+        saturation: FloatArray,
+        goal: FloatArray,
+        goal_saturation: float,
+        lam: float | tuple[float, ...],
     ) -> tuple[PurgeMap, ...]:
-        """Every purge in order, leaves first (each tree in turn)."""
+        """Every purge in order, leaves first (each tree in turn), with the switch
+        lambda ``lam`` (one for all, or one per purge in that order)."""
         present: dict[int, list[int]] = {
             i: list(range(len(t.pieces))) for i, t in self.trees.items()
         }
-        out = []
+        out: list[PurgeMap] = []
         for i, tree in self.trees.items():
             pieces = self.pieces[i]
             for leaf in tree.purge_order():
@@ -196,11 +204,47 @@ class StarWorld:
                         float((a - center) @ normal),
                         goal,
                         goal_saturation,
-                        lam,
+                        lam if isinstance(lam, (int, float)) else lam[len(out)],
                     )
                 )
                 present[i].remove(leaf)
         return tuple(out)
+
+    def purge_lambdas(
+        self,
+        saturation: FloatArray,
+        goal: FloatArray,
+        goal_saturation: float,
+        points: FloatArray,
+        lam_max: float,
+    ) -> tuple[float, ...]:
+        """Each purge's own lambda, in purge order: the smallest ``PURGE_LAMBDA_START *
+        2^k`` (up to ``lam_max``) whose purge has ``det Df > 0`` at every one of
+        ``points`` (free points of the world) carried through the purges before it.
+
+        The smaller a purge's lambda, the thicker its switching layer: the purge
+        moves its leaf's boundary onto the chord (a few units) within that layer, so
+        the layer's thickness sets how much ``h`` stretches next to the leaf
+        (:func:`motionlab.planners.star_navigation.descend_starts` says why that
+        matters). This is a selection rule only; the certificate checks the composed
+        map with its margin. ``lam_max`` when no lambda up to it passes.
+        """
+        template = self.purges(saturation, goal, goal_saturation, 1.0)
+        pts = np.asarray(points, dtype=float)
+        chosen: list[float] = []
+        for purge in template:
+            lam_l = PURGE_LAMBDA_START
+            while True:
+                trial = dataclasses.replace(purge, lam=min(lam_l, lam_max))
+                with np.errstate(all="ignore"):
+                    fx, fy = trial.jets(pts, second=False)
+                det = fx.gx * fy.gy - fx.gy * fy.gx
+                if lam_l >= lam_max or bool(np.all(np.isfinite(det)) and np.all(det > 0)):
+                    break
+                lam_l *= 2.0
+            chosen.append(trial.lam)
+            pts = np.stack([fx.v, fy.v], axis=-1)
+        return tuple(chosen)
 
 
 def star_walls(world: World) -> StarWorld:
@@ -576,6 +620,17 @@ class StarNavigationFunction:
             )
         return value, grad, back
 
+    def model_state(self, q: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """``(psi o h, h(q), Dh, grad psi_model(h(q)))`` in one pass, shapes ``(...)``,
+        ``(..., 2)``, ``(..., 2, 2)`` and ``(..., 2)``: what a descent controlled in
+        the model world needs (the model point, the map's Jacobian to carry model
+        steps back, and the model's gradient). NaN outside free space.
+        """
+        hx, hy, value, fg, _ = self._model_at(q, True, 1)
+        assert fg is not None
+        point = np.stack([hx.v, hy.v], axis=-1)
+        return value, point, np.stack([hx.g, hy.g], axis=-2), fg
+
     def psi_hessian(self, q: ArrayLike) -> FloatArray:
         """The Hessian of ``psi o h``, ``(..., 2, 2)``."""
         h = self._pulled(q, True, 2)[2]
@@ -602,6 +657,7 @@ class StarNavigationFunction:
             "kappa": self.kappa,
             "model_centers": self.model.centers.tolist(),
             "model_radii": self.model.radii.tolist(),
+            "purge_lambdas": [p.lam for p in self.star_map.purges],
         }
         if self.certificate is not None:
             out["certificate"] = self.certificate.to_dict()
@@ -958,18 +1014,28 @@ def _composed_critical_points(
     space, so these are all of ``phi``'s critical points. Each preimage is solved
     by Newton's method on ``h(q) = p`` (:func:`_pull_back`), from ``guesses``
     (free points and their images: the certificate's samples) or, without them, a
-    200-per-side grid; the kind is read from the Hessian of ``psi o h`` there
+    200-per-side grid (also for the points the samples' Newton runs miss); the kind is read from the Hessian of ``psi o h`` there
     (``phi``'s at the goal), independently of the model's.
     """
-    if guesses is None:
+
+    def grid_guesses() -> tuple[FloatArray, FloatArray]:
         grid = _grid(nav.world, 200)
         grid = grid[nav.free(grid)]
         with np.errstate(all="ignore"):
             images = nav.star_map(grid)
         ok = np.all(np.isfinite(images), axis=1)
-        guesses = (grid[ok], images[ok])
+        return grid[ok], images[ok]
+
     targets = [p for p in model_points if p.value != 0.0]
-    found = _pull_back(nav, np.array([p.point for p in targets]).reshape(-1, 2), *guesses)
+    wanted = np.array([p.point for p in targets]).reshape(-1, 2)
+    found = _pull_back(nav, wanted, *(grid_guesses() if guesses is None else guesses))
+    missed = [k for k, q in enumerate(found) if q is None]
+    if guesses is not None and missed:
+        # Newton from the sample whose image is nearest can stall in a thin layer
+        # (problem 2's U saddle, 1e-3 below its bottom arm): the grid's guesses again
+        again = _pull_back(nav, wanted[missed], *grid_guesses())
+        for k, q in zip(missed, again, strict=True):
+            found[k] = q
     preimages = dict(zip([id(p) for p in targets], found, strict=True))
     out: list[CriticalPoint] = []
     for point in model_points:
@@ -1121,10 +1187,16 @@ def build_star_navigation_function(
             fixed.append((shared, shared_betas))
         return fixed[0]
 
+    # each purge's own lambda (StarWorld.purge_lambdas), from the lambda-1 samples
+    purge_lams: tuple[float, ...] = ()
+    if star_world.trees:
+        points = samples_for(1.0)[0].points
+        purge_lams = star_world.purge_lambdas(sat, goal, goal_sat, points, lambda_max)
+
     def certify(lam_value: float) -> tuple[StarNavigationFunction, Certificate]:
         samples, betas = samples_for(lam_value)
         smap = ComposedMap(
-            star_world.purges(sat, goal, goal_sat, lam_value),
+            star_world.purges(sat, goal, goal_sat, purge_lams),
             StarMap(walls, centers, radii, goal, lam_value, sat, goal_sat),
         )
         with np.errstate(all="ignore"):
