@@ -1014,8 +1014,9 @@ def _composed_critical_points(
     space, so these are all of ``phi``'s critical points. Each preimage is solved
     by Newton's method on ``h(q) = p`` (:func:`_pull_back`), from ``guesses``
     (free points and their images: the certificate's samples) or, without them, a
-    200-per-side grid (also for the points the samples' Newton runs miss); the kind is read from the Hessian of ``psi o h`` there
-    (``phi``'s at the goal), independently of the model's.
+    200-per-side grid (also for the points the samples' Newton runs miss); the kind
+    is read from the Hessian of ``psi o h`` there (``phi``'s at the goal),
+    independently of the model's.
     """
 
     def grid_guesses() -> tuple[FloatArray, FloatArray]:
