@@ -60,6 +60,14 @@ def check_positive(
     maximum : float
         Largest value allowed; lengths use :data:`MAX_COORDINATE`.
     """
+    # A finite float in range (the common case) needs none of the checks below.
+    if (
+        type(value) is float
+        and (value >= 0.0 if allow_zero else value > 0.0)
+        and value <= maximum
+        and value != math.inf
+    ):
+        return value
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise WorldError(f"{field}: expected a number, got {value!r}")
     number = float(value)
@@ -87,6 +95,16 @@ def as_point(value: object, field: str = "point") -> Point:
     field : str
         Name used in the error message.
     """
+    # A pair of floats in range (the common case) needs none of the checks below.
+    if isinstance(value, (tuple, list)) and len(value) == 2:
+        x, y = value
+        if (
+            type(x) is float
+            and type(y) is float
+            and abs(x) <= MAX_COORDINATE
+            and abs(y) <= MAX_COORDINATE
+        ):
+            return (x, y)
     if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
         raise WorldError(f"{field}: expected a point [x, y], got {value!r}")
     items = list(value)

@@ -474,12 +474,12 @@ class World:
             boxes.append((bx - r, by - r, bx + r, by + r))
         if not boxes:
             return (-1.0, -1.0, 1.0, 1.0)
-        b = np.array(boxes)
+        # A few boxes of finite floats: plain min and max (no array for a handful).
         return (
-            float(b[:, 0].min()),
-            float(b[:, 1].min()),
-            float(b[:, 2].max()),
-            float(b[:, 3].max()),
+            float(min(b[0] for b in boxes)),
+            float(min(b[1] for b in boxes)),
+            float(max(b[2] for b in boxes)),
+            float(max(b[3] for b in boxes)),
         )
 
     @property
