@@ -22,8 +22,10 @@ The build of problem 2's function with its certificate is timed on its own
 (``build``: CPU seconds, best of ``--build-repeats``, each a cold build with no
 cache): ``build_seconds`` beside ``naive_build_seconds``, the same build with
 every wall evaluated by its own generic-jet ``beta`` (no shared edge layout, the
-reference the tests compare the fast path with) and the boundary layers at the
-earlier ratio 1.166 (157 658 det Dh evaluations instead of 89 406), run once;
+reference the tests compare the fast path with) and the det Dh check's starting
+boxes as they were before (layer offsets in the ratio 1.166, layer rays one
+grid spacing apart, rosettes of 48 directions: 157 658 evaluations instead of
+57 826, the same det_min and margin on problem 2), run once;
 ``ratio`` is naive over fast. The machine's load average is printed beside the
 times (timings under load are upper bounds).
 
@@ -179,19 +181,22 @@ def generic_wall_jets(walls: tuple[Any, ...], points: np.ndarray, second: bool =
 
 @contextlib.contextmanager
 def naive_build() -> Iterator[None]:
-    """The build with :func:`generic_wall_jets` and the earlier boundary-layer ratio."""
+    """The build with :func:`generic_wall_jets` and the earlier starting boxes."""
     modules = (beta_module, star_map_module, trees_module, star_navigation_module)
     saved = [m.wall_jets for m in modules]
-    ratio = star_navigation_module.LAYER_RATIO
+    earlier = {"LAYER_RATIO": 1.166, "LAYER_SPREAD": 1, "ROSETTE_DIRECTIONS": 48}
+    kept = {name: getattr(star_navigation_module, name) for name in earlier}
     try:
         for m in modules:
             m.wall_jets = generic_wall_jets  # type: ignore[attr-defined]
-        star_navigation_module.LAYER_RATIO = 1.166
+        for name, value in earlier.items():
+            setattr(star_navigation_module, name, value)
         yield
     finally:
         for m, f in zip(modules, saved, strict=True):
             m.wall_jets = f  # type: ignore[attr-defined]
-        star_navigation_module.LAYER_RATIO = ratio
+        for name, value in kept.items():
+            setattr(star_navigation_module, name, value)
 
 
 def build_timing(world: World, repeats: int) -> dict[str, Any]:

@@ -21,23 +21,31 @@ No closed form gives the smallest lambda that works, so lambda is grown
 (doubled from ``LAMBDA_START``) until three checks hold:
 
 1. **det Dh > 0 on the free space.** ``det Dh`` and its exact gradient are
-   sampled on (a) a uniform grid of spacing ``delta`` over the workspace and
-   (b) boundary layers: along the normal into free space at each sampled
-   point of each of the world's walls, at offsets growing geometrically from
-   ``1e-6 * scale`` to ``delta`` (the switches change over a layer whose width
-   shrinks like ``1 / lambda``, which a uniform grid alone would miss). Each
-   sample ``q`` stands for the disk of radius ``r_q`` round it (half a cell
-   diagonal on the grid, the gap to the next offset in a layer) and is
-   accepted when ``det Dh(q) > 2 |grad det Dh(q)| r_q``: the first-order
-   Taylor bound with a factor 2 for the curvature. This is a *numerical*
-   Lipschitz margin -- the Lipschitz constant is estimated from the exact
-   gradient at the samples, not bounded over each box -- so it is strong
-   evidence, not a proof. (c) Rosettes round every polygon vertex (where
-   ``beta`` has its kinks and purged leaves meet their parents), radii from
-   ``1e-7 * scale`` to ``delta``. Boxes that fail are split in two across their
-   dominant term until every box passes, a ``det <= 0`` is found, or the
-   evaluation budget is spent. The vertices of a polygon are kinks of its
-   ``beta``; the layer samples keep ``1e-6 * scale`` away from them.
+   sampled on boxes laid to cover the free space: (a) the cells of a uniform
+   grid of spacing ``delta`` over the workspace; (b) boundary layers: along
+   the normal into free space at points of each of the world's walls
+   ``LAYER_SPREAD * delta`` apart, at offsets growing geometrically (ratio
+   ``LAYER_RATIO``) from ``LAYER_LOW * delta / max(1, lambda)`` to ``delta``
+   (the switches change over a layer whose width shrinks like ``1 / lambda``,
+   which a uniform grid alone would miss), each box reaching half-way to the
+   next offset across the wall and half-way to the next ray along it; (c)
+   rosettes round every polygon vertex (where ``beta`` has its kinks and
+   purged leaves meet their parents), ``ROSETTE_RADII`` radii from
+   ``1e-7 * scale`` to ``delta`` by ``ROSETTE_DIRECTIONS`` directions. A box
+   with centre ``q``, unit axes ``n`` and ``t`` and half-extents ``r_n, r_t``
+   is accepted when ``det Dh(q) > 2 (|d_n det Dh(q)| r_n + |d_t det Dh(q)| r_t)``:
+   the first-order Taylor bound over the box with a factor 2 for the
+   curvature, ``d_n, d_t`` the exact directional derivatives (second-order
+   jets of ``h``). Boxes that fail are split in two across their dominant
+   term and their halves checked the same way, until every box passes, a
+   ``det <= 0`` is found, or the evaluation budget is spent: the boxes are
+   refined only where the margin fails, so a coarse start costs little
+   where ``det Dh`` is far from 0 and is as fine as needed where it is not.
+   This is a *numerical* Lipschitz margin -- the Lipschitz constant is
+   estimated from the exact gradient at each box's centre, not bounded over
+   the box -- so it is strong evidence, not a proof. The vertices of a
+   polygon are kinks of its ``beta``; the layer samples keep
+   ``1e-6 * scale`` away from them.
 2. **Boundaries onto model circles.** Every sampled boundary point of wall
    ``i`` maps to within ``1e-9 * scale`` of the model circle ``(p_i, rho_i)``.
 3. **Critical points.** The model sphere world's function, searched by
@@ -123,11 +131,18 @@ BLOCK = 8192
 LAMBDA_MAX = 1e6
 KAPPA_MAX = 50
 # Offsets of the boundary-layer samples, as fractions of the grid spacing.
-# The layer offsets grow by this ratio, from LAYER_LOW / max(1, lambda) of the grid
+# The layer offsets grow by LAYER_RATIO, from LAYER_LOW / max(1, lambda) of the grid
 # spacing to the spacing: the switching layers thin like 1 / lambda, and the
-# samples must reach inside them.
+# samples must reach inside them. Along each wall the layers' rays are
+# LAYER_SPREAD grid spacings apart: a layer box is long along its wall and thin
+# across it, and the check splits it along the wall where its margin fails.
 LAYER_RATIO = 2.0
 LAYER_LOW = 1e-4
+LAYER_SPREAD = 4
+# The rosettes round every polygon vertex: this many radii (geometric, from
+# 1e-7 scale to the grid spacing) by this many directions.
+ROSETTE_RADII = 40
+ROSETTE_DIRECTIONS = 24
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -665,7 +680,7 @@ def _det_samples(world: World, walls: tuple[ObstacleFunction, ...], n: int, lam:
     half_gaps = 0.5 * np.diff(edges) + 0.5 * np.abs(edges[1:] + edges[:-1] - 2 * offsets)
     near_vertex = 1e-6 * world.scale
     for wall in walls:
-        count = max(8, int(np.ceil(_perimeter(wall) / delta)))
+        count = max(8, int(np.ceil(_perimeter(wall) / (delta * LAYER_SPREAD))))
         boundary, ray = wall.sample_boundary_normals(count)
         spacing = _perimeter(wall) / count
         if isinstance(wall, PolygonFunction):
@@ -680,9 +695,9 @@ def _det_samples(world: World, walls: tuple[ObstacleFunction, ...], n: int, lam:
         r_t.append(np.full(shape[0] * shape[1], spacing / 2))
     # Rosettes round every vertex (kinks of beta, and junctions of purged leaves):
     # radii from 1e-7 scale to delta, 48 directions.
-    radii = np.geomspace(1e-7 * world.scale, delta, 40)
+    radii = np.geomspace(1e-7 * world.scale, delta, ROSETTE_RADII)
     ring_gap = 0.5 * (radii[1] / radii[0] - 1.0)
-    angles = np.linspace(0.0, 2.0 * np.pi, 48, endpoint=False)
+    angles = np.linspace(0.0, 2.0 * np.pi, ROSETTE_DIRECTIONS, endpoint=False)
     dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
     for wall in walls:
         if not isinstance(wall, PolygonFunction):
