@@ -713,13 +713,15 @@ def _grid(world: World, n: int) -> FloatArray:
 @dataclass(frozen=True, slots=True)
 class _Samples:
     """Certificate samples: points ``(K, 2)``, unit directions ``n (K, 2)`` and the
-    half-extents ``(r_n, r_t)`` of the box each stands for, along ``n`` and across it."""
+    half-extents ``(r_n, r_t)`` of the box each stands for, along ``n`` and across it;
+    the first ``cells`` are the uniform grid's."""
 
     points: FloatArray
     normal: FloatArray
     r_n: FloatArray
     r_t: FloatArray
     delta: float
+    cells: int = 0
 
 
 def _det_samples(world: World, walls: tuple[ObstacleFunction, ...], n: int, lam: float) -> _Samples:
@@ -773,6 +775,7 @@ def _det_samples(world: World, walls: tuple[ObstacleFunction, ...], n: int, lam:
         np.concatenate(r_n)[keep],
         np.concatenate(r_t)[keep],
         delta,
+        int(np.sum(keep[: len(grid)])),
     )
 
 
@@ -839,7 +842,7 @@ def _block_margin(
 
 @dataclass(frozen=True, slots=True)
 class _DetResult:
-    """The check's outcome; ``points`` and ``images``: the first pass's samples and
+    """The check's outcome; ``points`` and ``images``: the first pass's grid cells and
     their images under ``h`` (finite ones), when every sample was evaluated."""
 
     holds: bool
@@ -867,8 +870,11 @@ def _det_check(
     while len(current.points):
         det, d_n, d_t, image = _det_margin(star_map, current, cur_betas)
         if first is None and len(det) == len(current.points):
-            finite = np.all(np.isfinite(image), axis=1)
-            first = (current.points[finite], image[finite])
+            # the grid cells' images: the pull-back's guesses (the layers' and
+            # rosettes' sit where h stretches most, and Newton stalls from there)
+            cells = slice(0, current.cells)
+            finite = np.all(np.isfinite(image[cells]), axis=1)
+            first = (current.points[cells][finite], image[cells][finite])
         evaluations += len(det)
         if not np.all(np.isfinite(det)) or not np.all(np.isfinite(d_n + d_t)):
             return _DetResult(False, -math.inf, -math.inf, evaluations)
@@ -1029,8 +1035,9 @@ def _composed_critical_points(
     space, so these are all of ``phi``'s critical points. Each preimage is solved
     by Newton's method on ``h(q) = p`` (:func:`_pull_back`), from ``guesses``
     (free points and their images: the certificate's samples) or, without them, a
-    200-per-side grid (also for the points the samples' Newton runs miss); the kind is read from the Hessian of ``psi o h`` there
-    (``phi``'s at the goal), independently of the model's.
+    200-per-side grid (also for the points the samples' Newton runs miss); the
+    kind is read from the Hessian of ``psi o h`` there (``phi``'s at the goal),
+    independently of the model's.
     """
 
     def grid_guesses() -> tuple[FloatArray, FloatArray]:
