@@ -1034,8 +1034,8 @@ def _composed_critical_points(
     Given ``det Dh > 0`` (check 1) ``h`` is a diffeomorphism onto the model's free
     space, so these are all of ``phi``'s critical points. Each preimage is solved
     by Newton's method on ``h(q) = p`` (:func:`_pull_back`), from ``guesses``
-    (free points and their images: the certificate's samples) or, without them, a
-    200-per-side grid (also for the points the samples' Newton runs miss); the
+    (free points and their images: the certificate's grid cells) or, without them,
+    a 200-per-side grid (also for the points the cells' Newton runs miss); the
     kind is read from the Hessian of ``psi o h`` there (``phi``'s at the goal),
     independently of the model's.
     """
