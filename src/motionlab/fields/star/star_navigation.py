@@ -724,13 +724,62 @@ class _Samples:
     cells: int = 0
 
 
-def _det_samples(world: World, walls: tuple[ObstacleFunction, ...], n: int, lam: float) -> _Samples:
-    """The grid cells and the boundary-layer boxes of the module notes (free centres only)."""
+_Boxes = tuple[FloatArray, FloatArray, FloatArray, FloatArray]
+
+
+def _joined(
+    pts: list[FloatArray], normals: list[FloatArray], r_n: list[FloatArray], r_t: list[FloatArray]
+) -> _Boxes:
+    """Lists of box parts joined into one set of boxes."""
+    return np.concatenate(pts), np.concatenate(normals), np.concatenate(r_n), np.concatenate(r_t)
+
+
+def _free_boxes(world: World, boxes: _Boxes) -> _Boxes:
+    """The boxes (points, directions, ``r_n``, ``r_t``) whose centres are strictly free,
+    beyond rounding (a rosette ray along an edge lies on the wall)."""
+    keep = world.clearance(boxes[0]) > 1e-12 * world.scale
+    out = tuple(np.ascontiguousarray(a[keep]) for a in boxes)
+    for a in out:
+        a.flags.writeable = False
+    return out  # type: ignore[return-value]
+
+
+@functools.lru_cache(maxsize=2)
+def _cells_and_rosettes(
+    world: World, walls: tuple[ObstacleFunction, ...], n: int
+) -> tuple[_Boxes, _Boxes]:
+    """The grid cells and the rosettes round every polygon vertex (kinks of ``beta``,
+    and junctions of purged leaves) of the module notes, free centres only: the same
+    for every lambda, so kept for the build's lambdas (worlds and walls are immutable)."""
     x0, y0, x1, y1 = world.bounds()
     delta = max(x1 - x0, y1 - y0) / n
     grid = _grid(world, n)
-    pts, normals = [grid], [np.broadcast_to([1.0, 0.0], grid.shape)]
-    r_n, r_t = [np.full(len(grid), delta / 2)], [np.full(len(grid), delta / 2)]
+    half = np.full(len(grid), delta / 2)
+    cells = _free_boxes(world, (grid, np.broadcast_to([1.0, 0.0], grid.shape), half, half))
+    radii = np.geomspace(1e-7 * world.scale, delta, ROSETTE_RADII)
+    ring_gap = 0.5 * (radii[1] / radii[0] - 1.0)
+    angles = np.linspace(0.0, 2.0 * np.pi, ROSETTE_DIRECTIONS, endpoint=False)
+    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    pts, normals, r_n, r_t = [np.zeros((0, 2))], [np.zeros((0, 2))], [np.zeros(0)], [np.zeros(0)]
+    for wall in walls:
+        if not isinstance(wall, PolygonFunction):
+            continue
+        for v in wall.vertices:
+            rose = v + radii[:, None, None] * dirs[None, :, :]
+            pts.append(rose.reshape(-1, 2))
+            normals.append(np.broadcast_to(dirs[None], rose.shape).reshape(-1, 2))
+            r_n.append(np.repeat(radii * ring_gap, len(angles)))
+            r_t.append(np.repeat(radii * np.pi / len(angles), len(angles)))
+    return cells, _free_boxes(world, _joined(pts, normals, r_n, r_t))
+
+
+def _det_samples(world: World, walls: tuple[ObstacleFunction, ...], n: int, lam: float) -> _Samples:
+    """The grid cells, the boundary-layer boxes and the rosettes of the module notes
+    (free centres only), in that order."""
+    x0, y0, x1, y1 = world.bounds()
+    delta = max(x1 - x0, y1 - y0) / n
+    cells, rosettes = _cells_and_rosettes(world, walls, n)
+    pts, normals, r_n, r_t = [np.zeros((0, 2))], [np.zeros((0, 2))], [np.zeros(0)], [np.zeros(0)]
     low = LAYER_LOW / max(1.0, lam)
     count = int(np.ceil(np.log(1.0 / low) / np.log(LAYER_RATIO))) + 1
     offsets = np.geomspace(low, 1.0, count) * delta
@@ -751,31 +800,15 @@ def _det_samples(world: World, walls: tuple[ObstacleFunction, ...], n: int, lam:
         normals.append(np.broadcast_to(ray[:, None, :], (*shape, 2)).reshape(-1, 2))
         r_n.append(np.broadcast_to(half_gaps, shape).reshape(-1))
         r_t.append(np.full(shape[0] * shape[1], spacing / 2))
-    # Rosettes round every vertex (kinks of beta, and junctions of purged leaves):
-    # radii from 1e-7 scale to delta, 48 directions.
-    radii = np.geomspace(1e-7 * world.scale, delta, ROSETTE_RADII)
-    ring_gap = 0.5 * (radii[1] / radii[0] - 1.0)
-    angles = np.linspace(0.0, 2.0 * np.pi, ROSETTE_DIRECTIONS, endpoint=False)
-    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
-    for wall in walls:
-        if not isinstance(wall, PolygonFunction):
-            continue
-        for v in wall.vertices:
-            rose = v + radii[:, None, None] * dirs[None, :, :]
-            pts.append(rose.reshape(-1, 2))
-            normals.append(np.broadcast_to(dirs[None], rose.shape).reshape(-1, 2))
-            r_n.append(np.repeat(radii * ring_gap, len(angles)))
-            r_t.append(np.repeat(radii * np.pi / len(angles), len(angles)))
-    allpts = np.concatenate(pts)
-    # strictly free, beyond rounding (a rosette ray along an edge lies on the wall)
-    keep = world.clearance(allpts) > 1e-12 * world.scale
+    layers = _free_boxes(world, _joined(pts, normals, r_n, r_t))
+    parts = (cells, layers, rosettes)
     return _Samples(
-        allpts[keep],
-        np.concatenate(normals)[keep],
-        np.concatenate(r_n)[keep],
-        np.concatenate(r_t)[keep],
+        np.concatenate([part[0] for part in parts]),
+        np.concatenate([part[1] for part in parts]),
+        np.concatenate([part[2] for part in parts]),
+        np.concatenate([part[3] for part in parts]),
         delta,
-        int(np.sum(keep[: len(grid)])),
+        len(cells[0]),
     )
 
 
