@@ -21,23 +21,31 @@ No closed form gives the smallest lambda that works, so lambda is grown
 (doubled from ``LAMBDA_START``) until three checks hold:
 
 1. **det Dh > 0 on the free space.** ``det Dh`` and its exact gradient are
-   sampled on (a) a uniform grid of spacing ``delta`` over the workspace and
-   (b) boundary layers: along the normal into free space at each sampled
-   point of each of the world's walls, at offsets growing geometrically from
-   ``1e-6 * scale`` to ``delta`` (the switches change over a layer whose width
-   shrinks like ``1 / lambda``, which a uniform grid alone would miss). Each
-   sample ``q`` stands for the disk of radius ``r_q`` round it (half a cell
-   diagonal on the grid, the gap to the next offset in a layer) and is
-   accepted when ``det Dh(q) > 2 |grad det Dh(q)| r_q``: the first-order
-   Taylor bound with a factor 2 for the curvature. This is a *numerical*
-   Lipschitz margin -- the Lipschitz constant is estimated from the exact
-   gradient at the samples, not bounded over each box -- so it is strong
-   evidence, not a proof. (c) Rosettes round every polygon vertex (where
-   ``beta`` has its kinks and purged leaves meet their parents), radii from
-   ``1e-7 * scale`` to ``delta``. Boxes that fail are split in two across their
-   dominant term until every box passes, a ``det <= 0`` is found, or the
-   evaluation budget is spent. The vertices of a polygon are kinks of its
-   ``beta``; the layer samples keep ``1e-6 * scale`` away from them.
+   sampled on boxes laid to cover the free space: (a) the cells of a uniform
+   grid of spacing ``delta`` over the workspace; (b) boundary layers: along
+   the normal into free space at points of each of the world's walls
+   ``LAYER_SPREAD * delta`` apart, at offsets growing geometrically (ratio
+   ``LAYER_RATIO``) from ``LAYER_LOW * delta / max(1, lambda)`` to ``delta``
+   (the switches change over a layer whose width shrinks like ``1 / lambda``,
+   which a uniform grid alone would miss), each box reaching half-way to the
+   next offset across the wall and half-way to the next ray along it; (c)
+   rosettes round every polygon vertex (where ``beta`` has its kinks and
+   purged leaves meet their parents), ``ROSETTE_RADII`` radii from
+   ``1e-7 * scale`` to ``delta`` by ``ROSETTE_DIRECTIONS`` directions. A box
+   with centre ``q``, unit axes ``n`` and ``t`` and half-extents ``r_n, r_t``
+   is accepted when ``det Dh(q) > 2 (|d_n det Dh(q)| r_n + |d_t det Dh(q)| r_t)``:
+   the first-order Taylor bound over the box with a factor 2 for the
+   curvature, ``d_n, d_t`` the exact directional derivatives (second-order
+   jets of ``h``). Boxes that fail are split in two across their dominant
+   term and their halves checked the same way, until every box passes, a
+   ``det <= 0`` is found, or the evaluation budget is spent: the boxes are
+   refined only where the margin fails, so a coarse start costs little
+   where ``det Dh`` is far from 0 and is as fine as needed where it is not.
+   This is a *numerical* Lipschitz margin -- the Lipschitz constant is
+   estimated from the exact gradient at each box's centre, not bounded over
+   the box -- so it is strong evidence, not a proof. The vertices of a
+   polygon are kinks of its ``beta``; the layer samples keep
+   ``1e-6 * scale`` away from them.
 2. **Boundaries onto model circles.** Every sampled boundary point of wall
    ``i`` maps to within ``1e-9 * scale`` of the model circle ``(p_i, rho_i)``.
 3. **Critical points.** The model sphere world's function, searched by
@@ -126,11 +134,18 @@ BLOCK = 8192
 LAMBDA_MAX = 1e6
 KAPPA_MAX = 50
 # Offsets of the boundary-layer samples, as fractions of the grid spacing.
-# The layer offsets grow by this ratio, from LAYER_LOW / max(1, lambda) of the grid
+# The layer offsets grow by LAYER_RATIO, from LAYER_LOW / max(1, lambda) of the grid
 # spacing to the spacing: the switching layers thin like 1 / lambda, and the
-# samples must reach inside them.
+# samples must reach inside them. Along each wall the layers' rays are
+# LAYER_SPREAD grid spacings apart: a layer box is long along its wall and thin
+# across it, and the check splits it along the wall where its margin fails.
 LAYER_RATIO = 2.0
 LAYER_LOW = 1e-4
+LAYER_SPREAD = 4
+# The rosettes round every polygon vertex: this many radii (geometric, from
+# 1e-7 scale to the grid spacing) by this many directions.
+ROSETTE_RADII = 40
+ROSETTE_DIRECTIONS = 24
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -698,22 +713,73 @@ def _grid(world: World, n: int) -> FloatArray:
 @dataclass(frozen=True, slots=True)
 class _Samples:
     """Certificate samples: points ``(K, 2)``, unit directions ``n (K, 2)`` and the
-    half-extents ``(r_n, r_t)`` of the box each stands for, along ``n`` and across it."""
+    half-extents ``(r_n, r_t)`` of the box each stands for, along ``n`` and across it;
+    the first ``cells`` are the uniform grid's."""
 
     points: FloatArray
     normal: FloatArray
     r_n: FloatArray
     r_t: FloatArray
     delta: float
+    cells: int = 0
 
 
-def _det_samples(world: World, walls: tuple[ObstacleFunction, ...], n: int, lam: float) -> _Samples:
-    """The grid cells and the boundary-layer boxes of the module notes (free centres only)."""
+_Boxes = tuple[FloatArray, FloatArray, FloatArray, FloatArray]
+
+
+def _joined(
+    pts: list[FloatArray], normals: list[FloatArray], r_n: list[FloatArray], r_t: list[FloatArray]
+) -> _Boxes:
+    """Lists of box parts joined into one set of boxes."""
+    return np.concatenate(pts), np.concatenate(normals), np.concatenate(r_n), np.concatenate(r_t)
+
+
+def _free_boxes(world: World, boxes: _Boxes) -> _Boxes:
+    """The boxes (points, directions, ``r_n``, ``r_t``) whose centres are strictly free,
+    beyond rounding (a rosette ray along an edge lies on the wall)."""
+    keep = world.clearance(boxes[0]) > 1e-12 * world.scale
+    out = tuple(np.ascontiguousarray(a[keep]) for a in boxes)
+    for a in out:
+        a.flags.writeable = False
+    return out  # type: ignore[return-value]
+
+
+@functools.lru_cache(maxsize=2)
+def _cells_and_rosettes(
+    world: World, walls: tuple[ObstacleFunction, ...], n: int
+) -> tuple[_Boxes, _Boxes]:
+    """The grid cells and the rosettes round every polygon vertex (kinks of ``beta``,
+    and junctions of purged leaves) of the module notes, free centres only: the same
+    for every lambda, so kept for the build's lambdas (worlds and walls are immutable)."""
     x0, y0, x1, y1 = world.bounds()
     delta = max(x1 - x0, y1 - y0) / n
     grid = _grid(world, n)
-    pts, normals = [grid], [np.broadcast_to([1.0, 0.0], grid.shape)]
-    r_n, r_t = [np.full(len(grid), delta / 2)], [np.full(len(grid), delta / 2)]
+    half = np.full(len(grid), delta / 2)
+    cells = _free_boxes(world, (grid, np.broadcast_to([1.0, 0.0], grid.shape), half, half))
+    radii = np.geomspace(1e-7 * world.scale, delta, ROSETTE_RADII)
+    ring_gap = 0.5 * (radii[1] / radii[0] - 1.0)
+    angles = np.linspace(0.0, 2.0 * np.pi, ROSETTE_DIRECTIONS, endpoint=False)
+    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    pts, normals, r_n, r_t = [np.zeros((0, 2))], [np.zeros((0, 2))], [np.zeros(0)], [np.zeros(0)]
+    for wall in walls:
+        if not isinstance(wall, PolygonFunction):
+            continue
+        for v in wall.vertices:
+            rose = v + radii[:, None, None] * dirs[None, :, :]
+            pts.append(rose.reshape(-1, 2))
+            normals.append(np.broadcast_to(dirs[None], rose.shape).reshape(-1, 2))
+            r_n.append(np.repeat(radii * ring_gap, len(angles)))
+            r_t.append(np.repeat(radii * np.pi / len(angles), len(angles)))
+    return cells, _free_boxes(world, _joined(pts, normals, r_n, r_t))
+
+
+def _det_samples(world: World, walls: tuple[ObstacleFunction, ...], n: int, lam: float) -> _Samples:
+    """The grid cells, the boundary-layer boxes and the rosettes of the module notes
+    (free centres only), in that order."""
+    x0, y0, x1, y1 = world.bounds()
+    delta = max(x1 - x0, y1 - y0) / n
+    cells, rosettes = _cells_and_rosettes(world, walls, n)
+    pts, normals, r_n, r_t = [np.zeros((0, 2))], [np.zeros((0, 2))], [np.zeros(0)], [np.zeros(0)]
     low = LAYER_LOW / max(1.0, lam)
     count = int(np.ceil(np.log(1.0 / low) / np.log(LAYER_RATIO))) + 1
     offsets = np.geomspace(low, 1.0, count) * delta
@@ -721,7 +787,7 @@ def _det_samples(world: World, walls: tuple[ObstacleFunction, ...], n: int, lam:
     half_gaps = 0.5 * np.diff(edges) + 0.5 * np.abs(edges[1:] + edges[:-1] - 2 * offsets)
     near_vertex = 1e-6 * world.scale
     for wall in walls:
-        count = max(8, int(np.ceil(_perimeter(wall) / delta)))
+        count = max(8, int(np.ceil(_perimeter(wall) / (delta * LAYER_SPREAD))))
         boundary, ray = wall.sample_boundary_normals(count)
         spacing = _perimeter(wall) / count
         if isinstance(wall, PolygonFunction):
@@ -734,30 +800,15 @@ def _det_samples(world: World, walls: tuple[ObstacleFunction, ...], n: int, lam:
         normals.append(np.broadcast_to(ray[:, None, :], (*shape, 2)).reshape(-1, 2))
         r_n.append(np.broadcast_to(half_gaps, shape).reshape(-1))
         r_t.append(np.full(shape[0] * shape[1], spacing / 2))
-    # Rosettes round every vertex (kinks of beta, and junctions of purged leaves):
-    # radii from 1e-7 scale to delta, 48 directions.
-    radii = np.geomspace(1e-7 * world.scale, delta, 40)
-    ring_gap = 0.5 * (radii[1] / radii[0] - 1.0)
-    angles = np.linspace(0.0, 2.0 * np.pi, 48, endpoint=False)
-    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
-    for wall in walls:
-        if not isinstance(wall, PolygonFunction):
-            continue
-        for v in wall.vertices:
-            rose = v + radii[:, None, None] * dirs[None, :, :]
-            pts.append(rose.reshape(-1, 2))
-            normals.append(np.broadcast_to(dirs[None], rose.shape).reshape(-1, 2))
-            r_n.append(np.repeat(radii * ring_gap, len(angles)))
-            r_t.append(np.repeat(radii * np.pi / len(angles), len(angles)))
-    allpts = np.concatenate(pts)
-    # strictly free, beyond rounding (a rosette ray along an edge lies on the wall)
-    keep = world.clearance(allpts) > 1e-12 * world.scale
+    layers = _free_boxes(world, _joined(pts, normals, r_n, r_t))
+    parts = (cells, layers, rosettes)
     return _Samples(
-        allpts[keep],
-        np.concatenate(normals)[keep],
-        np.concatenate(r_n)[keep],
-        np.concatenate(r_t)[keep],
+        np.concatenate([part[0] for part in parts]),
+        np.concatenate([part[1] for part in parts]),
+        np.concatenate([part[2] for part in parts]),
+        np.concatenate([part[3] for part in parts]),
         delta,
+        len(cells[0]),
     )
 
 
@@ -824,7 +875,7 @@ def _block_margin(
 
 @dataclass(frozen=True, slots=True)
 class _DetResult:
-    """The check's outcome; ``points`` and ``images``: the first pass's samples and
+    """The check's outcome; ``points`` and ``images``: the first pass's grid cells and
     their images under ``h`` (finite ones), when every sample was evaluated."""
 
     holds: bool
@@ -852,8 +903,11 @@ def _det_check(
     while len(current.points):
         det, d_n, d_t, image = _det_margin(star_map, current, cur_betas)
         if first is None and len(det) == len(current.points):
-            finite = np.all(np.isfinite(image), axis=1)
-            first = (current.points[finite], image[finite])
+            # the grid cells' images: the pull-back's guesses (the layers' and
+            # rosettes' sit where h stretches most, and Newton stalls from there)
+            cells = slice(0, current.cells)
+            finite = np.all(np.isfinite(image[cells]), axis=1)
+            first = (current.points[cells][finite], image[cells][finite])
         evaluations += len(det)
         if not np.all(np.isfinite(det)) or not np.all(np.isfinite(d_n + d_t)):
             return _DetResult(False, -math.inf, -math.inf, evaluations)
@@ -1013,9 +1067,9 @@ def _composed_critical_points(
     Given ``det Dh > 0`` (check 1) ``h`` is a diffeomorphism onto the model's free
     space, so these are all of ``phi``'s critical points. Each preimage is solved
     by Newton's method on ``h(q) = p`` (:func:`_pull_back`), from ``guesses``
-    (free points and their images: the certificate's samples) or, without them, a
-    200-per-side grid (also for the points the samples' Newton runs miss); the kind
-    is read from the Hessian of ``psi o h`` there (``phi``'s at the goal),
+    (free points and their images: the certificate's grid cells) or, without them,
+    a 200-per-side grid (also for the points the cells' Newton runs miss); the
+    kind is read from the Hessian of ``psi o h`` there (``phi``'s at the goal),
     independently of the model's.
     """
 
