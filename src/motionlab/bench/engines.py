@@ -168,10 +168,6 @@ class _Local:
             for future in done:
                 yield future.result()
 
-    def cancel(self) -> None:
-        for future in self._pending:
-            future.cancel()
-
 
 class _Dask:
     def __init__(self, client: Any, function: TaskFunction) -> None:
@@ -193,7 +189,14 @@ class _Dask:
 
 
 def _end_workers(pool: ProcessPoolExecutor) -> None:
-    """End a pool's worker processes now (the tasks they run are abandoned)."""
+    """End a pool's worker processes now (the tasks they run are abandoned).
+
+    The tasks not started are cancelled by the pool's own thread
+    (``cancel_futures``), never from here: a future cancelled here while
+    that thread marks the pool broken makes it fail (Python 3.11's
+    ``InvalidStateError``) before it closes the task pipe, and the
+    process then hangs at exit writing tasks no worker will read.
+    """
     processes = getattr(pool, "_processes", None) or {}
     for process in list(processes.values()):
         if process.is_alive():
@@ -249,7 +252,6 @@ def open_engine(
                     pool.submit(os.getpid)
             yield local
         except BaseException:
-            local.cancel()
             _end_workers(pool)
             raise
         pool.shutdown(wait=True)
