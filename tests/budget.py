@@ -15,3 +15,9 @@ SCALE = 10 if os.environ.get("HYPOTHESIS_PROFILE") == "deep" else 1
 def examples(n: int) -> int:
     """The example budget ``n``, scaled for the active profile."""
     return n * SCALE
+
+
+def count(n: int, thorough: int) -> int:
+    """``n`` under the default and CI profiles, ``thorough`` under the deep one (for a
+    count whose full size is fixed by what it reproduces, not a multiple of ``n``)."""
+    return thorough if SCALE > 1 else n

@@ -26,6 +26,22 @@ def free_region(world: World) -> shapely.Geometry:
     return free
 
 
+def random_free_starts(world: World, n: int, seed: int, margin: float = 1e-3) -> np.ndarray:
+    """``n`` seeded uniform points of the world's bounds with clearance above ``margin``
+    times its scale and at least that far from the goal."""
+    rng = np.random.default_rng(seed)
+    x0, y0, x1, y1 = world.bounds()
+    out: list[np.ndarray] = []
+    for _ in range(100):
+        pts = rng.uniform([x0, y0], [x1, y1], (4 * n, 2))
+        far = np.hypot(*(pts - np.array(world.goal)).T) > margin * world.scale
+        out.extend(pts[(world.clearance(pts) > margin * world.scale) & far])
+        if len(out) >= n:
+            break
+    assert len(out) >= n
+    return np.array(out[:n])
+
+
 def assert_descents_reach_the_goal(
     world: World, nav: StarNavigationFunction, starts: np.ndarray, max_steps: int = 3000
 ) -> None:

@@ -20,7 +20,12 @@ from motionlab.planners.result import Status
 from motionlab.planners.star_navigation import star_navigation_descent
 from motionlab.worlds import load_world
 
-from .checks import assert_descents_reach_the_goal, assert_phi_one_on_walls_zero_at_goal
+from ...budget import count
+from .checks import (
+    assert_descents_reach_the_goal,
+    assert_phi_one_on_walls_zero_at_goal,
+    random_free_starts,
+)
 
 WORLD = load_world("examples/problem2_polygons.yaml")
 # The U's root piece as the decomposition cuts it: an L, with a vertex at (13.5, 7.5)
@@ -152,3 +157,15 @@ CREPT = np.array(
 
 def test_problem2_descents_that_crept_now_reach_the_goal(nav: StarNavigationFunction) -> None:
     assert_descents_reach_the_goal(WORLD, nav, CREPT)
+
+
+def test_problem2_descents_from_random_free_starts_reach_the_goal(
+    nav: StarNavigationFunction,
+) -> None:
+    """Every seeded random free start reaches the goal along a free path with psi strictly
+    decreasing (10 under CI, the issue's 1000 under HYPOTHESIS_PROFILE=deep). Before each
+    purge had its own lambda and the descent its Newton-corrected steps, 168 of the
+    benchmark's first 200 did (the others crept into the U's top arm's corners)."""
+    starts = random_free_starts(WORLD, count(10, 1000), 3)
+    assert nav.star_map.purges[0].lam == 2.0
+    assert_descents_reach_the_goal(WORLD, nav, starts, max_steps=5000)
