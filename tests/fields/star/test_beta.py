@@ -141,3 +141,24 @@ def test_not_a_star_is_rejected() -> None:
     )
     with pytest.raises(ParameterError, match="not star-shaped"):
         kernel_center(u, "obstacles[2]")
+
+
+@given(convex_polygons(), st.floats(0.01, 0.5), st.integers(0, 2**31))
+def test_ring_distance_near_a_vertex_is_shapely_distance(
+    verts: np.ndarray, fraction: float, seed: int
+) -> None:
+    """The rosette's distance to the ring measured against the edges near its vertex
+    alone (monotone_polygon) equals shapely's distance to the whole ring."""
+    from motionlab.fields.star.beta import _ring_distance
+
+    ends = np.roll(verts, -1, axis=0)
+    reach = fraction * float(np.min(np.hypot(*(ends - verts).T)))
+    rng = np.random.default_rng(seed)
+    k = int(rng.integers(0, len(verts)))
+    angle = rng.uniform(0.0, 2.0 * np.pi, 300)
+    radius = reach * rng.uniform(0.0, 1.0, 300)
+    pts = verts[k] + radius[:, None] * np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+    ours = _ring_distance(pts, verts, ends, verts[k], 2.0 * reach)
+    ring = shapely.LinearRing(verts)
+    theirs = shapely.distance(ring, shapely.points(pts))
+    np.testing.assert_allclose(ours, theirs, rtol=1e-9, atol=1e-12 * reach)

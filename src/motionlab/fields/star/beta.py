@@ -534,18 +534,37 @@ def monotone_polygon(vertices: FloatArray, center: FloatArray, outer: bool) -> P
     radii = np.geomspace(1e-6, 0.25, 12) * shortest
     angles = np.linspace(0.0, 2.0 * np.pi, 720, endpoint=False)
     dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
-    rose = (ring[:, None, None, :] + radii[None, :, None, None] * dirs[None, None]).reshape(-1, 2)
+    roses = ring[:, None, None, :] + radii[None, :, None, None] * dirs[None, None]
+    rose = roses.reshape(-1, 2)
     wall = PolygonFunction(center=center, outer=outer, vertices=ring)
-    # free side, beyond a hair from the walls (the rays along an edge lie on it)
-    _, feet = segment_projection(rose[:, None, :], ring[None], ends[None])
-    off = np.min(np.hypot(*np.moveaxis(feet - rose[:, None, :], -1, 0)), axis=1)
-    free = (wall.inside(rose) == outer) & (off > 1e-9 * shortest)
+    # free side, beyond a hair from the walls (the rays along an edge lie on it);
+    # only the edges within twice the rosette's reach of its vertex can come that
+    # close to a rosette point, so each rosette is measured against those alone
+    hair = 1e-9 * shortest
+    off = np.concatenate(
+        [
+            _ring_distance(r.reshape(-1, 2), ring, ends, v, 2.0 * radii[-1] + hair)
+            for v, r in zip(ring, roses, strict=True)
+        ]
+    )
+    free = (wall.inside(rose) == outer) & (off > hair)
     rose = rose[free]
     for alpha in ALPHAS:
         wall = PolygonFunction(center=center, outer=outer, vertices=ring, alpha=alpha)
         if bool(np.all(radial_slope(wall, rose) > 0)):
             return wall
     return wall
+
+
+def _ring_distance(
+    points: FloatArray, ring: FloatArray, ends: FloatArray, vertex: FloatArray, reach: float
+) -> FloatArray:
+    """Distance from ``points (K, 2)`` to the edges ``ring[k] -> ends[k]`` that pass within
+    ``reach`` of ``vertex`` (the others are farther than ``reach - |p - vertex|``)."""
+    _, at_vertex = segment_projection(vertex, ring, ends)
+    near = np.hypot(*(at_vertex - vertex).T) <= reach
+    _, feet = segment_projection(points[:, None, :], ring[near][None], ends[near][None])
+    return np.asarray(np.min(np.hypot(*np.moveaxis(feet - points[:, None, :], -1, 0)), axis=1))
 
 
 def drop_collinear(vertices: ArrayLike, rtol: float = 1e-12) -> FloatArray:
