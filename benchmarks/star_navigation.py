@@ -24,8 +24,8 @@ cache): ``build_seconds`` beside ``naive_build_seconds``, the same build with
 every wall evaluated by its own generic-jet ``beta`` (no shared edge layout, the
 reference the tests compare the fast path with) and the det Dh check's starting
 boxes as they were before (layer offsets in the ratio 1.166, layer rays one
-grid spacing apart, rosettes of 48 directions: 157 658 evaluations instead of
-57 826, the same det_min and margin on problem 2), run once;
+grid spacing apart, rosettes of 48 directions: on problem 2 about 2.7 times the
+evaluations, and the same det_min and margin to 1e-12), run once;
 ``ratio`` is naive over fast. The machine's load average is printed beside the
 times (timings under load are upper bounds).
 
