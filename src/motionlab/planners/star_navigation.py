@@ -4,8 +4,9 @@ The function is built and its lambda certified by
 :func:`motionlab.fields.star.star_navigation.star_navigation_function`; the
 descent (:func:`descend_starts`) is the sphere-world planner's line search on
 ``psi`` (:mod:`motionlab.planners.navigation`) along the model world's steepest
-descent carried back by ``Dh^-1``, each straight step tested exactly against
-the walls (why, with the measurements: :func:`descend_starts`).
+descent carried back by ``Dh^-1``, each step corrected by Newton's method onto
+the preimage of its model target and tested exactly against the walls (why,
+with the measurements: :func:`descend_starts`).
 ``info['certified']`` says whether the certificate held; when it did not,
 the descent still runs (its status tells where it ended) but nothing
 guarantees the goal is the only attractor.
@@ -115,11 +116,20 @@ def descend_starts(
        not kept): the underside from x = 12 to 11.00003, at clearance 2e-6,
        is the image of a model segment 2e-3 long, and at the tip's corner the
        accepted model steps fall to 2e-8 (Newton fails beyond: the map round
-       the corner at that distance is too nonlinear). What is left
-       is the construction: a purge that does not squeeze the leaf's whole
-       boundary into a sliver of its chord's image (a leaf centre deeper in
-       its parent, a lambda per purge) and model disks whose flow does not
-       cross a leaf's footprint.
+       the corner at that distance is too nonlinear).
+    4. Why both fell short, measured along the stall above: ``psi`` along ``d``
+       is noisy by 1e-10 to 1e-9 for every step below 1e-6 (one rounding of
+       ``x = 11``, 1.8e-15, moves the model point by 1e-9 where ``Dh`` stretches
+       by 9e5), and curved beyond (2e4 along the wall, so a straight step leaves
+       the curved preimage of the model's flow line): the straight steps that
+       still decrease ``psi`` shrink to 1e-9. With the purge's lambda 2 the
+       stretch is 1.5e4, the rounding 1e-11, but the curvature the same, and
+       the same 32 of the first 200 starts still crept at the arm's corners at
+       clearance 3e-5 to 5e-4 (steps 2e-7). With both the purge's own lambda
+       (:meth:`motionlab.fields.star.star_navigation.StarWorld.purge_lambdas`)
+       and the Newton-corrected steps below, those 32 and 60 more reach the
+       goal; with the corrected steps alone (lambda 128 for the purge) none of
+       the 32 does (they stop 1e-5 from the tip's corner: rounding again).
 
     The rule
     --------
@@ -129,17 +139,23 @@ def descend_starts(
     -|grad psi_model|^2 / |Dh^-1 grad psi_model| < 0``, so it descends ``psi o h``,
     and its flow is the image of the model's gradient flow, which reaches the
     goal from almost every start (Rimon & Koditschek 1992) and is well
-    conditioned. The line search is the sphere-world planner's otherwise:
-    the step ``t`` doubles, is capped by the world's size, and is halved
-    until ``psi`` drops by the Armijo margin ``ARMIJO * t * |slope|``, the new
-    direction turns by less than ``MAX_TURN`` and the straight step meets no
-    wall (exactly, :func:`motionlab.geometry.intersect.segments_enter`, so the
-    path never leaves free space and may run along a wall closer than its step);
-    so ``psi`` (and ``phi``) strictly decrease. Every start
-    still moving evaluates its next candidates ``t, t/2, ...`` in one batch with
-    all the other starts' (one pass of the map), and the first candidate that
-    passes is taken, the one a sequential halving would reach; ``evaluations``
-    counts the ``psi`` values the sequential rule would use.
+    conditioned. A candidate step ``t`` aims at the model point ``h(x) + t Dh d``
+    (the model's steepest descent, a model step ``t |Dh d|``): from ``x + t d``,
+    at most ``NEWTON`` Newton corrections on ``h(y) = h(x) + t Dh d``, until
+    ``h(y)`` lies within ``ETA`` times the model step of it, so the step lands on the
+    curved preimage of the model's path where a straight step would leave it.
+    The line search is the sphere-world planner's otherwise: the step ``t``
+    doubles, is capped by the world's size, and is halved until ``h(y)`` is that
+    near its target, ``psi`` drops by the Armijo margin ``ARMIJO * t * |slope|``,
+    the new direction turns by less than ``MAX_TURN`` and the straight step
+    ``x y`` meets no wall (exactly,
+    :func:`motionlab.geometry.intersect.segments_enter`, so the path never leaves
+    free space and may run along a wall closer than its step); so ``psi`` (and
+    ``phi``) strictly decrease from vertex to vertex. Every start still moving
+    evaluates its next candidates ``t, t/2, ...`` (and their corrections) in one
+    batch with all the other starts' (one pass of the map), and the first
+    candidate that passes is taken, the one a sequential halving would reach;
+    ``evaluations`` counts the map evaluations the sequential rule would use.
     """
     pts = np.array(starts, dtype=float).reshape(-1, 2)
     goal = np.asarray(world.goal, dtype=float)

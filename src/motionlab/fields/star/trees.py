@@ -45,7 +45,30 @@ switch ``sigma_L`` of :mod:`motionlab.fields.star.star_map` built from every
 wall present at that stage (including ``P``), so ``f`` is the identity on
 every other boundary exactly (``sigma_L = 0`` there) and ``T_L`` on the
 leaf's. Its image of the tree minus the leaf is the tree with ``P`` in place
-of ``P u L``.
+of ``P u L``. This is Rimon & Koditschek's purging transformation [1]_ (sec.
+5): a leaf is flattened onto the part of its parent's boundary it covers, so
+that after the purges only stars are left for the star-to-sphere map.
+
+The purge's own lambda
+----------------------
+Within its switching layer the purge moves the leaf's boundary the whole way
+onto the chord (problem 2's U: up to 2.6, its top arm's tip onto the chord
+at ``x = 13.5``), so ``f`` stretches the normal direction there by about that
+distance over the layer's width, which shrinks like ``1 / lambda``; behind it
+the star map's own layer stretches again. With the star map's lambda (128 on
+problem 2) for both, the composed layer along the leaf was about ``1e-5``
+thick, ``Dh``'s singular values reached ``9e5`` and ``7e-4`` there, and a
+point's rounding alone (``1.8e-15`` at ``x = 11``) moved the model point by
+``1e-9``: more than the model's whole path round the leaf's tip corner at the
+clearance the descent hugged it, so descents stalled at the arm's corners.
+Each purge therefore gets its own lambda
+(:meth:`~motionlab.fields.star.star_navigation.StarWorld.purge_lambdas`): the
+smallest ``1/16 * 2^k`` whose purge has ``det Df > 0`` at the certificate's
+samples (2 on problem 2, where 1 folds beside the quadrilateral); the
+certificate then checks the composed map as for any other lambda. The
+thicker layer (about 60 times on problem 2) is what lets the descent
+(:func:`motionlab.planners.star_navigation.descend_starts`) round the leaf's
+corners.
 
 Junctions
 ---------
@@ -374,6 +397,7 @@ class PurgeMap:
         ``h_e``.
     goal : (2,) ndarray
     goal_saturation, lam : float
+        ``l_d`` and the purge's own lambda (module notes).
     """
 
     leaf: PolygonFunction
