@@ -7,8 +7,11 @@ in this process (no engine, no database). For each engine and worker count:
 
 - ``end_to_end_runs_per_s``: runs over the whole ``run_benchmark`` call, including
   drawing the worlds, starting the pool or the Dask cluster and writing SQLite;
-- ``steady_runs_per_s``: runs finished after the first batch, over the time from
-  the first batch's rows to the last's (start-up excluded);
+- ``steady_runs_per_s``: the same tasks, their worlds drawn beforehand, on a fresh
+  engine (:func:`~motionlab.bench.engines.run_tasks`, no database): runs finished
+  after the first batch over the time from the first batch's rows to the last's
+  (start-up excluded). Within ``run_benchmark`` rows wait until every world is
+  drawn, so its own marks would count a queue of finished rows as throughput;
 - ``vs_serial``: steady throughput over the serial baseline.
 
 ``scaling`` per engine is steady throughput with 2 workers over that with 1
@@ -33,6 +36,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from motionlab.bench.engines import run_tasks
 from motionlab.bench.runner import BenchConfig, run_benchmark
 from motionlab.bench.tasks import WorldTask, make_worlds, run_batch
 
@@ -45,10 +49,26 @@ CONFIG = BenchConfig(
 )
 
 
+def make_tasks() -> list[WorldTask]:
+    """The experiment's tasks, every world drawn."""
+    records = make_worlds(CONFIG.kind, CONFIG.seed, CONFIG.worlds, CONFIG.obstacles)
+    return [WorldTask(r.world_id, r.world, CONFIG.planners, r.parsed) for r in records]
+
+
+def steady(engine: str, workers: int, tasks: list[WorldTask]) -> float:
+    """Runs per second after the first batch's rows, the worlds drawn beforehand."""
+    marks: list[tuple[float, int]] = []
+    done = 0
+    for rows in run_tasks(engine, tasks, workers):
+        done += len(rows)
+        marks.append((time.perf_counter(), done))
+    (t_first, n_first), (t_last, n_last) = marks[0], marks[-1]
+    return (n_last - n_first) / (t_last - t_first) if t_last > t_first else float("nan")
+
+
 def serial_baseline() -> float:
     """Runs per second of the tasks run in this process, one after another."""
-    records = make_worlds(CONFIG.kind, CONFIG.seed, CONFIG.worlds, CONFIG.obstacles)
-    tasks = [WorldTask(r.world_id, r.world, CONFIG.planners, r.parsed) for r in records]
+    tasks = make_tasks()
     # One untimed task first: the workers' imports fall in their start-up,
     # which the steady figures leave out, so the baseline leaves them out too.
     run_batch(tasks[:1])
@@ -64,32 +84,20 @@ def cpu_s() -> float:
     return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
-def measure(engine: str, workers: int, folder: Path) -> dict[str, Any]:
-    """One fresh experiment on ``engine``; its end-to-end and steady throughput."""
-    marks: list[tuple[float, int]] = []
+def measure(engine: str, workers: int, folder: Path, tasks: list[WorldTask]) -> dict[str, Any]:
+    """One fresh experiment on ``engine`` (end to end), then the steady throughput."""
     cpu_began = cpu_s()
-
-    def progress(done: int, total: int) -> None:
-        marks.append((time.perf_counter(), done))
-
     began = time.perf_counter()
     summary = run_benchmark(
-        CONFIG,
-        folder / f"{engine}-{workers}.sqlite",
-        engine=engine,
-        workers=workers,
-        progress=progress,
+        CONFIG, folder / f"{engine}-{workers}.sqlite", engine=engine, workers=workers
     )
     elapsed = time.perf_counter() - began
     cpu_per_run = (cpu_s() - cpu_began) / summary.runs_stored
-    # marks[0] is the (0, total) call before any task; marks[1] the first task's rows.
-    (t_first, n_first), (t_last, n_last) = marks[1], marks[-1]
-    steady = (n_last - n_first) / (t_last - t_first) if t_last > t_first else float("nan")
     return {
         "runs": summary.runs_stored,
         "end_to_end_s": elapsed,
         "end_to_end_runs_per_s": summary.runs_stored / elapsed,
-        "steady_runs_per_s": steady,
+        "steady_runs_per_s": steady(engine, workers, tasks),
         "cpu_s_per_run": cpu_per_run,
     }
 
@@ -108,9 +116,10 @@ def main() -> None:
         },
         "serial_runs_per_s": baseline,
     }
+    tasks = make_tasks()
     with tempfile.TemporaryDirectory() as tmp:
         for engine in ("local", "dask"):
-            figures = {str(w): measure(engine, w, Path(tmp)) for w in (1, 2)}
+            figures = {str(w): measure(engine, w, Path(tmp), tasks) for w in (1, 2)}
             for f in figures.values():
                 f["vs_serial"] = f["steady_runs_per_s"] / baseline
             one, two = figures["1"]["steady_runs_per_s"], figures["2"]["steady_runs_per_s"]
