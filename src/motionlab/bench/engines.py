@@ -36,15 +36,14 @@ import logging
 import math
 import multiprocessing
 import os
-import sys
 import threading
 import time
-import warnings
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from contextlib import contextmanager
 from typing import Any, Protocol
 
+from motionlab._forking import can_fork, forking_quietly
 from motionlab.bench.tasks import WorldTask, preload, run_batch
 from motionlab.errors import ParameterError
 from motionlab.specs import check_whole
@@ -97,15 +96,10 @@ def _watch_parent(parent: int) -> None:
 def local_start_method() -> str:
     """How the local engine starts its workers: ``'fork'`` when that is safe, else ``'spawn'``.
 
-    Forked on Linux while this process runs no Python thread but its main
-    one: forking a process whose other threads may hold a lock (a progress
-    bar, a Dask client) can deadlock the child. Elsewhere (macOS, where
-    system libraries may not survive a fork, and Windows, which cannot
-    fork) and whenever another thread runs, workers are spawned.
+    Forked while :func:`motionlab._forking.can_fork` (Linux, no Python thread
+    but the main one); spawned otherwise.
     """
-    if sys.platform.startswith("linux") and threading.active_count() == 1:
-        return "fork"
-    return "spawn"
+    return "fork" if can_fork() else "spawn"
 
 
 def _start_worker(parent: int, planners: Sequence[str]) -> None:
@@ -237,15 +231,7 @@ def open_engine(
         )
         local = _Local(pool, function)
         try:
-            with warnings.catch_warnings():
-                # Python 3.12+ warns at any fork while other threads exist; the
-                # only ones here (local_start_method) are NumPy's idle BLAS
-                # threads, whose locks a worker (it plans, nothing else) never needs.
-                warnings.filterwarnings(
-                    "ignore",
-                    message=r".*use of fork\(\) may lead to deadlocks",
-                    category=DeprecationWarning,
-                )
+            with forking_quietly():
                 # Start every worker now (forked: all at the first submit;
                 # spawned: one per submit until there are `workers`).
                 for _ in range(workers):

@@ -7,7 +7,9 @@
 # two stars): lambda 128 certifies (64 and 32 do not: det Dh < 0 next to
 # the box corners; at 128: det Dh > 0, 1 minimum, 4 saddles); kappa 8 (the model is Morse from
 # kappa 2, but at small kappa the descent creeps along the walls' thin
-# switching layers).
+# switching layers). The purge of the U's top arm into its root has its own
+# lambda, chosen by its own check (2: the smallest power of two from 1/16 whose
+# purge keeps det Df > 0; the composed map is certified with it).
 name: "problem 2: polygon obstacles"
 boundary: {box: {min: [0, 0], max: [20, 12]}}
 start: [1, 6]

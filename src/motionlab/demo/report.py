@@ -5,14 +5,13 @@ from __future__ import annotations
 import html
 import json
 import math
-import sys
 import time
-import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from motionlab._forking import can_fork, forking_quietly
 from motionlab.errors import ParameterError
 from motionlab.jsonable import to_jsonable
 from motionlab.specs import check_whole
@@ -208,17 +207,15 @@ def _timed_build(spec: SectionSpec, out: Path) -> Section:
 
 
 def _fork_context() -> Any:
-    """The ``fork`` multiprocessing context on Linux, else ``None``.
+    """The ``fork`` multiprocessing context when forking is safe, else ``None``.
 
-    Forked workers inherit the imported library and need not import it again.
-    Elsewhere (macOS, where system libraries may not survive a fork, and
-    Windows, which cannot fork) the parts run in this process.
+    Forked workers inherit the imported library and need not import it again;
+    when forking is not safe (:func:`motionlab._forking.can_fork`) the parts
+    run in this process.
     """
     import multiprocessing
 
-    if not sys.platform.startswith("linux"):
-        return None
-    return multiprocessing.get_context("fork")
+    return multiprocessing.get_context("fork") if can_fork() else None
 
 
 def run_demo(
@@ -270,17 +267,9 @@ def run_demo(
 
         done: dict[str, Section] = {}
         with (
-            warnings.catch_warnings(),
+            forking_quietly(),
             ProcessPoolExecutor(min(workers, total), mp_context=context) as pool,
         ):
-            # Python 3.12+ warns at a fork while other threads exist; here they
-            # are only NumPy's idle BLAS threads, whose locks the workers (which
-            # compute and draw, nothing else) never need.
-            warnings.filterwarnings(
-                "ignore",
-                message=r".*use of fork\(\) may lead to deadlocks",
-                category=DeprecationWarning,
-            )
             # Costly parts first (a stable sort keeps report order among equals).
             futures = {
                 pool.submit(_timed_build, spec, out): spec.key
