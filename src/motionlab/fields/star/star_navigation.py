@@ -76,7 +76,6 @@ References
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import math
 from dataclasses import dataclass, field
@@ -248,16 +247,18 @@ class StarWorld:
         pts = np.asarray(points, dtype=float)
         chosen: list[float] = []
         for purge in template:
+            # The walls' functions do not depend on lambda: evaluated once per purge.
+            terms = purge.unswitched(pts, second=False)
             lam_l = PURGE_LAMBDA_START
             while True:
-                trial = dataclasses.replace(purge, lam=min(lam_l, lam_max))
+                trial = min(lam_l, lam_max)
                 with np.errstate(all="ignore"):
-                    fx, fy = trial.jets(pts, second=False)
+                    fx, fy = purge.switched(terms, trial)
                 det = fx.gx * fy.gy - fx.gy * fy.gx
                 if lam_l >= lam_max or bool(np.all(np.isfinite(det)) and np.all(det > 0)):
                     break
                 lam_l *= 2.0
-            chosen.append(trial.lam)
+            chosen.append(trial)
             pts = np.stack([fx.v, fy.v], axis=-1)
         return tuple(chosen)
 

@@ -109,7 +109,7 @@ from motionlab.fields.star.beta import (
     wall_jets,
 )
 from motionlab.fields.star.jet import Jet, coordinates
-from motionlab.fields.star.star_map import goal_function, switch
+from motionlab.fields.star.star_map import goal_function, saturated, switch
 
 __all__ = ["TIP_DEPTH", "PurgeMap", "StarTree", "decompose", "explicit_tree"]
 
@@ -412,11 +412,14 @@ class PurgeMap:
 
     def jets(self, points: FloatArray, second: bool = True) -> tuple[Jet, Jet]:
         """``f`` at ``points (..., 2)`` as jets."""
+        return self.switched(self.unswitched(points, second), self.lam)
+
+    def unswitched(self, points: FloatArray, second: bool = True) -> PurgeTerms:
+        """Everything in ``f`` at ``points (..., 2)`` that does not depend on ``lambda``."""
         x, y = coordinates(points, second)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             betas = wall_jets(self.walls, points, second)
             gamma = goal_function(points, self.goal, self.goal_saturation, second)
-            sigma = switch(betas, self.saturation, gamma, self.index, self.lam)
             beta = betas[self.index]
             c = self.leaf.center
             dx, dy = x - float(c[0]), y - float(c[1])
@@ -424,4 +427,34 @@ class PurgeMap:
             factor = (beta + self.height) / (along.square() + beta.square()).sqrt()
             mx = dx * factor + float(c[0]) - x
             my = dy * factor + float(c[1]) - y
-            return x + sigma * mx, y + sigma * my
+            return PurgeTerms(x, y, saturated(betas, self.saturation), gamma, mx, my)
+
+    def switched(self, terms: PurgeTerms, lam: float) -> tuple[Jet, Jet]:
+        """``f = q + sigma_L (T_L(q) - q)`` from its ``lambda``-free ``terms``, with ``lam``."""
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            sigma = switch([], self.saturation, terms.gamma, self.index, lam, terms.b)
+            return terms.x + sigma * terms.mx, terms.y + sigma * terms.my
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class PurgeTerms:
+    """The ``lambda``-free terms of a purge at some points (:meth:`PurgeMap.unswitched`).
+
+    Attributes
+    ----------
+    x, y : Jet
+        The coordinates.
+    b : list of Jet
+        The saturated obstacle functions of the stage's walls.
+    gamma : Jet
+        The goal function.
+    mx, my : Jet
+        ``T_L(q) - q``.
+    """
+
+    x: Jet
+    y: Jet
+    b: list[Jet]
+    gamma: Jet
+    mx: Jet
+    my: Jet
