@@ -1,10 +1,12 @@
 """Forked worker processes: when forking is safe, and its warning silenced once.
 
 Forked workers inherit the imported library, so they start in milliseconds
-instead of importing it again (about a second each). Forking is used on Linux
-only while this process runs no Python thread but its main one: a fork while
-another thread may hold a lock (a progress bar's, a Dask client's) can
-deadlock the child. Elsewhere (macOS, where system libraries may not survive
+instead of importing it again (about a second each). The bench forks on Linux
+only while this process runs no Python thread but its main one
+(:func:`can_fork`): a fork while another thread may hold a lock (a progress
+bar's, a Dask client's) can deadlock the child. The demo forks whenever
+:func:`fork_supported`: its parts start from a process that runs no library
+threads of its own. Elsewhere (macOS, where system libraries may not survive
 a fork, and Windows, which cannot fork) callers spawn workers or stay in
 process.
 """
@@ -17,12 +19,17 @@ import warnings
 from collections.abc import Iterator
 from contextlib import contextmanager
 
-__all__ = ["can_fork", "forking_quietly"]
+__all__ = ["can_fork", "fork_supported", "forking_quietly"]
+
+
+def fork_supported() -> bool:
+    """True where workers may be forked at all: on Linux."""
+    return sys.platform.startswith("linux")
 
 
 def can_fork() -> bool:
     """True on Linux while this process runs no Python thread but its main one."""
-    return sys.platform.startswith("linux") and threading.active_count() == 1
+    return fork_supported() and threading.active_count() == 1
 
 
 @contextmanager

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from motionlab._forking import can_fork, forking_quietly
+from motionlab._forking import fork_supported, forking_quietly
 from motionlab.errors import ParameterError
 from motionlab.jsonable import to_jsonable
 from motionlab.specs import check_whole
@@ -207,15 +207,16 @@ def _timed_build(spec: SectionSpec, out: Path) -> Section:
 
 
 def _fork_context() -> Any:
-    """The ``fork`` multiprocessing context when forking is safe, else ``None``.
+    """The ``fork`` multiprocessing context on Linux, else ``None``.
 
-    Forked workers inherit the imported library and need not import it again;
-    when forking is not safe (:func:`motionlab._forking.can_fork`) the parts
+    Forked workers inherit the imported library and need not import it again.
+    Elsewhere (:func:`motionlab._forking.fork_supported`: macOS, where system
+    libraries may not survive a fork, and Windows, which cannot fork) the parts
     run in this process.
     """
     import multiprocessing
 
-    return multiprocessing.get_context("fork") if can_fork() else None
+    return multiprocessing.get_context("fork") if fork_supported() else None
 
 
 def run_demo(

@@ -1008,6 +1008,9 @@ def _pull_back(
     """
     tol = 1e-12 * nav.world.scale
     n = len(targets)
+    if n == 0:
+        # No obstacle, no saddle to pull back (a bare box or disk world).
+        return []
 
     def residual(points: FloatArray, rows: NDArray[np.intp]) -> tuple[FloatArray, FloatArray]:
         with np.errstate(all="ignore"):
