@@ -20,6 +20,7 @@ import pytest
 import yaml
 from starlette.testclient import TestClient
 
+import motionlab as ml
 from motionlab.cspace.raster import cspace_map
 from motionlab.errors import MotionlabError
 from motionlab.fields.potential import PotentialField
@@ -408,10 +409,37 @@ def test_field_bad_input(client: TestClient, body: dict[str, Any], expected: str
     assert message.startswith(expected)
 
 
-def test_field_navigation_needs_a_sphere_world(client: TestClient) -> None:
+def test_field_navigation_on_a_polygon_world_is_its_star_world_function(
+    client: TestClient,
+) -> None:
     world = world_of("problem2_polygons")
+    n = 12
+    body = client.post(
+        "/api/field", json={"world": world, "kind": "navigation", "resolution": n}
+    ).json()
+    assert body["params"]["kappa"] == 8.0 and body["params"]["lam"] == 128.0
+    assert body["params"]["certificate"]["holds"] is True
+    kinds = [c["kind"] for c in body["critical_points"]]
+    # The Morse relation of a navigation function with 4 obstacles.
+    assert (kinds.count("minimum"), kinds.count("saddle"), kinds.count("maximum")) == (1, 4, 0)
+    assert body["descent"]["status"] == "reached"
+    fld = ml.field("navigation", load_world(EXAMPLES / "problem2_polygons.yaml"))
+    box = body["region"]
+    grid = np.stack(
+        np.meshgrid(np.linspace(box[0], box[2], n), np.linspace(box[1], box[3], n)), axis=-1
+    )
+    expected = fld.value(grid)
+    got = np.array([np.nan if v is None else v for v in body["values"]]).reshape(n, n)
+    free = ~np.isnan(got)
+    assert free.sum() > n * n // 2
+    np.testing.assert_allclose(got[free], expected[free], rtol=2**-23)
+
+
+def test_field_navigation_out_of_the_star_method_s_reach_is_a_400(client: TestClient) -> None:
+    world = world_of("problem2_polygons")
+    del world["boundary"]
     message = error_of(client.post("/api/field", json={"world": world, "kind": "navigation"}))
-    assert message.startswith("boundary: a navigation function needs a sphere world")
+    assert "boundary" in message
 
 
 # ------------------------------------------------------------------ cspace

@@ -246,7 +246,8 @@ def field(kind: str, world: World, **params: Any) -> Field:
         For an unknown kind or keyword, or a value out of its range.
     WorldError
         For a world the field is not defined on (a navigation function needs
-        a sphere world).
+        a bounded world of stars and trees of stars; a sphere world takes the
+        sphere-world function).
 
     Examples
     --------

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -25,6 +25,10 @@ from motionlab.serve.limits import Limits, check_world_size, over
 from motionlab.specs import check_box
 from motionlab.worlds import World, world_from_dict, world_to_dict
 from motionlab.worlds.io import parse_world_text
+
+if TYPE_CHECKING:
+    from motionlab.fields.navigation import NavigationFunction
+    from motionlab.fields.star.star_navigation import StarNavigationFunction
 
 __all__ = [
     "check",
@@ -157,14 +161,6 @@ def _plan(world: World, planner: str, options: Mapping[str, Any]) -> dict[str, A
     return data
 
 
-def _region(region: object, world: World, margin: float) -> tuple[float, float, float, float]:
-    from motionlab.fields.field import default_region
-
-    if region is None:
-        return default_region(world, margin)
-    return check_box(region, "region")
-
-
 def _float32(values: FloatArray) -> list[float | None]:
     """Grid values rounded to float32 precision, non-finite as ``None`` (JSON null)."""
     flat = np.asarray(values, dtype=np.float32).astype(float).ravel()
@@ -208,7 +204,8 @@ def field(
         --json``), ``descent`` (``plan --json`` of the matching planner, or
         ``None`` without a start), ``params``.
     """
-    from motionlab.fields.critical import find_critical_points
+    from motionlab.fields.field import critical_points as find_critical_points
+    from motionlab.fields.field import field as build_field
     from motionlab.fields.registry import field_spec
 
     parsed = parse_world(world, limits)
@@ -225,27 +222,16 @@ def field(
     options = planner_options(planner, given)
     if options.get("kappa") == "auto":
         raise ParameterError("params.kappa: the field needs a number >= 1, not 'auto'")
-    value: FieldFn
-    gradient: FieldFn
-    hessian: FieldFn
-    if kind == "potential":
-        from motionlab.fields.potential import PotentialField
-
-        pot = PotentialField.from_world(parsed, **options)
-        value, gradient, hessian = pot.value, pot.gradient, pot.hessian
-        scale, margin, used = (
-            pot.length_scale,
-            2 * max(pot.q_star, default=pot.d_star),
-            pot.parameters(),
-        )
-    else:
-        from motionlab.fields.navigation import navigation_function
-
-        nav = navigation_function(parsed, options.get("kappa"))
-        # psi's gradient has phi's direction without underflowing (as the CLI's).
-        value, gradient, hessian = nav.value, nav.psi_gradient, nav.psi_hessian
-        scale, margin, used = nav.length_scale(), 0.0, {"kappa": nav.kappa}
-    box = _region(region, parsed, margin)
+    fld = build_field(kind, parsed, **{k: v for k, v in options.items() if k in declared})
+    value = fld.value
+    gradient: FieldFn = fld.gradient
+    if kind == "navigation":
+        # psi's gradient has phi's direction without underflowing (as the CLI's);
+        # the sphere-world and the star-world functions both have it.
+        nav = cast("NavigationFunction | StarNavigationFunction", fld.implementation)
+        gradient = nav.psi_gradient
+    used = {k: v for k, v in fld.parameters().items() if v is not None}
+    box = fld.region if region is None else check_box(region, "region")
     n = int(resolution)
     xs = np.linspace(box[0], box[2], n)
     ys = np.linspace(box[1], box[3], n)
@@ -263,18 +249,8 @@ def field(
         norm = np.linalg.norm(g, axis=-1, keepdims=True)
         directions = np.where(norm > 0, g / norm, 0.0)
     critical_points: list[Any] | None = None
-    if critical and kind == "navigation":
-        from motionlab.fields.navigation import navigation_critical_points
-
-        morse = navigation_critical_points(parsed, options.get("kappa"), region=box)
-        critical_points = [c.to_dict() for c in morse.points]
-    elif critical:
-
-        def is_free(pts: FloatArray) -> NDArray[np.bool_]:
-            return np.asarray(parsed.clearance(pts) > 0)
-
-        found = find_critical_points(value, gradient, hessian, box, is_free, scale)
-        critical_points = [c.to_dict() for c in found]
+    if critical:
+        critical_points = [c.to_dict() for c in find_critical_points(fld, box)]
     descent = None
     if parsed.start is not None and parsed.goal is not None:
         descent = _plan(parsed, planner, options)
