@@ -71,6 +71,7 @@ from numpy.typing import NDArray
 from scipy.ndimage import maximum_filter, minimum_filter
 from scipy.optimize import minimize, root
 
+from motionlab._linalg import solve_2x2_stack
 from motionlab.errors import ParameterError
 from motionlab.fields.result import Box, FieldFn, classify_hessian
 from motionlab.geometry.angles import angle_difference
@@ -455,14 +456,7 @@ def _newton_all(
         jtg = np.einsum("pki,pk->pi", hm, gr)
         scale = 0.5 * (jtj[:, 0, 0] + jtj[:, 1, 1]) + 1e-300
         a = jtj + (lam[run] * scale)[:, None, None] * np.eye(2)
-        det = a[:, 0, 0] * a[:, 1, 1] - a[:, 0, 1] * a[:, 1, 0]
-        step = -np.stack(
-            [
-                (a[:, 1, 1] * jtg[:, 0] - a[:, 0, 1] * jtg[:, 1]) / det,
-                (a[:, 0, 0] * jtg[:, 1] - a[:, 1, 0] * jtg[:, 0]) / det,
-            ],
-            axis=1,
-        )
+        step = -solve_2x2_stack(a, jtg)
         size = np.linalg.norm(step, axis=1)
         step *= np.minimum(1.0, cap / np.where(size > 0, size, 1.0))[:, None]
         size = np.minimum(size, cap)
@@ -511,14 +505,7 @@ def _polish(gradient: FieldFn, hessian: FieldFn, x: FloatArray, rounds: int = 3)
             break
         g = np.asarray(gradient(x), dtype=float).reshape(-1, 2)
         hm = np.asarray(hessian(x), dtype=float).reshape(-1, 2, 2)
-        det = hm[:, 0, 0] * hm[:, 1, 1] - hm[:, 0, 1] * hm[:, 1, 0]
-        step = np.stack(
-            [
-                (hm[:, 1, 1] * g[:, 0] - hm[:, 0, 1] * g[:, 1]) / det,
-                (hm[:, 0, 0] * g[:, 1] - hm[:, 1, 0] * g[:, 0]) / det,
-            ],
-            axis=1,
-        )
+        step = solve_2x2_stack(hm, g)
         trial = x - step
         gt = np.asarray(gradient(trial), dtype=float).reshape(-1, 2)
         better = np.all(np.isfinite(trial), axis=1) & np.all(np.isfinite(gt), axis=1)

@@ -27,6 +27,7 @@ from typing import Any, cast
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from motionlab._linalg import solve_2x2_stack
 from motionlab.errors import ParameterError
 from motionlab.fields.star.star_navigation import (
     StarNavigationFunction,
@@ -236,18 +237,14 @@ def _model_state(
     """``(psi, h, Dh, grad psi_model, Dh^-1 grad psi_model)`` at ``points (K, 2)``."""
     with np.errstate(all="ignore"):
         psi, point, jac, fm = nav.model_state(points)
-        back = _solve(jac, fm)
+        back = _inverse_times(jac, fm)
     return psi, point, jac, fm, back
 
 
-def _solve(jac: FloatArray, r: FloatArray) -> FloatArray:
+def _inverse_times(jac: FloatArray, r: FloatArray) -> FloatArray:
     """``Dh^-1 r`` for stacks of 2 x 2 ``Dh`` (NaN where ``det Dh`` is 0)."""
-    a, b_, c, e = jac[..., 0, 0], jac[..., 0, 1], jac[..., 1, 0], jac[..., 1, 1]
     with np.errstate(all="ignore"):
-        det = a * e - b_ * c
-        return np.stack(
-            [(e * r[..., 0] - b_ * r[..., 1]) / det, (a * r[..., 1] - c * r[..., 0]) / det], axis=-1
-        )
+        return solve_2x2_stack(jac, r)
 
 
 def _line_search(
@@ -291,7 +288,7 @@ def _line_search(
             )
             if not np.any(far):
                 break
-            y[far] = y[far] - _solve(cand[2][far], miss[far])
+            y[far] = y[far] - _inverse_times(cand[2][far], miss[far])
             again = _candidates(nav, y, far)
             for mine, new in zip(cand, again, strict=True):
                 mine[far] = new[far]

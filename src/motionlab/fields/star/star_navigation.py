@@ -84,6 +84,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from motionlab._linalg import solve_2x2
 from motionlab.errors import ParameterError, WorldError
 from motionlab.fields.critical import CriticalPoint
 from motionlab.fields.navigation import (
@@ -629,11 +630,7 @@ class StarNavigationFunction:
         assert fg is not None
         with np.errstate(all="ignore"):
             grad = _pull_gradient(hx, hy, fg)
-            det = hx.gx * hy.gy - hx.gy * hy.gx
-            fx, fy = fg[..., 0], fg[..., 1]
-            back = np.stack(
-                [(hy.gy * fx - hx.gy * fy) / det, (hx.gx * fy - hy.gx * fx) / det], axis=-1
-            )
+            back = np.stack(solve_2x2(hx.gx, hx.gy, hy.gx, hy.gy, fg[..., 0], fg[..., 1]), axis=-1)
         return value, grad, back
 
     def model_state(self, q: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
