@@ -454,10 +454,9 @@ class NavigationFunction:
             for axis in (0, 1):
                 coord = pts[..., axis]
                 walls = 0.0
-                for (c, _, s), inv_b in zip(
-                    ((w[axis], w[2], w[3]) for w in self._walls), inv_beta, strict=True
-                ):
-                    walls = walls + 2.0 * s * (coord - c) * inv_b
+                for wall, inv_b in zip(self._walls, inv_beta, strict=True):
+                    centre, sign = wall[axis], wall[3]
+                    walls = walls + 2.0 * sign * (coord - centre) * inv_b
                 out[..., axis] = 2.0 * self.kappa * rel[..., axis] * inv_gamma - walls
         return out
 
