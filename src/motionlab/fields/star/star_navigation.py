@@ -376,7 +376,8 @@ class ComposedMap:
         shape = pts.shape[:-1]
         flat = pts.reshape(-1, 2)
         xs, ys = [], []
-        for lo in range(0, len(flat), CHUNK):
+        # At least one pass, so that no points give empty jets of their shape.
+        for lo in range(0, max(len(flat), 1), CHUNK):
             part = None if betas is None else [_rows(b, lo, lo + CHUNK) for b in betas]
             hx, hy = self._jets(flat[lo : lo + CHUNK], second, part)
             xs.append(hx)
@@ -1005,9 +1006,6 @@ def _pull_back(
     """
     tol = 1e-12 * nav.world.scale
     n = len(targets)
-    if n == 0:
-        # No obstacle, no saddle to pull back (a bare box or disk world).
-        return []
 
     def residual(points: FloatArray, rows: NDArray[np.intp]) -> tuple[FloatArray, FloatArray]:
         with np.errstate(all="ignore"):
