@@ -6,7 +6,12 @@ world's exact optimum. The baseline is the same tasks run one after another
 in this process (no engine, no database). For each engine and worker count:
 
 - ``end_to_end_runs_per_s``: runs over the whole ``run_benchmark`` call, including
-  drawing the worlds, starting the pool or the Dask cluster and writing SQLite;
+  drawing the worlds, starting the pool or the Dask cluster and writing SQLite,
+  each measured in a fresh interpreter (as ``motionlab bench`` runs: no thread or
+  worker of an earlier measurement left, so workers start as the command's do).
+  Only the imports of motionlab's bench modules and, for Dask, of ``distributed``
+  come before the clock (``import_s``: the time of the latter, which the command
+  adds to a Dask run);
 - ``steady_runs_per_s``: the same tasks, their worlds drawn beforehand, on a fresh
   engine (:func:`~motionlab.bench.engines.run_tasks`, no database): runs finished
   after the first batch over the time from the first batch's rows to the last's
@@ -18,11 +23,11 @@ in this process (no engine, no database). For each engine and worker count:
 (2.0 is perfect scaling; other processes on the machine lower it, so the JSON
 records the load average at the start and at the end).
 
-``cpu_s_per_run`` is the CPU time of this process and of the workers it
-started (user + system, from ``getrusage``), over the runs: on a machine
-shared with other jobs it is what a run costs end to end, and with 2 workers
-``cpus / cpu_s_per_run`` bounds the rate the machine's cores could give if
-nothing else ran.
+``cpu_s_per_run`` is the CPU time of the measuring process and of the workers
+it started (user + system, from ``getrusage``) over the end-to-end call, per
+run: on a machine shared with other jobs it is what a run costs end to end,
+and with 2 workers ``cpus / cpu_s_per_run`` bounds the rate the machine's cores
+could give if nothing else ran.
 """
 
 from __future__ import annotations
@@ -30,6 +35,7 @@ from __future__ import annotations
 import json
 import os
 import resource
+import subprocess
 import sys
 import tempfile
 import time
@@ -84,22 +90,33 @@ def cpu_s() -> float:
     return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
-def measure(engine: str, workers: int, folder: Path, tasks: list[WorldTask]) -> dict[str, Any]:
-    """One fresh experiment on ``engine`` (end to end), then the steady throughput."""
+def end_to_end(engine: str, workers: int, db: Path) -> dict[str, Any]:
+    """One fresh experiment on ``engine`` in this interpreter, timed round ``run_benchmark``."""
+    began = time.perf_counter()
+    if engine == "dask":
+        import distributed  # noqa: F401  (the command imports it before any work too)
+    imported = time.perf_counter() - began
     cpu_began = cpu_s()
     began = time.perf_counter()
-    summary = run_benchmark(
-        CONFIG, folder / f"{engine}-{workers}.sqlite", engine=engine, workers=workers
-    )
+    summary = run_benchmark(CONFIG, db, engine=engine, workers=workers)
     elapsed = time.perf_counter() - began
-    cpu_per_run = (cpu_s() - cpu_began) / summary.runs_stored
     return {
         "runs": summary.runs_stored,
         "end_to_end_s": elapsed,
         "end_to_end_runs_per_s": summary.runs_stored / elapsed,
-        "steady_runs_per_s": steady(engine, workers, tasks),
-        "cpu_s_per_run": cpu_per_run,
+        "cpu_s_per_run": (cpu_s() - cpu_began) / summary.runs_stored,
+        "import_s": imported,
     }
+
+
+def measure(engine: str, workers: int, folder: Path, tasks: list[WorldTask]) -> dict[str, Any]:
+    """One fresh experiment on ``engine`` (end to end, in a new interpreter), then steady."""
+    db = folder / f"{engine}-{workers}.sqlite"
+    child = [sys.executable, __file__, "--end-to-end", engine, str(workers), str(db)]
+    done = subprocess.run(child, capture_output=True, text=True, check=True)
+    figures: dict[str, Any] = json.loads(done.stdout)
+    figures["steady_runs_per_s"] = steady(engine, workers, tasks)
+    return figures
 
 
 def main() -> None:
@@ -130,4 +147,8 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    if sys.argv[1:2] == ["--end-to-end"]:
+        _, _, engine, workers, db = sys.argv
+        json.dump(end_to_end(engine, int(workers), Path(db)), sys.stdout)
+    else:
+        main()

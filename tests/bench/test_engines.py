@@ -125,3 +125,32 @@ def test_forked_and_spawned_workers_store_the_rows_of_a_one_worker_run(
         assert two.comparable_runs() == one.comparable_runs()
         assert two.worlds() == one.worlds()
         assert [r["status"] for r in one.runs()] == ["reached"] * 24
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="forks on Linux")
+def test_forked_dask_workers_store_the_rows_of_a_serial_run_and_exit(tmp_path, monkeypatch) -> None:
+    """A LocalCluster whose two workers are forked: the serial run's rows, no process left."""
+    import multiprocessing
+
+    pytest.importorskip("distributed")
+    import motionlab.bench.engines as engines
+
+    config = BenchConfig(worlds=12, kind="disk", obstacles=(2, 6), planners=("bug2",), seed=4)
+    run_benchmark(config, tmp_path / "one.sqlite", engine="serial")
+    forked: list[tuple[object, ...]] = []
+    original = engines._forked_dask_workers
+
+    def spy(*args: object):  # type: ignore[no-untyped-def]
+        forked.append(args)
+        return original(*args)  # type: ignore[arg-type]
+
+    # The test process may run other threads (pytest's); this run forks regardless.
+    monkeypatch.setattr(engines, "can_fork", lambda: True)
+    monkeypatch.setattr(engines, "_forked_dask_workers", spy)
+    summary = run_benchmark(config, tmp_path / "two.sqlite", engine="dask", workers=2)
+    assert forked == [(2, ("bug2",))]
+    assert summary.runs_stored == 12
+    with BenchDB(tmp_path / "one.sqlite") as one, BenchDB(tmp_path / "two.sqlite") as two:
+        assert two.comparable_runs() == one.comparable_runs()
+        assert two.worlds() == one.worlds()
+    assert [p.name for p in multiprocessing.active_children()] == []

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import signal
 import sqlite3
@@ -61,7 +62,20 @@ def _runs(db: Path) -> int:
         return 0
 
 
-def _start(tmp_path: Path, db: Path) -> tuple[subprocess.Popen[bytes], list[int]]:
+ENGINES = [
+    "local",
+    pytest.param(
+        "dask",
+        marks=pytest.mark.skipif(
+            importlib.util.find_spec("distributed") is None, reason="needs dask[distributed]"
+        ),
+    ),
+]
+
+
+def _start(
+    tmp_path: Path, db: Path, engine: str = "local"
+) -> tuple[subprocess.Popen[bytes], list[int]]:
     """The run in its own session, once it has stored runs and has both workers.
 
     Its output goes to files, not pipes: a worker left behind would hold a
@@ -69,7 +83,7 @@ def _start(tmp_path: Path, db: Path) -> tuple[subprocess.Popen[bytes], list[int]
     """
     with (tmp_path / "stdout.txt").open("wb") as out, (tmp_path / "stderr.txt").open("wb") as err:
         proc = subprocess.Popen(
-            command("bench", *ARGS, "--db", db.name, "--no-progress"),
+            command("bench", *ARGS, "--db", db.name, "--no-progress", "--engine", engine),
             cwd=tmp_path,
             env=environment(),
             stdout=out,
@@ -109,9 +123,10 @@ def _consistent(db: Path, planners: int) -> int:
         conn.close()
 
 
-def test_sigkill_of_the_parent_leaves_no_worker_behind(tmp_path) -> None:
+@pytest.mark.parametrize("engine", ENGINES)
+def test_sigkill_of_the_parent_leaves_no_worker_behind(tmp_path, engine: str) -> None:
     db = tmp_path / "killed.sqlite"
-    proc, workers = _start(tmp_path, db)
+    proc, workers = _start(tmp_path, db, engine)
     try:
         # The parent alone: nothing else tells the workers (no process group kill).
         os.kill(proc.pid, signal.SIGKILL)
@@ -126,10 +141,13 @@ def test_sigkill_of_the_parent_leaves_no_worker_behind(tmp_path) -> None:
     assert 0 < _consistent(db, 2) < 1200
 
 
+@pytest.mark.parametrize("engine", ENGINES)
 @pytest.mark.parametrize("how", ["sigterm", "ctrl-c"])
-def test_sigterm_and_ctrl_c_end_the_run_cleanly_and_keep_what_was_committed(tmp_path, how) -> None:
+def test_sigterm_and_ctrl_c_end_the_run_cleanly_and_keep_what_was_committed(
+    tmp_path, how: str, engine: str
+) -> None:
     db = tmp_path / f"{how}.sqlite"
-    proc, workers = _start(tmp_path, db)
+    proc, workers = _start(tmp_path, db, engine)
     try:
         if how == "sigterm":
             os.kill(proc.pid, signal.SIGTERM)

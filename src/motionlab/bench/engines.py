@@ -23,6 +23,11 @@ thread (:func:`local_start_method`): they start in milliseconds with the
 planners already imported. Otherwise (a progress bar's or a Dask client's
 threads already running, or no ``fork`` on the platform) they are spawned
 and import the planners themselves, about a second of start-up each.
+The workers of a Dask cluster this process starts are forked the same way
+when it may fork: each serves the cluster's scheduler from its own event
+loop (a ``distributed.Worker``, no nanny), so that the cluster is up in a
+fraction of a second instead of the seconds that spawning a worker
+process, which imports ``distributed`` and the planners, takes each.
 
 Workers this process starts watch it: each runs a thread that exits the
 worker as soon as its parent process is gone (killed by any signal), so a
@@ -40,7 +45,7 @@ import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
-from contextlib import contextmanager
+from contextlib import ExitStack, contextmanager
 from typing import Any, Protocol
 
 from motionlab._forking import can_fork, forking_quietly
@@ -82,15 +87,22 @@ def batch_size(tasks: int, workers: int) -> int:
     return max(1, min(64, math.ceil(tasks / (8 * max(1, workers)))))
 
 
+_WATCH_THREAD = "motionlab-parent-watch"
+
+
 def _watch_parent(parent: int) -> None:
-    """Exit this process as soon as ``parent`` is no longer its parent (it died)."""
+    """Exit this process as soon as ``parent`` is no longer its parent (it died).
+
+    One watching thread per process, however often this is called.
+    """
 
     def watch() -> None:
         while os.getppid() == parent:
             time.sleep(PARENT_POLL_S)
         os._exit(1)
 
-    threading.Thread(target=watch, name="motionlab-parent-watch", daemon=True).start()
+    if not any(t.name == _WATCH_THREAD for t in threading.enumerate()):
+        threading.Thread(target=watch, name=_WATCH_THREAD, daemon=True).start()
 
 
 def local_start_method() -> str:
@@ -242,7 +254,8 @@ def open_engine(
             raise
         pool.shutdown(wait=True)
         return
-    with dask_client(workers, scheduler) if client is None else _given(client) as connected:
+    own = dask_client(workers, scheduler, planners) if client is None else _given(client)
+    with own as connected:
         if scheduler is None:
             connected.run(_dask_worker_start, os.getpid(), tuple(planners))
         else:
@@ -327,13 +340,100 @@ def check_scheduler_address(scheduler: str) -> None:
         ) from None
 
 
+# How long forked Dask workers may take to register with their scheduler.
+WORKER_START_TIMEOUT_S = 60.0
+# How long a Dask worker may take to exit once its scheduler has closed.
+WORKER_EXIT_TIMEOUT_S = 10.0
+
+
+def _forked_dask_worker(pipe: Any, parent: int) -> None:
+    """A forked Dask worker: serve the scheduler whose address arrives on ``pipe``.
+
+    One task at a time (one thread), no nanny: the parent ends it (its
+    scheduler's close, or a signal). It exits as soon as the parent is gone
+    and leaves Ctrl-C to the parent, as a local worker does.
+    """
+    import asyncio
+    import signal
+
+    distributed = _import_dask()
+    _watch_parent(parent)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    logging.getLogger("distributed").setLevel(logging.ERROR)
+    try:
+        address = pipe.recv()
+    except EOFError:  # the parent gave up before its scheduler started
+        return
+    finally:
+        pipe.close()
+
+    async def serve() -> None:
+        async with distributed.Worker(address, nthreads=1, dashboard=False) as worker:
+            await worker.finished()
+
+    asyncio.run(serve())
+
+
 @contextmanager
-def dask_client(workers: int, scheduler: str | None = None) -> Iterator[Any]:
+def _forked_dask_workers(workers: int, planners: Sequence[str]) -> Iterator[Callable[[str], None]]:
+    """Fork ``workers`` Dask worker processes, the planners imported; yield ``connect(address)``.
+
+    Forked before any thread starts (the caller checks :func:`can_fork`), so
+    that no lock can be held in the children. They wait until ``connect``
+    sends them the scheduler's address. Leaving the block normally waits
+    for them to exit (their scheduler has closed); leaving it by an
+    exception ends them at once.
+    """
+    preload(planners)
+    context = multiprocessing.get_context("fork")
+    pipes: list[Any] = []
+    processes: list[Any] = []
+
+    def connect(address: str) -> None:
+        for pipe in pipes:
+            pipe.send(address)
+
+    try:
+        with forking_quietly():
+            for _ in range(workers):
+                ours, theirs = context.Pipe()
+                process = context.Process(
+                    target=_forked_dask_worker,
+                    args=(theirs, os.getpid()),
+                    name="motionlab-dask-worker",
+                    daemon=True,
+                )
+                process.start()
+                theirs.close()
+                pipes.append(ours)
+                processes.append(process)
+        yield connect
+    except BaseException:
+        for process in processes:
+            process.terminate()
+        raise
+    finally:
+        for pipe in pipes:
+            pipe.close()
+        for process in processes:
+            process.join(WORKER_EXIT_TIMEOUT_S)
+            if process.is_alive():
+                process.terminate()
+                process.join()
+
+
+@contextmanager
+def dask_client(
+    workers: int, scheduler: str | None = None, planners: Sequence[str] = ()
+) -> Iterator[Any]:
     """A connected Dask client: to a new ``LocalCluster``, or to the one at ``scheduler``.
 
-    Connecting to ``scheduler`` is given :data:`SCHEDULER_TIMEOUT_S` seconds.
-    Callers open this before writing anything, so that an unreachable
-    scheduler leaves no database behind.
+    A new cluster's ``workers`` processes are forked with ``planners``
+    imported when this process runs no other thread (:func:`can_fork`), else
+    spawned by the cluster. Connecting to ``scheduler`` is given
+    :data:`SCHEDULER_TIMEOUT_S` seconds. Callers open this before writing
+    anything, so that an unreachable scheduler leaves no database behind.
 
     Raises
     ------
@@ -341,20 +441,27 @@ def dask_client(workers: int, scheduler: str | None = None) -> Iterator[Any]:
         When dask is not installed or the scheduler cannot be reached.
     """
     distributed = _import_dask()
-    cluster = None
-    if scheduler is None:
-        cluster = distributed.LocalCluster(
-            n_workers=workers,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=":0",
-            silence_logs=logging.ERROR,
-        )
-        address: Any = cluster
-    else:
-        check_scheduler_address(scheduler)
-        address = scheduler
-    try:
+    forked = scheduler is None and can_fork()
+    with ExitStack() as stack:
+        if scheduler is None:
+            # Forked workers come first: the cluster's event loop starts a thread.
+            connect = None
+            if forked:
+                connect = stack.enter_context(_forked_dask_workers(workers, planners))
+            cluster = distributed.LocalCluster(
+                n_workers=0 if forked else workers,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=":0",
+                silence_logs=logging.ERROR,
+            )
+            stack.callback(cluster.close)
+            if connect is not None:
+                connect(cluster.scheduler_address)
+            address: Any = cluster
+        else:
+            check_scheduler_address(scheduler)
+            address = scheduler
         try:
             client = distributed.Client(address, timeout=f"{SCHEDULER_TIMEOUT_S}s")
         # Refused or silent peers give OSError or TimeoutError.
@@ -373,10 +480,9 @@ def dask_client(workers: int, scheduler: str | None = None) -> Iterator[Any]:
                 "Dask scheduler (dask scheduler prints it)"
             ) from None
         with client:
+            if forked:
+                client.wait_for_workers(workers, timeout=WORKER_START_TIMEOUT_S)
             yield client
-    finally:
-        if cluster is not None:
-            cluster.close()
 
 
 def check_engine(engine: str, workers: int, scheduler: str | None = None) -> None:
