@@ -212,6 +212,42 @@ def test_single_point_psi_hessian_equals_the_vectorised_one(kappa: int) -> None:
     np.testing.assert_allclose(one[ok] / scale, hess[ok] / scale, rtol=0, atol=1e-12)
 
 
+def _same_float(a: float, b: float) -> bool:
+    return a == b or (math.isnan(a) and math.isnan(b))
+
+
+@settings(max_examples=examples(25), deadline=None)
+@given(data=st.data(), kappa=st.sampled_from([1.0, 2.5, 5.0, 50.0]))
+def test_descent_terms_are_the_three_single_point_kernels_bit_for_bit(
+    data: st.DataObject, kappa: float
+) -> None:
+    # The descent's one-pass kernel: psi_at, psi_gradient_at and clearance_at
+    # exactly, on random sphere worlds, at free points (often a hair off a
+    # wall: the double-double branch), at points inside obstacles (NaN) and at
+    # the goal; and the vectorised kernels to 1e-12.
+    world = data.draw(sphere_worlds())
+    nav = navigation_function(world, kappa)
+    pts = [data.draw(free_points(world)) for _ in range(8)]
+    pts += [np.array(world.goal), np.array(world.circles[0].center) if world.circles else pts[0]]
+    for p in pts:
+        x, y = float(p[0]), float(p[1])
+        psi, gx, gy, clear = nav.descent_terms_at(x, y)
+        want = (nav.psi_at(x, y), *nav.psi_gradient_at(x, y), nav.clearance_at(x, y))
+        assert all(_same_float(a, b) for a, b in zip((psi, gx, gy, clear), want, strict=True)), (
+            p,
+            want,
+        )
+        vec_psi = float(nav.psi(p))
+        if math.isfinite(vec_psi):
+            assert psi == pytest.approx(vec_psi, rel=1e-12, abs=1e-12)
+        vec_g = nav.psi_gradient(p)
+        if np.all(np.isfinite(vec_g)):
+            # Relative to the gradient's size (a component may cancel to ~0).
+            tol = 1e-12 * float(np.linalg.norm(vec_g))
+            np.testing.assert_allclose((gx, gy), vec_g, rtol=0, atol=tol)
+        assert clear == pytest.approx(float(world.clearance(p)), rel=0, abs=1e-12 * world.scale)
+
+
 def test_psi_gradient_is_a_positive_multiple_of_the_gradient() -> None:
     nav = navigation_function(default_world(), 2)
     pts = np.array([[-9.0, 0.0], [5.0, 5.0], [0.0, 2.0], [8.0, -3.0]])

@@ -31,9 +31,12 @@ summed in double-double arithmetic, see :func:`_wall_beta`) and the single norma
 
 One point at a time (a descent's line search) the same formulas run on
 Python floats (:meth:`NavigationFunction.psi_at`,
-:meth:`NavigationFunction.psi_gradient_at`): the same logarithms and the same
-double-double wall terms, without NumPy's per-call cost on a single point;
-they equal the vectorised methods to rounding (tested to 1e-12).
+:meth:`NavigationFunction.psi_gradient_at`, and
+:meth:`NavigationFunction.descent_terms_at`, which gives a trial point's
+``psi``, gradient and clearance in one pass over the walls): the same
+logarithms and the same double-double wall terms, without NumPy's per-call
+cost on a single point; they equal the vectorised methods to rounding
+(tested to 1e-12).
 
 The log-ratio ``psi = log(gamma^kappa / beta) = kappa lgam - sum lb_i`` is a
 strictly increasing function of ``phi`` (``phi = (1 + exp(-psi))^(-1/kappa)``),
@@ -313,6 +316,53 @@ class NavigationFunction:
             gx -= 2.0 * s * (x - cx) * inv_beta
             gy -= 2.0 * s * (y - cy) * inv_beta
         return gx, gy
+
+    def descent_terms_at(self, x: float, y: float) -> tuple[float, float, float, float]:
+        """``(psi, d psi/dx, d psi/dy, clearance)`` at ``(x, y)`` in one pass over the walls.
+
+        What one trial point of the descent's line search needs: the values of
+        :meth:`psi_at`, :meth:`psi_gradient_at` and :meth:`clearance_at`, by
+        the same operations in the same order (so bit for bit the same), with
+        each wall's offset and logarithm computed once instead of three times.
+        """
+        goal_x, goal_y = self._goal
+        exp, log, hypot = math.exp, math.log, math.hypot
+        rx, ry = x - goal_x, y - goal_y
+        lgam = 2.0 * _log_at(hypot(rx, ry))
+        try:
+            inv_gamma = exp(-lgam)
+        except OverflowError:
+            inv_gamma = math.inf
+        two_k = 2.0 * self.kappa
+        gx = two_k * rx * inv_gamma
+        gy = two_k * ry * inv_gamma
+        lbeta = 0.0
+        clear = math.inf
+        first = True
+        for cx, cy, r, s in self._walls:
+            dx = x - cx
+            dy = y - cy
+            squares = dx * dx + dy * dy
+            r2 = r * r
+            beta = squares - r2
+            if abs(beta) < (squares + r2) / 8.0:
+                beta = _wall_beta_at(x, y, cx, cy, r)
+            v = s * beta
+            lb = log(v) if v > 0.0 else _log_at(v)
+            lbeta += lb
+            try:
+                inv_beta = exp(-lb)
+            except OverflowError:
+                inv_beta = math.inf
+            two_s = 2.0 * s
+            gx -= two_s * dx * inv_beta
+            gy -= two_s * dy * inv_beta
+            c = s * (hypot(dx, dy) - r)
+            # min() over the walls: the first wall, then any strictly below.
+            if first or c < clear:
+                clear = c
+                first = False
+        return self.kappa * lgam - lbeta, gx, gy, clear
 
     def psi_hessian_at(self, x: float, y: float) -> tuple[tuple[float, float], tuple[float, float]]:
         """:meth:`psi_hessian` at the single point ``(x, y)``, as ``((hxx, hxy), (hyx, hyy))``.

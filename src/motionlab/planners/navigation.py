@@ -62,6 +62,7 @@ from numpy.typing import NDArray
 
 from motionlab.errors import ParameterError
 from motionlab.fields.navigation import (
+    NavigationFunction,
     navigation_critical_points,
     navigation_function,
     resolve_kappa,
@@ -149,6 +150,35 @@ class DescentField(Protocol):
 FieldBuilder = Callable[[float], DescentField]
 
 
+PointTerms = Callable[[float, float], tuple[float, float, float, float]]
+
+
+def _point_terms(
+    nav: DescentField,
+    psi: PointFn | None,
+    gradient: GradientFn | None,
+    clearance: PointFn | None,
+) -> PointTerms:
+    """``(x, y) -> (psi, d psi/dx, d psi/dy, clearance)``: what one trial point needs.
+
+    A sphere world's function gives all four in one pass over its walls
+    (:meth:`~motionlab.fields.navigation.NavigationFunction.descent_terms_at`);
+    any other field, or kernels given one by one (a test's vectorised
+    reference), are called in turn.
+    """
+    if psi is gradient is clearance is None and isinstance(nav, NavigationFunction):
+        return nav.descent_terms_at
+    psi_fn = nav.psi_at if psi is None else psi
+    gradient_fn = nav.psi_gradient_at if gradient is None else gradient
+    clearance_fn = nav.clearance_at if clearance is None else clearance
+
+    def terms(x: float, y: float) -> tuple[float, float, float, float]:
+        gx, gy = gradient_fn(x, y)
+        return psi_fn(x, y), gx, gy, clearance_fn(x, y)
+
+    return terms
+
+
 def _descend(
     world: World,
     nav: DescentField,
@@ -163,13 +193,13 @@ def _descend(
 
     One point at a time on Python floats: ``psi``, ``gradient`` and
     ``clearance`` default to ``nav``'s single-point methods (a test passes
-    the vectorised ones, the slow reference this must equal).
+    the vectorised ones, the slow reference this must equal). Each trial
+    point is evaluated once for all three (the gradient and the clearance of
+    a rejected trial go unused; an accepted one's start the next step).
     """
     # nav's own single-point kernels also refine a stall's critical point.
     own = gradient is None
-    psi = nav.psi_at if psi is None else psi
-    gradient = nav.psi_gradient_at if gradient is None else gradient
-    clearance = nav.clearance_at if clearance is None else clearance
+    terms = _point_terms(nav, psi, gradient, clearance)
     start, goal = check_world(world).require_start_goal()
     x, y = float(start[0]), float(start[1])
     gx_goal, gy_goal = float(goal[0]), float(goal[1])
@@ -177,9 +207,8 @@ def _descend(
     t_min = 1e-12 * scale
     t = 0.05 * scale
     path = [(x, y)]
-    psi_q = psi(x, y)
+    psi_q, gx, gy, clear = terms(x, y)
     evaluations = 1
-    gx, gy = gradient(x, y)
     for step in range(max_steps):
         if math.hypot(x - gx_goal, y - gy_goal) <= tol:
             return Status.REACHED, np.array(path), step, evaluations, {}
@@ -188,7 +217,7 @@ def _descend(
             break
         dx, dy = -gx / g_norm, -gy / g_norm
         # A straight step shorter than the clearance stays in the free disk round q.
-        cap = 0.5 * clearance(x, y)
+        cap = 0.5 * clear
         t = min(2.0 * t, cap, scale)
         # No decrease down to t_min is a stall (a critical point), except
         # where the free disk itself is smaller: a start a hair off a wall
@@ -198,11 +227,10 @@ def _descend(
         accepted = False
         while t >= floor and t > 0:
             tx, ty = x + t * dx, y + t * dy
-            psi_t = psi(tx, ty)
+            psi_t, gtx, gty, clear_t = terms(tx, ty)
             evaluations += 1
             # Strictly below, also where the Armijo margin rounds away.
             if psi_t < psi_q and psi_t <= psi_q - ARMIJO * t * g_norm:
-                gtx, gty = gradient(tx, ty)
                 turn = -(gtx * dx + gty * dy) / math.hypot(gtx, gty)
                 if psi_t == -math.inf or turn >= COS_MAX_TURN:
                     accepted = True
@@ -210,7 +238,7 @@ def _descend(
             t *= 0.5
         if not accepted:
             break
-        x, y, psi_q, gx, gy = tx, ty, psi_t, gtx, gty
+        x, y, psi_q, gx, gy, clear = tx, ty, psi_t, gtx, gty, clear_t
         path.append((x, y))
         if psi_q == -math.inf:  # landed exactly on the goal
             return Status.REACHED, np.array(path), step + 1, evaluations, {}
