@@ -13,6 +13,7 @@ from motionlab.bench.tasks import (
     WorldTask,
     default_params,
     make_worlds,
+    optimal_length,
     run_one,
     run_world,
     world_id,
@@ -111,3 +112,15 @@ def test_the_optimum_is_computed_when_not_asked_for(monkeypatch) -> None:
 def test_params_hold_every_keyword_default() -> None:
     params = default_params("shortest")
     assert isinstance(params["max_steps"], int) and params["max_steps"] > 0
+
+
+def test_the_optimum_of_every_world_is_the_shortest_rows_length() -> None:
+    """optimal_length (no result built round the path) stores what the planner's row would."""
+    for kind in ("disk", "polygons"):
+        for record in make_worlds(kind, 8, 30, (2, 6)):
+            row = run_one(record.world_id, record.world, "shortest")
+            assert row["status"] == "reached"
+            assert optimal_length(record.world) == row["length"]
+            assert optimal_length(record.parsed) == row["length"]
+    # A world that does not parse has no optimum: its runs store None.
+    assert optimal_length({"obstacles": "nonsense"}) is None

@@ -27,7 +27,7 @@ from benchmarks.grid_baseline import OFFSETS_16, grid_graph, grid_length
 from motionlab.errors import WorldError
 from motionlab.geometry.shapes import MAX_COORDINATE, Circle, Polygon, Shape
 from motionlab.planners.result import Status
-from motionlab.planners.shortest import shortest_path
+from motionlab.planners.shortest import shortest_length, shortest_path
 from motionlab.worlds import BoxBoundary, DiskBoundary, PolygonBoundary, World, default_world
 
 from ..budget import examples
@@ -560,3 +560,38 @@ def test_the_scalar_build_and_search_equal_the_vectorised_ones(world: World) -> 
         assert (sequence[0], sequence[-1]) == (0, 1)
         for (a, b), e in zip(itertools.pairwise(sequence), used, strict=True):
             assert {a, b} == {int(ei[e]), int(ej[e])}
+
+
+def _planner_length(world: World, max_steps: int = 200_000) -> float | None:
+    result = shortest_path(world, max_steps=max_steps)
+    return result.length if result.status is Status.REACHED else None
+
+
+@settings(max_examples=examples(60))
+@given(disk_worlds(max_circles=6))
+def test_shortest_length_is_the_planners_length_to_the_bit(world: World) -> None:
+    assert shortest_length(world) == _planner_length(world)
+
+
+def test_shortest_length_on_the_benchmark_worlds_straight_or_not() -> None:
+    """A benchmark's worlds, a third of them with a free straight line: equal to the bit."""
+    from motionlab.bench.tasks import make_worlds
+
+    straight = 0
+    for kind in ("disk", "polygons"):
+        for record in make_worlds(kind, 5, 60, (2, 6)):
+            world = record.parsed
+            assert world is not None
+            expected = _planner_length(world)
+            assert shortest_length(world) == expected, record.seed
+            assert expected is not None
+            straight += expected == math.dist(world.start, world.goal)
+    assert straight > 0
+
+
+def test_shortest_length_without_a_path_or_budget_is_none() -> None:
+    ring = Polygon([(-4, -4), (4, -4), (4, 4), (-4, 4)], [[(-2, -2), (2, -2), (2, 2), (-2, 2)]])
+    sealed = World((ring,), BoxBoundary((-5, -5), (5, 5)), (-4.5, 0), (0, 0))
+    assert shortest_length(sealed) is None
+    assert shortest_length(default_world(), max_steps=3) is None
+    assert shortest_length(default_world()) == shortest_path(default_world()).length

@@ -44,6 +44,7 @@ __all__ = [
     "default_params",
     "iter_worlds",
     "make_worlds",
+    "optimal_length",
     "preload",
     "run_batch",
     "run_one",
@@ -252,6 +253,28 @@ def run_one(world_id: str, world: Mapping[str, Any] | World, planner: str) -> di
     )
 
 
+def optimal_length(world: Mapping[str, Any] | World) -> float | None:
+    """The length of the ``shortest`` planner's path at its defaults; None when it fails.
+
+    The value its run's row would store when it reaches the goal
+    (:func:`~motionlab.planners.shortest.shortest_length`, which builds no
+    result round the path), else None: no path exists, the budget ran out
+    or the world is not valid. An ``ImportError`` propagates, as in
+    :func:`run_one`.
+    """
+    from motionlab.planners.shortest import shortest_length
+
+    try:
+        parsed = world if isinstance(world, World) else world_from_dict(world)
+        options = planner_spec(OPTIMUM_PLANNER).resolve({})
+        length = shortest_length(parsed, **options)
+    except ImportError:
+        raise
+    except Exception:  # no optimum: the runs of the world store None
+        return None
+    return length if length is not None and math.isfinite(length) else None
+
+
 def run_world(task: WorldTask) -> list[dict[str, Any]]:
     """All of a world's pending runs, each with the world's exact optimum.
 
@@ -264,8 +287,11 @@ def run_world(task: WorldTask) -> list[dict[str, Any]]:
     with contextlib.suppress(Exception):
         world = world if isinstance(world, World) else world_from_dict(world)
     rows = {name: run_one(task.world_id, world, name) for name in task.planners}
-    optimum_row = rows.get(OPTIMUM_PLANNER) or run_one(task.world_id, world, OPTIMUM_PLANNER)
-    optimum = optimum_row["length"] if optimum_row["status"] == Status.REACHED.value else None
+    optimum_row = rows.get(OPTIMUM_PLANNER)
+    if optimum_row is None:
+        optimum = optimal_length(world)
+    else:
+        optimum = optimum_row["length"] if optimum_row["status"] == Status.REACHED.value else None
     for row in rows.values():
         row["optimal_length"] = optimum
     return [rows[name] for name in task.planners]

@@ -55,7 +55,7 @@ from __future__ import annotations
 
 import heapq
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any
 
@@ -71,7 +71,7 @@ from motionlab.planners._checks import check_max_steps
 from motionlab.planners.result import PlanResult, Status
 from motionlab.worlds import World, check_world
 
-__all__ = ["shortest_path"]
+__all__ = ["shortest_length", "shortest_path"]
 
 FloatArray = NDArray[np.float64]
 
@@ -423,6 +423,18 @@ def _build_few(world: World, start: Point, goal: Point) -> _Graph:
     )
 
 
+def _few(world: World) -> bool:
+    """Start, goal and at most ``_FEW_CIRCLES`` circles, no corner to turn round.
+
+    (A convex boundary has none: its inside is convex.)
+    """
+    return (
+        len(world.obstacles) <= _FEW_CIRCLES
+        and all(isinstance(o, Circle) for o in world.obstacles)
+        and not any(len(v) for _, wall in world.walls for v, _, _ in _turning_vertices(wall))
+    )
+
+
 def _build(world: World, start: FloatArray, goal: FloatArray, max_pairs: int) -> _Graph:
     """All nodes and candidate segments (not yet checked for collisions).
 
@@ -668,36 +680,71 @@ def shortest_path(world: World, *, max_steps: int = 200_000) -> PlanResult:
     19.345
     """
     start_pt, goal_pt = check_world(world).require_start_goal()
-    start = np.array(start_pt)
-    goal = np.array(goal_pt)
     max_steps = check_max_steps(max_steps)
     params = {"max_steps": max_steps}
-    # Start, goal and few circles: no corner to turn round (a convex
-    # boundary has none: its inside is convex).
-    few = (
-        len(world.obstacles) <= _FEW_CIRCLES
-        and all(isinstance(o, Circle) for o in world.obstacles)
-        and not any(len(v) for _, wall in world.walls for v, _, _ in _turning_vertices(wall))
+    solved = _solve(world, start_pt, goal_pt, max_steps)
+    if solved.status is not Status.REACHED:
+        return PlanResult(
+            "shortest",
+            solved.status,
+            np.array(start_pt)[None, :],
+            0.0,
+            params=params,
+            steps=solved.steps,
+            info=solved.info,
+        )
+    g, hops, xy = solved.graph, solved.hops, solved.xy
+    assert g is not None
+    info_nodes = []
+    touched: list[int] = []
+    for k, (kind, wall) in enumerate(
+        zip(g.kind[hops].tolist(), g.obstacle[hops].tolist(), strict=True)
+    ):
+        obstacle = None if wall == _NO_WALL else wall
+        info_nodes.append({"point": xy[k], "kind": KINDS[kind], "obstacle": obstacle})
+        if obstacle is not None and obstacle not in touched:
+            touched.append(obstacle)
+    return PlanResult(
+        "shortest",
+        Status.REACHED,
+        solved.pieces or [Segment._checked(start_pt, goal_pt)],
+        solved.length,
+        params=params,
+        steps=solved.steps,
+        info={"nodes": info_nodes, "touched": touched, **solved.info},
     )
-    if few:
+
+
+@dataclass(slots=True)
+class _Solved:
+    """What :func:`_solve` found: a status, the steps spent and what the result reports.
+
+    Reached: the path's ``pieces`` and their exact ``length``, the ``graph``,
+    the node sequence ``hops`` and its points ``xy``; ``info`` the graph's
+    size. Otherwise ``info`` says why (the budget's sizes, or the graph's).
+    """
+
+    status: Status
+    steps: int
+    info: dict[str, object]
+    pieces: list[Piece] = field(default_factory=list)
+    length: float = 0.0
+    graph: _Graph | None = None
+    hops: NDArray[np.int_] | None = None
+    xy: list[list[float]] = field(default_factory=list)
+
+
+def _solve(world: World, start_pt: Point, goal_pt: Point, max_steps: int) -> _Solved:
+    """Build the graph, check its candidate edges, search it and join the path's pieces."""
+    start = np.array(start_pt)
+    goal = np.array(goal_pt)
+    if _few(world):
         g = _build_few(world, start_pt, goal_pt)
     else:
         g = _build(world, start, goal, PAIRS_PER_STEP * max_steps)
     count = len(g.seg_i)
-
-    def stopped(status: Status, steps: int, info: dict[str, object]) -> PlanResult:
-        return PlanResult(
-            "shortest",
-            status,
-            start[None, :],
-            0.0,
-            params=params,
-            steps=steps,
-            info=info,
-        )
-
     if g.pairs > PAIRS_PER_STEP * max_steps or count > max_steps:
-        return stopped(Status.MAX_STEPS, 0, {"candidate_edges": count, "point_pairs": g.pairs})
+        return _Solved(Status.MAX_STEPS, 0, {"candidate_edges": count, "point_pairs": g.pairs})
 
     si, sj = g.seg_i, g.seg_j
     free = _segments_free(world, g, g.xy[si], g.xy[sj])
@@ -718,8 +765,9 @@ def shortest_path(world: World, *, max_steps: int = 200_000) -> PlanResult:
     else:
         route = _search(n, ei, ej, ew)
     steps = count
+    sizes: dict[str, object] = {"graph_nodes": n, "graph_edges": len(ei)}
     if route is None:
-        return stopped(Status.UNREACHABLE, steps, {"graph_nodes": n, "graph_edges": len(ei)})
+        return _Solved(Status.UNREACHABLE, steps, sizes)
     sequence, used = route
     hops = np.array(sequence)
     xy = g.xy[hops].tolist()
@@ -750,28 +798,44 @@ def shortest_path(world: World, *, max_steps: int = 200_000) -> PlanResult:
             pieces.append(Arc._checked(circle.center, circle.radius, angle[k], sweep))
     if pieces and isinstance(pieces[-1], Segment):
         pieces[-1] = Segment._checked(pieces[-1].start, goal_pt)
-    length = pieces_length(pieces)
+    return _Solved(Status.REACHED, steps, sizes, pieces, pieces_length(pieces), g, hops, xy)
 
-    info_nodes = []
-    touched: list[int] = []
-    for k, (kind, wall) in enumerate(
-        zip(g.kind[hops].tolist(), g.obstacle[hops].tolist(), strict=True)
-    ):
-        obstacle = None if wall == _NO_WALL else wall
-        info_nodes.append({"point": xy[k], "kind": KINDS[kind], "obstacle": obstacle})
-        if obstacle is not None and obstacle not in touched:
-            touched.append(obstacle)
-    return PlanResult(
-        "shortest",
-        Status.REACHED,
-        pieces or [Segment._checked(start_pt, goal_pt)],
-        length,
-        params=params,
-        steps=steps,
-        info={
-            "nodes": info_nodes,
-            "touched": touched,
-            "graph_nodes": n,
-            "graph_edges": len(ei),
-        },
-    )
+
+def shortest_length(world: World, *, max_steps: int = 200_000) -> float | None:
+    """``shortest_path(world, max_steps=max_steps).length`` when it reaches the goal, else None.
+
+    What a benchmark stores as each run's optimum, without the result the
+    planner builds round it (its node list, its frozen info); the pieces
+    are still joined, since their exact sum is the length. Among few circles (the graph
+    :func:`_build_few` builds, whose first candidate edge is start to
+    goal), a straight segment from start to goal that enters no wall, by
+    the same test the graph's edges get, is the shortest path (no route is
+    shorter than its chord): its length is returned without building the
+    rest of the graph. Otherwise the planner runs.
+
+    Examples
+    --------
+    >>> from motionlab.worlds import default_world
+    >>> round(shortest_length(default_world()), 3)
+    19.345
+    """
+    start_pt, goal_pt = check_world(world).require_start_goal()
+    max_steps = check_max_steps(max_steps)
+    if _few(world):
+        ends = np.array([start_pt, goal_pt], dtype=np.float64)
+        only = np.zeros(1, dtype=int)
+        straight = _Graph(
+            ends,
+            np.array([0, 1], dtype=np.int8),
+            np.full(2, _NO_WALL),
+            np.zeros(2),
+            only,
+            only + 1,
+            np.full(2, _NO_WALL),
+            1,
+            _circle_arrays(world),
+        )
+        if _segments_free(world, straight, ends[:1], ends[1:])[0]:
+            return pieces_length([Segment._checked(start_pt, goal_pt)])
+    solved = _solve(world, start_pt, goal_pt, max_steps)
+    return solved.length if solved.status is Status.REACHED else None
