@@ -421,3 +421,61 @@ def test_neck_box_holds_every_point_near_both_obstacles() -> None:
     near = pts[(d1 >= 0) & (d2 >= 0) & (d1 <= scale) & (d2 <= scale)]
     assert len(near) > 100
     assert np.all((near[:, 0] >= x0) & (near[:, 0] <= x1) & (near[:, 1] >= y0) & (near[:, 1] <= y1))
+
+
+def _vectorised_only_morse(world: World, kappa: float):  # type: ignore[no-untyped-def]
+    """:func:`navigation_critical_points` with every single-point path switched off: each
+    Newton iteration and every small batch in vectorised calls, as the search ran
+    before it had them (the exhaustive reference)."""
+    import motionlab.fields.critical as critical
+    from motionlab.fields.navigation import navigation_critical_points
+
+    with pytest.MonkeyPatch.context() as mp_:
+        mp_.setattr(critical, "SEED_BY_SEED", 0)
+        mp_.setattr(critical, "SMALL_BATCH", 0)
+        return navigation_critical_points(world, kappa)
+
+
+def _assert_same_critical_points(world: World, kappa: float) -> None:
+    from motionlab.fields.navigation import navigation_critical_points
+
+    fast = navigation_critical_points(world, kappa)
+    slow = _vectorised_only_morse(world, kappa)
+    assert [p.kind for p in fast.points] == [p.kind for p in slow.points]
+    for a, b in zip(fast.points, slow.points, strict=True):
+        assert math.dist(a.point, b.point) <= 1e-9 * world.scale
+        assert a.value == pytest.approx(b.value, rel=1e-9, abs=1e-300)
+    assert (fast.minima, fast.saddles, fast.maxima, fast.holds) == (
+        slow.minima,
+        slow.saddles,
+        slow.maxima,
+        slow.holds,
+    )
+
+
+@settings(max_examples=examples(10), deadline=None)
+@given(world=sphere_worlds(), kappa=st.sampled_from([1.0, 1.4, 2.5, 4.4, 8.0]))
+def test_seed_by_seed_newton_finds_what_the_vectorised_search_finds(
+    world: World, kappa: float
+) -> None:
+    # Newton seed by seed on the single-point kernels (once few seeds run) is
+    # the vectorised iteration on Python floats: the same critical points, of
+    # the same kinds, on random sphere worlds.
+    _assert_same_critical_points(world, kappa)
+
+
+@pytest.mark.parametrize(
+    ("name", "kappa"),
+    [
+        ("problem4_disk_world", 4.4),
+        ("problem4_disk_world", 1.0),
+        ("problem4_2_1", 1.0),
+        ("problem4_2_2", 1.0),
+        ("problem4_2_2", 1.4),
+        ("problem4_2_2", 2.0),
+    ],
+)
+def test_seed_by_seed_newton_on_the_problem_sets_worlds(name, kappa, examples_dir) -> None:  # type: ignore[no-untyped-def]
+    from motionlab.worlds import load_world
+
+    _assert_same_critical_points(load_world(examples_dir / f"{name}.yaml"), kappa)

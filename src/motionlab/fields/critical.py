@@ -62,6 +62,7 @@ degree of vector fields). H. Choset et al., *Principles of Robot Motion*,
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Literal, cast
@@ -71,7 +72,7 @@ from numpy.typing import NDArray
 from scipy.ndimage import maximum_filter, minimum_filter
 from scipy.optimize import minimize, root
 
-from motionlab._linalg import solve_2x2_stack
+from motionlab._linalg import solve_2x2, solve_2x2_stack
 from motionlab.errors import ParameterError
 from motionlab.fields.result import Box, FieldFn, classify_hessian
 from motionlab.geometry.angles import angle_difference
@@ -84,6 +85,7 @@ MaskFn = Callable[[FloatArray], NDArray[np.bool_]]
 # Single-point kernels on Python floats: (x, y) -> (gx, gy) and ((hxx, hxy), (hyx, hyy)).
 PointGradient = Callable[[float, float], tuple[float, float]]
 PointHessian = Callable[[float, float], tuple[tuple[float, float], tuple[float, float]]]
+PointMask = Callable[[float, float], bool]
 CriticalKind = Literal["minimum", "saddle", "maximum"]
 
 # Largest grid the search builds (vertices); beyond it the caller must give a
@@ -97,6 +99,12 @@ STALL_DECREASE = 0.99
 # Batches of at most this many points go through the single-point kernels,
 # when given (a vectorised call on a few points costs ~100 us of NumPy overhead).
 SMALL_BATCH = 16
+# With single-point kernels, Newton's method goes on seed by seed on Python
+# floats once at most this many seeds still run: one vectorised iteration
+# costs about as much as this many single-point ones (~1.5 ms, most of it
+# NumPy's per-call overhead), and a seed creeping along a valley of |g| for
+# tens of iterations then costs tens of microseconds per iteration, not 1 ms.
+SEED_BY_SEED = 48
 
 
 @dataclass(frozen=True, slots=True)
@@ -215,15 +223,16 @@ def _small_batches(
 
 
 def _classify(
-    value: FieldFn, hessian: FieldFn, x: FloatArray, h: float
+    value: FieldFn, hessian: FieldFn, x: FloatArray, h: float, at: float
 ) -> tuple[CriticalKind, tuple[float, float]]:
+    """The kind of the critical point ``x`` (where the field is ``at``) and its eigenvalues."""
     kind, eigenvalues = classify_hessian(hessian(x), rtol=1e-8)
     if kind in ("minimum", "maximum", "saddle"):
         return cast(CriticalKind, kind), eigenvalues
     # No usable Hessian: compare with the values on a small circle round x.
     angles = np.linspace(0, 2 * np.pi, 64, endpoint=False)
     ring = x + 1e-3 * h * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
-    delta = np.asarray(value(ring)) - float(value(x))
+    delta = np.asarray(value(ring)) - at
     if np.all(delta > 0):
         return "minimum", eigenvalues
     if np.all(delta < 0):
@@ -245,6 +254,7 @@ def find_critical_points(
     singular: Sequence[tuple[float, float]] = (),
     gradient_at: PointGradient | None = None,
     hessian_at: PointHessian | None = None,
+    free_at: PointMask | None = None,
 ) -> list[CriticalPoint]:
     """All critical points of a field in ``region``, classified.
 
@@ -276,8 +286,13 @@ def find_critical_points(
         neither. When given they replace the vectorised calls wherever the
         search evaluates at most ``SMALL_BATCH`` points (the last seeds of
         Newton's method, the one-by-one refinement and classification),
-        where NumPy's per-call cost outweighs the work. They must equal the
+        where NumPy's per-call cost outweighs the work, and Newton's method
+        goes on seed by seed on them once at most ``SEED_BY_SEED`` seeds
+        still run (the same iteration, on Python floats). They must equal the
         vectorised ones to rounding: the result is then the same.
+    free_at : callable, optional
+        ``free`` at one point ``(x, y)``, for the seed-by-seed iterations
+        (default: ``free`` on a one-point array).
 
     Returns
     -------
@@ -299,9 +314,16 @@ def find_critical_points(
         raise ParameterError("gradient_at, hessian_at: give both single-point kernels or neither")
     xtol = 1e-10 * max(size, 1.0) if xtol is None else xtol
     seeds, index_one = _seeds(gradient, free, (xmin, ymin, xmax, ymax), h)
+    kernels: _PointKernels | None = None
     if gradient_at is not None and hessian_at is not None:
         gradient = _small_batches(gradient, gradient_at, (2,))
         hessian = _small_batches(hessian, hessian_at, (2, 2))
+        if free_at is None:
+
+            def free_at(x: float, y: float) -> bool:
+                return bool(np.asarray(free(np.array([x, y]))))
+
+        kernels = (gradient_at, hessian_at, free_at)
 
     found: list[FloatArray] = []
     merge = 1e-7 * max(size, 1.0)
@@ -322,7 +344,9 @@ def find_critical_points(
     # Newton from a poor seed may wander far or into forbidden space (inf, nan):
     # such runs are discarded, so their floating-point warnings are noise.
     with np.errstate(all="ignore"):
-        roots, failed = _newton_all(gradient, hessian, free, seeds, xtol, max_newton, 4 * h)
+        roots, failed = _newton_all(
+            gradient, hessian, free, seeds, xtol, max_newton, 4 * h, kernels
+        )
     candidates = list(roots)
     for seed in failed:
         with np.errstate(all="ignore"):
@@ -330,6 +354,10 @@ def find_critical_points(
         if x is not None:
             candidates.append(x)
     for x in candidates:
+        # A point within the merge distance of one already kept is that point
+        # (checked first: most candidates are seeds that reached the same root).
+        if any(np.linalg.norm(x - y) <= merge for y in found):
+            continue
         # Every kept point must be a root to rounding: |g| within what a step of
         # xtol explains (g = H delta near a root).
         with np.errstate(all="ignore"):
@@ -339,14 +367,14 @@ def find_critical_points(
         inside = xmin - slack <= x[0] <= xmax + slack and ymin - slack <= x[1] <= ymax + slack
         if not inside:
             continue
-        if any(np.linalg.norm(x - y) <= merge for y in found):
-            continue
         found.append(x)
 
     points = []
-    for x in found:
-        kind, eig = _classify(value, hessian, x, h)
-        points.append(CriticalPoint((float(x[0]), float(x[1])), kind, float(value(x)), eig))
+    # The values of every point kept, in one call.
+    values = np.asarray(value(np.reshape(found, (-1, 2))), dtype=float).reshape(-1)
+    for x, v in zip(found, values.tolist(), strict=True):
+        kind, eig = _classify(value, hessian, x, h, v)
+        points.append(CriticalPoint((float(x[0]), float(x[1])), kind, v, eig))
 
     # A cell of index +1 with no root near it holds an extremum where the gradient
     # jumps (a kink: e.g. a potential's minimum on a medial axis, in the corner of a
@@ -405,6 +433,9 @@ def _kink_extremum(
     return None
 
 
+_PointKernels = tuple[PointGradient, PointHessian, PointMask]
+
+
 def _newton_all(
     gradient: FieldFn,
     hessian: FieldFn,
@@ -413,6 +444,7 @@ def _newton_all(
     xtol: float,
     max_newton: int,
     cap: float,
+    kernels: _PointKernels | None = None,
 ) -> tuple[FloatArray, FloatArray]:
     """Levenberg-Marquardt on ``grad f = 0`` from every seed at once, in vectorised calls.
 
@@ -424,6 +456,9 @@ def _newton_all(
     (the conic attraction's is rank one) or a kink never stops it. Steps are
     capped at ``cap``. Returns the converged points ``(R, 2)`` and the seeds
     ``(F, 2)`` that ran out of iterations, which :func:`_refine` tries one by one.
+    With single-point ``kernels`` (gradient, Hessian, free), the seeds still
+    running once at most ``SEED_BY_SEED`` are left go on one by one
+    (:func:`_newton_one`, the same iteration on Python floats).
     """
     x = np.array(seeds, dtype=float).reshape(-1, 2)
     n = len(x)
@@ -441,6 +476,13 @@ def _newton_all(
             checked = now
         run = np.flatnonzero(state == 0)
         if run.size == 0:
+            break
+        if kernels is not None and run.size <= SEED_BY_SEED:
+            for i in run.tolist():
+                xi, gi, state[i] = _newton_one(
+                    x[i], g[i], lam[i], checked[i], it, xtol, max_newton, cap, kernels
+                )
+                x[i], g[i] = xi, gi
             break
         xr, gr = x[run], g[run]
         hm = np.array(hessian(xr), dtype=float).reshape(-1, 2, 2)
@@ -495,6 +537,79 @@ def _newton_all(
             ends.append(x[i])
             retry.append(original[i : i + 1])
     return _polish(gradient, hessian, x[state == 1]), np.concatenate(retry)
+
+
+def _newton_one(
+    x0: FloatArray,
+    g0: FloatArray,
+    lam: float,
+    checked: float,
+    start: int,
+    xtol: float,
+    max_newton: int,
+    cap: float,
+    kernels: _PointKernels,
+) -> tuple[tuple[float, float], tuple[float, float], int]:
+    """One seed of :func:`_newton_all` from iteration ``start`` on: ``(x, g, state)``.
+
+    The same damped step, acceptance, stall check and stops, with its state
+    (``x``, ``g = grad f(x)``, ``lam``, ``|g|^2`` at the last stall check)
+    handed over, on Python floats through single-point kernels. State ``0``
+    ran out of iterations, ``1`` converged, ``-1`` failed, ``2`` stalled.
+    """
+    gradient_at, hessian_at, free_at = kernels
+    x, y = float(x0[0]), float(x0[1])
+    gx, gy = float(g0[0]), float(g0[1])
+    lam, checked = float(lam), float(checked)
+    e = 1e-7 * cap
+    for it in range(start, max_newton):
+        # (Iteration start's stall check was made before the hand-over.)
+        if it > start and it % STALL_WINDOW == 0:
+            now = gx * gx + gy * gy
+            if not now < STALL_DECREASE * checked:
+                return (x, y), (gx, gy), 2
+            checked = now
+        (h00, h01), (h10, h11) = hessian_at(x, y)
+        if not all(math.isfinite(v) for v in (h00, h01, h10, h11)):
+            # No Hessian on a kink: a central difference of the gradient there.
+            ax, ay = gradient_at(x + e, y)
+            bx, by = gradient_at(x - e, y)
+            cx, cy = gradient_at(x, y + e)
+            dx, dy = gradient_at(x, y - e)
+            h00, h10 = (ax - bx) / (2 * e), (ay - by) / (2 * e)
+            h01, h11 = (cx - dx) / (2 * e), (cy - dy) / (2 * e)
+        j00 = h00 * h00 + h10 * h10
+        j01 = h00 * h01 + h10 * h11
+        j11 = h01 * h01 + h11 * h11
+        damping = lam * (0.5 * (j00 + j11) + 1e-300)
+        hnorm = math.sqrt(h00 * h00 + h01 * h01 + h10 * h10 + h11 * h11)
+        root_like = math.sqrt(gx * gx + gy * gy) <= 10 * xtol * hnorm
+        try:
+            s0, s1 = solve_2x2(
+                j00 + damping, j01, j01, j11 + damping, h00 * gx + h10 * gy, h01 * gx + h11 * gy
+            )
+        except ZeroDivisionError:  # a singular system: no step (NaN in the vectorised one)
+            better = newton_small = False
+        else:
+            sx, sy = -float(s0), -float(s1)
+            size = math.sqrt(sx * sx + sy * sy)
+            if size > cap:
+                sx, sy, size = sx * (cap / size), sy * (cap / size), cap
+            tx, ty = x + sx, y + sy
+            gtx, gty = gradient_at(tx, ty)
+            better = math.isfinite(gtx) and math.isfinite(gty) and free_at(tx, ty)
+            better = better and gtx * gtx + gty * gty < gx * gx + gy * gy
+            newton_small = size <= xtol and lam <= 1e-4 and root_like
+        if better:
+            x, y, gx, gy = tx, ty, gtx, gty
+            lam = max(lam / 4, 1e-12)
+        else:
+            lam *= 4
+        if newton_small or (better and gx == 0.0 and gy == 0.0):
+            return (x, y), (gx, gy), 1
+        if not better and lam > 1e12:
+            return (x, y), (gx, gy), -1
+    return (x, y), (gx, gy), 0
 
 
 def _polish(gradient: FieldFn, hessian: FieldFn, x: FloatArray, rounds: int = 3) -> FloatArray:

@@ -844,6 +844,7 @@ def navigation_critical_points(
             singular=singular,
             gradient_at=nav.psi_gradient_at,
             hessian_at=nav.psi_hessian_at,
+            free_at=lambda x, y: nav.clearance_at(x, y) > 0,
         ):
             if all(math.dist(p.point, q.point) > merge for q in found):
                 found.append(p)
