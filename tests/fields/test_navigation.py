@@ -424,15 +424,20 @@ def test_neck_box_holds_every_point_near_both_obstacles() -> None:
 
 
 def _vectorised_only_morse(world: World, kappa: float):  # type: ignore[no-untyped-def]
-    """:func:`navigation_critical_points` with every single-point path switched off: each
-    Newton iteration and every small batch in vectorised calls, as the search ran
-    before it had them (the exhaustive reference)."""
+    """:func:`navigation_critical_points` as it ran before its shortcuts (the exhaustive
+    reference): every single-point path switched off (each Newton iteration and every
+    small batch in vectorised calls) and each neck's grid seeded over its whole box."""
     import motionlab.fields.critical as critical
     from motionlab.fields.navigation import navigation_critical_points
+    from motionlab.geometry.shapes import as_points
+
+    def everywhere(self, q, walls, reach):  # type: ignore[no-untyped-def]
+        return np.ones(as_points(q).shape[:-1], dtype=bool)
 
     with pytest.MonkeyPatch.context() as mp_:
         mp_.setattr(critical, "SEED_BY_SEED", 0)
         mp_.setattr(critical, "SMALL_BATCH", 0)
+        mp_.setattr(NavigationFunction, "near_walls", everywhere)
         return navigation_critical_points(world, kappa)
 
 
@@ -455,12 +460,11 @@ def _assert_same_critical_points(world: World, kappa: float) -> None:
 
 @settings(max_examples=examples(10), deadline=None)
 @given(world=sphere_worlds(), kappa=st.sampled_from([1.0, 1.4, 2.5, 4.4, 8.0]))
-def test_seed_by_seed_newton_finds_what_the_vectorised_search_finds(
-    world: World, kappa: float
-) -> None:
+def test_the_search_finds_what_the_exhaustive_one_finds(world: World, kappa: float) -> None:
     # Newton seed by seed on the single-point kernels (once few seeds run) is
-    # the vectorised iteration on Python floats: the same critical points, of
-    # the same kinds, on random sphere worlds.
+    # the vectorised iteration on Python floats, and a neck's seeds from where
+    # both obstacles are near cover what its whole box gave: the same critical
+    # points, of the same kinds, on random sphere worlds.
     _assert_same_critical_points(world, kappa)
 
 
@@ -473,9 +477,15 @@ def test_seed_by_seed_newton_finds_what_the_vectorised_search_finds(
         ("problem4_2_2", 1.0),
         ("problem4_2_2", 1.4),
         ("problem4_2_2", 2.0),
+        ("neck", 1.0),
+        ("neck", 2.0),
+        ("neck", 5.0),
     ],
 )
-def test_seed_by_seed_newton_on_the_problem_sets_worlds(name, kappa, examples_dir) -> None:  # type: ignore[no-untyped-def]
+def test_the_search_on_the_problem_sets_worlds_finds_what_the_exhaustive_one_finds(
+    name, kappa, examples_dir
+) -> None:  # type: ignore[no-untyped-def]
     from motionlab.worlds import load_world
 
-    _assert_same_critical_points(load_world(examples_dir / f"{name}.yaml"), kappa)
+    world = NECK_WORLD if name == "neck" else load_world(examples_dir / f"{name}.yaml")
+    _assert_same_critical_points(world, kappa)

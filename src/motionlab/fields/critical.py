@@ -145,8 +145,14 @@ class CriticalPoint:
         }
 
 
-def _seeds(gradient: FieldFn, free: MaskFn, region: Box, h: float) -> tuple[FloatArray, FloatArray]:
-    """Newton seeds ``(S, 2)`` and the centres ``(C, 2)`` of cells of winding number +1."""
+def _seeds(
+    gradient: FieldFn, free: MaskFn, region: Box, h: float, where: MaskFn | None = None
+) -> tuple[FloatArray, FloatArray]:
+    """Newton seeds ``(S, 2)`` and the centres ``(C, 2)`` of cells of winding number +1.
+
+    The grid's vertices are those of ``region`` in free space (and in
+    ``where``, when given); the gradient is evaluated at those only.
+    """
     xmin, ymin, xmax, ymax = region
     # Counted in floats first: a huge box over a small scale overflows an int.
     fx = max(float(np.ceil((xmax - xmin) / h)), 2.0) + 1.0
@@ -162,7 +168,10 @@ def _seeds(gradient: FieldFn, free: MaskFn, region: Box, h: float) -> tuple[Floa
     ys = np.linspace(ymin, ymax, ny)
     grid = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1)
     ok = np.asarray(free(grid), dtype=bool)
-    g = np.where(ok[..., None], gradient(grid), np.nan)
+    if where is not None:
+        ok &= np.asarray(where(grid), dtype=bool)
+    g = np.full(grid.shape, np.nan)
+    g[ok] = np.asarray(gradient(grid[ok]), dtype=float).reshape(-1, 2)
     ok &= np.all(np.isfinite(g), axis=-1)
     # Vertices outside free space get angle 0 rather than NaN: their cells are
     # dropped below (cell_ok), and NaN would slow the wrapping ~5x.
@@ -255,6 +264,7 @@ def find_critical_points(
     gradient_at: PointGradient | None = None,
     hessian_at: PointHessian | None = None,
     free_at: PointMask | None = None,
+    where: MaskFn | None = None,
 ) -> list[CriticalPoint]:
     """All critical points of a field in ``region``, classified.
 
@@ -293,6 +303,11 @@ def find_critical_points(
     free_at : callable, optional
         ``free`` at one point ``(x, y)``, for the seed-by-seed iterations
         (default: ``free`` on a one-point array).
+    where : callable, optional
+        ``(..., 2) -> (...)`` bool: the part of the region to seed from (a
+        neck between two obstacles, say); the grid's vertices outside it are
+        left out as if forbidden, while Newton's method still moves in all of
+        free space. Default: all of the region.
 
     Returns
     -------
@@ -313,7 +328,7 @@ def find_critical_points(
     if (gradient_at is None) != (hessian_at is None):
         raise ParameterError("gradient_at, hessian_at: give both single-point kernels or neither")
     xtol = 1e-10 * max(size, 1.0) if xtol is None else xtol
-    seeds, index_one = _seeds(gradient, free, (xmin, ymin, xmax, ymax), h)
+    seeds, index_one = _seeds(gradient, free, (xmin, ymin, xmax, ymax), h, where)
     kernels: _PointKernels | None = None
     if gradient_at is not None and hessian_at is not None:
         gradient = _small_batches(gradient, gradient_at, (2,))

@@ -58,6 +58,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import partial
 from typing import TYPE_CHECKING, TypeVar
 
 import numpy as np
@@ -561,6 +562,29 @@ class NavigationFunction:
         lengths.append(float(np.min(self.signs * (d - r))))
         return min(lengths)
 
+    def neck_pairs(self, scale: float) -> list[tuple[int, int, float]]:
+        """``(i, j, gap)`` for each pair of obstacles (wall indices) closer than ``scale``.
+
+        In the order of :meth:`necks`, one entry per neck.
+        """
+        c, r = self.centers, self.radii
+        out: list[tuple[int, int, float]] = []
+        for i in range(1, len(r)):
+            for j in range(1, i):
+                gap = float(np.hypot(*(c[i] - c[j]))) - float(r[i] + r[j])
+                if gap < scale:
+                    out.append((i, j, gap))
+        return out
+
+    def near_walls(self, q: ArrayLike, walls: tuple[int, ...], reach: float) -> NDArray[np.bool_]:
+        """Where every wall in ``walls`` (indices) is within ``reach``, ``(...)`` bool."""
+        pts = as_points(q)
+        out = np.ones(pts.shape[:-1], dtype=bool)
+        for i in walls:
+            cx, cy, r, s = self._walls[i]
+            out &= s * (np.hypot(pts[..., 0] - cx, pts[..., 1] - cy) - r) <= reach
+        return out
+
     def necks(self, scale: float) -> list[tuple[Box, float]]:
         """Boxes round each gap narrower than ``scale`` between two obstacles, with the gap.
 
@@ -573,30 +597,17 @@ class NavigationFunction:
         """
         c, r = self.centers, self.radii
         out: list[tuple[Box, float]] = []
-        for i in range(1, len(r)):
-            for j in range(1, i):
-                d = float(np.hypot(*(c[i] - c[j])))
-                gap = d - float(r[i] + r[j])
-                if not gap < scale:
-                    continue
-                big_i, big_j = float(r[i]) + scale, float(r[j]) + scale
-                # The chord of the two circles: at x from c_i along the centre line.
-                x = (d * d + big_i * big_i - big_j * big_j) / (2.0 * d)
-                half_chord = math.sqrt(max(big_i * big_i - x * x, 0.0))
-                thickness = big_i + big_j - d
-                mid = c[i] + (c[j] - c[i]) * (x / d)
-                w = max(half_chord, thickness) + scale
-                out.append(
-                    (
-                        (
-                            float(mid[0] - w),
-                            float(mid[1] - w),
-                            float(mid[0] + w),
-                            float(mid[1] + w),
-                        ),
-                        gap,
-                    )
-                )
+        for i, j, _ in self.neck_pairs(scale):
+            d = float(np.hypot(*(c[i] - c[j])))
+            big_i, big_j = float(r[i]) + scale, float(r[j]) + scale
+            # The chord of the two circles: at x from c_i along the centre line.
+            x = (d * d + big_i * big_i - big_j * big_j) / (2.0 * d)
+            half_chord = math.sqrt(max(big_i * big_i - x * x, 0.0))
+            thickness = big_i + big_j - d
+            mid = c[i] + (c[j] - c[i]) * (x / d)
+            w = max(half_chord, thickness) + scale
+            box = (float(mid[0] - w), float(mid[1] - w), float(mid[0] + w), float(mid[1] + w))
+            out.append((box, d - float(r[i] + r[j])))
         return out
 
     def gradient(self, q: ArrayLike) -> FloatArray:
@@ -801,7 +812,7 @@ def navigation_critical_points(
     MorseCount
         The critical points, their counts and whether the relation holds.
     """
-    from motionlab.fields.critical import CriticalPoint, find_critical_points
+    from motionlab.fields.critical import CriticalPoint, MaskFn, find_critical_points
 
     nav = navigation_function(world, kappa)
     assert isinstance(world.boundary, DiskBoundary)
@@ -820,8 +831,8 @@ def navigation_critical_points(
     # the narrow gaps between two obstacles; each such neck on its own finer grid.
     coarse = nav.length_scale(gaps=False)
     singular = [(float(nav.goal[0]), float(nav.goal[1]))]
-    searches = [(box, coarse)]
-    for neck, gap in nav.necks(coarse):
+    searches: list[tuple[Box, float, MaskFn | None]] = [(box, coarse, None)]
+    for (neck, gap), (i, j, _) in zip(nav.necks(coarse), nav.neck_pairs(coarse), strict=True):
         sub = (
             max(neck[0], box[0]),
             max(neck[1], box[1]),
@@ -829,10 +840,15 @@ def navigation_critical_points(
             min(neck[3], box[3]),
         )
         if sub[0] < sub[2] and sub[1] < sub[3]:
-            searches.append((sub, gap))
+            # Seeds only where both obstacles are within twice the coarse scale:
+            # that holds every point within the scale of the neck (where both
+            # are within it), as the box does, and is a tenth of the box or less
+            # (the coarse grid resolves everything farther out).
+            in_neck = partial(nav.near_walls, walls=(i, j), reach=2.0 * coarse)
+            searches.append((sub, gap, in_neck))
     merge = 1e-7 * max(box[2] - box[0], box[3] - box[1], 1.0)
     found: list[CriticalPoint] = []
-    for region_, scale in searches:
+    for region_, scale, where in searches:
         for p in find_critical_points(
             nav.value,
             nav.psi_gradient,
@@ -845,6 +861,7 @@ def navigation_critical_points(
             gradient_at=nav.psi_gradient_at,
             hessian_at=nav.psi_hessian_at,
             free_at=lambda x, y: nav.clearance_at(x, y) > 0,
+            where=where,
         ):
             if all(math.dist(p.point, q.point) > merge for q in found):
                 found.append(p)
