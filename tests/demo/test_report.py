@@ -191,3 +191,46 @@ def test_a_failing_own_check_also_fails_the_demo(tmp_path: Path) -> None:
     result = run_demo(tmp_path, [SectionSpec("x", "own", build)])
     assert result.ok is False
     assert '<span class="bad">FAILS</span>' in (tmp_path / "index.html").read_text("utf-8")
+
+
+def _part_reporting_modules(out: Path) -> Section:
+    return Section(
+        "m",
+        "what a worker holds",
+        (),
+        numbers={
+            "pid": os.getpid(),
+            "imported": "colorsys" in sys.modules,
+            "prepared": os.environ.get("MOTIONLAB_TEST_PREPARED"),
+        },
+    )
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_parts_imports_and_prepare_run_once_before_the_parts(
+    tmp_path: Path, workers: int, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # A module no test imports: imported here, in this process, before any
+    # part runs; with two workers the forked processes inherit it.
+    monkeypatch.delitem(sys.modules, "colorsys", raising=False)
+    calls: list[int] = []
+
+    def prepare() -> None:
+        calls.append(os.getpid())
+        assert "colorsys" in sys.modules  # after the imports
+        monkeypatch.setenv("MOTIONLAB_TEST_PREPARED", "yes")
+
+    specs = [
+        SectionSpec("m", "modules", _part_reporting_modules, imports=("colorsys",)),
+        SectionSpec("q", "quick", build_quick),
+    ]
+    result = run_demo(tmp_path, specs, workers=workers, prepare=prepare)
+    assert calls == [os.getpid()]
+    numbers = result.sections[0].numbers
+    assert numbers["imported"] is True and numbers["prepared"] == "yes"
+    if workers == 2 and sys.platform.startswith("linux"):
+        assert numbers["pid"] != os.getpid()
+    # Only the chosen parts' modules are imported.
+    monkeypatch.delitem(sys.modules, "colorsys")
+    run_demo(tmp_path, specs, only="q", workers=workers)
+    assert "colorsys" not in sys.modules

@@ -5,7 +5,9 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import subprocess
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -174,3 +176,77 @@ def test_only_the_sheets_answers_are_called_the_problem_sets(results: dict[str, 
     # statuses are motionlab's own expectations.
     for key in ("2a", "2b", "2c", "2nav", "4.1", "4.3a"):
         assert all(c["source"] == "motionlab" for c in results[key]["checks"]), key
+
+
+def _modules_imported_by(function: Any, functions: dict[str, Any]) -> set[str]:
+    """Absolute ``from X import`` modules inside ``function`` and the module helpers it calls."""
+    import ast
+
+    found: set[str] = set()
+    for node in ast.walk(function):
+        if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            found.add(node.module)
+        called = (
+            node.func.id if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) else ""
+        )
+        if called in functions and called != function.name:
+            found |= _modules_imported_by(functions[called], functions)
+    return found
+
+
+def test_each_part_names_the_modules_it_imports() -> None:
+    # run_demo imports a part's ``imports`` before the workers fork; a module
+    # the builder imports itself but its spec leaves out would be imported
+    # again in each worker. Planners come through run_planner by name.
+    import ast
+    import inspect
+
+    import motionlab.demo.sections as sections
+    from motionlab.planners.registry import get_planner
+
+    tree = ast.parse(inspect.getsource(sections))
+    functions = {n.name: n for n in tree.body if isinstance(n, ast.FunctionDef)}
+    for spec in SECTIONS:
+        builder = functions[spec.build.__name__]
+        wanted = _modules_imported_by(builder, functions) - {"motionlab.demo.report"}
+        planners = {
+            get_planner(node.args[0].value).__module__
+            for node in ast.walk(builder)
+            if isinstance(node, ast.Call)
+            and isinstance(node.func, ast.Name)
+            and node.func.id == "run_planner"
+            and isinstance(node.args[0], ast.Constant)
+        }
+        assert wanted | planners <= set(spec.imports), spec.key
+        assert {"matplotlib.backends.backend_agg", "PIL.Image"} <= set(spec.imports)
+
+
+def test_after_the_imports_a_part_imports_no_library_module(tmp_path: Path) -> None:
+    # The cheap parts, in a fresh process: after run_demo's imports and
+    # prepare_drawing, building them imports nothing more of the library or of
+    # the packages it draws and computes with.
+    code = (
+        "import sys\n"
+        "from pathlib import Path\n"
+        "from motionlab.demo import report\n"
+        "from motionlab.demo.sections import SECTIONS, prepare_drawing\n"
+        "seen = {}\n"
+        "def timed(spec, out):\n"
+        "    before = set(sys.modules)\n"
+        "    section = spec.build(out)\n"
+        "    seen[spec.key] = sorted(m for m in set(sys.modules) - before if m.split('.')[0]\n"
+        "        in {'motionlab', 'matplotlib', 'mpl_toolkits', 'PIL', 'scipy', 'shapely'})\n"
+        "    return section\n"
+        "report._timed_build = timed\n"
+        f"out = Path({str(tmp_path)!r})\n"
+        "report.run_demo(out, SECTIONS, only='1a,2c,3a,4.3b', prepare=prepare_drawing)\n"
+        "assert seen == {'1a': [], '2c': [], '3a': [], '4.3b': []}, seen\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        env={**os.environ, **AGG},
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr

@@ -74,7 +74,7 @@ def _workers(text: str | None) -> int:
 def run(args: argparse.Namespace) -> int:
     """Run the chosen sections, print the summary table, map agreement to the exit code."""
     from motionlab.demo.report import is_demo_output, run_demo, select_sections
-    from motionlab.demo.sections import SECTIONS
+    from motionlab.demo.sections import SECTIONS, prepare_drawing
 
     workers = _workers(args.workers)
     out = check_output_folder(args.out, "--out")
@@ -87,7 +87,9 @@ def run(args: argparse.Namespace) -> int:
         )
     with flag_errors("only"):
         select_sections(SECTIONS, args.only)
-    result = run_demo(out, SECTIONS, only=args.only, progress=_progress, workers=workers)
+    result = run_demo(
+        out, SECTIONS, only=args.only, progress=_progress, workers=workers, prepare=prepare_drawing
+    )
     # "sheet": checks against answers the problem set states; "own": motionlab's
     # own expectations (closed forms, exact re-checks) the sheet does not state.
     print(f"{'part':<6}{'sheet':<7}{'own':<7}{'time':>7}  title")

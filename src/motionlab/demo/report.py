@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import html
+import importlib
 import json
 import math
 import time
@@ -144,13 +145,18 @@ class SectionSpec:
     several worker processes the costly parts start first, so that no long
     part is left to run alone at the end; it changes nothing else.
     ``build`` must be a module-level function when parts run in workers
-    (it is sent there by name).
+    (it is sent there by name). ``imports`` names the modules the part uses
+    (its builder imports them when it runs): :func:`run_demo` imports those
+    of every chosen part once, before the parts start, so that worker
+    processes forked after it inherit them instead of each importing them
+    again.
     """
 
     key: str
     title: str
     build: Callable[[Path], Section]
     cost: float = 1.0
+    imports: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
@@ -226,6 +232,7 @@ def run_demo(
     only: str | None = None,
     progress: Callable[[int, int, str], None] | None = None,
     workers: int = 1,
+    prepare: Callable[[], None] | None = None,
 ) -> DemoResult:
     """Compute the chosen sections into ``out`` and write the report files.
 
@@ -244,6 +251,10 @@ def run_demo(
         Processes computing parts side by side (forked, on Linux; elsewhere,
         and with ``1``, they are computed here, one after the other). Parts
         are independent: each loads its worlds and writes its own figures.
+    prepare : callable, optional
+        Called once here after the chosen parts' ``imports`` and before the
+        parts run (for work every part would otherwise repeat in each worker,
+        such as readying a plotting library's fonts).
 
     Returns
     -------
@@ -256,6 +267,12 @@ def run_demo(
     out.mkdir(parents=True, exist_ok=True)
     total = len(chosen)
     context = _fork_context() if min(workers, total) > 1 else None
+    # Here, before any fork: each worker would otherwise import them again
+    # (about 2 s), all at once, and one process alone pays it once.
+    for name in dict.fromkeys(m for spec in chosen for m in spec.imports):
+        importlib.import_module(name)
+    if prepare is not None:
+        prepare()
     sections: list[Section]
     if context is None:
         sections = []

@@ -26,7 +26,7 @@ from motionlab.planners.registry import run_planner
 from motionlab.planners.result import PlanResult, Status
 from motionlab.worlds import World, load_world
 
-__all__ = ["SECTIONS", "example_world"]
+__all__ = ["SECTIONS", "example_world", "prepare_drawing"]
 
 # Resolution of the C-space raster (problem 1): fine enough that the
 # component count is certified (see motionlab.cspace.certify).
@@ -1016,26 +1016,184 @@ def build_4_3b(out: Path) -> Section:
     )
 
 
+def prepare_drawing() -> None:
+    """Ready drawing once: matplotlib's fonts and mathtext parser, Pillow's formats.
+
+    :func:`~motionlab.demo.report.run_demo` calls it (its ``prepare``) before
+    the parts run, so that worker processes forked after it inherit the
+    parser (built once, about 0.15 s) and Pillow's image formats instead of
+    each making them again.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+
+    from motionlab.plotting.world import new_figure
+
+    fig = new_figure((1.0, 1.0))
+    fig.text(0.5, 0.5, "κ $x^2$")
+    FigureCanvasAgg(fig).draw()
+    # Pillow imports its image formats on the first save.
+    Image.preinit()
+
+
+# The modules a part uses (see SectionSpec.imports): every part draws
+# pictures of worlds (their shapes through shapely), some draw 3-D surfaces;
+# the C-space's components and the critical-point search use SciPy.
+_PICTURES = (
+    "matplotlib.backends.backend_agg",
+    "PIL.Image",
+    "shapely",
+    "motionlab.geometry.prepared",
+)
+_SURFACES = (*_PICTURES, "mpl_toolkits.mplot3d")
+_COMPONENTS = (
+    "cspace.components",
+    "plotting.cspace",
+    "scipy.ndimage",
+    "scipy.sparse.csgraph",
+    "scipy.spatial",
+)
+_FIELDS = ("fields.field", "fields.navigation", "fields.potential", "fields.star.star_navigation")
+
+
+def _uses(*modules: str, pictures: tuple[str, ...] = _PICTURES) -> tuple[str, ...]:
+    """``pictures`` and ``modules``, motionlab's by their names inside it."""
+    return (
+        *pictures,
+        *(m if m.split(".")[0] in {"scipy", "shapely"} else f"motionlab.{m}" for m in modules),
+    )
+
+
 # ``cost``: each part's seconds of CPU, measured one after the other in one
 # process (only their order matters: with two workers the costly parts start
 # first, so that neither is left with a long part at the end). 1b and 3a
 # scaled by their CPU time after and before their pictures got cheaper.
 SECTIONS: tuple[SectionSpec, ...] = (
-    SectionSpec("1a", "C-obstacles and the obstacles they come from", build_1a, cost=0.9),
-    SectionSpec("1b", "Free components on the torus", build_1b, cost=1.1),
-    SectionSpec("1c", "A configuration in each component", build_1c, cost=0.9),
-    SectionSpec("2a", "Bug1 and Bug2", build_2a, cost=1.4),
-    SectionSpec("2b", "Bug2 versus zero-range Tangent Bug", build_2b, cost=1.5),
-    SectionSpec("2c", "Infinite-range Tangent Bug", build_2c, cost=0.9),
+    SectionSpec(
+        "1a",
+        "C-obstacles and the obstacles they come from",
+        build_1a,
+        cost=0.9,
+        imports=_uses("cspace.raster", "plotting.demo", *_COMPONENTS),
+    ),
+    SectionSpec(
+        "1b",
+        "Free components on the torus",
+        build_1b,
+        cost=1.1,
+        imports=_uses(
+            "cspace.certify",
+            "cspace.raster",
+            "plotting.demo",
+            *_COMPONENTS,
+            pictures=_SURFACES,
+        ),
+    ),
+    SectionSpec(
+        "1c",
+        "A configuration in each component",
+        build_1c,
+        cost=0.9,
+        imports=_uses("cspace.intervals", "cspace.raster", *_COMPONENTS),
+    ),
+    SectionSpec(
+        "2a",
+        "Bug1 and Bug2",
+        build_2a,
+        cost=1.4,
+        imports=_uses("planners.bug1", "planners.bug2", "plotting.bugs"),
+    ),
+    SectionSpec(
+        "2b",
+        "Bug2 versus zero-range Tangent Bug",
+        build_2b,
+        cost=1.5,
+        imports=_uses("planners.bug2", "planners.tangent_bug", "plotting.demo"),
+    ),
+    SectionSpec(
+        "2c",
+        "Infinite-range Tangent Bug",
+        build_2c,
+        cost=0.9,
+        imports=_uses("planners.shortest", "planners.tangent_bug", "plotting.demo"),
+    ),
     # 2nav: certifying lambda ~9 s (at the planner's grid), the descent ~5 s, pictures ~4 s
     SectionSpec(
-        "2nav", "Beyond the sheet: problem 2 with a navigation function", build_2nav, cost=18
+        "2nav",
+        "Beyond the sheet: problem 2 with a navigation function",
+        build_2nav,
+        cost=18,
+        imports=_uses(
+            "fields.star.star_navigation",
+            "geometry.distance",
+            "planners.potential",
+            "planners.star_navigation",
+            "plotting.demo",
+            "plotting.star",
+            "shapely.ops",
+        ),
     ),
-    SectionSpec("3a", "The potential surface", build_3a, cost=0.5),
-    SectionSpec("3b", "Potential and gradient at (0.5, 0)", build_3b, cost=1.2),
-    SectionSpec("3c", "The critical point beyond the obstacle", build_3c, cost=1),
-    SectionSpec("4.1", "Offline Bug 2", build_4_1, cost=3.5),
-    SectionSpec("4.2", "Sphere-world navigation function", build_4_2, cost=6.4),
-    SectionSpec("4.3a", "Fixed versus adaptive step size", build_4_3a, cost=2.9),
-    SectionSpec("4.3b", "Bug2 as a vector field", build_4_3b, cost=0.9),
+    SectionSpec(
+        "3a",
+        "The potential surface",
+        build_3a,
+        cost=0.5,
+        imports=_uses(*_FIELDS, "plotting.fields", pictures=_SURFACES),
+    ),
+    SectionSpec(
+        "3b",
+        "Potential and gradient at (0.5, 0)",
+        build_3b,
+        cost=1.2,
+        imports=_uses(*_FIELDS, "fields.critical", "plotting.demo", "plotting.fields"),
+    ),
+    SectionSpec(
+        "3c",
+        "The critical point beyond the obstacle",
+        build_3c,
+        cost=1,
+        imports=_uses(*_FIELDS, "fields.critical", "planners.potential", "plotting.fields"),
+    ),
+    SectionSpec(
+        "4.1",
+        "Offline Bug 2",
+        build_4_1,
+        cost=3.5,
+        imports=_uses("planners.bug2", "plotting.bugs", "plotting.demo"),
+    ),
+    SectionSpec(
+        "4.2",
+        "Sphere-world navigation function",
+        build_4_2,
+        cost=6.4,
+        imports=_uses(
+            "fields.navigation",
+            "planners.navigation",
+            "plotting.demo",
+            "plotting.navigation",
+            "worlds",
+            pictures=_SURFACES,
+        ),
+    ),
+    SectionSpec(
+        "4.3a",
+        "Fixed versus adaptive step size",
+        build_4_3a,
+        cost=2.9,
+        imports=_uses(
+            "fields.navigation",
+            "fields.potential",
+            "planners.fixed_step",
+            "planners.navigation",
+            "planners.potential",
+            "plotting.demo",
+        ),
+    ),
+    SectionSpec(
+        "4.3b",
+        "Bug2 as a vector field",
+        build_4_3b,
+        cost=0.9,
+        imports=_uses("planners.bug2", "plotting.bugs"),
+    ),
 )
