@@ -4,8 +4,8 @@ Prints one JSON object:
 
 - ``demo``: the whole ``motionlab demo`` command (a fresh process each run,
   imports and report files included) with ``--workers 2`` (the default on a
-  2-core machine) beside ``--workers 1``, each part's time from the report's
-  ``results.json``, and the ratio;
+  2-core machine) beside ``--workers 1``, each part's time and CPU time from
+  the report's ``results.json``, and the ratio;
 - ``save``: the demo's costliest figure (problem 4.2's surfaces and descents
   for three kappas) saved by :func:`motionlab.plotting.world.save_figure`
   (drawn once, cropped) beside matplotlib's ``savefig(bbox_inches="tight")``
@@ -46,7 +46,14 @@ def run_demo(workers: int, folder: Path) -> dict[str, Any]:
         raise SystemExit(f"motionlab demo --workers {workers} failed:\n{proc.stderr}")
     data = json.loads((out / "results.json").read_text(encoding="utf-8"))
     parts = {key: s["elapsed_s"] for key, s in data["sections"].items()}
-    return {"wall_s": wall, "parts_s": parts, "parts_sum_s": sum(parts.values())}
+    cpu = {key: s["cpu_s"] for key, s in data["sections"].items()}
+    return {
+        "wall_s": wall,
+        "parts_s": parts,
+        "parts_sum_s": sum(parts.values()),
+        "parts_cpu_s": cpu,
+        "parts_cpu_sum_s": sum(cpu.values()),
+    }
 
 
 def bench_save(folder: Path) -> dict[str, Any]:

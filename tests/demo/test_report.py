@@ -98,6 +98,8 @@ def test_parts_come_back_in_report_order_timed_and_written(tmp_path: Path, worke
     )
     assert [s.key for s in result.sections] == ["q", "s", "f"]
     assert all(s.elapsed_s > 0 for s in result.sections)
+    # The slow part's CPU time (its sum of square roots), in its own process.
+    assert result.sections[1].cpu_s > 0
     assert not result.ok and [s.ok for s in result.sections] == [True, True, False]
     assert calls[-1] == (3, 3, "done")
     assert [d for d, _, _ in calls] == sorted(d for d, _, _ in calls)
@@ -106,6 +108,7 @@ def test_parts_come_back_in_report_order_timed_and_written(tmp_path: Path, worke
     assert data["ok"] is False and list(data["sections"]) == ["q", "s", "f"]
     assert data["sections"]["q"]["numbers"] == {"point": [1.5, 2.0], "count": 3}
     assert data["sections"]["s"]["figures"] == ["slow.png"]
+    assert [d["cpu_s"] for d in data["sections"].values()] == [s.cpu_s for s in result.sections]
     assert data["sections"]["f"]["checks"][0]["ok"] is False
     assert is_demo_output(tmp_path)
 

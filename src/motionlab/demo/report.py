@@ -121,6 +121,9 @@ class Section:
         The pictures drawn.
     elapsed_s : float
         Seconds the part took.
+    cpu_s : float
+        Seconds of CPU its process spent on it: on a machine other programs
+        share, ``elapsed_s`` also counts their turns on the cores.
     """
 
     key: str
@@ -130,6 +133,7 @@ class Section:
     checks: tuple[Check, ...] = ()
     figures: tuple[Figure, ...] = ()
     elapsed_s: float = 0.0
+    cpu_s: float = 0.0
 
     @property
     def ok(self) -> bool:
@@ -199,16 +203,19 @@ def select_sections(specs: Sequence[SectionSpec], only: str | None) -> list[Sect
 
 
 def _timed_build(spec: SectionSpec, out: Path) -> Section:
-    """``spec.build(out)`` with its wall time in ``elapsed_s`` and its numbers as plain data.
+    """``spec.build(out)`` timed (``elapsed_s``, ``cpu_s``), its numbers as plain data.
 
     Plain data (:func:`~motionlab.jsonable.to_jsonable`: what ``results.json``
     holds) also crosses from a worker process, where the read-only mappings
     of a result's ``info`` do not.
     """
-    started = time.perf_counter()
+    started, cpu = time.perf_counter(), time.process_time()
     section = spec.build(out)
     return replace(
-        section, numbers=to_jsonable(section.numbers), elapsed_s=time.perf_counter() - started
+        section,
+        numbers=to_jsonable(section.numbers),
+        elapsed_s=time.perf_counter() - started,
+        cpu_s=time.process_time() - cpu,
     )
 
 
@@ -348,6 +355,7 @@ def write_results_json(result: DemoResult) -> None:
                 "checks": [to_jsonable(c.to_dict()) for c in s.checks],
                 "figures": [f.file for f in s.figures],
                 "elapsed_s": s.elapsed_s,
+                "cpu_s": s.cpu_s,
             }
             for s in result.sections
         },
