@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import html
+import importlib
 import json
 import math
 import time
@@ -120,6 +121,9 @@ class Section:
         The pictures drawn.
     elapsed_s : float
         Seconds the part took.
+    cpu_s : float
+        Seconds of CPU its process spent on it: on a machine other programs
+        share, ``elapsed_s`` also counts their turns on the cores.
     """
 
     key: str
@@ -129,6 +133,7 @@ class Section:
     checks: tuple[Check, ...] = ()
     figures: tuple[Figure, ...] = ()
     elapsed_s: float = 0.0
+    cpu_s: float = 0.0
 
     @property
     def ok(self) -> bool:
@@ -144,13 +149,18 @@ class SectionSpec:
     several worker processes the costly parts start first, so that no long
     part is left to run alone at the end; it changes nothing else.
     ``build`` must be a module-level function when parts run in workers
-    (it is sent there by name).
+    (it is sent there by name). ``imports`` names the modules the part uses
+    (its builder imports them when it runs): :func:`run_demo` imports those
+    of every chosen part once, before the parts start, so that worker
+    processes forked after it inherit them instead of each importing them
+    again.
     """
 
     key: str
     title: str
     build: Callable[[Path], Section]
     cost: float = 1.0
+    imports: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
@@ -193,16 +203,19 @@ def select_sections(specs: Sequence[SectionSpec], only: str | None) -> list[Sect
 
 
 def _timed_build(spec: SectionSpec, out: Path) -> Section:
-    """``spec.build(out)`` with its wall time in ``elapsed_s`` and its numbers as plain data.
+    """``spec.build(out)`` timed (``elapsed_s``, ``cpu_s``), its numbers as plain data.
 
     Plain data (:func:`~motionlab.jsonable.to_jsonable`: what ``results.json``
     holds) also crosses from a worker process, where the read-only mappings
     of a result's ``info`` do not.
     """
-    started = time.perf_counter()
+    started, cpu = time.perf_counter(), time.process_time()
     section = spec.build(out)
     return replace(
-        section, numbers=to_jsonable(section.numbers), elapsed_s=time.perf_counter() - started
+        section,
+        numbers=to_jsonable(section.numbers),
+        elapsed_s=time.perf_counter() - started,
+        cpu_s=time.process_time() - cpu,
     )
 
 
@@ -226,6 +239,7 @@ def run_demo(
     only: str | None = None,
     progress: Callable[[int, int, str], None] | None = None,
     workers: int = 1,
+    prepare: Callable[[], None] | None = None,
 ) -> DemoResult:
     """Compute the chosen sections into ``out`` and write the report files.
 
@@ -244,6 +258,10 @@ def run_demo(
         Processes computing parts side by side (forked, on Linux; elsewhere,
         and with ``1``, they are computed here, one after the other). Parts
         are independent: each loads its worlds and writes its own figures.
+    prepare : callable, optional
+        Called once here after the chosen parts' ``imports`` and before the
+        parts run (for work every part would otherwise repeat in each worker,
+        such as readying a plotting library's fonts).
 
     Returns
     -------
@@ -256,6 +274,12 @@ def run_demo(
     out.mkdir(parents=True, exist_ok=True)
     total = len(chosen)
     context = _fork_context() if min(workers, total) > 1 else None
+    # Here, before any fork: each worker would otherwise import them again
+    # (about 2 s), all at once, and one process alone pays it once.
+    for name in dict.fromkeys(m for spec in chosen for m in spec.imports):
+        importlib.import_module(name)
+    if prepare is not None:
+        prepare()
     sections: list[Section]
     if context is None:
         sections = []
@@ -331,6 +355,7 @@ def write_results_json(result: DemoResult) -> None:
                 "checks": [to_jsonable(c.to_dict()) for c in s.checks],
                 "figures": [f.file for f in s.figures],
                 "elapsed_s": s.elapsed_s,
+                "cpu_s": s.cpu_s,
             }
             for s in result.sections
         },
