@@ -17,6 +17,7 @@ from motionlab.geometry.intersect import (
     first_entry,
     ray_cast,
     ray_cast_edges,
+    round_segment_enters,
     segment_crossings,
     segment_enters,
     segments_enter,
@@ -237,6 +238,18 @@ def test_round_crossings_are_the_vectorised_crossings(batch) -> None:
     slow = _array_crossings(region, np.array(pa), np.array(pb), tol)
     assert fast == slow
     assert segment_crossings(region, pa, pb, tol=tol) == fast
+
+
+@given(round_batches())
+@example((Circle((0, 0), 1), 1e-9, ((-2.0, 0.0), (-1 + 1.5e-9, 0.0))))
+@example((Circle((0, 0), 1), 1e-9, ((-2.0, 1 - 0.5e-9), (2.0, 1 - 0.5e-9))))
+@example((Outside(Circle((0, 0), 5)), 1e-9, ((0.0, 5.0), (0.0, 5.0 + 1.5e-9))))
+def test_one_round_segment_enters_as_the_vectorised_test_says(batch) -> None:
+    """``round_segment_enters`` is ``segments_enter`` of one segment, in floats, bit for bit."""
+    region, tol, (p, q) = batch
+    pa, pb = (float(p[0]), float(p[1])), (float(q[0]), float(q[1]))
+    (vectorised,) = segments_enter(region, np.array([pa]), np.array([pb]), tol=tol)
+    assert round_segment_enters(region, pa, pb, tol) == bool(vectorised)
 
 
 def test_graze_rule_regressions() -> None:

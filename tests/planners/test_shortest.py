@@ -595,3 +595,12 @@ def test_shortest_length_without_a_path_or_budget_is_none() -> None:
     assert shortest_length(sealed) is None
     assert shortest_length(default_world(), max_steps=3) is None
     assert shortest_length(default_world()) == shortest_path(default_world()).length
+
+
+@pytest.mark.parametrize("goal", [(4.0, 4.0), (4.0, 0.1)])
+def test_shortest_length_in_a_box_and_in_the_plane(goal: tuple[float, float]) -> None:
+    """A box boundary (the vectorised edge test) and no boundary (the scalar one)."""
+    circles = (Circle((0, 0), 1.5), Circle((2.5, -3.0), 0.7))
+    for boundary in (BoxBoundary((-5, -5), (5, 5)), None):
+        world = World(circles, boundary, (-4, 0.2), goal)
+        assert shortest_length(world) == _planner_length(world)

@@ -28,6 +28,7 @@ __all__ = [
     "first_entry",
     "ray_cast",
     "ray_cast_edges",
+    "round_segment_enters",
     "segment_crossings",
     "segment_enters",
     "segments_enter",
@@ -184,6 +185,29 @@ def disk_piece_depth(
     (ax, ay), (bx, by) = a, b
     t = min(max(scalar_segment_parameter(cx, cy, ax, ay, bx, by), t0), t1)
     return r - float(np.hypot(ax + t * (bx - ax) - cx, ay + t * (by - ay) - cy))
+
+
+def round_segment_enters(
+    region: Region, a: tuple[float, float], b: tuple[float, float], tol: float
+) -> bool:
+    """:func:`segments_enter` of one segment and a disk or a disk's outside, in floats.
+
+    The whole segment's deepest point, operation by operation as
+    :func:`_deep_pieces` finds it for ``t0 = 0``, ``t1 = 1``: the foot on
+    the segment nearest the centre for a disk (:func:`disk_piece_depth`),
+    the farther end (``a + t (b - a)`` at ``t = 0`` and ``t = 1``) for its
+    outside; so the same verdict to the last bit, without NumPy's per-call
+    overhead (a test holds the two together).
+    """
+    target = base_shape(region)
+    assert isinstance(target, Circle)
+    (cx, cy), r = target.center, target.radius
+    if isinstance(region, Outside):
+        (ax, ay), (bx, by) = a, b
+        dx, dy = bx - ax, by - ay
+        reach = max(float(np.hypot(ax + t * dx - cx, ay + t * dy - cy)) for t in (0.0, 1.0))
+        return reach - r > tol
+    return disk_piece_depth(cx, cy, r, a, b, 0.0, 1.0) > tol
 
 
 def _round_crossings(

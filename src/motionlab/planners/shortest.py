@@ -63,7 +63,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motionlab.geometry.angles import TWO_PI, wrap_angle
-from motionlab.geometry.intersect import segments_enter, segments_enter_circles
+from motionlab.geometry.intersect import (
+    round_segment_enters,
+    segments_enter,
+    segments_enter_circles,
+)
 from motionlab.geometry.pieces import Arc, Piece, Segment, pieces_length
 from motionlab.geometry.prepared import shapely_polygon
 from motionlab.geometry.shapes import Circle, Outside, Point, Polygon, Region, base_shape
@@ -821,7 +825,12 @@ def shortest_length(world: World, *, max_steps: int = 200_000) -> float | None:
     """
     start_pt, goal_pt = check_world(world).require_start_goal()
     max_steps = check_max_steps(max_steps)
-    if _few(world):
+    if _few(world) and all(isinstance(base_shape(r), Circle) for _, r in world.walls):
+        # Disks and a disk boundary: the edge test of one segment in floats.
+        tol = 1e-9 * world.scale
+        if not any(round_segment_enters(r, start_pt, goal_pt, tol) for _, r in world.walls):
+            return pieces_length([Segment._checked(start_pt, goal_pt)])
+    elif _few(world):
         ends = np.array([start_pt, goal_pt], dtype=np.float64)
         only = np.zeros(1, dtype=int)
         straight = _Graph(
