@@ -41,6 +41,7 @@ import logging
 import math
 import multiprocessing
 import os
+import pickle
 import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
@@ -175,6 +176,18 @@ class _Local:
                 yield future.result()
 
 
+def _run_pickled(function: TaskFunction, batch: bytes) -> bytes:
+    """``function`` of a pickled batch, its rows pickled: what a Dask task runs.
+
+    Dask sees one bytes object each way, which it sends as it is, instead
+    of walking a batch of worlds and a list of rows to check, measure and
+    serialise every object in them (a third of a worker's time on small
+    worlds).
+    """
+    rows = function(pickle.loads(batch))
+    return pickle.dumps(rows, protocol=pickle.HIGHEST_PROTOCOL)
+
+
 class _Dask:
     def __init__(self, client: Any, function: TaskFunction) -> None:
         self._client = client
@@ -182,13 +195,16 @@ class _Dask:
         self._futures: list[Any] = []
 
     def submit(self, batch: Batch) -> None:
-        self._futures.append(self._client.submit(self._function, batch, pure=False))
+        payload = pickle.dumps(batch, protocol=pickle.HIGHEST_PROTOCOL)
+        future = self._client.submit(_run_pickled, self._function, payload, pure=False)
+        self._futures.append(future)
 
     def results(self) -> Iterator[Rows]:
         distributed = _import_dask()
         futures, self._futures = self._futures, []
         for future in distributed.as_completed(futures):
-            yield future.result()
+            rows: Rows = pickle.loads(future.result())
+            yield rows
 
     def cancel(self) -> None:
         self._client.cancel(self._futures)
@@ -356,11 +372,16 @@ def _forked_dask_worker(pipe: Any, parent: int) -> None:
     import asyncio
     import signal
 
+    import dask
+
     distributed = _import_dask()
     _watch_parent(parent)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     logging.getLogger("distributed").setLevel(logging.ERROR)
+    # Dask's statistical profiler samples the task's stack every 10 ms (its
+    # dashboard's flame graph, which nobody watches here): CPU taken from the runs.
+    dask.config.set({"distributed.worker.profile.enabled": False})
     try:
         address = pipe.recv()
     except EOFError:  # the parent gave up before its scheduler started
