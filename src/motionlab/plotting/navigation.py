@@ -248,17 +248,18 @@ def animate_navigation(
     idx = np.clip(np.searchsorted(s, targets, side="right") - 1, 0, len(pts) - 1)
     (trail,) = ax.plot([], [], color="#D55E00", linewidth=2.2, zorder=6)
     (robot,) = ax.plot([], [], marker="o", color="white", markeredgecolor="black", markersize=11)
-    title = ax.set_title("")
+    # One title line: what stays (drawn once, with the background) ends at
+    # the middle, what each frame changes starts there.
+    above = {"va": "bottom", "transform": ax.transAxes, "fontsize": "large"}
+    ax.text(0.5, 1.02, f"kappa = {nav.kappa:g} ({result.status.value}): ", ha="right", **above)
+    step = ax.text(0.5, 1.02, "", ha="left", **above)
     phis = nav.value(pts)
 
     def update(k: int) -> Any:
         i = int(idx[k])
         trail.set_data(pts[: i + 1, 0], pts[: i + 1, 1])
         robot.set_data([pts[i, 0]], [pts[i, 1]])
-        title.set_text(
-            f"kappa = {nav.kappa:g}: step {i}/{len(pts) - 1}, phi = {phis[i]:.6g} "
-            f"({result.status.value})"
-        )
-        return trail, robot, title
+        step.set_text(f"step {i}/{len(pts) - 1}, phi = {phis[i]:.6g}")
+        return trail, robot, step
 
-    save_animation(fig, update, frames, path, fps=fps, artists=(trail, robot, title))
+    save_animation(fig, update, frames, path, fps=fps, artists=(trail, robot, step))

@@ -632,7 +632,18 @@ def animate_star_navigation(
         (robot,) = ax.plot([], [], zorder=9, **style)
         trails.append(trail)
         robots.append(robot)
-    title = fig.suptitle("")
+    # One title line: what stays (drawn once, with the background) ends at
+    # the middle, what each frame changes starts there; every glyph a frame
+    # draws costs it about half a millisecond.
+    fig.text(
+        0.5,
+        0.98,
+        f"descent of phi (kappa = {nav.kappa:g}, lambda = {nav.lam:g}, {result.status.value}): ",
+        ha="right",
+        va="top",
+        fontsize="large",
+    )
+    step = fig.text(0.5, 0.98, "", ha="left", va="top", fontsize="large")
     phis = nav.value(pts)
 
     def update(k: int) -> Any:
@@ -640,10 +651,7 @@ def animate_star_navigation(
         for trail, robot, p in zip(trails, robots, (pts, images), strict=True):
             trail.set_data(p[: i + 1, 0], p[: i + 1, 1])
             robot.set_data([p[i, 0]], [p[i, 1]])
-        title.set_text(
-            f"descent of phi (kappa = {nav.kappa:g}, lambda = {nav.lam:g}): step {i}/"
-            f"{len(pts) - 1}, phi = {phis[i]:.6g} ({result.status.value})"
-        )
-        return (*trails, *robots, title)
+        step.set_text(f"step {i}/{len(pts) - 1}, phi = {phis[i]:.6g}")
+        return (*trails, *robots, step)
 
-    save_animation(fig, update, frames, path, fps=fps, artists=(*trails, *robots, title))
+    save_animation(fig, update, frames, path, fps=fps, artists=(*trails, *robots, step))
