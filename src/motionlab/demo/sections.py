@@ -1064,23 +1064,23 @@ def _uses(*modules: str, pictures: tuple[str, ...] = _PICTURES) -> tuple[str, ..
     )
 
 
-# ``cost``: each part's seconds of CPU, measured one after the other in one
-# process (only their order matters: with two workers the costly parts start
-# first, so that neither is left with a long part at the end). 1b and 3a
-# scaled by their CPU time after and before their pictures got cheaper.
+# ``cost``: each part's seconds of CPU (``cpu_s``), measured one after the
+# other in one process after run_demo's imports (only their order matters:
+# with two workers the costly parts start first, so that neither is left
+# with a long part at the end).
 SECTIONS: tuple[SectionSpec, ...] = (
     SectionSpec(
         "1a",
         "C-obstacles and the obstacles they come from",
         build_1a,
-        cost=0.9,
+        cost=0.5,
         imports=_uses("cspace.raster", "plotting.demo", *_COMPONENTS),
     ),
     SectionSpec(
         "1b",
         "Free components on the torus",
         build_1b,
-        cost=1.1,
+        cost=0.9,
         imports=_uses(
             "cspace.certify",
             "cspace.raster",
@@ -1093,36 +1093,37 @@ SECTIONS: tuple[SectionSpec, ...] = (
         "1c",
         "A configuration in each component",
         build_1c,
-        cost=0.9,
+        cost=0.8,
         imports=_uses("cspace.intervals", "cspace.raster", *_COMPONENTS),
     ),
     SectionSpec(
         "2a",
         "Bug1 and Bug2",
         build_2a,
-        cost=1.4,
+        cost=1.0,
         imports=_uses("planners.bug1", "planners.bug2", "plotting.bugs"),
     ),
     SectionSpec(
         "2b",
         "Bug2 versus zero-range Tangent Bug",
         build_2b,
-        cost=1.5,
+        cost=0.8,
         imports=_uses("planners.bug2", "planners.tangent_bug", "plotting.demo"),
     ),
     SectionSpec(
         "2c",
         "Infinite-range Tangent Bug",
         build_2c,
-        cost=0.9,
+        cost=0.5,
         imports=_uses("planners.shortest", "planners.tangent_bug", "plotting.demo"),
     ),
-    # 2nav: certifying lambda ~9 s (at the planner's grid), the descent ~5 s, pictures ~4 s
+    # 2nav: building and certifying the star-world function ~3 s, the descent ~1 s,
+    # pictures ~2 s
     SectionSpec(
         "2nav",
         "Beyond the sheet: problem 2 with a navigation function",
         build_2nav,
-        cost=18,
+        cost=5.7,
         imports=_uses(
             "fields.star.star_navigation",
             "geometry.distance",
@@ -1137,35 +1138,35 @@ SECTIONS: tuple[SectionSpec, ...] = (
         "3a",
         "The potential surface",
         build_3a,
-        cost=0.5,
+        cost=0.4,
         imports=_uses(*_FIELDS, "plotting.fields", pictures=_SURFACES),
     ),
     SectionSpec(
         "3b",
         "Potential and gradient at (0.5, 0)",
         build_3b,
-        cost=1.2,
+        cost=0.8,
         imports=_uses(*_FIELDS, "fields.critical", "plotting.demo", "plotting.fields"),
     ),
     SectionSpec(
         "3c",
         "The critical point beyond the obstacle",
         build_3c,
-        cost=1,
+        cost=0.7,
         imports=_uses(*_FIELDS, "fields.critical", "planners.potential", "plotting.fields"),
     ),
     SectionSpec(
         "4.1",
         "Offline Bug 2",
         build_4_1,
-        cost=3.5,
+        cost=2.0,
         imports=_uses("planners.bug2", "plotting.bugs", "plotting.demo"),
     ),
     SectionSpec(
         "4.2",
         "Sphere-world navigation function",
         build_4_2,
-        cost=6.4,
+        cost=5.9,
         imports=_uses(
             "fields.navigation",
             "planners.navigation",
@@ -1179,7 +1180,7 @@ SECTIONS: tuple[SectionSpec, ...] = (
         "4.3a",
         "Fixed versus adaptive step size",
         build_4_3a,
-        cost=2.9,
+        cost=3.3,
         imports=_uses(
             "fields.navigation",
             "fields.potential",
