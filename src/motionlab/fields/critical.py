@@ -362,17 +362,24 @@ def find_critical_points(
         roots, failed = _newton_all(
             gradient, hessian, free, seeds, xtol, max_newton, 4 * h, kernels
         )
-    candidates = list(roots)
+    # Newton's roots (still to be polished) first, then the refined seeds.
+    candidates = [(x, True) for x in roots]
     for seed in failed:
         with np.errstate(all="ignore"):
             x = _refine(fun, jac, free, seed, xtol, max_newton)
         if x is not None:
-            candidates.append(x)
-    for x in candidates:
+            candidates.append((x, False))
+    for x, newton in candidates:
         # A point within the merge distance of one already kept is that point
-        # (checked first: most candidates are seeds that reached the same root).
+        # (checked first: most candidates are seeds that reached the same root,
+        # and Newton's roots are polished only if they are not).
         if any(np.linalg.norm(x - y) <= merge for y in found):
             continue
+        if newton:
+            with np.errstate(all="ignore"):
+                x = _polish(gradient, hessian, x[None, :])[0]
+            if any(np.linalg.norm(x - y) <= merge for y in found):
+                continue
         # Every kept point must be a root to rounding: |g| within what a step of
         # xtol explains (g = H delta near a root).
         with np.errstate(all="ignore"):
@@ -469,11 +476,12 @@ def _newton_all(
     and growing it otherwise. As ``lam -> 0`` this is Newton's method, so it
     converges quadratically at a nondegenerate root, while a singular Hessian
     (the conic attraction's is rank one) or a kink never stops it. Steps are
-    capped at ``cap``. Returns the converged points ``(R, 2)`` and the seeds
-    ``(F, 2)`` that ran out of iterations, which :func:`_refine` tries one by one.
-    With single-point ``kernels`` (gradient, Hessian, free), the seeds still
-    running once at most ``SEED_BY_SEED`` are left go on one by one
-    (:func:`_newton_one`, the same iteration on Python floats).
+    capped at ``cap``. Returns the converged points ``(R, 2)``, still to be
+    polished (:func:`_polish`), and the seeds ``(F, 2)`` that ran out of
+    iterations, which :func:`_refine` tries one by one. With single-point
+    ``kernels`` (gradient, Hessian, free), the seeds still running once at
+    most ``SEED_BY_SEED`` do go on one by one (:func:`_newton_one`, the same
+    iteration on Python floats).
     """
     x = np.array(seeds, dtype=float).reshape(-1, 2)
     n = len(x)
@@ -551,7 +559,7 @@ def _newton_all(
         if not any(np.max(np.abs(x[i] - e)) <= cap for e in ends):
             ends.append(x[i])
             retry.append(original[i : i + 1])
-    return _polish(gradient, hessian, x[state == 1]), np.concatenate(retry)
+    return x[state == 1], np.concatenate(retry)
 
 
 def _newton_one(
