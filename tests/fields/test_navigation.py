@@ -218,13 +218,12 @@ def _same_float(a: float, b: float) -> bool:
 
 @settings(max_examples=examples(25), deadline=None)
 @given(data=st.data(), kappa=st.sampled_from([1.0, 2.5, 5.0, 50.0]))
-def test_descent_terms_are_the_three_single_point_kernels_bit_for_bit(
-    data: st.DataObject, kappa: float
-) -> None:
-    # The descent's one-pass kernel: psi_at, psi_gradient_at and clearance_at
-    # exactly, on random sphere worlds, at free points (often a hair off a
-    # wall: the double-double branch), at points inside obstacles (NaN) and at
-    # the goal; and the vectorised kernels to 1e-12.
+def test_single_point_jets_equal_the_vectorised_kernels(data: st.DataObject, kappa: float) -> None:
+    # The one-pass single-point kernels (descent_terms_at for the line search,
+    # psi_jet_at for Newton) against the vectorised psi, psi_gradient,
+    # psi_hessian and the world's clearance, on random sphere worlds, at free
+    # points (often a hair off a wall: the double-double branch), inside an
+    # obstacle (NaN) and at the goal.
     world = data.draw(sphere_worlds())
     nav = navigation_function(world, kappa)
     pts = [data.draw(free_points(world)) for _ in range(8)]
@@ -232,19 +231,21 @@ def test_descent_terms_are_the_three_single_point_kernels_bit_for_bit(
     for p in pts:
         x, y = float(p[0]), float(p[1])
         psi, gx, gy, clear = nav.descent_terms_at(x, y)
-        want = (nav.psi_at(x, y), *nav.psi_gradient_at(x, y), nav.clearance_at(x, y))
-        assert all(_same_float(a, b) for a, b in zip((psi, gx, gy, clear), want, strict=True)), (
-            p,
-            want,
-        )
-        vec_psi = float(nav.psi(p))
-        if math.isfinite(vec_psi):
-            assert psi == pytest.approx(vec_psi, rel=1e-12, abs=1e-12)
-        vec_g = nav.psi_gradient(p)
-        if np.all(np.isfinite(vec_g)):
+        (jx, jy), hess = nav.psi_jet_at(x, y)
+        assert _same_float(jx, gx) and _same_float(jy, gy)
+        assert _same_float(clear, nav.clearance_at(x, y))
+        want_psi, want_g = float(nav.psi(p)), nav.psi_gradient(p)
+        assert math.isnan(psi) == math.isnan(want_psi)
+        if math.isfinite(want_psi):
+            assert psi == pytest.approx(want_psi, rel=1e-12, abs=1e-12)
+        if np.all(np.isfinite(want_g)):
             # Relative to the gradient's size (a component may cancel to ~0).
-            tol = 1e-12 * float(np.linalg.norm(vec_g))
-            np.testing.assert_allclose((gx, gy), vec_g, rtol=0, atol=tol)
+            tol = 1e-12 * float(np.linalg.norm(want_g))
+            np.testing.assert_allclose((gx, gy), want_g, rtol=0, atol=tol)
+        want_h = nav.psi_hessian(p)
+        if np.all(np.isfinite(want_h)):
+            tol = 1e-12 * float(np.linalg.norm(want_h))
+            np.testing.assert_allclose(hess, want_h, rtol=0, atol=tol)
         assert clear == pytest.approx(float(world.clearance(p)), rel=0, abs=1e-12 * world.scale)
 
 

@@ -86,6 +86,9 @@ MaskFn = Callable[[FloatArray], NDArray[np.bool_]]
 PointGradient = Callable[[float, float], tuple[float, float]]
 PointHessian = Callable[[float, float], tuple[tuple[float, float], tuple[float, float]]]
 PointMask = Callable[[float, float], bool]
+PointJet = Callable[
+    [float, float], tuple[tuple[float, float], tuple[tuple[float, float], tuple[float, float]]]
+]
 CriticalKind = Literal["minimum", "saddle", "maximum"]
 
 # Largest grid the search builds (vertices); beyond it the caller must give a
@@ -264,6 +267,7 @@ def find_critical_points(
     gradient_at: PointGradient | None = None,
     hessian_at: PointHessian | None = None,
     free_at: PointMask | None = None,
+    jet_at: PointJet | None = None,
     where: MaskFn | None = None,
 ) -> list[CriticalPoint]:
     """All critical points of a field in ``region``, classified.
@@ -303,6 +307,10 @@ def find_critical_points(
     free_at : callable, optional
         ``free`` at one point ``(x, y)``, for the seed-by-seed iterations
         (default: ``free`` on a one-point array).
+    jet_at : callable, optional
+        ``(gradient_at(x, y), hessian_at(x, y))`` in one call (equal to the
+        two), for the seed-by-seed iterations' trial points, where both are
+        needed once a step is taken.
     where : callable, optional
         ``(..., 2) -> (...)`` bool: the part of the region to seed from (a
         neck between two obstacles, say); the grid's vertices outside it are
@@ -338,7 +346,7 @@ def find_critical_points(
             def free_at(x: float, y: float) -> bool:
                 return bool(np.asarray(free(np.array([x, y]))))
 
-        kernels = (gradient_at, hessian_at, free_at)
+        kernels = (gradient_at, hessian_at, free_at, jet_at)
 
     found: list[FloatArray] = []
     merge = 1e-7 * max(size, 1.0)
@@ -455,7 +463,7 @@ def _kink_extremum(
     return None
 
 
-_PointKernels = tuple[PointGradient, PointHessian, PointMask]
+_PointKernels = tuple[PointGradient, PointHessian, PointMask, PointJet | None]
 
 
 def _newton_all(
@@ -580,11 +588,14 @@ def _newton_one(
     handed over, on Python floats through single-point kernels. State ``0``
     ran out of iterations, ``1`` converged, ``-1`` failed, ``2`` stalled.
     """
-    gradient_at, hessian_at, free_at = kernels
+    gradient_at, hessian_at, free_at, jet_at = kernels
     x, y = float(x0[0]), float(x0[1])
     gx, gy = float(g0[0]), float(g0[1])
     lam, checked = float(lam), float(checked)
     e = 1e-7 * cap
+    # The Hessian at x: from the jet at the trial point when a step was taken
+    # (with jet_at), else evaluated when needed.
+    hess = None
     for it in range(start, max_newton):
         # (Iteration start's stall check was made before the hand-over.)
         if it > start and it % STALL_WINDOW == 0:
@@ -592,7 +603,9 @@ def _newton_one(
             if not now < STALL_DECREASE * checked:
                 return (x, y), (gx, gy), 2
             checked = now
-        (h00, h01), (h10, h11) = hessian_at(x, y)
+        if hess is None:
+            hess = hessian_at(x, y)
+        (h00, h01), (h10, h11) = hess
         if not all(math.isfinite(v) for v in (h00, h01, h10, h11)):
             # No Hessian on a kink: a central difference of the gradient there.
             ax, ay = gradient_at(x + e, y)
@@ -619,12 +632,15 @@ def _newton_one(
             if size > cap:
                 sx, sy, size = sx * (cap / size), sy * (cap / size), cap
             tx, ty = x + sx, y + sy
-            gtx, gty = gradient_at(tx, ty)
+            if jet_at is None:
+                (gtx, gty), trial_hess = gradient_at(tx, ty), None
+            else:
+                (gtx, gty), trial_hess = jet_at(tx, ty)
             better = math.isfinite(gtx) and math.isfinite(gty) and free_at(tx, ty)
             better = better and gtx * gtx + gty * gty < gx * gx + gy * gy
             newton_small = size <= xtol and lam <= 1e-4 and root_like
         if better:
-            x, y, gx, gy = tx, ty, gtx, gty
+            x, y, gx, gy, hess = tx, ty, gtx, gty, trial_hess
             lam = max(lam / 4, 1e-12)
         else:
             lam *= 4

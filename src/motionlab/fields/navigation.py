@@ -300,31 +300,16 @@ class NavigationFunction:
             lb.append(math.log(v) if v > 0.0 else _log_at(v))
         return lgam, lb
 
-    def psi_at(self, x: float, y: float) -> float:
-        """:meth:`psi` at the single point ``(x, y)`` (Python floats, no arrays)."""
-        lgam, lb = self._log_terms_at(x, y)
-        # sum() adds in order, as NumPy does over a few walls.
-        return self.kappa * lgam - sum(lb)
+    def _jet_at(
+        self, x: float, y: float, second: bool
+    ) -> tuple[float, float, float, float, float, float, float]:
+        """``(psi, d psi/dx, d psi/dy, clearance, hxx, hxy, hyy)`` at ``(x, y)``, one pass.
 
-    def psi_gradient_at(self, x: float, y: float) -> tuple[float, float]:
-        """:meth:`psi_gradient` at the single point ``(x, y)``."""
-        lgam, lb = self._log_terms_at(x, y)
-        inv_gamma = _exp_at(-lgam)
-        gx = 2.0 * self.kappa * (x - self._goal[0]) * inv_gamma
-        gy = 2.0 * self.kappa * (y - self._goal[1]) * inv_gamma
-        for (cx, cy, _, s), lb_i in zip(self._walls, lb, strict=True):
-            inv_beta = _exp_at(-lb_i)
-            gx -= 2.0 * s * (x - cx) * inv_beta
-            gy -= 2.0 * s * (y - cy) * inv_beta
-        return gx, gy
-
-    def descent_terms_at(self, x: float, y: float) -> tuple[float, float, float, float]:
-        """``(psi, d psi/dx, d psi/dy, clearance)`` at ``(x, y)`` in one pass over the walls.
-
-        What one trial point of the descent's line search needs: the values of
-        :meth:`psi_at`, :meth:`psi_gradient_at` and :meth:`clearance_at`, by
-        the same operations in the same order (so bit for bit the same), with
-        each wall's offset and logarithm computed once instead of three times.
+        The one home of the single-point ``psi`` terms: each wall's offset,
+        ``beta_i`` (its plain sum, or the double-double one next to the wall,
+        as :func:`_wall_beta`) and logarithm are computed once, and every sum
+        runs over the walls in order, as the vectorised methods do. The
+        Hessian entries only with ``second`` (else NaN).
         """
         goal_x, goal_y = self._goal
         exp, log, hypot = math.exp, math.log, math.hypot
@@ -340,6 +325,7 @@ class NavigationFunction:
         lbeta = 0.0
         clear = math.inf
         first = True
+        wxx = wxy = wyy = 0.0
         for cx, cy, r, s in self._walls:
             dx = x - cx
             dy = y - cy
@@ -356,14 +342,60 @@ class NavigationFunction:
             except OverflowError:
                 inv_beta = math.inf
             two_s = 2.0 * s
-            gx -= two_s * dx * inv_beta
-            gy -= two_s * dy * inv_beta
+            bx = two_s * dx
+            by = two_s * dy
+            gx -= bx * inv_beta
+            gy -= by * inv_beta
             c = s * (hypot(dx, dy) - r)
             # min() over the walls: the first wall, then any strictly below.
             if first or c < clear:
                 clear = c
                 first = False
-        return self.kappa * lgam - lbeta, gx, gy, clear
+            if second:
+                inv_beta2 = inv_beta * inv_beta
+                diag = two_s * inv_beta
+                wxx += diag - bx * bx * inv_beta2
+                # 0 * inv_beta as the identity's off-diagonal gives (NaN on a wall).
+                wxy += 0.0 * inv_beta - bx * by * inv_beta2
+                wyy += diag - by * by * inv_beta2
+        psi = self.kappa * lgam - lbeta
+        if not second:
+            return psi, gx, gy, clear, math.nan, math.nan, math.nan
+        inv_gamma2 = inv_gamma * inv_gamma
+        hxx = two_k * (inv_gamma - 2.0 * rx * rx * inv_gamma2)
+        # 0 * inv_gamma as the identity's off-diagonal gives (NaN at the goal).
+        hxy = two_k * (0.0 * inv_gamma - 2.0 * rx * ry * inv_gamma2)
+        hyy = two_k * (inv_gamma - 2.0 * ry * ry * inv_gamma2)
+        return psi, gx, gy, clear, hxx - wxx, hxy - wxy, hyy - wyy
+
+    def psi_at(self, x: float, y: float) -> float:
+        """:meth:`psi` at the single point ``(x, y)`` (Python floats, no arrays)."""
+        return self._jet_at(x, y, False)[0]
+
+    def psi_gradient_at(self, x: float, y: float) -> tuple[float, float]:
+        """:meth:`psi_gradient` at the single point ``(x, y)``."""
+        _, gx, gy, *_ = self._jet_at(x, y, False)
+        return gx, gy
+
+    def descent_terms_at(self, x: float, y: float) -> tuple[float, float, float, float]:
+        """``(psi, d psi/dx, d psi/dy, clearance)`` at ``(x, y)`` in one pass over the walls.
+
+        What one trial point of the descent's line search needs: the values of
+        :meth:`psi_at`, :meth:`psi_gradient_at` and :meth:`clearance_at`, with
+        each wall's offset and logarithm computed once instead of three times.
+        """
+        psi, gx, gy, clear, *_ = self._jet_at(x, y, False)
+        return psi, gx, gy, clear
+
+    def psi_jet_at(
+        self, x: float, y: float
+    ) -> tuple[tuple[float, float], tuple[tuple[float, float], tuple[float, float]]]:
+        """:meth:`psi_gradient_at` and :meth:`psi_hessian_at` at ``(x, y)`` in one pass.
+
+        What one Newton step of the critical-point search needs at its trial point.
+        """
+        _, gx, gy, _, hxx, hxy, hyy = self._jet_at(x, y, True)
+        return (gx, gy), ((hxx, hxy), (hxy, hyy))
 
     def psi_hessian_at(self, x: float, y: float) -> tuple[tuple[float, float], tuple[float, float]]:
         """:meth:`psi_hessian` at the single point ``(x, y)``, as ``((hxx, hxy), (hyx, hyy))``.
@@ -372,25 +404,7 @@ class NavigationFunction:
         same order: the critical-point search's Newton polish and the
         descent's stall report call it one point at a time.
         """
-        lgam, lb = self._log_terms_at(x, y)
-        inv_gamma = _exp_at(-lgam)
-        rx, ry = x - self._goal[0], y - self._goal[1]
-        two_k = 2.0 * self.kappa
-        inv_gamma2 = inv_gamma * inv_gamma
-        hxx = two_k * (inv_gamma - 2.0 * rx * rx * inv_gamma2)
-        # 0 * inv_gamma as the identity's off-diagonal gives (NaN at the goal).
-        hxy = two_k * (0.0 * inv_gamma - 2.0 * rx * ry * inv_gamma2)
-        hyy = two_k * (inv_gamma - 2.0 * ry * ry * inv_gamma2)
-        wxx = wxy = wyy = 0.0
-        for (cx, cy, _, s), lb_i in zip(self._walls, lb, strict=True):
-            inv_beta = _exp_at(-lb_i)
-            inv_beta2 = inv_beta * inv_beta
-            bx, by = 2.0 * s * (x - cx), 2.0 * s * (y - cy)
-            diag = 2.0 * s * inv_beta
-            wxx += diag - bx * bx * inv_beta2
-            wxy += 0.0 * inv_beta - bx * by * inv_beta2
-            wyy += diag - by * by * inv_beta2
-        return (hxx - wxx, hxy - wxy), (hxy - wxy, hyy - wyy)
+        return self.psi_jet_at(x, y)[1]
 
     def gradient_at(self, x: float, y: float) -> tuple[float, float]:
         """:meth:`gradient` (``grad phi``) at the single point ``(x, y)``.
@@ -861,6 +875,7 @@ def navigation_critical_points(
             gradient_at=nav.psi_gradient_at,
             hessian_at=nav.psi_hessian_at,
             free_at=lambda x, y: nav.clearance_at(x, y) > 0,
+            jet_at=nav.psi_jet_at,
             where=where,
         ):
             if all(math.dist(p.point, q.point) > merge for q in found):
