@@ -14,11 +14,19 @@ Prints one JSON object, all on the problem set's disk world:
   grad phi`` with the analytic gradient of the literal formula, for several
   alpha, each with a budget of 100 000 steps.
 - ``auto``: ``navigation_descent(kappa='auto')`` (integer scan, 0.1 refinement,
-  critical-point check) beside the plain way of choosing kappa: try kappa =
-  1, 2, ..., 10 with the fixed-step descent until one reaches the goal; its
-  Morse check (the critical points at the chosen kappa) beside the same
-  search on one grid over the whole disk at the narrowest gap's spacing;
+  critical-point check) beside the same search on the vectorised kernels
+  (each descent one point per NumPy call, the Morse check with every
+  single-point path off and each neck's grid over its whole box: the search
+  as it ran before its shortcuts) and beside the plain way of choosing kappa:
+  try kappa = 1, 2, ..., 10 with the fixed-step descent until one reaches the
+  goal; its Morse check (the critical points at the chosen kappa) beside the
+  same search on one grid over the whole disk at the narrowest gap's spacing;
   best CPU times beside the wall medians (other processes lengthen these).
+- ``machine``: the CPU time of a fixed pure-Python loop, best of 5, at the
+  start and the end: this 2-core virtual machine runs the same code 1.5 to
+  1.8 times slower at some times than at others (seen from process to
+  process, on either core, in this process's CPU time too: the host's load),
+  so figures of different runs compare only beside it.
 
 Ratios are baseline / motionlab (above 1: motionlab is faster or takes fewer
 steps). Run: ``python benchmarks/navigation.py``.
@@ -35,8 +43,13 @@ from typing import Any
 
 import numpy as np
 
+import motionlab.fields.critical as critical
 from motionlab.fields.critical import find_critical_points
-from motionlab.fields.navigation import navigation_critical_points, navigation_function
+from motionlab.fields.navigation import (
+    NavigationFunction,
+    navigation_critical_points,
+    navigation_function,
+)
 from motionlab.planners.navigation import _descend, navigation_descent
 from motionlab.planners.registry import run_planner
 from motionlab.worlds import default_world
@@ -171,6 +184,7 @@ def bench_descent() -> dict[str, Any]:
         navigation_descent(WORLD, kappa=5)
         cpu.append(time.process_time() - t0)
     vector_s = _median_s(lambda: vectorised_descent(5.0))
+    vector_cpu = _best_cpu_s(lambda: vectorised_descent(5.0))
     baselines = [plain_descent(5, alpha) for alpha in (1e-2, 1.0, 1e2, 1e4)]
     out: dict[str, Any] = {
         "kappa": 5,
@@ -185,8 +199,11 @@ def bench_descent() -> dict[str, Any]:
         "warm_median_s": fast_s,
         "warm_best_cpu_s": min(cpu),
         "target_s": 0.010,
+        "meets_target": fast_s <= 0.010,
         "vectorised_kernels_median_s": vector_s,
+        "vectorised_kernels_best_cpu_s": vector_cpu,
         "speedup_vs_vectorised_kernels": vector_s / fast_s,
+        "cpu_speedup_vs_vectorised_kernels": vector_cpu / min(cpu),
     }
     for b in baselines:
         b["time_ratio"] = b["elapsed_s"] / result.elapsed_s
@@ -221,6 +238,39 @@ def one_grid_morse(kappa: float) -> int:
     return len(found)
 
 
+def _everywhere(self: NavigationFunction, q: Any, walls: Any, reach: Any) -> Any:
+    return np.ones(np.shape(q)[:-1], dtype=bool)
+
+
+def vectorised_auto(trials: list[float], kappa: float) -> int:
+    """The kappa search on the vectorised kernels: each of its descents one point per
+    NumPy call, then the Morse check at the chosen kappa with every single-point path
+    switched off and each neck seeded over its whole box (the search as it ran before
+    its shortcuts, the reference its tests compare it with); the points found."""
+    for k in trials:
+        vectorised_descent(k)
+    saved = critical.SEED_BY_SEED, critical.SMALL_BATCH, NavigationFunction.near_walls
+    critical.SEED_BY_SEED = critical.SMALL_BATCH = 0
+    NavigationFunction.near_walls = _everywhere  # type: ignore[method-assign]
+    try:
+        return len(navigation_critical_points(WORLD, kappa).points)
+    finally:
+        critical.SEED_BY_SEED, critical.SMALL_BATCH = saved[:2]
+        NavigationFunction.near_walls = saved[2]  # type: ignore[method-assign]
+
+
+def machine_speed() -> float:
+    """CPU time of a fixed pure-Python loop, best of 5 (the machine's speed just now)."""
+
+    def loop() -> float:
+        total = 0.0
+        for i in range(200_000):
+            total += i * 0.5
+        return total
+
+    return _best_cpu_s(loop)
+
+
 def bench_auto() -> dict[str, Any]:
     result = run_planner("navigation", WORLD, kappa="auto")
     # Warm: the second and later calls in this process, median of 9 (wall) and
@@ -231,6 +281,10 @@ def bench_auto() -> dict[str, Any]:
     warm_cpu = _best_cpu_s(lambda: navigation_descent(WORLD, kappa="auto"), runs=9)
     morse_cpu = _best_cpu_s(lambda: navigation_critical_points(WORLD, k))
     one_grid_cpu = _best_cpu_s(lambda: one_grid_morse(k))
+    trials = [float(t["kappa"]) for t in result.info["kappa_search"]]
+    same = vectorised_auto(trials, k) == len(navigation_critical_points(WORLD, k).points)
+    vector_s = _median_s(lambda: vectorised_auto(trials, k), runs=3)
+    vector_cpu = _best_cpu_s(lambda: vectorised_auto(trials, k), runs=3)
     t0 = time.perf_counter()
     tried = []
     found = None
@@ -264,6 +318,16 @@ def bench_auto() -> dict[str, Any]:
             "morse_speedup_vs_one_fine_grid": one_grid_cpu / morse_cpu,
             "has_spurious_minima": result.info["has_spurious_minima"],
         },
+        "vectorised_kernels": {
+            "what": "the same descents one point per NumPy call, the Morse check without "
+            "its single-point paths and with whole neck boxes",
+            "warm_median_s": vector_s,
+            "warm_best_cpu_s": vector_cpu,
+            "runs": 3,
+            "same_number_of_critical_points": same,
+        },
+        "speedup_vs_vectorised_kernels": vector_s / warm_s,
+        "cpu_speedup_vs_vectorised_kernels": vector_cpu / warm_cpu,
         "baseline": {
             "alpha": 1.0,
             "kappa": found,
@@ -285,9 +349,11 @@ def main() -> None:
                 "benchmark": "navigation",
                 "world": WORLD.name,
                 "load_average_1min": load,
+                "machine_loop_best_cpu_s_start": machine_speed(),
                 "grid": bench_grid(),
                 "descent": bench_descent(),
                 "auto": bench_auto(),
+                "machine_loop_best_cpu_s_end": machine_speed(),
                 "load_average_1min_end": os.getloadavg()[0],
             },
             indent=2,
