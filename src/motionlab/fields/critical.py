@@ -86,6 +86,9 @@ MaskFn = Callable[[FloatArray], NDArray[np.bool_]]
 PointGradient = Callable[[float, float], tuple[float, float]]
 PointHessian = Callable[[float, float], tuple[tuple[float, float], tuple[float, float]]]
 PointMask = Callable[[float, float], bool]
+PointJet = Callable[
+    [float, float], tuple[tuple[float, float], tuple[tuple[float, float], tuple[float, float]]]
+]
 CriticalKind = Literal["minimum", "saddle", "maximum"]
 
 # Largest grid the search builds (vertices); beyond it the caller must give a
@@ -264,6 +267,7 @@ def find_critical_points(
     gradient_at: PointGradient | None = None,
     hessian_at: PointHessian | None = None,
     free_at: PointMask | None = None,
+    jet_at: PointJet | None = None,
     where: MaskFn | None = None,
 ) -> list[CriticalPoint]:
     """All critical points of a field in ``region``, classified.
@@ -303,6 +307,10 @@ def find_critical_points(
     free_at : callable, optional
         ``free`` at one point ``(x, y)``, for the seed-by-seed iterations
         (default: ``free`` on a one-point array).
+    jet_at : callable, optional
+        ``(gradient_at(x, y), hessian_at(x, y))`` in one call (equal to the
+        two), for the seed-by-seed iterations' trial points, where both are
+        needed once a step is taken.
     where : callable, optional
         ``(..., 2) -> (...)`` bool: the part of the region to seed from (a
         neck between two obstacles, say); the grid's vertices outside it are
@@ -338,7 +346,7 @@ def find_critical_points(
             def free_at(x: float, y: float) -> bool:
                 return bool(np.asarray(free(np.array([x, y]))))
 
-        kernels = (gradient_at, hessian_at, free_at)
+        kernels = (gradient_at, hessian_at, free_at, jet_at)
 
     found: list[FloatArray] = []
     merge = 1e-7 * max(size, 1.0)
@@ -362,17 +370,24 @@ def find_critical_points(
         roots, failed = _newton_all(
             gradient, hessian, free, seeds, xtol, max_newton, 4 * h, kernels
         )
-    candidates = list(roots)
+    # Newton's roots (still to be polished) first, then the refined seeds.
+    candidates = [(x, True) for x in roots]
     for seed in failed:
         with np.errstate(all="ignore"):
             x = _refine(fun, jac, free, seed, xtol, max_newton)
         if x is not None:
-            candidates.append(x)
-    for x in candidates:
+            candidates.append((x, False))
+    for x, newton in candidates:
         # A point within the merge distance of one already kept is that point
-        # (checked first: most candidates are seeds that reached the same root).
+        # (checked first: most candidates are seeds that reached the same root,
+        # and Newton's roots are polished only if they are not).
         if any(np.linalg.norm(x - y) <= merge for y in found):
             continue
+        if newton:
+            with np.errstate(all="ignore"):
+                x = _polish(gradient, hessian, x[None, :])[0]
+            if any(np.linalg.norm(x - y) <= merge for y in found):
+                continue
         # Every kept point must be a root to rounding: |g| within what a step of
         # xtol explains (g = H delta near a root).
         with np.errstate(all="ignore"):
@@ -448,7 +463,7 @@ def _kink_extremum(
     return None
 
 
-_PointKernels = tuple[PointGradient, PointHessian, PointMask]
+_PointKernels = tuple[PointGradient, PointHessian, PointMask, PointJet | None]
 
 
 def _newton_all(
@@ -469,11 +484,12 @@ def _newton_all(
     and growing it otherwise. As ``lam -> 0`` this is Newton's method, so it
     converges quadratically at a nondegenerate root, while a singular Hessian
     (the conic attraction's is rank one) or a kink never stops it. Steps are
-    capped at ``cap``. Returns the converged points ``(R, 2)`` and the seeds
-    ``(F, 2)`` that ran out of iterations, which :func:`_refine` tries one by one.
-    With single-point ``kernels`` (gradient, Hessian, free), the seeds still
-    running once at most ``SEED_BY_SEED`` are left go on one by one
-    (:func:`_newton_one`, the same iteration on Python floats).
+    capped at ``cap``. Returns the converged points ``(R, 2)``, still to be
+    polished (:func:`_polish`), and the seeds ``(F, 2)`` that ran out of
+    iterations, which :func:`_refine` tries one by one. With single-point
+    ``kernels`` (gradient, Hessian, free), the seeds still running once at
+    most ``SEED_BY_SEED`` do go on one by one (:func:`_newton_one`, the same
+    iteration on Python floats).
     """
     x = np.array(seeds, dtype=float).reshape(-1, 2)
     n = len(x)
@@ -551,7 +567,7 @@ def _newton_all(
         if not any(np.max(np.abs(x[i] - e)) <= cap for e in ends):
             ends.append(x[i])
             retry.append(original[i : i + 1])
-    return _polish(gradient, hessian, x[state == 1]), np.concatenate(retry)
+    return x[state == 1], np.concatenate(retry)
 
 
 def _newton_one(
@@ -572,11 +588,14 @@ def _newton_one(
     handed over, on Python floats through single-point kernels. State ``0``
     ran out of iterations, ``1`` converged, ``-1`` failed, ``2`` stalled.
     """
-    gradient_at, hessian_at, free_at = kernels
+    gradient_at, hessian_at, free_at, jet_at = kernels
     x, y = float(x0[0]), float(x0[1])
     gx, gy = float(g0[0]), float(g0[1])
     lam, checked = float(lam), float(checked)
     e = 1e-7 * cap
+    # The Hessian at x: from the jet at the trial point when a step was taken
+    # (with jet_at), else evaluated when needed.
+    hess = None
     for it in range(start, max_newton):
         # (Iteration start's stall check was made before the hand-over.)
         if it > start and it % STALL_WINDOW == 0:
@@ -584,7 +603,9 @@ def _newton_one(
             if not now < STALL_DECREASE * checked:
                 return (x, y), (gx, gy), 2
             checked = now
-        (h00, h01), (h10, h11) = hessian_at(x, y)
+        if hess is None:
+            hess = hessian_at(x, y)
+        (h00, h01), (h10, h11) = hess
         if not all(math.isfinite(v) for v in (h00, h01, h10, h11)):
             # No Hessian on a kink: a central difference of the gradient there.
             ax, ay = gradient_at(x + e, y)
@@ -611,12 +632,15 @@ def _newton_one(
             if size > cap:
                 sx, sy, size = sx * (cap / size), sy * (cap / size), cap
             tx, ty = x + sx, y + sy
-            gtx, gty = gradient_at(tx, ty)
+            if jet_at is None:
+                (gtx, gty), trial_hess = gradient_at(tx, ty), None
+            else:
+                (gtx, gty), trial_hess = jet_at(tx, ty)
             better = math.isfinite(gtx) and math.isfinite(gty) and free_at(tx, ty)
             better = better and gtx * gtx + gty * gty < gx * gx + gy * gy
             newton_small = size <= xtol and lam <= 1e-4 and root_like
         if better:
-            x, y, gx, gy = tx, ty, gtx, gty
+            x, y, gx, gy, hess = tx, ty, gtx, gty, trial_hess
             lam = max(lam / 4, 1e-12)
         else:
             lam *= 4
