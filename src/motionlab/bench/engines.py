@@ -189,10 +189,12 @@ def _run_pickled(function: TaskFunction, batch: bytes) -> bytes:
 
 
 class _Dask:
-    def __init__(self, client: Any, function: TaskFunction) -> None:
+    def __init__(self, client: Any, function: TaskFunction, starting: int = 0) -> None:
         self._client = client
         self._function = function
         self._futures: list[Any] = []
+        # Workers still registering with the scheduler, waited for before any result.
+        self._starting = starting
 
     def submit(self, batch: Batch) -> None:
         payload = pickle.dumps(batch, protocol=pickle.HIGHEST_PROTOCOL)
@@ -201,6 +203,9 @@ class _Dask:
 
     def results(self) -> Iterator[Rows]:
         distributed = _import_dask()
+        if self._starting:
+            self._client.wait_for_workers(self._starting, timeout=WORKER_START_TIMEOUT_S)
+            self._starting = 0
         futures, self._futures = self._futures, []
         for future in distributed.as_completed(futures):
             rows: Rows = pickle.loads(future.result())
@@ -270,13 +275,20 @@ def open_engine(
             raise
         pool.shutdown(wait=True)
         return
-    own = dask_client(workers, scheduler, planners) if client is None else _given(client)
+    # Forked workers start with the planners imported while the caller draws
+    # its worlds: the first results wait for them (_Dask.results).
+    forked = client is None and scheduler is None and can_fork()
+    own = (
+        dask_client(workers, scheduler, planners, fork=forked, wait=not forked)
+        if client is None
+        else _given(client)
+    )
     with own as connected:
-        if scheduler is None:
-            connected.run(_dask_worker_start, os.getpid(), tuple(planners))
-        else:
+        if scheduler is not None:
             connected.run(preload, tuple(planners))
-        remote = _Dask(connected, function)
+        elif not forked:
+            connected.run(_dask_worker_start, os.getpid(), tuple(planners))
+        remote = _Dask(connected, function, workers if forked else 0)
         try:
             yield remote
         except BaseException:
@@ -446,13 +458,21 @@ def _forked_dask_workers(workers: int, planners: Sequence[str]) -> Iterator[Call
 
 @contextmanager
 def dask_client(
-    workers: int, scheduler: str | None = None, planners: Sequence[str] = ()
+    workers: int,
+    scheduler: str | None = None,
+    planners: Sequence[str] = (),
+    *,
+    fork: bool | None = None,
+    wait: bool = True,
 ) -> Iterator[Any]:
     """A connected Dask client: to a new ``LocalCluster``, or to the one at ``scheduler``.
 
     A new cluster's ``workers`` processes are forked with ``planners``
-    imported when this process runs no other thread (:func:`can_fork`), else
-    spawned by the cluster. Connecting to ``scheduler`` is given
+    imported when ``fork`` (by default: when this process runs no other
+    thread, :func:`can_fork`), else spawned by the cluster. Forked workers
+    are waited for (at most :data:`WORKER_START_TIMEOUT_S` seconds) unless
+    not ``wait``: then the caller submits while they register and waits
+    before reading results. Connecting to ``scheduler`` is given
     :data:`SCHEDULER_TIMEOUT_S` seconds. Callers open this before writing
     anything, so that an unreachable scheduler leaves no database behind.
 
@@ -462,7 +482,7 @@ def dask_client(
         When dask is not installed or the scheduler cannot be reached.
     """
     distributed = _import_dask()
-    forked = scheduler is None and can_fork()
+    forked = scheduler is None and (can_fork() if fork is None else fork)
     with ExitStack() as stack:
         if scheduler is None:
             # Forked workers come first: the cluster's event loop starts a thread.
@@ -501,7 +521,7 @@ def dask_client(
                 "Dask scheduler (dask scheduler prints it)"
             ) from None
         with client:
-            if forked:
+            if forked and wait:
                 client.wait_for_workers(workers, timeout=WORKER_START_TIMEOUT_S)
             yield client
 
