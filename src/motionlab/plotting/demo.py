@@ -335,6 +335,8 @@ def plot_step_lengths(
     ``path`` saves the picture; ``ax`` (two Axes) draws it there. Returns the
     matplotlib Figure.
     """
+    from matplotlib.ticker import LogLocator
+
     given = ax is not None
     fig, axes = _subplots(ax, 1, 2, (14.0, 6.0))
     ax, steps = axes[0, 0], axes[0, 1]
@@ -367,6 +369,11 @@ def plot_step_lengths(
     hung = _hang_legend(ax, 9)
     ax.set_title(world.name or "descents")
     steps.set_xscale("log")
+    # Minor ticks (and grid lines) at 2 and 5 of each decade, not at 2 to 9:
+    # each tick is a few artists to lay out, and nine decades of 2..9 made
+    # the axis cost more than the rest of the figure.
+    for axis in (steps.xaxis, steps.yaxis):
+        axis.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
     steps.set_xlabel("step number")
     steps.set_ylabel("step length")
     steps.grid(True, which="both", alpha=0.3)
