@@ -90,3 +90,28 @@ def test_events_are_marked_and_numbered_per_kind() -> None:
     assert sorted(t.get_text() for t in ax.texts) == ["hit 1", "hit 2", "leave 1"]
     stars = [ln for ln in ax.lines if ln.get_marker() == "*"]
     assert len(stars) == 1 and tuple(stars[0].get_xydata()[0]) == (1.5, 0.5)
+
+
+def test_few_ticks_3d_keeps_three_to_five_evenly_spaced_ticks_per_axis() -> None:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the 3-D projection)
+
+    from motionlab.plotting.world import few_ticks_3d, new_figure
+
+    fig = new_figure((4.0, 4.0))
+    ax = fig.add_subplot(projection="3d")
+    ax.set_xlim(-10.0, 10.0)
+    ax.set_ylim(-7.3, 9.1)
+    ax.set_zlim(0.0, 1.0)
+    default = [len(a.get_majorticklocs()) for a in (ax.xaxis, ax.yaxis, ax.zaxis)]
+    few_ticks_3d(ax)
+    FigureCanvasAgg(fig).draw()
+    for axis, lo_hi, before in zip(
+        (ax.xaxis, ax.yaxis, ax.zaxis), ((-10, 10), (-7.3, 9.1), (0, 1)), default, strict=True
+    ):
+        ticks = [t for t in axis.get_majorticklocs() if lo_hi[0] <= t <= lo_hi[1]]
+        assert 3 <= len(ticks) <= 5 < before + 1
+        # Evenly spaced, at whole multiples of the step (round values).
+        step = ticks[1] - ticks[0]
+        assert np.allclose(np.diff(ticks), step)
+        assert all(math.isclose(t / step, round(t / step), abs_tol=1e-9) for t in ticks)

@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 
 from motionlab.fields.critical import CriticalPoint
 from motionlab.fields.result import Box, FieldFn
-from motionlab.plotting.world import draw_world, finish, new_axes, panels
+from motionlab.plotting.world import draw_world, few_ticks_3d, finish, new_axes, panels
 from motionlab.worlds import World
 
 __all__ = [
@@ -143,6 +143,7 @@ def draw_field_surface(
     ax.set_xlabel("x")
     ax.set_ylabel("y")
     ax.set_zlabel(f"value (clipped at {ceiling:.3g})")
+    few_ticks_3d(ax)
     return ceiling
 
 

@@ -27,6 +27,7 @@ __all__ = [
     "draw_events",
     "draw_path",
     "draw_world",
+    "few_ticks_3d",
     "finish",
     "new_axes",
     "new_figure",
@@ -101,6 +102,19 @@ def panels(
     if len(given) != len(specs):
         raise ParameterError(f"ax: this picture has {len(specs)} panel(s), got {len(given)} axes")
     return given[0].figure, given
+
+
+def few_ticks_3d(ax: Any, bins: int = 4) -> None:
+    """At most ``bins + 1`` ticks on each axis of the 3-D Axes ``ax``, at round values.
+
+    matplotlib's default puts 6 to 8 on each of the three; every tick is a
+    label, a tick line and a grid line to lay out and draw, and on a small
+    surface panel three or four say as much.
+    """
+    from matplotlib.ticker import MaxNLocator
+
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(MaxNLocator(bins))
 
 
 def finish(fig: Any, path: str | Path | None) -> Any:
