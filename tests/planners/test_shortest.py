@@ -604,3 +604,22 @@ def test_shortest_length_in_a_box_and_in_the_plane(goal: tuple[float, float]) ->
     for boundary in (BoxBoundary((-5, -5), (5, 5)), None):
         world = World(circles, boundary, (-4, 0.2), goal)
         assert shortest_length(world) == _planner_length(world)
+
+
+@settings(max_examples=examples(40))
+@given(disk_worlds(max_circles=6))
+def test_a_disk_boundary_is_never_entered_by_the_graphs_chords(world: World) -> None:
+    """The skipped test (_chords_of): every candidate segment stays in the boundary disk."""
+    from motionlab.geometry.intersect import segments_enter, segments_enter_circles
+    from motionlab.geometry.shapes import Outside
+    from motionlab.planners.shortest import _build_few, _segments_free
+
+    g = _build_few(world, world.start, world.goal)
+    a, b = g.xy[g.seg_i], g.xy[g.seg_j]
+    tol = 1e-9 * world.scale
+    assert world.boundary is not None
+    boundary = Outside(world.boundary.shape)
+    assert not segments_enter(boundary, a, b, tol=tol).any()
+    _, centres, radii = g.circles
+    every_wall = ~segments_enter_circles(centres, radii, a, b, tol=tol)
+    assert np.array_equal(_segments_free(world, g, a, b), every_wall)

@@ -253,11 +253,31 @@ def _segments_free(world: World, g: _Graph, a: FloatArray, b: FloatArray) -> NDA
     free = ~segments_enter_circles(centres, radii, a, b, tol=tol)
     si, sj = g.seg_i, g.seg_j
     for index, region in world.walls:
-        if isinstance(region, Circle):
+        if isinstance(region, Circle) or _chords_of(region, a, b):
             continue
         open_ = np.flatnonzero(free & (g.hull[si] != index) & (g.hull[sj] != index))
         free[open_] = ~_walls_entered(region, a[open_], b[open_], tol)
     return free
+
+
+def _chords_of(region: Region, a: FloatArray, b: FloatArray) -> bool:
+    """Whether ``region`` is a disk boundary and every segment end lies in its closed disk.
+
+    The disk is convex, so no such segment enters its outside: the graze
+    rule (the farther end more than ``tol`` outside,
+    :func:`~motionlab.geometry.segments_enter`) cannot fire, as that end's
+    distance from the centre, recomputed as ``a + 1 (b - a)``, exceeds the
+    radius by a few ulps at most, where ``tol`` is ``1e-9`` times the
+    world's scale. The test costs two vectorised distances instead of the
+    graze rule's pass over every segment.
+    """
+    if not (isinstance(region, Outside) and isinstance(region.shape, Circle)):
+        return False
+    (cx, cy), r = region.shape.center, region.shape.radius
+    return bool(
+        np.all(np.hypot(a[:, 0] - cx, a[:, 1] - cy) <= r)
+        and np.all(np.hypot(b[:, 0] - cx, b[:, 1] - cy) <= r)
+    )
 
 
 # Node kinds, as stored in _Graph.kind.
