@@ -154,3 +154,26 @@ def test_forked_dask_workers_store_the_rows_of_a_serial_run_and_exit(tmp_path, m
         assert two.comparable_runs() == one.comparable_runs()
         assert two.worlds() == one.worlds()
     assert [p.name for p in multiprocessing.active_children()] == []
+
+
+def test_only_the_error_of_an_interrupted_dask_call_is_dropped() -> None:
+    """distributed.utils.sync's cancel callback, run before its future exists, is not logged."""
+    import logging
+
+    from motionlab.bench.engines import _InterruptedSyncFilter
+
+    def record(error: BaseException, message: str) -> logging.LogRecord:
+        return logging.LogRecord(
+            "tornado.application", logging.ERROR, __file__, 1, message, None,
+            (type(error), error, None),
+        )  # fmt: skip
+
+    unbound = NameError(
+        "cannot access free variable 'future' where it is not associated with a value"
+    )
+    callback = "Exception in callback functools.partial(<function sync.<locals>.cancel at 0x1>)"
+    keep = _InterruptedSyncFilter().filter
+    assert not keep(record(unbound, callback))
+    assert keep(record(NameError("name 'x' is not defined"), callback))
+    assert keep(record(unbound, "Exception in callback functools.partial(<function other>)"))
+    assert keep(record(RuntimeError("boom"), callback))

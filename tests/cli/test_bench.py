@@ -269,3 +269,13 @@ def test_a_concurrent_run_counts_the_runs_another_process_stored(tmp_path) -> No
         mp.setattr(BenchDB, "stored_runs_in", staticmethod(read_then_race))
         summary = run_benchmark(config, db, engine="serial")
     assert (summary.runs_stored, summary.runs_skipped, summary.runs_taken) == (0, 0, 4)
+
+
+def test_a_dask_run_prints_its_summary_and_nothing_on_stderr(tmp_path) -> None:
+    """Forked Dask workers close before their scheduler: no worker log, no traceback."""
+    pytest.importorskip("distributed")
+    args = ["--worlds", "40", "--planners", "bug2", "--engine", "dask", "--workers", "2"]
+    done = run("bench", *args, "--no-progress", "--db", "dask.sqlite", cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert done.stderr == ""
+    assert "40 runs stored, 0 already stored" in done.stdout

@@ -456,6 +456,25 @@ def _forked_dask_workers(workers: int, planners: Sequence[str]) -> Iterator[Call
                 process.join()
 
 
+class _InterruptedSyncFilter(logging.Filter):
+    """Drops the error Dask logs when Ctrl-C interrupts one of its blocking calls.
+
+    ``distributed.utils.sync`` answers a ``KeyboardInterrupt`` by scheduling
+    a callback that cancels the call's future; interrupted before the
+    future exists, the callback raises ``NameError`` and the event loop logs
+    it with a traceback (``tornado.application``). The run has been
+    interrupted on purpose, so that one record is dropped; any other is kept.
+    """
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        error = record.exc_info[1] if record.exc_info else None
+        return not (
+            isinstance(error, NameError)
+            and "'future'" in str(error)
+            and "sync.<locals>.cancel" in record.getMessage()
+        )
+
+
 @contextmanager
 def dask_client(
     workers: int,
@@ -484,6 +503,10 @@ def dask_client(
     distributed = _import_dask()
     forked = scheduler is None and (can_fork() if fork is None else fork)
     with ExitStack() as stack:
+        loop_errors = logging.getLogger("tornado.application")
+        interrupted = _InterruptedSyncFilter()
+        loop_errors.addFilter(interrupted)
+        stack.callback(loop_errors.removeFilter, interrupted)
         if scheduler is None:
             # Forked workers come first: the cluster's event loop starts a thread.
             connect = None
@@ -524,6 +547,10 @@ def dask_client(
             if forked and wait:
                 client.wait_for_workers(workers, timeout=WORKER_START_TIMEOUT_S)
             yield client
+            if forked:
+                # Close the workers before their scheduler: one whose heartbeat
+                # is in flight when the scheduler closes logs an error (a traceback).
+                client.retire_workers(close_workers=True)
 
 
 def check_engine(engine: str, workers: int, scheduler: str | None = None) -> None:
