@@ -7,10 +7,12 @@ length scale, so the potential and the navigation function share it.
 Why nothing is missed
 ---------------------
 The box is covered by a grid of spacing ``h = length_scale / samples_per_scale``
-and the gradient is sampled at every grid vertex in one vectorised call.
+and the gradient is sampled at every free grid vertex in one vectorised call.
 Two seed sets are refined by Newton's method with the analytic Hessian,
 vectorised over all seeds at once (Levenberg-Marquardt damping, steps capped
-at ``4 h``); seeds that run out of iterations go one by one through
+at ``4 h``; with single-point kernels the last few seeds go on one by one
+on Python floats, the same iteration without NumPy's per-call cost); seeds
+that run out of iterations go one by one through
 :func:`scipy.optimize.root` (Powell's hybrid method) and a final Newton
 polish:
 

@@ -88,22 +88,6 @@ FloatArray = NDArray[np.float64]
 Real = TypeVar("Real", float, FloatArray)
 
 
-def _two_sum(a: Real, b: Real) -> tuple[Real, Real]:
-    """``a + b = s + e`` exactly (Knuth's TwoSum)."""
-    s = a + b
-    bb = s - a
-    return s, (a - (s - bb)) + (b - bb)
-
-
-def _two_square(a: Real) -> tuple[Real, Real]:
-    """``a * a = p + e`` exactly (Dekker's product with Veltkamp's split)."""
-    p = a * a
-    c = 134217729.0 * a
-    hi = c - (c - a)
-    lo = a - hi
-    return p, ((hi * hi - p) + 2.0 * hi * lo) + lo * lo
-
-
 def _wall_beta(pts: FloatArray, centers: FloatArray, radii: FloatArray) -> FloatArray:
     """``|q - c|^2 - r^2`` to nearly full relative accuracy, even next to the wall.
 
@@ -152,14 +136,43 @@ _SMALL_WALL_BATCH = 256
 
 
 def _wall_beta_exact(x: Real, y: Real, cx: Real, cy: Real, r: Real) -> Real:
-    """:func:`_wall_beta` in double-double arithmetic, elementwise (arrays or floats)."""
-    dx, ex = _two_sum(x, -cx)
-    dy, ey = _two_sum(y, -cy)
-    px, qx = _two_square(dx)
-    py, qy = _two_square(dy)
-    pr, qr = _two_square(r)
-    s1, e1 = _two_sum(px, py)
-    s2, e2 = _two_sum(s1, -pr)
+    """:func:`_wall_beta` in double-double arithmetic, elementwise (arrays or floats).
+
+    Every difference and square is split into its rounded value and its exact
+    error (Knuth's TwoSum, Dekker's square with Veltkamp's split, written out:
+    a descent calls this one point at a time, where each function call
+    costs as much as the arithmetic); only the final sum is rounded.
+    """
+    # dx + ex = x - cx and dy + ey = y - cy exactly (TwoSum).
+    dx = x - cx
+    t = dx - x
+    ex = (x - (dx - t)) + (-cx - t)
+    dy = y - cy
+    t = dy - y
+    ey = (y - (dy - t)) + (-cy - t)
+    # px + qx = dx^2, py + qy = dy^2, pr + qr = r^2 exactly (Dekker, Veltkamp).
+    px = dx * dx
+    c = 134217729.0 * dx
+    hi = c - (c - dx)
+    lo = dx - hi
+    qx = ((hi * hi - px) + 2.0 * hi * lo) + lo * lo
+    py = dy * dy
+    c = 134217729.0 * dy
+    hi = c - (c - dy)
+    lo = dy - hi
+    qy = ((hi * hi - py) + 2.0 * hi * lo) + lo * lo
+    pr = r * r
+    c = 134217729.0 * r
+    hi = c - (c - r)
+    lo = r - hi
+    qr = ((hi * hi - pr) + 2.0 * hi * lo) + lo * lo
+    # s1 + e1 = px + py and s2 + e2 = s1 - pr exactly (TwoSum).
+    s1 = px + py
+    t = s1 - px
+    e1 = (px - (s1 - t)) + (py - t)
+    s2 = s1 - pr
+    t = s2 - s1
+    e2 = (s1 - (s2 - t)) + (-pr - t)
     tail = e1 + e2 + qx + qy - qr + 2.0 * (dx * ex + dy * ey) + ex * ex + ey * ey
     return s2 + tail
 
@@ -333,7 +346,7 @@ class NavigationFunction:
             r2 = r * r
             beta = squares - r2
             if abs(beta) < (squares + r2) / 8.0:
-                beta = _wall_beta_at(x, y, cx, cy, r)
+                beta = _wall_beta_exact(x, y, cx, cy, r)
             v = s * beta
             lb = log(v) if v > 0.0 else _log_at(v)
             lbeta += lb

@@ -255,7 +255,7 @@ def _stall_info(nav: DescentField, q: FloatArray, *, single_point: bool = False)
     """Where the descent stalled, and the critical point there (Newton on grad psi).
 
     ``single_point``: Newton runs on ``nav``'s single-point kernels
-    (``psi_gradient_at``, ``psi_hessian_at``), equal to the vectorised ones
+    (``psi_gradient_at``, ``psi_hessian_at``, ``psi_at``), equal to the vectorised ones
     to rounding and free of NumPy's per-call cost.
     """
     from scipy.optimize import root
@@ -273,7 +273,11 @@ def _stall_info(nav: DescentField, q: FloatArray, *, single_point: bool = False)
     info: dict[str, Any] = {"stopped_at": q.tolist()}
     sol = root(gradient, q, jac=hessian, method="hybr")
     x = np.asarray(sol.x, dtype=float)
-    if sol.success and np.all(np.isfinite(x)) and np.isfinite(nav.psi(x)):
+    found = bool(sol.success and np.all(np.isfinite(x)))
+    if found:
+        at = nav.psi_at(float(x[0]), float(x[1])) if single_point else float(nav.psi(x))
+        found = math.isfinite(at)
+    if found:
         kind = classify_hessian(hessian(x))[0]
         info["critical_point"] = {"point": x.tolist(), "kind": kind, "value": float(nav.value(x))}
     return info
