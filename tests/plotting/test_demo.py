@@ -79,15 +79,29 @@ def test_an_unbounded_world_is_framed_round_its_paths_at_most_half_its_size_out(
 def test_the_gradient_arrow_is_drawn_to_scale(examples_dir: Path) -> None:
     field = ml.field("potential", ml.load_world(examples_dir / "problem3_potential.yaml"))
     at = field.evaluate([0.5, 0.0])
-    region = (-1.0, 5.0, -2.0, 2.0)
+    region = (-1.0, -2.0, 5.0, 2.0)
     fig = plot_gradient_at(
         field.value, field.gradient, region, field.world, (0.5, 0.0), at.gradient, title="3b"
     )
     ax = fig.axes[0]
+    # The view is the region (xmin, ymin, xmax, ymax), the point inside it.
+    assert ax.get_xlim() == (-1.0, 5.0) and ax.get_ylim() == (-2.0, 2.0)
     arrow = ax.collections[-1]
     np.testing.assert_allclose([arrow.U[0], arrow.V[0]], at.gradient)
     assert arrow.scale == 1.0 and ax.get_title() == "3b"
     assert arrow.get_label() == f"∇U = ({at.gradient[0]:.4g}, {at.gradient[1]:.4g})"
+
+
+def test_a_region_in_another_order_is_refused_by_name(examples_dir: Path) -> None:
+    # (xmin, xmax, ymin, ymax) for (xmin, ymin, xmax, ymax) once drew a reversed,
+    # nearly empty view of problem 3b; now it is refused.
+    field = ml.field("potential", ml.load_world(examples_dir / "problem3_potential.yaml"))
+    at = field.evaluate([0.5, 0.0])
+    with pytest.raises(ml.ParameterError, match=r"region: need xmin < xmax and ymin < ymax"):
+        plot_gradient_at(
+            field.value, field.gradient, (-1.5, 3.5, -2.0, 2.0), field.world, (0.5, 0.0),
+            at.gradient,
+        )  # fmt: skip
 
 
 def test_the_attribution_shows_the_arms_reach(examples_dir: Path) -> None:

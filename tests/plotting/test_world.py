@@ -92,11 +92,11 @@ def test_events_are_marked_and_numbered_per_kind() -> None:
     assert len(stars) == 1 and tuple(stars[0].get_xydata()[0]) == (1.5, 0.5)
 
 
-def test_few_ticks_3d_keeps_three_to_five_evenly_spaced_ticks_per_axis() -> None:
+def test_few_ticks_keeps_three_to_five_evenly_spaced_ticks_per_3d_axis() -> None:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the 3-D projection)
 
-    from motionlab.plotting.world import few_ticks_3d, new_figure
+    from motionlab.plotting.world import few_ticks, new_figure
 
     fig = new_figure((4.0, 4.0))
     ax = fig.add_subplot(projection="3d")
@@ -104,7 +104,7 @@ def test_few_ticks_3d_keeps_three_to_five_evenly_spaced_ticks_per_axis() -> None
     ax.set_ylim(-7.3, 9.1)
     ax.set_zlim(0.0, 1.0)
     default = [len(a.get_majorticklocs()) for a in (ax.xaxis, ax.yaxis, ax.zaxis)]
-    few_ticks_3d(ax)
+    few_ticks(ax, 4)
     FigureCanvasAgg(fig).draw()
     for axis, lo_hi, before in zip(
         (ax.xaxis, ax.yaxis, ax.zaxis), ((-10, 10), (-7.3, 9.1), (0, 1)), default, strict=True
@@ -115,3 +115,16 @@ def test_few_ticks_3d_keeps_three_to_five_evenly_spaced_ticks_per_axis() -> None
         step = ticks[1] - ticks[0]
         assert np.allclose(np.diff(ticks), step)
         assert all(math.isclose(t / step, round(t / step), abs_tol=1e-9) for t in ticks)
+
+
+def test_a_worlds_axes_keep_at_most_six_ticks(examples_dir) -> None:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    world = ml.load_world(examples_dir / "problem2_polygons.yaml")
+    fig, ax = new_axes()
+    draw_world(world, ax)
+    FigureCanvasAgg(fig).draw()
+    for axis, (lo, hi) in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
+        ticks = [t for t in axis.get_majorticklocs() if lo <= t <= hi]
+        assert 3 <= len(ticks) <= 6
+        assert np.allclose(np.diff(ticks), ticks[1] - ticks[0])

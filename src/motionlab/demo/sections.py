@@ -524,10 +524,12 @@ def build_3b(out: Path) -> Section:
         "3b_gradient.png",
         "Contours of U with unit descent arrows; the red arrow is ∇U(0.5, 0) to scale.",
     )
+    # (xmin, ymin, xmax, ymax): the goal, the obstacle and the whole arrow
+    # from (0.5, 0) to (5, 0), drawn to scale.
     plot_gradient_at(
         field.value,
         field.gradient,
-        (-1.5, 3.5, -2.0, 2.0),
+        (-1.5, -2.0, 5.5, 2.0),
         world,
         q,
         grad,

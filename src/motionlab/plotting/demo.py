@@ -21,7 +21,7 @@ from motionlab.fields.result import Box, FieldFn
 from motionlab.geometry.polyline import segment_lengths
 from motionlab.planners.result import PlanResult
 from motionlab.plotting.bugs import draw_m_line
-from motionlab.plotting.world import draw_events, draw_path, draw_world, few_ticks_3d, finish
+from motionlab.plotting.world import draw_events, draw_path, draw_world, few_ticks, finish
 from motionlab.plotting.world import panels as layout
 from motionlab.worlds import World
 
@@ -301,7 +301,7 @@ def plot_disk_surfaces(
         ax.set_zlabel(f"value (clipped at {ceiling:.3g})")
         ax.set_title(title)
         ax.view_init(elev=48, azim=-60)
-        few_ticks_3d(ax)
+        few_ticks(ax, 4)
     return finish(fig, path)
 
 

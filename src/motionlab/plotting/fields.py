@@ -16,7 +16,8 @@ from numpy.typing import NDArray
 
 from motionlab.fields.critical import CriticalPoint
 from motionlab.fields.result import Box, FieldFn
-from motionlab.plotting.world import draw_world, few_ticks_3d, finish, new_axes, panels
+from motionlab.plotting.world import draw_world, few_ticks, finish, new_axes, panels
+from motionlab.specs import check_box
 from motionlab.worlds import World
 
 __all__ = [
@@ -52,7 +53,9 @@ class FieldPanel:
 
 
 def _grid(region: Box, resolution: int) -> tuple[FloatArray, FloatArray, FloatArray]:
-    xmin, ymin, xmax, ymax = region
+    # The one box order (xmin, ymin, xmax, ymax), checked: a box given as
+    # (xmin, xmax, ymin, ymax) would draw a reversed, mostly empty view.
+    xmin, ymin, xmax, ymax = check_box(region, "region")
     span = max(xmax - xmin, ymax - ymin)
     nx = max(int(resolution * (xmax - xmin) / span), 2)
     ny = max(int(resolution * (ymax - ymin) / span), 2)
@@ -143,7 +146,7 @@ def draw_field_surface(
     ax.set_xlabel("x")
     ax.set_ylabel("y")
     ax.set_zlabel(f"value (clipped at {ceiling:.3g})")
-    few_ticks_3d(ax)
+    few_ticks(ax, 4)
     return ceiling
 
 

@@ -27,7 +27,7 @@ __all__ = [
     "draw_events",
     "draw_path",
     "draw_world",
-    "few_ticks_3d",
+    "few_ticks",
     "finish",
     "new_axes",
     "new_figure",
@@ -104,17 +104,19 @@ def panels(
     return given[0].figure, given
 
 
-def few_ticks_3d(ax: Any, bins: int = 4) -> None:
-    """At most ``bins + 1`` ticks on each axis of the 3-D Axes ``ax``, at round values.
+def few_ticks(ax: Any, bins: int = 5) -> None:
+    """At most ``bins + 1`` ticks on each axis of ``ax`` (2-D or 3-D), at round values.
 
-    matplotlib's default puts 6 to 8 on each of the three; every tick is a
-    label, a tick line and a grid line to lay out and draw, and on a small
-    surface panel three or four say as much.
+    matplotlib's default puts up to 9 or 11 on a world's axes and 6 to 8 on
+    each of a 3-D panel's three; every tick is a label, a tick line and a
+    grid line to lay out and draw (about a quarter of a world picture's
+    cost), and five or six say as much.
     """
     from matplotlib.ticker import MaxNLocator
 
-    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
-        axis.set_major_locator(MaxNLocator(bins))
+    for axis in (ax.xaxis, ax.yaxis, getattr(ax, "zaxis", None)):
+        if axis is not None:
+            axis.set_major_locator(MaxNLocator(bins))
 
 
 def finish(fig: Any, path: str | Path | None) -> Any:
@@ -212,6 +214,7 @@ def draw_world(world: World, ax: Any = None, *, numbers: bool = True, alpha: flo
     ax.set_aspect("equal")
     ax.set_xlabel("x")
     ax.set_ylabel("y")
+    few_ticks(ax)
     if isinstance(b, (DiskBoundary, BoxBoundary)) or b is None:
         ax.grid(True, alpha=0.25)
     return ax
