@@ -41,6 +41,7 @@ import logging
 import math
 import multiprocessing
 import os
+import pickle
 import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
@@ -175,20 +176,40 @@ class _Local:
                 yield future.result()
 
 
+def _run_pickled(function: TaskFunction, batch: bytes) -> bytes:
+    """``function`` of a pickled batch, its rows pickled: what a Dask task runs.
+
+    Dask sees one bytes object each way, which it sends as it is, instead
+    of walking a batch of worlds and a list of rows to check, measure and
+    serialise every object in them (a third of a worker's time on small
+    worlds).
+    """
+    rows = function(pickle.loads(batch))
+    return pickle.dumps(rows, protocol=pickle.HIGHEST_PROTOCOL)
+
+
 class _Dask:
-    def __init__(self, client: Any, function: TaskFunction) -> None:
+    def __init__(self, client: Any, function: TaskFunction, starting: int = 0) -> None:
         self._client = client
         self._function = function
         self._futures: list[Any] = []
+        # Workers still registering with the scheduler, waited for before any result.
+        self._starting = starting
 
     def submit(self, batch: Batch) -> None:
-        self._futures.append(self._client.submit(self._function, batch, pure=False))
+        payload = pickle.dumps(batch, protocol=pickle.HIGHEST_PROTOCOL)
+        future = self._client.submit(_run_pickled, self._function, payload, pure=False)
+        self._futures.append(future)
 
     def results(self) -> Iterator[Rows]:
         distributed = _import_dask()
+        if self._starting:
+            self._client.wait_for_workers(self._starting, timeout=WORKER_START_TIMEOUT_S)
+            self._starting = 0
         futures, self._futures = self._futures, []
         for future in distributed.as_completed(futures):
-            yield future.result()
+            rows: Rows = pickle.loads(future.result())
+            yield rows
 
     def cancel(self) -> None:
         self._client.cancel(self._futures)
@@ -254,13 +275,20 @@ def open_engine(
             raise
         pool.shutdown(wait=True)
         return
-    own = dask_client(workers, scheduler, planners) if client is None else _given(client)
+    # Forked workers start with the planners imported while the caller draws
+    # its worlds: the first results wait for them (_Dask.results).
+    forked = client is None and scheduler is None and can_fork()
+    own = (
+        dask_client(workers, scheduler, planners, fork=forked, wait=not forked)
+        if client is None
+        else _given(client)
+    )
     with own as connected:
-        if scheduler is None:
-            connected.run(_dask_worker_start, os.getpid(), tuple(planners))
-        else:
+        if scheduler is not None:
             connected.run(preload, tuple(planners))
-        remote = _Dask(connected, function)
+        elif not forked:
+            connected.run(_dask_worker_start, os.getpid(), tuple(planners))
+        remote = _Dask(connected, function, workers if forked else 0)
         try:
             yield remote
         except BaseException:
@@ -356,11 +384,16 @@ def _forked_dask_worker(pipe: Any, parent: int) -> None:
     import asyncio
     import signal
 
+    import dask
+
     distributed = _import_dask()
     _watch_parent(parent)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     logging.getLogger("distributed").setLevel(logging.ERROR)
+    # Dask's statistical profiler samples the task's stack every 10 ms (its
+    # dashboard's flame graph, which nobody watches here): CPU taken from the runs.
+    dask.config.set({"distributed.worker.profile.enabled": False})
     try:
         address = pipe.recv()
     except EOFError:  # the parent gave up before its scheduler started
@@ -425,13 +458,21 @@ def _forked_dask_workers(workers: int, planners: Sequence[str]) -> Iterator[Call
 
 @contextmanager
 def dask_client(
-    workers: int, scheduler: str | None = None, planners: Sequence[str] = ()
+    workers: int,
+    scheduler: str | None = None,
+    planners: Sequence[str] = (),
+    *,
+    fork: bool | None = None,
+    wait: bool = True,
 ) -> Iterator[Any]:
     """A connected Dask client: to a new ``LocalCluster``, or to the one at ``scheduler``.
 
     A new cluster's ``workers`` processes are forked with ``planners``
-    imported when this process runs no other thread (:func:`can_fork`), else
-    spawned by the cluster. Connecting to ``scheduler`` is given
+    imported when ``fork`` (by default: when this process runs no other
+    thread, :func:`can_fork`), else spawned by the cluster. Forked workers
+    are waited for (at most :data:`WORKER_START_TIMEOUT_S` seconds) unless
+    not ``wait``: then the caller submits while they register and waits
+    before reading results. Connecting to ``scheduler`` is given
     :data:`SCHEDULER_TIMEOUT_S` seconds. Callers open this before writing
     anything, so that an unreachable scheduler leaves no database behind.
 
@@ -441,7 +482,7 @@ def dask_client(
         When dask is not installed or the scheduler cannot be reached.
     """
     distributed = _import_dask()
-    forked = scheduler is None and can_fork()
+    forked = scheduler is None and (can_fork() if fork is None else fork)
     with ExitStack() as stack:
         if scheduler is None:
             # Forked workers come first: the cluster's event loop starts a thread.
@@ -480,7 +521,7 @@ def dask_client(
                 "Dask scheduler (dask scheduler prints it)"
             ) from None
         with client:
-            if forked:
+            if forked and wait:
                 client.wait_for_workers(workers, timeout=WORKER_START_TIMEOUT_S)
             yield client
 
