@@ -427,8 +427,10 @@ def test_neck_box_holds_every_point_near_both_obstacles() -> None:
 def _vectorised_only_morse(world: World, kappa: float):  # type: ignore[no-untyped-def]
     """:func:`navigation_critical_points` as it ran before its shortcuts (the exhaustive
     reference): every single-point path switched off (each Newton iteration and every
-    small batch in vectorised calls) and each neck's grid seeded over its whole box."""
+    small batch in vectorised calls), each neck's grid seeded over its whole box and
+    the cells round the goal seeded too."""
     import motionlab.fields.critical as critical
+    import motionlab.fields.navigation as navigation
     from motionlab.fields.navigation import navigation_critical_points
     from motionlab.geometry.shapes import as_points
 
@@ -439,6 +441,7 @@ def _vectorised_only_morse(world: World, kappa: float):  # type: ignore[no-untyp
         mp_.setattr(critical, "SEED_BY_SEED", 0)
         mp_.setattr(critical, "SMALL_BATCH", 0)
         mp_.setattr(NavigationFunction, "near_walls", everywhere)
+        mp_.setattr(navigation, "_no_critical_point_near_goal", lambda nav, rho: False)
         return navigation_critical_points(world, kappa)
 
 
@@ -490,3 +493,36 @@ def test_the_search_on_the_problem_sets_worlds_finds_what_the_exhaustive_one_fin
 
     world = NECK_WORLD if name == "neck" else load_world(examples_dir / f"{name}.yaml")
     _assert_same_critical_points(world, kappa)
+
+
+@settings(max_examples=examples(30), deadline=None)
+@given(world=sphere_worlds(), kappa=st.sampled_from([1.0, 2.5, 4.4, 8.0, 50.0]))
+def test_no_critical_point_near_the_goal_where_the_bound_says_so(
+    world: World, kappa: float
+) -> None:
+    # Where the bound holds, the walls' part of grad psi (grad psi minus the
+    # goal's term, from the vectorised kernel) is shorter than the goal's term
+    # at every sampled point of the punctured disk round the goal (200 radii
+    # from 1e-9 rho to rho, 64 angles), so grad psi vanishes nowhere there.
+    from motionlab.fields.navigation import _no_critical_point_near_goal
+
+    nav = navigation_function(world, kappa)
+    rho = nav.length_scale(gaps=False)  # 4 h at four samples per scale
+    if not _no_critical_point_near_goal(nav, rho):
+        return
+    r = rho * np.geomspace(1e-9, 1.0, 200)[:, None]
+    a = np.linspace(0, 2 * np.pi, 64, endpoint=False)[None, :]
+    pts = np.stack([nav.goal[0] + r * np.cos(a), nav.goal[1] + r * np.sin(a)], axis=-1)
+    rel = pts - nav.goal
+    goal_term = 2.0 * kappa * rel / np.sum(rel * rel, axis=-1, keepdims=True)
+    walls = np.linalg.norm(goal_term - nav.psi_gradient(pts), axis=-1)
+    assert np.all(walls < np.linalg.norm(goal_term, axis=-1))
+    assert np.all(np.linalg.norm(nav.psi_gradient(pts), axis=-1) > 0)
+
+
+def test_the_default_worlds_goal_disk_is_left_out_of_the_coarse_grid() -> None:
+    from motionlab.fields.navigation import _no_critical_point_near_goal
+
+    nav = navigation_function(default_world(), 4.4)
+    assert _no_critical_point_near_goal(nav, nav.length_scale(gaps=False))
+    assert not _no_critical_point_near_goal(navigation_function(default_world(), 1.0), 2.0)

@@ -603,6 +603,13 @@ class NavigationFunction:
                     out.append((i, j, gap))
         return out
 
+    def far_from_goal(self, q: ArrayLike, reach: float) -> NDArray[np.bool_]:
+        """Where ``q`` is at least ``reach`` from the goal, ``(...)`` bool."""
+        pts = as_points(q)
+        return np.asarray(
+            np.hypot(pts[..., 0] - self._goal[0], pts[..., 1] - self._goal[1]) >= reach
+        )
+
     def near_walls(self, q: ArrayLike, walls: tuple[int, ...], reach: float) -> NDArray[np.bool_]:
         """Where every wall in ``walls`` (indices) is within ``reach``, ``(...)`` bool."""
         pts = as_points(q)
@@ -752,6 +759,29 @@ def navigation_function(world: World, kappa: float | None = None) -> NavigationF
     return NavigationFunction(goal=goal, kappa=k, centers=centers, radii=radii, signs=signs)
 
 
+def _no_critical_point_near_goal(nav: NavigationFunction, rho: float) -> bool:
+    """Whether ``grad psi`` provably has no zero at ``0 < |q - q_goal| <= rho``.
+
+    There the goal's term ``2 kappa (q - q_goal) / gamma`` has length
+    ``2 kappa / |q - q_goal| >= 2 kappa / rho``, and each wall's term
+    ``grad beta_i / beta_i`` has length ``2 |q - q_i| / |beta_i|``, at most
+    ``2 (D_i + rho) / ((D_i - rho)^2 - r_i^2)`` for an obstacle at distance
+    ``D_i`` from the goal and ``2 (D_0 + rho) / (r_0^2 - (D_0 + rho)^2)`` for
+    the outer disk (the disk of radius ``rho`` clear of every wall). When the
+    first bound beats the sum of the others (with a margin for rounding), the
+    two cannot cancel.
+    """
+    walls = 0.0
+    for cx, cy, r, s in nav._walls:
+        d = math.hypot(nav._goal[0] - cx, nav._goal[1] - cy)
+        near, far = d - rho, d + rho
+        beta = far * far - r * r if s < 0 else near * near - r * r
+        if not (near > (r if s > 0 else -math.inf) and (s > 0 or far < r)):
+            return False
+        walls += 2.0 * far / abs(beta)
+    return 2.0 * nav.kappa / rho > (1.0 + 1e-9) * walls
+
+
 @dataclass(frozen=True, slots=True)
 class MorseCount:
     """Every critical point of phi in free space and the Morse relation's check.
@@ -858,7 +888,19 @@ def navigation_critical_points(
     # the narrow gaps between two obstacles; each such neck on its own finer grid.
     coarse = nav.length_scale(gaps=False)
     singular = [(float(nav.goal[0]), float(nav.goal[1]))]
-    searches: list[tuple[Box, float, MaskFn | None]] = [(box, coarse, None)]
+    # The grid's cells next to the goal (psi = -inf) seed Newton runs that
+    # cannot converge; where the disk of radius rho = 4 h round the goal
+    # provably holds no other critical point, the vertices within h of the
+    # goal are left out of the coarse grid. A cell that loses a vertex lies
+    # within (1 + sqrt 2) h < rho of the goal, so it held no root, and any
+    # root beyond rho keeps its nearest vertex and that vertex's neighbours
+    # (within (1/sqrt 2 + sqrt 2) h of it): the seeds of every other root stay.
+    h = coarse / samples_per_scale
+    rho = 4.0 * h
+    off_goal: MaskFn | None = None
+    if _no_critical_point_near_goal(nav, rho):
+        off_goal = partial(nav.far_from_goal, reach=rho - 3.0 * h)
+    searches: list[tuple[Box, float, MaskFn | None]] = [(box, coarse, off_goal)]
     for (neck, gap), (i, j, _) in zip(nav.necks(coarse), nav.neck_pairs(coarse), strict=True):
         sub = (
             max(neck[0], box[0]),
