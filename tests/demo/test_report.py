@@ -169,8 +169,16 @@ def test_parts_in_worker_processes_come_back_in_report_order(tmp_path: Path) -> 
         SectionSpec("there", "another part", _part_there, cost=5.0),
     ]
     seen: list[tuple[int, int]] = []
-    result = run_demo(tmp_path, specs, workers=2, progress=lambda d, t, k: seen.append((d, t)))
+    keys: list[str] = []
+
+    def progress(done: int, total: int, key: str) -> None:
+        seen.append((done, total))
+        keys.append(key)
+
+    result = run_demo(tmp_path, specs, workers=2, progress=progress)
     assert [s.key for s in result.sections] == ["here", "there"]
+    # The progress names a part that runs: first the costlier, started first.
+    assert keys[0] == "there" and keys[-1] == "done"
     pids = [s.numbers["pid"] for s in result.sections]
     assert os.getpid() not in pids
     # Numbers come back as plain data (results.json's), read-only mappings too.

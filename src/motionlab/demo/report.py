@@ -296,14 +296,13 @@ def run_demo(
             ProcessPoolExecutor(min(workers, total), mp_context=context) as pool,
         ):
             # Costly parts first (a stable sort keeps report order among equals).
-            futures = {
-                pool.submit(_timed_build, spec, out): spec.key
-                for spec in sorted(chosen, key=lambda s: -s.cost)
-            }
+            order = sorted(chosen, key=lambda s: -s.cost)
+            futures = {pool.submit(_timed_build, spec, out): spec.key for spec in order}
             pending = set(futures)
             while pending:
                 if progress is not None:
-                    running = next(s.key for s in chosen if s.key not in done)
+                    # The first part not done in the order they started: one that runs.
+                    running = next(s.key for s in order if s.key not in done)
                     progress(len(done), total, running)
                 finished, pending = wait(pending, return_when=FIRST_COMPLETED)
                 for future in finished:
