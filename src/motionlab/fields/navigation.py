@@ -387,8 +387,7 @@ class NavigationFunction:
 
     def psi_gradient_at(self, x: float, y: float) -> tuple[float, float]:
         """:meth:`psi_gradient` at the single point ``(x, y)``."""
-        _, gx, gy, *_ = self._jet_at(x, y, False)
-        return gx, gy
+        return self._jet_at(x, y, False)[1:3]
 
     def descent_terms_at(self, x: float, y: float) -> tuple[float, float, float, float]:
         """``(psi, d psi/dx, d psi/dy, clearance)`` at ``(x, y)`` in one pass over the walls.
@@ -397,8 +396,7 @@ class NavigationFunction:
         :meth:`psi_at`, :meth:`psi_gradient_at` and :meth:`clearance_at`, with
         each wall's offset and logarithm computed once instead of three times.
         """
-        psi, gx, gy, clear, *_ = self._jet_at(x, y, False)
-        return psi, gx, gy, clear
+        return self._jet_at(x, y, False)[:4]
 
     def psi_jet_at(
         self, x: float, y: float
