@@ -88,22 +88,6 @@ FloatArray = NDArray[np.float64]
 Real = TypeVar("Real", float, FloatArray)
 
 
-def _two_sum(a: Real, b: Real) -> tuple[Real, Real]:
-    """``a + b = s + e`` exactly (Knuth's TwoSum)."""
-    s = a + b
-    bb = s - a
-    return s, (a - (s - bb)) + (b - bb)
-
-
-def _two_square(a: Real) -> tuple[Real, Real]:
-    """``a * a = p + e`` exactly (Dekker's product with Veltkamp's split)."""
-    p = a * a
-    c = 134217729.0 * a
-    hi = c - (c - a)
-    lo = a - hi
-    return p, ((hi * hi - p) + 2.0 * hi * lo) + lo * lo
-
-
 def _wall_beta(pts: FloatArray, centers: FloatArray, radii: FloatArray) -> FloatArray:
     """``|q - c|^2 - r^2`` to nearly full relative accuracy, even next to the wall.
 
@@ -152,14 +136,43 @@ _SMALL_WALL_BATCH = 256
 
 
 def _wall_beta_exact(x: Real, y: Real, cx: Real, cy: Real, r: Real) -> Real:
-    """:func:`_wall_beta` in double-double arithmetic, elementwise (arrays or floats)."""
-    dx, ex = _two_sum(x, -cx)
-    dy, ey = _two_sum(y, -cy)
-    px, qx = _two_square(dx)
-    py, qy = _two_square(dy)
-    pr, qr = _two_square(r)
-    s1, e1 = _two_sum(px, py)
-    s2, e2 = _two_sum(s1, -pr)
+    """:func:`_wall_beta` in double-double arithmetic, elementwise (arrays or floats).
+
+    Every difference and square is split into its rounded value and its exact
+    error (Knuth's TwoSum, Dekker's square with Veltkamp's split, written out:
+    a descent calls this one point at a time, where each function call
+    costs as much as the arithmetic); only the final sum is rounded.
+    """
+    # dx + ex = x - cx and dy + ey = y - cy exactly (TwoSum).
+    dx = x - cx
+    t = dx - x
+    ex = (x - (dx - t)) + (-cx - t)
+    dy = y - cy
+    t = dy - y
+    ey = (y - (dy - t)) + (-cy - t)
+    # px + qx = dx^2, py + qy = dy^2, pr + qr = r^2 exactly (Dekker, Veltkamp).
+    px = dx * dx
+    c = 134217729.0 * dx
+    hi = c - (c - dx)
+    lo = dx - hi
+    qx = ((hi * hi - px) + 2.0 * hi * lo) + lo * lo
+    py = dy * dy
+    c = 134217729.0 * dy
+    hi = c - (c - dy)
+    lo = dy - hi
+    qy = ((hi * hi - py) + 2.0 * hi * lo) + lo * lo
+    pr = r * r
+    c = 134217729.0 * r
+    hi = c - (c - r)
+    lo = r - hi
+    qr = ((hi * hi - pr) + 2.0 * hi * lo) + lo * lo
+    # s1 + e1 = px + py and s2 + e2 = s1 - pr exactly (TwoSum).
+    s1 = px + py
+    t = s1 - px
+    e1 = (px - (s1 - t)) + (py - t)
+    s2 = s1 - pr
+    t = s2 - s1
+    e2 = (s1 - (s2 - t)) + (-pr - t)
     tail = e1 + e2 + qx + qy - qr + 2.0 * (dx * ex + dy * ey) + ex * ex + ey * ey
     return s2 + tail
 
@@ -333,7 +346,7 @@ class NavigationFunction:
             r2 = r * r
             beta = squares - r2
             if abs(beta) < (squares + r2) / 8.0:
-                beta = _wall_beta_at(x, y, cx, cy, r)
+                beta = _wall_beta_exact(x, y, cx, cy, r)
             v = s * beta
             lb = log(v) if v > 0.0 else _log_at(v)
             lbeta += lb
@@ -374,8 +387,7 @@ class NavigationFunction:
 
     def psi_gradient_at(self, x: float, y: float) -> tuple[float, float]:
         """:meth:`psi_gradient` at the single point ``(x, y)``."""
-        _, gx, gy, *_ = self._jet_at(x, y, False)
-        return gx, gy
+        return self._jet_at(x, y, False)[1:3]
 
     def descent_terms_at(self, x: float, y: float) -> tuple[float, float, float, float]:
         """``(psi, d psi/dx, d psi/dy, clearance)`` at ``(x, y)`` in one pass over the walls.
@@ -384,8 +396,7 @@ class NavigationFunction:
         :meth:`psi_at`, :meth:`psi_gradient_at` and :meth:`clearance_at`, with
         each wall's offset and logarithm computed once instead of three times.
         """
-        psi, gx, gy, clear, *_ = self._jet_at(x, y, False)
-        return psi, gx, gy, clear
+        return self._jet_at(x, y, False)[:4]
 
     def psi_jet_at(
         self, x: float, y: float
@@ -590,6 +601,13 @@ class NavigationFunction:
                     out.append((i, j, gap))
         return out
 
+    def far_from_goal(self, q: ArrayLike, reach: float) -> NDArray[np.bool_]:
+        """Where ``q`` is at least ``reach`` from the goal, ``(...)`` bool."""
+        pts = as_points(q)
+        return np.asarray(
+            np.hypot(pts[..., 0] - self._goal[0], pts[..., 1] - self._goal[1]) >= reach
+        )
+
     def near_walls(self, q: ArrayLike, walls: tuple[int, ...], reach: float) -> NDArray[np.bool_]:
         """Where every wall in ``walls`` (indices) is within ``reach``, ``(...)`` bool."""
         pts = as_points(q)
@@ -739,6 +757,29 @@ def navigation_function(world: World, kappa: float | None = None) -> NavigationF
     return NavigationFunction(goal=goal, kappa=k, centers=centers, radii=radii, signs=signs)
 
 
+def _no_critical_point_near_goal(nav: NavigationFunction, rho: float) -> bool:
+    """Whether ``grad psi`` provably has no zero at ``0 < |q - q_goal| <= rho``.
+
+    There the goal's term ``2 kappa (q - q_goal) / gamma`` has length
+    ``2 kappa / |q - q_goal| >= 2 kappa / rho``, and each wall's term
+    ``grad beta_i / beta_i`` has length ``2 |q - q_i| / |beta_i|``, at most
+    ``2 (D_i + rho) / ((D_i - rho)^2 - r_i^2)`` for an obstacle at distance
+    ``D_i`` from the goal and ``2 (D_0 + rho) / (r_0^2 - (D_0 + rho)^2)`` for
+    the outer disk (the disk of radius ``rho`` clear of every wall). When the
+    first bound beats the sum of the others (with a margin for rounding), the
+    two cannot cancel.
+    """
+    walls = 0.0
+    for cx, cy, r, s in nav._walls:
+        d = math.hypot(nav._goal[0] - cx, nav._goal[1] - cy)
+        near, far = d - rho, d + rho
+        beta = far * far - r * r if s < 0 else near * near - r * r
+        if not (near > (r if s > 0 else -math.inf) and (s > 0 or far < r)):
+            return False
+        walls += 2.0 * far / abs(beta)
+    return 2.0 * nav.kappa / rho > (1.0 + 1e-9) * walls
+
+
 @dataclass(frozen=True, slots=True)
 class MorseCount:
     """Every critical point of phi in free space and the Morse relation's check.
@@ -845,7 +886,19 @@ def navigation_critical_points(
     # the narrow gaps between two obstacles; each such neck on its own finer grid.
     coarse = nav.length_scale(gaps=False)
     singular = [(float(nav.goal[0]), float(nav.goal[1]))]
-    searches: list[tuple[Box, float, MaskFn | None]] = [(box, coarse, None)]
+    # The grid's cells next to the goal (psi = -inf) seed Newton runs that
+    # cannot converge; where the disk of radius rho = 4 h round the goal
+    # provably holds no other critical point, the vertices within h of the
+    # goal are left out of the coarse grid. A cell that loses a vertex lies
+    # within (1 + sqrt 2) h < rho of the goal, so it held no root, and any
+    # root beyond rho keeps its nearest vertex and that vertex's neighbours
+    # (within (1/sqrt 2 + sqrt 2) h of it): the seeds of every other root stay.
+    h = coarse / samples_per_scale
+    rho = 4.0 * h
+    off_goal: MaskFn | None = None
+    if _no_critical_point_near_goal(nav, rho):
+        off_goal = partial(nav.far_from_goal, reach=rho - 3.0 * h)
+    searches: list[tuple[Box, float, MaskFn | None]] = [(box, coarse, off_goal)]
     for (neck, gap), (i, j, _) in zip(nav.necks(coarse), nav.neck_pairs(coarse), strict=True):
         sub = (
             max(neck[0], box[0]),
