@@ -11,7 +11,7 @@ in this process (no engine, no database). For each engine and worker count:
   worker of an earlier measurement left, so workers start as the command's do).
   Only the imports of motionlab's bench modules and, for Dask, of ``distributed``
   come before the clock (``import_s``: the time of the latter, which the command
-  adds to a Dask run);
+  adds to a Dask run; ``end_to_end_with_import_runs_per_s`` counts it);
 - ``steady_runs_per_s``: the same tasks, their worlds drawn beforehand, on a fresh
   engine (:func:`~motionlab.bench.engines.run_tasks`, no database): runs finished
   after the first batch over the time from the first batch's rows to the last's
@@ -106,6 +106,8 @@ def end_to_end(engine: str, workers: int, db: Path) -> dict[str, Any]:
         "end_to_end_runs_per_s": summary.runs_stored / elapsed,
         "cpu_s_per_run": (cpu_s() - cpu_began) / summary.runs_stored,
         "import_s": imported,
+        # What the command takes, Dask's import included.
+        "end_to_end_with_import_runs_per_s": summary.runs_stored / (elapsed + imported),
     }
 
 
