@@ -299,17 +299,8 @@ class NavigationFunction:
         gx, gy = self._goal
         lgam = 2.0 * _log_at(math.hypot(x - gx, y - gy))
         lb = []
-        # _wall_beta_at's plain branch inlined (a descent spends its time here);
-        # only a point next to a wall goes through the exact one.
         for cx, cy, r, s in self._walls:
-            dx = x - cx
-            dy = y - cy
-            squares = dx * dx + dy * dy
-            r2 = r * r
-            beta = squares - r2
-            if abs(beta) < (squares + r2) / 8.0:
-                beta = _wall_beta_at(x, y, cx, cy, r)
-            v = s * beta
+            v = s * _wall_beta_at(x, y, cx, cy, r)
             lb.append(math.log(v) if v > 0.0 else _log_at(v))
         return lgam, lb
 
