@@ -611,27 +611,30 @@ class NavigationFunction:
     def necks(self, scale: float) -> list[tuple[Box, float]]:
         """Boxes round each gap narrower than ``scale`` between two obstacles, with the gap.
 
-        The neck of obstacles ``i`` and ``j`` is where both are within
-        ``scale`` (the lens of the disks of radii ``r_i + scale`` and
-        ``r_j + scale``); its box is the square round the lens's chord
-        midpoint that holds the lens, widened by ``scale`` on every side.
-        Outside every neck the gap's shape varies over lengths of at least
-        ``scale``, so a critical-point grid needs the gap's spacing only here.
+        One entry per pair of :meth:`neck_pairs`, its box :meth:`neck_box`.
+        """
+        return [(self.neck_box(i, j, scale), gap) for i, j, gap in self.neck_pairs(scale)]
+
+    def neck_box(self, i: int, j: int, scale: float) -> Box:
+        """The box round the neck of obstacles ``i`` and ``j`` (wall indices).
+
+        The neck is where both are within ``scale`` (the lens of the disks of
+        radii ``r_i + scale`` and ``r_j + scale``); its box is the square
+        round the lens's chord midpoint that holds the lens, widened by
+        ``scale`` on every side. Outside every neck the gap's shape varies
+        over lengths of at least ``scale``, so a critical-point grid needs the
+        gap's spacing only here.
         """
         c, r = self.centers, self.radii
-        out: list[tuple[Box, float]] = []
-        for i, j, _ in self.neck_pairs(scale):
-            d = float(np.hypot(*(c[i] - c[j])))
-            big_i, big_j = float(r[i]) + scale, float(r[j]) + scale
-            # The chord of the two circles: at x from c_i along the centre line.
-            x = (d * d + big_i * big_i - big_j * big_j) / (2.0 * d)
-            half_chord = math.sqrt(max(big_i * big_i - x * x, 0.0))
-            thickness = big_i + big_j - d
-            mid = c[i] + (c[j] - c[i]) * (x / d)
-            w = max(half_chord, thickness) + scale
-            box = (float(mid[0] - w), float(mid[1] - w), float(mid[0] + w), float(mid[1] + w))
-            out.append((box, d - float(r[i] + r[j])))
-        return out
+        d = float(np.hypot(*(c[i] - c[j])))
+        big_i, big_j = float(r[i]) + scale, float(r[j]) + scale
+        # The chord of the two circles: at x from c_i along the centre line.
+        x = (d * d + big_i * big_i - big_j * big_j) / (2.0 * d)
+        half_chord = math.sqrt(max(big_i * big_i - x * x, 0.0))
+        thickness = big_i + big_j - d
+        mid = c[i] + (c[j] - c[i]) * (x / d)
+        w = max(half_chord, thickness) + scale
+        return (float(mid[0] - w), float(mid[1] - w), float(mid[0] + w), float(mid[1] + w))
 
     def gradient(self, q: ArrayLike) -> FloatArray:
         """``grad phi(q)``, shape ``(..., 2)``."""
@@ -890,7 +893,8 @@ def navigation_critical_points(
     if _no_critical_point_near_goal(nav, rho):
         off_goal = partial(nav.far_from_goal, reach=rho - 3.0 * h)
     searches: list[tuple[Box, float, MaskFn | None]] = [(box, coarse, off_goal)]
-    for (neck, gap), (i, j, _) in zip(nav.necks(coarse), nav.neck_pairs(coarse), strict=True):
+    for i, j, gap in nav.neck_pairs(coarse):
+        neck = nav.neck_box(i, j, coarse)
         sub = (
             max(neck[0], box[0]),
             max(neck[1], box[1]),
