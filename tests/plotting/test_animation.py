@@ -7,10 +7,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from matplotlib.figure import Figure
 from PIL import Image, ImageSequence
 
-from motionlab.plotting.animation import save_animation
+from motionlab.plotting.animation import frame_path_indices, frame_title, save_animation
+
+from ..budget import examples
 
 
 def moving_dot() -> tuple[Figure, object, object]:
@@ -74,3 +78,36 @@ def test_no_frames_write_no_file(tmp_path: Path) -> None:
     out = tmp_path / "none.gif"
     save_animation(fig, lambda k: None, 0, out, artists=(dot,))
     assert not out.exists()
+
+
+@settings(max_examples=examples(30), deadline=None)
+@given(
+    steps=st.lists(st.floats(1e-3, 10.0), min_size=1, max_size=30),
+    frames=st.integers(2, 40),
+)
+def test_frame_path_indices_pick_the_last_vertex_at_or_before_each_equal_length(
+    steps: list[float], frames: int
+) -> None:
+    # A path along x with the given step lengths: its arc length is x itself.
+    xs = np.concatenate([[0.0], np.cumsum(steps)])
+    pts = np.stack([xs, np.zeros_like(xs)], axis=1)
+    idx = frame_path_indices(pts, frames)
+    total = float(xs[-1])
+    assert idx[0] == 0 and idx[-1] == len(pts) - 1
+    for k, i in enumerate(idx.tolist()):
+        target = total * k / (frames - 1)
+        # The last vertex whose length is at most the target (to rounding).
+        eps = 1e-12 * total
+        assert xs[i] <= target + eps
+        assert i == len(xs) - 1 or xs[i + 1] > target - eps
+
+
+def test_frame_title_ends_its_fixed_part_where_the_changing_part_starts() -> None:
+    from motionlab.plotting.world import new_figure
+
+    fig = new_figure((4.0, 3.0))
+    step = frame_title(fig, 0.5, 0.9, "fixed: ", va="top")
+    fixed = next(t for t in fig.texts if t is not step)
+    assert fixed.get_text() == "fixed: " and fixed.get_ha() == "right"
+    assert step.get_text() == "" and step.get_ha() == "left"
+    assert fixed.get_position() == step.get_position() == (0.5, 0.9)

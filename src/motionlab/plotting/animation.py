@@ -14,7 +14,36 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-__all__ = ["save_animation"]
+__all__ = ["frame_path_indices", "frame_title", "save_animation"]
+
+
+def frame_path_indices(pts: Any, frames: int) -> Any:
+    """The path vertex each of ``frames`` frames shows, evenly spaced by arc length.
+
+    Frame ``k`` shows the last vertex of ``pts`` ``(n, 2)`` at or before the
+    ``k``-th of ``frames`` equally spaced lengths from ``0`` to the path's
+    whole length, so the robot moves at a steady speed however the path's
+    steps vary.
+    """
+    import numpy as np
+
+    from motionlab.geometry.polyline import cumulative_lengths
+
+    s = cumulative_lengths(pts)
+    targets = np.linspace(0.0, s[-1], frames)
+    return np.clip(np.searchsorted(s, targets, side="right") - 1, 0, len(pts) - 1)
+
+
+def frame_title(owner: Any, x: float, y: float, fixed: str, **style: Any) -> Any:
+    """A title line of two texts at ``(x, y)`` of ``owner`` (an Axes or a Figure).
+
+    ``fixed`` ends at ``x`` and is drawn once, with the background; the
+    returned text starts there and is what each frame sets (and
+    :func:`save_animation` redraws): every glyph a frame draws costs it
+    about half a millisecond of text layout.
+    """
+    owner.text(x, y, fixed, ha="right", **style)
+    return owner.text(x, y, "", ha="left", **style)
 
 
 def save_animation(

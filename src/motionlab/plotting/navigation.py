@@ -23,7 +23,6 @@ from motionlab.fields.navigation import (
     navigation_function,
 )
 from motionlab.fields.result import Box
-from motionlab.geometry.polyline import cumulative_lengths
 from motionlab.planners.result import PlanResult
 from motionlab.plotting.fields import draw_field_contours, draw_field_surface
 from motionlab.plotting.world import draw_world, finish, new_axes, panels
@@ -228,7 +227,7 @@ def animate_navigation(
 
     Frames are spaced evenly in arc length along ``result.path``.
     """
-    from motionlab.plotting.animation import save_animation
+    from motionlab.plotting.animation import frame_path_indices, frame_title, save_animation
 
     fig, ax = new_axes((7, 7))
     nav = navigation_function(world, float(result.params["kappa"]))
@@ -243,16 +242,11 @@ def animate_navigation(
     ax.contourf(xs, ys, np.where(finite, np.minimum(z, top), np.nan), levels=16, cmap="viridis")
     draw_world(world, ax, alpha=0.85)
     pts = np.asarray(result.path)
-    s = cumulative_lengths(pts)
-    targets = np.linspace(0.0, s[-1], frames)
-    idx = np.clip(np.searchsorted(s, targets, side="right") - 1, 0, len(pts) - 1)
+    idx = frame_path_indices(pts, frames)
     (trail,) = ax.plot([], [], color="#D55E00", linewidth=2.2, zorder=6)
     (robot,) = ax.plot([], [], marker="o", color="white", markeredgecolor="black", markersize=11)
-    # One title line: what stays (drawn once, with the background) ends at
-    # the middle, what each frame changes starts there.
-    above = {"va": "bottom", "transform": ax.transAxes, "fontsize": "large"}
-    ax.text(0.5, 1.02, f"kappa = {nav.kappa:g} ({result.status.value}): ", ha="right", **above)
-    step = ax.text(0.5, 1.02, "", ha="left", **above)
+    fixed = f"kappa = {nav.kappa:g} ({result.status.value}): "
+    step = frame_title(ax, 0.5, 1.02, fixed, va="bottom", transform=ax.transAxes, fontsize="large")
     phis = nav.value(pts)
 
     def update(k: int) -> Any:

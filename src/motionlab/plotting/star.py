@@ -59,7 +59,6 @@ from motionlab.fields.star.beta import (
     wall_jets,
 )
 from motionlab.fields.star.star_navigation import StarNavigationFunction
-from motionlab.geometry.polyline import cumulative_lengths
 from motionlab.planners.result import PlanResult
 from motionlab.plotting.fields import _grid as field_grid
 from motionlab.plotting.fields import draw_field_contours, draw_field_surface
@@ -612,7 +611,7 @@ def animate_star_navigation(
     Frames are spaced evenly in arc length along ``result.path``; the
     background (level sets, walls) is drawn once (:mod:`motionlab.plotting.animation`).
     """
-    from motionlab.plotting.animation import save_animation
+    from motionlab.plotting.animation import frame_path_indices, frame_title, save_animation
 
     fig, (ax_world, ax_model) = panels(None, [(1, 2, 1, {}), (1, 2, 2, {})], (12, 5.2))
     g = _world_grid(nav, resolution)
@@ -622,9 +621,7 @@ def animate_star_navigation(
     pts = np.asarray(result.path, dtype=float)
     with np.errstate(all="ignore"):
         images = nav.star_map(pts)
-    s = cumulative_lengths(pts)
-    targets = np.linspace(0.0, s[-1], frames)
-    idx = np.clip(np.searchsorted(s, targets, side="right") - 1, 0, len(pts) - 1)
+    idx = frame_path_indices(pts, frames)
     style = {"marker": "o", "color": "white", "markeredgecolor": "black", "markersize": 10}
     trails, robots = [], []
     for ax in (ax_world, ax_model):
@@ -632,18 +629,8 @@ def animate_star_navigation(
         (robot,) = ax.plot([], [], zorder=9, **style)
         trails.append(trail)
         robots.append(robot)
-    # One title line: what stays (drawn once, with the background) ends at
-    # the middle, what each frame changes starts there; every glyph a frame
-    # draws costs it about half a millisecond.
-    fig.text(
-        0.5,
-        0.98,
-        f"descent of phi (kappa = {nav.kappa:g}, lambda = {nav.lam:g}, {result.status.value}): ",
-        ha="right",
-        va="top",
-        fontsize="large",
-    )
-    step = fig.text(0.5, 0.98, "", ha="left", va="top", fontsize="large")
+    fixed = f"descent of phi (kappa = {nav.kappa:g}, lambda = {nav.lam:g}, {result.status.value}): "
+    step = frame_title(fig, 0.5, 0.98, fixed, va="top", fontsize="large")
     phis = nav.value(pts)
 
     def update(k: int) -> Any:
