@@ -72,6 +72,27 @@ def test_a_failing_batch_is_rolled_back_whole_and_duplicates_are_dropped(tmp_pat
             db.add_runs([_row("no-such-world", "bug1")], eid)
 
 
+def test_a_transaction_left_open_by_a_signal_is_rolled_back_by_close(tmp_path) -> None:
+    # A signal between BEGIN and the with block's start skips the block's exit:
+    # the database closes with the transaction open, and the suspended block,
+    # collected later, must end quietly (no "Exception ignored" traceback).
+    records = make_worlds("disk", 0, 1, (1, 2))
+    path = tmp_path / "b.sqlite"
+    with BenchDB(path) as db:
+        eid = db.start_experiment("0.1.0", {})
+        db.add_worlds(records)
+        block = db._transaction()
+        block.__enter__()
+        db._conn.execute(
+            "INSERT INTO experiments (version, machine, started, arguments) VALUES (?,?,?,?)",
+            ("0.1.0", "m", "t", "{}"),
+        )
+    with pytest.raises(GeneratorExit):
+        block.gen.throw(GeneratorExit)
+    with BenchDB(path) as db:
+        assert [e["experiment_id"] for e in db.experiments()] == [eid]
+
+
 def test_foreign_files_are_refused(tmp_path) -> None:
     text = tmp_path / "notes.sqlite"
     text.write_text("not a database at all, just some text that is long enough" * 20)

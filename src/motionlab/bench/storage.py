@@ -24,7 +24,7 @@ import os
 import platform
 import sqlite3
 from collections.abc import Iterable, Iterator, Mapping, Sequence
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
@@ -225,12 +225,19 @@ class BenchDB:
 
     @contextmanager
     def _transaction(self) -> Iterator[None]:
-        """One explicit transaction: committed whole, or rolled back whole."""
+        """One explicit transaction: committed whole, or rolled back whole.
+
+        A signal that interrupts the ``with`` statement right after ``BEGIN``
+        skips its exit; the database is then closed with the transaction
+        open, which rolls it back, and the suspended block, collected later,
+        has nothing left to roll back.
+        """
         self._conn.execute("BEGIN IMMEDIATE")
         try:
             yield
         except BaseException:
-            self._conn.execute("ROLLBACK")
+            with suppress(sqlite3.ProgrammingError):  # closed: rolled back already
+                self._conn.execute("ROLLBACK")
             raise
         self._conn.execute("COMMIT")
 
