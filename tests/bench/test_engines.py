@@ -156,6 +156,21 @@ def test_forked_dask_workers_store_the_rows_of_a_serial_run_and_exit(tmp_path, m
     assert [p.name for p in multiprocessing.active_children()] == []
 
 
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="forks on Linux")
+def test_an_error_while_forked_dask_workers_run_is_the_error_raised(monkeypatch) -> None:
+    """Ended at once by the error, the workers are not asked to close (a broken pipe)."""
+    import multiprocessing
+
+    pytest.importorskip("distributed")
+    import motionlab.bench.engines as engines
+
+    with pytest.raises(KeyboardInterrupt), engines._forked_dask_workers(2, ("bug2",)) as forked:
+        assert len(forked.processes) == 2
+        raise KeyboardInterrupt
+    assert [p.exitcode for p in forked.processes] == [-15, -15]
+    assert multiprocessing.active_children() == []
+
+
 def test_only_the_error_of_an_interrupted_dask_call_is_dropped() -> None:
     """distributed.utils.sync's cancel callback, run before its future exists, is not logged."""
     import logging

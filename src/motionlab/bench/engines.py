@@ -46,7 +46,7 @@ import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
-from contextlib import ExitStack, contextmanager
+from contextlib import ExitStack, contextmanager, suppress
 from typing import Any, Protocol
 
 from motionlab._forking import can_fork, forking_quietly
@@ -377,9 +377,10 @@ WORKER_EXIT_TIMEOUT_S = 10.0
 def _forked_dask_worker(pipe: Any, parent: int) -> None:
     """A forked Dask worker: serve the scheduler whose address arrives on ``pipe``.
 
-    One task at a time (one thread), no nanny: the parent ends it (its
-    scheduler's close, or a signal). It exits as soon as the parent is gone
-    and leaves Ctrl-C to the parent, as a local worker does.
+    One task at a time (one thread), no nanny. It closes (unregistering
+    from its scheduler) when the parent writes to ``pipe`` or closes it,
+    exits as soon as the parent is gone and leaves Ctrl-C to the parent,
+    as a local worker does.
     """
     import asyncio
     import signal
@@ -397,36 +398,77 @@ def _forked_dask_worker(pipe: Any, parent: int) -> None:
     try:
         address = pipe.recv()
     except EOFError:  # the parent gave up before its scheduler started
-        return
-    finally:
         pipe.close()
+        return
 
     async def serve() -> None:
         async with distributed.Worker(address, nthreads=1, dashboard=False) as worker:
+            loop = asyncio.get_running_loop()
+            closing: list[asyncio.Task[Any]] = []
+
+            def close() -> None:
+                loop.remove_reader(pipe.fileno())
+                closing.append(asyncio.ensure_future(worker.close(reason="motionlab: run ended")))
+
+            # Registered: a close the parent asked for meanwhile is read at once.
+            loop.add_reader(pipe.fileno(), close)
             await worker.finished()
 
-    asyncio.run(serve())
+    try:
+        asyncio.run(serve())
+    finally:
+        pipe.close()
+
+
+class _ForkedWorkers:
+    """The parent's end of forked Dask workers: send them their scheduler, then close them."""
+
+    def __init__(self) -> None:
+        self.pipes: list[Any] = []
+        self.processes: list[Any] = []
+
+    def connect(self, address: str) -> None:
+        """Send every worker the address of the scheduler to register with."""
+        for pipe in self.pipes:
+            pipe.send(address)
+
+    def close(self, timeout: float = WORKER_EXIT_TIMEOUT_S) -> None:
+        """Ask every worker to close and wait (``timeout`` seconds at most) until it has exited.
+
+        Called while the scheduler still runs: each worker unregisters and
+        closes its streams first, so the scheduler closes with no worker,
+        no registration or heartbeat in flight, and no data to move (which
+        ``Client.retire_workers`` would try, between workers that close at
+        once). A worker that has not exited by then is terminated.
+        """
+        for pipe in self.pipes:
+            if not pipe.closed:
+                # A worker that has exited already (terminated) reads nothing.
+                with suppress(OSError):
+                    pipe.send("close")
+                pipe.close()
+        deadline = time.monotonic() + timeout
+        for process in self.processes:
+            process.join(max(0.0, deadline - time.monotonic()))
+            if process.is_alive():
+                process.terminate()
+                process.join()
 
 
 @contextmanager
-def _forked_dask_workers(workers: int, planners: Sequence[str]) -> Iterator[Callable[[str], None]]:
-    """Fork ``workers`` Dask worker processes, the planners imported; yield ``connect(address)``.
+def _forked_dask_workers(workers: int, planners: Sequence[str]) -> Iterator[_ForkedWorkers]:
+    """Fork ``workers`` Dask worker processes, the planners imported.
 
     Forked before any thread starts (the caller checks :func:`can_fork`), so
-    that no lock can be held in the children. They wait until ``connect``
-    sends them the scheduler's address. Leaving the block normally waits
-    for them to exit (their scheduler has closed); leaving it by an
-    exception ends them at once.
+    that no lock can be held in the children. They wait until
+    :meth:`_ForkedWorkers.connect` sends them the scheduler's address.
+    Leaving the block normally closes them (the caller closes them earlier,
+    while their scheduler still runs); leaving it by an exception ends them
+    at once.
     """
     preload(planners)
     context = multiprocessing.get_context("fork")
-    pipes: list[Any] = []
-    processes: list[Any] = []
-
-    def connect(address: str) -> None:
-        for pipe in pipes:
-            pipe.send(address)
-
+    forked = _ForkedWorkers()
     try:
         with forking_quietly():
             for _ in range(workers):
@@ -439,21 +481,17 @@ def _forked_dask_workers(workers: int, planners: Sequence[str]) -> Iterator[Call
                 )
                 process.start()
                 theirs.close()
-                pipes.append(ours)
-                processes.append(process)
-        yield connect
+                forked.pipes.append(ours)
+                forked.processes.append(process)
+        yield forked
     except BaseException:
-        for process in processes:
+        for process in forked.processes:
             process.terminate()
+        for process in forked.processes:
+            process.join()
         raise
     finally:
-        for pipe in pipes:
-            pipe.close()
-        for process in processes:
-            process.join(WORKER_EXIT_TIMEOUT_S)
-            if process.is_alive():
-                process.terminate()
-                process.join()
+        forked.close()
 
 
 class _InterruptedSyncFilter(logging.Filter):
@@ -507,11 +545,11 @@ def dask_client(
         interrupted = _InterruptedSyncFilter()
         loop_errors.addFilter(interrupted)
         stack.callback(loop_errors.removeFilter, interrupted)
+        forked_workers: _ForkedWorkers | None = None
         if scheduler is None:
             # Forked workers come first: the cluster's event loop starts a thread.
-            connect = None
             if forked:
-                connect = stack.enter_context(_forked_dask_workers(workers, planners))
+                forked_workers = stack.enter_context(_forked_dask_workers(workers, planners))
             cluster = distributed.LocalCluster(
                 n_workers=0 if forked else workers,
                 threads_per_worker=1,
@@ -520,8 +558,8 @@ def dask_client(
                 silence_logs=logging.ERROR,
             )
             stack.callback(cluster.close)
-            if connect is not None:
-                connect(cluster.scheduler_address)
+            if forked_workers is not None:
+                forked_workers.connect(cluster.scheduler_address)
             address: Any = cluster
         else:
             check_scheduler_address(scheduler)
@@ -547,10 +585,11 @@ def dask_client(
             if forked and wait:
                 client.wait_for_workers(workers, timeout=WORKER_START_TIMEOUT_S)
             yield client
-            if forked:
-                # Close the workers before their scheduler: one whose heartbeat
-                # is in flight when the scheduler closes logs an error (a traceback).
-                client.retire_workers(close_workers=True)
+            if forked_workers is not None:
+                # Before their scheduler closes: a worker still registering or
+                # whose heartbeat is in flight then logs an error (a traceback).
+                # One still registering closes once it has registered.
+                forked_workers.close()
 
 
 def check_engine(engine: str, workers: int, scheduler: str | None = None) -> None:
