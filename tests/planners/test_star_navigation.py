@@ -111,3 +111,21 @@ def test_lockstep_descents_equal_the_sequential_rule(nav: StarNavigationFunction
         ref = _sequential(nav, start, 400, tol)
         assert (status.value, steps, evaluations) == (ref[0], ref[2], ref[3])
         np.testing.assert_allclose(path, ref[1], rtol=0, atol=1e-12 * WORLD.scale)
+
+
+def test_one_start_on_floats_equals_the_sequential_rule(nav: StarNavigationFunction) -> None:
+    """One start alone takes the single-point path (candidates one at a time on Python
+    floats): the same iterates, step counts and evaluation counts as the reference rule
+    on the vectorised kernels, and as the same start in a lockstep batch."""
+    starts = np.array([[1.5, 3.0], [0.6, 0.7], [5.2, 5.4], [8.0, 4.5]])
+    tol = 1e-6 * WORLD.scale
+    together = descend_starts(WORLD, nav, starts, max_steps=400, tol=tol)
+    for start, batch in zip(starts, together, strict=True):
+        status, path, steps, evaluations, _ = descend_starts(
+            WORLD, nav, start[None], max_steps=400, tol=tol
+        )[0]
+        ref = _sequential(nav, start, 400, tol)
+        assert (status.value, steps, evaluations) == (ref[0], ref[2], ref[3])
+        assert (status, steps, evaluations) == batch[:1] + batch[2:4]
+        np.testing.assert_allclose(path, ref[1], rtol=0, atol=1e-12 * WORLD.scale)
+        np.testing.assert_allclose(path, batch[1], rtol=0, atol=1e-12 * WORLD.scale)

@@ -264,6 +264,8 @@ def _line_search(
     A candidate ``t`` aims at the model point ``h(x) + t v``: from ``x + t d``, Newton's
     method on ``h(y) = h(x) + t v`` (at most ``NEWTON`` corrections) until ``h(y)`` is
     within ``ETA t |v|`` of it (descend_starts, the rule)."""
+    if len(active) == 1:
+        return _line_search_one(nav, state, t, evaluations, int(active[0]), d[0], v[0], t_min)
     moved: list[NDArray[np.intp]] = []
     stuck: list[NDArray[np.intp]] = []
     rows = np.arange(len(active))
@@ -320,6 +322,79 @@ def _line_search(
         step[rows[again_rows]] = trial_t[again_rows, -1] * 0.5
         rows = rows[again_rows]
     return np.concatenate(moved), np.concatenate(stuck)
+
+
+def _line_search_one(
+    nav: StarNavigationFunction,
+    state: _State,
+    t: FloatArray,
+    evaluations: NDArray[np.int_],
+    k: int,
+    d: FloatArray,
+    v: FloatArray,
+    t_min: float,
+) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """:func:`_line_search` for one start, its candidates ``t, t/2, ...`` one at a time
+    on Python floats (:meth:`StarNavigationFunction.model_state_at`): the same rule and
+    the same tests in the same order, stopping at the first candidate that passes (the
+    one the batch takes), so no candidate beyond it is evaluated."""
+    x0, x1 = float(state.x[k, 0]), float(state.x[k, 1])
+    m0, m1 = float(state.model_point[k, 0]), float(state.model_point[k, 1])
+    d0, d1 = float(d[0]), float(d[1])
+    v0, v1 = float(v[0]), float(v[1])
+    q = float(state.psi[k])
+    speed = math.hypot(v0, v1)
+    g0, g1 = float(state.model_gradient[k, 0]), float(state.model_gradient[k, 1])
+    rate = g0 * -v0 + g1 * -v1
+    trial = float(t[k])
+    none = np.zeros(0, dtype=np.intp)
+    here = np.array([k], dtype=np.intp)
+    while trial >= t_min:
+        target0, target1 = m0 + trial * v0, m1 + trial * v1
+        reach = ETA * trial * speed
+        y0, y1 = x0 + trial * d0, x1 + trial * d1
+        cand = nav.model_state_at(y0, y1)
+        evaluations[k] += 1
+        for _ in range(NEWTON):
+            miss0, miss1 = cand.px - target0, cand.py - target1
+            if not (math.isfinite(miss0) and math.isfinite(miss1)):
+                break
+            if not math.hypot(miss0, miss1) > reach:
+                break
+            det = cand.a * cand.d - cand.b * cand.c
+            if det == 0.0:
+                break
+            y0 = y0 - (cand.d * miss0 - cand.b * miss1) / det
+            y1 = y1 - (cand.a * miss1 - cand.c * miss0) / det
+            cand = nav.model_state_at(y0, y1)
+            evaluations[k] += 1
+        b0, b1 = cand.back()
+        psi_y = cand.psi
+        miss = math.hypot(cand.px - target0, cand.py - target1)
+        norm = math.hypot(b0, b1)
+        turn = -(b0 * d0 + b1 * d1) / norm if norm > 0.0 else math.nan
+        ok = (
+            psi_y < q
+            and psi_y <= q - ARMIJO * trial * rate
+            and (psi_y == -math.inf or turn >= COS_MAX_TURN)
+            and miss <= reach
+        )
+        if ok and bool(segments_free(nav.world, np.array([[x0, x1]]), np.array([[y0, y1]]))[0]):
+            state.take(
+                here,
+                (
+                    np.array([[y0, y1]]),
+                    np.array([psi_y]),
+                    np.array([[cand.px, cand.py]]),
+                    np.array([[[cand.a, cand.b], [cand.c, cand.d]]]),
+                    np.array([[cand.fx, cand.fy]]),
+                    np.array([[b0, b1]]),
+                ),
+            )
+            t[k] = trial
+            return here, none
+        trial *= 0.5
+    return none, here
 
 
 def _candidates(

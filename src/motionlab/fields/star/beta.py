@@ -59,6 +59,7 @@ References
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 from dataclasses import field as dataclass_field
 from typing import Any
@@ -67,7 +68,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from motionlab.errors import ParameterError
-from motionlab.fields.star.jet import Jet, coordinates, stack_chunks
+from motionlab.fields.star.jet import (
+    AnyJet,
+    Jet,
+    PointJet,
+    coordinates,
+    point_coordinates,
+    stack_chunks,
+)
 from motionlab.geometry.distance import segment_projection
 
 __all__ = [
@@ -75,10 +83,14 @@ __all__ = [
     "CircleFunction",
     "ObstacleFunction",
     "PolygonFunction",
+    "conjoin_at",
     "drop_collinear",
+    "edge_constants",
+    "inside_ring",
     "monotone_polygon",
     "r_conjunction",
     "radial_slope",
+    "segment_at",
     "segment_functions",
     "wall_jets",
 ]
@@ -216,6 +228,100 @@ def _conjoin(a: Jet, b: Jet, alpha: FloatArray, second: bool) -> Jet:
     )
 
 
+# A bound on the rounding error of a 2 x 2 orientation determinant, relative to the sum
+# of its two products' magnitudes: Shewchuk's (3 + 16 eps) eps, with a margin.
+ORIENT_BOUND = 1e-15
+# One edge's constants as segment_functions computes them: (a_x, a_y, u_x, u_y, r, c_x, c_y).
+Edge = tuple[float, float, float, float, float, float, float]
+
+
+def inside_ring(ring: tuple[tuple[float, float], ...], x: float, y: float) -> bool | None:
+    """Whether ``(x, y)`` is strictly inside the closed ring ``((x, y), ...)``, by the
+    winding number, each orientation's sign certified by a floating-point error bound
+    (Shewchuk's ``orient2d`` filter, ``ORIENT_BOUND``); None when a sign is too close
+    to call (a point on or within rounding of the ring, or level with a vertex): then
+    only an exact predicate (GEOS's) decides, and otherwise this one gives its answer.
+    """
+    winding = 0
+    ax, ay = ring[-1]
+    for bx, by in ring:
+        if ay == y or by == y:
+            return None
+        if (ay < y) != (by < y):
+            left = (bx - ax) * (y - ay)
+            right = (by - ay) * (x - ax)
+            cross = left - right
+            if abs(cross) <= ORIENT_BOUND * (abs(left) + abs(right)):
+                return None
+            if ay < y and cross > 0:
+                winding += 1
+            elif ay > y and cross < 0:
+                winding -= 1
+        ax, ay = bx, by
+    return winding != 0
+
+
+def edge_constants(a: FloatArray, b: FloatArray) -> tuple[Edge, ...]:
+    """The per-edge constants of :func:`segment_functions` for the segments ``a[k] b[k]``,
+    by the same array operations (so :func:`segment_at` uses the same numbers)."""
+    d = b - a
+    length = np.hypot(d[:, 0], d[:, 1])
+    columns = (
+        a[:, 0],
+        a[:, 1],
+        d[:, 0] / length,
+        d[:, 1] / length,
+        0.5 * length,
+        0.5 * (a[:, 0] + b[:, 0]),
+        0.5 * (a[:, 1] + b[:, 1]),
+    )
+    return tuple(zip(*(c.tolist() for c in columns), strict=True))
+
+
+def segment_at(px: float, py: float, edge: Edge) -> tuple[float, float, float]:
+    """:func:`segment_functions` (first order) at one point ``(px, py)`` for one edge:
+    ``(phi, d phi/dx, d phi/dy)``, the same floating-point operations on Python floats.
+
+    Raises ZeroDivisionError on the segment itself (where NumPy gives NaN).
+    """
+    ax, ay, ux, uy, r, cx, cy = edge
+    f = (py - ay) * ux - (px - ax) * uy
+    ex, ey = px - cx, py - cy
+    t = (r * r - ex * ex - ey * ey) / (2.0 * r)
+    f2 = f * f
+    f4 = f2 * f2
+    big_r = math.sqrt(t * t + f4)
+    tau = f4 / (big_r + t) if t > 0 else big_r - t
+    phi = math.sqrt(f2 + 0.25 * tau * tau)
+    tau_f = 2.0 * f * f2 / big_r
+    tau_t = -tau / big_r
+    phi_f = (f + 0.25 * tau * tau_f) / phi
+    phi_t = 0.25 * tau * tau_t / phi
+    tx, ty = -ex / r, -ey / r
+    return phi, phi_f * -uy + phi_t * tx, phi_f * ux + phi_t * ty
+
+
+def conjoin_at(
+    a: tuple[float, float, float], b: tuple[float, float, float], alpha: float
+) -> tuple[float, float, float]:
+    """:func:`_conjoin` (first order) at one point, on ``(value, d/dx, d/dy)`` triples:
+    the same floating-point operations on Python floats.
+
+    Raises ZeroDivisionError where both arguments are 0 (a vertex).
+    """
+    av, agx, agy = a
+    bv, bgx, bgy = b
+    ab = av * bv
+    big_r = math.sqrt(av * av + bv * bv - ab * (2.0 * alpha))
+    inv = 1.0 / ((av + bv) + big_r)
+    c = (ab * 2.0) * inv
+    value = 0.0 if av == 0 or bv == 0 else c
+    r_a, r_b = (av - alpha * bv) / big_r, (bv - alpha * av) / big_r
+    s_a, s_b = 1.0 + r_a, 1.0 + r_b
+    c_a, c_b = (2.0 * bv - c * s_a) * inv, (2.0 * av - c * s_b) * inv
+    return value, c_a * agx + c_b * bgx, c_a * agy + c_b * bgy
+
+
 def _rows(jet: Jet, lo: int, hi: int, drop: bool = False) -> Jet:
     """Rows ``lo:hi`` of a jet laid out segment (or polygon) first, as views;
     ``drop``: the one row ``lo`` without its leading axis."""
@@ -350,6 +456,10 @@ class ObstacleFunction:
         """``beta`` with its gradient (and Hessian if ``second``) at ``points (..., 2)``."""
         raise NotImplementedError
 
+    def jet_at(self, x: float, y: float) -> PointJet:
+        """:meth:`jet` (first order) at the one point ``(x, y)``, on Python floats."""
+        raise NotImplementedError
+
     def value(self, points: ArrayLike) -> FloatArray:
         """``beta`` at ``points (..., 2)``."""
         with np.errstate(all="ignore"):
@@ -383,7 +493,12 @@ class CircleFunction(ObstacleFunction):
     radius: float
 
     def jet(self, points: FloatArray, second: bool = True) -> Jet:
-        x, y = coordinates(points, second)
+        return self._of(*coordinates(points, second))
+
+    def jet_at(self, x: float, y: float) -> PointJet:
+        return self._of(*point_coordinates(x, y))
+
+    def _of(self, x: AnyJet, y: AnyJet) -> AnyJet:
         s = -1.0 if self.outer else 1.0
         r = self.radius
         d2 = (x - float(self.center[0])).square() + (y - float(self.center[1])).square()
@@ -417,6 +532,8 @@ class PolygonFunction(ObstacleFunction):
     vertices: FloatArray
     alpha: float = 0.0
     _shape: Any = dataclass_field(init=False, repr=False, compare=False)
+    _edges: tuple[Edge, ...] = dataclass_field(init=False, repr=False, compare=False)
+    _ring: tuple[tuple[float, float], ...] = dataclass_field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         # A vertex between collinear edges is no corner, but the conjunction of
@@ -429,6 +546,9 @@ class PolygonFunction(ObstacleFunction):
         shape = shapely.Polygon(self.vertices)
         shapely.prepare(shape)
         object.__setattr__(self, "_shape", shape)
+        ends = np.roll(self.vertices, -1, axis=0)
+        object.__setattr__(self, "_edges", edge_constants(self.vertices, ends))
+        object.__setattr__(self, "_ring", tuple((float(vx), float(vy)) for vx, vy in self.vertices))
 
     def unsigned(self, points: FloatArray, second: bool = True) -> Jet:
         """``w >= 0``, zero exactly on the polygon's boundary."""
@@ -448,6 +568,28 @@ class PolygonFunction(ObstacleFunction):
         return np.asarray(shapely.contains_xy(self._shape, flat[:, 0], flat[:, 1])).reshape(
             points.shape[:-1]
         )
+
+    def jet_at(self, x: float, y: float) -> PointJet:
+        """:meth:`jet` at one point: the edges' :func:`segment_at` folded by
+        :func:`conjoin_at` in edge order, as :func:`wall_jets` folds them.
+
+        Raises ZeroDivisionError on the polygon's boundary (where NumPy gives NaN).
+        """
+        import shapely
+
+        edges = self._edges
+        w = segment_at(x, y, edges[0])
+        for edge in edges[1:]:
+            w = conjoin_at(w, segment_at(x, y, edge), self.alpha)
+        inside = self._inside_at(x, y)
+        if inside is None:
+            inside = bool(shapely.contains_xy(self._shape, x, y))
+        sign = -1.0 if inside != self.outer else 1.0
+        return PointJet(w[0] * sign, w[1] * sign, w[2] * sign)
+
+    def _inside_at(self, x: float, y: float) -> bool | None:
+        """:func:`inside_ring` of the polygon's ring."""
+        return inside_ring(self._ring, x, y)
 
     def jet(self, points: FloatArray, second: bool = True) -> Jet:
         w = self.unsigned(points, second)

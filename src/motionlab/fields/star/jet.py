@@ -16,16 +16,32 @@ The components are kept as separate arrays of the points' shape (``gx, gy``;
 ``hxx, hxy, hyy``), which NumPy combines far faster than ``(..., 2, 2)``
 blocks; ``second=False`` drops the Hessian where only the gradient is needed
 (grids, line searches).
+
+One point at a time (a descent's line search, Newton's method on ``h(q) = p``)
+NumPy's cost per call outweighs the arithmetic: :class:`PointJet` is the same
+first-order rules on Python floats, operation for operation, so the formulas
+written once over jets (switches, radial maps, purges) run on either.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["Jet", "compose", "coordinates", "stack_chunks"]
+__all__ = [
+    "AnyJet",
+    "Jet",
+    "PointJet",
+    "compose",
+    "compose_at",
+    "coordinates",
+    "point_coordinates",
+    "stack_chunks",
+]
 
 FloatArray = NDArray[np.float64]
 Scalar = float | FloatArray
@@ -179,6 +195,96 @@ class Jet:
             pick(self.hxy, other.hxy),
             pick(self.hyy, other.hyy),
         )
+
+
+class PointJet:
+    """A scalar field at one point: value and gradient as Python floats.
+
+    :class:`Jet`'s first-order rules, each written with the same floating-point
+    operations in the same order (so a formula gives the same numbers on either),
+    without NumPy's per-call cost. Immutable by convention, like :class:`Jet`.
+    """
+
+    __slots__ = ("gx", "gy", "v")
+
+    def __init__(self, v: float, gx: float, gy: float) -> None:
+        self.v = v
+        self.gx = gx
+        self.gy = gy
+
+    def _unary(self, f0: float, f1: float) -> PointJet:
+        return PointJet(f0, f1 * self.gx, f1 * self.gy)
+
+    def _scaled(self, c: float) -> PointJet:
+        return PointJet(self.v * c, self.gx * c, self.gy * c)
+
+    def __add__(self, other: PointJet | float) -> PointJet:
+        if not isinstance(other, PointJet):
+            return PointJet(self.v + other, self.gx, self.gy)
+        return PointJet(self.v + other.v, self.gx + other.gx, self.gy + other.gy)
+
+    __radd__ = __add__
+
+    def __neg__(self) -> PointJet:
+        return self._scaled(-1.0)
+
+    def __sub__(self, other: PointJet | float) -> PointJet:
+        return self + (-other)
+
+    def __rsub__(self, other: float) -> PointJet:
+        return (-self) + other
+
+    def __mul__(self, other: PointJet | float) -> PointJet:
+        if not isinstance(other, PointJet):
+            return self._scaled(other)
+        a, b = self, other
+        return PointJet(a.v * b.v, a.v * b.gx + b.v * a.gx, a.v * b.gy + b.v * a.gy)
+
+    __rmul__ = __mul__
+
+    def reciprocal(self) -> PointJet:
+        """``1 / a`` (``inf`` or NaN at 0, as NumPy gives)."""
+        inv = 1.0 / self.v if self.v != 0.0 else math.copysign(math.inf, self.v)
+        return self._unary(inv, -(inv * inv))
+
+    def __truediv__(self, other: PointJet | float) -> PointJet:
+        if isinstance(other, PointJet):
+            return self * other.reciprocal()
+        return self._scaled(1.0 / other)
+
+    def __rtruediv__(self, other: float) -> PointJet:
+        return self.reciprocal()._scaled(other)
+
+    def square(self) -> PointJet:
+        """``a^2``."""
+        return self._unary(self.v * self.v, 2.0 * self.v)
+
+    def sqrt(self) -> PointJet:
+        """``sqrt(a)`` (NaN below 0)."""
+        s = math.sqrt(self.v) if self.v >= 0.0 else math.nan
+        half = 0.5 / s if s != 0.0 else math.inf
+        return self._unary(s, half)
+
+
+# A formula written once over jets runs on arrays of points or on one point.
+AnyJet = TypeVar("AnyJet", Jet, PointJet)
+
+
+def point_coordinates(x: float, y: float) -> tuple[PointJet, PointJet]:
+    """The coordinate fields ``x`` and ``y`` at the one point ``(x, y)``."""
+    return PointJet(float(x), 1.0, 0.0), PointJet(float(y), 0.0, 1.0)
+
+
+def compose_at(
+    outer: tuple[PointJet, PointJet], inner: tuple[PointJet, PointJet]
+) -> tuple[PointJet, PointJet]:
+    """:func:`compose` at one point, first order: ``D(G o F) = DG DF``."""
+    fx, fy = inner
+    gx_, gy_ = outer
+    return (
+        PointJet(gx_.v, gx_.gx * fx.gx + gx_.gy * fy.gx, gx_.gx * fx.gy + gx_.gy * fy.gy),
+        PointJet(gy_.v, gy_.gx * fx.gx + gy_.gy * fy.gx, gy_.gx * fx.gy + gy_.gy * fy.gy),
+    )
 
 
 def _joined(parts: list[FloatArray | None], shape: tuple[int, ...]) -> FloatArray | None:

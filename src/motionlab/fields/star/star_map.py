@@ -75,11 +75,12 @@ from numpy.typing import ArrayLike, NDArray
 
 from motionlab.errors import ParameterError
 from motionlab.fields.star.beta import CircleFunction, ObstacleFunction, wall_jets
-from motionlab.fields.star.jet import Jet, coordinates
+from motionlab.fields.star.jet import AnyJet, Jet, PointJet, coordinates, point_coordinates
 
 __all__ = [
     "StarMap",
     "goal_function",
+    "goal_of",
     "model_world",
     "saturated",
     "saturation_lengths",
@@ -138,24 +139,28 @@ def saturation_lengths(
 
 def goal_function(points: FloatArray, goal: FloatArray, saturation: float, second: bool) -> Jet:
     """``gamma = g / (g + l_d^2)``, ``g = |q - q_d|^2`` (module notes)."""
-    x, y = coordinates(points, second)
+    return goal_of(*coordinates(points, second), goal, saturation)
+
+
+def goal_of(x: AnyJet, y: AnyJet, goal: FloatArray, saturation: float) -> AnyJet:
+    """:func:`goal_function` of the coordinate jets ``x``, ``y`` (arrays of points or one point)."""
     g = (x - float(goal[0])).square() + (y - float(goal[1])).square()
     return g / (g + saturation**2)
 
 
-def saturated(betas: list[Jet], saturation: FloatArray) -> list[Jet]:
+def saturated(betas: list[AnyJet], saturation: FloatArray) -> list[AnyJet]:
     """The saturated ``b_j = beta_j / (beta_j + l_j)`` (module notes)."""
     return [bj / (bj + float(lj)) for bj, lj in zip(betas, saturation, strict=True)]
 
 
 def switch(
-    betas: list[Jet],
+    betas: list[AnyJet],
     saturation: FloatArray,
-    gamma: Jet,
+    gamma: AnyJet,
     i: int,
     lam: float,
-    b: list[Jet] | None = None,
-) -> Jet:
+    b: list[AnyJet] | None = None,
+) -> AnyJet:
     """``sigma_i = gamma bar b_i / (gamma bar b_i + lambda b_i)``.
 
     With the saturated ``b_j = beta_j / (beta_j + l_j)`` (module notes);
@@ -197,7 +202,7 @@ class StarMap:
     saturation: FloatArray
     goal_saturation: float
 
-    def _radial(self, i: int, x: Jet, y: Jet, beta: Jet) -> tuple[Jet, Jet] | None:
+    def _radial(self, i: int, x: AnyJet, y: AnyJet, beta: AnyJet) -> tuple[AnyJet, AnyJet] | None:
         """``T_i(q) - q`` as two jets, or None for the identity."""
         wall = self.walls[i]
         if isinstance(wall, CircleFunction) and not wall.outer:
@@ -218,9 +223,33 @@ class StarMap:
 
     def switches(self, points: FloatArray, betas: list[Jet], second: bool = True) -> list[Jet]:
         """``sigma_i`` for ``i = 0..M`` as jets."""
-        gamma = goal_function(points, self.goal, self.goal_saturation, second)
+        return self._switches(*coordinates(points, second), betas)
+
+    def _switches(self, x: AnyJet, y: AnyJet, betas: list[AnyJet]) -> list[AnyJet]:
+        gamma = goal_of(x, y, self.goal, self.goal_saturation)
         b = saturated(betas, self.saturation)
         return [switch(betas, self.saturation, gamma, i, self.lam, b) for i in range(len(betas))]
+
+    def _moved(self, x: AnyJet, y: AnyJet, betas: list[AnyJet]) -> tuple[AnyJet, AnyJet]:
+        """``h = q + sum_i sigma_i (T_i(q) - q)`` from the coordinates and the walls' betas."""
+        sigmas = self._switches(x, y, betas)
+        hx, hy = x, y
+        for i, sigma in enumerate(sigmas):
+            move = self._radial(i, x, y, betas[i])
+            if move is None:
+                continue
+            hx = hx + sigma * move[0]
+            hy = hy + sigma * move[1]
+        return hx, hy
+
+    def jets_at(self, x: float, y: float) -> tuple[PointJet, PointJet]:
+        """:meth:`jets` (first order) at the one point ``(x, y)``, on Python floats: the
+        same formulas, the walls by :meth:`ObstacleFunction.jet_at`.
+
+        Raises ZeroDivisionError on a wall (where the arrays give NaN).
+        """
+        betas = [w.jet_at(x, y) for w in self.walls]
+        return self._moved(*point_coordinates(x, y), betas)
 
     def jets(
         self, points: ArrayLike, second: bool = True, betas: list[Jet] | None = None
@@ -230,19 +259,10 @@ class StarMap:
         ``betas``: :meth:`betas` at the same points, when already computed.
         """
         pts = np.asarray(points, dtype=float)
-        x, y = coordinates(pts, second)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             if betas is None:
                 betas = self.betas(pts, second)
-            sigmas = self.switches(pts, betas, second)
-            hx, hy = x, y
-            for i, sigma in enumerate(sigmas):
-                move = self._radial(i, x, y, betas[i])
-                if move is None:
-                    continue
-                hx = hx + sigma * move[0]
-                hy = hy + sigma * move[1]
-        return hx, hy
+            return self._moved(*coordinates(pts, second), betas)
 
     def __call__(self, points: ArrayLike) -> FloatArray:
         """``h(q)``, ``(..., 2)``."""

@@ -97,11 +97,12 @@ from motionlab.fields.star.beta import (
     CircleFunction,
     ObstacleFunction,
     PolygonFunction,
+    inside_ring,
     kernel_center,
     monotone_polygon,
     wall_jets,
 )
-from motionlab.fields.star.jet import Jet, compose, stack_chunks
+from motionlab.fields.star.jet import Jet, PointJet, compose, compose_at, stack_chunks
 from motionlab.fields.star.star_map import StarMap, model_world, saturation_lengths
 from motionlab.fields.star.trees import PurgeMap, StarTree, decompose, explicit_tree
 from motionlab.geometry.shapes import Circle, Polygon
@@ -112,6 +113,7 @@ __all__ = [
     "LAMBDA_START",
     "Certificate",
     "ComposedMap",
+    "PointState",
     "StarNavigationFunction",
     "StarWorld",
     "build_star_navigation_function",
@@ -395,6 +397,20 @@ class ComposedMap:
         p = np.stack([current[0].v, current[1].v], axis=-1)
         return compose(self.star.jets(p, second), current)
 
+    def jets_at(self, x: float, y: float) -> tuple[PointJet, PointJet]:
+        """:meth:`jets` (first order) at the one point ``(x, y)``, on Python floats
+        (:class:`~motionlab.fields.star.jet.PointJet`): each stage's same formulas,
+        composed by the same chain rule.
+
+        Raises ZeroDivisionError on a wall (where the arrays give NaN).
+        """
+        if not self.purges:
+            return self.star.jets_at(x, y)
+        current = self.purges[0].jets_at(x, y)
+        for purge in self.purges[1:]:
+            current = compose_at(purge.jets_at(current[0].v, current[1].v), current)
+        return compose_at(self.star.jets_at(current[0].v, current[1].v), current)
+
     def __call__(self, points: ArrayLike) -> FloatArray:
         hx, hy = self.jets(points, second=False)
         return np.stack([hx.v, hy.v], axis=-1)
@@ -520,6 +536,10 @@ class StarNavigationFunction:
     model: NavigationFunction
     certificate: Certificate | None = None
     trials: tuple[dict[str, Any], ...] = ()
+    _regions: tuple[_Region, ...] = field(init=False, repr=False, compare=False, default=())
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_regions", _free_regions(self.world))
 
     @property
     def goal(self) -> FloatArray:
@@ -550,6 +570,37 @@ class StarNavigationFunction:
     def free(self, points: ArrayLike) -> NDArray[np.bool_]:
         """True strictly inside the free space."""
         return np.asarray(self.world.clearance(points) > 0)
+
+    def _free_at(self, x: float, y: float) -> bool:
+        """:meth:`World.is_free` at one point: certified on Python floats where the
+        point is clearly free (:func:`~motionlab.fields.star.beta.inside_ring`, exact
+        circle tests), else the world's own predicate."""
+        if all(region.holds(x, y) for region in self._regions):
+            return True
+        return bool(self.world.is_free(np.array([x, y]))[()])
+
+    def model_state_at(self, x: float, y: float) -> PointState:
+        """:meth:`model_state` at the one point ``(x, y)``, on Python floats: the map by
+        :meth:`ComposedMap.jets_at`, the model by
+        :meth:`~motionlab.fields.navigation.NavigationFunction.descent_terms_at`; the
+        same formulas as the arrays, equal to rounding, and the same NaN rules (outside
+        free space ``psi`` and the model gradient are NaN, ``h`` and ``Dh`` are not)."""
+        try:
+            hx, hy = self.star_map.jets_at(x, y)
+        except (ZeroDivisionError, ValueError):
+            # on a wall to rounding: the arrays' NaN and inf rules decide
+            psi_a, point_a, jac_a, fm_a = self.model_state(np.array([x, y]))
+            px, py = point_a.tolist()
+            (a, b), (c, d) = jac_a.tolist()
+            return PointState(float(psi_a), px, py, a, b, c, d, *fm_a.tolist())
+        if not self._free_at(x, y):
+            nan = math.nan
+            return PointState(nan, hx.v, hy.v, hx.gx, hx.gy, hy.gx, hy.gy, nan, nan)
+        psi, fx, fy, _ = self.model.descent_terms_at(hx.v, hy.v)
+        if math.isnan(psi):
+            # on a wall h(q) is on the model circle to rounding (see _model_at)
+            psi = math.inf
+        return PointState(psi, hx.v, hy.v, hx.gx, hx.gy, hy.gx, hy.gy, fx, fy)
 
     def _model_at(
         self, points: ArrayLike, log: bool, order: int
@@ -676,6 +727,83 @@ class StarNavigationFunction:
         if self.certificate is not None:
             out["certificate"] = self.certificate.to_dict()
         return out
+
+
+@dataclass(frozen=True, slots=True)
+class PointState:
+    """:meth:`StarNavigationFunction.model_state` at one point, as Python floats:
+    ``psi o h``, the model point ``h = (px, py)``, ``Dh = [[a, b], [c, d]]`` and
+    ``grad psi_model(h) = (fx, fy)``."""
+
+    psi: float
+    px: float
+    py: float
+    a: float
+    b: float
+    c: float
+    d: float
+    fx: float
+    fy: float
+
+    def back(self) -> tuple[float, float]:
+        """``Dh^-1 grad psi_model`` by Cramer's rule (as ``solve_2x2``), NaN where
+        ``det Dh`` is 0."""
+        det = self.a * self.d - self.b * self.c
+        if det == 0.0:
+            return math.nan, math.nan
+        return (self.d * self.fx - self.b * self.fy) / det, (
+            self.a * self.fy - self.c * self.fx
+        ) / det
+
+
+@dataclass(frozen=True, slots=True)
+class _Region:
+    """One wall's certified test that a point is strictly on its free side
+    (:meth:`StarNavigationFunction._free_at`): a disk (inside for the boundary,
+    outside for an obstacle) or a ring with its holes."""
+
+    outer: bool
+    ring: tuple[tuple[float, float], ...] = ()
+    holes: tuple[tuple[tuple[float, float], ...], ...] = ()
+    disk: tuple[float, float, float] | None = None
+
+    def holds(self, x: float, y: float) -> bool:
+        if self.disk is not None:
+            cx, cy, r = self.disk
+            d2 = (x - cx) * (x - cx) + (y - cy) * (y - cy)
+            r2 = r * r
+            margin = 1e-12 * (d2 + r2)
+            return d2 < r2 - margin if self.outer else d2 > r2 + margin
+        inside = inside_ring(self.ring, x, y)
+        if inside is None:
+            return False
+        if self.outer:
+            return inside
+        if not inside:
+            return True
+        return any(inside_ring(hole, x, y) is True for hole in self.holes)
+
+
+def _free_regions(world: World) -> tuple[_Region, ...]:
+    """The :class:`_Region` of every wall of ``world``."""
+
+    def ring(points: Any) -> tuple[tuple[float, float], ...]:
+        return tuple((float(px), float(py)) for px, py in points)
+
+    out: list[_Region] = []
+    b = world.boundary
+    if isinstance(b, DiskBoundary):
+        out.append(_Region(True, disk=(float(b.center[0]), float(b.center[1]), float(b.radius))))
+    elif isinstance(b, (BoxBoundary, PolygonBoundary)):
+        out.append(_Region(True, ring(b.shape.vertices)))
+    for shape in world.obstacles:
+        if isinstance(shape, Circle):
+            c = shape.center
+            out.append(_Region(False, disk=(float(c[0]), float(c[1]), float(shape.radius))))
+        else:
+            assert isinstance(shape, Polygon)
+            out.append(_Region(False, ring(shape.vertices), tuple(ring(h) for h in shape.holes)))
+    return tuple(out)
 
 
 def _pull_gradient(hx: Jet, hy: Jet, fg: FloatArray) -> FloatArray:

@@ -97,6 +97,7 @@ References
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Generic
 
 import numpy as np
 from numpy.typing import NDArray
@@ -108,8 +109,8 @@ from motionlab.fields.star.beta import (
     kernel_center,
     wall_jets,
 )
-from motionlab.fields.star.jet import Jet, coordinates
-from motionlab.fields.star.star_map import goal_function, saturated, switch
+from motionlab.fields.star.jet import AnyJet, Jet, PointJet, coordinates, point_coordinates
+from motionlab.fields.star.star_map import goal_of, saturated, switch
 
 __all__ = ["TIP_DEPTH", "PurgeMap", "StarTree", "decompose", "explicit_tree"]
 
@@ -414,47 +415,61 @@ class PurgeMap:
         """``f`` at ``points (..., 2)`` as jets."""
         return self.switched(self.unswitched(points, second), self.lam)
 
-    def unswitched(self, points: FloatArray, second: bool = True) -> PurgeTerms:
+    def unswitched(self, points: FloatArray, second: bool = True) -> PurgeTerms[Jet]:
         """Everything in ``f`` at ``points (..., 2)`` that does not depend on ``lambda``."""
-        x, y = coordinates(points, second)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             betas = wall_jets(self.walls, points, second)
-            gamma = goal_function(points, self.goal, self.goal_saturation, second)
-            beta = betas[self.index]
-            c = self.leaf.center
-            dx, dy = x - float(c[0]), y - float(c[1])
-            along = dx * float(self.normal[0]) + dy * float(self.normal[1])
-            factor = (beta + self.height) / (along.square() + beta.square()).sqrt()
-            mx = dx * factor + float(c[0]) - x
-            my = dy * factor + float(c[1]) - y
-            return PurgeTerms(x, y, saturated(betas, self.saturation), gamma, mx, my)
+            return self._terms(*coordinates(points, second), betas)
 
-    def switched(self, terms: PurgeTerms, lam: float) -> tuple[Jet, Jet]:
+    def _terms(self, x: AnyJet, y: AnyJet, betas: list[AnyJet]) -> PurgeTerms[AnyJet]:
+        """``(b, gamma, mx, my)`` of :class:`PurgeTerms` from the coordinates and the betas."""
+        gamma = goal_of(x, y, self.goal, self.goal_saturation)
+        beta = betas[self.index]
+        c = self.leaf.center
+        dx, dy = x - float(c[0]), y - float(c[1])
+        along = dx * float(self.normal[0]) + dy * float(self.normal[1])
+        factor = (beta + self.height) / (along.square() + beta.square()).sqrt()
+        mx = dx * factor + float(c[0]) - x
+        my = dy * factor + float(c[1]) - y
+        return PurgeTerms(x, y, saturated(betas, self.saturation), gamma, mx, my)
+
+    def jets_at(self, x: float, y: float) -> tuple[PointJet, PointJet]:
+        """:meth:`jets` (first order) at the one point ``(x, y)``, on Python floats.
+
+        Raises ZeroDivisionError on a wall (where the arrays give NaN).
+        """
+        betas = [w.jet_at(x, y) for w in self.walls]
+        return self._switch(self._terms(*point_coordinates(x, y), betas), self.lam)
+
+    def switched(self, terms: PurgeTerms[Jet], lam: float) -> tuple[Jet, Jet]:
         """``f = q + sigma_L (T_L(q) - q)`` from its ``lambda``-free ``terms``, with ``lam``."""
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            sigma = switch([], self.saturation, terms.gamma, self.index, lam, terms.b)
-            return terms.x + sigma * terms.mx, terms.y + sigma * terms.my
+            return self._switch(terms, lam)
+
+    def _switch(self, terms: PurgeTerms[AnyJet], lam: float) -> tuple[AnyJet, AnyJet]:
+        sigma = switch([], self.saturation, terms.gamma, self.index, lam, terms.b)
+        return terms.x + sigma * terms.mx, terms.y + sigma * terms.my
 
 
 @dataclass(frozen=True, slots=True, eq=False)
-class PurgeTerms:
+class PurgeTerms(Generic[AnyJet]):
     """The ``lambda``-free terms of a purge at some points (:meth:`PurgeMap.unswitched`).
 
     Attributes
     ----------
-    x, y : Jet
+    x, y : Jet or PointJet
         The coordinates.
-    b : list of Jet
+    b : list of Jet or PointJet
         The saturated obstacle functions of the stage's walls.
-    gamma : Jet
+    gamma : Jet or PointJet
         The goal function.
-    mx, my : Jet
+    mx, my : Jet or PointJet
         ``T_L(q) - q``.
     """
 
-    x: Jet
-    y: Jet
-    b: list[Jet]
-    gamma: Jet
-    mx: Jet
-    my: Jet
+    x: AnyJet
+    y: AnyJet
+    b: list[AnyJet]
+    gamma: AnyJet
+    mx: AnyJet
+    my: AnyJet
