@@ -7,6 +7,7 @@ import json
 import math
 import os
 import sys
+import time
 from pathlib import Path
 from types import MappingProxyType
 
@@ -165,7 +166,7 @@ def _part_failing(out: Path) -> Section:
 def test_parts_in_worker_processes_come_back_in_report_order(tmp_path: Path) -> None:
     specs = [
         SectionSpec("here", "a part", _part_here),
-        # Costlier: started first, still reported second.
+        # Costlier: started first (by this process), still reported second.
         SectionSpec("there", "another part", _part_there, cost=5.0),
     ]
     seen: list[tuple[int, int]] = []
@@ -179,8 +180,9 @@ def test_parts_in_worker_processes_come_back_in_report_order(tmp_path: Path) -> 
     assert [s.key for s in result.sections] == ["here", "there"]
     # The progress names a part that runs: first the costlier, started first.
     assert keys[0] == "there" and keys[-1] == "done"
+    # This process computes the first part, the forked worker the second.
     pids = [s.numbers["pid"] for s in result.sections]
-    assert os.getpid() not in pids
+    assert pids[1] == os.getpid() and pids[0] != os.getpid()
     # Numbers come back as plain data (results.json's), read-only mappings too.
     assert result.sections[0].numbers["info"] == {}
     assert (tmp_path / "here.txt").read_text(encoding="utf-8") == "here"
@@ -191,6 +193,66 @@ def test_parts_in_worker_processes_come_back_in_report_order(tmp_path: Path) -> 
         run_demo(tmp_path, [*specs, SectionSpec("bad", "fails", _part_failing)], workers=2)
     serial = run_demo(tmp_path, specs, workers=1)
     assert [s.numbers["pid"] for s in serial.sections] == [os.getpid(), os.getpid()]
+
+
+def _part_waiting_for_the_short_ones(out: Path) -> Section:
+    # Waits (bounded) until the three short parts are written: only a worker
+    # taking each next part while this process is busy can write them.
+    for _ in range(6000):
+        if all((out / f"short{k}.txt").exists() for k in range(3)):
+            break
+        time.sleep(0.01)
+    return Section("long", "a long part", (), numbers={"pid": os.getpid()})
+
+
+def _part_short(out: Path, k: int) -> Section:
+    (out / f"short{k}.txt").write_text(str(os.getpid()), encoding="utf-8")
+    return Section(f"short{k}", "a short part", (), numbers={"pid": os.getpid()})
+
+
+def _part_short0(out: Path) -> Section:
+    return _part_short(out, 0)
+
+
+def _part_short1(out: Path) -> Section:
+    return _part_short(out, 1)
+
+
+def _part_short2(out: Path) -> Section:
+    return _part_short(out, 2)
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="workers are forked on Linux")
+def test_a_free_worker_takes_the_next_part(tmp_path: Path) -> None:
+    specs = [
+        SectionSpec(f"short{k}", "short", build, cost=1.0)
+        for k, build in enumerate((_part_short0, _part_short1, _part_short2))
+    ]
+    specs.append(SectionSpec("long", "long", _part_waiting_for_the_short_ones, cost=5.0))
+    result = run_demo(tmp_path, specs, workers=2)
+    pids = {s.key: s.numbers["pid"] for s in result.sections}
+    assert pids["long"] == os.getpid()
+    assert {pids[f"short{k}"] for k in range(3)} == {pids["short0"]} != {os.getpid()}
+    assert [s.key for s in result.sections] == ["short0", "short1", "short2", "long"]
+
+
+def _part_ending_its_process(out: Path) -> Section:
+    os._exit(3)
+
+
+def _part_waiting(out: Path) -> Section:
+    time.sleep(0.2)
+    return Section("wait", "waits", ())
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="workers are forked on Linux")
+def test_a_worker_that_dies_is_an_error_not_a_hang(tmp_path: Path) -> None:
+    specs = [
+        SectionSpec("wait", "waits", _part_waiting, cost=5.0),
+        SectionSpec("dies", "ends its process", _part_ending_its_process),
+    ]
+    with pytest.raises(RuntimeError, match=r"worker process ended \(exit codes \[3\]\)"):
+        run_demo(tmp_path, specs, workers=2)
 
 
 def test_a_failing_own_check_also_fails_the_demo(tmp_path: Path) -> None:
@@ -218,30 +280,42 @@ def _part_reporting_modules(out: Path) -> Section:
 
 
 @pytest.mark.parametrize("workers", [1, 2])
-def test_parts_imports_and_prepare_run_once_before_the_parts(
+def test_parts_imports_and_prepare_run_before_the_parts(
     tmp_path: Path, workers: int, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    # A module no test imports: imported here, in this process, before any
-    # part runs; with two workers the forked processes inherit it.
+    # A module no test imports: imported, in the process computing the part
+    # that names it, before the part runs; prepare runs once in each process
+    # that computes parts, before its first one.
     monkeypatch.delitem(sys.modules, "colorsys", raising=False)
+    prepared = tmp_path / "prepared"
     calls: list[int] = []
 
     def prepare() -> None:
         calls.append(os.getpid())
-        assert "colorsys" in sys.modules  # after the imports
+        with prepared.open("a", encoding="utf-8") as f:
+            f.write(f"{os.getpid()}\n")
+        if workers == 1:
+            assert "colorsys" in sys.modules  # after every part's imports
         monkeypatch.setenv("MOTIONLAB_TEST_PREPARED", "yes")
 
     specs = [
         SectionSpec("m", "modules", _part_reporting_modules, imports=("colorsys",)),
-        SectionSpec("q", "quick", build_quick),
+        # Costlier: this process computes it; a forked worker computes "m".
+        SectionSpec("q", "quick", build_quick, cost=2.0),
     ]
     result = run_demo(tmp_path, specs, workers=workers, prepare=prepare)
     assert calls == [os.getpid()]
     numbers = result.sections[0].numbers
     assert numbers["imported"] is True and numbers["prepared"] == "yes"
+    pids = [int(line) for line in prepared.read_text(encoding="utf-8").split()]
     if workers == 2 and sys.platform.startswith("linux"):
         assert numbers["pid"] != os.getpid()
+        assert sorted(pids) == sorted([os.getpid(), numbers["pid"]])
+        # The worker imported the part's module itself: this process did not.
+        assert "colorsys" not in sys.modules
+    else:
+        assert pids == [os.getpid()]
     # Only the chosen parts' modules are imported.
-    monkeypatch.delitem(sys.modules, "colorsys")
+    monkeypatch.delitem(sys.modules, "colorsys", raising=False)
     run_demo(tmp_path, specs, only="q", workers=workers)
     assert "colorsys" not in sys.modules

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from motionlab._forking import fork_supported, forking_quietly
+from motionlab._forking import fork_supported
 from motionlab.errors import ParameterError
 from motionlab.jsonable import to_jsonable
 from motionlab.specs import check_whole
@@ -148,12 +148,11 @@ class SectionSpec:
     ``cost`` is the part's rough share of the demo's time (any unit). With
     several worker processes the costly parts start first, so that no long
     part is left to run alone at the end; it changes nothing else.
-    ``build`` must be a module-level function when parts run in workers
-    (it is sent there by name). ``imports`` names the modules the part uses
-    (its builder imports them when it runs): :func:`run_demo` imports those
-    of every chosen part once, before the parts start, so that worker
-    processes forked after it inherit them instead of each importing them
-    again.
+    ``imports`` names the modules the part uses (its builder imports them
+    when it runs): :func:`run_demo` imports them before the part starts,
+    so that its time and its CPU time (``Section.elapsed_s``, ``cpu_s``)
+    count the part's own work, not the first import of a library another
+    part also uses.
     """
 
     key: str
@@ -255,13 +254,15 @@ def run_demo(
         Called as ``progress(done, total, key)`` with ``done`` parts finished
         and ``key`` a part being computed.
     workers : int
-        Processes computing parts side by side (forked, on Linux; elsewhere,
-        and with ``1``, they are computed here, one after the other). Parts
-        are independent: each loads its worlds and writes its own figures.
+        Processes computing parts side by side: this one and ``workers - 1``
+        forked at the start, on Linux (:mod:`motionlab.demo.parallel`);
+        elsewhere, and with ``1``, they are computed here, one after the
+        other. Parts are independent: each loads its worlds and writes its
+        own figures.
     prepare : callable, optional
-        Called once here after the chosen parts' ``imports`` and before the
-        parts run (for work every part would otherwise repeat in each worker,
-        such as readying a plotting library's fonts).
+        Work a process does once before its first part, after that part's
+        ``imports``, such as readying a plotting library's fonts. With one
+        process, it runs after every chosen part's ``imports``.
 
     Returns
     -------
@@ -274,39 +275,34 @@ def run_demo(
     out.mkdir(parents=True, exist_ok=True)
     total = len(chosen)
     context = _fork_context() if min(workers, total) > 1 else None
-    # Here, before any fork: each worker would otherwise import them again
-    # (about 2 s), all at once, and one process alone pays it once.
-    for name in dict.fromkeys(m for spec in chosen for m in spec.imports):
-        importlib.import_module(name)
-    if prepare is not None:
-        prepare()
+
+    def build(spec: SectionSpec) -> Section:
+        return _timed_build(spec, out)
+
     sections: list[Section]
     if context is None:
+        for name in dict.fromkeys(m for spec in chosen for m in spec.imports):
+            importlib.import_module(name)
+        if prepare is not None:
+            prepare()
         sections = []
         for spec in chosen:
             if progress is not None:
                 progress(len(sections), total, spec.key)
-            sections.append(_timed_build(spec, out))
+            sections.append(build(spec))
     else:
-        from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+        from motionlab.demo.parallel import compute_side_by_side
 
-        done: dict[str, Section] = {}
-        with (
-            forking_quietly(),
-            ProcessPoolExecutor(min(workers, total), mp_context=context) as pool,
-        ):
-            # Costly parts first (a stable sort keeps report order among equals).
-            order = sorted(chosen, key=lambda s: -s.cost)
-            futures = {pool.submit(_timed_build, spec, out): spec.key for spec in order}
-            pending = set(futures)
-            while pending:
-                if progress is not None:
-                    # The first part not done in the order they started: one that runs.
-                    running = next(s.key for s in order if s.key not in done)
-                    progress(len(done), total, running)
-                finished, pending = wait(pending, return_when=FIRST_COMPLETED)
-                for future in finished:
-                    done[futures[future]] = future.result()
+        # Costly parts first (a stable sort keeps report order among equals).
+        order = sorted(chosen, key=lambda s: -s.cost)
+        done = compute_side_by_side(
+            order,
+            build,
+            processes=min(workers, total),
+            context=context,
+            prepare=prepare,
+            progress=progress,
+        )
         sections = [done[spec.key] for spec in chosen]
     if progress is not None:
         progress(total, total, "done")
