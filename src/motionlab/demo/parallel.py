@@ -19,6 +19,7 @@ the other workers are ended.
 from __future__ import annotations
 
 import importlib
+import os
 import signal
 from collections.abc import Callable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any
@@ -74,9 +75,12 @@ def _work(
     """A worker's loop: claim parts, build them, send each back (or the error)."""
     # Ctrl-C reaches the whole process group: the parent ends the workers.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    parent = os.getppid()
     index = first
     try:
         for index in _claims(first, counter, len(order)):
+            if os.getppid() != parent:
+                return  # the parent was killed: no one reads what comes next
             conn.send(("start", index))
             ready(order[index])
             conn.send(("done", index, build(order[index])))
