@@ -175,3 +175,30 @@ def test_point_jet_rules() -> None:
     zero = PointJet(0.0, 1.0, 0.0)
     assert zero.reciprocal().v == math.inf and zero.sqrt().gx == math.inf
     assert math.isnan(PointJet(-1.0, 1.0, 0.0).sqrt().v)
+
+
+def test_critical_points_are_preimages_of_the_model_ones(nav: StarNavigationFunction) -> None:
+    """The certificate's points (Newton on h(q) = p, one point on floats) map by the
+    vectorised h onto the model's critical points, strictly inside free space."""
+    from motionlab.fields.navigation import navigation_critical_points
+
+    cert = nav.certificate
+    assert cert is not None and cert.holds
+    model = navigation_critical_points(
+        World(
+            obstacles=tuple(
+                Circle(c, r) for c, r in zip(nav.model.centers[1:], nav.model.radii[1:])
+            ),
+            boundary=DiskBoundary(nav.model.centers[0], float(nav.model.radii[0])),
+            goal=tuple(nav.goal),
+        ),
+        nav.kappa,
+    ).points
+    found = [np.array(p.point) for p in cert.critical_points if p.value != 0.0]
+    wanted = [np.array(p.point) for p in model if p.value != 0.0]
+    assert len(found) == len(wanted) == nav.obstacle_count
+    images = nav.star_map(np.array(found))
+    for image in images:
+        gaps = [np.hypot(*(image - w)) for w in wanted]
+        assert min(gaps) <= 1e-11 * nav.world.scale
+    assert np.all(nav.world.clearance(np.array(found)) > 0)

@@ -571,32 +571,42 @@ class StarNavigationFunction:
         """True strictly inside the free space."""
         return np.asarray(self.world.clearance(points) > 0)
 
-    def _free_at(self, x: float, y: float) -> bool:
-        """:meth:`World.is_free` at one point: certified on Python floats where the
-        point is clearly free (:func:`~motionlab.fields.star.beta.inside_ring`, exact
-        circle tests), else the world's own predicate."""
+    def _free_at(self, x: float, y: float, strict: bool = False) -> bool:
+        """:meth:`World.is_free` (or, ``strict``, :meth:`free`) at one point: certified on
+        Python floats where the point is clearly free
+        (:func:`~motionlab.fields.star.beta.inside_ring`, circle tests with a margin),
+        else the world's own predicate."""
         if all(region.holds(x, y) for region in self._regions):
             return True
-        return bool(self.world.is_free(np.array([x, y]))[()])
+        pt = np.array([x, y])
+        return bool((self.free(pt) if strict else self.world.is_free(pt))[()])
+
+    def map_at(self, x: float, y: float) -> tuple[PointJet, PointJet]:
+        """``h`` and ``Dh`` at the one point ``(x, y)``: :meth:`ComposedMap.jets_at`, or on
+        a wall to rounding (where the floats would divide by 0) the arrays' value with
+        their NaN and inf rules."""
+        try:
+            return self.star_map.jets_at(x, y)
+        except (ZeroDivisionError, ValueError):
+            with np.errstate(all="ignore"):
+                hx, hy = self.star_map.jets(np.array([x, y]), second=False)
+            return (
+                PointJet(float(hx.v), float(hx.gx), float(hx.gy)),
+                PointJet(float(hy.v), float(hy.gx), float(hy.gy)),
+            )
 
     def model_state_at(self, x: float, y: float) -> PointState:
         """:meth:`model_state` at the one point ``(x, y)``, on Python floats: the map by
-        :meth:`ComposedMap.jets_at`, the model by
+        :meth:`map_at`, the model by
         :meth:`~motionlab.fields.navigation.NavigationFunction.descent_terms_at`; the
         same formulas as the arrays, equal to rounding, and the same NaN rules (outside
         free space ``psi`` and the model gradient are NaN, ``h`` and ``Dh`` are not)."""
-        try:
-            hx, hy = self.star_map.jets_at(x, y)
-        except (ZeroDivisionError, ValueError):
-            # on a wall to rounding: the arrays' NaN and inf rules decide
-            psi_a, point_a, jac_a, fm_a = self.model_state(np.array([x, y]))
-            px, py = point_a.tolist()
-            (a, b), (c, d) = jac_a.tolist()
-            return PointState(float(psi_a), px, py, a, b, c, d, *fm_a.tolist())
+        hx, hy = self.map_at(x, y)
         if not self._free_at(x, y):
             nan = math.nan
             return PointState(nan, hx.v, hy.v, hx.gx, hx.gy, hy.gx, hy.gy, nan, nan)
-        psi, fx, fy, _ = self.model.descent_terms_at(hx.v, hy.v)
+        with np.errstate(all="ignore"):
+            psi, fx, fy, _ = self.model.descent_terms_at(hx.v, hy.v)
         if math.isnan(psi):
             # on a wall h(q) is on the model circle to rounding (see _model_at)
             psi = math.inf
@@ -1127,61 +1137,52 @@ def _pull_back(
 ) -> list[FloatArray | None]:
     """The ``q`` with ``h(q) = target`` for each of ``targets (n, 2)``, or None.
 
-    Newton's method from the guess whose image is nearest, with a backtracking
-    line search that keeps each iterate free and shrinks the residual; stops when
-    a step is below ``1e-12 * scale``. All targets iterate together: one
-    evaluation of ``h``'s jets per round gives every pending residual and Jacobian.
+    Newton's method from the guess whose image is nearest (:func:`_newton_preimage`).
     """
     tol = 1e-12 * nav.world.scale
-    n = len(targets)
-
-    def residual(points: FloatArray, rows: NDArray[np.intp]) -> tuple[FloatArray, FloatArray]:
-        with np.errstate(all="ignore"):
-            hx, hy = nav.star_map.jets(points, second=False)
-        jac = np.stack([np.stack([hx.gx, hx.gy], -1), np.stack([hy.gx, hy.gy], -1)], -2)
-        return np.stack([hx.v, hy.v], axis=-1) - targets[rows], jac
-
     near = np.argmin(np.hypot(*(images[None] - targets[:, None]).transpose(2, 0, 1)), axis=1)
-    q = guesses[near].copy()
-    every = np.arange(n)
-    r, jac = residual(q, every)
-    out: list[FloatArray | None] = [None] * n
-    running = np.ones(n, dtype=bool)
+    return [
+        _newton_preimage(nav, (float(tx), float(ty)), guesses[k], tol)
+        for (tx, ty), k in zip(targets, near, strict=True)
+    ]
+
+
+def _newton_preimage(
+    nav: StarNavigationFunction, target: tuple[float, float], guess: FloatArray, tol: float
+) -> FloatArray | None:
+    """Newton's method on ``h(q) = target`` from ``guess``, one point on Python floats
+    (:meth:`StarNavigationFunction.map_at`), with a backtracking line search that keeps
+    each iterate strictly free and shrinks the residual; the ``q`` reached when a step
+    is below ``tol``, or when the step halves to ``1e-12`` with the residual within
+    ``tol``; None otherwise (or after 100 steps)."""
+    tx, ty = target
+
+    def residual(x: float, y: float) -> tuple[float, float, float, float, float, float]:
+        hx, hy = nav.map_at(x, y)
+        return hx.v - tx, hy.v - ty, hx.gx, hx.gy, hy.gx, hy.gy
+
+    qx, qy = float(guess[0]), float(guess[1])
+    r0, r1, a, b, c, d = residual(qx, qy)
     for _ in range(100):
-        for k in np.flatnonzero(running & ~np.all(np.isfinite(jac), axis=(1, 2))):
-            running[k] = False
-        rows = np.flatnonzero(running)
-        if not len(rows):
-            break
-        step = np.zeros((n, 2))
-        step[rows] = np.linalg.solve(jac[rows], r[rows][..., None])[..., 0]
-        t = np.ones(n)
-        pending = running.copy()
-        trial = q.copy()
-        while np.any(pending):
-            idx = np.flatnonzero(pending)
-            trial[idx] = q[idx] - t[idx, None] * step[idx]
-            free = np.asarray(nav.free(trial[idx]))
-            better = np.zeros(len(idx), dtype=bool)
-            if np.any(free):
-                cand = idx[free]
-                r_c, jac_c = residual(trial[cand], cand)
-                gain = np.hypot(*r_c.T) < np.hypot(*r[cand].T)
-                better[free] = gain
-                r[cand[gain]], jac[cand[gain]] = r_c[gain], jac_c[gain]
-            pending[idx[better]] = False
-            t[idx[~better]] *= 0.5
-            for k in idx[~better]:
-                if t[k] <= 1e-12:
-                    pending[k] = running[k] = False
-                    out[k] = q[k].copy() if np.hypot(*r[k]) <= tol else None
-        moved = np.flatnonzero(running)
-        q[moved] = trial[moved]
-        for k in moved:
-            if np.hypot(*(t[k] * step[k])) <= tol:
-                running[k] = False
-                out[k] = q[k].copy()
-    return out
+        det = a * d - b * c
+        if not all(math.isfinite(v) for v in (a, b, c, d)) or det == 0.0:
+            return None
+        sx, sy = (d * r0 - b * r1) / det, (a * r1 - c * r0) / det
+        t = 1.0
+        while True:
+            x, y = qx - t * sx, qy - t * sy
+            if nav._free_at(x, y, strict=True):
+                trial = residual(x, y)
+                if math.hypot(trial[0], trial[1]) < math.hypot(r0, r1):
+                    r0, r1, a, b, c, d = trial
+                    break
+            t *= 0.5
+            if t <= 1e-12:
+                return np.array([qx, qy]) if math.hypot(r0, r1) <= tol else None
+        qx, qy = x, y
+        if math.hypot(t * sx, t * sy) <= tol:
+            return np.array([qx, qy])
+    return None
 
 
 def _composed_critical_points(
@@ -1219,6 +1220,12 @@ def _composed_critical_points(
         for k, q in zip(missed, again, strict=True):
             found[k] = q
     preimages = dict(zip([id(p) for p in targets], found, strict=True))
+    # the preimages' Hessians and values in one evaluation
+    solved = [q for q in found if q is not None]
+    at = np.array(solved).reshape(-1, 2)
+    hessians = nav.psi_hessian(at) if len(solved) else np.zeros((0, 2, 2))
+    values = nav.value(at) if len(solved) else np.zeros(0)
+    row = {id(q): k for k, q in enumerate(solved)}
     out: list[CriticalPoint] = []
     for point in model_points:
         if point.value == 0.0:
@@ -1229,14 +1236,14 @@ def _composed_critical_points(
         q = preimages[id(point)]
         if q is None:
             continue
-        hess = nav.psi_hessian(q)
+        hess = hessians[row[id(q)]]
         eig = np.linalg.eigvalsh(0.5 * (hess + hess.T))
         kind: Any = "minimum" if eig[0] > 0 else "maximum" if eig[1] < 0 else "saddle"
         out.append(
             CriticalPoint(
                 (float(q[0]), float(q[1])),
                 kind,
-                float(nav.value(q)),
+                float(values[row[id(q)]]),
                 (float(eig[0]), float(eig[1])),
             )
         )
