@@ -187,7 +187,8 @@ def test_critical_points_are_preimages_of_the_model_ones(nav: StarNavigationFunc
     model = navigation_critical_points(
         World(
             obstacles=tuple(
-                Circle(c, r) for c, r in zip(nav.model.centers[1:], nav.model.radii[1:])
+                Circle(c, r)
+                for c, r in zip(nav.model.centers[1:], nav.model.radii[1:], strict=True)
             ),
             boundary=DiskBoundary(nav.model.centers[0], float(nav.model.radii[0])),
             goal=tuple(nav.goal),
@@ -202,3 +203,56 @@ def test_critical_points_are_preimages_of_the_model_ones(nav: StarNavigationFunc
         gaps = [np.hypot(*(image - w)) for w in wanted]
         assert min(gaps) <= 1e-11 * nav.world.scale
     assert np.all(nav.world.clearance(np.array(found)) > 0)
+
+
+def reference_alpha(vertices: np.ndarray, center: np.ndarray, outer: bool) -> float:
+    """The alpha ladder as written before the segment terms were shared between alphas:
+    each alpha's own wall and its :func:`radial_slope` on the free rosette points."""
+    from motionlab.fields.star.beta import (
+        ALPHAS,
+        PolygonFunction,
+        _ring_distance,
+        drop_collinear,
+        radial_slope,
+    )
+
+    ring = drop_collinear(vertices)
+    ends = np.roll(ring, -1, axis=0)
+    shortest = float(np.min(np.hypot(*(ends - ring).T)))
+    radii = np.geomspace(1e-6, 0.25, 12) * shortest
+    angles = np.linspace(0.0, 2.0 * np.pi, 720, endpoint=False)
+    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    roses = ring[:, None, None, :] + radii[None, :, None, None] * dirs[None, None]
+    rose = roses.reshape(-1, 2)
+    wall = PolygonFunction(center=center, outer=outer, vertices=ring)
+    hair = 1e-9 * shortest
+    off = np.concatenate(
+        [
+            _ring_distance(r.reshape(-1, 2), ring, ends, v, 2.0 * radii[-1] + hair)
+            for v, r in zip(ring, roses, strict=True)
+        ]
+    )
+    rose = rose[(wall.inside(rose) == outer) & (off > hair)]
+    for alpha in ALPHAS:
+        wall = PolygonFunction(center=center, outer=outer, vertices=ring, alpha=alpha)
+        if bool(np.all(radial_slope(wall, rose) > 0)):
+            return alpha
+    return ALPHAS[-1]
+
+
+def test_monotone_polygon_picks_the_alpha_of_the_reference_ladder() -> None:
+    from motionlab.fields.star.beta import kernel_center, monotone_polygon
+
+    sw = star_walls(PROBLEM2)
+    rings = [w for w in sw.walls + tuple(p for ps in sw.pieces.values() for p in ps)]
+    picked = [w.alpha for w in rings if hasattr(w, "alpha")]
+    assert 0.99 in picked and 0.0 in picked  # both a first and a later rung
+    for w in rings:
+        if hasattr(w, "alpha"):
+            assert w.alpha == reference_alpha(w.vertices, w.center, w.outer)
+    # a sliver seen at grazing angles, and a box boundary
+    sliver = np.array([[0.0, 0.0], [6.0, 0.0], [6.2, 0.4], [0.0, 0.3]])
+    box = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 6.0], [0.0, 6.0]])
+    for verts, outer in ((sliver, False), (box, True)):
+        c = kernel_center(verts, "test")
+        assert monotone_polygon(verts, c, outer).alpha == reference_alpha(verts, c, outer)

@@ -689,13 +689,26 @@ def monotone_polygon(vertices: FloatArray, center: FloatArray, outer: bool) -> P
             for v, r in zip(ring, roses, strict=True)
         ]
     )
-    free = (wall.inside(rose) == outer) & (off > hair)
+    inside = wall.inside(rose)
+    free = (inside == outer) & (off > hair)
     rose = rose[free]
+    # The segment terms do not depend on alpha: computed once, folded per alpha as
+    # wall_jets folds them (the same numbers as radial_slope of each alpha's wall).
+    with np.errstate(divide="ignore", invalid="ignore"):
+        segs = segment_functions(rose, ring, ends, second=False)
+    sign = np.where(inside[free] != outer, -1.0, 1.0)
+    d = rose - center
+    reach = np.hypot(d[:, 0], d[:, 1])
     for alpha in ALPHAS:
-        wall = PolygonFunction(center=center, outer=outer, vertices=ring, alpha=alpha)
-        if bool(np.all(radial_slope(wall, rose) > 0)):
-            return wall
-    return wall
+        with np.errstate(divide="ignore", invalid="ignore"):
+            w = _rows(segs, 0, 1, drop=True)
+            for k in range(1, len(ring)):
+                w = _conjoin(w, _rows(segs, k, k + 1, drop=True), np.array(alpha), False)
+            jet = w * sign
+            slope = (jet.gx * d[:, 0] + jet.gy * d[:, 1]) / reach
+        if bool(np.all((-slope if outer else slope) > 0)):
+            return PolygonFunction(center=center, outer=outer, vertices=ring, alpha=alpha)
+    return PolygonFunction(center=center, outer=outer, vertices=ring, alpha=ALPHAS[-1])
 
 
 def _ring_distance(
