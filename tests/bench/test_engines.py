@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import itertools
 import sys
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
-from motionlab.bench.engines import run_tasks
+from motionlab.bench.engines import MAX_BATCH, MIN_BATCH, batch_sizes, run_tasks
 from motionlab.bench.runner import BenchConfig, run_benchmark
 from motionlab.bench.storage import BenchDB
 from motionlab.errors import ParameterError
@@ -65,6 +68,24 @@ def test_serial_local_and_dask_store_identical_rows(tmp_path) -> None:
     for planner in ("bug1", "bug2"):
         statuses = [r["status"] for r in rows if r["planner"] == planner]
         assert statuses == ["reached"] * config.worlds, planner
+
+
+@given(st.integers(1, 20_000), st.integers(1, 64))
+def test_batches_cover_every_world_and_shrink_toward_the_end(tasks: int, workers: int) -> None:
+    sizes = batch_sizes(tasks, workers)
+    assert sum(sizes) == tasks and min(sizes) >= 1
+    assert max(sizes) <= MAX_BATCH
+    # Guided: never larger than the one before, and at most a quarter of each
+    # worker's share of what is left (or the floor).
+    assert all(b <= a for a, b in itertools.pairwise(sizes))
+    floor = min(MIN_BATCH, -(-tasks // (8 * workers)))
+    left = tasks
+    for size in sizes:
+        assert size <= max(floor, -(-left // (4 * workers)))
+        left -= size
+    if tasks >= 8 * MIN_BATCH * workers:
+        # A large experiment ends on small tasks: no worker is left with a long one.
+        assert sizes[-2] == MIN_BATCH and sizes[0] == min(MAX_BATCH, -(-tasks // (4 * workers)))
 
 
 def test_engine_flags_are_checked(monkeypatch) -> None:

@@ -9,7 +9,7 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from motionlab.geometry.angles import TWO_PI, angle_difference, wrap_angle
+from motionlab.geometry.angles import TWO_PI, angle_difference, wrap_angle, wrap_angle_float
 
 angles = st.floats(-1e6, 1e6, allow_nan=False)
 
@@ -30,6 +30,12 @@ def test_a_tiny_negative_angle_folds_to_zero_not_two_pi() -> None:
         [0.0, 0.0],
         [0.0, 7.0 - TWO_PI],
     ]
+
+
+@given(st.one_of(angles, st.floats(-1e-300, 1e-300), st.sampled_from([TWO_PI, -TWO_PI, 0.0])))
+def test_the_float_wrap_is_the_array_wrap_to_the_bit(a: float) -> None:
+    assert wrap_angle_float(a) == float(wrap_angle(a))
+    assert wrap_angle_float(a) == float(wrap_angle(np.array([a]))[0])
 
 
 @given(angles, angles)

@@ -136,3 +136,25 @@ def test_arclength_matches_shapely_project(region: Region, pts) -> None:
             - reference.length / 2
         )
         assert gap < 1e-7
+
+
+@given(circles, st.floats(-12, 12), st.floats(-12, 12), st.booleans())
+def test_one_point_on_a_circle_takes_the_batch_formula_to_the_bit(
+    circle: Circle, x: float, y: float, outside: bool
+) -> None:
+    """boundary_arclength's one-point path (floats) equals its batch path (arrays)."""
+    region: Region = Outside(circle) if outside else circle
+    point = np.array([x, y])
+    s, ring = boundary_arclength(region, point)
+    batch_s, batch_ring = boundary_arclength(region, np.stack([point, point]))
+    assert s.shape == ring.shape == ()
+    assert float(s) == float(batch_s[0]) and int(ring) == int(batch_ring[0]) == 0
+    assert float(boundary_arclength(region, (x, y))[0]) == float(s)
+    # The ring's point at that arc length is the frame's (the one-point frame
+    # to the bit; the batch one up to NumPy's cos and sin against the C library's).
+    px, py, theta = rings(region)[0].circle_point(float(s))
+    assert [px, py] == boundary_frame(region, float(s)).point.tolist()
+    batch = boundary_frame(region, np.array([float(s)])).point[0]
+    reach = abs(circle.center[0]) + abs(circle.center[1]) + circle.radius
+    assert np.allclose(batch, [px, py], rtol=0, atol=4 * np.spacing(reach))
+    assert math.isclose(theta * circle.radius, float(s) * (-1 if outside else 1), abs_tol=1e-12)

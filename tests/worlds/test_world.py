@@ -13,6 +13,7 @@ from motionlab.worlds import (
     PolygonBoundary,
     RRArm,
     World,
+    default_world,
     load_world,
     save_world,
 )
@@ -145,3 +146,20 @@ def test_obstacles_below_the_geometric_tolerance_are_refused(shape, fragment) ->
     assert "obstacles[0]" in message and "tolerance 1e-9 x world scale = 2e-08" in message
     # just above the tolerance the same kind of obstacle is accepted
     World([Circle((0, 0), 2.0001e-8)], BoxBoundary((-10, -10), (10, 10)), (-9, 0), (9, 0))
+
+
+def test_a_derived_value_is_computed_once_per_world_and_not_compared() -> None:
+    world = default_world()
+    calls: list[int] = []
+
+    def compute() -> list[int]:
+        calls.append(1)
+        return [len(world.obstacles)]
+
+    first = world.derived("test.value", compute)
+    assert world.derived("test.value", compute) is first and calls == [1]
+    assert first == [len(world.obstacles)]
+    # An equal world has its own (none yet), and the cache never decides equality.
+    other = default_world()
+    assert other == world and hash(other) == hash(world)
+    assert other.derived("test.value", lambda: [-1]) == [-1]

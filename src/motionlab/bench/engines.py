@@ -14,7 +14,7 @@
 An engine is opened once per experiment (:func:`open_engine`): its workers
 start at once, import the planners the experiment needs while the caller
 is still generating worlds, and then take tasks (batches of worlds, see
-:func:`batch_size`) as they are submitted. Results come back per task as
+:func:`batch_sizes`) as they are submitted. Results come back per task as
 soon as it finishes, in completion order; the order never reaches the
 database's content.
 
@@ -59,7 +59,7 @@ __all__ = [
     "MAX_WORKERS",
     "SCHEDULER_TIMEOUT_S",
     "Engine",
-    "batch_size",
+    "batch_sizes",
     "check_engine",
     "check_scheduler_address",
     "dask_client",
@@ -78,14 +78,37 @@ ENGINES = ("serial", "local", "dask")
 PARENT_POLL_S = 0.2
 
 
-def batch_size(tasks: int, workers: int) -> int:
-    """Worlds per engine task: about 8 tasks per worker, at most 64 worlds each.
+# Worlds per engine task at most, and at least toward the end of a large experiment.
+MAX_BATCH = 64
+MIN_BATCH = 8
 
-    Few enough tasks that per-task overhead (pickling, a round trip, a
-    transaction) is small beside the planners' work; enough that the workers
-    stay balanced and progress shows.
+
+def batch_sizes(tasks: int, workers: int) -> list[int]:
+    """Worlds per engine task, in submission order (they sum to ``tasks``).
+
+    Guided self-scheduling [1]_: each task takes a quarter of the worlds
+    still left per worker, at most :data:`MAX_BATCH`. Early tasks are large,
+    so that per-task overhead (pickling, a round trip, a transaction) is
+    small beside the planners' work; the last are small, so that no worker
+    is still running a large task while the others have none left. The
+    smallest is :data:`MIN_BATCH` worlds, or on a small experiment the size
+    that gives about 8 tasks per worker (so that its progress shows).
+
+    References
+    ----------
+    .. [1] C. D. Polychronopoulos and D. J. Kuck, "Guided self-scheduling:
+       a practical scheduling scheme for parallel supercomputers", IEEE
+       Trans. Computers C-36(12), 1987, doi:10.1109/TC.1987.5009495.
     """
-    return max(1, min(64, math.ceil(tasks / (8 * max(1, workers)))))
+    lanes = max(1, workers)
+    smallest = max(1, min(MIN_BATCH, math.ceil(tasks / (8 * lanes))))
+    sizes: list[int] = []
+    left = tasks
+    while left > 0:
+        size = min(left, max(smallest, min(MAX_BATCH, math.ceil(left / (4 * lanes)))))
+        sizes.append(size)
+        left -= size
+    return sizes
 
 
 _WATCH_THREAD = "motionlab-parent-watch"
@@ -326,12 +349,13 @@ def _run_tasks(
     if not tasks:
         return
     planners = tuple(dict.fromkeys(p for t in tasks for p in t.planners))
-    size = batch_size(len(tasks), workers)
     with open_engine(
         engine, workers, scheduler=scheduler, planners=planners, function=function, client=client
     ) as running:
-        for lo in range(0, len(tasks), size):
+        lo = 0
+        for size in batch_sizes(len(tasks), workers):
             running.submit(tuple(tasks[lo : lo + size]))
+            lo += size
         yield from running.results()
 
 

@@ -6,7 +6,7 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from motionlab.bench.engines import batch_size, check_engine, open_engine
+from motionlab.bench.engines import batch_sizes, check_engine, open_engine
 from motionlab.bench.storage import BenchDB
 from motionlab.bench.tasks import OPTIMUM_PLANNER, WorldRecord, WorldTask, iter_worlds
 from motionlab.errors import ParameterError
@@ -143,7 +143,9 @@ def run_benchmark(
     check_engine(engine, workers, scheduler)
     # Read-only: an unreadable database must fail before anything is written.
     done = BenchDB.stored_runs_in(db_path)
-    size = batch_size(config.worlds, workers)
+    # Sizes of the tasks as they fill (a resumed experiment has fewer worlds to do).
+    sizes = iter(batch_sizes(config.worlds, workers))
+    size = next(sizes)
     with open_engine(engine, workers, scheduler=scheduler, planners=config.planners) as running:
         records: list[WorldRecord] = []
         batch: list[WorldTask] = []
@@ -157,6 +159,7 @@ def run_benchmark(
             if len(batch) == size:
                 running.submit(tuple(batch))
                 batch = []
+                size = next(sizes, size)
         if batch:
             running.submit(tuple(batch))
         total = len(records) * len(config.planners)

@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["TWO_PI", "angle_difference", "wrap_angle"]
+__all__ = ["TWO_PI", "angle_difference", "wrap_angle", "wrap_angle_float"]
 
 TWO_PI = 2.0 * math.pi
 
@@ -42,6 +42,21 @@ def wrap_angle(angle: ArrayLike) -> FloatArray:
     """
     wrapped = np.mod(np.asarray(angle, dtype=float), TWO_PI)
     return np.where(wrapped >= TWO_PI, 0.0, wrapped)
+
+
+def wrap_angle_float(angle: float) -> float:
+    """:func:`wrap_angle` of one float, in scalar arithmetic (the same value).
+
+    Python's ``%`` on floats is NumPy's ``mod`` (both take the sign of the
+    divisor and round the same way), without an array round trip.
+
+    Examples
+    --------
+    >>> wrap_angle_float(-1e-300), round(wrap_angle_float(-math.pi / 2), 12)
+    (0.0, 4.712388980385)
+    """
+    wrapped = float(angle) % TWO_PI
+    return 0.0 if wrapped >= TWO_PI else wrapped
 
 
 def angle_difference(a: ArrayLike, b: ArrayLike) -> FloatArray:

@@ -17,7 +17,7 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from motionlab.geometry.angles import wrap_angle
+from motionlab.geometry.angles import wrap_angle, wrap_angle_float
 from motionlab.geometry.distance import segment_projection
 from motionlab.geometry.shapes import Circle, Outside, Polygon, Region, base_shape
 
@@ -85,6 +85,20 @@ class Ring:
         if self.vertices is None:
             return np.empty((0, 2))
         return self._oriented_vertices()
+
+    def circle_point(self, s: float) -> tuple[float, float, float]:
+        """A circle's point at arc length ``s`` (taken modulo the length) and its polar angle.
+
+        Scalar arithmetic, the formulas of :func:`boundary_frame` (Python's
+        ``%`` on floats is NumPy's ``mod``): ``(x, y, theta)``.
+        """
+        sign = -1.0 if self.reverse else 1.0
+        theta = sign * (s % self.length) / self.radius
+        return (
+            self.center[0] + self.radius * math.cos(theta),
+            self.center[1] + self.radius * math.sin(theta),
+            theta,
+        )
 
 
 @lru_cache(maxsize=4096)
@@ -156,14 +170,10 @@ def boundary_frame(region: Region, s: ArrayLike, ring: int = 0) -> BoundaryFrame
     if r.vertices is None and scalar:
         # One point on a circle: scalar arithmetic, the same formulas as below.
         sign = -1.0 if r.reverse else 1.0
-        theta = sign * (float(s) % r.length) / r.radius  # type: ignore[arg-type]
+        x, y, theta = r.circle_point(float(s))  # type: ignore[arg-type]
         c, si = math.cos(theta), math.sin(theta)
         tx, ty = -sign * si, sign * c
-        return BoundaryFrame(
-            np.array([r.center[0] + r.radius * c, r.center[1] + r.radius * si]),
-            np.array([tx, ty]),
-            np.array([ty, -tx]),
-        )
+        return BoundaryFrame(np.array([x, y]), np.array([tx, ty]), np.array([ty, -tx]))
     s_arr = np.mod(np.asarray(s, dtype=float), r.length)
     if r.vertices is None:
         sign = -1.0 if r.reverse else 1.0
@@ -202,10 +212,14 @@ def boundary_arclength(
     ring : (...) ndarray of int
         The ring each ``s`` refers to.
     """
+    all_rings = rings(region)
+    if len(all_rings) == 1 and all_rings[0].vertices is None and ring in (None, 0):
+        one = _circle_arclength(all_rings[0], points)
+        if one is not None:
+            return one
     pts = np.asarray(points, dtype=float)
     shape = pts.shape[:-1]
     flat = pts.reshape(-1, 2)
-    all_rings = rings(region)
     indices = range(len(all_rings)) if ring is None else [ring]
     best_d = np.full(len(flat), np.inf)
     best_s = np.zeros(len(flat))
@@ -234,3 +248,23 @@ def boundary_arclength(
         best_s = np.where(closer, s, best_s)
         best_ring = np.where(closer, index, best_ring)
     return best_s.reshape(shape), best_ring.reshape(shape)
+
+
+def _circle_arclength(r: Ring, point: ArrayLike) -> tuple[FloatArray, NDArray[np.int_]] | None:
+    """:func:`boundary_arclength` of one point ``(2,)`` on a circle's one ring; else None.
+
+    The same operations on floats (NumPy's ``arctan2`` of two floats is its
+    array loop on one element), without the arrays a batch of points needs.
+    """
+    if isinstance(point, np.ndarray):
+        if point.shape != (2,):
+            return None
+        x, y = point.tolist()
+    elif isinstance(point, tuple) and len(point) == 2:
+        x, y = float(point[0]), float(point[1])
+    else:
+        return None
+    theta = wrap_angle_float(float(np.arctan2(y - r.center[1], x - r.center[0])))
+    if r.reverse:
+        theta = wrap_angle_float(-theta)
+    return np.asarray(theta * r.radius), np.asarray(0)

@@ -51,7 +51,6 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import lru_cache
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -351,8 +350,12 @@ def _in_convex(shape: Circle | Polygon, p: tuple[float, float]) -> bool:
     return True
 
 
-@lru_cache(maxsize=32)
 def _wall_index(world: World) -> _WallIndex:
+    """The world's walls arranged for :func:`first_wall`, built once per world."""
+    return world.derived("collision.wall_index", lambda: _build_wall_index(world))
+
+
+def _build_wall_index(world: World) -> _WallIndex:
     circles = [(i, r) for i, r in world.walls if isinstance(r, Circle)]
     others = tuple(
         (i, r, None if isinstance(r, Outside) else r.bounds())

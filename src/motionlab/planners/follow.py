@@ -83,13 +83,13 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from motionlab.errors import ParameterError
-from motionlab.geometry.angles import angle_difference, wrap_angle
+from motionlab.geometry.angles import angle_difference, wrap_angle_float
 from motionlab.geometry.bisection import first_true
 from motionlab.geometry.boundary import Ring, boundary_arclength, boundary_frame, rings
 from motionlab.geometry.collision import first_wall
@@ -147,16 +147,16 @@ class Contour:
     wall: int
     ring_index: int
     region: Region
+    # Looked up once: walks ask for them at every step (a cached lookup hashes the region).
+    ring: Ring = field(init=False, repr=False, compare=False)
+    """The :class:`~motionlab.geometry.boundary.Ring` walked."""
+    length: float = field(init=False, repr=False, compare=False)
+    """Exact length of the ring."""
 
-    @property
-    def ring(self) -> Ring:
-        """The :class:`~motionlab.geometry.boundary.Ring` walked."""
-        return rings(self.region)[self.ring_index]
-
-    @property
-    def length(self) -> float:
-        """Exact length of the ring."""
-        return self.ring.length
+    def __post_init__(self) -> None:
+        ring = rings(self.region)[self.ring_index]
+        object.__setattr__(self, "ring", ring)
+        object.__setattr__(self, "length", ring.length)
 
     def point(self, s: ArrayLike) -> FloatArray:
         """Points ``(..., 2)`` at arc lengths ``s`` ``(...)``."""
@@ -199,6 +199,13 @@ class Piece:
     def point(self, u: ArrayLike) -> FloatArray:
         """Points ``(..., 2)`` at walk distances ``u`` ``(...)`` inside the piece."""
         u_arr = np.asarray(u, dtype=float)
+        if self.center is not None and u_arr.ndim == 0:
+            # One point: the same formula in floats (as boundary_frame does).
+            angle = self.theta0 + self.omega * (float(u_arr) - self.u0)
+            cx, cy = self.center.tolist()
+            return np.array(
+                [cx + self.radius * math.cos(angle), cy + self.radius * math.sin(angle)]
+            )
         if self.center is not None:
             th = self.theta0 + self.omega * (u_arr - self.u0)
             return np.asarray(
@@ -260,6 +267,15 @@ class Walk:
         return np.asarray(
             np.mod(self.s0 + self.direction * np.asarray(u, dtype=float), self.length)
         )
+
+    def _s_at_float(self, u: float) -> float:
+        """:meth:`s_at` of one distance, in floats (Python's ``%`` is NumPy's ``mod``)."""
+        return (self.s0 + self.direction * u) % self.length
+
+    def _circle_point(self, u: float) -> FloatArray:
+        """:meth:`point` of one distance on a circle's ring, in scalar arithmetic."""
+        x, y, _ = self.contour.ring.circle_point(self._s_at_float(u))
+        return np.array([x, y])
 
     def point(self, u: ArrayLike) -> FloatArray:
         """Robot positions ``(..., 2)`` after walking ``u`` ``(...)``."""
@@ -324,7 +340,7 @@ class Walk:
     def _arc_pieces(self, ring: Ring, u0: float, u1: float) -> list[Piece]:
         sign = -1.0 if ring.reverse else 1.0
         omega = sign * self.direction / ring.radius
-        theta0 = sign * float(self.s_at(u0)) / ring.radius
+        theta0 = sign * self._s_at_float(u0) / ring.radius
         center = np.asarray(ring.center, dtype=float)
         # One piece per lap, so that every angle occurs once in a piece.
         length = self.length
@@ -338,8 +354,8 @@ class Walk:
             Piece(
                 lo,
                 hi,
-                self.point(lo),
-                self.point(hi),
+                self._circle_point(lo),
+                self._circle_point(hi),
                 center=center,
                 radius=ring.radius,
                 theta0=theta0 + omega * (lo - u0),
@@ -568,7 +584,7 @@ def _arc_u(piece: Piece, theta: float) -> list[float]:
 
     A full-lap piece meets its start angle twice (at both ends).
     """
-    turn = float(wrap_angle((theta - piece.theta0) * math.copysign(1.0, piece.omega)))
+    turn = wrap_angle_float((theta - piece.theta0) * math.copysign(1.0, piece.omega))
     lap = 2.0 * math.pi / abs(piece.omega)
     tol = 1e-12 * max(lap, 1.0)
     out = []

@@ -9,9 +9,9 @@ inside the boundary, start and goal in free space. Each failure raises
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -29,6 +29,8 @@ from motionlab.geometry.shapes import (
     check_length,
     ring_signed_area,
 )
+
+_T = TypeVar("_T")
 
 __all__ = [
     "Boundary",
@@ -498,6 +500,18 @@ class World:
                 out.append((-1, Outside(self.boundary.shape)))
             cached = self._derived["walls"] = tuple(out)
         return cached
+
+    def derived(self, key: str, compute: Callable[[], _T]) -> _T:
+        """The value ``compute()`` gives for this world, computed on first use and kept.
+
+        For what modules derive from a world once (a collision index, say):
+        the world is frozen, so the value never goes stale, and it is found
+        without hashing the world as a cache keyed by worlds would.
+        """
+        if key not in self._derived:
+            self._derived[key] = compute()
+        value: _T = self._derived[key]
+        return value
 
     def wall(self, index: int) -> Region:
         """The region of obstacle ``index`` (``-1``: the boundary's outside)."""
