@@ -36,9 +36,14 @@ ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
 
 
+# The time budget has tests of its own (a small limit); the others run with a
+# limit no loaded CI machine reaches, so that none of them times a computation.
+UNTIMED = Limits(time_limit_s=600.0)
+
+
 @pytest.fixture(scope="module")
 def client() -> Iterator[TestClient]:
-    with TestClient(create_app(workers=1)) as c:
+    with TestClient(create_app(workers=1, limits=UNTIMED)) as c:
         yield c
 
 
