@@ -18,6 +18,14 @@ descent one start at a time (no evaluation shared between starts) on
 ``--baseline-starts`` starts of problem 2, measured in the same process;
 ``ratio`` is its time per descent over the lockstep one.
 
+One descent as the demo and ``ml.plan`` run it (``one_descent``): problem 2's own
+start, CPU seconds (best of ``--build-repeats``) of ``star_navigation_descent``,
+whose line search then evaluates one candidate at a time on Python floats
+(``motionlab_s``), beside the same descent with the line search on the array
+kernels, all candidates of a round in one evaluation (``baseline_s``); ``ratio``
+is baseline over motionlab, and ``same`` says whether both took the same steps,
+evaluations and path (to 1e-12 of the world's size).
+
 The build of problem 2's function with its certificate is timed on its own
 (``build``: CPU seconds, best of ``--build-repeats``, each a cold build with no
 cache): ``build_seconds`` beside ``naive_build_seconds``, the same build with
@@ -32,7 +40,8 @@ times (timings under load are upper bounds).
 Usage: ``python benchmarks/star_navigation.py [--starts 1000] [--worlds 5]
 [--world-starts 50] [--seed 0] [--max-steps 5000] [--baseline-starts 3]
 [--potential-starts 20] [--potential-steps 1000] [--build-repeats 3]``.
-The issue's figure is ``--starts 1000`` on problem 2.
+The issue's figure is ``--starts 1000`` on problem 2; ``--starts 0 --worlds 0
+--baseline-starts 0`` prints the build and the one descent only (the demo's part).
 """
 
 from __future__ import annotations
@@ -59,7 +68,12 @@ from motionlab.fields.star.star_navigation import (
     build_star_navigation_function,
     star_navigation_function,
 )
-from motionlab.planners.star_navigation import descend_starts, resolve_star_choices
+from motionlab.planners import star_navigation as planner_module
+from motionlab.planners.star_navigation import (
+    descend_starts,
+    resolve_star_choices,
+    star_navigation_descent,
+)
 from motionlab.worlds import World, load_world
 from motionlab.worlds.random import random_polygon_world
 
@@ -173,6 +187,46 @@ def sequential_baseline(world: World, starts: np.ndarray, max_steps: int) -> flo
     return (time.perf_counter() - began) / max(1, len(starts))
 
 
+def one_descent(world: World, repeats: int) -> dict[str, Any]:
+    """CPU seconds of one descent from the world's start (best of ``repeats``): the
+    single-point line search beside the array one (module notes)."""
+    kappa, lam = resolve_star_choices(world, None, None)
+    nav = star_navigation_function(world, lam=lam, kappa=kappa)
+
+    def best() -> tuple[float, Any]:
+        runs = []
+        for _ in range(max(1, repeats)):
+            began = time.process_time()
+            result = star_navigation_descent(world, nav=nav)
+            runs.append((time.process_time() - began, result))
+        return min(runs, key=lambda r: r[0])
+
+    fast, ours = best()
+    single = planner_module._line_search
+    planner_module._line_search = planner_module._line_search_batch  # type: ignore[assignment]
+    try:
+        slow, theirs = best()
+    finally:
+        planner_module._line_search = single  # type: ignore[assignment]
+    same = (
+        ours.status is theirs.status
+        and ours.steps == theirs.steps
+        and ours.info["evaluations"] == theirs.info["evaluations"]
+        and ours.path.shape == theirs.path.shape
+        and bool(np.all(np.abs(ours.path - theirs.path) <= 1e-12 * world.scale))
+    )
+    return {
+        "status": ours.status.value,
+        "steps": ours.steps,
+        "evaluations": ours.info["evaluations"],
+        "motionlab_s": fast,
+        "baseline_s": slow,
+        "ratio": slow / fast,
+        "same": same,
+        "load_average": list(os.getloadavg()),
+    }
+
+
 def generic_wall_jets(walls: tuple[Any, ...], points: np.ndarray, second: bool = True) -> list[Jet]:
     """Each wall's own :meth:`jet`, one wall at a time: the naive evaluation."""
     with np.errstate(all="ignore"):
@@ -243,6 +297,7 @@ def main() -> None:
     potential = (args.potential_starts, args.potential_steps)
     world2 = load_world("examples/problem2_polygons.yaml")
     build = build_timing(world2, args.build_repeats)
+    descent = one_descent(world2, args.build_repeats)
     problem2 = one_world(world2, args.starts, args.seed, args.max_steps, potential)
     randoms = []
     for k in range(args.worlds):
@@ -253,12 +308,13 @@ def main() -> None:
     nav = problem2.get("planners", {}).get("navigation", {})
     pot_rate = problem2.get("planners", {}).get("potential", {}).get("success_rate")
     few = free_starts(world2, args.baseline_starts, args.seed)
-    baseline = sequential_baseline(world2, few, args.max_steps)
+    baseline = sequential_baseline(world2, few, args.max_steps) if len(few) else None
     lockstep = nav.get("time_per_run_s")
     print(
         json.dumps(
             {
                 "build": build,
+                "one_descent": descent,
                 "problem2": problem2,
                 "random_convex_worlds": randoms,
                 "motionlab": {
@@ -270,7 +326,7 @@ def main() -> None:
                     "baseline_starts": args.baseline_starts,
                     "potential_success_rate": pot_rate,
                 },
-                "ratio": None if not lockstep else baseline / lockstep,
+                "ratio": None if not (lockstep and baseline) else baseline / lockstep,
             }
         )
     )

@@ -266,6 +266,21 @@ def _line_search(
     within ``ETA t |v|`` of it (descend_starts, the rule)."""
     if len(active) == 1:
         return _line_search_one(nav, state, t, evaluations, int(active[0]), d[0], v[0], t_min)
+    return _line_search_batch(nav, state, t, evaluations, active, d, v, t_min)
+
+
+def _line_search_batch(
+    nav: StarNavigationFunction,
+    state: _State,
+    t: FloatArray,
+    evaluations: NDArray[np.int_],
+    active: NDArray[np.intp],
+    d: FloatArray,
+    v: FloatArray,
+    t_min: float,
+) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """:func:`_line_search` on arrays: every start's candidates ``t, t/2, ...`` (and their
+    corrections) in one evaluation of the map per round."""
     moved: list[NDArray[np.intp]] = []
     stuck: list[NDArray[np.intp]] = []
     rows = np.arange(len(active))
