@@ -38,9 +38,12 @@ DESCENT_BUDGET = 5_000
 GIF_FRAMES = 16
 GIF_FPS = 6
 # Problem 2 beyond the sheet: grid cells along the longer side of the star-world
-# pictures, and of the certificate's grid (the navigation planner's default).
+# pictures, and of the certificate's starting grid, whose boxes the det Dh check
+# refines wherever its margin fails (problem 2 certifies from 40 cells to the
+# planner's default 160 with the same lambda, kappa and critical points; 64 cells
+# start it with 29 872 evaluations in all, 100 with 41 412).
 STAR_RESOLUTION = 90
-STAR_CERTIFICATE = 100
+STAR_CERTIFICATE = 64
 # Grid points along the longer side of problem 3's potential surface: its
 # faces (about 10^4) are what the picture costs.
 SURFACE_RESOLUTION = 100
@@ -1119,13 +1122,13 @@ SECTIONS: tuple[SectionSpec, ...] = (
         cost=0.5,
         imports=_uses("planners.shortest", "planners.tangent_bug", "plotting.demo"),
     ),
-    # 2nav: building and certifying the star-world function ~3 s, the descent ~1 s,
-    # pictures ~2 s
+    # 2nav: building and certifying the star-world function ~2.3 s, the descent ~0.4 s,
+    # pictures ~2.5 s
     SectionSpec(
         "2nav",
         "Beyond the sheet: problem 2 with a navigation function",
         build_2nav,
-        cost=5.7,
+        cost=5.2,
         imports=_uses(
             "fields.star.star_navigation",
             "geometry.distance",
