@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import hashlib
+import json
 import sqlite3
 
 import pytest
 
 from motionlab.bench.storage import SCHEMA_VERSION, BenchDB
-from motionlab.bench.tasks import RUN_COLUMNS, make_worlds
+from motionlab.bench.tasks import RUN_COLUMNS, make_worlds, world_json
 from motionlab.errors import ParameterError
 from motionlab.planners.registry import PLANNERS
 
@@ -53,6 +55,11 @@ def test_schema_and_round_trip(tmp_path) -> None:
         "kind",
         "world",
     }
+    # The stored text is the canonical JSON the id hashes (written once per world).
+    for wid, text in conn.execute("SELECT world_id, world FROM worlds"):
+        assert hashlib.sha256(text.encode()).hexdigest()[:16] == wid
+        assert text == world_json(json.loads(text))
+    conn.close()
 
 
 def test_a_failing_batch_is_rolled_back_whole_and_duplicates_are_dropped(tmp_path) -> None:

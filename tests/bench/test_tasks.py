@@ -17,6 +17,7 @@ from motionlab.bench.tasks import (
     run_one,
     run_world,
     world_id,
+    world_json,
     world_seed,
 )
 from motionlab.errors import ParameterError
@@ -42,6 +43,8 @@ def test_world_records_are_valid_content_addressed_world_files() -> None:
         # The id hashes the canonical JSON: key order does not matter, content does.
         shuffled = json.loads(json.dumps(dict(reversed(list(r.world.items())))))
         assert world_id(shuffled) == r.world_id
+        # The text written with the record is the one a record without it writes.
+        assert r.json_text == world_json(r.world) == dataclasses.replace(r, text=None).json_text
     assert len({r.world_id for r in records}) == 4
     with pytest.raises(ParameterError, match="allowed: disk, polygons"):
         make_worlds("sphere", 0, 1, (1, 2))

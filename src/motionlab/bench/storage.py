@@ -264,10 +264,7 @@ class BenchDB:
         with self._transaction():
             self._conn.executemany(
                 "INSERT OR IGNORE INTO worlds (world_id, seed, kind, world) VALUES (?,?,?,?)",
-                [
-                    (r.world_id, r.seed, r.kind, json.dumps(r.world, sort_keys=True))
-                    for r in records
-                ],
+                [(r.world_id, r.seed, r.kind, r.json_text) for r in records],
             )
 
     def stored_runs(self) -> set[tuple[str, str]]:

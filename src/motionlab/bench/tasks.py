@@ -50,6 +50,7 @@ __all__ = [
     "run_one",
     "run_world",
     "world_id",
+    "world_json",
     "world_seed",
 ]
 
@@ -82,7 +83,9 @@ TIMING_COLUMNS: tuple[str, ...] = ("elapsed_s",)
 class WorldRecord:
     """One world of an experiment: its id, the seed it was drawn from, its world file.
 
-    ``parsed`` is the generated :class:`World` itself (not stored).
+    ``parsed`` is the generated :class:`World` itself (not stored); ``text``
+    is ``world`` as :func:`world_json` writes it (what the id hashes and the
+    database stores), when already written.
     """
 
     world_id: str
@@ -90,6 +93,12 @@ class WorldRecord:
     kind: str
     world: Mapping[str, Any]
     parsed: World | None = field(default=None, compare=False, repr=False)
+    text: str | None = field(default=None, compare=False, repr=False)
+
+    @property
+    def json_text(self) -> str:
+        """``world`` as :func:`world_json` text."""
+        return self.text if self.text is not None else world_json(self.world)
 
 
 @dataclass(frozen=True, slots=True)
@@ -126,10 +135,22 @@ def world_seed(seed: int, index: int) -> int:
     return int(state[0])
 
 
-def world_id(world: Mapping[str, Any]) -> str:
-    """A content hash of a world-file mapping: equal worlds, equal ids."""
-    text = json.dumps(world, sort_keys=True, separators=(",", ":"), allow_nan=False)
+def world_json(world: Mapping[str, Any]) -> str:
+    """A world-file mapping as canonical JSON: sorted keys, no spaces, no NaN.
+
+    Equal worlds give equal text: :func:`world_id` hashes it and the
+    ``worlds`` table stores it.
+    """
+    return json.dumps(world, sort_keys=True, separators=(",", ":"), allow_nan=False)
+
+
+def _text_id(text: str) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
+
+
+def world_id(world: Mapping[str, Any]) -> str:
+    """A content hash of a world-file mapping (its :func:`world_json`): equal worlds, equal ids."""
+    return _text_id(world_json(world))
 
 
 def iter_worlds(
@@ -154,7 +175,8 @@ def iter_worlds(
             raise ParameterError(f"obstacles {lo}-{hi}: world {index} (seed {s}): {err}") from None
         data = world_to_dict(world)
         data["name"] = f"random {kind} world {index} of seed {seed}"
-        yield WorldRecord(world_id(data), s, kind, data, world)
+        text = world_json(data)
+        yield WorldRecord(_text_id(text), s, kind, data, world, text)
 
 
 def make_worlds(
