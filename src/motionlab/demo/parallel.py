@@ -18,6 +18,7 @@ the other workers are ended.
 
 from __future__ import annotations
 
+import gc
 import importlib
 import os
 import signal
@@ -40,7 +41,8 @@ class Readiness:
     Calling it with a part imports the modules the part names
     (``SectionSpec.imports``; already imported ones cost nothing) and, before
     the process's first part, runs ``prepare`` (such as readying a plotting
-    library's fonts).
+    library's fonts). What a process has imported lives as long as it:
+    the cycle collector is told not to walk it again (``gc.freeze``).
     """
 
     def __init__(self, prepare: Callable[[], None] | None) -> None:
@@ -52,6 +54,7 @@ class Readiness:
         if self._prepare is not None:
             prepare, self._prepare = self._prepare, None
             prepare()
+        gc.freeze()
 
 
 def _claims(first: int, counter: Any, total: int) -> Iterator[int]:

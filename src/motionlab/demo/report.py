@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import html
 import importlib
 import json
@@ -207,9 +208,22 @@ def _timed_build(spec: SectionSpec, out: Path) -> Section:
     Plain data (:func:`~motionlab.jsonable.to_jsonable`: what ``results.json``
     holds) also crosses from a worker process, where the read-only mappings
     of a result's ``info`` do not.
+
+    Python's cycle collector is paused while the part runs and run once at
+    its end (in its time): a part builds figures whose artists refer to one
+    another, and the collector, woken by every few hundred new objects,
+    would otherwise walk them again and again while they are still in use
+    (5-15 % of a part's CPU time).
     """
     started, cpu = time.perf_counter(), time.process_time()
-    section = spec.build(out)
+    paused = gc.isenabled()
+    gc.disable()
+    try:
+        section = spec.build(out)
+    finally:
+        if paused:
+            gc.enable()
+    gc.collect()
     return replace(
         section,
         numbers=to_jsonable(section.numbers),
@@ -285,6 +299,9 @@ def run_demo(
             importlib.import_module(name)
         if prepare is not None:
             prepare()
+        # What is imported now lives as long as the process: the collector
+        # need not walk it again (gc.freeze).
+        gc.freeze()
         sections = []
         for spec in chosen:
             if progress is not None:
