@@ -1123,12 +1123,13 @@ SECTIONS: tuple[SectionSpec, ...] = (
         imports=_uses("planners.shortest", "planners.tangent_bug", "plotting.demo"),
     ),
     # 2nav: building and certifying the star-world function ~2.3 s, the descent ~0.4 s,
-    # pictures ~2.5 s
+    # pictures ~2.5 s (its cpu_s fell from 7.9-8.3 to 6.3 s side by side at load 5.4:
+    # the cost scaled by that)
     SectionSpec(
         "2nav",
         "Beyond the sheet: problem 2 with a navigation function",
         build_2nav,
-        cost=5.2,
+        cost=4.4,
         imports=_uses(
             "fields.star.star_navigation",
             "geometry.distance",
