@@ -5,7 +5,9 @@ Prints one JSON object:
 - ``demo``: the whole ``motionlab demo`` command (a fresh process each run,
   imports and report files included) with ``--workers 2`` (the default on a
   2-core machine) beside ``--workers 1``, each part's time and CPU time from
-  the report's ``results.json``, and the ratio;
+  the report's ``results.json``, the CPU time of all the command's processes
+  (``process_cpu_s``; what lies outside the parts is start-up, each
+  process's imports and the report), and the ratio;
 - ``save``: the demo's costliest figure (problem 4.2's surfaces and descents
   for three kappas) saved by :func:`motionlab.plotting.world.save_figure`
   (drawn once, cropped) beside matplotlib's ``savefig(bbox_inches="tight")``
@@ -20,6 +22,7 @@ from __future__ import annotations
 
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -33,6 +36,7 @@ def run_demo(workers: int, folder: Path) -> dict[str, Any]:
     """One ``motionlab demo`` in a fresh process; its wall time and its parts' times."""
     out = folder / f"workers-{workers}"
     command = [sys.executable, "-m", "motionlab", "demo", "--out", str(out)]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     began = time.perf_counter()
     proc = subprocess.run(
         [*command, "--workers", str(workers)],
@@ -42,6 +46,8 @@ def run_demo(workers: int, folder: Path) -> dict[str, Any]:
         env={**os.environ, "MPLBACKEND": "Agg"},
     )
     wall = time.perf_counter() - began
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu_all = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
     if proc.returncode != 0:
         raise SystemExit(f"motionlab demo --workers {workers} failed:\n{proc.stderr}")
     data = json.loads((out / "results.json").read_text(encoding="utf-8"))
@@ -53,6 +59,10 @@ def run_demo(workers: int, folder: Path) -> dict[str, Any]:
         "parts_sum_s": sum(parts.values()),
         "parts_cpu_s": cpu,
         "parts_cpu_sum_s": sum(cpu.values()),
+        # The command's processes together: the parts, and what they do
+        # outside them (start-up, each process's imports, writing the report).
+        "process_cpu_s": cpu_all,
+        "outside_parts_cpu_s": cpu_all - sum(cpu.values()),
     }
 
 
