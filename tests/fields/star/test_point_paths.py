@@ -208,31 +208,9 @@ def test_critical_points_are_preimages_of_the_model_ones(nav: StarNavigationFunc
 def reference_alpha(vertices: np.ndarray, center: np.ndarray, outer: bool) -> float:
     """The alpha ladder as written before the segment terms were shared between alphas:
     each alpha's own wall and its :func:`radial_slope` on the free rosette points."""
-    from motionlab.fields.star.beta import (
-        ALPHAS,
-        PolygonFunction,
-        _ring_distance,
-        drop_collinear,
-        radial_slope,
-    )
+    from motionlab.fields.star.beta import ALPHAS, PolygonFunction, free_rosettes, radial_slope
 
-    ring = drop_collinear(vertices)
-    ends = np.roll(ring, -1, axis=0)
-    shortest = float(np.min(np.hypot(*(ends - ring).T)))
-    radii = np.geomspace(1e-6, 0.25, 12) * shortest
-    angles = np.linspace(0.0, 2.0 * np.pi, 720, endpoint=False)
-    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
-    roses = ring[:, None, None, :] + radii[None, :, None, None] * dirs[None, None]
-    rose = roses.reshape(-1, 2)
-    wall = PolygonFunction(center=center, outer=outer, vertices=ring)
-    hair = 1e-9 * shortest
-    off = np.concatenate(
-        [
-            _ring_distance(r.reshape(-1, 2), ring, ends, v, 2.0 * radii[-1] + hair)
-            for v, r in zip(ring, roses, strict=True)
-        ]
-    )
-    rose = rose[(wall.inside(rose) == outer) & (off > hair)]
+    ring, rose, _ = free_rosettes(vertices, center, outer)
     for alpha in ALPHAS:
         wall = PolygonFunction(center=center, outer=outer, vertices=ring, alpha=alpha)
         if bool(np.all(radial_slope(wall, rose) > 0)):

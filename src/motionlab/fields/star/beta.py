@@ -86,6 +86,7 @@ __all__ = [
     "conjoin_at",
     "drop_collinear",
     "edge_constants",
+    "free_rosettes",
     "inside_ring",
     "monotone_polygon",
     "r_conjunction",
@@ -653,6 +654,39 @@ def radial_slope(wall: PolygonFunction, points: FloatArray) -> FloatArray:
     return np.asarray(-slope if wall.outer else slope)
 
 
+def free_rosettes(
+    vertices: FloatArray, center: FloatArray, outer: bool
+) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
+    """The points :func:`monotone_polygon` tests: rosettes round each vertex of the ring.
+
+    Radii from ``1e-6`` to ``0.25`` of the shortest edge, 720 directions, kept
+    on the free side of the polygon beyond a hair from its walls (the rays
+    along an edge lie on it). Returns the ring without collinear vertices,
+    the free points ``(K, 2)`` and whether each lies inside the ring.
+    """
+    ring = drop_collinear(vertices)
+    ends = np.roll(ring, -1, axis=0)
+    shortest = float(np.min(np.hypot(*(ends - ring).T)))
+    radii = np.geomspace(1e-6, 0.25, 12) * shortest
+    angles = np.linspace(0.0, 2.0 * np.pi, 720, endpoint=False)
+    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    roses = ring[:, None, None, :] + radii[None, :, None, None] * dirs[None, None]
+    rose = roses.reshape(-1, 2)
+    wall = PolygonFunction(center=center, outer=outer, vertices=ring)
+    # Only the edges within twice the rosette's reach of its vertex can come a
+    # hair close to a rosette point: each rosette is measured against those alone.
+    hair = 1e-9 * shortest
+    off = np.concatenate(
+        [
+            _ring_distance(r.reshape(-1, 2), ring, ends, v, 2.0 * radii[-1] + hair)
+            for v, r in zip(ring, roses, strict=True)
+        ]
+    )
+    inside = wall.inside(rose)
+    free = (inside == outer) & (off > hair)
+    return ring, rose[free], inside[free]
+
+
 def monotone_polygon(vertices: FloatArray, center: FloatArray, outer: bool) -> PolygonFunction:
     """The polygon's ``beta`` with the smallest ``alpha`` of ``ALPHAS`` that is monotone
     along the rays from ``center`` next to every vertex.
@@ -670,33 +704,13 @@ def monotone_polygon(vertices: FloatArray, center: FloatArray, outer: bool) -> P
     if no ``alpha`` passes, the last is returned and the certificate's
     ``det Dh`` check decides.
     """
-    ring = drop_collinear(vertices)
+    ring, rose, inside = free_rosettes(vertices, center, outer)
     ends = np.roll(ring, -1, axis=0)
-    shortest = float(np.min(np.hypot(*(ends - ring).T)))
-    radii = np.geomspace(1e-6, 0.25, 12) * shortest
-    angles = np.linspace(0.0, 2.0 * np.pi, 720, endpoint=False)
-    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
-    roses = ring[:, None, None, :] + radii[None, :, None, None] * dirs[None, None]
-    rose = roses.reshape(-1, 2)
-    wall = PolygonFunction(center=center, outer=outer, vertices=ring)
-    # free side, beyond a hair from the walls (the rays along an edge lie on it);
-    # only the edges within twice the rosette's reach of its vertex can come that
-    # close to a rosette point, so each rosette is measured against those alone
-    hair = 1e-9 * shortest
-    off = np.concatenate(
-        [
-            _ring_distance(r.reshape(-1, 2), ring, ends, v, 2.0 * radii[-1] + hair)
-            for v, r in zip(ring, roses, strict=True)
-        ]
-    )
-    inside = wall.inside(rose)
-    free = (inside == outer) & (off > hair)
-    rose = rose[free]
     # The segment terms do not depend on alpha: computed once, folded per alpha as
     # wall_jets folds them (the same numbers as radial_slope of each alpha's wall).
     with np.errstate(divide="ignore", invalid="ignore"):
         segs = segment_functions(rose, ring, ends, second=False)
-    sign = np.where(inside[free] != outer, -1.0, 1.0)
+    sign = np.where(inside != outer, -1.0, 1.0)
     d = rose - center
     reach = np.hypot(d[:, 0], d[:, 1])
     for alpha in ALPHAS:
