@@ -150,31 +150,139 @@ def test_matplotlib_is_imported_only_for_a_picture() -> None:
     assert done.returncode == 0, done.stderr
 
 
-def _tight_reference(fig: Figure, path: Path) -> np.ndarray:
-    fig.savefig(path, dpi=110, bbox_inches="tight")
+DPI = 110  # motionlab.plotting.world.SAVE_DPI
+PAD = round(0.1 * DPI)  # savefig.pad_inches, in pixels
+ROOM = 4.0  # inches drawn round the figure for the reference: more than any case reaches
+
+
+def _rgba(path: Path) -> np.ndarray:
     with Image.open(path) as im:
-        return np.asarray(im.convert("RGB"), dtype=float)
+        return np.asarray(im.convert("RGBA"))
 
 
-@pytest.mark.parametrize("outside", [False, True], ids=["inside", "legend-below"])
-def test_save_figure_is_savefig_tight_drawn_once(tmp_path: Path, outside: bool) -> None:
-    # save_figure crops one drawing to the tight box; matplotlib draws twice
-    # into it. Same picture: same size, same pixels up to the sub-pixel shift
-    # of the crop; a legend hung below the figure is not cut off.
+def _ink(pixels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The rows and columns holding a pixel unlike the background (the corner's)."""
+    drawn = (pixels != pixels[0, 0]).any(axis=2)
+    return np.flatnonzero(drawn.any(axis=1)), np.flatnonzero(drawn.any(axis=0))
+
+
+def _reference(fig: Figure, path: Path) -> tuple[np.ndarray, tuple[int, int]]:
+    """The contract computed independently: matplotlib draws the whole figure with
+    ROOM inches round it (a whole number of pixels); the crop is its drawn pixels'
+    extent plus the padding. Returns the crop and its top-left pixel in that drawing."""
+    from matplotlib.transforms import Bbox
+
+    fig.draw_without_rendering()  # applies each Axes' aspect, as a plain draw does
+    width, height = fig.get_size_inches()
+    box = Bbox.from_extents(-ROOM, -ROOM, width + ROOM, height + ROOM)
+    fig.savefig(path, dpi=DPI, bbox_inches=box)
+    whole = _rgba(path)
+    assert whole.shape[:2] == (round(box.height * DPI), round(box.width * DPI))
+    rows, cols = _ink(whole)
+    # The reference's room holds everything: no drawn pixel near its edge.
+    assert rows[0] > PAD and cols[0] > PAD
+    assert rows[-1] < whole.shape[0] - PAD and cols[-1] < whole.shape[1] - PAD
+    top, left = rows[0] - PAD, cols[0] - PAD
+    return whole[top : rows[-1] + 1 + PAD, left : cols[-1] + 1 + PAD], (top, left)
+
+
+def _figure_with(case: str) -> Figure:
     fig = Figure(figsize=(5.0, 3.0))
     ax = fig.subplots()
     ax.plot([0, 1, 2], [0, 1, 0], label="a path")
     ax.set_title("title")
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.6) if outside else None)
-    reference = _tight_reference(fig, tmp_path / "reference.png")
+    if case == "inside":
+        ax.legend(loc="upper center")
+    elif case == "legend-below":  # hung well below the figure: past any drawn room
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.6))
+    elif case == "legend-across":  # across the figure's lower edge
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1))
+    elif case == "suptitle-above":
+        fig.suptitle("a suptitle over the top", y=1.6)
+    elif case == "suptitle-across":
+        fig.suptitle("a suptitle over the top", y=1.04)
+    elif case in ("colorbar-beside", "colorbar-far"):
+        image = ax.imshow([[0.0, 1.0], [1.0, 0.0]], extent=(0, 2, 0, 1))
+        cax = fig.add_axes((1.04 if case == "colorbar-beside" else 1.45, 0.1, 0.04, 0.8))
+        fig.colorbar(image, cax=cax, label="value")
+    elif case == "text-far":
+        fig.text(0.5, -0.7, "a figure text well below")
+    elif case == "annotation-far":
+        ax.annotate(
+            "a note",
+            (2, 0),
+            xytext=(40, -140),
+            textcoords="offset points",
+            annotation_clip=False,
+        )
+    elif case == "text-across":
+        ax.text(1.02, 0.5, "a text across the right edge", transform=ax.transAxes)
+    elif case == "surface":
+        fig.delaxes(ax)
+        ax3 = fig.add_subplot(projection="3d")
+        grid = np.linspace(-1, 1, 12)
+        x, y = np.meshgrid(grid, grid)
+        ax3.plot_surface(x, y, x * y, cmap="viridis")
+        ax3.set_title("a surface")
+    return fig
+
+
+CASES = [
+    "inside",
+    "legend-below",
+    "legend-across",
+    "suptitle-above",
+    "suptitle-across",
+    "colorbar-beside",
+    "colorbar-far",
+    "text-far",
+    "annotation-far",
+    "text-across",
+    "surface",
+]
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_save_figure_is_the_drawn_pixels_extent_plus_the_padding(tmp_path: Path, case) -> None:
+    # save_figure draws once, with room round the figure, and crops to what is
+    # drawn; whatever reaches past the figure (legends, suptitles, colorbars,
+    # texts) is kept, as in matplotlib's savefig(bbox_inches="tight").
+    fig = _figure_with(case)
+    reference, (top, left) = _reference(fig, tmp_path / "reference.png")
     save_figure(fig, tmp_path / "once.png")
     with Image.open(tmp_path / "once.png") as im:
-        # Opaque and drawn once: written without alpha.
-        assert im.mode == ("RGBA" if outside else "RGB")
-        ours = np.asarray(im.convert("RGB"), dtype=float)
+        assert im.mode == "RGB"  # opaque: written without alpha
+    ours = _rgba(tmp_path / "once.png")
+    # Exactly the contract: the same pixels, the same size.
     assert ours.shape == reference.shape
-    assert np.abs(ours - reference).mean() < 3.0
-    # Only the legend hung below makes the picture taller than the figure (3 in).
-    assert (ours.shape[0] > 3 * 110) == outside
+    np.testing.assert_array_equal(ours, reference)
+    # Content past the figure (5 x 3 in) makes the picture larger than it.
+    past = case not in ("inside", "surface")
+    assert (ours.shape[0] > 3 * DPI or ours.shape[1] > 5 * DPI) == past
+
+    # Nothing that matplotlib's tight picture shows is cut off: every pixel
+    # it draws lies in our crop (to the sub-pixel offset of its box).
+    tight_box = fig.get_tightbbox().padded(0.1)
+    fig.savefig(tmp_path / "tight.png", dpi=DPI, bbox_inches="tight")
+    tight = _rgba(tmp_path / "tight.png")
+    rows, cols = _ink(tight)
+    height = fig.get_size_inches()[1]
+    # The tight picture's top-left corner, in pixels of the reference drawing.
+    tight_top = (ROOM + height - tight_box.y1) * DPI
+    tight_left = (ROOM + tight_box.x0) * DPI
+    assert tight_top + rows[0] >= top - 1 and tight_left + cols[0] >= left - 1
+    assert tight_top + rows[-1] + 1 <= top + ours.shape[0] + 1
+    assert tight_left + cols[-1] + 1 <= left + ours.shape[1] + 1
     # The figure is left as it was: its own canvas and resolution.
     assert fig.dpi == 100 and type(fig.canvas).__name__ == "FigureCanvasBase"
+
+
+def test_save_figure_keeps_a_transparent_background(tmp_path: Path) -> None:
+    fig = _figure_with("legend-below")
+    fig.patch.set_alpha(0.0)
+    reference, _ = _reference(fig, tmp_path / "reference.png")
+    save_figure(fig, tmp_path / "once.png")
+    with Image.open(tmp_path / "once.png") as im:
+        assert im.mode == "RGBA"
+    np.testing.assert_array_equal(_rgba(tmp_path / "once.png"), reference)
+    assert reference[0, 0, 3] == 0

@@ -53,6 +53,10 @@ OBSTACLE_COLORS = (
 
 # Resolution of every saved raster picture.
 SAVE_DPI = 110
+# Room drawn round a figure saved as PNG, in inches (see save_figure): a
+# whole number of pixels at SAVE_DPI, so the figure's own pixels are those of
+# a plain drawing.
+SAVE_MARGIN = 1.0
 
 M_LINE_COLOR = "#7B2CBF"  # purple, as in the problem set's Bug 2 figure
 CLOSEST_COLOR = "#E69F00"
@@ -313,13 +317,25 @@ def path_points(result: PlanResult, max_angle: float = math.radians(0.25)) -> np
 def save_figure(fig: Any, path: str | Path) -> None:
     """Save ``fig`` to ``path`` (format from the suffix), cropped to what it draws.
 
-    The result is matplotlib's ``savefig(bbox_inches="tight")``. That draws
-    the figure twice (once to measure, once to render), and drawing the axes,
-    their tick labels and 3-D surfaces costs more than encoding the image. A
-    PNG is therefore drawn once: the tight box is measured on that drawing
-    and the pixels are cropped to it. Only when something is drawn past the
-    figure (a legend hung below the axes), where the pixels do not exist, is
-    the figure drawn again into the measured box.
+    A PNG is drawn once, at :data:`SAVE_DPI`, with :data:`SAVE_MARGIN` inches
+    of room round the figure, and cropped to the extent of its drawn pixels
+    (those that differ from the background) plus ``savefig.pad_inches`` on
+    each side. Everything ``savefig(bbox_inches="tight")`` would show is kept,
+    content drawn past the figure included; matplotlib's tight box itself is
+    not measured, which costs about a fifth of a drawing (every tick label of
+    every axis laid out again).
+
+    Content may reach past that room only when a drawn part of it lies in the
+    room's outer band (as wide as the padding), or when an artist placed
+    freely is measured there: a figure-level artist (suptitle, figure text or
+    legend), an Axes' box (colorbars included), its titles, texts, legend
+    (unless placed in the Axes) and every other artist not clipped to it.
+    Only then is the tight box measured and the figure drawn again, with the
+    room round that box. Spines, tick labels and axis labels follow their
+    Axes' box and each other at matplotlib's pads (a few points, less than
+    the padding), so what of them reaches past the room crosses that band.
+
+    SVG and PDF files are ``savefig(bbox_inches="tight")``.
 
     Parameters
     ----------
@@ -327,61 +343,177 @@ def save_figure(fig: Any, path: str | Path) -> None:
     path : str or Path
         PNG, SVG or PDF by the suffix.
     """
-    from matplotlib.transforms import Bbox
-
     path = Path(path)
     if path.suffix.lower() != ".png":
         fig.savefig(path, dpi=SAVE_DPI, bbox_inches="tight")
         return
-    box = _draw_and_crop_png(fig, path)
-    if box is not None:
-        fig.savefig(path, dpi=SAVE_DPI, bbox_inches=Bbox(box), pil_kwargs={"compress_level": 3})
+    width, height = fig.get_size_inches()
+    room = SAVE_MARGIN
+    pixels, renderer = _drawn(fig, (-room, -room, width + room, height + room))
+    if not _room_holds(fig, pixels, renderer):
+        # The room round the tight box instead, on the figure's pixel grid
+        # (whole pixels from its corner: the same pixels as a plain drawing).
+        tight = _tight_box(fig)
+        pixels, _ = _drawn(
+            fig,
+            (
+                math.floor((tight.x0 - room) * SAVE_DPI) / SAVE_DPI,
+                math.floor((tight.y0 - room) * SAVE_DPI) / SAVE_DPI,
+                math.ceil((tight.x1 + room) * SAVE_DPI) / SAVE_DPI,
+                math.ceil((tight.y1 + room) * SAVE_DPI) / SAVE_DPI,
+            ),
+        )
+    _write_cropped_png(pixels, path)
 
 
-def _draw_and_crop_png(fig: Any, path: Path) -> Any:
-    """Draw ``fig`` once at :data:`SAVE_DPI` and write its tight crop to ``path``.
+def _drawn(fig: Any, box: tuple[float, float, float, float]) -> tuple[np.ndarray, Any]:
+    """``fig`` drawn once at :data:`SAVE_DPI` into ``box`` (inches, ``x0, y0, x1, y1``).
 
-    Returns ``None`` when written, else the padded tight box in inches
-    (``[[x0, y0], [x1, y1]]``) whose content reaches past the figure.
+    Returns the ``(rows, cols, 4)`` RGBA pixels, top row first, and the
+    renderer that drew them (it holds the text measures). Each Axes'
+    aspect is applied first, as a plain draw does (saving into a box keeps
+    the Axes where they are).
     """
-    import matplotlib as mpl
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.colors import to_rgba_array
-    from PIL import Image
+    import io
 
-    pad = float(mpl.rcParams["savefig.pad_inches"])
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.transforms import Bbox
+
+    for ax in fig.axes:
+        if ax.get_axes_locator() is None:
+            ax.apply_aspect()
+    before = fig.canvas
+    canvas = FigureCanvasAgg(fig)
+    try:
+        fig.savefig(io.BytesIO(), format="rgba", dpi=SAVE_DPI, bbox_inches=Bbox.from_extents(*box))
+        # The renderer that drew it: its size is matplotlib's rounding of the box's.
+        return np.asarray(canvas.renderer.buffer_rgba()), canvas.renderer
+    finally:
+        fig.set_canvas(before)
+
+
+def _room_holds(fig: Any, pixels: np.ndarray, renderer: Any) -> bool:
+    """Whether ``pixels`` (``fig`` drawn with :data:`SAVE_MARGIN` round it) hold all it draws.
+
+    True when the band of padding width along its edges is all background
+    (the corner's colour) and no freely placed artist (see :func:`save_figure`)
+    reaches past the room, measured with ``renderer``, which drew them.
+    """
+    flat = pixels.view(np.uint32)[..., 0]
+    corner = flat[0, 0]
+    band = _pad_pixels()
+    edges = (flat[:band], flat[-band:], flat[:, :band], flat[:, -band:])
+    if any((edge != corner).any() for edge in edges):
+        return False
+    if fig.subfigs:
+        return False
+    before_dpi = fig.dpi
+    try:
+        fig.dpi = SAVE_DPI
+        room = SAVE_MARGIN * SAVE_DPI
+        width, height = fig.bbox.width, fig.bbox.height
+        for extent in _placed_extents(fig, renderer):
+            if not np.all(np.isfinite(extent.extents)) or extent.width == extent.height == 0:
+                continue
+            if (
+                extent.x0 <= -room
+                or extent.y0 <= -room
+                or extent.x1 >= width + room
+                or extent.y1 >= height + room
+            ):
+                return False
+        return True
+    finally:
+        fig.dpi = before_dpi
+
+
+def _placed_extents(fig: Any, renderer: Any) -> Any:
+    """The display boxes of ``fig``'s freely placed artists (see :func:`save_figure`)."""
+    from matplotlib.axes import Axes
+    from matplotlib.axis import Axis
+    from matplotlib.legend import Legend
+    from matplotlib.spines import Spine
+    from matplotlib.text import Text
+
+    for artist in fig.get_children():
+        if artist is not fig.patch and not isinstance(artist, Axes) and artist.get_visible():
+            extent = artist.get_tightbbox(renderer)
+            if extent is not None:
+                yield extent
+    pending = list(fig.axes)
+    while pending:
+        ax = pending.pop()
+        if not ax.get_visible():
+            continue
+        pending.extend(ax.child_axes)
+        yield ax.get_window_extent(renderer)
+        # Its titles and texts (its axes' labels and offset texts are placed
+        # in pixels of the drawing, which lay shifted by the room).
+        for text in ax.get_children():
+            if isinstance(text, Text) and text.get_visible() and text.get_text():
+                # A 3-D text has no extent (None), as in matplotlib's tight
+                # box; an annotation left undrawn neither.
+                extent = text.get_tightbbox(renderer)
+                if extent is not None:
+                    yield extent
+        for artist in ax.get_default_bbox_extra_artists():
+            # A legend placed in its Axes (the default anchor) lies in its box.
+            inside = isinstance(artist, Legend) and artist.get_bbox_to_anchor() is ax.bbox
+            if not inside and not isinstance(artist, (Axes, Axis, Spine, Text)):
+                extent = artist.get_tightbbox(renderer)
+                if extent is not None:
+                    yield extent
+
+
+def _pad_pixels() -> int:
+    """``savefig.pad_inches`` in whole pixels at :data:`SAVE_DPI` (at least 1)."""
+    import matplotlib as mpl
+
+    return max(1, round(float(mpl.rcParams["savefig.pad_inches"]) * SAVE_DPI))
+
+
+def _tight_box(fig: Any) -> Any:
+    """matplotlib's tight box of ``fig`` (inches), measured on a drawing at :data:`SAVE_DPI`."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
     before_canvas, before_dpi = fig.canvas, fig.dpi
     canvas = FigureCanvasAgg(fig)
     try:
         fig.dpi = SAVE_DPI
         canvas.draw()
-        content = fig.get_tightbbox(canvas.get_renderer())
-        box = content.padded(pad)
-        width, height = fig.get_size_inches()
-        if content.x0 < 0 or content.y0 < 0 or content.x1 > width or content.y1 > height:
-            return box.get_points()
-        drawn = np.asarray(canvas.buffer_rgba())
-        # The padding may reach past the figure, where savefig draws only the
-        # background: start from it and copy the drawn pixels over. Pixel
-        # rows count from the top and savefig keeps the bottom edge; its size
-        # is whole pixels of the box.
-        rows, cols = int(box.height * SAVE_DPI), int(box.width * SAVE_DPI)
-        top = round(drawn.shape[0] - rows - box.y0 * SAVE_DPI)
-        left = round(box.x0 * SAVE_DPI)
-        pixels = np.empty((rows, cols, 4), dtype=np.uint8)
-        pixels[:] = np.round(255 * to_rgba_array(fig.get_facecolor())[0]).astype(np.uint8)
-        r0, c0 = max(top, 0), max(left, 0)
-        r1, c1 = min(top + rows, drawn.shape[0]), min(left + cols, drawn.shape[1])
-        pixels[r0 - top : r1 - top, c0 - left : c1 - left] = drawn[r0:r1, c0:c1]
-        # An opaque picture is written without its alpha channel: a quarter
-        # less to compress, and zlib level 3 is a third faster than the
-        # default 6 for files of about the same size.
-        image = Image.fromarray(pixels[..., :3] if pixels[..., 3].min() == 255 else pixels)
-        image.save(path, format="png", dpi=(SAVE_DPI, SAVE_DPI), compress_level=3)
-        return None
+        return fig.get_tightbbox(canvas.get_renderer()).frozen()
     finally:
         fig.dpi = before_dpi
         fig.set_canvas(before_canvas)
+
+
+def _write_cropped_png(pixels: np.ndarray, path: Path) -> None:
+    """Write the drawn part of ``pixels`` plus ``savefig.pad_inches`` round it as a PNG.
+
+    The background is the corner's colour; the padding that reaches past
+    ``pixels`` is background. A picture of background only is written whole.
+    """
+    from PIL import Image
+
+    flat = pixels.view(np.uint32)[..., 0]
+    drawn = flat != flat[0, 0]
+    rows, cols = np.flatnonzero(drawn.any(axis=1)), np.flatnonzero(drawn.any(axis=0))
+    if len(rows):
+        pad = _pad_pixels()
+        top, bottom = rows[0] - pad, rows[-1] + 1 + pad
+        left, right = cols[0] - pad, cols[-1] + 1 + pad
+        crop = np.empty((bottom - top, right - left, 4), dtype=np.uint8)
+        crop[:] = pixels[0, 0]
+        r0, c0 = max(top, 0), max(left, 0)
+        r1, c1 = min(bottom, pixels.shape[0]), min(right, pixels.shape[1])
+        crop[r0 - top : r1 - top, c0 - left : c1 - left] = pixels[r0:r1, c0:c1]
+    else:
+        crop = pixels
+    # An opaque picture is written without its alpha channel: a quarter
+    # less to compress, and zlib level 3 is a third faster than the
+    # default 6 for files of about the same size.
+    image = Image.fromarray(crop[..., :3] if crop[..., 3].min() == 255 else crop)
+    image.save(path, format="png", dpi=(SAVE_DPI, SAVE_DPI), compress_level=3)
 
 
 def plot_world(world: World, path: str | Path | None = None, *, ax: Any = None) -> Any:
