@@ -131,7 +131,10 @@ def test_a_killed_run_leaves_a_consistent_database_and_resumes(
     # A world's runs are committed together: no world is half done.
     per_world = conn.execute("SELECT COUNT(*) FROM runs GROUP BY world_id").fetchall()
     assert {n for (n,) in per_world} == {len(CHEAP_PLANNERS)}
-    assert conn.execute("SELECT COUNT(*) FROM worlds").fetchone()[0] == worlds
+    # A world is committed with its runs: every stored world has all of them.
+    assert conn.execute("SELECT world_id FROM worlds ORDER BY world_id").fetchall() == (
+        conn.execute("SELECT DISTINCT world_id FROM runs ORDER BY world_id").fetchall()
+    )
     (finished,) = conn.execute("SELECT finished FROM experiments").fetchone()
     assert finished is None
     before = conn.execute("SELECT * FROM runs ORDER BY world_id, planner").fetchall()
@@ -144,6 +147,7 @@ def test_a_killed_run_leaves_a_consistent_database_and_resumes(
         rows = bench.runs((*bench.comparable_runs()[0].keys(), "elapsed_s", "experiment_id"))
         assert len(rows) == total
         assert len({(r["world_id"], r["planner"]) for r in rows}) == total
+        assert len(bench.worlds()) == worlds
         assert [e["finished"] is not None for e in bench.experiments()] == [False, True]
         assert check_lengths(rows, bench.worlds()) >= worlds
     conn = sqlite3.connect(db)

@@ -70,7 +70,10 @@ __all__ = [
 
 Rows = list[dict[str, Any]]
 Batch = tuple[WorldTask, ...]
-TaskFunction = Callable[[Batch], Rows]
+# An engine runs one function on each task it is given; it sees neither
+# what a task holds nor what the function returns (a batch and its rows, or
+# a WorldSpan and its worlds and rows).
+TaskFunction = Callable[[Any], Any]
 
 ENGINES = ("serial", "local", "dask")
 
@@ -163,22 +166,22 @@ def _dask_worker_start(parent: int, planners: Sequence[str]) -> None:
 class Engine(Protocol):
     """An open engine: submit tasks, then iterate over their results."""
 
-    def submit(self, batch: Batch) -> None:
+    def submit(self, task: Any) -> None:
         """Queue one task."""
 
-    def results(self) -> Iterator[Rows]:
-        """Each submitted task's rows, as tasks finish, until all are done."""
+    def results(self) -> Iterator[Any]:
+        """Each submitted task's result (its function's value) as tasks finish, until all are."""
 
 
 class _Serial:
     def __init__(self, function: TaskFunction) -> None:
         self._function = function
-        self._queue: list[Batch] = []
+        self._queue: list[Any] = []
 
-    def submit(self, batch: Batch) -> None:
-        self._queue.append(batch)
+    def submit(self, task: Any) -> None:
+        self._queue.append(task)
 
-    def results(self) -> Iterator[Rows]:
+    def results(self) -> Iterator[Any]:
         while self._queue:
             yield self._function(self._queue.pop(0))
 
@@ -187,28 +190,28 @@ class _Local:
     def __init__(self, pool: ProcessPoolExecutor, function: TaskFunction) -> None:
         self._pool = pool
         self._function = function
-        self._pending: set[Future[Rows]] = set()
+        self._pending: set[Future[Any]] = set()
 
-    def submit(self, batch: Batch) -> None:
-        self._pending.add(self._pool.submit(self._function, batch))
+    def submit(self, task: Any) -> None:
+        self._pending.add(self._pool.submit(self._function, task))
 
-    def results(self) -> Iterator[Rows]:
+    def results(self) -> Iterator[Any]:
         while self._pending:
             done, self._pending = wait(self._pending, return_when=FIRST_COMPLETED)
             for future in done:
                 yield future.result()
 
 
-def _run_pickled(function: TaskFunction, batch: bytes) -> bytes:
-    """``function`` of a pickled batch, its rows pickled: what a Dask task runs.
+def _run_pickled(function: TaskFunction, task: bytes) -> bytes:
+    """``function`` of a pickled task, its result pickled: what a Dask task runs.
 
     Dask sees one bytes object each way, which it sends as it is, instead
     of walking a batch of worlds and a list of rows to check, measure and
     serialise every object in them (a third of a worker's time on small
     worlds).
     """
-    rows = function(pickle.loads(batch))
-    return pickle.dumps(rows, protocol=pickle.HIGHEST_PROTOCOL)
+    result = function(pickle.loads(task))
+    return pickle.dumps(result, protocol=pickle.HIGHEST_PROTOCOL)
 
 
 class _Dask:
@@ -219,20 +222,19 @@ class _Dask:
         # Workers still registering with the scheduler, waited for before any result.
         self._starting = starting
 
-    def submit(self, batch: Batch) -> None:
-        payload = pickle.dumps(batch, protocol=pickle.HIGHEST_PROTOCOL)
+    def submit(self, task: Any) -> None:
+        payload = pickle.dumps(task, protocol=pickle.HIGHEST_PROTOCOL)
         future = self._client.submit(_run_pickled, self._function, payload, pure=False)
         self._futures.append(future)
 
-    def results(self) -> Iterator[Rows]:
+    def results(self) -> Iterator[Any]:
         distributed = _import_dask()
         if self._starting:
             self._client.wait_for_workers(self._starting, timeout=WORKER_START_TIMEOUT_S)
             self._starting = 0
         futures, self._futures = self._futures, []
         for future in distributed.as_completed(futures):
-            rows: Rows = pickle.loads(future.result())
-            yield rows
+            yield pickle.loads(future.result())
 
     def cancel(self) -> None:
         self._client.cancel(self._futures)

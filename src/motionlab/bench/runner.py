@@ -2,21 +2,21 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence, Set
+from contextlib import ExitStack
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from motionlab.bench.engines import batch_sizes, check_engine, open_engine
-from motionlab.bench.storage import BenchDB
-from motionlab.bench.tasks import OPTIMUM_PLANNER, WorldRecord, WorldTask, iter_worlds
+from motionlab.bench.storage import BenchDB, now
+from motionlab.bench.tasks import OPTIMUM_PLANNER, WorldSpan, draw_world, iter_worlds, run_span
 from motionlab.errors import ParameterError
 from motionlab.planners.registry import WORKSPACE_PLANNERS, get_planner
 from motionlab.specs import check_whole
 
-__all__ = ["MAX_WORLDS", "BenchConfig", "BenchSummary", "run_benchmark"]
+__all__ = ["MAX_WORLDS", "BenchConfig", "BenchSummary", "experiment_spans", "run_benchmark"]
 
-# Worlds are generated (and stored) up front: a budget, so that a typo such as
-# 1e12 is an error instead of an endless generation.
+# A budget, so that a typo such as 1e12 is an error instead of an endless run.
 MAX_WORLDS = 1_000_000
 # Called after each stored batch with (runs finished so far, runs to do in this invocation).
 Progress = Callable[[int, int], None]
@@ -93,6 +93,59 @@ class BenchSummary:
     runs_taken: int = 0
 
 
+def experiment_spans(
+    config: BenchConfig, workers: int, done: Set[tuple[str, str]] = frozenset()
+) -> tuple[list[WorldSpan], int]:
+    """The engine tasks of an experiment (in submission order) and how many runs they hold.
+
+    Each task is a :class:`~motionlab.bench.tasks.WorldSpan` of worlds that
+    its worker draws itself, sized by :func:`~motionlab.bench.engines.batch_sizes`.
+    ``done`` holds the ``(world_id, planner)`` runs stored already: only
+    then are the worlds drawn here too, to learn their ids, and a world
+    whose every run is stored is left out. Otherwise only the first world
+    is drawn here, as a check: an obstacle density that cannot be met is
+    an error before any worker starts.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown kind, or a world drawn here that cannot be drawn.
+    """
+    planners = config.planners
+    indexes: Sequence[int] = range(config.worlds)
+    stored: dict[int, tuple[str, ...]] = {}
+    pending = config.worlds * len(planners)
+    if not done:
+        draw_world(config.kind, config.seed, 0, config.obstacles)
+    else:
+        left: list[int] = []
+        worlds = iter_worlds(config.kind, config.seed, config.worlds, config.obstacles)
+        for index, r in enumerate(worlds):
+            ran = tuple(p for p in planners if (r.world_id, p) in done)
+            pending -= len(ran)
+            if len(ran) < len(planners):
+                left.append(index)
+                if ran:
+                    stored[index] = ran
+        indexes = left
+    spans: list[WorldSpan] = []
+    lo = 0
+    for size in batch_sizes(len(indexes), workers):
+        part = indexes[lo : lo + size]
+        spans.append(
+            WorldSpan(
+                config.kind,
+                config.seed,
+                config.obstacles,
+                part,
+                planners,
+                {i: stored[i] for i in part if i in stored},
+            )
+        )
+        lo += size
+    return spans, pending
+
+
 def run_benchmark(
     config: BenchConfig,
     db_path: str | Path,
@@ -105,12 +158,14 @@ def run_benchmark(
     """Run (or resume) an experiment and store every run in the database at ``db_path``.
 
     The engine starts first, so that its workers import the planners while
-    the worlds are generated here; each batch of worlds goes to the workers
-    as soon as it is drawn. Once every world is drawn (a world that cannot
-    be drawn is an error before anything is written), the worlds are stored,
-    then each finished batch's rows in one transaction. Killing the process
-    at any point leaves a consistent database, and calling this again with
-    the same ``config`` runs only what is missing.
+    this process submits the tasks (:func:`experiment_spans`: each worker
+    draws its own worlds). Each finished task's worlds and rows are stored
+    in one transaction as it arrives, while the workers go on. Killing the
+    process at any point leaves a consistent database, and calling this
+    again with the same ``config`` runs only what is missing. The database
+    is first written when the first task's rows arrive: a world that a
+    worker cannot draw (a density met by the first world but not by a
+    later one) fails the run with the runs of the tasks before it stored.
 
     Parameters
     ----------
@@ -136,49 +191,49 @@ def run_benchmark(
     Raises
     ------
     ParameterError
-        On bad parameters, before anything is written.
+        On bad parameters, before anything is written; when a world cannot
+        be drawn.
     """
     from motionlab import __version__
 
     check_engine(engine, workers, scheduler)
     # Read-only: an unreadable database must fail before anything is written.
     done = BenchDB.stored_runs_in(db_path)
-    # Sizes of the tasks as they fill (a resumed experiment has fewer worlds to do).
-    sizes = iter(batch_sizes(config.worlds, workers))
-    size = next(sizes)
-    with open_engine(engine, workers, scheduler=scheduler, planners=config.planners) as running:
-        records: list[WorldRecord] = []
-        batch: list[WorldTask] = []
-        pending = 0
-        for r in iter_worlds(config.kind, config.seed, config.worlds, config.obstacles):
-            records.append(r)
-            todo = tuple(p for p in config.planners if (r.world_id, p) not in done)
-            if todo:
-                batch.append(WorldTask(r.world_id, r.world, todo, r.parsed))
-                pending += len(todo)
-            if len(batch) == size:
-                running.submit(tuple(batch))
-                batch = []
-                size = next(sizes, size)
-        if batch:
-            running.submit(tuple(batch))
-        total = len(records) * len(config.planners)
-        arguments = {
-            **asdict(config),
-            "engine": engine,
-            "workers": workers,
-            "scheduler": scheduler,
-        }
-        with BenchDB(db_path) as db:
-            experiment = db.start_experiment(__version__, arguments)
-            db.add_worlds(records)
-            stored = finished = 0
+    spans, pending = experiment_spans(config, workers, done)
+    started = now()
+    arguments = {
+        **asdict(config),
+        "engine": engine,
+        "workers": workers,
+        "scheduler": scheduler,
+    }
+    total = config.worlds * len(config.planners)
+    stored = finished = 0
+    with ExitStack() as stack:
+        db: BenchDB | None = None
+        experiment = 0
+
+        def open_db() -> BenchDB:
+            nonlocal experiment
+            opened = stack.enter_context(BenchDB(db_path))
+            experiment = opened.start_experiment(__version__, arguments, started)
+            return opened
+
+        with open_engine(
+            engine, workers, scheduler=scheduler, planners=config.planners, function=run_span
+        ) as running:
+            for span in spans:
+                running.submit(span)
             if progress is not None:
                 progress(0, pending)
-            for rows in running.results():
-                stored += db.add_runs(rows, experiment)
+            for worlds, rows in running.results():
+                db = db or open_db()
+                stored += db.add_runs(rows, experiment, worlds)
                 finished += len(rows)
                 if progress is not None:
                     progress(finished, pending)
-            db.finish_experiment(experiment)
-    return BenchSummary(experiment, len(records), total, total - pending, stored, finished - stored)
+        db = db or open_db()
+        db.finish_experiment(experiment)
+    return BenchSummary(
+        experiment, config.worlds, total, total - pending, stored, finished - stored
+    )

@@ -29,11 +29,11 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
 
-from motionlab.bench.tasks import RUN_COLUMNS, TIMING_COLUMNS, WorldRecord
+from motionlab.bench.tasks import RUN_COLUMNS, TIMING_COLUMNS, WorldRecord, WorldRow
 from motionlab.errors import ParameterError
 from motionlab.planners.registry import PLANNERS
 
-__all__ = ["SCHEMA_VERSION", "BenchDB", "machine_description"]
+__all__ = ["SCHEMA_VERSION", "BenchDB", "machine_description", "now"]
 
 SCHEMA_VERSION = 2
 """2 added ``runs.budget_unit``; a version-1 database is still read (and upgraded
@@ -80,7 +80,8 @@ def machine_description() -> str:
     )
 
 
-def _now() -> str:
+def now() -> str:
+    """The time now (UTC, ISO 8601, seconds): how the ``experiments`` table stamps times."""
     return datetime.now(timezone.utc).isoformat(timespec="seconds")
 
 
@@ -241,12 +242,22 @@ class BenchDB:
             raise
         self._conn.execute("COMMIT")
 
-    def start_experiment(self, version: str, arguments: Mapping[str, Any]) -> int:
-        """Record a new experiment; return its id."""
+    def start_experiment(
+        self, version: str, arguments: Mapping[str, Any], started: str | None = None
+    ) -> int:
+        """Record a new experiment; return its id.
+
+        ``started`` is its start time as :func:`now` gave it (by default, now).
+        """
         with self._transaction():
             cursor = self._conn.execute(
                 "INSERT INTO experiments (version, machine, started, arguments) VALUES (?,?,?,?)",
-                (version, machine_description(), _now(), json.dumps(arguments, sort_keys=True)),
+                (
+                    version,
+                    machine_description(),
+                    started if started is not None else now(),
+                    json.dumps(arguments, sort_keys=True),
+                ),
             )
         assert cursor.lastrowid is not None
         return cursor.lastrowid
@@ -256,26 +267,36 @@ class BenchDB:
         with self._transaction():
             self._conn.execute(
                 "UPDATE experiments SET finished = ? WHERE experiment_id = ?",
-                (_now(), experiment_id),
+                (now(), experiment_id),
             )
 
     def add_worlds(self, records: Iterable[WorldRecord]) -> None:
         """Store the worlds not stored yet (an id is a content hash: same id, same world)."""
         with self._transaction():
-            self._conn.executemany(
-                "INSERT OR IGNORE INTO worlds (world_id, seed, kind, world) VALUES (?,?,?,?)",
-                [(r.world_id, r.seed, r.kind, r.json_text) for r in records],
-            )
+            self._insert_worlds((r.world_id, r.seed, r.kind, r.json_text) for r in records)
+
+    def _insert_worlds(self, rows: Iterable[WorldRow]) -> None:
+        self._conn.executemany(
+            "INSERT OR IGNORE INTO worlds (world_id, seed, kind, world) VALUES (?,?,?,?)", rows
+        )
 
     def stored_runs(self) -> set[tuple[str, str]]:
         """``(world_id, planner)`` of every stored run."""
         return {(w, p) for w, p in self._conn.execute("SELECT world_id, planner FROM runs")}
 
-    def add_runs(self, rows: Sequence[Mapping[str, Any]], experiment_id: int) -> int:
+    def add_runs(
+        self,
+        rows: Sequence[Mapping[str, Any]],
+        experiment_id: int,
+        worlds: Iterable[WorldRow] = (),
+    ) -> int:
         """Store one batch of runs in one transaction; return how many were new.
 
         A run already stored (another process on the same file got there
         first) is kept and the new one dropped, so no run is ever duplicated.
+        ``worlds`` (``worlds`` table rows: id, seed, kind, JSON text) are
+        stored first in the same transaction, those not stored yet, so that
+        a batch's runs never lack their worlds.
         """
         columns = (*RUN_COLUMNS, "experiment_id")
         sql = (
@@ -286,6 +307,7 @@ class BenchDB:
             "ON CONFLICT (world_id, planner) DO NOTHING"
         )
         with self._transaction():
+            self._insert_worlds(worlds)
             before = self._conn.total_changes
             self._conn.executemany(
                 sql, [(*(row[c] for c in RUN_COLUMNS), experiment_id) for row in rows]

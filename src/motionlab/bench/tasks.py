@@ -40,14 +40,19 @@ __all__ = [
     "RUN_COLUMNS",
     "TIMING_COLUMNS",
     "WorldRecord",
+    "WorldRow",
+    "WorldSpan",
     "WorldTask",
+    "check_kind",
     "default_params",
+    "draw_world",
     "iter_worlds",
     "make_worlds",
     "optimal_length",
     "preload",
     "run_batch",
     "run_one",
+    "run_span",
     "run_world",
     "world_id",
     "world_json",
@@ -153,30 +158,50 @@ def world_id(world: Mapping[str, Any]) -> str:
     return _text_id(world_json(world))
 
 
-def iter_worlds(
-    kind: str, seed: int, count: int, obstacles: tuple[int, int]
-) -> Iterator[WorldRecord]:
-    """The ``count`` worlds of an experiment, one at a time, each drawn from its own seed.
+def check_kind(kind: str) -> None:
+    """Raise :class:`ParameterError` unless ``kind`` is a kind of random world."""
+    if kind not in WORLD_KINDS:
+        # random_world names the allowed kinds; call it for its message.
+        random_world(kind, 0)
+
+
+def draw_world(kind: str, seed: int, index: int, obstacles: tuple[int, int]) -> WorldRecord:
+    """World ``index`` of an experiment, drawn from its own seed (:func:`world_seed`).
+
+    A function of its arguments alone: any process draws the same world,
+    with the same id and text.
 
     Raises
     ------
     ParameterError
         For an unknown ``kind`` or an obstacle density that cannot be met.
     """
-    if kind not in WORLD_KINDS:
-        # random_world names the allowed kinds; call it for its message.
-        random_world(kind, 0)
+    check_kind(kind)
+    s = world_seed(seed, index)
+    try:
+        world = random_world(kind, s, n_obstacles=obstacles)
+    except ParameterError as err:
+        lo, hi = obstacles
+        raise ParameterError(f"obstacles {lo}-{hi}: world {index} (seed {s}): {err}") from None
+    data = world_to_dict(world)
+    data["name"] = f"random {kind} world {index} of seed {seed}"
+    text = world_json(data)
+    return WorldRecord(_text_id(text), s, kind, data, world, text)
+
+
+def iter_worlds(
+    kind: str, seed: int, count: int, obstacles: tuple[int, int]
+) -> Iterator[WorldRecord]:
+    """The ``count`` worlds of an experiment, one at a time (:func:`draw_world`).
+
+    Raises
+    ------
+    ParameterError
+        For an unknown ``kind`` or an obstacle density that cannot be met.
+    """
+    check_kind(kind)  # before the first world is asked for
     for index in range(count):
-        s = world_seed(seed, index)
-        try:
-            world = random_world(kind, s, n_obstacles=obstacles)
-        except ParameterError as err:
-            lo, hi = obstacles
-            raise ParameterError(f"obstacles {lo}-{hi}: world {index} (seed {s}): {err}") from None
-        data = world_to_dict(world)
-        data["name"] = f"random {kind} world {index} of seed {seed}"
-        text = world_json(data)
-        yield WorldRecord(_text_id(text), s, kind, data, world, text)
+        yield draw_world(kind, seed, index, obstacles)
 
 
 def make_worlds(
@@ -322,3 +347,58 @@ def run_world(task: WorldTask) -> list[dict[str, Any]]:
 def run_batch(batch: Sequence[WorldTask]) -> list[dict[str, Any]]:
     """The rows of several worlds' tasks (one engine task: fewer round trips)."""
     return [row for task in batch for row in run_world(task)]
+
+
+# A row of the ``worlds`` table: world_id, seed, kind, the world's JSON text.
+WorldRow = tuple[str, int, str, str]
+
+
+@dataclass(frozen=True, slots=True)
+class WorldSpan:
+    """Worlds of an experiment to draw and run where the task runs (an engine task).
+
+    A few integers travel to the worker instead of the worlds: it draws
+    each world itself (:func:`draw_world`, the same world in any process)
+    and sends back the world's text with its rows.
+
+    Parameters
+    ----------
+    kind : str
+    seed : int
+    obstacles : (int, int)
+        The experiment's, as in :func:`draw_world`.
+    indexes : sequence of int
+        The worlds to draw (a ``range`` for consecutive ones).
+    planners : tuple of str
+        The planners to run on each world, in order.
+    done : mapping of int to tuple of str, optional
+        Per world index, the planners whose runs are stored already (a
+        resumed experiment): they are not run again.
+    """
+
+    kind: str
+    seed: int
+    obstacles: tuple[int, int]
+    indexes: Sequence[int]
+    planners: tuple[str, ...]
+    done: Mapping[int, tuple[str, ...]] = field(default_factory=dict)
+
+
+def run_span(span: WorldSpan) -> tuple[list[WorldRow], list[dict[str, Any]]]:
+    """Draw each world of ``span`` and run its pending planners: its worlds' rows, its runs' rows.
+
+    Raises
+    ------
+    ParameterError
+        When a world cannot be drawn (:func:`draw_world`).
+    """
+    worlds: list[WorldRow] = []
+    rows: list[dict[str, Any]] = []
+    for index in span.indexes:
+        record = draw_world(span.kind, span.seed, index, span.obstacles)
+        stored = span.done.get(index, ())
+        todo = tuple(p for p in span.planners if p not in stored)
+        worlds.append((record.world_id, record.seed, record.kind, record.json_text))
+        if todo:
+            rows.extend(run_world(WorldTask(record.world_id, record.world, todo, record.parsed)))
+    return worlds, rows
