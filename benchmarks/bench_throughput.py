@@ -3,7 +3,8 @@
 Prints one JSON object. The workload is issue 13's: 2 000 random disk worlds
 (``BENCH_WORLDS`` overrides the count) with Bug2, each run stored with its
 world's exact optimum. The baseline is the same tasks run one after another
-in this process (no engine, no database). For each engine and worker count:
+in this process (no engine, no database): each task draws its worlds and runs
+them, as a worker does. For each engine and worker count:
 
 - ``end_to_end_runs_per_s``: runs over the whole ``run_benchmark`` call, including
   drawing the worlds, starting the pool or the Dask cluster and writing SQLite,
@@ -12,11 +13,10 @@ in this process (no engine, no database). For each engine and worker count:
   Only the imports of motionlab's bench modules and, for Dask, of ``distributed``
   come before the clock (``import_s``: the time of the latter, which the command
   adds to a Dask run; ``end_to_end_with_import_runs_per_s`` counts it);
-- ``steady_runs_per_s``: the same tasks, their worlds drawn beforehand, on a fresh
-  engine (:func:`~motionlab.bench.engines.run_tasks`, no database): runs finished
-  after the first batch over the time from the first batch's rows to the last's
-  (start-up excluded). Within ``run_benchmark`` rows wait until every world is
-  drawn, so its own marks would count a queue of finished rows as throughput;
+- ``steady_runs_per_s``: the same tasks on a fresh engine
+  (:func:`~motionlab.bench.engines.open_engine`, no database): runs finished
+  after the first task over the time from the first task's rows to the last's
+  (start-up excluded);
 - ``vs_serial``: steady throughput over the serial baseline.
 
 ``scaling`` per engine is steady throughput with 2 workers over that with 1
@@ -27,7 +27,8 @@ records the load average at the start and at the end).
 it started (user + system, from ``getrusage``) over the end-to-end call, per
 run: on a machine shared with other jobs it is what a run costs end to end,
 and with 2 workers ``cpus / cpu_s_per_run`` bounds the rate the machine's cores
-could give if nothing else ran.
+could give if nothing else ran. ``main_cpu_s_per_run`` is the measuring
+process's share (submitting, storing, and for Dask the scheduler and client).
 """
 
 from __future__ import annotations
@@ -42,9 +43,9 @@ import time
 from pathlib import Path
 from typing import Any
 
-from motionlab.bench.engines import run_tasks
-from motionlab.bench.runner import BenchConfig, run_benchmark
-from motionlab.bench.tasks import WorldTask, make_worlds, run_batch
+from motionlab.bench.engines import open_engine
+from motionlab.bench.runner import BenchConfig, experiment_spans, run_benchmark
+from motionlab.bench.tasks import WorldSpan, run_span
 
 CONFIG = BenchConfig(
     worlds=int(os.environ.get("BENCH_WORLDS", "2000")),
@@ -55,31 +56,30 @@ CONFIG = BenchConfig(
 )
 
 
-def make_tasks() -> list[WorldTask]:
-    """The experiment's tasks, every world drawn."""
-    records = make_worlds(CONFIG.kind, CONFIG.seed, CONFIG.worlds, CONFIG.obstacles)
-    return [WorldTask(r.world_id, r.world, CONFIG.planners, r.parsed) for r in records]
-
-
-def steady(engine: str, workers: int, tasks: list[WorldTask]) -> float:
-    """Runs per second after the first batch's rows, the worlds drawn beforehand."""
+def steady(engine: str, workers: int) -> float:
+    """Runs per second after the first task's rows, on a fresh engine."""
+    spans, _ = experiment_spans(CONFIG, workers)
     marks: list[tuple[float, int]] = []
     done = 0
-    for rows in run_tasks(engine, tasks, workers):
-        done += len(rows)
-        marks.append((time.perf_counter(), done))
+    with open_engine(engine, workers, planners=CONFIG.planners, function=run_span) as running:
+        for span in spans:
+            running.submit(span)
+        for _, rows in running.results():
+            done += len(rows)
+            marks.append((time.perf_counter(), done))
     (t_first, n_first), (t_last, n_last) = marks[0], marks[-1]
     return (n_last - n_first) / (t_last - t_first) if t_last > t_first else float("nan")
 
 
 def serial_baseline() -> float:
     """Runs per second of the tasks run in this process, one after another."""
-    tasks = make_tasks()
-    # One untimed task first: the workers' imports fall in their start-up,
+    spans, runs = experiment_spans(CONFIG, 1)
+    # One untimed world first: the workers' imports fall in their start-up,
     # which the steady figures leave out, so the baseline leaves them out too.
-    run_batch(tasks[:1])
+    run_span(WorldSpan(CONFIG.kind, CONFIG.seed, CONFIG.obstacles, range(1), CONFIG.planners))
     began = time.perf_counter()
-    runs = len(run_batch(tasks))
+    for span in spans:
+        run_span(span)
     return runs / (time.perf_counter() - began)
 
 
@@ -96,7 +96,7 @@ def end_to_end(engine: str, workers: int, db: Path) -> dict[str, Any]:
     if engine == "dask":
         import distributed  # noqa: F401  (the command imports it before any work too)
     imported = time.perf_counter() - began
-    cpu_began = cpu_s()
+    cpu_began, main_began = cpu_s(), time.process_time()
     began = time.perf_counter()
     summary = run_benchmark(CONFIG, db, engine=engine, workers=workers)
     elapsed = time.perf_counter() - began
@@ -105,19 +105,20 @@ def end_to_end(engine: str, workers: int, db: Path) -> dict[str, Any]:
         "end_to_end_s": elapsed,
         "end_to_end_runs_per_s": summary.runs_stored / elapsed,
         "cpu_s_per_run": (cpu_s() - cpu_began) / summary.runs_stored,
+        "main_cpu_s_per_run": (time.process_time() - main_began) / summary.runs_stored,
         "import_s": imported,
         # What the command takes, Dask's import included.
         "end_to_end_with_import_runs_per_s": summary.runs_stored / (elapsed + imported),
     }
 
 
-def measure(engine: str, workers: int, folder: Path, tasks: list[WorldTask]) -> dict[str, Any]:
+def measure(engine: str, workers: int, folder: Path) -> dict[str, Any]:
     """One fresh experiment on ``engine`` (end to end, in a new interpreter), then steady."""
     db = folder / f"{engine}-{workers}.sqlite"
     child = [sys.executable, __file__, "--end-to-end", engine, str(workers), str(db)]
     done = subprocess.run(child, capture_output=True, text=True, check=True)
     figures: dict[str, Any] = json.loads(done.stdout)
-    figures["steady_runs_per_s"] = steady(engine, workers, tasks)
+    figures["steady_runs_per_s"] = steady(engine, workers)
     return figures
 
 
@@ -135,10 +136,9 @@ def main() -> None:
         },
         "serial_runs_per_s": baseline,
     }
-    tasks = make_tasks()
     with tempfile.TemporaryDirectory() as tmp:
         for engine in ("local", "dask"):
-            figures = {str(w): measure(engine, w, Path(tmp), tasks) for w in (1, 2)}
+            figures = {str(w): measure(engine, w, Path(tmp)) for w in (1, 2)}
             for f in figures.values():
                 f["vs_serial"] = f["steady_runs_per_s"] / baseline
             one, two = figures["1"]["steady_runs_per_s"], figures["2"]["steady_runs_per_s"]
