@@ -11,6 +11,8 @@ import math
 from pathlib import Path
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from motionlab.cli.common import (
     CommandError,
@@ -20,6 +22,7 @@ from motionlab.cli.common import (
     check_output_folder,
     emit_json,
     flag_errors,
+    format_point,
     parse_number,
     parse_point,
     world_from_args,
@@ -158,3 +161,22 @@ def test_add_world_arguments_without_points() -> None:
     add_world_arguments(parser, points=False)
     assert {a.dest for a in parser._actions} >= {"world", "circles"}
     assert "start" not in {a.dest for a in parser._actions}
+
+
+@given(st.floats(-1e6, 1e6), st.floats(-1e6, 1e6), st.integers(0, 12))
+def test_format_point_is_fixed_point_formatting_with_no_negative_zero(
+    x: float, y: float, digits: int
+) -> None:
+    # Python's own formatting, independently, with its "-0.00" (a negative number that
+    # rounds to zero) read as zero.
+    def fixed(v: float) -> str:
+        text = f"{v:.{digits}f}"
+        return text[1:] if text.startswith("-") and float(text) == 0 else text
+
+    assert format_point((x, y), digits) == f"({fixed(x)}, {fixed(y)})"
+
+
+def test_format_point_examples() -> None:
+    assert format_point((-5.2e-15, -1.6e-21), 10) == "(0.0000000000, 0.0000000000)"
+    assert format_point((-0.00004, 3.68232780383), 4) == "(0.0000, 3.6823)"
+    assert format_point((-0.00006, 2.0), 4) == "(-0.0001, 2.0000)"

@@ -54,12 +54,25 @@ def test_critical_points_json(examples_dir) -> None:
     assert [p["kind"] for p in points] == ["minimum", "saddle"]
     assert points[1]["point"][0] == pytest.approx(3.682327803828, abs=1e-10)
     assert set(points[0]) == {"point", "kind", "value", "smooth"}
+    # The goal lies on the obstacle's Q* shell, where the Hessian jumps: no Hessian there.
+    assert [p["smooth"] for p in points] == [False, True]
     # The default region (the box of start, goal and obstacle grown by 2 Q*) holds
     # every critical point: beyond Q* of the obstacle only the attraction acts, whose
     # gradient vanishes at the goal alone. So the count is the plane-minus-one-disk
     # Morse relation: minima - saddles + maxima = 1 - 1.
     kinds = [p["kind"] for p in points]
     assert kinds.count("minimum") - kinds.count("saddle") + kinds.count("maximum") == 0
+
+
+def test_critical_points_text_prints_the_goal_at_zero_without_a_minus_sign(examples_dir) -> None:
+    # The search finds the goal's minimum a few 1e-15 off (0, 0); printed to 10 decimals
+    # that is zero, and a "-0.0000000000" would read as a different point.
+    out = problem3_field(examples_dir, "--critical-points")
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.splitlines()
+    assert lines[0].startswith("minimum  (0.0000000000, 0.0000000000)  value ")
+    assert lines[1].startswith("saddle   (3.6823278038, 0.0000000000)  value 3.29070609")
+    assert "-0.0" not in out.stdout
 
 
 def test_flags_override_world_parameters(examples_dir) -> None:

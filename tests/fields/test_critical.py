@@ -167,6 +167,12 @@ def test_problem3_critical_points(examples_dir) -> None:
     assert [c.kind for c in found] == ["minimum", "saddle"]
     goal, saddle = found
     assert goal.point == pytest.approx((0.0, 0.0), abs=1e-12) and goal.value <= 1e-24
+    # The goal lies on the obstacle's Q* shell (its distance to the disk is 1 = Q*):
+    # the repulsion's second derivative jumps there, from eta / Q*^4 = 1 inside the
+    # shell to 0 outside, so no Hessian exists and the minimum is not smooth.
+    assert world.clearance(np.array([0.0, 0.0])) == pytest.approx(1.0, abs=1e-15)
+    assert goal.smooth is False and all(np.isnan(goal.eigenvalues))
+    assert saddle.smooth is True
     # On the axis beyond the obstacle (d > d* = 1, D = x - 3 < Q* = 1) grad U = 0 reads
     # 1 = (1/D - 1)/D^2, i.e. D^3 + D - 1 = 0: its one real root, independently.
     real = [r.real for r in np.roots([1, 0, 1, -1]) if abs(r.imag) < 1e-12]

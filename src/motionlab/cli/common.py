@@ -113,6 +113,17 @@ def parse_point(text: str, flag: str) -> tuple[float, float]:
     return (values[0], values[1])
 
 
+def format_point(point: Sequence[float], digits: int) -> str:
+    """``"(x, y)"`` with ``digits`` decimals; a coordinate that rounds to zero prints as 0.
+
+    ``f"{-5e-15:.4f}"`` is ``"-0.0000"``: a minus sign on a zero the reader
+    cannot tell from a negative number (Python >= 3.11's ``z`` format option
+    does this, the project supports 3.10).
+    """
+    x, y = (round(float(v), digits) + 0.0 for v in point)
+    return f"({x:.{digits}f}, {y:.{digits}f})"
+
+
 def parse_number(
     text: str | float,
     flag: str,

@@ -12,6 +12,7 @@ from motionlab.cli.common import (
     add_world_arguments,
     check_output,
     emit_json,
+    format_point,
     parse_number,
     parse_point,
     world_from_args,
@@ -160,8 +161,8 @@ def _print_text(out: dict[str, Any]) -> None:
             f"{len(out['components'])} component(s) on the torus"
         )
         for c in out["components"]:
-            q1, q2 = c["representative"]
-            print(f"  component {c['id']}: {c['cells']} cells, representative ({q1:.4f}, {q2:.4f})")
+            where = format_point(c["representative"], 4)
+            print(f"  component {c['id']}: {c['cells']} cells, representative {where}")
     if "certified" in out:
         print(
             f"certified: {out['certified']} (conservative {out['conservative_components']}, "

@@ -19,6 +19,7 @@ from motionlab.cli.common import (
     add_world_arguments,
     check_output,
     emit_json,
+    format_point,
     parse_number,
     parse_point,
     world_from_args,
@@ -165,7 +166,7 @@ def run(args: argparse.Namespace) -> int:
                 print(f"{kind:<9} {report[kind]}")
             for c in found.points:
                 if c.kind == "minimum" and c.value > 0:
-                    print(f"spurious  minimum at ({c.point[0]:.10f}, {c.point[1]:.10f})")
+                    print(f"spurious  minimum at {format_point(c.point, 10)}")
             print(_morse_line(report))
         return 0
     if args.json:
@@ -173,7 +174,7 @@ def run(args: argparse.Namespace) -> int:
         emit_json(points)
         return 0
     for c in found.points:
-        print(f"{c.kind:<8} ({c.point[0]:.10f}, {c.point[1]:.10f})  value {c.value:.10g}")
+        print(f"{c.kind:<8} {format_point(c.point, 10)}  value {c.value:.10g}")
     if found.morse is not None:
         print(_morse_line(report))
     return 0

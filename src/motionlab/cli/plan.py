@@ -14,6 +14,7 @@ from motionlab.cli.common import (
     add_world_arguments,
     check_output,
     emit_json,
+    format_point,
     world_from_args,
 )
 from motionlab.cli.options import add_option_flags, options_from_args
@@ -145,7 +146,7 @@ def _print_text(result: PlanResult) -> None:
     print(f"length    {result.length:.6f}")
     print(f"events    {len(result.events)}")
     for event in result.events:
-        where = f"({event.point[0]:.4f}, {event.point[1]:.4f})"
+        where = format_point(event.point, 4)
         obstacle = "" if event.obstacle is None else f" obstacle {event.obstacle}"
         note = f" ({event.note})" if event.note else ""
         print(f"  {event.kind:<8}{where}{obstacle} at s={event.s:.4f}{note}")

@@ -125,8 +125,12 @@ class CriticalPoint:
     eigenvalues : (float, float)
         The Hessian's eigenvalues, ascending (``nan`` if not available).
     smooth : bool
-        False for an extremum on a kink (the gradient jumps there and no
-        Hessian exists; ``0`` is in the field's generalised gradient).
+        False where the field has no Hessian at the point: an extremum on a
+        kink (the gradient jumps there; ``0`` is in the field's generalised
+        gradient), or a root of the gradient on a seam where the Hessian
+        jumps (a potential's goal on an obstacle's ``Q*`` shell). The
+        eigenvalues are then ``nan`` and the kind comes from the values
+        round the point.
     """
 
     point: tuple[float, float]
@@ -406,7 +410,8 @@ def find_critical_points(
     values = np.asarray(value(np.reshape(found, (-1, 2))), dtype=float).reshape(-1)
     for x, v in zip(found, values.tolist(), strict=True):
         kind, eig = _classify(value, hessian, x, h, v)
-        points.append(CriticalPoint((float(x[0]), float(x[1])), kind, v, eig))
+        smooth = bool(np.all(np.isfinite(eig)))
+        points.append(CriticalPoint((float(x[0]), float(x[1])), kind, v, eig, smooth))
 
     # A cell of index +1 with no root near it holds an extremum where the gradient
     # jumps (a kink: e.g. a potential's minimum on a medial axis, in the corner of a
