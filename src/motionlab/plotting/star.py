@@ -63,7 +63,7 @@ from motionlab.planners.result import PlanResult
 from motionlab.plotting.fields import _grid as field_grid
 from motionlab.plotting.fields import draw_field_contours, draw_field_surface
 from motionlab.plotting.navigation import level_value, surface_value
-from motionlab.plotting.world import draw_world, few_ticks, finish, obstacle_color, panels
+from motionlab.plotting.world import draw_world, finish, obstacle_color, panels
 
 __all__ = [
     "LEVEL_GID",
@@ -356,8 +356,12 @@ def _model_grid(nav: StarNavigationFunction, resolution: int) -> _Grid:
 
 
 def _frame(ax: Any, box: tuple[float, float, float, float]) -> None:
-    # as many ticks as the world's own panel (draw_world): each costs a label to lay out
-    few_ticks(ax)
+    """The purged and model layers' view of ``box``, equal aspect, without ticks: the
+    purged world has the world panel's coordinates beside it, the model world's carry
+    no meaning of their own, and each tick is a label, a line and a grid line to lay
+    out (about a fifth of drawing the layers and the GIF)."""
+    ax.set_xticks([])
+    ax.set_yticks([])
     ax.set_xlim(box[0], box[2])
     ax.set_ylim(box[1], box[3])
     ax.set_aspect("equal")

@@ -706,21 +706,31 @@ def monotone_polygon(vertices: FloatArray, center: FloatArray, outer: bool) -> P
     """
     ring, rose, inside = free_rosettes(vertices, center, outer)
     ends = np.roll(ring, -1, axis=0)
-    # The segment terms do not depend on alpha: computed once, folded per alpha as
-    # wall_jets folds them (the same numbers as radial_slope of each alpha's wall).
-    with np.errstate(divide="ignore", invalid="ignore"):
-        segs = segment_functions(rose, ring, ends, second=False)
     sign = np.where(inside != outer, -1.0, 1.0)
     d = rose - center
     reach = np.hypot(d[:, 0], d[:, 1])
+    # The segment terms do not depend on alpha: each chunk's (WALL_CHUNK points, as
+    # wall_jets evaluates them, so its arrays stay in cache) computed once, when an
+    # alpha first reaches it, and folded per alpha as wall_jets folds them (the same
+    # numbers as radial_slope of each alpha's wall). An alpha stops at its first
+    # chunk with a slope that is not positive.
+    starts = range(0, len(rose), WALL_CHUNK)
+    segs: dict[int, Jet] = {}
     for alpha in ALPHAS:
-        with np.errstate(divide="ignore", invalid="ignore"):
-            w = _rows(segs, 0, 1, drop=True)
-            for k in range(1, len(ring)):
-                w = _conjoin(w, _rows(segs, k, k + 1, drop=True), np.array(alpha), False)
-            jet = w * sign
-            slope = (jet.gx * d[:, 0] + jet.gy * d[:, 1]) / reach
-        if bool(np.all((-slope if outer else slope) > 0)):
+        for lo in starts:
+            cut = slice(lo, lo + WALL_CHUNK)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                if lo not in segs:
+                    segs[lo] = segment_functions(rose[cut], ring, ends, second=False)
+                part = segs[lo]
+                w = _rows(part, 0, 1, drop=True)
+                for k in range(1, len(ring)):
+                    w = _conjoin(w, _rows(part, k, k + 1, drop=True), np.array(alpha), False)
+                jet = w * sign[cut]
+                slope = (jet.gx * d[cut, 0] + jet.gy * d[cut, 1]) / reach[cut]
+            if not bool(np.all((-slope if outer else slope) > 0)):
+                break
+        else:
             return PolygonFunction(center=center, outer=outer, vertices=ring, alpha=alpha)
     return PolygonFunction(center=center, outer=outer, vertices=ring, alpha=ALPHAS[-1])
 
