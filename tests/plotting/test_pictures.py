@@ -217,6 +217,16 @@ def _figure_with(case: str) -> Figure:
         )
     elif case == "text-across":
         ax.text(1.02, 0.5, "a text across the right edge", transform=ax.transAxes)
+    elif case == "offset-text":  # an offset text ("1e6") above the y axis
+        ax.plot([0, 1, 2], [1e6, 1e6 + 1, 1e6 + 3])
+        ax.set_title("title over an offset text", loc="left")
+    elif case == "x-ticks-on-top":
+        ax.xaxis.tick_top()
+    elif case == "log-panels":  # two panels, titled, with mathtext tick labels
+        fig.delaxes(ax)
+        for k, panel in enumerate(fig.subplots(1, 2)):
+            panel.loglog([1, 10, 100], [1, 1e-3, 1e-6])
+            panel.set_title(f"panel {k}", fontsize=10)
     elif case == "surface":
         fig.delaxes(ax)
         ax3 = fig.add_subplot(projection="3d")
@@ -238,6 +248,9 @@ CASES = [
     "text-far",
     "annotation-far",
     "text-across",
+    "offset-text",
+    "x-ticks-on-top",
+    "log-panels",
     "surface",
 ]
 
@@ -257,7 +270,8 @@ def test_save_figure_is_the_drawn_pixels_extent_plus_the_padding(tmp_path: Path,
     assert ours.shape == reference.shape
     np.testing.assert_array_equal(ours, reference)
     # Content past the figure (5 x 3 in) makes the picture larger than it.
-    past = case not in ("inside", "surface")
+    # (The title raised over the offset text crosses the figure's top.)
+    past = case not in ("inside", "x-ticks-on-top", "log-panels", "surface")
     assert (ours.shape[0] > 3 * DPI or ours.shape[1] > 5 * DPI) == past
 
     # Nothing that matplotlib's tight picture shows is cut off: every pixel

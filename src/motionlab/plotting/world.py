@@ -382,14 +382,70 @@ def _drawn(fig: Any, box: tuple[float, float, float, float]) -> tuple[np.ndarray
     for ax in fig.axes:
         if ax.get_axes_locator() is None:
             ax.apply_aspect()
+    bbox = Bbox.from_extents(*box)
     before = fig.canvas
     canvas = FigureCanvasAgg(fig)
     try:
-        fig.savefig(io.BytesIO(), format="rgba", dpi=SAVE_DPI, bbox_inches=Bbox.from_extents(*box))
+        placed = _titles_in_place(fig)
+        try:
+            fig.savefig(io.BytesIO(), format="rgba", dpi=SAVE_DPI, bbox_inches=bbox)
+        finally:
+            _restore_titles(placed)
+        if placed and any(_offset_shown(ax) for ax in fig.axes if ax.name == "rectilinear"):
+            # An offset text above a y axis may push a title up: draw again,
+            # placing titles as matplotlib does.
+            fig.savefig(io.BytesIO(), format="rgba", dpi=SAVE_DPI, bbox_inches=bbox)
         # The renderer that drew it: its size is matplotlib's rounding of the box's.
         return np.asarray(canvas.renderer.buffer_rgba()), canvas.renderer
     finally:
         fig.set_canvas(before)
+
+
+def _titles_in_place(fig: Any) -> list[Any]:
+    """Keep the titles of ``fig``'s 2-D Axes at their place for one drawing.
+
+    On every drawing matplotlib raises an Axes' title over what is drawn
+    above its top: the x tick labels when they are at the top, the y axis's
+    offset text. To find the latter it lays out every y tick label again (a
+    tenth of a drawing of 2-D panels). When every 2-D Axes has its x ticks
+    and label at the bottom and none has child Axes or shares its title's
+    alignment, only an offset text can move a title; :func:`_drawn` draws
+    again if one is shown. The titles of these Axes are set at their place
+    (1.0, the top) and left there. Returns each Axes whose placing was turned
+    off with its setting (:func:`_restore_titles`).
+    """
+    flat = [ax for ax in fig.axes if ax.name == "rectilinear"]
+    groups = getattr(fig, "_align_label_groups", {}).get("title")
+    if groups is None or any(
+        ax.child_axes
+        or ax.xaxis.get_ticks_position() not in ("bottom", "default")
+        or ax.xaxis.get_label_position() != "bottom"
+        for ax in flat
+    ):
+        return []
+    placed = []
+    for ax in flat:
+        # True or None: placed by matplotlib on every drawing (the default;
+        # False once a title's y was given).
+        auto = getattr(ax, "_autotitlepos", False)
+        if auto in (True, None) and len(groups.get_siblings(ax)) == 1:
+            for title in (ax.title, ax._left_title, ax._right_title):
+                title.set_y(1.0)
+            ax._autotitlepos = False
+            placed.append((ax, auto))
+    return placed
+
+
+def _restore_titles(placed: list[Any]) -> None:
+    """Place the titles of ``placed`` (``(Axes, setting)`` pairs) as before."""
+    for ax, auto in placed:
+        ax._autotitlepos = auto
+
+
+def _offset_shown(ax: Any) -> bool:
+    """Whether ``ax`` drew an offset text above its y axis (such as ``1e6``)."""
+    text = ax.yaxis.offsetText
+    return bool(ax.yaxis.get_visible() and text.get_visible() and text.get_text())
 
 
 def _room_holds(fig: Any, pixels: np.ndarray, renderer: Any) -> bool:
