@@ -367,20 +367,27 @@ def _frame(ax: Any, box: tuple[float, float, float, float]) -> None:
     ax.set_aspect("equal")
 
 
+def _title(ax: Any, text: str) -> None:
+    """A layer's title at the top of its axes (``y = 1``, matplotlib's place for it when
+    no tick label or offset text is above the axes, as in every layer): given, it is
+    not placed again at each draw, which measures every tick label's extent first."""
+    ax.set_title(text, fontsize=10, y=1.0)
+
+
 def _draw_world_layer(ax: Any, nav: StarNavigationFunction, g: _Grid, levels: FloatArray) -> None:
     _level_sets(ax, g.points[..., 0], g.points[..., 1], g.psi, levels)
     draw_world(nav.world, ax, alpha=0.8)
     pieces = tree_pieces(nav)
     _draw_tree(ax, pieces)
     trees = len({p.obstacle for p in pieces})
-    ax.set_title(f"the world: {trees} tree(s) of stars (pieces dashed, + centres)", fontsize=10)
+    _title(ax, f"the world: {trees} tree(s) of stars (pieces dashed, + centres)")
 
 
 def _draw_model_layer(ax: Any, nav: StarNavigationFunction, g: _Grid, levels: FloatArray) -> None:
     _level_sets(ax, g.points[..., 0], g.points[..., 1], g.psi, levels)
     _draw_model(ax, nav)
     _frame(ax, _model_box(nav))
-    ax.set_title(f"model sphere world (lambda = {nav.lam:g}, kappa = {nav.kappa:g})", fontsize=10)
+    _title(ax, f"model sphere world (lambda = {nav.lam:g}, kappa = {nav.kappa:g})")
 
 
 def draw_star_layers(
@@ -417,9 +424,9 @@ def draw_star_layers(
     _level_sets(ax_purged, purged.points[..., 0], purged.points[..., 1], purged.psi, drawn)
     _draw_walls(ax_purged, nav.star_map.walls, "star obstacle")
     _frame(ax_purged, _purged_box(nav))
-    ax_purged.set_title(
+    _title(
+        ax_purged,
         f"purged star world ({len(nav.star_map.purges)} leaf/leaves pushed into parents)",
-        fontsize=10,
     )
     _draw_model_layer(ax_model, nav, _model_grid(nav, resolution), drawn)
     if result is not None:

@@ -162,3 +162,37 @@ def test_ring_distance_near_a_vertex_is_shapely_distance(
     ring = shapely.LinearRing(verts)
     theirs = shapely.distance(ring, shapely.points(pts))
     np.testing.assert_allclose(ours, theirs, rtol=1e-9, atol=1e-12 * reach)
+
+
+@given(
+    st.integers(1, 9),
+    st.sampled_from([(1,), (255,), (256,), (257,), (700,), (3, 300), (0,)]),
+    st.booleans(),
+    st.integers(0, 2**31),
+)
+def test_segment_functions_in_blocks_are_the_one_pass_numbers(
+    edges: int, shape: tuple[int, ...], second: bool, seed: int
+) -> None:
+    """segment_functions evaluates many points SEGMENT_CHUNK at a time: every array,
+    its shape included, is bit for bit the one-pass evaluation's (each point alone),
+    points on a segment (NaN derivatives) included."""
+    from motionlab.fields.star import beta
+
+    rng = np.random.default_rng(seed)
+    a, b = rng.uniform(-5, 5, (edges, 2)), rng.uniform(-5, 5, (edges, 2))
+    pts = rng.uniform(-6, 6, (*shape, 2))
+    flat = pts.reshape(-1, 2)
+    flat[: min(len(flat), edges)] = (0.5 * (a + b))[: len(flat)]
+    with np.errstate(all="ignore"):
+        blocks = beta.segment_functions(pts, a, b, second)
+        alone = [beta.segment_functions(p, a, b, second) for p in flat]
+    assert beta.SEGMENT_CHUNK < 700  # the larger shapes take several blocks
+    for name in ("v", "gx", "gy", "hxx", "hxy", "hyy"):
+        got = getattr(blocks, name)
+        if not second and name.startswith("h"):
+            assert got is None
+            continue
+        assert got.shape == (edges, *shape)
+        columns = [getattr(j, name) for j in alone]
+        want = np.stack(columns, axis=-1) if columns else np.zeros((edges, 0))
+        np.testing.assert_array_equal(got, want.reshape(edges, *shape))

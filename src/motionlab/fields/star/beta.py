@@ -101,6 +101,9 @@ FloatArray = NDArray[np.float64]
 # Points per pass of :func:`wall_jets`: its arrays are points by edges, and in
 # chunks of this many points they stay in the processor's cache.
 WALL_CHUNK = 2048
+# Points per block of :func:`segment_functions`: its temporaries are edges by points,
+# a few dozen of them, and in blocks of this many points they fit in the cache.
+SEGMENT_CHUNK = 256
 
 
 def segment_functions(points: FloatArray, a: FloatArray, b: FloatArray, second: bool) -> Jet:
@@ -114,20 +117,64 @@ def segment_functions(points: FloatArray, a: FloatArray, b: FloatArray, second: 
     ``tau_f = 2 f^3 / R``, ``tau_t = -tau / R``, ``tau_ff = 6 f^2 / R - 4 f^6 / R^3``,
     ``tau_ft = -2 f^3 t / R^3``, ``tau_tt = f^4 / R^3``, and
     ``phi^2 = f^2 + tau^2 / 4``.
+
+    The points are evaluated ``SEGMENT_CHUNK`` at a time into the rows of the
+    result: each block's few dozen temporaries (edges by points) then stay in
+    the processor's cache, the same numbers about twice as fast.
     """
     d = b - a
     length = np.hypot(d[:, 0], d[:, 1])
-    column = (len(a),) + (1,) * (points.ndim - 1)
 
     def per_edge(v: FloatArray) -> FloatArray:
-        return np.ascontiguousarray(v).reshape(column)
+        return np.ascontiguousarray(v).reshape(-1, 1)
 
-    ux, uy = per_edge(d[:, 0] / length), per_edge(d[:, 1] / length)
-    r = per_edge(0.5 * length)
-    cx, cy = per_edge(0.5 * (a[:, 0] + b[:, 0])), per_edge(0.5 * (a[:, 1] + b[:, 1]))
-    px, py = points[..., 0], points[..., 1]
+    edges = _SegmentEdges(
+        per_edge(d[:, 0] / length),
+        per_edge(d[:, 1] / length),
+        per_edge(0.5 * length),
+        per_edge(0.5 * (a[:, 0] + b[:, 0])),
+        per_edge(0.5 * (a[:, 1] + b[:, 1])),
+        per_edge(a[:, 0]),
+        per_edge(a[:, 1]),
+    )
+    shape = points.shape[:-1]
+    flat = points.reshape(-1, 2)
+    if len(flat) <= SEGMENT_CHUNK:
+        blocks = [_segment_block(flat, edges, second)]
+    else:
+        out = [np.empty((len(a), len(flat))) for _ in range(6 if second else 3)]
+        for lo in range(0, len(flat), SEGMENT_CHUNK):
+            part = _segment_block(flat[lo : lo + SEGMENT_CHUNK], edges, second)
+            for target, value in zip(out, part, strict=True):
+                target[:, lo : lo + SEGMENT_CHUNK] = value
+        blocks = [tuple(out)]
+    arrays = [v.reshape((len(a), *shape)) for v in blocks[0]]
+    return Jet(*arrays)
+
+
+@dataclass(frozen=True, slots=True)
+class _SegmentEdges:
+    """The per-edge constants of :func:`segment_functions`, columns ``(E, 1)``: the unit
+    direction ``u``, the half-length ``r``, the midpoint ``c`` and the start ``a``."""
+
+    ux: FloatArray
+    uy: FloatArray
+    r: FloatArray
+    cx: FloatArray
+    cy: FloatArray
+    ax: FloatArray
+    ay: FloatArray
+
+
+def _segment_block(
+    points: FloatArray, edges: _SegmentEdges, second: bool
+) -> tuple[FloatArray, ...]:
+    """:func:`segment_functions` at flat ``points (K, 2)``: ``(phi, gx, gy)`` and, with
+    ``second``, ``(hxx, hxy, hyy)``, each ``(E, K)``."""
+    ux, uy, r, cx, cy = edges.ux, edges.uy, edges.r, edges.cx, edges.cy
+    px, py = points[:, 0], points[:, 1]
     # f: signed distance to the line (n = (-uy, ux)); t: the trimming disk.
-    f = (py - per_edge(a[:, 1])) * ux - (px - per_edge(a[:, 0])) * uy
+    f = (py - edges.ay) * ux - (px - edges.ax) * uy
     ex, ey = px - cx, py - cy
     t = (r * r - ex * ex - ey * ey) / (2.0 * r)
     f2 = f * f
@@ -144,7 +191,7 @@ def segment_functions(points: FloatArray, a: FloatArray, b: FloatArray, second: 
     gx = phi_f * nx + phi_t * tx
     gy = phi_f * ny + phi_t * ty
     if not second:
-        return Jet(phi, gx, gy)
+        return phi, gx, gy
     r3 = big_r * big_r * big_r
     tau_ff = 6.0 * f2 / big_r - 4.0 * f4 * f2 / r3
     tau_ft = -2.0 * f * f2 * t / r3
@@ -157,7 +204,7 @@ def segment_functions(points: FloatArray, a: FloatArray, b: FloatArray, second: 
     hxx = p_ff * nx * nx + 2.0 * p_ft * nx * tx + p_tt * tx * tx + ht
     hxy = p_ff * nx * ny + p_ft * (nx * ty + tx * ny) + p_tt * tx * ty
     hyy = p_ff * ny * ny + 2.0 * p_ft * ny * ty + p_tt * ty * ty + ht
-    return Jet(phi, gx, gy, hxx, hxy, hyy)
+    return phi, gx, gy, hxx, hxy, hyy
 
 
 def r_conjunction(a: Jet, b: Jet, alpha: float = 0.0) -> Jet:
