@@ -165,17 +165,19 @@ def test_ring_distance_near_a_vertex_is_shapely_distance(
 
 
 @given(
-    st.integers(1, 9),
+    st.integers(1, 30),
     st.sampled_from([(1,), (255,), (256,), (257,), (700,), (3, 300), (0,)]),
     st.booleans(),
+    st.sampled_from([0, 64, 1000]),
     st.integers(0, 2**31),
 )
 def test_segment_functions_in_blocks_are_the_one_pass_numbers(
-    edges: int, shape: tuple[int, ...], second: bool, seed: int
+    edges: int, shape: tuple[int, ...], second: bool, block: int, seed: int
 ) -> None:
-    """segment_functions evaluates many points SEGMENT_CHUNK at a time: every array,
-    its shape included, is bit for bit the one-pass evaluation's (each point alone),
-    points on a segment (NaN derivatives) included."""
+    """segment_functions evaluates many points a block at a time (SEGMENT_BLOCK edges
+    by points; also tried smaller, so that these shapes take several blocks): every
+    array, its shape included, is bit for bit the one-pass evaluation's (each point
+    alone), points on a segment (NaN derivatives) included."""
     from motionlab.fields.star import beta
 
     rng = np.random.default_rng(seed)
@@ -183,10 +185,15 @@ def test_segment_functions_in_blocks_are_the_one_pass_numbers(
     pts = rng.uniform(-6, 6, (*shape, 2))
     flat = pts.reshape(-1, 2)
     flat[: min(len(flat), edges)] = (0.5 * (a + b))[: len(flat)]
+    kept = beta.SEGMENT_BLOCK
+    try:
+        beta.SEGMENT_BLOCK = block or kept
+        with np.errstate(all="ignore"):
+            blocks = beta.segment_functions(pts, a, b, second)
+    finally:
+        beta.SEGMENT_BLOCK = kept
     with np.errstate(all="ignore"):
-        blocks = beta.segment_functions(pts, a, b, second)
         alone = [beta.segment_functions(p, a, b, second) for p in flat]
-    assert beta.SEGMENT_CHUNK < 700  # the larger shapes take several blocks
     for name in ("v", "gx", "gy", "hxx", "hxy", "hyy"):
         got = getattr(blocks, name)
         if not second and name.startswith("h"):

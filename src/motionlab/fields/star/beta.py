@@ -101,9 +101,9 @@ FloatArray = NDArray[np.float64]
 # Points per pass of :func:`wall_jets`: its arrays are points by edges, and in
 # chunks of this many points they stay in the processor's cache.
 WALL_CHUNK = 2048
-# Points per block of :func:`segment_functions`: its temporaries are edges by points,
-# a few dozen of them, and in blocks of this many points they fit in the cache.
-SEGMENT_CHUNK = 256
+# Elements (edges times points) per block of :func:`segment_functions`: its few dozen
+# temporaries are edges by points, and in blocks of about this many they fit in the cache.
+SEGMENT_BLOCK = 6144
 
 
 def segment_functions(points: FloatArray, a: FloatArray, b: FloatArray, second: bool) -> Jet:
@@ -118,9 +118,10 @@ def segment_functions(points: FloatArray, a: FloatArray, b: FloatArray, second: 
     ``tau_ft = -2 f^3 t / R^3``, ``tau_tt = f^4 / R^3``, and
     ``phi^2 = f^2 + tau^2 / 4``.
 
-    The points are evaluated ``SEGMENT_CHUNK`` at a time into the rows of the
-    result: each block's few dozen temporaries (edges by points) then stay in
-    the processor's cache, the same numbers about twice as fast.
+    The points are evaluated a block at a time into the rows of the result, about
+    ``SEGMENT_BLOCK`` edges by points (256 points of 24 edges): each block's few
+    dozen temporaries then stay in the processor's cache, the same numbers about
+    1.5 times as fast.
     """
     d = b - a
     length = np.hypot(d[:, 0], d[:, 1])
@@ -139,17 +140,16 @@ def segment_functions(points: FloatArray, a: FloatArray, b: FloatArray, second: 
     )
     shape = points.shape[:-1]
     flat = points.reshape(-1, 2)
-    if len(flat) <= SEGMENT_CHUNK:
-        blocks = [_segment_block(flat, edges, second)]
+    size = max(16, SEGMENT_BLOCK // max(len(a), 1))
+    if len(flat) <= size:
+        arrays = _segment_block(flat, edges, second)
     else:
-        out = [np.empty((len(a), len(flat))) for _ in range(6 if second else 3)]
-        for lo in range(0, len(flat), SEGMENT_CHUNK):
-            part = _segment_block(flat[lo : lo + SEGMENT_CHUNK], edges, second)
-            for target, value in zip(out, part, strict=True):
-                target[:, lo : lo + SEGMENT_CHUNK] = value
-        blocks = [tuple(out)]
-    arrays = [v.reshape((len(a), *shape)) for v in blocks[0]]
-    return Jet(*arrays)
+        arrays = tuple(np.empty((len(a), len(flat))) for _ in range(6 if second else 3))
+        for lo in range(0, len(flat), size):
+            part = _segment_block(flat[lo : lo + size], edges, second)
+            for target, value in zip(arrays, part, strict=True):
+                target[:, lo : lo + size] = value
+    return Jet(*(v.reshape((len(a), *shape)) for v in arrays))
 
 
 @dataclass(frozen=True, slots=True)
