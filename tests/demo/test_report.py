@@ -284,8 +284,9 @@ def test_parts_imports_and_prepare_run_before_the_parts(
     tmp_path: Path, workers: int, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     # A module no test imports: imported, in the process computing the part
-    # that names it, before the part runs; prepare runs once in each process
-    # that computes parts, before its first one.
+    # that names it, before the part runs; prepare runs once, in this
+    # process, before the parts (side by side: before the workers are
+    # forked, which inherit what it readied).
     monkeypatch.delitem(sys.modules, "colorsys", raising=False)
     prepared = tmp_path / "prepared"
     calls: list[int] = []
@@ -308,14 +309,37 @@ def test_parts_imports_and_prepare_run_before_the_parts(
     numbers = result.sections[0].numbers
     assert numbers["imported"] is True and numbers["prepared"] == "yes"
     pids = [int(line) for line in prepared.read_text(encoding="utf-8").split()]
+    assert pids == [os.getpid()]
     if workers == 2 and sys.platform.startswith("linux"):
         assert numbers["pid"] != os.getpid()
-        assert sorted(pids) == sorted([os.getpid(), numbers["pid"]])
-        # The worker imported the part's module itself: this process did not.
+        # The worker imported the part's module itself (this process's first
+        # part does not name it): this process did not.
         assert "colorsys" not in sys.modules
-    else:
-        assert pids == [os.getpid()]
     # Only the chosen parts' modules are imported.
     monkeypatch.delitem(sys.modules, "colorsys", raising=False)
     run_demo(tmp_path, specs, only="q", workers=workers)
     assert "colorsys" not in sys.modules
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="side by side only where fork is")
+def test_what_every_first_part_imports_is_imported_before_the_fork(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # Both processes' first parts name the module: this process imports it
+    # once, before prepare and the fork, and the worker inherits it; a
+    # module only the worker's part names is imported there alone.
+    for name in ("colorsys", "wave"):
+        monkeypatch.delitem(sys.modules, name, raising=False)
+    seen: list[bool] = []
+
+    def prepare() -> None:
+        seen.append("colorsys" in sys.modules)
+
+    specs = [
+        SectionSpec("m", "modules", _part_reporting_modules, imports=("colorsys", "wave")),
+        SectionSpec("q", "quick", build_quick, cost=2.0, imports=("colorsys",)),
+    ]
+    result = run_demo(tmp_path, specs, workers=2, prepare=prepare)
+    assert seen == [True]
+    assert result.sections[0].numbers["pid"] != os.getpid()
+    assert "colorsys" in sys.modules and "wave" not in sys.modules

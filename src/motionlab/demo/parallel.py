@@ -1,14 +1,15 @@
 """Compute the demo's parts side by side: this process and forked workers share one queue.
 
-The workers are forked at once, before the parts' modules are imported, and
-this process computes parts too. Every process imports what its next part
-uses and readies drawing once (:class:`Readiness`) just before its first
-part, so that the imports and the drawing set-up, about 2 s of the demo, run
-while the other processes already compute instead of one after the other
-ahead of every part. Each process takes the parts in the given order (the
+What every process's first part imports, and the drawing set-up (``prepare``),
+are done here once before the workers are forked: the workers inherit them
+(their pages are shared) instead of each doing them again, about 1.5 s of CPU
+for the demo's two processes. The rest is imported by each process just before
+the part that names it (:func:`ready`), so that a module only some parts use
+is imported while the other processes already compute, and only by the
+processes that need it. Each process takes the parts in the given order (the
 costly ones first): process ``p`` starts with part ``p``, then each takes the
-next part no process has taken (a shared counter), so that no process is
-left with a long part at the end while the others wait.
+next part no process has taken (a shared counter), so that no process is left
+with a long part at the end while the others wait.
 
 Workers send what happens back over a pipe: ``("start", index)`` when they
 begin a part, ``("done", index, section)`` when it is built, ``("error",
@@ -22,7 +23,7 @@ import gc
 import importlib
 import os
 import signal
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any
 
 from motionlab._forking import forking_quietly
@@ -32,29 +33,19 @@ if TYPE_CHECKING:
 
     from motionlab.demo.report import Section, SectionSpec
 
-__all__ = ["Readiness", "compute_side_by_side"]
+__all__ = ["compute_side_by_side", "ready"]
 
 
-class Readiness:
-    """What one process has readied for the parts: their modules, drawing once.
+def ready(modules: Iterable[str]) -> None:
+    """Import ``modules`` (a part's ``SectionSpec.imports``) in this process.
 
-    Calling it with a part imports the modules the part names
-    (``SectionSpec.imports``; already imported ones cost nothing) and, before
-    the process's first part, runs ``prepare`` (such as readying a plotting
-    library's fonts). What a process has imported lives as long as it:
-    the cycle collector is told not to walk it again (``gc.freeze``).
+    Already imported ones cost nothing. What a process has imported lives as
+    long as it: the cycle collector is told not to walk it again
+    (``gc.freeze``).
     """
-
-    def __init__(self, prepare: Callable[[], None] | None) -> None:
-        self._prepare = prepare
-
-    def __call__(self, spec: SectionSpec) -> None:
-        for name in spec.imports:
-            importlib.import_module(name)
-        if self._prepare is not None:
-            prepare, self._prepare = self._prepare, None
-            prepare()
-        gc.freeze()
+    for name in modules:
+        importlib.import_module(name)
+    gc.freeze()
 
 
 def _claims(first: int, counter: Any, total: int) -> Iterator[int]:
@@ -72,7 +63,6 @@ def _work(
     counter: Any,
     order: Sequence[SectionSpec],
     build: Callable[[SectionSpec], Section],
-    ready: Readiness,
     conn: Connection,
 ) -> None:
     """A worker's loop: claim parts, build them, send each back (or the error)."""
@@ -85,7 +75,7 @@ def _work(
             if os.getppid() != parent:
                 return  # the parent was killed: no one reads what comes next
             conn.send(("start", index))
-            ready(order[index])
+            ready(order[index].imports)
             conn.send(("done", index, build(order[index])))
     except Exception as exc:  # sent to the parent, which raises it
         try:
@@ -118,7 +108,9 @@ def compute_side_by_side(
     context : multiprocessing context
         A ``fork`` context: the workers inherit ``order`` and ``build``.
     prepare : callable, optional
-        Run once in each process before its first part (:class:`Readiness`).
+        Run once, here, before the workers are forked, after the modules
+        that the first part of every process imports (the workers inherit
+        both).
     progress : callable, optional
         Called as ``progress(done, total, key)`` before each part this
         process starts and as parts finish, ``key`` a part being computed.
@@ -166,13 +158,19 @@ def compute_side_by_side(
             else:
                 raise message[2]
 
+    # Shared by every process: imported and readied once, before the fork.
+    firsts = [set(spec.imports) for spec in order[:processes]]
+    ready(name for name in order[0].imports if all(name in f for f in firsts))
+    if prepare is not None:
+        prepare()
+        gc.freeze()
     try:
         with forking_quietly():
             for first in range(1, processes):
                 ours, theirs = context.Pipe(duplex=False)
                 worker = context.Process(
                     target=_work,
-                    args=(first, counter, order, build, Readiness(prepare), theirs),
+                    args=(first, counter, order, build, theirs),
                     daemon=True,
                 )
                 worker.start()
@@ -180,11 +178,10 @@ def compute_side_by_side(
                 workers.append(worker)
                 ends.append(ours)
         listening.extend(ends)
-        ready = Readiness(prepare)
         for index in _claims(0, counter, total):
             started.append(index)
             report(order[index].key)
-            ready(order[index])
+            ready(order[index].imports)
             done[order[index].key] = build(order[index])
             # What the workers finished meanwhile (an error is raised here).
             for conn in wait(listening, timeout=0):

@@ -274,9 +274,11 @@ def run_demo(
         other. Parts are independent: each loads its worlds and writes its
         own figures.
     prepare : callable, optional
-        Work a process does once before its first part, after that part's
-        ``imports``, such as readying a plotting library's fonts. With one
-        process, it runs after every chosen part's ``imports``.
+        Work done once before the parts, such as readying a plotting
+        library's fonts: with one process, after every chosen part's
+        ``imports``; side by side, before the workers are forked (they
+        inherit it), after the modules the first part of every process
+        imports.
 
     Returns
     -------
