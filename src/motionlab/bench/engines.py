@@ -539,6 +539,20 @@ class _InterruptedSyncFilter(logging.Filter):
         )
 
 
+# The periodic work of a cluster this process starts, made rarer: each
+# server's event-loop health tick (every 20 ms by default, in this process's
+# scheduler and client and in every worker), its system monitor (500 ms) and
+# a worker's memory check (100 ms). Idle, they took about 0.04 CPU seconds per
+# second here and 0.03 in each worker, from runs that last a few seconds;
+# once a second still warns of a blocked loop within its 3 s limit and
+# catches a worker's memory long before a benchmark's tasks could fill it.
+_QUIET_CLUSTER = {
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.memory.monitor-interval": "1s",
+}
+
+
 @contextmanager
 def dask_client(
     workers: int,
@@ -565,6 +579,8 @@ def dask_client(
         When dask is not installed or the scheduler cannot be reached.
     """
     distributed = _import_dask()
+    import dask
+
     forked = scheduler is None and (can_fork() if fork is None else fork)
     with ExitStack() as stack:
         loop_errors = logging.getLogger("tornado.application")
@@ -573,6 +589,9 @@ def dask_client(
         stack.callback(loop_errors.removeFilter, interrupted)
         forked_workers: _ForkedWorkers | None = None
         if scheduler is None:
+            # Set before the workers start: forked ones inherit it, the
+            # cluster's spawned ones receive it.
+            stack.enter_context(dask.config.set(_QUIET_CLUSTER))
             # Forked workers come first: the cluster's event loop starts a thread.
             if forked:
                 forked_workers = stack.enter_context(_forked_dask_workers(workers, planners))
