@@ -9,8 +9,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from motionlab.bench.runner import MAX_WORLDS, BenchConfig, BenchSummary, run_benchmark
+from motionlab.bench.engines import batch_sizes
+from motionlab.bench.runner import (
+    MAX_WORLDS,
+    BenchConfig,
+    BenchSummary,
+    experiment_spans,
+    run_benchmark,
+)
 from motionlab.bench.storage import BenchDB
+from motionlab.bench.tasks import make_worlds
 from motionlab.errors import ParameterError
 
 from .checks import CHEAP_PLANNERS
@@ -79,3 +87,27 @@ def test_a_bad_engine_fails_before_the_database_is_touched(tmp_path: Path) -> No
     with pytest.raises(ParameterError):
         run_benchmark(BenchConfig(worlds=1), db, engine="spark")
     assert not db.exists()
+
+
+def test_the_spans_cover_every_world_once_and_leave_out_what_is_stored() -> None:
+    """The engine tasks of a fresh experiment are its worlds in order; a resumed one's, the rest."""
+    config = BenchConfig(worlds=100, kind="disk", obstacles=(1, 3), planners=("bug2", "bug1"))
+    spans, pending = experiment_spans(config, 2)
+    assert [i for s in spans for i in s.indexes] == list(range(100))
+    assert [len(s.indexes) for s in spans] == batch_sizes(100, 2)
+    assert pending == 200 and all(not s.done for s in spans)
+    assert {(s.kind, s.seed, s.obstacles, s.planners) for s in spans} == {
+        ("disk", 0, (1, 3), ("bug2", "bug1"))
+    }
+    records = make_worlds("disk", 0, 100, (1, 3))
+    # World 5 fully stored, world 7 half, and a run of a world of another experiment.
+    stored = {
+        (records[5].world_id, "bug1"),
+        (records[5].world_id, "bug2"),
+        (records[7].world_id, "bug1"),
+        ("0123456789abcdef", "bug2"),
+    }
+    spans, pending = experiment_spans(config, 2, stored)
+    assert [i for s in spans for i in s.indexes] == [i for i in range(100) if i != 5]
+    assert pending == 197
+    assert [s.done for s in spans if s.done] == [{7: ("bug1",)}]

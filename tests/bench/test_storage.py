@@ -169,3 +169,20 @@ def test_a_version_1_database_is_read_and_upgraded_with_the_budget_units(tmp_pat
     stored = conn.execute("SELECT planner, budget_unit FROM runs ORDER BY planner").fetchall()
     assert stored == [(p, PLANNERS[p].budget_unit) for p in ("bug1", "bug2", "shortest")]
     conn.close()
+
+
+def test_a_batch_stores_its_worlds_with_its_runs_or_neither(tmp_path) -> None:
+    records = make_worlds("disk", 0, 2, (1, 2))
+    worlds = [(r.world_id, r.seed, r.kind, r.json_text) for r in records]
+    first, second = (r.world_id for r in records)
+    with BenchDB(tmp_path / "b.sqlite") as db:
+        eid = db.start_experiment("0.1.0", {}, "2026-01-02T03:04:05+00:00")
+        with pytest.raises(sqlite3.IntegrityError):
+            db.add_runs([_row(first, "bug1"), _row(second, "bug1", status=None)], eid, worlds)
+        assert db.worlds() == {} and db.runs() == []
+        assert db.add_runs([_row(first, "bug1"), _row(second, "bug1")], eid, worlds) == 2
+        # Worlds stored already are kept; the count is of new runs only.
+        assert db.add_runs([_row(first, "bug2")], eid, worlds[:1]) == 1
+        assert db.worlds() == {r.world_id: dict(r.world) for r in records}
+        (experiment,) = db.experiments()
+        assert experiment["started"] == "2026-01-02T03:04:05+00:00"

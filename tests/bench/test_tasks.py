@@ -10,11 +10,14 @@ import pytest
 from motionlab.bench import tasks
 from motionlab.bench.tasks import (
     RUN_COLUMNS,
+    WorldSpan,
     WorldTask,
     default_params,
+    draw_world,
     make_worlds,
     optimal_length,
     run_one,
+    run_span,
     run_world,
     world_id,
     world_json,
@@ -127,3 +130,32 @@ def test_the_optimum_of_every_world_is_the_shortest_rows_length() -> None:
             assert optimal_length(record.parsed) == row["length"]
     # A world that does not parse has no optimum: its runs store None.
     assert optimal_length({"obstacles": "nonsense"}) is None
+
+
+def test_a_span_draws_the_experiments_worlds_and_runs_what_is_not_stored() -> None:
+    """A worker's task: the worlds make_worlds draws, each world's rows as run_world gives them."""
+    records = make_worlds("disk", 6, 5, (2, 4))
+    span = WorldSpan("disk", 6, (2, 4), range(1, 4), ("shortest", "bug2"))
+    worlds, rows = run_span(span)
+    assert worlds == [(r.world_id, r.seed, r.kind, world_json(r.world)) for r in records[1:4]]
+    expected = [
+        row
+        for r in records[1:4]
+        for row in run_world(WorldTask(r.world_id, r.world, ("shortest", "bug2")))
+    ]
+    timing = set(tasks.TIMING_COLUMNS)
+    assert [{k: v for k, v in row.items() if k not in timing} for row in rows] == [
+        {k: v for k, v in row.items() if k not in timing} for row in expected
+    ]
+    # Runs stored already (a resumed experiment) are not run again; the world still comes back.
+    done = WorldSpan(
+        "disk", 6, (2, 4), [0, 2], ("shortest", "bug2"), {0: ("bug2",), 2: ("bug2", "shortest")}
+    )
+    worlds, rows = run_span(done)
+    assert [w[0] for w in worlds] == [records[0].world_id, records[2].world_id]
+    assert [(r["world_id"], r["planner"]) for r in rows] == [(records[0].world_id, "shortest")]
+    assert draw_world("disk", 6, 4, (2, 4)) == records[4]
+    with pytest.raises(
+        ParameterError, match=r"^obstacles 40-40: world 3 \(seed \d+\): n_obstacles"
+    ):
+        run_span(WorldSpan("disk", 6, (40, 40), range(3, 4), ("bug2",)))

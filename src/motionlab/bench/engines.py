@@ -12,9 +12,9 @@
     scales past one machine.
 
 An engine is opened once per experiment (:func:`open_engine`): its workers
-start at once, import the planners the experiment needs while the caller
-is still generating worlds, and then take tasks (batches of worlds, see
-:func:`batch_sizes`) as they are submitted. Results come back per task as
+start at once with the planners the experiment needs imported, and then
+take tasks (spans of worlds that each worker draws itself, or batches of
+drawn worlds; sized by :func:`batch_sizes`) as they are submitted. Results come back per task as
 soon as it finishes, in completion order; the order never reaches the
 database's content.
 

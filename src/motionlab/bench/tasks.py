@@ -4,7 +4,9 @@ A *run* is one planner on one world and becomes one row of the ``runs``
 table. Runs are grouped per world into a :class:`WorldTask` so that the
 exact optimum (the ``shortest`` planner) is computed once per world and
 stored with every run of that world as ``optimal_length``, and so that a
-world's rows are committed together.
+world's rows are committed together. An engine task is a
+:class:`WorldSpan`: a few world indexes, whose worlds the worker draws
+itself (:func:`draw_world`) and sends back, as text, with their rows.
 
 Everything that decides a row except its timing is a function of the task
 alone: world ids are content hashes, per-world seeds come from
