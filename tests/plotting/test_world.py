@@ -128,3 +128,42 @@ def test_a_worlds_axes_keep_at_most_six_ticks(examples_dir) -> None:
         ticks = [t for t in axis.get_majorticklocs() if lo <= t <= hi]
         assert 3 <= len(ticks) <= 6
         assert np.allclose(np.diff(ticks), ticks[1] - ticks[0])
+
+
+def _power_text(value: float) -> str:
+    """``value`` as ``10⁻⁴`` or ``2×10⁻¹``, from the number itself."""
+    superscripts = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+    exponent = math.floor(math.log10(value) + 1e-9)
+    mantissa = value / 10.0**exponent
+    power = "10" + str(exponent).translate(superscripts)
+    return power if abs(mantissa - 1.0) < 1e-9 else f"{mantissa:g}×{power}"
+
+
+@pytest.mark.parametrize("limits", [(1e-7, 1e2), (0.15, 0.9), (1.0, 5e3), (3e-3, 4e-2)], ids=str)
+def test_plain_log_labels_say_what_matplotlibs_labels_say(limits) -> None:
+    # The same ticks labelled (major and minor, as matplotlib's log formatters
+    # choose), each label the tick's value in Unicode superscripts.
+    from motionlab.plotting.world import new_figure, plain_log_labels
+
+    def labels(plain: bool) -> list[tuple[float, str]]:
+        fig = new_figure((5.0, 4.0))
+        ax = fig.subplots()
+        ax.loglog([limits[0], limits[1]], [limits[0], limits[1]])
+        ax.set_xlim(*limits)
+        ax.set_ylim(*limits)
+        if plain:
+            plain_log_labels(ax)
+        fig.draw_without_rendering()
+        return [
+            (tick.get_loc(), tick.label1.get_text())
+            for axis in (ax.xaxis, ax.yaxis)
+            for ticks in (axis.get_major_ticks(), axis.get_minor_ticks())
+            for tick in ticks
+        ]
+
+    mathtext, plain = labels(False), labels(True)
+    assert [loc for loc, _ in plain] == [loc for loc, _ in mathtext]
+    assert any(text for _, text in mathtext)
+    for (loc, theirs), (_, ours) in zip(mathtext, plain, strict=True):
+        assert ours == (_power_text(loc) if theirs else ""), (loc, theirs)
+        assert "$" not in ours

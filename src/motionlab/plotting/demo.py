@@ -21,7 +21,14 @@ from motionlab.fields.result import Box, FieldFn
 from motionlab.geometry.polyline import segment_lengths
 from motionlab.planners.result import PlanResult
 from motionlab.plotting.bugs import draw_m_line
-from motionlab.plotting.world import draw_events, draw_path, draw_world, few_ticks, finish
+from motionlab.plotting.world import (
+    draw_events,
+    draw_path,
+    draw_world,
+    few_ticks,
+    finish,
+    plain_log_labels,
+)
 from motionlab.plotting.world import panels as layout
 from motionlab.worlds import World
 
@@ -370,6 +377,7 @@ def plot_step_lengths(
     hung = _hang_legend(ax, 9)
     ax.set_title(world.name or "descents")
     steps.set_xscale("log")
+    plain_log_labels(steps)
     # Minor ticks (and grid lines) at 2 and 5 of each decade, not at 2 to 9:
     # each tick is a few artists to lay out, and nine decades of 2..9 made
     # the axis cost more than the rest of the figure.

@@ -9,6 +9,7 @@ when a file name is given, and returned.
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -33,6 +34,8 @@ __all__ = [
     "new_figure",
     "panels",
     "path_points",
+    "plain_log_labels",
+    "plain_power",
     "plot_plan",
     "plot_world",
     "save_figure",
@@ -121,6 +124,70 @@ def few_ticks(ax: Any, bins: int = 5) -> None:
     for axis in (ax.xaxis, ax.yaxis, getattr(ax, "zaxis", None)):
         if axis is not None:
             axis.set_major_locator(MaxNLocator(bins))
+
+
+# matplotlib's mathtext for a log axis's labels ("10^{-4}", "2\times10^{-1}").
+_MATHTEXT_POWER = re.compile(r"\$\\mathdefault\{(-?(?:[0-9.]+\\times)?10\^\{-?[0-9]+\})\}\$")
+_SUPERSCRIPTS = str.maketrans(
+    "-0123456789", "\u207b\u2070\u00b9\u00b2\u00b3\u2074\u2075\u2076\u2077\u2078\u2079"
+)
+
+
+def plain_power(label: str) -> str:
+    """A log axis label of matplotlib's (mathtext) in plain text: ``10⁻⁴``, ``2×10⁻¹``.
+
+    Other labels are returned as they are.
+    """
+    match = _MATHTEXT_POWER.fullmatch(label)
+    if match is None:
+        return label
+    mantissa, exponent = match.group(1).split("^")
+    return mantissa.replace("\\times", "\u00d7") + exponent.strip("{}").translate(_SUPERSCRIPTS)
+
+
+def plain_log_labels(ax: Any) -> None:
+    """Write the labels of ``ax``'s logarithmic axes in plain text (:func:`plain_power`).
+
+    matplotlib's log formatters choose the ticks to label and write them in
+    mathtext, which parses and lays out every label on each drawing (about
+    a quarter of a second for a log-log panel); Unicode superscripts print
+    the same. Call it after setting the scales: each axis keeps the
+    formatters its scale set, wrapped.
+    """
+    from matplotlib.ticker import Formatter
+
+    class PlainPowers(Formatter):
+        """``inner``'s labels through :func:`plain_power`."""
+
+        def __init__(self, inner: Any) -> None:
+            self.inner = inner
+
+        def set_axis(self, axis: Any) -> None:
+            super().set_axis(axis)
+            self.inner.set_axis(axis)
+
+        def set_locs(self, locs: Any) -> None:
+            self.inner.set_locs(locs)
+
+        def __call__(self, x: float, pos: int | None = None) -> str:
+            return plain_power(self.inner(x, pos))
+
+        def format_ticks(self, values: Any) -> list[str]:
+            return [plain_power(label) for label in self.inner.format_ticks(values)]
+
+        def format_data(self, value: float) -> str:
+            return str(self.inner.format_data(value))
+
+        def format_data_short(self, value: float) -> str:
+            return str(self.inner.format_data_short(value))
+
+        def get_offset(self) -> str:
+            return str(self.inner.get_offset())
+
+    for axis in (ax.xaxis, ax.yaxis):
+        if axis.get_scale() == "log":
+            axis.set_major_formatter(PlainPowers(axis.get_major_formatter()))
+            axis.set_minor_formatter(PlainPowers(axis.get_minor_formatter()))
 
 
 def finish(fig: Any, path: str | Path | None) -> Any:
@@ -558,17 +625,20 @@ def _write_cropped_png(pixels: np.ndarray, path: Path) -> None:
         pad = _pad_pixels()
         top, bottom = rows[0] - pad, rows[-1] + 1 + pad
         left, right = cols[0] - pad, cols[-1] + 1 + pad
-        crop = np.empty((bottom - top, right - left, 4), dtype=np.uint8)
-        crop[:] = pixels[0, 0]
         r0, c0 = max(top, 0), max(left, 0)
         r1, c1 = min(bottom, pixels.shape[0]), min(right, pixels.shape[1])
+        crop = np.empty((bottom - top, right - left, 4), dtype=np.uint8)
+        if (r0, c0, r1, c1) != (top, left, bottom, right):
+            crop[:] = pixels[0, 0]
         crop[r0 - top : r1 - top, c0 - left : c1 - left] = pixels[r0:r1, c0:c1]
     else:
         crop = pixels
+    image = Image.frombuffer("RGBA", (crop.shape[1], crop.shape[0]), crop, "raw", "RGBA", 0, 1)
     # An opaque picture is written without its alpha channel: a quarter
     # less to compress, and zlib level 3 is a third faster than the
     # default 6 for files of about the same size.
-    image = Image.fromarray(crop[..., :3] if crop[..., 3].min() == 255 else crop)
+    if crop[..., 3].min() == 255:
+        image = image.convert("RGB")
     image.save(path, format="png", dpi=(SAVE_DPI, SAVE_DPI), compress_level=3)
 
 
