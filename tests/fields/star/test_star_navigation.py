@@ -3,17 +3,22 @@ circles, det Dh > 0, derivatives against finite differences and mpmath, the cert
 
 from __future__ import annotations
 
+from typing import Any
+
 import mpmath as mp
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from motionlab.errors import ParameterError
+from motionlab.fields.star.beta import PolygonFunction
 from motionlab.fields.star.star_navigation import (
     StarNavigationFunction,
     star_navigation_function,
 )
 from motionlab.geometry.shapes import Circle, Polygon
-from motionlab.worlds import BoxBoundary, World
+from motionlab.worlds import BoxBoundary, World, load_world
 
 from ...budget import examples
 from .checks import assert_descents_reach_the_goal, assert_phi_one_on_walls_zero_at_goal
@@ -203,3 +208,76 @@ def test_descents_from_random_free_starts_reach_the_goal(nav: StarNavigationFunc
     rule brought 11 there in 3000 steps; the others crept along the walls)."""
     starts = free_points(nav, examples(30), 11, 1e-3 * WORLD.scale)
     assert_descents_reach_the_goal(WORLD, nav, starts)
+
+
+@st.composite
+def worlds_and_near_points(draw: st.DrawFn) -> tuple[Any, np.ndarray, np.ndarray, float]:
+    """A random polygon world (convex and not), a centre (a vertex, or anywhere: free,
+    inside an obstacle or outside the box) and points within ``reach`` of it, some on
+    its rays toward every vertex (along the edges, from a vertex)."""
+    from motionlab.worlds.random import random_polygon_world
+
+    seed = draw(st.integers(0, 2**32 - 1))
+    world = random_polygon_world(seed, n_obstacles=(1, 4), nonconvex_fraction=0.5)
+    rng = np.random.default_rng(seed)
+    vertices = np.concatenate([np.asarray(o.vertices, dtype=float) for o in world.obstacles])
+    x0, y0, x1, y1 = world.bounds()
+    kind = draw(st.sampled_from(["vertex", "anywhere"]))
+    if kind == "vertex":
+        center = vertices[draw(st.integers(0, len(vertices) - 1))]
+    else:
+        center = rng.uniform([x0 - 1, y0 - 1], [x1 + 1, y1 + 1])
+    reach = draw(st.floats(1e-6, 3.0))
+    radii = reach * rng.uniform(0.0, 1.0, 300)
+    angles = rng.uniform(0.0, 2.0 * np.pi, 300)
+    points = center + radii[:, None] * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    # points on the rays from the centre through its neighbours (on an edge, if a vertex)
+    ahead = vertices - center
+    gaps = np.hypot(*ahead.T)
+    toward = ahead[gaps > 0] / gaps[gaps > 0, None]
+    along = center + (reach * rng.uniform(0.0, 1.0, (len(toward), 1))) * toward
+    return world, center, np.concatenate([points, along]), reach
+
+
+@settings(max_examples=examples(60), deadline=None)
+@given(worlds_and_near_points())
+def test_clear_near_is_the_world_clearance_test(case: tuple[Any, Any, Any, float]) -> None:
+    """The rosettes' free test measured against the walls near their vertex only
+    (_clear_near) keeps exactly the points the world's clearance keeps."""
+    from motionlab.fields.star.star_navigation import FREE_MARGIN, _clear_near
+
+    world, center, points, reach = case
+    want = world.clearance(points) > FREE_MARGIN * world.scale
+    np.testing.assert_array_equal(_clear_near(world, center, points, reach), want)
+
+
+def test_rosettes_are_the_vertices_free_points_by_the_world_clearance() -> None:
+    """Problem 2's certificate rosettes, for several grids: the free points of every
+    rosette by the world's own clearance, in order."""
+    from motionlab.fields.star.star_navigation import (
+        FREE_MARGIN,
+        ROSETTE_DIRECTIONS,
+        ROSETTE_RADII,
+        _cells_and_rosettes,
+        star_walls,
+    )
+
+    world = load_world("examples/problem2_polygons.yaml")
+    walls = star_walls(world).original
+    x0, y0, x1, y1 = world.bounds()
+    angles = np.linspace(0.0, 2.0 * np.pi, ROSETTE_DIRECTIONS, endpoint=False)
+    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    for n in (16, 64, 160):
+        delta = max(x1 - x0, y1 - y0) / n
+        radii = np.geomspace(1e-7 * world.scale, delta, ROSETTE_RADII)
+        every = np.concatenate(
+            [
+                (v + radii[:, None, None] * dirs[None]).reshape(-1, 2)
+                for w in walls
+                if isinstance(w, PolygonFunction)
+                for v in w.vertices
+            ]
+        )
+        want = every[world.clearance(every) > FREE_MARGIN * world.scale]
+        _, rosettes = _cells_and_rosettes(world, walls, n)
+        np.testing.assert_array_equal(rosettes[0], want)

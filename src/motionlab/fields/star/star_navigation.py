@@ -105,6 +105,7 @@ from motionlab.fields.star.beta import (
 from motionlab.fields.star.jet import Jet, PointJet, compose, compose_at, stack_chunks
 from motionlab.fields.star.star_map import StarMap, model_world, saturation_lengths
 from motionlab.fields.star.trees import PurgeMap, StarTree, decompose, explicit_tree
+from motionlab.geometry.distance import signed_distance
 from motionlab.geometry.shapes import Circle, Polygon
 from motionlab.worlds import BoxBoundary, DiskBoundary, PolygonBoundary, World
 
@@ -148,6 +149,9 @@ LAYER_SPREAD = 4
 # 1e-7 scale to the grid spacing) by this many directions.
 ROSETTE_RADII = 40
 ROSETTE_DIRECTIONS = 24
+# A sample's centre is free when its clearance exceeds this fraction of the world's
+# scale (beyond rounding: a rosette ray along an edge lies on the wall).
+FREE_MARGIN = 1e-12
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -871,14 +875,41 @@ def _joined(
     return np.concatenate(pts), np.concatenate(normals), np.concatenate(r_n), np.concatenate(r_t)
 
 
-def _free_boxes(world: World, boxes: _Boxes) -> _Boxes:
+def _free_boxes(world: World, boxes: _Boxes, keep: NDArray[np.bool_] | None = None) -> _Boxes:
     """The boxes (points, directions, ``r_n``, ``r_t``) whose centres are strictly free,
-    beyond rounding (a rosette ray along an edge lies on the wall)."""
-    keep = world.clearance(boxes[0]) > 1e-12 * world.scale
+    beyond rounding (a rosette ray along an edge lies on the wall): ``keep`` when given
+    (:func:`_clear_near`), else by the world's clearance."""
+    if keep is None:
+        keep = world.clearance(boxes[0]) > FREE_MARGIN * world.scale
     out = tuple(np.ascontiguousarray(a[keep]) for a in boxes)
     for a in out:
         a.flags.writeable = False
     return out  # type: ignore[return-value]
+
+
+def _clear_near(
+    world: World, center: FloatArray, points: FloatArray, reach: float
+) -> NDArray[np.bool_]:
+    """``world.clearance(points) > FREE_MARGIN * scale`` for ``points (K, 2)`` within
+    ``reach`` of ``center``, measured against the walls near ``center`` only.
+
+    The clearance is the least signed distance to a wall, and a signed distance is
+    1-Lipschitz: a wall at signed distance beyond ``2 reach`` from ``center`` is beyond
+    ``reach`` (far more than the margin) from every point, and one within ``-2 reach``
+    holds them all; either decides alone, so only the other walls are measured (a
+    rosette round a vertex is near its own polygon, seldom another wall).
+    """
+    margin = FREE_MARGIN * world.scale
+    keep = np.ones(len(points), dtype=bool)
+    at = center[None, :]
+    for _, region in world.walls:
+        gap = float(signed_distance(region, at)[0])
+        if gap > 2.0 * reach:
+            continue
+        if gap < -2.0 * reach:
+            return np.zeros(len(points), dtype=bool)
+        keep &= signed_distance(region, points) > margin
+    return keep
 
 
 @functools.lru_cache(maxsize=2)
@@ -898,16 +929,19 @@ def _cells_and_rosettes(
     angles = np.linspace(0.0, 2.0 * np.pi, ROSETTE_DIRECTIONS, endpoint=False)
     dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
     pts, normals, r_n, r_t = [np.zeros((0, 2))], [np.zeros((0, 2))], [np.zeros(0)], [np.zeros(0)]
+    keep = [np.zeros(0, dtype=bool)]
     for wall in walls:
         if not isinstance(wall, PolygonFunction):
             continue
         for v in wall.vertices:
-            rose = v + radii[:, None, None] * dirs[None, :, :]
-            pts.append(rose.reshape(-1, 2))
-            normals.append(np.broadcast_to(dirs[None], rose.shape).reshape(-1, 2))
+            rose = (v + radii[:, None, None] * dirs[None, :, :]).reshape(-1, 2)
+            pts.append(rose)
+            normals.append(np.broadcast_to(dirs[None], (len(radii), *dirs.shape)).reshape(-1, 2))
             r_n.append(np.repeat(radii * ring_gap, len(angles)))
             r_t.append(np.repeat(radii * np.pi / len(angles), len(angles)))
-    return cells, _free_boxes(world, _joined(pts, normals, r_n, r_t))
+            keep.append(_clear_near(world, v, rose, float(radii[-1])))
+    rosettes = _free_boxes(world, _joined(pts, normals, r_n, r_t), np.concatenate(keep))
+    return cells, rosettes
 
 
 def _det_samples(world: World, walls: tuple[ObstacleFunction, ...], n: int, lam: float) -> _Samples:
