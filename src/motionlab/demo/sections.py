@@ -51,11 +51,14 @@ SURFACE_RESOLUTION = 100
 FOUR_DECIMALS = 5e-5
 
 
+@functools.cache
 def example_world(name: str) -> World:
     """A shipped example world by file stem (``"problem4_2_1"``), from the package data.
 
     The files under ``motionlab/data`` are copies of ``examples/`` (a test
     keeps them identical), so the demo runs from an installed package too.
+    Each is read once per process (worlds are immutable): several parts use
+    the same world, and reading one costs 5-25 ms.
     """
     resource = resources.files("motionlab").joinpath("data").joinpath(f"{name}.yaml")
     with resources.as_file(resource) as path:
