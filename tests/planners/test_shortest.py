@@ -623,3 +623,48 @@ def test_a_disk_boundary_is_never_entered_by_the_graphs_chords(world: World) -> 
     _, centres, radii = g.circles
     every_wall = ~segments_enter_circles(centres, radii, a, b, tol=tol)
     assert np.array_equal(_segments_free(world, g, a, b), every_wall)
+
+
+@st.composite
+def one_disk_worlds(draw) -> World:
+    """A disk across the start-goal line (on it, for a tie of its two sides, or off it), and
+    up to 4 other disks anywhere, some touching the routes round it."""
+    r = draw(st.floats(0.5, 3.0))
+    c = (draw(st.sampled_from([0.0, draw(st.floats(-5.0, 5.0))])), draw(st.floats(-r, r)))
+    circles = [Circle(c, r)]
+    for _ in range(draw(st.integers(0, 4))):
+        o = (draw(st.floats(-7.0, 7.0)), draw(st.floats(-7.0, 7.0)))
+        radius = draw(st.floats(0.2, 2.0))
+        assume(math.hypot(*o) + radius < 9.5)
+        assume(all(math.dist(o, p.center) > radius + p.radius + 0.01 for p in circles))
+        circles.append(Circle(o, radius))
+    start, goal = (-9.0, draw(st.floats(-1.0, 1.0))), (9.0, draw(st.sampled_from([0.0, 0.5])))
+    try:
+        return World(tuple(circles), DiskBoundary((0, 0), 10), start, goal)
+    except WorldError:
+        assume(False)
+        raise
+
+
+@settings(max_examples=examples(150))
+@given(one_disk_worlds())
+def test_the_route_round_one_disk_is_the_searchs_to_the_bit(world: World) -> None:
+    """Named without a search (or left to it: a tie, a wall near the route), the same length."""
+    assert shortest_length(world) == _planner_length(world)
+
+
+def test_most_blocked_benchmark_worlds_go_round_one_disk_named_without_a_search() -> None:
+    """Benchmark worlds whose straight line is blocked: equal to the bit, most named at once."""
+    from motionlab.bench.tasks import make_worlds
+    from motionlab.planners.shortest import _round_one_disk
+
+    blocked = named = 0
+    for record in make_worlds("disk", 17, 300, (2, 6)):
+        world = record.parsed
+        assert world is not None
+        expected = _planner_length(world)
+        assert shortest_length(world) == expected, record.seed
+        if expected != math.dist(world.start, world.goal):
+            blocked += 1
+            named += _round_one_disk(world, world.start, world.goal) is not None
+    assert blocked > 100 and named > blocked / 2

@@ -64,6 +64,7 @@ from numpy.typing import NDArray
 
 from motionlab.geometry.angles import TWO_PI, wrap_angle
 from motionlab.geometry.intersect import (
+    disk_piece_depth,
     round_segment_enters,
     segments_enter,
     segments_enter_circles,
@@ -388,49 +389,32 @@ def _build_few(world: World, start: Point, goal: Point) -> _Graph:
     circles = _circle_arrays(world)
     index_of, centres, radii = circles
     rows = [(cx, cy, r) for (cx, cy), r in zip(centres.tolist(), radii.tolist(), strict=True)]
-    cos, sin, acos, atan2, hypot = math.cos, math.sin, math.acos, math.atan2, math.hypot
     xs, ys = [start[0], goal[0]], [start[1], goal[1]]
     circle_of: list[int] = []
     angle: list[float] = []
     seg_i, seg_j = [0], [1]
     for m, (cx, cy, r) in enumerate(rows):
         for p in (0, 1):
-            rx, ry = xs[p] - cx, ys[p] - cy
-            d = hypot(rx, ry)
-            if not d > r:
-                continue
-            phi = atan2(ry, rx)
-            alpha = acos(r / d)
-            for theta in (phi - alpha, phi + alpha):
+            for theta in _tangent_angles(xs[p], ys[p], cx, cy, r):
                 seg_i.append(p)
                 seg_j.append(len(xs))
-                xs.append(cx + r * cos(theta))
-                ys.append(cy + r * sin(theta))
+                x, y = _circle_point(cx, cy, r, theta)
+                xs.append(x)
+                ys.append(y)
                 circle_of.append(m)
                 angle.append(theta)
     for k, (c1x, c1y, r1) in enumerate(rows):
         for other in range(k + 1, len(rows)):
             c2x, c2y, r2 = rows[other]
-            rx, ry = c2x - c1x, c2y - c1y
-            d = hypot(rx, ry)
-            phi = atan2(ry, rx)
-            # Outer (+, -), then inner (+, -): _bitangents' order and formulas
-            # (phi + offset * sign, then + 0 or + pi on the second circle).
-            pairs = []
-            if d > abs(r1 - r2):
-                offset = acos((r1 - r2) / d)
-                pairs += [(phi + offset, phi + offset), (phi - offset, phi - offset)]
-            if d > abs(r1 + r2):
-                offset = acos((r1 + r2) / d)
-                pairs += [
-                    (phi + offset, phi + offset + math.pi),
-                    (phi - offset, phi - offset + math.pi),
-                ]
-            for th1, th2 in pairs:
+            for th1, th2 in _bitangent_angles(c1x, c1y, r1, c2x, c2y, r2):
                 seg_i.append(len(xs))
                 seg_j.append(len(xs) + 1)
-                xs += (c1x + r1 * cos(th1), c2x + r2 * cos(th2))
-                ys += (c1y + r1 * sin(th1), c2y + r2 * sin(th2))
+                (x1, y1), (x2, y2) = (
+                    _circle_point(c1x, c1y, r1, th1),
+                    _circle_point(c2x, c2y, r2, th2),
+                )
+                xs += (x1, x2)
+                ys += (y1, y2)
                 circle_of += (k, other)
                 angle += (th1, th2)
     extra = len(angle)
@@ -445,6 +429,47 @@ def _build_few(world: World, start: Point, goal: Point) -> _Graph:
         1,
         circles,
     )
+
+
+def _tangent_angles(px: float, py: float, cx: float, cy: float, r: float) -> tuple[float, ...]:
+    """Polar angles on a circle of the two tangent points seen from ``(px, py)``, in floats.
+
+    :func:`_point_tangents`' formulas (``phi - alpha``, then ``phi + alpha``);
+    none from a point on or inside the circle.
+    """
+    rx, ry = px - cx, py - cy
+    d = math.hypot(rx, ry)
+    if not d > r:
+        return ()
+    phi = math.atan2(ry, rx)
+    alpha = math.acos(r / d)
+    return phi - alpha, phi + alpha
+
+
+def _bitangent_angles(
+    c1x: float, c1y: float, r1: float, c2x: float, c2y: float, r2: float
+) -> list[tuple[float, float]]:
+    """The bitangents of two circles as angle pairs (on the first, on the second), in floats.
+
+    Outer (+, -), then inner (+, -): :func:`_bitangents`' order and formulas
+    (``phi + offset * sign``, then ``+ 0`` or ``+ pi`` on the second circle).
+    """
+    rx, ry = c2x - c1x, c2y - c1y
+    d = math.hypot(rx, ry)
+    phi = math.atan2(ry, rx)
+    pairs = []
+    if d > abs(r1 - r2):
+        offset = math.acos((r1 - r2) / d)
+        pairs += [(phi + offset, phi + offset), (phi - offset, phi - offset)]
+    if d > abs(r1 + r2):
+        offset = math.acos((r1 + r2) / d)
+        pairs += [(phi + offset, phi + offset + math.pi), (phi - offset, phi - offset + math.pi)]
+    return pairs
+
+
+def _circle_point(cx: float, cy: float, r: float, theta: float) -> tuple[float, float]:
+    """The point at polar angle ``theta`` on a circle, in floats (:func:`_on_circles`' formula)."""
+    return cx + r * math.cos(theta), cy + r * math.sin(theta)
 
 
 def _few(world: World) -> bool:
@@ -552,16 +577,20 @@ def _build(world: World, start: FloatArray, goal: FloatArray, max_pairs: int) ->
 
 
 def _arcs(
-    world: World, g: _Graph
+    world: World, g: _Graph, only: int | None = None
 ) -> tuple[NDArray[np.int_], NDArray[np.int_], FloatArray, NDArray[np.int_], FloatArray]:
     """Arc edges between angularly consecutive tangent points of each circle.
 
     Each arc runs counter-clockwise from its first node to its second through
     the angle ``gap`` (returned too, so that the path's arc turns exactly
     through the angle its weight was computed from). Returns the two nodes,
-    the weight ``r * gap``, the circle's obstacle index and ``gap``.
+    the weight ``r * gap``, the circle's obstacle index and ``gap``. With
+    ``only``, the arcs of that obstacle's circle alone (the same values:
+    every operation is per node or within a circle).
     """
     nodes = np.flatnonzero(g.kind == _TANGENT)
+    if only is not None:
+        nodes = nodes[g.obstacle[nodes] == only]
     circle = g.obstacle[nodes]
     angles = wrap_angle(g.angle[nodes])
     order = np.lexsort((angles, circle))
@@ -792,13 +821,36 @@ def _solve(world: World, start_pt: Point, goal_pt: Point, max_steps: int) -> _So
     sizes: dict[str, object] = {"graph_nodes": n, "graph_edges": len(ei)}
     if route is None:
         return _Solved(Status.UNREACHABLE, steps, sizes)
-    sequence, used = route
-    hops = np.array(sequence)
+    hops = np.array(route[0])
     xy = g.xy[hops].tolist()
-    angle = g.angle[hops].tolist()
-    weight = ew.tolist()
-    first_node = ei.tolist()
+    edges = (ei.tolist(), ew.tolist(), ecircle, egap)
+    pieces = _join(world, (start_pt, goal_pt), route, (xy, g.angle[hops].tolist()), edges)
+    return _Solved(Status.REACHED, steps, sizes, pieces, pieces_length(pieces), g, hops, xy)
 
+
+# An edge table as lists: each edge's first node, weight, circle (-1: a
+# segment) and counter-clockwise gap (arcs).
+_Edges = tuple[list[int], list[float], list[int], list[float]]
+
+
+def _join(
+    world: World,
+    ends: tuple[Point, Point],
+    route: tuple[list[int], list[int]],
+    hops: tuple[list[list[float]], list[float]],
+    edges: _Edges,
+) -> list[Piece]:
+    """The pieces of a route: its nodes and the edges taken (``route``) of a graph's ``edges``.
+
+    ``hops`` holds each node's point and polar angle on its circle, in
+    route order. Segments between the nodes, the arcs passed on one circle
+    joined into one arc; the last segment ends exactly at the goal
+    (``ends``: start, goal).
+    """
+    first_node, weight, ecircle, egap = edges
+    start_pt, goal_pt = ends
+    sequence, used = route
+    xy, angle = hops
     pieces: list[Piece] = []
     for k, e in enumerate(used):
         circle_index = ecircle[e]
@@ -822,7 +874,7 @@ def _solve(world: World, start_pt: Point, goal_pt: Point, max_steps: int) -> _So
             pieces.append(Arc._checked(circle.center, circle.radius, angle[k], sweep))
     if pieces and isinstance(pieces[-1], Segment):
         pieces[-1] = Segment._checked(pieces[-1].start, goal_pt)
-    return _Solved(Status.REACHED, steps, sizes, pieces, pieces_length(pieces), g, hops, xy)
+    return pieces
 
 
 def shortest_length(world: World, *, max_steps: int = 200_000) -> float | None:
@@ -850,6 +902,10 @@ def shortest_length(world: World, *, max_steps: int = 200_000) -> float | None:
         tol = 1e-9 * world.scale
         if not any(round_segment_enters(r, start_pt, goal_pt, tol) for _, r in world.walls):
             return pieces_length([Segment._checked(start_pt, goal_pt)])
+        # Blocked: most often the path goes round the one disk in the way.
+        length = _round_one_disk(world, start_pt, goal_pt)
+        if length is not None:
+            return length
     elif _few(world):
         ends = np.array([start_pt, goal_pt], dtype=np.float64)
         only = np.zeros(1, dtype=int)
@@ -868,3 +924,153 @@ def shortest_length(world: World, *, max_steps: int = 200_000) -> float | None:
             return pieces_length([Segment._checked(start_pt, goal_pt)])
     solved = _solve(world, start_pt, goal_pt, max_steps)
     return solved.length if solved.status is Status.REACHED else None
+
+
+# How far (times the world's scale) the straight segment must go into the
+# disk in its way, and the other walls keep from the route round it, for
+# :func:`_round_one_disk` to name that route without searching; and how much
+# shorter (relative) it must be than the route round the disk's other side.
+_ONE_DISK_MARGIN = 1e-6
+_ONE_DISK_TIE = 1e-9
+
+
+def _round_one_disk(world: World, start_pt: Point, goal_pt: Point) -> float | None:
+    """The search's length when the shortest path goes round the one disk in the way, else None.
+
+    Among disks (and a disk boundary) whose straight start-goal segment goes
+    into disk ``C``, the shortest path that avoids ``C`` alone is the shorter
+    of the two routes round it: tangent, arc, tangent [1]_. When the other
+    walls keep clear of that route (by ``_ONE_DISK_MARGIN`` times the scale,
+    so that no grazing edge of the graph can compete) and it is clearly
+    shorter than the other side's (``_ONE_DISK_TIE``), no path in the world
+    is shorter, and the search (:func:`_solve`) returns it. Its nodes here
+    are the graph's nodes on ``C`` (:func:`_build_few`'s formulas and order:
+    the tangent points from start and goal, then those of the bitangents),
+    the route passes those between its ends by the graph's arcs (their gaps
+    as :func:`_arcs` computes them) and its pieces are joined as the
+    search's are (:func:`_join`): the same length to the last bit (a test
+    compares the two on many worlds), without the graph's other nodes, its
+    edge checks or the search. Returns None whenever any of this does not
+    hold: the caller searches.
+
+    References
+    ----------
+    .. [1] T. Lozano-Perez and M. A. Wesley, "An algorithm for planning
+       collision-free paths among polyhedral obstacles", Commun. ACM 22(10),
+       1979, doi:10.1145/359156.359164 (shortest paths run through tangent
+       points and along the obstacles' boundaries between them).
+    """
+    scale = world.scale
+    tol, margin = 1e-9 * scale, _ONE_DISK_MARGIN * scale
+    circles = [o for o in world.obstacles if isinstance(o, Circle)]
+    if len(circles) != len(world.obstacles):
+        return None
+    depth, disk = max(
+        (
+            (disk_piece_depth(*o.center, o.radius, start_pt, goal_pt, 0.0, 1.0), i)
+            for i, o in enumerate(circles)
+        ),
+        default=(0.0, _NO_WALL),
+    )
+    if depth <= margin:
+        return None
+    (cx, cy), r = circles[disk].center, circles[disk].radius
+    # The graph's nodes on the disk, in its order: start's two tangent
+    # points, goal's two, then the disk's end of each bitangent.
+    theta = [*_tangent_angles(*start_pt, cx, cy, r), *_tangent_angles(*goal_pt, cx, cy, r)]
+    if len(theta) != 4:
+        return None
+    for k, c1 in enumerate(circles):
+        for other in range(k + 1, len(circles)):
+            if disk in (k, other):
+                c2 = circles[other]
+                pairs = _bitangent_angles(*c1.center, c1.radius, *c2.center, c2.radius)
+                theta += [pair[0 if k == disk else 1] for pair in pairs]
+    # _arcs of this one circle: its points by wrapped angle (ties in node
+    # order), each arc counter-clockwise to the next through `gap`.
+    wrapped = wrap_angle(np.array(theta)).tolist()
+    order = sorted(range(len(theta)), key=wrapped.__getitem__)
+    n = len(order)
+    gap = [
+        (wrapped[order[(q + 1) % n]] + (TWO_PI if q == n - 1 else 0.0)) - wrapped[order[q]]
+        for q in range(n)
+    ]
+    place = {node: q for q, node in enumerate(order)}
+
+    def side(first: int, last: int, ccw: bool) -> tuple[float, list[int]]:
+        # The arcs (by sorted place) from node `first` to node `last`.
+        arcs: list[int] = []
+        q = place[first]
+        while order[q] != last:
+            if not ccw:
+                q = (q - 1) % n
+            arcs.append(q)
+            if ccw:
+                q = (q + 1) % n
+        (sx, sy), (tx, ty) = (
+            _circle_point(cx, cy, r, theta[first]),
+            _circle_point(cx, cy, r, theta[last]),
+        )
+        legs = math.hypot(sx - start_pt[0], sy - start_pt[1]) + math.hypot(
+            goal_pt[0] - tx, goal_pt[1] - ty
+        )
+        return legs + r * sum(gap[q] for q in arcs), arcs
+
+    # Counter-clockwise from the start's second tangent point to the goal's
+    # first; clockwise from the start's first to the goal's second.
+    ccw, cw = side(1, 2, True), side(0, 3, False)
+    if abs(ccw[0] - cw[0]) <= _ONE_DISK_TIE * max(ccw[0], cw[0]):
+        return None
+    anticlockwise = ccw[0] < cw[0]
+    first, last = (1, 2) if anticlockwise else (0, 3)
+    arcs = (ccw if anticlockwise else cw)[1]
+    if any(gap[q] == 0.0 for q in arcs):
+        return None  # coincident tangent points: the search may pass them another way
+    a, b = _circle_point(cx, cy, r, theta[first]), _circle_point(cx, cy, r, theta[last])
+    for leg in ((start_pt, a), (b, goal_pt)):
+        if not _clear(world, leg, disk, tol, margin):
+            return None
+    # The route as the search reports it: nodes (start 0, goal 1, the disk's
+    # node j as 2 + j), each node's point and angle, and its edge table.
+    passed = [order[(q + 1) % n] if anticlockwise else order[q] for q in arcs]
+    nodes = [first, *passed]
+    points = [_circle_point(cx, cy, r, theta[j]) for j in nodes]
+    xy = [list(start_pt), *([x, y] for x, y in points), list(goal_pt)]
+    angle = [0.0, *(theta[j] for j in nodes), 0.0]
+    sequence = [0, *(2 + j for j in nodes), 1]
+    edges: _Edges = (
+        [0, *(2 + order[q] for q in arcs), 2 + last],
+        [_norm(xy[1], xy[0]), *(r * gap[q] for q in arcs), _norm(xy[-1], xy[-2])],
+        [-1, *([disk] * len(arcs)), -1],
+        [0.0, *(gap[q] for q in arcs), 0.0],
+    )
+    used = list(range(len(arcs) + 2))
+    return pieces_length(_join(world, (start_pt, goal_pt), (sequence, used), (xy, angle), edges))
+
+
+def _clear(world: World, leg: tuple[Point, Point], disk: int, tol: float, margin: float) -> bool:
+    """Whether segment ``leg`` enters no wall and keeps ``margin`` from all but ``disk``.
+
+    Entering is the graph's edge test; ``disk`` is the one the leg touches,
+    and the boundary disk must hold both ends ``margin`` inside it.
+    """
+    a, b = leg
+    if any(round_segment_enters(region, a, b, tol) for _, region in world.walls):
+        return False
+    for index, region in world.walls:
+        target = base_shape(region)
+        if not isinstance(target, Circle):
+            return False
+        (cx, cy), r = target.center, target.radius
+        if isinstance(region, Outside):
+            if max(math.hypot(px - cx, py - cy) for px, py in leg) > r - margin:
+                return False
+        elif index != disk and disk_piece_depth(cx, cy, r, a, b, 0.0, 1.0) > -margin:
+            return False
+    return True
+
+
+def _norm(p: list[float], q: list[float]) -> float:
+    """``np.linalg.norm(p - q)`` of two points, operation by operation."""
+    dx, dy = p[0] - q[0], p[1] - q[1]
+    return math.sqrt(dx * dx + dy * dy)
