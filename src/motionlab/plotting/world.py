@@ -434,7 +434,10 @@ def save_figure(fig: Any, path: str | Path) -> None:
 
 
 def _drawn(fig: Any, box: tuple[float, float, float, float]) -> tuple[np.ndarray, Any]:
-    """``fig`` drawn once at :data:`SAVE_DPI` into ``box`` (inches, ``x0, y0, x1, y1``).
+    """``fig`` drawn at :data:`SAVE_DPI` into ``box`` (inches, ``x0, y0, x1, y1``).
+
+    Drawn once; twice when an offset text may raise a title
+    (:func:`_titles_in_place`).
 
     Returns the ``(rows, cols, 4)`` RGBA pixels, top row first, and the
     renderer that drew them (it holds the text measures). Each Axes'
@@ -493,7 +496,8 @@ def _titles_in_place(fig: Any) -> list[Any]:
     placed = []
     for ax in flat:
         # True or None: placed by matplotlib on every drawing (the default;
-        # False once a title's y was given).
+        # False once a title's y was given). matplotlib keeps it in a private
+        # attribute: where it has another name, nothing is changed.
         auto = getattr(ax, "_autotitlepos", False)
         if auto in (True, None) and len(groups.get_siblings(ax)) == 1:
             for title in (ax.title, ax._left_title, ax._right_title):
