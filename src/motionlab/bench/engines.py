@@ -81,9 +81,13 @@ ENGINES = ("serial", "local", "dask")
 PARENT_POLL_S = 0.2
 
 
-# Worlds per engine task at most, and at least toward the end of a large experiment.
-MAX_BATCH = 64
-MIN_BATCH = 8
+# Worlds per engine task at most, and at least toward the end of a large
+# experiment. Each Dask task costs this process (scheduler and client) about
+# 9 ms of CPU: 2 000 worlds of Bug2 on 2 workers in 29 tasks instead of 47
+# took 0.81-0.92 s instead of 1.03-1.08 s here. The last tasks, of 16
+# worlds, take some 40 ms: no worker waits long for another at the end.
+MAX_BATCH = 256
+MIN_BATCH = 16
 
 
 def batch_sizes(tasks: int, workers: int) -> list[int]:
