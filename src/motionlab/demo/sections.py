@@ -1125,14 +1125,13 @@ SECTIONS: tuple[SectionSpec, ...] = (
         cost=0.5,
         imports=_uses("planners.shortest", "planners.tangent_bug", "plotting.demo"),
     ),
-    # 2nav: building and certifying the star-world function ~2.3 s, the descent ~0.4 s,
-    # pictures ~2.5 s (its cpu_s fell from 7.9-8.3 to 6.3 s side by side at load 5.4:
-    # the cost scaled by that)
+    # 2nav: building and certifying the star-world function ~1.9 s, the descent ~0.4 s,
+    # pictures ~2.2 s (alone in one process at load 3: 3.6-5.0 s, median 4.0)
     SectionSpec(
         "2nav",
         "Beyond the sheet: problem 2 with a navigation function",
         build_2nav,
-        cost=4.4,
+        cost=4.0,
         imports=_uses(
             "fields.star.star_navigation",
             "geometry.distance",
