@@ -51,11 +51,14 @@ SURFACE_RESOLUTION = 100
 FOUR_DECIMALS = 5e-5
 
 
+@functools.cache
 def example_world(name: str) -> World:
     """A shipped example world by file stem (``"problem4_2_1"``), from the package data.
 
     The files under ``motionlab/data`` are copies of ``examples/`` (a test
     keeps them identical), so the demo runs from an installed package too.
+    Each is read once per process (worlds are immutable): several parts use
+    the same world, and reading one costs 5-25 ms.
     """
     resource = resources.files("motionlab").joinpath("data").joinpath(f"{name}.yaml")
     with resources.as_file(resource) as path:
@@ -1122,14 +1125,13 @@ SECTIONS: tuple[SectionSpec, ...] = (
         cost=0.5,
         imports=_uses("planners.shortest", "planners.tangent_bug", "plotting.demo"),
     ),
-    # 2nav: building and certifying the star-world function ~2.3 s, the descent ~0.4 s,
-    # pictures ~2.5 s (its cpu_s fell from 7.9-8.3 to 6.3 s side by side at load 5.4:
-    # the cost scaled by that)
+    # 2nav: building and certifying the star-world function ~1.9 s, the descent ~0.4 s,
+    # pictures ~2.2 s (alone in one process at load 3: 3.6-5.0 s, median 4.0)
     SectionSpec(
         "2nav",
         "Beyond the sheet: problem 2 with a navigation function",
         build_2nav,
-        cost=4.4,
+        cost=4.0,
         imports=_uses(
             "fields.star.star_navigation",
             "geometry.distance",
