@@ -359,7 +359,7 @@ def _frame(ax: Any, box: tuple[float, float, float, float]) -> None:
     """The purged and model layers' view of ``box``, equal aspect, without ticks: the
     purged world has the world panel's coordinates beside it, the model world's carry
     no meaning of their own, and each tick is a label, a line and a grid line to lay
-    out (about a fifth of drawing the layers and the GIF)."""
+    out (0.1-0.15 s of CPU in each of the layers picture and the GIF)."""
     ax.set_xticks([])
     ax.set_yticks([])
     ax.set_xlim(box[0], box[2])
