@@ -14,9 +14,11 @@ them, as a worker does. For each engine and worker count:
   come before the clock (``import_s``: the time of the latter, which the command
   adds to a Dask run; ``end_to_end_with_import_runs_per_s`` counts it);
 - ``steady_runs_per_s``: the same tasks on a fresh engine
-  (:func:`~motionlab.bench.engines.open_engine`, no database): runs finished
-  after the first task over the time from the first task's rows to the last's
-  (start-up excluded);
+  (:func:`~motionlab.bench.engines.open_engine`, no database): every run over
+  the time from the moment the first task starts in a worker to the moment
+  the last one ends (the workers' start-up excluded, whatever the tasks'
+  sizes; marks from the last task's rows would credit the work that the
+  other workers did before the first rows came);
 - ``vs_serial``: steady throughput over the serial baseline.
 
 ``scaling`` per engine is steady throughput with 2 workers over that with 1
@@ -56,19 +58,26 @@ CONFIG = BenchConfig(
 )
 
 
+def timed_span(span: WorldSpan) -> tuple[float, float, int]:
+    """:func:`run_span` in a worker: when it began and ended, and how many runs it did.
+
+    ``time.monotonic`` is one clock for every process of the machine.
+    """
+    began = time.monotonic()
+    _, rows = run_span(span)
+    return began, time.monotonic(), len(rows)
+
+
 def steady(engine: str, workers: int) -> float:
-    """Runs per second after the first task's rows, on a fresh engine."""
+    """Runs per second from the first task's start in a worker to the last task's end."""
     spans, _ = experiment_spans(CONFIG, workers)
-    marks: list[tuple[float, int]] = []
-    done = 0
-    with open_engine(engine, workers, planners=CONFIG.planners, function=run_span) as running:
+    with open_engine(engine, workers, planners=CONFIG.planners, function=timed_span) as running:
         for span in spans:
             running.submit(span)
-        for _, rows in running.results():
-            done += len(rows)
-            marks.append((time.perf_counter(), done))
-    (t_first, n_first), (t_last, n_last) = marks[0], marks[-1]
-    return (n_last - n_first) / (t_last - t_first) if t_last > t_first else float("nan")
+        times = list(running.results())
+    began = min(t for t, _, _ in times)
+    ended = max(t for _, t, _ in times)
+    return sum(n for _, _, n in times) / (ended - began)
 
 
 def serial_baseline() -> float:
