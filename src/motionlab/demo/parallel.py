@@ -159,6 +159,7 @@ def compute_side_by_side(
                 raise message[2]
 
     # Shared by every process: imported and readied once, before the fork.
+    report(order[0].key)
     firsts = [set(spec.imports) for spec in order[:processes]]
     ready(name for name in order[0].imports if all(name in f for f in firsts))
     if prepare is not None:
