@@ -213,3 +213,20 @@ def test_only_the_error_of_an_interrupted_dask_call_is_dropped() -> None:
     assert keep(record(NameError("name 'x' is not defined"), callback))
     assert keep(record(unbound, "Exception in callback functools.partial(<function other>)"))
     assert keep(record(RuntimeError("boom"), callback))
+
+
+def test_only_the_heartbeat_a_closing_worker_cuts_short_is_dropped() -> None:
+    """A forked worker closing at the end of a run: its cut heartbeat's error alone goes."""
+    import logging
+
+    from motionlab.bench.engines import _ClosingHeartbeatFilter
+
+    def record(message: str) -> logging.LogRecord:
+        return logging.LogRecord(
+            "distributed.worker", logging.ERROR, __file__, 1, message, None, None
+        )
+
+    keep = _ClosingHeartbeatFilter().filter
+    assert not keep(record("Failed to communicate with scheduler during heartbeat."))
+    assert keep(record("Unexpected exception during heartbeat. Closing worker."))
+    assert keep(record("Failed to communicate with scheduler during heartbeat. (other)"))

@@ -438,6 +438,7 @@ def _forked_dask_worker(pipe: Any, parent: int) -> None:
 
             def close() -> None:
                 loop.remove_reader(pipe.fileno())
+                logging.getLogger("distributed.worker").addFilter(_ClosingHeartbeatFilter())
                 closing.append(asyncio.ensure_future(worker.close(reason="motionlab: run ended")))
 
             # Registered: a close the parent asked for meanwhile is read at once.
@@ -448,6 +449,20 @@ def _forked_dask_worker(pipe: Any, parent: int) -> None:
         asyncio.run(serve())
     finally:
         pipe.close()
+
+
+class _ClosingHeartbeatFilter(logging.Filter):
+    """Drops the error a closing Dask worker logs when its close cuts a heartbeat short.
+
+    ``Worker.close`` stops the heartbeat's periodic callback, then closes its
+    connections; a heartbeat already waiting for the scheduler's answer then
+    fails with a closed stream, which the worker logs with a traceback. The
+    worker is closing on purpose (the run ended), so that one record is
+    dropped; it is installed only then, and any other record is kept.
+    """
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        return record.getMessage() != "Failed to communicate with scheduler during heartbeat."
 
 
 class _ForkedWorkers:
