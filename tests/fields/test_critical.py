@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
+from scipy.ndimage import maximum_filter, minimum_filter
 from scipy.optimize import brentq
 
 from motionlab.errors import ParameterError
-from motionlab.fields.critical import find_critical_points
+from motionlab.fields.critical import _ring_extreme, find_critical_points
 from motionlab.fields.potential import PotentialField
 from motionlab.geometry.shapes import Circle, Polygon
 from motionlab.worlds import PotentialParams, World, load_world
@@ -306,3 +307,27 @@ def test_single_point_kernels_come_in_pairs() -> None:
         find_critical_points(
             np.sum, np.sum, np.sum, (0, 0, 1, 1), everywhere, 1.0, gradient_at=gradient_at
         )
+
+
+@settings(max_examples=examples(60))
+@given(
+    st.integers(1, 7),
+    st.integers(1, 7),
+    st.lists(st.sampled_from([0.0, 1.0, 2.5, -3.0, np.inf, 7.0]), min_size=49, max_size=49),
+    st.integers(0, 2**32 - 1),
+)
+def test_ring_extreme_is_scipy_ndimage_ring_filter(
+    rows: int, cols: int, pool: list[float], seed: int
+) -> None:
+    # The seeds' 8-neighbour minimum and maximum against scipy.ndimage's filters with
+    # the same ring footprint and constant border, on arrays with ties and infinities.
+    rng = np.random.default_rng(seed)
+    values = rng.permutation(np.array(pool))[: rows * cols].reshape(rows, cols)
+    ring = np.ones((3, 3), dtype=bool)
+    ring[1, 1] = False
+    for ours, theirs, outside in (
+        (np.minimum, minimum_filter, np.inf),
+        (np.maximum, maximum_filter, 0.0),
+    ):
+        expected = theirs(values, footprint=ring, mode="constant", cval=outside)
+        np.testing.assert_array_equal(_ring_extreme(values, ours, outside), expected)

@@ -71,8 +71,6 @@ from typing import Literal, cast
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.ndimage import maximum_filter, minimum_filter
-from scipy.optimize import minimize, root
 
 from motionlab._linalg import solve_2x2, solve_2x2_stack
 from motionlab.errors import ParameterError
@@ -212,14 +210,32 @@ def _seeds(
     # h / sqrt2) is far below the farthest of its neighbours (beyond h).
     # Neighbours off the grid or in forbidden space count as higher for "lowest"
     # and are ignored for "highest".
-    ring = np.ones((3, 3), dtype=bool)
-    ring[1, 1] = False
-    lowest = minimum_filter(norm2, footprint=ring, mode="constant", cval=np.inf)
+    lowest = _ring_extreme(norm2, np.minimum, np.inf)
     finite = np.where(np.isfinite(norm2), norm2, 0.0)
-    highest = maximum_filter(finite, footprint=ring, mode="constant", cval=0.0)
+    highest = _ring_extreme(finite, np.maximum, 0.0)
     is_min = ok & (norm2 <= lowest) & (norm2 <= 0.5 * highest)
     seeds.append(grid[is_min])
     return np.concatenate(seeds), centres[cell_ok & (winding == 1)]
+
+
+def _ring_extreme(values: FloatArray, extreme: np.ufunc, outside: float) -> FloatArray:
+    """``extreme`` (``np.minimum`` or ``np.maximum``) over each entry's 8 neighbours.
+
+    Neighbours off the array count as ``outside``. This is
+    ``scipy.ndimage.minimum_filter`` / ``maximum_filter`` with a 3 x 3 ring
+    footprint and ``mode="constant"`` (the tests hold it to them), written
+    with NumPy's shifted views because importing ``scipy.ndimage`` (its
+    array-API dispatch layer) costs ~0.3 s, more than every search's filter
+    together, and nothing else on this path needs it.
+    """
+    padded = np.pad(values, 1, constant_values=outside)
+    rows, cols = values.shape
+    out = np.full_like(values, outside)
+    for di in range(3):
+        for dj in range(3):
+            if di != 1 or dj != 1:
+                extreme(out, padded[di : di + rows, dj : dj + cols], out=out)
+    return out
 
 
 def _small_batches(
@@ -448,6 +464,10 @@ def _kink_extremum(
     the field's scale (near it ``f`` changes by less than rounding), so a kink
     extremum is accurate to ~1e-8 relative, not to ``xtol``.
     """
+    # scipy.optimize (~0.5 s to import) is imported by the two fallbacks that
+    # use it, not with the module, which all that draws a CriticalPoint imports.
+    from scipy.optimize import minimize
+
     simplex = centre + 0.5 * h * np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
     fatol = 1e-15 * max(abs(float(value(centre))), 1.0)
     for sign, wanted in ((1.0, "minimum"), (-1.0, "maximum")):
@@ -679,6 +699,8 @@ def _refine(
     fun: FieldFn, jac: FieldFn, free: MaskFn, seed: FloatArray, xtol: float, max_newton: int
 ) -> FloatArray | None:
     """A root of ``fun`` from ``seed`` (scipy's hybr, then Newton to ``xtol``), or None."""
+    from scipy.optimize import root
+
     try:
         sol = root(fun, seed, jac=jac, method="hybr", options={"xtol": 1e-13})
     except (ValueError, FloatingPointError, np.linalg.LinAlgError):
