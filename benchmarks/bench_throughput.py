@@ -25,6 +25,13 @@ them, as a worker does. For each engine and worker count:
 (2.0 is perfect scaling; other processes on the machine lower it, so the JSON
 records the load average at the start and at the end).
 
+``machine_scaling`` is the same ratio for a fixed pure-Python loop with no
+shared state, run in 1 and then 2 forked processes at once (median of 3 pairs,
+before the engines): the machine's own ceiling for two CPU-bound processes. On
+a virtual machine whose two CPUs share a host core, or whose host is busy, it
+is below 2.0, and no engine can scale past it; ``scaling_vs_machine`` per
+engine is ``scaling`` over it.
+
 ``cpu_s_per_run`` is the CPU time of the measuring process and of the workers
 it started (user + system, from ``getrusage``) over the end-to-end call, per
 run: on a machine shared with other jobs it is what a run costs end to end,
@@ -80,6 +87,34 @@ def steady(engine: str, workers: int) -> float:
     return sum(n for _, _, n in times) / (ended - began)
 
 
+# Iterations of machine_loop: about 0.3 s on this project's 2-core machine.
+MACHINE_LOOP = 3_000_000
+
+
+def machine_loop(_: int = 0) -> float:
+    """A fixed pure-Python float loop; returns its rate (iterations per second)."""
+    began = time.perf_counter()
+    x = 0.0
+    for i in range(MACHINE_LOOP):
+        x = x * 0.5 + i
+    return MACHINE_LOOP / (time.perf_counter() - began)
+
+
+def machine_scaling() -> float:
+    """Total loop rate of 2 forked processes at once over that of 1 (median of 3 pairs)."""
+    import multiprocessing
+    import statistics
+
+    ratios = []
+    with multiprocessing.get_context("fork").Pool(2) as pool:
+        for _ in range(3):
+            one = pool.map(machine_loop, [0], chunksize=1)[0]
+            # Both processes start their loop together (one task each) and run it at once.
+            two = sum(pool.map(machine_loop, [0, 1], chunksize=1))
+            ratios.append(two / one)
+    return statistics.median(ratios)
+
+
 def serial_baseline() -> float:
     """Runs per second of the tasks run in this process, one after another."""
     spans, runs = experiment_spans(CONFIG, 1)
@@ -132,6 +167,7 @@ def measure(engine: str, workers: int, folder: Path) -> dict[str, Any]:
 
 
 def main() -> None:
+    ceiling = machine_scaling()
     baseline = serial_baseline()
     out: dict[str, Any] = {
         "workload": {
@@ -144,6 +180,7 @@ def main() -> None:
             "load_average_1min": os.getloadavg()[0],
         },
         "serial_runs_per_s": baseline,
+        "machine_scaling": ceiling,
     }
     with tempfile.TemporaryDirectory() as tmp:
         for engine in ("local", "dask"):
@@ -151,7 +188,11 @@ def main() -> None:
             for f in figures.values():
                 f["vs_serial"] = f["steady_runs_per_s"] / baseline
             one, two = figures["1"]["steady_runs_per_s"], figures["2"]["steady_runs_per_s"]
-            out[engine] = {"workers": figures, "scaling": two / one}
+            out[engine] = {
+                "workers": figures,
+                "scaling": two / one,
+                "scaling_vs_machine": two / one / ceiling,
+            }
     out["workload"]["load_average_1min_end"] = os.getloadavg()[0]
     json.dump(out, sys.stdout, indent=2)
     sys.stdout.write("\n")

@@ -185,6 +185,18 @@ def _box_world(draw: st.DrawFn, shapes: Sequence[Shape]) -> World:
         raise
 
 
+def _disk_world(
+    circles: Sequence[Circle], start: tuple[float, float], goal: tuple[float, float]
+) -> World:
+    """``circles`` in the disk of radius 10 round the origin; invalid worlds are rejected
+    as examples."""
+    try:
+        return World(tuple(circles), DiskBoundary((0, 0), 10), start, goal)
+    except WorldError:
+        assume(False)
+        raise
+
+
 @st.composite
 def disk_worlds(draw, max_circles: int = 3) -> World:
     n = draw(st.integers(1, max_circles))
@@ -199,11 +211,7 @@ def disk_worlds(draw, max_circles: int = 3) -> World:
     angle = draw(st.floats(0, 2 * math.pi))
     start = (9 * math.cos(angle), 9 * math.sin(angle))
     goal = (-9 * math.cos(angle), -9 * math.sin(angle) + draw(st.floats(-3, 3)))
-    try:
-        return World(tuple(circles), DiskBoundary((0, 0), 10), start, goal)
-    except WorldError:
-        assume(False)
-        raise
+    return _disk_world(circles, start, goal)
 
 
 @settings(max_examples=examples(40))
@@ -639,11 +647,7 @@ def one_disk_worlds(draw) -> World:
         assume(all(math.dist(o, p.center) > radius + p.radius + 0.01 for p in circles))
         circles.append(Circle(o, radius))
     start, goal = (-9.0, draw(st.floats(-1.0, 1.0))), (9.0, draw(st.sampled_from([0.0, 0.5])))
-    try:
-        return World(tuple(circles), DiskBoundary((0, 0), 10), start, goal)
-    except WorldError:
-        assume(False)
-        raise
+    return _disk_world(circles, start, goal)
 
 
 @settings(max_examples=examples(150))
