@@ -25,12 +25,14 @@ them, as a worker does. For each engine and worker count:
 (2.0 is perfect scaling; other processes on the machine lower it, so the JSON
 records the load average at the start and at the end).
 
-``machine_scaling`` is the same ratio for a fixed pure-Python loop with no
-shared state, run in 1 and then 2 forked processes at once (median of 3 pairs,
-before the engines): the machine's own ceiling for two CPU-bound processes. On
-a virtual machine whose two CPUs share a host core, or whose host is busy, it
-is below 2.0, and no engine can scale past it; ``scaling_vs_machine`` per
-engine is ``scaling`` over it.
+``machine_scaling`` is the same ratio for a fixed pure-Python loop that
+touches almost no memory, run in 1 and in 2 forked processes at once (the
+median of 3 rates each, taken in turn, before the engines): how two CPU-bound
+processes scale on this machine when they share nothing but its CPUs (a host
+that shares a core between the two, or is busy, gives less than 2.0; noise,
+a little more). A workload that shares the caches and the memory bus gets
+less: compare ``cpu_s_per_run`` with 1 and 2 workers. ``scaling_vs_machine``
+per engine is ``scaling`` over it.
 
 ``cpu_s_per_run`` is the CPU time of the measuring process and of the workers
 it started (user + system, from ``getrusage``) over the end-to-end call, per
@@ -101,18 +103,17 @@ def machine_loop(_: int = 0) -> float:
 
 
 def machine_scaling() -> float:
-    """Total loop rate of 2 forked processes at once over that of 1 (median of 3 pairs)."""
+    """Total loop rate of 2 forked processes at once over that of 1 (medians of 3, in turn)."""
     import multiprocessing
     import statistics
 
-    ratios = []
+    ones, twos = [], []
     with multiprocessing.get_context("fork").Pool(2) as pool:
         for _ in range(3):
-            one = pool.map(machine_loop, [0], chunksize=1)[0]
-            # Both processes start their loop together (one task each) and run it at once.
-            two = sum(pool.map(machine_loop, [0, 1], chunksize=1))
-            ratios.append(two / one)
-    return statistics.median(ratios)
+            ones.append(pool.map(machine_loop, [0], chunksize=1)[0])
+            # One task each: both processes run their loop at once.
+            twos.append(sum(pool.map(machine_loop, [0, 1], chunksize=1)))
+    return statistics.median(twos) / statistics.median(ones)
 
 
 def serial_baseline() -> float:
