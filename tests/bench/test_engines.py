@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from motionlab.bench.engines import MAX_BATCH, MIN_BATCH, batch_sizes, run_tasks
+from motionlab.bench.engines import MAX_BATCH, MIN_BATCH, batch_sizes, check_engine
 from motionlab.bench.runner import BenchConfig, run_benchmark
 from motionlab.bench.storage import BenchDB
 from motionlab.errors import ParameterError
@@ -90,15 +90,15 @@ def test_batches_cover_every_world_and_shrink_toward_the_end(tasks: int, workers
 
 def test_engine_flags_are_checked(monkeypatch) -> None:
     with pytest.raises(ParameterError, match="allowed: local, dask"):
-        run_tasks("spark", [], 1)
+        check_engine("spark", 1)
     with pytest.raises(ParameterError, match=r"^workers: must be a whole number from 1 to 512"):
-        run_tasks("local", [], 0)
+        check_engine("local", 0)
     with pytest.raises(ParameterError, match=r"^scheduler: only with engine 'dask', not 'local'$"):
-        run_tasks("local", [], 1, scheduler="tcp://127.0.0.1:8786")
+        check_engine("local", 1, scheduler="tcp://127.0.0.1:8786")
     # Without the optional dependency the dask engine says how to install it.
     monkeypatch.setitem(sys.modules, "distributed", None)
     with pytest.raises(ParameterError, match=r"pip install 'motionlab\[dask\]'"):
-        run_tasks("dask", [], 1)
+        check_engine("dask", 1)
 
 
 def test_local_workers_are_forked_only_while_no_other_thread_runs() -> None:

@@ -13,8 +13,8 @@
 
 An engine is opened once per experiment (:func:`open_engine`): its workers
 start at once with the planners the experiment needs imported, and then
-take tasks (spans of worlds that each worker draws itself, or batches of
-drawn worlds; sized by :func:`batch_sizes`) as they are submitted. Results come back per task as
+take tasks (spans of worlds that each worker draws itself, sized by
+:func:`batch_sizes`) as they are submitted. Results come back per task as
 soon as it finishes, in completion order; the order never reaches the
 database's content.
 
@@ -50,7 +50,7 @@ from contextlib import ExitStack, contextmanager, suppress
 from typing import Any, Protocol
 
 from motionlab._forking import can_fork, forking_quietly
-from motionlab.bench.tasks import WorldTask, preload, run_batch
+from motionlab.bench.tasks import preload, run_span
 from motionlab.errors import ParameterError
 from motionlab.specs import check_whole
 
@@ -65,11 +65,8 @@ __all__ = [
     "dask_client",
     "local_start_method",
     "open_engine",
-    "run_tasks",
 ]
 
-Rows = list[dict[str, Any]]
-Batch = tuple[WorldTask, ...]
 # An engine runs one function on each task it is given; it sees neither
 # what a task holds nor what the function returns (a batch and its rows, or
 # a WorldSpan and its worlds and rows).
@@ -267,7 +264,7 @@ def open_engine(
     *,
     scheduler: str | None = None,
     planners: Sequence[str] = (),
-    function: TaskFunction = run_batch,
+    function: TaskFunction = run_span,
     client: Any = None,
 ) -> Iterator[Engine]:
     """An engine ready for tasks, its workers started and importing ``planners``.
@@ -328,41 +325,6 @@ def open_engine(
 @contextmanager
 def _given(client: Any) -> Iterator[Any]:
     yield client
-
-
-def run_tasks(
-    engine: str,
-    tasks: Sequence[WorldTask],
-    workers: int,
-    *,
-    scheduler: str | None = None,
-    function: TaskFunction = run_batch,
-    client: Any = None,
-) -> Iterator[Rows]:
-    """Run ``tasks`` on ``engine`` with ``workers`` workers, in batches; yield each batch's rows."""
-    check_engine(engine, workers, scheduler)
-    return _run_tasks(engine, tasks, workers, scheduler, function, client)
-
-
-def _run_tasks(
-    engine: str,
-    tasks: Sequence[WorldTask],
-    workers: int,
-    scheduler: str | None,
-    function: TaskFunction,
-    client: Any,
-) -> Iterator[Rows]:
-    if not tasks:
-        return
-    planners = tuple(dict.fromkeys(p for t in tasks for p in t.planners))
-    with open_engine(
-        engine, workers, scheduler=scheduler, planners=planners, function=function, client=client
-    ) as running:
-        lo = 0
-        for size in batch_sizes(len(tasks), workers):
-            running.submit(tuple(tasks[lo : lo + size]))
-            lo += size
-        yield from running.results()
 
 
 def _import_dask() -> Any:

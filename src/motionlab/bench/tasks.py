@@ -52,7 +52,6 @@ __all__ = [
     "make_worlds",
     "optimal_length",
     "preload",
-    "run_batch",
     "run_one",
     "run_span",
     "run_world",
@@ -344,11 +343,6 @@ def run_world(task: WorldTask) -> list[dict[str, Any]]:
     for row in rows.values():
         row["optimal_length"] = optimum
     return [rows[name] for name in task.planners]
-
-
-def run_batch(batch: Sequence[WorldTask]) -> list[dict[str, Any]]:
-    """The rows of several worlds' tasks (one engine task: fewer round trips)."""
-    return [row for task in batch for row in run_world(task)]
 
 
 # A row of the ``worlds`` table: world_id, seed, kind, the world's JSON text.
