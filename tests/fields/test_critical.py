@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from hypothesis import assume, given, settings
@@ -10,7 +12,7 @@ from scipy.ndimage import maximum_filter, minimum_filter
 from scipy.optimize import brentq
 
 from motionlab.errors import ParameterError
-from motionlab.fields.critical import _ring_extreme, find_critical_points
+from motionlab.fields.critical import _ring_extreme, find_critical_points, root_near
 from motionlab.fields.potential import PotentialField
 from motionlab.geometry.shapes import Circle, Polygon
 from motionlab.worlds import PotentialParams, World, load_world
@@ -331,3 +333,62 @@ def test_ring_extreme_is_scipy_ndimage_ring_filter(
     ):
         expected = theirs(values, footprint=ring, mode="constant", cval=outside)
         np.testing.assert_array_equal(_ring_extreme(values, ours, outside), expected)
+
+
+@settings(max_examples=examples(40))
+@given(
+    st.floats(0.5, 2.0),
+    st.floats(1.0, 2.5),
+    st.floats(1.0, 2.5),
+    st.integers(-3, 3),
+    st.integers(-3, 3),
+    st.floats(-0.3, 0.3),
+    st.floats(-0.3, 0.3),
+)
+def test_root_near_reaches_the_nearest_root_of_a_known_field(
+    amp: float, kx: float, ky: float, i: int, j: int, dx: float, dy: float
+) -> None:
+    # grad f of f = amp cos(kx x) + cos(ky y) vanishes exactly at (i pi / kx, j pi / ky);
+    # from within 0.3 / k of one (its basin is pi / (2 k) wide) Newton reaches it.
+    root = np.array([i * np.pi / kx, j * np.pi / ky])
+    seed = root + np.array([dx / kx, dy / ky])
+
+    def gradient(p: np.ndarray) -> np.ndarray:
+        p = np.asarray(p)
+        return np.stack([-amp * kx * np.sin(kx * p[..., 0]), -ky * np.sin(ky * p[..., 1])], -1)
+
+    def hessian(p: np.ndarray) -> np.ndarray:
+        p = np.asarray(p)
+        hxx, hyy = -amp * kx**2 * np.cos(kx * p[..., 0]), -(ky**2) * np.cos(ky * p[..., 1])
+        zero = np.zeros_like(hxx)
+        return np.stack([np.stack([hxx, zero], -1), np.stack([zero, hyy], -1)], -2)
+
+    def gradient_at(x: float, y: float) -> tuple[float, float]:
+        return -amp * kx * math.sin(kx * x), -ky * math.sin(ky * y)
+
+    def hessian_at(x: float, y: float) -> tuple[tuple[float, float], tuple[float, float]]:
+        return (-amp * kx**2 * math.cos(kx * x), 0.0), (0.0, -(ky**2) * math.cos(ky * y))
+
+    kernels = (gradient_at, hessian_at, lambda x, y: True, None)
+    vectorised = root_near(gradient, hessian, everywhere, seed, cap=0.1, xtol=1e-12)
+    single = root_near(gradient, hessian, everywhere, seed, cap=0.1, xtol=1e-12, kernels=kernels)
+    assert vectorised is not None and single is not None
+    np.testing.assert_allclose(vectorised, root, rtol=0, atol=1e-10)
+    # The same iteration on Python floats as on arrays: the same root to rounding.
+    np.testing.assert_allclose(single, vectorised, rtol=0, atol=1e-12)
+
+
+def test_root_near_gives_none_where_the_gradient_never_vanishes() -> None:
+    # f = x + y^2: grad f = (1, 2y) is never zero, so neither Newton nor the fallback
+    # (SciPy's hybrid method) can report a root.
+    def gradient(p: np.ndarray) -> np.ndarray:
+        p = np.asarray(p)
+        return np.stack([np.ones(p.shape[:-1]), 2 * p[..., 1]], -1)
+
+    def hessian(p: np.ndarray) -> np.ndarray:
+        p = np.asarray(p)
+        zero = np.zeros(p.shape[:-1])
+        return np.stack([np.stack([zero, zero], -1), np.stack([zero, 2 + zero], -1)], -2)
+
+    seed = np.array([0.3, 0.4])
+    assert root_near(gradient, hessian, everywhere, seed, cap=1.0, xtol=1e-12) is None

@@ -78,7 +78,7 @@ from motionlab.fields.result import Box, FieldFn, classify_hessian
 from motionlab.geometry.angles import angle_difference
 from motionlab.specs import check_box
 
-__all__ = ["CriticalKind", "CriticalPoint", "find_critical_points"]
+__all__ = ["CriticalKind", "CriticalPoint", "find_critical_points", "root_near"]
 
 FloatArray = NDArray[np.float64]
 MaskFn = Callable[[FloatArray], NDArray[np.bool_]]
@@ -451,6 +451,76 @@ def find_critical_points(
         )
     points.sort(key=lambda c: (c.value, c.point))
     return points
+
+
+def root_near(
+    gradient: FieldFn,
+    hessian: FieldFn,
+    free: MaskFn,
+    seed: FloatArray,
+    *,
+    cap: float,
+    xtol: float,
+    max_newton: int = 100,
+    kernels: tuple[PointGradient, PointHessian, PointMask, PointJet | None] | None = None,
+) -> FloatArray | None:
+    """The root of ``gradient`` that Newton's method reaches from ``seed``, or None.
+
+    The search's own refinement for one seed (:func:`find_critical_points`):
+    damped Newton with the analytic Hessian (:func:`_newton_all`, steps capped
+    at ``cap`` and kept in ``free`` space), then polished (:func:`_polish`); a
+    seed that runs out of iterations or stalls is retried by SciPy's hybrid
+    method (:func:`_refine`), which only then is imported. The point is kept
+    only if it is a root to rounding, as the search keeps its points.
+
+    Parameters
+    ----------
+    gradient, hessian : callable
+        ``(..., 2) -> (..., 2)`` and ``(..., 2, 2)``, vectorised.
+    free : callable
+        ``(..., 2) -> (...)`` bool: where steps may land.
+    seed : (2,) array_like
+        Where Newton starts (a descent's stall point, say).
+    cap : float
+        The longest step, > 0.
+    xtol : float
+        Newton stops when a step is below this.
+    max_newton : int
+        Iteration budget.
+    kernels : tuple, optional
+        ``(gradient_at, hessian_at, free_at, jet_at)`` on Python floats (``jet_at``
+        may be None): Newton then runs on them, free of NumPy's per-call cost.
+
+    Returns
+    -------
+    (2,) ndarray or None
+    """
+    start = np.asarray(seed, dtype=float).reshape(1, 2)
+    if kernels is not None:
+        gradient = _small_batches(gradient, kernels[0], (2,))
+        hessian = _small_batches(hessian, kernels[1], (2, 2))
+    with np.errstate(all="ignore"):
+        roots, failed = _newton_all(gradient, hessian, free, start, xtol, max_newton, cap, kernels)
+        if len(roots):
+            x: FloatArray | None = _polish(gradient, hessian, roots[:1])[0]
+        elif len(failed):
+            x = _refine(
+                lambda p: np.asarray(gradient(p), dtype=float),
+                lambda p: np.asarray(hessian(p), dtype=float),
+                free,
+                failed[0],
+                xtol,
+                max_newton,
+            )
+        else:
+            return None
+        if x is None or not np.all(np.isfinite(x)):
+            return None
+        g = np.asarray(gradient(x), dtype=float).reshape(2)
+        h = np.asarray(hessian(x), dtype=float).reshape(2, 2)
+    if not np.linalg.norm(g) <= 10 * xtol * max(float(np.linalg.norm(h)), 1e-300):
+        return None
+    return x
 
 
 def _kink_extremum(

@@ -61,6 +61,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from motionlab.errors import ParameterError
+from motionlab.fields.critical import root_near
 from motionlab.fields.navigation import (
     NavigationFunction,
     navigation_critical_points,
@@ -247,39 +248,57 @@ def _descend(
         status = Status.REACHED if reached else Status.MAX_STEPS
         return status, np.array(path), max_steps, evaluations, {}
     q = np.array([x, y])
-    info = _stall_info(nav, q, single_point=own)
+    info = _stall_info(nav, q, clear, single_point=own)
     return Status.LOCAL_MINIMUM, np.array(path), len(path) - 1, evaluations, info
 
 
-def _stall_info(nav: DescentField, q: FloatArray, *, single_point: bool = False) -> dict[str, Any]:
+def _stall_info(
+    nav: DescentField, q: FloatArray, clearance: float, *, single_point: bool = False
+) -> dict[str, Any]:
     """Where the descent stalled, and the critical point there (Newton on grad psi).
 
-    ``single_point``: Newton runs on ``nav``'s single-point kernels
-    (``psi_gradient_at``, ``psi_hessian_at``, ``psi_at``), equal to the vectorised ones
-    to rounding and free of NumPy's per-call cost.
+    The critical-point search's own Newton refinement for one seed
+    (:func:`~motionlab.fields.critical.root_near`), steps capped at half the
+    stall point's ``clearance`` (its distance to the nearest wall).
+    ``single_point``: it runs on ``nav``'s single-point kernels
+    (``psi_gradient_at``, ``psi_hessian_at``, ``clearance_at``), equal to the
+    vectorised ones to rounding and free of NumPy's per-call cost.
     """
-    from scipy.optimize import root
-
-    gradient: Callable[[FloatArray], Any] = nav.psi_gradient
-    hessian: Callable[[FloatArray], Any] = nav.psi_hessian
+    x0, y0 = float(q[0]), float(q[1])
+    kernels = None
     if single_point:
+        kernels = (
+            nav.psi_gradient_at,
+            nav.psi_hessian_at,
+            lambda x, y: nav.clearance_at(x, y) > 0,
+            None,
+        )
 
-        def gradient(p: FloatArray) -> FloatArray:
-            return np.array(nav.psi_gradient_at(float(p[0]), float(p[1])))
-
-        def hessian(p: FloatArray) -> FloatArray:
-            return np.array(nav.psi_hessian_at(float(p[0]), float(p[1])))
+    def free(p: FloatArray) -> NDArray[np.bool_]:
+        return np.asarray(np.isfinite(nav.psi(p)))
 
     info: dict[str, Any] = {"stopped_at": q.tolist()}
-    sol = root(gradient, q, jac=hessian, method="hybr")
-    x = np.asarray(sol.x, dtype=float)
-    found = bool(sol.success and np.all(np.isfinite(x)))
-    if found:
+    x = root_near(
+        nav.psi_gradient,
+        nav.psi_hessian,
+        free,
+        q,
+        cap=0.5 * clearance,
+        xtol=1e-10 * max(1.0, abs(x0), abs(y0)),
+        kernels=kernels,
+    )
+    if x is not None:
         at = nav.psi_at(float(x[0]), float(x[1])) if single_point else float(nav.psi(x))
-        found = math.isfinite(at)
-    if found:
-        kind = classify_hessian(hessian(x))[0]
-        info["critical_point"] = {"point": x.tolist(), "kind": kind, "value": float(nav.value(x))}
+        if math.isfinite(at):
+            hessian = (
+                nav.psi_hessian_at(float(x[0]), float(x[1])) if single_point else nav.psi_hessian(x)
+            )
+            kind = classify_hessian(hessian)[0]
+            info["critical_point"] = {
+                "point": x.tolist(),
+                "kind": kind,
+                "value": float(nav.value(x)),
+            }
     return info
 
 

@@ -185,7 +185,10 @@ def descend_starts(
         flat = ~(np.isfinite(b_norm) & (b_norm > 0))
         for k in active[flat]:
             finish(
-                int(k), Status.LOCAL_MINIMUM, len(paths[k]) - 1, _stall_info(cast(Any, nav), x[k])
+                int(k),
+                Status.LOCAL_MINIMUM,
+                len(paths[k]) - 1,
+                _stall_info(cast(Any, nav), x[k], float(world.clearance(x[k]))),
             )
         active, b, b_norm = active[~flat], b[~flat], b_norm[~flat]
         if not len(active):
@@ -197,7 +200,10 @@ def descend_starts(
         moved, stuck = _line_search(nav, state, t, evaluations, active, d, v, t_min)
         for k in stuck:
             finish(
-                int(k), Status.LOCAL_MINIMUM, len(paths[k]) - 1, _stall_info(cast(Any, nav), x[k])
+                int(k),
+                Status.LOCAL_MINIMUM,
+                len(paths[k]) - 1,
+                _stall_info(cast(Any, nav), x[k], float(world.clearance(x[k]))),
             )
         for k in moved:
             paths[k].append(x[k].copy())
