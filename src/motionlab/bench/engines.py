@@ -37,6 +37,7 @@ killed benchmark never leaves workers behind. Leaving the engine early
 
 from __future__ import annotations
 
+import functools
 import logging
 import math
 import multiprocessing
@@ -216,20 +217,32 @@ def _run_pickled(function: TaskFunction, task: bytes) -> bytes:
 
 
 class _Dask:
+    """Tasks go to the cluster in one ``Client.map`` when their results are first read.
+
+    One graph for all of them: each ``Client.submit`` is a graph of its own
+    that the scheduler (in this process, for a cluster the command starts)
+    takes in and plans separately, about 3 ms of this process's CPU per task,
+    taken from the workers on a machine with as many cores as workers.
+    """
+
     def __init__(self, client: Any, function: TaskFunction, starting: int = 0) -> None:
         self._client = client
         self._function = function
+        self._payloads: list[bytes] = []
         self._futures: list[Any] = []
         # Workers still registering with the scheduler, waited for before any result.
         self._starting = starting
 
     def submit(self, task: Any) -> None:
-        payload = pickle.dumps(task, protocol=pickle.HIGHEST_PROTOCOL)
-        future = self._client.submit(_run_pickled, self._function, payload, pure=False)
-        self._futures.append(future)
+        self._payloads.append(pickle.dumps(task, protocol=pickle.HIGHEST_PROTOCOL))
 
     def results(self) -> Iterator[Any]:
         distributed = _import_dask()
+        if self._payloads:
+            payloads, self._payloads = self._payloads, []
+            self._futures += self._client.map(
+                functools.partial(_run_pickled, self._function), payloads, pure=False
+            )
         if self._starting:
             self._client.wait_for_workers(self._starting, timeout=WORKER_START_TIMEOUT_S)
             self._starting = 0
@@ -238,6 +251,7 @@ class _Dask:
             yield pickle.loads(future.result())
 
     def cancel(self) -> None:
+        self._payloads = []
         self._client.cancel(self._futures)
 
 
