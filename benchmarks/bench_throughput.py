@@ -18,12 +18,16 @@ them, as a worker does. For each engine and worker count:
   the time from the moment the first task starts in a worker to the moment
   the last one ends (the workers' start-up excluded, whatever the tasks'
   sizes; marks from the last task's rows would credit the work that the
-  other workers did before the first rows came);
+  other workers did before the first rows came). The median of
+  ``STEADY_REPEATS`` such runs (``steady_runs_per_s_each``), taken in turn with
+  the other worker count's (1, 2, 1, 2, ...), so that a minute in which the
+  host is slower lowers both counts' figures alike;
 - ``vs_serial``: steady throughput over the serial baseline.
 
-``scaling`` per engine is steady throughput with 2 workers over that with 1
-(2.0 is perfect scaling; other processes on the machine lower it, so the JSON
-records the load average at the start and at the end).
+``scaling`` per engine is the median steady throughput with 2 workers over
+that with 1 (2.0 is perfect scaling; other processes on the machine lower it,
+so the JSON records the load average at the start and at the end);
+``scaling_each`` is each 2-worker run over the 1-worker run just before it.
 
 ``machine_scaling`` is the same ratio for a fixed pure-Python loop that
 touches almost no memory, run in 1 and in 2 forked processes at once (the
@@ -47,6 +51,7 @@ from __future__ import annotations
 import json
 import os
 import resource
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -105,7 +110,6 @@ def machine_loop(_: int = 0) -> float:
 def machine_scaling() -> float:
     """Total loop rate of 2 forked processes at once over that of 1 (medians of 3, in turn)."""
     import multiprocessing
-    import statistics
 
     ones, twos = [], []
     with multiprocessing.get_context("fork").Pool(2) as pool:
@@ -157,13 +161,25 @@ def end_to_end(engine: str, workers: int, db: Path) -> dict[str, Any]:
     }
 
 
-def measure(engine: str, workers: int, folder: Path) -> dict[str, Any]:
-    """One fresh experiment on ``engine`` (end to end, in a new interpreter), then steady."""
-    db = folder / f"{engine}-{workers}.sqlite"
-    child = [sys.executable, __file__, "--end-to-end", engine, str(workers), str(db)]
-    done = subprocess.run(child, capture_output=True, text=True, check=True)
-    figures: dict[str, Any] = json.loads(done.stdout)
-    figures["steady_runs_per_s"] = steady(engine, workers)
+# Steady runs per engine and worker count (their median is the figure).
+STEADY_REPEATS = 3
+
+
+def measure(engine: str, folder: Path) -> dict[str, dict[str, Any]]:
+    """Per worker count (1, 2): one fresh experiment on ``engine`` end to end (in a
+    new interpreter), and ``STEADY_REPEATS`` steady runs taken in turn with the other
+    count's."""
+    figures: dict[str, dict[str, Any]] = {}
+    for workers in (1, 2):
+        db = folder / f"{engine}-{workers}.sqlite"
+        child = [sys.executable, __file__, "--end-to-end", engine, str(workers), str(db)]
+        done = subprocess.run(child, capture_output=True, text=True, check=True)
+        figures[str(workers)] = {**json.loads(done.stdout), "steady_runs_per_s_each": []}
+    for _ in range(STEADY_REPEATS):
+        for workers in (1, 2):
+            figures[str(workers)]["steady_runs_per_s_each"].append(steady(engine, workers))
+    for f in figures.values():
+        f["steady_runs_per_s"] = statistics.median(f["steady_runs_per_s_each"])
     return figures
 
 
@@ -185,13 +201,19 @@ def main() -> None:
     }
     with tempfile.TemporaryDirectory() as tmp:
         for engine in ("local", "dask"):
-            figures = {str(w): measure(engine, w, Path(tmp)) for w in (1, 2)}
+            figures = measure(engine, Path(tmp))
             for f in figures.values():
                 f["vs_serial"] = f["steady_runs_per_s"] / baseline
             one, two = figures["1"]["steady_runs_per_s"], figures["2"]["steady_runs_per_s"]
+            pairs = zip(
+                figures["1"]["steady_runs_per_s_each"],
+                figures["2"]["steady_runs_per_s_each"],
+                strict=True,
+            )
             out[engine] = {
                 "workers": figures,
                 "scaling": two / one,
+                "scaling_each": [b / a for a, b in pairs],
                 "scaling_vs_machine": two / one / ceiling,
             }
     out["workload"]["load_average_1min_end"] = os.getloadavg()[0]
