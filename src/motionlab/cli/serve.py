@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import asyncio
 import contextlib
 import ipaddress
 import socket
@@ -53,6 +52,10 @@ def run(args: argparse.Namespace) -> int:
     if port > 65535:
         raise CommandError(f"--port: must be from 0 to 65535, got {args.port!r}")
     world = world_from_args(args)
+    # Imported here, not with the module: every other command (the parser
+    # registers them all) would pay asyncio's 45 ms import.
+    import asyncio
+
     try:
         import uvicorn
 
