@@ -247,8 +247,10 @@ class _Dask:
             self._client.wait_for_workers(self._starting, timeout=WORKER_START_TIMEOUT_S)
             self._starting = 0
         futures, self._futures = self._futures, []
-        for future in distributed.as_completed(futures):
-            yield pickle.loads(future.result())
+        # Results fetched as their tasks finish, several in one request (a
+        # task's error is raised here).
+        for _, result in distributed.as_completed(futures, with_results=True):
+            yield pickle.loads(result)
 
     def cancel(self) -> None:
         self._payloads = []
