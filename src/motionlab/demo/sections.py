@@ -1025,12 +1025,14 @@ def build_4_3b(out: Path) -> Section:
 
 
 def prepare_drawing() -> None:
-    """Ready drawing once: matplotlib's fonts and mathtext parser, Pillow's formats.
+    """Ready drawing once: matplotlib's fonts and its first drawing, Pillow's formats.
 
     :func:`~motionlab.demo.report.run_demo` calls it (its ``prepare``) before
     the parts run, so that worker processes forked after it inherit the
-    parser (built once, about 0.15 s) and Pillow's image formats instead of
-    each making them again.
+    loaded fonts and Pillow's image formats instead of each loading them
+    again. No figure of the demo sets text in mathtext (log axes are labelled
+    in Unicode superscripts), so its parser (about 0.15 s to build) is not
+    built.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from PIL import Image
@@ -1038,7 +1040,7 @@ def prepare_drawing() -> None:
     from motionlab.plotting.world import new_figure
 
     fig = new_figure((1.0, 1.0))
-    fig.text(0.5, 0.5, "κ $x^2$")
+    fig.text(0.5, 0.5, "κ x²")
     FigureCanvasAgg(fig).draw()
     # Pillow imports its image formats on the first save.
     Image.preinit()
