@@ -6,8 +6,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
 
-from motionlab.cspace.certify import certify, eroded
+from motionlab.cspace.certify import _one_each, certify, eroded
 from motionlab.cspace.raster import cspace_map, wall_masks
 from motionlab.geometry.distance import signed_distance
 from motionlab.geometry.shapes import Circle, Outside, Polygon
@@ -99,3 +101,23 @@ def test_eroded_boundary_keeps_closed_pockets() -> None:
     assert signed_distance(pocket, near_wall) > 0  # within 0.3 of the room: eroded away
     # The pocket is the chamber shrunk by 0.3 (mitred, so exactly a square here).
     assert abs(pocket.to_shapely().area - 5.4**2) < 1e-9
+
+
+@settings(max_examples=examples(200))
+@given(
+    st.integers(0, 4).flatmap(
+        lambda count: st.tuples(
+            st.just(count),
+            arrays(np.int32, (5, 6), elements=st.integers(0, count)),
+            arrays(np.int32, (5, 6), elements=st.integers(0, 3)),
+        )
+    )
+)
+def test_one_each_is_the_pairwise_definition(case: tuple[int, np.ndarray, np.ndarray]) -> None:
+    # Each of the outer labels 1..count holds exactly one inner label, and each
+    # inner label lies in exactly one outer label (0, outside every one, included).
+    count, outer, inner = case
+    pairs = {(i, o) for i, o in zip(inner.flat, outer.flat, strict=True) if i > 0}
+    inner_once = all(sum(1 for p in pairs if p[0] == i) == 1 for i, _ in pairs)
+    held_once = all(sum(1 for p in pairs if p[1] == k) == 1 for k in range(1, count + 1))
+    assert _one_each(outer, inner, count) == (inner_once and held_once)

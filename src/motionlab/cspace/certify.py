@@ -163,9 +163,14 @@ def conservative_occupied(world: World, resolution: int) -> NDArray[np.bool_]:
 def _one_each(outer: NDArray[np.int32], inner: NDArray[np.int32], count: int) -> bool:
     """Whether each of ``count`` outer labels holds exactly one inner label (inner ⊆ outer)."""
     cells = inner > 0
-    pairs = np.unique(np.stack([inner[cells], outer[cells]], axis=1), axis=0)
-    held = np.bincount(pairs[:, 1], minlength=count + 1)[1:]
-    return bool((held == 1).all() and len(np.unique(pairs[:, 0])) == len(pairs))
+    # The distinct (inner, outer) pairs as one sorted integer each (a 1-D
+    # unique: a row-wise unique of (K, 2) pairs sorts about 30 times slower).
+    base = np.int64(count) + 1
+    keys = np.unique(inner[cells].astype(np.int64) * base + outer[cells])
+    inner_of, outer_of = np.divmod(keys, base)
+    held = np.bincount(outer_of, minlength=count + 1)[1:]
+    # Sorted keys sort inner_of: each inner label in one pair only.
+    return bool((held == 1).all() and np.all(np.diff(inner_of) > 0))
 
 
 def certify(
