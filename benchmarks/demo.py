@@ -4,10 +4,14 @@ Prints one JSON object:
 
 - ``demo``: the whole ``motionlab demo`` command (a fresh process each run,
   imports and report files included) with ``--workers 2`` (the default on a
-  2-core machine) beside ``--workers 1``, each part's time and CPU time from
-  the report's ``results.json``, the CPU time of all the command's processes
+  2-core machine) beside ``--workers 1``, ``REPEATS`` runs each, taken in turn
+  (2, 1, 2, 1, ...) so that a minute in which the host is slower slows both
+  alike. Per worker count: every run's wall time (``wall_s_each``) and the
+  median run (by wall time) in full: each part's time and CPU time from the
+  report's ``results.json``, the CPU time of all the command's processes
   (``process_cpu_s``; what lies outside the parts is start-up, each
-  process's imports and the report), and the ratio;
+  process's imports and the report). ``time_ratio`` is the ratio of the
+  median wall times;
 - ``save``: the demo's costliest figure (problem 4.2's surfaces and descents
   for three kappas) saved by :func:`motionlab.plotting.world.save_figure`
   (drawn once, cropped) beside matplotlib's ``savefig(bbox_inches="tight")``
@@ -100,12 +104,25 @@ def bench_save(folder: Path) -> dict[str, Any]:
     }
 
 
+# Runs per worker count (the median is the figure).
+REPEATS = 3
+
+
+def median_run(runs: list[dict[str, Any]]) -> dict[str, Any]:
+    """The run of median wall time, with every run's wall time beside it."""
+    ranked = sorted(runs, key=lambda r: r["wall_s"])
+    return {**ranked[len(ranked) // 2], "wall_s_each": [r["wall_s"] for r in runs]}
+
+
 def main() -> None:
     load = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        two = run_demo(2, folder)
-        one = run_demo(1, folder)
+        runs: dict[int, list[dict[str, Any]]] = {2: [], 1: []}
+        for _ in range(REPEATS):
+            for workers, done in runs.items():
+                done.append(run_demo(workers, folder))
+        two, one = median_run(runs[2]), median_run(runs[1])
         save = bench_save(folder)
     out = {
         "benchmark": "demo",
