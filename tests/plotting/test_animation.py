@@ -73,6 +73,23 @@ def test_blitting_draws_the_same_frames_as_full_redraws(tmp_path: Path) -> None:
         assert np.mean(np.any(a != b, axis=-1)) < 0.01
 
 
+def test_a_frame_is_the_figures_drawing_in_rgb(tmp_path: Path) -> None:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig, dot, title = moving_dot()
+    dot.set_data([3], [5])
+    title.set_text("frame")
+    out = tmp_path / "one.gif"
+    save_animation(fig, lambda k: None, 1, out)
+    canvas = FigureCanvasAgg(fig)  # at the GIF's 80 dpi, set by save_animation
+    canvas.draw()
+    drawn = np.asarray(canvas.buffer_rgba())[..., :3].astype(int)
+    (frame,) = frames_of(out)
+    assert frame.shape == drawn.shape
+    # the palette has 255 colours: antialiased edges may move by a step
+    assert np.mean(np.abs(frame - drawn) > 8) < 0.01
+
+
 def test_no_frames_write_no_file(tmp_path: Path) -> None:
     fig, dot, _ = moving_dot()
     out = tmp_path / "none.gif"

@@ -45,3 +45,45 @@ def test_side_by_side_has_one_panel_per_field(examples_dir, tmp_path) -> None:
     with Image.open(target) as image:
         width, height = image.size
     assert width > 1.8 * height  # two panels of aspect ~1 side by side
+
+
+def test_surface_marks_each_critical_point_once_in_its_kinds_collection() -> None:
+    from matplotlib.colors import to_rgb
+    from matplotlib.markers import MarkerStyle
+    from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the 3-D projection)
+
+    from motionlab.fields.critical import CriticalPoint
+    from motionlab.plotting.fields import KIND_STYLE, draw_field_surface
+    from motionlab.plotting.world import new_figure
+
+    points = [
+        CriticalPoint((1.0, 2.0), "saddle", 0.5, (-1.0, 1.0)),
+        CriticalPoint((0.0, 0.0), "minimum", 0.0, (1.0, 1.0)),
+        CriticalPoint((-2.0, 1.5), "saddle", 9.0, (-1.0, 1.0)),  # above the ceiling
+        CriticalPoint((3.0, -1.0), "saddle", 0.25, (-1.0, 1.0)),
+    ]
+    ax = new_figure().add_subplot(projection="3d")
+    ceiling = draw_field_surface(
+        lambda p: np.sum(np.asarray(p) ** 2, axis=-1),
+        (-4.0, -4.0, 4.0, 4.0),
+        ax,
+        clip=2.0,
+        critical_points=points,
+        resolution=20,
+    )
+    assert ceiling == 2.0
+    marks = ax.collections[1:]  # after the surface
+    assert len(marks) == 2  # one per kind present, in KIND_STYLE's order
+    for mark, kind in zip(marks, ("minimum", "saddle"), strict=True):
+        here = [cp for cp in points if cp.kind == kind]
+        xs, ys, zs = mark._offsets3d
+        np.testing.assert_array_equal(xs, [cp.point[0] for cp in here])
+        np.testing.assert_array_equal(ys, [cp.point[1] for cp in here])
+        np.testing.assert_array_equal(zs, [min(cp.value, ceiling) for cp in here])
+        marker, color = KIND_STYLE[kind]
+        np.testing.assert_allclose(mark.get_facecolor()[0][:3], to_rgb(color))
+        style = MarkerStyle(marker)
+        (path,) = mark.get_paths()  # the kind's marker
+        np.testing.assert_allclose(
+            path.vertices, style.get_path().transformed(style.get_transform()).vertices
+        )

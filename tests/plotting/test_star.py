@@ -222,7 +222,13 @@ def test_surface_and_contours_with_descent_and_critical_points(
     )
     ax3, ax2 = fig.axes[:2]
     assert ax3.name == "3d" and ax3.get_zlim() == (0.0, 1.0)
-    assert len(ax3.collections) >= 1 + len(found.points)  # the surface and one mark per point
+    # the surface, then one collection of marks per kind, one mark per point
+    marked = sorted(
+        (float(x), float(y))
+        for mark in ax3.collections[1:]
+        for x, y in zip(*mark._offsets3d[:2], strict=True)
+    )
+    np.testing.assert_allclose(marked, sorted(cp.point for cp in found.points))
     (descent,) = [line for line in ax2.get_lines() if line.get_label() == "descent"]
     np.testing.assert_array_equal(descent.get_xydata(), result.path)
     marks = {"o": [], "X": []}

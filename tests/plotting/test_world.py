@@ -130,6 +130,35 @@ def test_a_worlds_axes_keep_at_most_six_ticks(examples_dir) -> None:
         assert np.allclose(np.diff(ticks), ticks[1] - ticks[0])
 
 
+@pytest.mark.parametrize("projection", [None, "3d"])
+def test_few_ticks_makes_only_the_ticks_it_draws(projection) -> None:
+    # matplotlib makes a tick (lines and labels) for every location the
+    # locator gives and draws those in the view: the locator gives those only.
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.ticker import MaxNLocator
+    from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the 3-D projection)
+
+    from motionlab.plotting.world import few_ticks, new_figure
+
+    fig = new_figure((4.0, 4.0))
+    ax = fig.add_subplot(projection=projection)
+    ax.set_xlim(-10.5, 10.5)
+    ax.set_ylim(9.1, -7.3)  # inverted
+    few_ticks(ax, 4)
+    FigureCanvasAgg(fig).draw()
+    for axis in (ax.xaxis, ax.yaxis):
+        low, high = sorted(axis.get_view_interval())
+        plain = MaxNLocator(4)
+        plain.set_axis(axis)  # its steps may depend on the axis
+        every = np.asarray(plain())
+        inside = every[(every >= low) & (every <= high)]
+        assert len(inside) < len(every)  # some round values lie past the view
+        np.testing.assert_array_equal(axis.get_majorticklocs(), inside)
+        assert len(axis.majorTicks) == len(inside)  # no tick made but not drawn
+        drawn = [t.label1.get_text() for t in axis.majorTicks if t.label1.get_visible()]
+        assert len(drawn) == len(inside) and all(drawn)
+
+
 def _power_text(value: float) -> str:
     """``value`` as ``10⁻⁴`` or ``2×10⁻¹``, from the number itself."""
     superscripts = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")

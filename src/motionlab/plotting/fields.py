@@ -131,13 +131,16 @@ def draw_field_surface(
         rcount=xs.shape[0],
         ccount=xs.shape[1],
     )
-    for cp in critical_points:
-        marker, color = KIND_STYLE[cp.kind]
-        height = min(cp.value, ceiling)
-        ax.scatter(
-            [cp.point[0]], [cp.point[1]], [height], marker=marker, s=90, c=color,
-            edgecolors="black", depthshade=False, zorder=10,
-        )  # fmt: skip
+    # One scatter per kind, not per point: each 3-D scatter rescales the
+    # axes' data limits and is drawn as its own collection (~8 ms apiece).
+    for kind, (marker, color) in KIND_STYLE.items():
+        points = [cp for cp in critical_points if cp.kind == kind]
+        if points:
+            ax.scatter(
+                [cp.point[0] for cp in points], [cp.point[1] for cp in points],
+                [min(cp.value, ceiling) for cp in points], marker=marker, s=90, c=color,
+                edgecolors="black", depthshade=False, zorder=10,
+            )  # fmt: skip
     # Seen from the goal's far side, low and oblique: the relief behind the
     # obstacles (where saddles sit) faces the camera.
     ax.view_init(elev=45, azim=-55)

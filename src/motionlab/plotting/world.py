@@ -8,6 +8,7 @@ when a file name is given, and returned.
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 from collections.abc import Sequence
@@ -117,13 +118,37 @@ def few_ticks(ax: Any, bins: int = 5) -> None:
     matplotlib's default puts up to 9 or 11 on a world's axes and 6 to 8 on
     each of a 3-D panel's three; every tick is a label, a tick line and a
     grid line to lay out and draw (about a quarter of a world picture's
-    cost), and five or six say as much.
+    cost), and five or six say as much. Only the ticks inside the axis's
+    view are made (:func:`_in_view_locator`).
+    """
+    locator = _in_view_locator()
+    for axis in (ax.xaxis, ax.yaxis, getattr(ax, "zaxis", None)):
+        if axis is not None:
+            axis.set_major_locator(locator(bins))
+
+
+@functools.cache
+def _in_view_locator() -> Any:
+    """A :class:`matplotlib.ticker.MaxNLocator` whose ticks all lie in the axis's view.
+
+    ``MaxNLocator`` also returns the round values just past each end of the
+    view (on a world's axes from -10.5 to 10.5, -15 and 15 beside -10 to 10);
+    matplotlib makes a tick for each (two lines, a grid line and two labels:
+    about a millisecond) and then leaves it undrawn. These ticks are dropped
+    first, with a slack far wider than the one matplotlib draws within.
     """
     from matplotlib.ticker import MaxNLocator
 
-    for axis in (ax.xaxis, ax.yaxis, getattr(ax, "zaxis", None)):
-        if axis is not None:
-            axis.set_major_locator(MaxNLocator(bins))
+    class InViewLocator(MaxNLocator):
+        def __call__(self) -> Any:
+            # few_ticks sets it on an axis, which gives it its view.
+            assert self.axis is not None
+            low, high = sorted(self.axis.get_view_interval())
+            locs = np.asarray(self.tick_values(low, high))
+            slack = 1e-6 * (high - low)
+            return locs[(locs >= low - slack) & (locs <= high + slack)]
+
+    return InViewLocator
 
 
 # matplotlib's mathtext for a log axis's labels ("10^{-4}", "2\times10^{-1}").
