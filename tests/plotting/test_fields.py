@@ -87,3 +87,34 @@ def test_surface_marks_each_critical_point_once_in_its_kinds_collection() -> Non
         np.testing.assert_allclose(
             path.vertices, style.get_path().transformed(style.get_transform()).vertices
         )
+
+
+def test_contours_draw_the_level_sets_of_matplotlibs_default_algorithm(monkeypatch) -> None:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    import motionlab.plotting.fields as fields
+    from motionlab.plotting.world import new_figure
+
+    def value(p: np.ndarray) -> np.ndarray:
+        x, y = np.asarray(p)[..., 0], np.asarray(p)[..., 1]
+        bowl = (x - 1.0) ** 2 + 2.0 * y**2 + np.sin(3.0 * x)
+        return np.where(np.hypot(x + 1.5, y) < 1.0, np.nan, bowl)  # a hole: masked edges
+
+    def gradient(p: np.ndarray) -> np.ndarray:
+        x, y = np.asarray(p)[..., 0], np.asarray(p)[..., 1]
+        return np.stack([2.0 * (x - 1.0) + 3.0 * np.cos(3.0 * x), 4.0 * y], axis=-1)
+
+    drawn = {}
+    for algorithm in (fields.CONTOUR_ALGORITHM, "mpl2014"):
+        monkeypatch.setattr(fields, "CONTOUR_ALGORITHM", algorithm)
+        fig = new_figure((4.0, 4.0))
+        ax = fig.subplots()
+        fields.draw_field_contours(value, gradient, (-4.0, -4.0, 4.0, 4.0), None, ax)
+        canvas = FigureCanvasAgg(fig)
+        canvas.draw()
+        drawn[algorithm] = np.asarray(canvas.buffer_rgba())[..., :3].astype(int)
+        (filled, lines) = [c for c in ax.collections if hasattr(c, "levels")]
+        assert filled.filled and not lines.filled
+    chosen, default = drawn.values()
+    # the same levels filled and traced: only antialiased edge pixels differ
+    assert np.mean(np.any(chosen != default, axis=-1)) < 0.005

@@ -24,7 +24,7 @@ from motionlab.fields.navigation import (
 )
 from motionlab.fields.result import Box
 from motionlab.planners.result import PlanResult
-from motionlab.plotting.fields import draw_field_contours, draw_field_surface
+from motionlab.plotting.fields import CONTOUR_ALGORITHM, draw_field_contours, draw_field_surface
 from motionlab.plotting.world import draw_world, finish, new_axes, panels
 from motionlab.worlds import DiskBoundary, World
 
@@ -70,12 +70,14 @@ def surface_value(nav: NavigationFunction | StarNavigationFunction) -> Any:
     return value
 
 
-def _disk_mesh(world: World, rings: int = 60, spokes: int = 121) -> tuple[FloatArray, FloatArray]:
+def _disk_mesh(world: World, rings: int = 40, spokes: int = 81) -> tuple[FloatArray, FloatArray]:
     """A polar mesh of the outer disk, its last ring on the boundary (where phi = 1).
 
     Rings crowd towards the rim, where phi climbs to 1 in a thin layer that a
-    square grid would cut into spikes. 59 x 120 faces (each one a path for
-    matplotlib to build and fill; 89 x 179 drew the same relief at twice the cost).
+    square grid would cut into spikes. 39 x 80 faces (each one a path for
+    matplotlib to build, sort by depth and fill): the rim's wall, the
+    obstacles' plateaus and the bowl read as at 59 x 120, and at 89 x 179
+    (five times the faces).
     """
     b = world.boundary
     assert isinstance(b, DiskBoundary)
@@ -239,7 +241,14 @@ def animate_navigation(
     finite = np.isfinite(z)
     top = float(np.percentile(z[finite], 95)) if finite.any() else 1.0
     # Forbidden space stays blank (NaN is not filled).
-    ax.contourf(xs, ys, np.where(finite, np.minimum(z, top), np.nan), levels=16, cmap="viridis")
+    ax.contourf(
+        xs,
+        ys,
+        np.where(finite, np.minimum(z, top), np.nan),
+        levels=16,
+        cmap="viridis",
+        algorithm=CONTOUR_ALGORITHM,
+    )
     draw_world(world, ax, alpha=0.85)
     pts = np.asarray(result.path)
     idx = frame_path_indices(pts, frames)
