@@ -89,3 +89,22 @@ def test_a_vanishing_gradient_is_a_local_minimum() -> None:
 def test_bad_parameters_name_the_field(options: dict[str, float], field: str) -> None:
     with pytest.raises(ParameterError, match=field):
         fixed_step_descent(_open_world((1.0, 0.0)), lambda q: 2 * q, **options)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("normalise", [False, True])
+def test_each_iterate_is_the_update_on_arrays_to_the_last_bit(normalise: bool) -> None:
+    # The loop runs on two floats: each iterate must equal the textbook
+    # update computed on (2,) arrays, exactly.
+    def gradient(q: np.ndarray) -> np.ndarray:
+        assert isinstance(q, np.ndarray) and q.shape == (2,)
+        return np.array([np.sin(q[0]) + 0.3 * q[1] ** 3, q[0] * q[1] + 0.7])
+
+    world = _open_world((2.3, -1.7))
+    step = 0.05 if normalise else 0.01
+    result = fixed_step_descent(world, gradient, step=step, normalise=normalise, max_steps=60)
+    assert result.status is Status.MAX_STEPS and result.path.shape == (61, 2)
+    q = np.array(world.start, dtype=float)
+    for got in result.path[1:]:
+        g = gradient(q)
+        q = q - step * (g / np.hypot(g[0], g[1]) if normalise else g)
+        np.testing.assert_array_equal(got, q)

@@ -159,6 +159,32 @@ def test_few_ticks_makes_only_the_ticks_it_draws(projection) -> None:
         assert len(drawn) == len(inside) and all(drawn)
 
 
+def test_in_view_log_locators_make_only_the_decades_and_subs_in_the_view() -> None:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.ticker import LogLocator
+
+    from motionlab.plotting.world import in_view, new_figure
+
+    fig = new_figure((4.0, 4.0))
+    ax = fig.subplots()
+    ax.semilogy([1.0, 2.0], [3e-7, 40.0])
+    ax.set_ylim(3e-7, 40.0)
+    ax.yaxis.set_major_locator(in_view(LogLocator)())
+    ax.yaxis.set_minor_locator(in_view(LogLocator)(subs=(2.0, 5.0)))
+    FigureCanvasAgg(fig).draw()
+    for locs, ticks, subs in (
+        (ax.yaxis.get_majorticklocs(), ax.yaxis.majorTicks, (1.0,)),
+        (ax.yaxis.get_minorticklocs(), ax.yaxis.minorTicks, (2.0, 5.0)),
+    ):
+        plain = LogLocator(subs=subs)
+        plain.set_axis(ax.yaxis)
+        every = np.asarray(plain())
+        inside = every[(every >= 3e-7) & (every <= 40.0)]
+        assert len(inside) < len(every)
+        np.testing.assert_array_equal(locs, inside)
+        assert len(ticks) == len(inside)
+
+
 def _power_text(value: float) -> str:
     """``value`` as ``10⁻⁴`` or ``2×10⁻¹``, from the number itself."""
     superscripts = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")

@@ -101,27 +101,31 @@ def fixed_step_descent(
     if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
         raise ParameterError(f"tol: must be a finite number > 0, got {tol!r}")
     start, goal = check_world(world).require_start_goal()
-    q = np.array(start, dtype=float)
-    target = np.asarray(goal, dtype=float)
-    path = [q.copy()]
+    # The iterate as two Python floats: the same float64 arithmetic as on a
+    # (2,) array, without NumPy's per-operation cost (about 30 % of a run).
+    x, y = float(start[0]), float(start[1])
+    target = (float(goal[0]), float(goal[1]))
+    path = [(x, y)]
     status, stop = Status.MAX_STEPS, "budget"
     for _ in range(max_steps):
-        if math.dist(q, target) <= tol:
+        if math.dist((x, y), target) <= tol:
             status, stop = Status.REACHED, "goal"
             break
-        g = np.asarray(gradient(q), dtype=float)
-        norm = float(np.hypot(g[0], g[1]))
+        gx, gy = np.asarray(gradient(np.array((x, y))), dtype=float).tolist()
+        norm = float(np.hypot(gx, gy))
         if not (math.isfinite(norm) and norm > 0):
             status, stop = Status.LOCAL_MINIMUM, "zero gradient"
             break
-        q = q - step * (g / norm if normalise else g)
-        path.append(q.copy())
-        free = clearance(q[0], q[1]) if clearance is not None else world.clearance(q)
+        if normalise:
+            gx, gy = gx / norm, gy / norm
+        x, y = x - step * gx, y - step * gy
+        path.append((x, y))
+        free = clearance(x, y) if clearance is not None else world.clearance(np.array((x, y)))
         if not bool(free > 0):
             status, stop = Status.COLLISION, "collision"
             break
     else:
-        if math.dist(q, target) <= tol:
+        if math.dist((x, y), target) <= tol:
             status, stop = Status.REACHED, "goal"
     pts = np.array(path)
     length = polyline_length(pts)

@@ -27,6 +27,7 @@ from motionlab.plotting.world import (
     draw_world,
     few_ticks,
     finish,
+    in_view,
     plain_log_labels,
 )
 from motionlab.plotting.world import panels as layout
@@ -381,8 +382,11 @@ def plot_step_lengths(
     # Minor ticks (and grid lines) at 2 and 5 of each decade, not at 2 to 9:
     # each tick is a few artists to lay out, and nine decades of 2..9 made
     # the axis cost more than the rest of the figure.
+    # Only the ticks in the view are made (in_view).
+    decades, between = in_view(LogLocator), in_view(LogLocator)
     for axis in (steps.xaxis, steps.yaxis):
-        axis.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
+        axis.set_major_locator(decades())
+        axis.set_minor_locator(between(subs=(2.0, 5.0)))
     steps.set_xlabel("step number")
     steps.set_ylabel("step length")
     steps.grid(True, which="both", alpha=0.3)

@@ -31,6 +31,7 @@ __all__ = [
     "draw_world",
     "few_ticks",
     "finish",
+    "in_view",
     "new_axes",
     "new_figure",
     "panels",
@@ -119,36 +120,45 @@ def few_ticks(ax: Any, bins: int = 5) -> None:
     each of a 3-D panel's three; every tick is a label, a tick line and a
     grid line to lay out and draw (about a quarter of a world picture's
     cost), and five or six say as much. Only the ticks inside the axis's
-    view are made (:func:`_in_view_locator`).
+    view are made (:func:`in_view`).
     """
-    locator = _in_view_locator()
+    from matplotlib.ticker import MaxNLocator
+
+    locator = in_view(MaxNLocator)
     for axis in (ax.xaxis, ax.yaxis, getattr(ax, "zaxis", None)):
         if axis is not None:
             axis.set_major_locator(locator(bins))
 
 
 @functools.cache
-def _in_view_locator() -> Any:
-    """A :class:`matplotlib.ticker.MaxNLocator` whose ticks all lie in the axis's view.
+def in_view(locator: type) -> Any:
+    """The matplotlib tick locator class ``locator``, giving only the ticks in the axis's view.
 
-    ``MaxNLocator`` also returns the round values just past each end of the
-    view (on a world's axes from -10.5 to 10.5, -15 and 15 beside -10 to 10);
-    matplotlib makes a tick for each (two lines, a grid line and two labels:
-    about a millisecond) and then leaves it undrawn. These ticks are dropped
-    first, with a slack far wider than the one matplotlib draws within.
+    ``MaxNLocator`` and ``LogLocator`` also return the round values just past
+    each end of the view (on a world's axes from -10.5 to 10.5, -15 and 15
+    beside -10 to 10; on a log axis a decade more each side); matplotlib makes
+    a tick for each (two lines, a grid line and two labels: about a
+    millisecond) and then leaves it undrawn. The subclass drops them first,
+    comparing on the axis's scale (log or linear) with a slack far wider than
+    the one matplotlib draws within. ``locator`` must compute its ticks with
+    ``tick_values(vmin, vmax)`` of the view, as both do.
     """
-    from matplotlib.ticker import MaxNLocator
 
-    class InViewLocator(MaxNLocator):
+    class InView(locator):
         def __call__(self) -> Any:
-            # few_ticks sets it on an axis, which gives it its view.
+            # Set on an axis (set_major_locator), which gives it its view.
             assert self.axis is not None
             low, high = sorted(self.axis.get_view_interval())
-            locs = np.asarray(self.tick_values(low, high))
+            locs = np.asarray(self.tick_values(low, high), dtype=float)
+            scale = self.axis.get_transform()
+            with np.errstate(all="ignore"):
+                at = scale.transform(locs)
+                low, high = scale.transform(np.array([low, high]))
             slack = 1e-6 * (high - low)
-            return locs[(locs >= low - slack) & (locs <= high + slack)]
+            return locs[(at >= low - slack) & (at <= high + slack)]
 
-    return InViewLocator
+    InView.__name__ = InView.__qualname__ = f"InView{locator.__name__}"
+    return InView
 
 
 # matplotlib's mathtext for a log axis's labels ("10^{-4}", "2\times10^{-1}").
