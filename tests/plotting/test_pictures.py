@@ -300,3 +300,20 @@ def test_save_figure_keeps_a_transparent_background(tmp_path: Path) -> None:
         assert im.mode == "RGBA"
     np.testing.assert_array_equal(_rgba(tmp_path / "once.png"), reference)
     assert reference[0, 0, 3] == 0
+
+
+@pytest.mark.parametrize("channels", [3, 4])
+def test_the_png_writer_stores_the_pixels_exactly_with_the_resolution(
+    tmp_path: Path, channels: int
+) -> None:
+    from motionlab.plotting.world import SAVE_DPI, _write_png
+
+    rng = np.random.default_rng(7)
+    pixels = rng.integers(0, 256, size=(37, 53, channels), dtype=np.uint8)
+    pixels[5:20, 10:40] = pixels[0, 0]  # flat runs as in a plot
+    _write_png(pixels, tmp_path / "p.png", SAVE_DPI)
+    with Image.open(tmp_path / "p.png") as im:
+        im.load()  # decodes every row and checks each chunk's CRC
+        assert im.mode == ("RGB" if channels == 3 else "RGBA")
+        assert im.info["dpi"] == pytest.approx((SAVE_DPI, SAVE_DPI), abs=0.01)
+        np.testing.assert_array_equal(np.asarray(im), pixels)

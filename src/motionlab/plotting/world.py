@@ -655,8 +655,6 @@ def _write_cropped_png(pixels: np.ndarray, path: Path) -> None:
     The background is the corner's colour; the padding that reaches past
     ``pixels`` is background. A picture of background only is written whole.
     """
-    from PIL import Image
-
     flat = pixels.view(np.uint32)[..., 0]
     drawn = flat != flat[0, 0]
     rows, cols = np.flatnonzero(drawn.any(axis=1)), np.flatnonzero(drawn.any(axis=0))
@@ -672,13 +670,41 @@ def _write_cropped_png(pixels: np.ndarray, path: Path) -> None:
         crop[r0 - top : r1 - top, c0 - left : c1 - left] = pixels[r0:r1, c0:c1]
     else:
         crop = pixels
-    image = Image.frombuffer("RGBA", (crop.shape[1], crop.shape[0]), crop, "raw", "RGBA", 0, 1)
     # An opaque picture is written without its alpha channel: a quarter
-    # less to compress, and zlib level 3 is a third faster than the
-    # default 6 for files of about the same size.
-    if crop[..., 3].min() == 255:
-        image = image.convert("RGB")
-    image.save(path, format="png", dpi=(SAVE_DPI, SAVE_DPI), compress_level=3)
+    # less to compress.
+    _write_png(crop if crop[..., 3].min() < 255 else crop[..., :3], path, SAVE_DPI)
+
+
+def _write_png(pixels: np.ndarray, path: Path, dpi: float) -> None:
+    """Write ``pixels`` (``(rows, cols, 3 or 4)`` uint8, RGB or RGBA) as a PNG file.
+
+    Each row is stored unfiltered (PNG filter type 0) and the whole is
+    compressed by zlib at level 3. Pillow's encoder tries all five PNG
+    filters on every row and keeps the best, which costs it more than the
+    compression; a plot's flat colours and repeated edges compress as well
+    without a filter (4.2's kappa figure: 467 instead of Pillow's 539 KiB,
+    in a quarter of the time). The resolution is written as Pillow writes
+    it (``pHYs``, pixels per metre).
+    """
+    import struct
+    import zlib
+
+    rows, cols, channels = pixels.shape
+    raw = np.zeros((rows, 1 + cols * channels), dtype=np.uint8)  # a 0 (no filter) per row
+    raw[:, 1:] = pixels.reshape(rows, cols * channels)
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        crc = zlib.crc32(kind + data)
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", crc)
+
+    per_metre = int(dpi / 0.0254 + 0.5)
+    colour = {3: 2, 4: 6}[channels]  # PNG colour types: RGB, RGBA
+    with open(path, "wb") as file:
+        file.write(b"\x89PNG\r\n\x1a\n")
+        file.write(chunk(b"IHDR", struct.pack(">IIBBBBB", cols, rows, 8, colour, 0, 0, 0)))
+        file.write(chunk(b"pHYs", struct.pack(">IIB", per_metre, per_metre, 1)))
+        file.write(chunk(b"IDAT", zlib.compress(raw.data, 3)))
+        file.write(chunk(b"IEND", b""))
 
 
 def plot_world(world: World, path: str | Path | None = None, *, ax: Any = None) -> Any:
