@@ -32,6 +32,12 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
+# contourpy's algorithm for every contour picture: "serial" traces the same
+# level sets as matplotlib's default "mpl2014" (they differ only along masked
+# edges, by antialiasing) in two thirds of the time (a 200 x 200 grid with 30
+# filled levels and 15 lines: 33 instead of 46 ms).
+CONTOUR_ALGORITHM = "serial"
+
 # Marker and colour per critical-point kind (same in every picture).
 KIND_STYLE = {
     "minimum": ("o", "#009E73"),
@@ -131,13 +137,16 @@ def draw_field_surface(
         rcount=xs.shape[0],
         ccount=xs.shape[1],
     )
-    for cp in critical_points:
-        marker, color = KIND_STYLE[cp.kind]
-        height = min(cp.value, ceiling)
-        ax.scatter(
-            [cp.point[0]], [cp.point[1]], [height], marker=marker, s=90, c=color,
-            edgecolors="black", depthshade=False, zorder=10,
-        )  # fmt: skip
+    # One scatter per kind, not per point: each 3-D scatter rescales the
+    # axes' data limits and is drawn as its own collection (~8 ms apiece).
+    for kind, (marker, color) in KIND_STYLE.items():
+        points = [cp for cp in critical_points if cp.kind == kind]
+        if points:
+            ax.scatter(
+                [cp.point[0] for cp in points], [cp.point[1] for cp in points],
+                [min(cp.value, ceiling) for cp in points], marker=marker, s=90, c=color,
+                edgecolors="black", depthshade=False, zorder=10,
+            )  # fmt: skip
     # Seen from the goal's far side, low and oblique: the relief behind the
     # obstacles (where saddles sit) faces the camera.
     ax.view_init(elev=45, azim=-55)
@@ -172,8 +181,17 @@ def draw_field_contours(
     xs, ys, pts = _grid(region, resolution)
     with np.errstate(all="ignore"):
         z, ceiling = _clipped(np.asarray(value(pts), dtype=float), clip)
-    filled = ax.contourf(xs, ys, z, levels=30, cmap="viridis")
-    ax.contour(xs, ys, z, levels=15, colors="white", linewidths=0.4, alpha=0.6)
+    filled = ax.contourf(xs, ys, z, levels=30, cmap="viridis", algorithm=CONTOUR_ALGORITHM)
+    ax.contour(
+        xs,
+        ys,
+        z,
+        levels=15,
+        colors="white",
+        linewidths=0.4,
+        alpha=0.6,
+        algorithm=CONTOUR_ALGORITHM,
+    )
     ax.figure.colorbar(filled, ax=ax, shrink=0.8, label=f"value (clipped at {ceiling:.3g})")
     ax2, ay2, apts = _grid(region, arrows)
     with np.errstate(all="ignore"):
