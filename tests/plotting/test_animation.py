@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from matplotlib.figure import Figure
 from PIL import Image, ImageSequence
 
-from motionlab.plotting.animation import frame_path_indices, frame_title, save_animation
+from motionlab.plotting.animation import frame_path_indices, frame_title, rgb_frame, save_animation
 
 from ..budget import examples
 
@@ -111,3 +111,22 @@ def test_frame_title_ends_its_fixed_part_where_the_changing_part_starts() -> Non
     assert fixed.get_text() == "fixed: " and fixed.get_ha() == "right"
     assert step.get_text() == "" and step.get_ha() == "left"
     assert fixed.get_position() == step.get_position() == (0.5, 0.9)
+
+
+def test_rgb_frame_is_the_buffers_colour_channels() -> None:
+    # every alpha (not only opaque pixels): the colour channels are kept as they are
+    rgba = np.random.default_rng(3).integers(0, 256, (7, 11, 4), dtype=np.uint8)
+    image = rgb_frame(rgba)
+    assert image.mode == "RGB" and image.size == (11, 7)
+    np.testing.assert_array_equal(np.asarray(image), rgba[..., :3])
+
+
+def test_rgb_frame_of_a_canvas_equals_its_pixels() -> None:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig, dot, _ = moving_dot()
+    dot.set_data([3], [5])
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    pixels = np.asarray(canvas.buffer_rgba())
+    np.testing.assert_array_equal(np.asarray(rgb_frame(canvas.buffer_rgba())), pixels[..., :3])

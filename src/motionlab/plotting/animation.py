@@ -14,7 +14,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-__all__ = ["frame_path_indices", "frame_title", "save_animation"]
+__all__ = ["frame_path_indices", "frame_title", "rgb_frame", "save_animation"]
 
 
 def frame_path_indices(pts: Any, frames: int) -> Any:
@@ -46,6 +46,21 @@ def frame_title(owner: Any, x: float, y: float, fixed: str, **style: Any) -> Any
     return owner.text(x, y, "", ha="left", **style)
 
 
+def rgb_frame(rgba: Any) -> Any:
+    """A Pillow RGB image of an ``(rows, cols, 4)`` RGBA pixel buffer (its alpha dropped).
+
+    Pillow reads the buffer in place and copies only the colour channels: a
+    NumPy copy of the ``[..., :3]`` view, strided, and Pillow's copy of that
+    cost about six times as much (5 ms a frame of 960 x 416).
+    """
+    from PIL import Image
+
+    shape = memoryview(rgba).shape
+    assert shape is not None
+    rows, cols = shape[:2]
+    return Image.frombuffer("RGBA", (cols, rows), rgba, "raw", "RGBA", 0, 1).convert("RGB")
+
+
 def save_animation(
     fig: Any,
     update: Callable[[int], Any],
@@ -72,7 +87,6 @@ def save_animation(
         Every artist ``update`` changes; nothing else may change. Given, the
         static rest is drawn once (blitting).
     """
-    import numpy as np
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from PIL import Image
 
@@ -94,7 +108,7 @@ def save_animation(
             canvas.restore_region(background)
             for artist in moving:
                 fig.draw_artist(artist)
-        images.append(Image.fromarray(np.asarray(canvas.buffer_rgba())[..., :3].copy()))
+        images.append(rgb_frame(canvas.buffer_rgba()))
     if not images:
         return
     palette = images[-1].quantize(colors=255, method=Image.Quantize.FASTOCTREE)
