@@ -203,3 +203,68 @@ def test_segment_functions_in_blocks_are_the_one_pass_numbers(
         columns = [getattr(j, name) for j in alone]
         want = np.stack(columns, axis=-1) if columns else np.zeros((edges, 0))
         np.testing.assert_array_equal(got, want.reshape(edges, *shape))
+
+
+def reference_free_rosettes(
+    vertices: np.ndarray, center: np.ndarray, outer: bool
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """free_rosettes as written before its offsets were bounded by the edges' lines:
+    every rosette point measured by _ring_distance; and how many the hair dropped."""
+    from motionlab.fields.star.beta import _ring_distance, drop_collinear
+
+    ring = drop_collinear(vertices)
+    ends = np.roll(ring, -1, axis=0)
+    shortest = float(np.min(np.hypot(*(ends - ring).T)))
+    radii = np.geomspace(1e-6, 0.25, 12) * shortest
+    angles = np.linspace(0.0, 2.0 * np.pi, 720, endpoint=False)
+    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    roses = ring[:, None, None, :] + radii[None, :, None, None] * dirs[None, None]
+    rose = roses.reshape(-1, 2)
+    hair = 1e-9 * shortest
+    off = np.concatenate(
+        [
+            _ring_distance(r.reshape(-1, 2), ring, ends, v, 2.0 * radii[-1] + hair)
+            for v, r in zip(ring, roses, strict=True)
+        ]
+    )
+    inside = PolygonFunction(center=center, outer=outer, vertices=ring).inside(rose)
+    free = (inside == outer) & (off > hair)
+    return ring, rose[free], inside[free], int(np.sum((inside == outer) & (off <= hair)))
+
+
+def assert_same_rosettes(verts: np.ndarray, outer: bool) -> int:
+    from motionlab.fields.star.beta import free_rosettes
+
+    center = kernel_center(verts, "test")
+    ring, rose, inside = free_rosettes(verts, center, outer)
+    ref_ring, ref_rose, ref_inside, dropped = reference_free_rosettes(verts, center, outer)
+    np.testing.assert_array_equal(ring, ref_ring)
+    np.testing.assert_array_equal(rose, ref_rose)
+    np.testing.assert_array_equal(inside, ref_inside)
+    return dropped
+
+
+@given(convex_polygons(), st.booleans())
+def test_free_rosettes_equal_the_reference_on_convex_polygons(
+    verts: np.ndarray, outer: bool
+) -> None:
+    assert_same_rosettes(verts, outer)
+
+
+def test_free_rosettes_equal_the_reference_where_rays_run_along_edges() -> None:
+    """Axis-aligned edges (the box, problem 2's U and its pieces) put rosette rays on
+    the walls: the hair drops them, and the same points as before."""
+    from motionlab.fields.star.star_navigation import star_walls
+    from motionlab.worlds import load_world
+
+    world = load_world("examples/problem2_polygons.yaml")
+    sw = star_walls(world)
+    walls = [*sw.walls, *(p for pieces in sw.pieces.values() for p in pieces)]
+    dropped = [
+        assert_same_rosettes(w.vertices, w.outer) for w in walls if isinstance(w, PolygonFunction)
+    ]
+    assert len(dropped) >= 6 and min(dropped) > 0
+    sliver = np.array([[0.0, 0.0], [6.0, 0.0], [6.2, 0.4], [0.0, 0.3]])
+    far = np.array([[1e4, 1e4], [1e4 + 1e-2, 1e4], [1e4 + 1e-2, 1e4 + 1e-2], [1e4, 1e4 + 1e-2]])
+    for verts, outer in ((sliver, False), (sliver, True), (far, False)):
+        assert_same_rosettes(verts, outer)

@@ -723,15 +723,63 @@ def free_rosettes(
     # Only the edges within twice the rosette's reach of its vertex can come a
     # hair close to a rosette point: each rosette is measured against those alone.
     hair = 1e-9 * shortest
+    reach = 2.0 * radii[-1] + hair
+    slack = ROUNDING_SLACK * (float(np.max(np.abs(ring))) + reach)
     off = np.concatenate(
         [
-            _ring_distance(r.reshape(-1, 2), ring, ends, v, 2.0 * radii[-1] + hair)
+            _rosette_offsets(ring, ends, v, r.reshape(-1, 2), radii, dirs, reach, hair + slack)
             for v, r in zip(ring, roses, strict=True)
         ]
     )
     inside = wall.inside(rose)
     free = (inside == outer) & (off > hair)
     return ring, rose[free], inside[free]
+
+
+# Beyond the rounding of a rosette point and of its distance to a line, relative to
+# the coordinates' size (a few units in the 16th digit each).
+ROUNDING_SLACK = 1e-12
+
+
+def _rosette_offsets(
+    ring: FloatArray,
+    ends: FloatArray,
+    vertex: FloatArray,
+    points: FloatArray,
+    radii: FloatArray,
+    dirs: FloatArray,
+    reach: float,
+    beyond: float,
+) -> FloatArray:
+    """:func:`_ring_distance` of the rosette ``points = vertex + radii[k] dirs[j]``
+    (``(k, j)`` flattened), where it may be at most ``beyond``; ``inf`` elsewhere.
+
+    A point's distance to a segment is at least its distance to the segment's line,
+    and along the line through edge ``a b`` with unit normal ``n`` that distance is
+    ``|n . (vertex - a) + radii[k] (n . dirs[j])|``: one product per radius and
+    direction. Only the points with that bound at most ``beyond`` (a margin of
+    ``ROUNDING_SLACK`` over the caller's threshold) for some near edge are measured
+    (the rays along an edge, a few dozen of a rosette's thousands), so every value
+    ``<= beyond`` -- every point the caller drops -- is the same number.
+    """
+    near = _near_edges(ring, ends, vertex, reach)
+    d = ends[near] - ring[near]
+    normal = np.stack([-d[:, 1], d[:, 0]], axis=-1) / np.hypot(d[:, 0], d[:, 1])[:, None]
+    lift = np.sum(normal * (vertex - ring[near]), axis=1)
+    lines = np.abs(lift[:, None, None] + radii[None, :, None] * (normal @ dirs.T)[:, None, :])
+    close = np.any(lines <= beyond, axis=0).reshape(-1)
+    off = np.full(len(points), np.inf)
+    if np.any(close):
+        off[close] = _ring_distance(points[close], ring, ends, vertex, reach)
+    return off
+
+
+def _near_edges(
+    ring: FloatArray, ends: FloatArray, vertex: FloatArray, reach: float
+) -> NDArray[np.bool_]:
+    """The edges ``ring[k] -> ends[k]`` that pass within ``reach`` of ``vertex``."""
+    _, at_vertex = segment_projection(vertex, ring, ends)
+    return np.asarray(np.hypot(*(at_vertex - vertex).T) <= reach)
 
 
 def monotone_polygon(vertices: FloatArray, center: FloatArray, outer: bool) -> PolygonFunction:
@@ -787,8 +835,7 @@ def _ring_distance(
 ) -> FloatArray:
     """Distance from ``points (K, 2)`` to the edges ``ring[k] -> ends[k]`` that pass within
     ``reach`` of ``vertex`` (the others are farther than ``reach - |p - vertex|``)."""
-    _, at_vertex = segment_projection(vertex, ring, ends)
-    near = np.hypot(*(at_vertex - vertex).T) <= reach
+    near = _near_edges(ring, ends, vertex, reach)
     _, feet = segment_projection(points[:, None, :], ring[near][None], ends[near][None])
     return np.asarray(np.min(np.hypot(*np.moveaxis(feet - points[:, None, :], -1, 0)), axis=1))
 
