@@ -1064,11 +1064,16 @@ _COMPONENTS = (
 _FIELDS = ("fields.field", "fields.navigation", "fields.potential", "fields.star.star_navigation")
 
 
+# Libraries a part may name besides motionlab's modules (contourpy: matplotlib's
+# contour and contourf import it on their first call).
+_OTHERS = {"contourpy", "scipy", "shapely"}
+
+
 def _uses(*modules: str, pictures: tuple[str, ...] = _PICTURES) -> tuple[str, ...]:
     """``pictures`` and ``modules``, motionlab's by their names inside it."""
     return (
         *pictures,
-        *(m if m.split(".")[0] in {"scipy", "shapely"} else f"motionlab.{m}" for m in modules),
+        *(m if m.split(".")[0] in _OTHERS else f"motionlab.{m}" for m in modules),
     )
 
 
@@ -1140,6 +1145,7 @@ SECTIONS: tuple[SectionSpec, ...] = (
             "plotting.demo",
             "plotting.star",
             "shapely.ops",
+            "contourpy",
         ),
     ),
     SectionSpec(

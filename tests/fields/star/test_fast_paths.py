@@ -114,3 +114,19 @@ def test_problem2_certificate_fast_equals_reference(monkeypatch: pytest.MonkeyPa
         assert p.kind == q.kind
         assert np.hypot(*np.subtract(p.point, q.point)) <= 1e-12 * scale
         assert p.value == pytest.approx(q.value, rel=1e-12, abs=1e-300)
+
+
+def test_boundary_error_in_one_evaluation_is_the_per_wall_number() -> None:
+    """Every wall's boundary samples mapped together: the largest error of mapping each
+    wall's samples on their own, bit for bit (problem 2's U is a purged tree)."""
+    from motionlab.fields.star.star_navigation import _boundary_error
+
+    nav = star_navigation_function(WORLD, lam=128.0, kappa=8.0, resolution=40)
+    original = star_walls(WORLD).original
+    per_wall = []
+    for i, wall in enumerate(original):
+        hb = nav.star_map(wall.sample_boundary(160))
+        r = np.hypot(*(hb - nav.star_map.centers[i]).T)
+        per_wall.append(float(np.max(np.abs(r - nav.star_map.radii[i]))) / WORLD.scale)
+    assert _boundary_error(nav.star_map, original, 160, WORLD.scale) == max(per_wall)
+    assert 0.0 < max(per_wall) <= 1e-9

@@ -1124,11 +1124,16 @@ def _det_check(
 def _boundary_error(
     star_map: ComposedMap, original: tuple[ObstacleFunction, ...], n: int, scale: float
 ) -> float:
-    """Largest ``| |h(b) - p_i| - rho_i | / scale`` over sampled points of the world's walls."""
+    """Largest ``| |h(b) - p_i| - rho_i | / scale`` over sampled points of the world's walls.
+
+    Every wall's samples are mapped in one evaluation (the map is evaluated point by
+    point, so these are the numbers of one evaluation per wall, without its fixed
+    cost of a few milliseconds each time).
+    """
+    samples = [wall.sample_boundary(n) for wall in original]
+    images = np.split(star_map(np.concatenate(samples)), np.cumsum([len(b) for b in samples])[:-1])
     worst = 0.0
-    for i, wall in enumerate(original):
-        b = wall.sample_boundary(n)
-        hb = star_map(b)
+    for i, hb in enumerate(images):
         r = np.hypot(*(hb - star_map.centers[i]).T)
         worst = max(worst, float(np.max(np.abs(r - star_map.radii[i]))) / scale)
     return worst
