@@ -397,3 +397,71 @@ def test_segments_free_is_shapely_on_a_polygon_world() -> None:
     )
     np.testing.assert_array_equal(free, expected)
     assert 0 < free.sum() < len(free)
+
+
+def _clearance_exceeds_cases(world: World, rng: np.random.Generator) -> np.ndarray:
+    """Random points over the world's box and round it, points on and a hair from
+    every wall, vertices, and points that are not finite."""
+    x0, y0, x1, y1 = world.bounds()
+    pad = 0.2 * world.scale
+    spread = rng.uniform([x0 - pad, y0 - pad], [x1 + pad, y1 + pad], (400, 2))
+    on = []
+    for _, region in world.walls:
+        shape = region.shape if isinstance(region, Outside) else region
+        if isinstance(shape, Circle):
+            t = rng.uniform(0, 2 * math.pi, 40)
+            ring = np.array(shape.center) + shape.radius * np.stack([np.cos(t), np.sin(t)], 1)
+        else:
+            v = np.array(shape.vertices)
+            w = np.roll(v, -1, axis=0)
+            s = rng.uniform(0, 1, (len(v), 5, 1))
+            ring = np.concatenate([v, (v[:, None] + s * (w - v)[:, None]).reshape(-1, 2)])
+        for gap in (0.0, 1e-12, -1e-12, 1e-9, 1e-6):
+            on.append(ring + gap * world.scale * rng.standard_normal(ring.shape))
+    odd = np.array([[np.nan, 0.0], [np.inf, 1.0], [0.0, -np.inf], [1e12, -1e12]])
+    return np.concatenate([spread, *on, odd])
+
+
+@settings(max_examples=examples(40), deadline=None)
+@given(bug_worlds(), st.integers(0, 2**31), st.sampled_from([0.0, 1e-12, 1e-3, 0.5]))
+def test_clearance_exceeds_is_the_full_clearance_compared(
+    world: World, seed: int, margin: float
+) -> None:
+    from motionlab.geometry.collision import clearance_exceeds
+
+    pts = _clearance_exceeds_cases(world, np.random.default_rng(seed))
+    margin *= world.scale
+    # the points that are not finite make NaN in either
+    with np.errstate(invalid="ignore"):
+        full = clearance(world, pts) > margin
+        np.testing.assert_array_equal(clearance_exceeds(world, pts, margin), full)
+        grid = pts[:24].reshape(2, 3, 4, 2)
+        np.testing.assert_array_equal(
+            clearance_exceeds(world, grid, margin), clearance(world, grid) > margin
+        )
+
+
+def test_clearance_exceeds_on_polygon_worlds_with_holes_and_polygon_boundaries() -> None:
+    from motionlab.geometry.collision import clearance_exceeds
+    from motionlab.worlds import PolygonBoundary, load_world
+    from motionlab.worlds.random import random_world
+
+    ring = Polygon(
+        [[-6, -6], [6, -6], [6, 6], [-6, 6]], holes=[[[-3, -3], [-3, 3], [3, 3], [3, -3]]]
+    )
+    worlds = [
+        load_world("examples/problem2_polygons.yaml"),
+        World((ring, Circle((0.0, 0.0), 1.0)), BoxBoundary((-10, -10), (10, 10))),
+        World(
+            (Polygon([[1, 1], [2, 1], [1.5, 2]]),),
+            PolygonBoundary([[-5, -5], [5, -5], [7, 3], [0, 6], [-6, 2]]),
+        ),
+        *(random_world("polygons", seed) for seed in range(6)),
+    ]
+    rng = np.random.default_rng(7)
+    for world in worlds:
+        pts = _clearance_exceeds_cases(world, rng)
+        for margin in (0.0, 1e-12 * world.scale, 0.1):
+            with np.errstate(invalid="ignore"):
+                full = clearance(world, pts) > margin
+                np.testing.assert_array_equal(clearance_exceeds(world, pts, margin), full)

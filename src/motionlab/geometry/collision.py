@@ -81,6 +81,7 @@ __all__ = [
     "WallEntry",
     "check_path",
     "clearance",
+    "clearance_exceeds",
     "entering",
     "entering_from",
     "first_wall",
@@ -114,6 +115,67 @@ def clearance(world: World, points: ArrayLike) -> FloatArray:
     for _, region in world.walls:
         best = np.minimum(best, signed_distance(region, pts))
     return best
+
+
+# Beyond the rounding of a computed distance, relative to the size of the world's
+# coordinates (a signed distance is a few operations, each rounded in the 16th digit).
+CLEAR_SLACK = 1e-9
+
+
+def clearance_exceeds(world: World, points: ArrayLike, margin: float = 0.0) -> BoolArray:
+    """``clearance(world, points) > margin``, each wall measured only where it may decide it.
+
+    The clearance exceeds ``margin`` where every wall's signed distance does. A wall
+    cannot decide that at a point it is provably farther from: an obstacle at a point
+    outside its bounding box grown by ``margin`` and a slack (``CLEAR_SLACK`` of the
+    coordinates' size, far beyond rounding), a box boundary at a point inside the box
+    shrunk by as much. Every other wall is measured by :func:`signed_distance` at the
+    other points alone (point by point the same numbers), so the answer is the
+    comparison of the full clearance, at a fraction of its cost where most points lie
+    far from most obstacles. Points that are not finite are measured by every wall.
+
+    Parameters
+    ----------
+    world : World
+    points : (..., 2) array_like
+    margin : float
+        The clearance to exceed (``>= 0``).
+
+    Returns
+    -------
+    (...) ndarray of bool
+    """
+    pts = as_points(points)
+    shape = pts.shape[:-1]
+    flat = pts.reshape(-1, 2)
+    x, y = flat[:, 0], flat[:, 1]
+    ok = np.ones(len(flat), dtype=bool)
+    finite = np.isfinite(x) & np.isfinite(y)
+    size = world.scale + float(np.max(np.abs(world.bounds())))
+    if np.any(finite):
+        size += float(np.max(np.abs(flat[finite])))
+    grow = margin + CLEAR_SLACK * size
+    for _, region in world.walls:
+        x0, y0, x1, y1 = (region.shape if isinstance(region, Outside) else region).bounds()
+        if isinstance(region, Outside):
+            box = isinstance(region.shape, Polygon) and _is_box(region.shape)
+            # inside the shrunk box a box boundary is farther than the margin
+            clear = (x > x0 + grow) & (x < x1 - grow) & (y > y0 + grow) & (y < y1 - grow)
+            measured = ~clear if box else np.ones(len(flat), dtype=bool)
+        else:
+            far = (x < x0 - grow) | (x > x1 + grow) | (y < y0 - grow) | (y > y1 + grow)
+            measured = ~(far & finite)
+        measured &= ok
+        if np.any(measured):
+            ok[measured] = signed_distance(region, flat[measured]) > margin
+    return ok.reshape(shape)
+
+
+def _is_box(polygon: Polygon) -> bool:
+    """Whether ``polygon`` is an axis-aligned rectangle without holes."""
+    x0, y0, x1, y1 = polygon.bounds()
+    corners = {(x0, y0), (x1, y0), (x1, y1), (x0, y1)}
+    return not polygon.holes and len(polygon.vertices) == 4 and set(polygon.vertices) == corners
 
 
 def is_free(world: World, points: ArrayLike, tol: float | None = None) -> BoolArray:

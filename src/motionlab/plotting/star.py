@@ -318,7 +318,7 @@ def _world_grid(nav: StarNavigationFunction, resolution: int) -> _Grid:
     immutable and hashed by identity), so the layers and the GIF of one function
     evaluate it once."""
     grid = _grid(nav.world.bounds(), resolution)
-    free = nav.world.clearance(grid) > 0
+    free = nav.free(grid)
     psi = np.full(free.shape, np.nan)
     with np.errstate(all="ignore"):
         psi[free] = nav.psi(grid[free])

@@ -241,14 +241,16 @@ def worlds_and_near_points(draw: st.DrawFn) -> tuple[Any, np.ndarray, np.ndarray
 
 @settings(max_examples=examples(60), deadline=None)
 @given(worlds_and_near_points())
-def test_clear_near_is_the_world_clearance_test(case: tuple[Any, Any, Any, float]) -> None:
-    """The rosettes' free test measured against the walls near their vertex only
-    (_clear_near) keeps exactly the points the world's clearance keeps."""
-    from motionlab.fields.star.star_navigation import FREE_MARGIN, _clear_near
+def test_rosettes_free_test_is_the_world_clearance_test(case: tuple[Any, Any, Any, float]) -> None:
+    """The samples' free test, each wall measured only where it may decide it
+    (clearance_exceeds, as _free_boxes uses it), keeps exactly the points the world's
+    clearance keeps: points round a vertex, within reach of it."""
+    from motionlab.fields.star.star_navigation import FREE_MARGIN
+    from motionlab.geometry.collision import clearance_exceeds
 
-    world, center, points, reach = case
+    world, _, points, _ = case
     want = world.clearance(points) > FREE_MARGIN * world.scale
-    np.testing.assert_array_equal(_clear_near(world, center, points, reach), want)
+    np.testing.assert_array_equal(clearance_exceeds(world, points, FREE_MARGIN * world.scale), want)
 
 
 def test_rosettes_are_the_vertices_free_points_by_the_world_clearance() -> None:

@@ -105,7 +105,7 @@ from motionlab.fields.star.beta import (
 from motionlab.fields.star.jet import Jet, PointJet, compose, compose_at, stack_chunks
 from motionlab.fields.star.star_map import StarMap, model_world, saturation_lengths
 from motionlab.fields.star.trees import PurgeMap, StarTree, decompose, explicit_tree
-from motionlab.geometry.distance import signed_distance
+from motionlab.geometry.collision import clearance_exceeds
 from motionlab.geometry.shapes import Circle, Polygon
 from motionlab.worlds import BoxBoundary, DiskBoundary, PolygonBoundary, World
 
@@ -572,8 +572,8 @@ class StarNavigationFunction:
         return navigation_svg(self, self.world, f"star-world navigation, kappa = {self.kappa:g}")
 
     def free(self, points: ArrayLike) -> NDArray[np.bool_]:
-        """True strictly inside the free space."""
-        return np.asarray(self.world.clearance(points) > 0)
+        """True strictly inside the free space (a clearance above 0)."""
+        return clearance_exceeds(self.world, points)
 
     def _free_at(self, x: float, y: float, strict: bool = False) -> bool:
         """:meth:`World.is_free` (or, ``strict``, :meth:`free`) at one point: certified on
@@ -875,41 +875,17 @@ def _joined(
     return np.concatenate(pts), np.concatenate(normals), np.concatenate(r_n), np.concatenate(r_t)
 
 
-def _free_boxes(world: World, boxes: _Boxes, keep: NDArray[np.bool_] | None = None) -> _Boxes:
+def _free_boxes(world: World, boxes: _Boxes) -> _Boxes:
     """The boxes (points, directions, ``r_n``, ``r_t``) whose centres are strictly free,
-    beyond rounding (a rosette ray along an edge lies on the wall): ``keep`` when given
-    (:func:`_clear_near`), else by the world's clearance."""
-    if keep is None:
-        keep = world.clearance(boxes[0]) > FREE_MARGIN * world.scale
+    beyond rounding (a rosette ray along an edge lies on the wall): a clearance above
+    ``FREE_MARGIN * scale``, each wall measured only where it may decide it
+    (:func:`~motionlab.geometry.collision.clearance_exceeds`; a rosette round a vertex
+    is near its own polygon, seldom another wall)."""
+    keep = clearance_exceeds(world, boxes[0], FREE_MARGIN * world.scale)
     out = tuple(np.ascontiguousarray(a[keep]) for a in boxes)
     for a in out:
         a.flags.writeable = False
     return out  # type: ignore[return-value]
-
-
-def _clear_near(
-    world: World, center: FloatArray, points: FloatArray, reach: float
-) -> NDArray[np.bool_]:
-    """``world.clearance(points) > FREE_MARGIN * scale`` for ``points (K, 2)`` within
-    ``reach`` of ``center``, measured against the walls near ``center`` only.
-
-    The clearance is the least signed distance to a wall, and a signed distance is
-    1-Lipschitz: a wall at signed distance beyond ``2 reach`` from ``center`` is beyond
-    ``reach`` (far more than the margin) from every point, and one within ``-2 reach``
-    holds them all; either decides alone, so only the other walls are measured (a
-    rosette round a vertex is near its own polygon, seldom another wall).
-    """
-    margin = FREE_MARGIN * world.scale
-    keep = np.ones(len(points), dtype=bool)
-    at = center[None, :]
-    for _, region in world.walls:
-        gap = float(signed_distance(region, at)[0])
-        if gap > 2.0 * reach:
-            continue
-        if gap < -2.0 * reach:
-            return np.zeros(len(points), dtype=bool)
-        keep &= signed_distance(region, points) > margin
-    return keep
 
 
 @functools.lru_cache(maxsize=2)
@@ -929,7 +905,6 @@ def _cells_and_rosettes(
     angles = np.linspace(0.0, 2.0 * np.pi, ROSETTE_DIRECTIONS, endpoint=False)
     dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
     pts, normals, r_n, r_t = [np.zeros((0, 2))], [np.zeros((0, 2))], [np.zeros(0)], [np.zeros(0)]
-    keep = [np.zeros(0, dtype=bool)]
     for wall in walls:
         if not isinstance(wall, PolygonFunction):
             continue
@@ -939,8 +914,7 @@ def _cells_and_rosettes(
             normals.append(np.broadcast_to(dirs[None], (len(radii), *dirs.shape)).reshape(-1, 2))
             r_n.append(np.repeat(radii * ring_gap, len(angles)))
             r_t.append(np.repeat(radii * np.pi / len(angles), len(angles)))
-            keep.append(_clear_near(world, v, rose, float(radii[-1])))
-    rosettes = _free_boxes(world, _joined(pts, normals, r_n, r_t), np.concatenate(keep))
+    rosettes = _free_boxes(world, _joined(pts, normals, r_n, r_t))
     return cells, rosettes
 
 
@@ -1107,7 +1081,7 @@ def _det_check(
         r_n = np.where(split_n, r_n / 2.0, r_n)
         r_t = np.where(split_n, r_t, r_t / 2.0)
         kids = np.concatenate([p + step[:, None] * axis, p - step[:, None] * axis])
-        keep = world.clearance(kids) > 0
+        keep = clearance_exceeds(world, kids)
         current = _Samples(
             kids[keep],
             np.concatenate([nrm, nrm])[keep],
