@@ -465,3 +465,55 @@ def test_clearance_exceeds_on_polygon_worlds_with_holes_and_polygon_boundaries()
             with np.errstate(invalid="ignore"):
                 full = clearance(world, pts) > margin
                 np.testing.assert_array_equal(clearance_exceeds(world, pts, margin), full)
+
+
+def _every_wall_free(world: World, a: np.ndarray, b: np.ndarray, tol: float) -> np.ndarray:
+    """segments_free's reference: every segment against every wall."""
+    from motionlab.geometry.intersect import segments_enter
+
+    free = np.ones(len(a), dtype=bool)
+    for _, region in world.walls:
+        free &= ~segments_enter(region, a, b, tol=tol)
+    return free
+
+
+def _segment_cases(world: World, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """Segments from the points of _clearance_exceeds_cases (finite ones) to nearby and
+    far points, and from each to the next (along a wall where both lie on one edge)."""
+    pts = _clearance_exceeds_cases(world, rng)
+    pts = pts[np.all(np.isfinite(pts), axis=1) & (np.max(np.abs(pts), axis=1) < 1e6)]
+    short = pts + 0.05 * world.scale * rng.standard_normal(pts.shape)
+    long = pts[rng.permutation(len(pts))]
+    return np.concatenate([pts, pts, pts[:-1]]), np.concatenate([short, long, pts[1:]])
+
+
+@settings(max_examples=examples(30), deadline=None)
+@given(bug_worlds(), st.integers(0, 2**31), st.sampled_from([0.0, 1e-9, 0.3]))
+def test_segments_free_is_every_segment_against_every_wall(
+    world: World, seed: int, tol: float
+) -> None:
+    a, b = _segment_cases(world, np.random.default_rng(seed))
+    np.testing.assert_array_equal(
+        collision.segments_free(world, a, b, tol), _every_wall_free(world, a, b, tol)
+    )
+
+
+def test_segments_free_is_every_segment_against_every_wall_on_polygon_worlds() -> None:
+    from motionlab.worlds import PolygonBoundary, load_world
+    from motionlab.worlds.random import random_world
+
+    worlds = [
+        load_world("examples/problem2_polygons.yaml"),
+        World(
+            (Polygon([[1, 1], [2, 1], [1.5, 2]]),),
+            PolygonBoundary([[-5, -5], [5, -5], [7, 3], [0, 6], [-6, 2]]),
+        ),
+        *(random_world("polygons", seed) for seed in range(4)),
+    ]
+    rng = np.random.default_rng(11)
+    for world in worlds:
+        a, b = _segment_cases(world, rng)
+        for tol in (0.0, 1e-9 * world.scale):
+            np.testing.assert_array_equal(
+                collision.segments_free(world, a, b, tol), _every_wall_free(world, a, b, tol)
+            )

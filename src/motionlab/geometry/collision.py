@@ -117,8 +117,8 @@ def clearance(world: World, points: ArrayLike) -> FloatArray:
     return best
 
 
-# Beyond the rounding of a computed distance, relative to the size of the world's
-# coordinates (a signed distance is a few operations, each rounded in the 16th digit).
+# Beyond the rounding of a computed distance or crossing, relative to the size of the
+# world's coordinates (a few operations, each rounded in the 16th digit).
 CLEAR_SLACK = 1e-9
 
 
@@ -126,13 +126,14 @@ def clearance_exceeds(world: World, points: ArrayLike, margin: float = 0.0) -> B
     """``clearance(world, points) > margin``, each wall measured only where it may decide it.
 
     The clearance exceeds ``margin`` where every wall's signed distance does. A wall
-    cannot decide that at a point it is provably farther from: an obstacle at a point
-    outside its bounding box grown by ``margin`` and a slack (``CLEAR_SLACK`` of the
-    coordinates' size, far beyond rounding), a box boundary at a point inside the box
-    shrunk by as much. Every other wall is measured by :func:`signed_distance` at the
-    other points alone (point by point the same numbers), so the answer is the
-    comparison of the full clearance, at a fraction of its cost where most points lie
-    far from most obstacles. Points that are not finite are measured by every wall.
+    cannot decide that at a point it is provably farther from (:func:`_undecided`):
+    an obstacle at a point outside its bounding box grown by ``margin`` and a slack
+    (``CLEAR_SLACK`` of the coordinates' size, far beyond rounding), a box boundary
+    at a point inside the box shrunk by as much. Every other wall is measured by
+    :func:`signed_distance` at the other points alone (point by point the same
+    numbers), so the answer is the comparison of the full clearance, at a fraction
+    of its cost where most points lie far from most obstacles. Points that are not
+    finite are measured by every wall.
 
     Parameters
     ----------
@@ -148,27 +149,43 @@ def clearance_exceeds(world: World, points: ArrayLike, margin: float = 0.0) -> B
     pts = as_points(points)
     shape = pts.shape[:-1]
     flat = pts.reshape(-1, 2)
-    x, y = flat[:, 0], flat[:, 1]
     ok = np.ones(len(flat), dtype=bool)
-    finite = np.isfinite(x) & np.isfinite(y)
-    size = world.scale + float(np.max(np.abs(world.bounds())))
-    if np.any(finite):
-        size += float(np.max(np.abs(flat[finite])))
-    grow = margin + CLEAR_SLACK * size
+    finite = np.all(np.isfinite(flat), axis=1)
+    grow = margin + CLEAR_SLACK * _coordinate_size(world, flat[finite])
     for _, region in world.walls:
-        x0, y0, x1, y1 = (region.shape if isinstance(region, Outside) else region).bounds()
-        if isinstance(region, Outside):
-            box = isinstance(region.shape, Polygon) and _is_box(region.shape)
-            # inside the shrunk box a box boundary is farther than the margin
-            clear = (x > x0 + grow) & (x < x1 - grow) & (y > y0 + grow) & (y < y1 - grow)
-            measured = ~clear if box else np.ones(len(flat), dtype=bool)
-        else:
-            far = (x < x0 - grow) | (x > x1 + grow) | (y < y0 - grow) | (y > y1 + grow)
-            measured = ~(far & finite)
-        measured &= ok
+        measured = ok & _undecided(region, flat, flat, finite, grow)
         if np.any(measured):
             ok[measured] = signed_distance(region, flat[measured]) > margin
     return ok.reshape(shape)
+
+
+def _coordinate_size(world: World, coords: FloatArray) -> float:
+    """The world's size and its coordinates' and ``coords``' largest magnitude, summed."""
+    size = world.scale + float(np.max(np.abs(world.bounds())))
+    return size + (float(np.max(np.abs(coords))) if coords.size else 0.0)
+
+
+def _undecided(
+    region: Region, lo: FloatArray, hi: FloatArray, finite: BoolArray, grow: float
+) -> BoolArray:
+    """Which of the boxes ``lo[k]..hi[k]`` (``(K, 2)``: points, or segments' bounding
+    boxes) ``region`` may come within ``grow`` of.
+
+    An obstacle cannot where a box lies outside its bounding box grown by ``grow``
+    (finite boxes only); a box boundary cannot where a box lies inside the box shrunk
+    by ``grow``; any other boundary may everywhere. NaN compares false: undecided.
+    """
+    target = region.shape if isinstance(region, Outside) else region
+    x0, y0, x1, y1 = target.bounds()
+    if isinstance(region, Outside):
+        if not (isinstance(target, Polygon) and _is_box(target)):
+            return np.ones(len(lo), dtype=bool)
+        inside = (lo[:, 0] > x0 + grow) & (lo[:, 1] > y0 + grow)
+        inside &= (hi[:, 0] < x1 - grow) & (hi[:, 1] < y1 - grow)
+        return np.asarray(~inside)
+    apart = (hi[:, 0] < x0 - grow) | (lo[:, 0] > x1 + grow)
+    apart |= (hi[:, 1] < y0 - grow) | (lo[:, 1] > y1 + grow)
+    return np.asarray(~(apart & finite))
 
 
 def _is_box(polygon: Polygon) -> bool:
@@ -191,13 +208,24 @@ def segments_free(world: World, a: FloatArray, b: FloatArray, tol: float = 0.0) 
 
     Exact, with the graze rule of :func:`~motionlab.geometry.intersect.segments_enter`
     (a piece enters when it reaches deeper than ``tol``); each wall tests only the
-    segments still free.
+    segments still free that it may come within ``|tol|`` of (:func:`_undecided` of
+    their bounding boxes, grown by a slack beyond rounding): one that lies farther
+    enters no wall of it, so the answers are those of testing every segment.
     """
+    a = np.asarray(a, dtype=float).reshape(-1, 2)
+    b = np.asarray(b, dtype=float).reshape(-1, 2)
     free = np.ones(len(a), dtype=bool)
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    finite = np.all(np.isfinite(lo) & np.isfinite(hi), axis=1)
+    grow = abs(tol) + CLEAR_SLACK * _coordinate_size(
+        world, np.concatenate([lo, hi])[np.tile(finite, 2)]
+    )
     for _, region in world.walls:
+        tested = free & _undecided(region, lo, hi, finite, grow)
         if not np.any(free):
             break
-        free[free] = ~segments_enter(region, a[free], b[free], tol=tol)
+        if np.any(tested):
+            free[tested] = ~segments_enter(region, a[tested], b[tested], tol=tol)
     return free
 
 
