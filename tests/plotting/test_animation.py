@@ -12,7 +12,13 @@ from hypothesis import strategies as st
 from matplotlib.figure import Figure
 from PIL import Image, ImageSequence
 
-from motionlab.plotting.animation import frame_path_indices, frame_title, rgb_frame, save_animation
+from motionlab.plotting.animation import (
+    frame_path_indices,
+    frame_title,
+    indexed_frames,
+    rgb_frame,
+    save_animation,
+)
 
 from ..budget import examples
 
@@ -130,3 +136,28 @@ def test_rgb_frame_of_a_canvas_equals_its_pixels() -> None:
     canvas.draw()
     pixels = np.asarray(canvas.buffer_rgba())
     np.testing.assert_array_equal(np.asarray(rgb_frame(canvas.buffer_rgba())), pixels[..., :3])
+
+
+def test_indexed_frames_are_every_frame_mapped_whole() -> None:
+    """Frames that change in a box, stay the same, or change everywhere: the frames
+    mapped box by box are the frames mapped whole, pixel for pixel and palette."""
+    rng = np.random.default_rng(5)
+    base = rng.integers(0, 256, (40, 60, 3), dtype=np.uint8)
+    arrays = [base]
+    for k in range(6):
+        a = arrays[-1].copy()
+        if k == 2:
+            pass  # a frame like the one before
+        elif k == 4:
+            a = rng.integers(0, 256, a.shape, dtype=np.uint8)
+        else:
+            y, x = rng.integers(0, 30), rng.integers(0, 50)
+            a[y : y + 7, x : x + 9] = rng.integers(0, 256, (7, 9, 3), dtype=np.uint8)
+        arrays.append(a)
+    images = [Image.fromarray(a) for a in arrays]
+    palette = images[-1].quantize(colors=255, method=Image.Quantize.FASTOCTREE)
+    whole = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
+    for ours, theirs in zip(indexed_frames(images, palette), whole, strict=True):
+        assert ours.mode == theirs.mode == "P"
+        np.testing.assert_array_equal(np.asarray(ours), np.asarray(theirs))
+        assert ours.getpalette() == theirs.getpalette()

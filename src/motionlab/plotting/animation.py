@@ -14,7 +14,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-__all__ = ["frame_path_indices", "frame_title", "rgb_frame", "save_animation"]
+__all__ = ["frame_path_indices", "frame_title", "indexed_frames", "rgb_frame", "save_animation"]
 
 
 def frame_path_indices(pts: Any, frames: int) -> Any:
@@ -59,6 +59,30 @@ def rgb_frame(rgba: Any) -> Any:
     assert shape is not None
     rows, cols = shape[:2]
     return Image.frombuffer("RGBA", (cols, rows), rgba, "raw", "RGBA", 0, 1).convert("RGB")
+
+
+def indexed_frames(images: Sequence[Any], palette: Any) -> list[Any]:
+    """Each RGB frame of ``images`` mapped to ``palette``'s colours (no dithering).
+
+    Without dithering each pixel maps to its nearest palette colour on its own, so a
+    frame is the one before it with only the box of pixels that changed mapped
+    again: the same images as mapping every frame whole, where an animation's frames
+    differ by a moving robot, its trail's new stretch and a line of text.
+    """
+    from PIL import Image, ImageChops
+
+    out: list[Any] = []
+    for k, image in enumerate(images):
+        if k == 0:
+            out.append(image.quantize(palette=palette, dither=Image.Dither.NONE))
+            continue
+        frame = out[-1].copy()
+        box = ImageChops.difference(image, images[k - 1]).getbbox()
+        if box is not None:
+            part = image.crop(box).quantize(palette=palette, dither=Image.Dither.NONE)
+            frame.paste(part, box[:2])
+        out.append(frame)
+    return out
 
 
 def save_animation(
@@ -112,7 +136,7 @@ def save_animation(
     if not images:
         return
     palette = images[-1].quantize(colors=255, method=Image.Quantize.FASTOCTREE)
-    indexed = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
+    indexed = indexed_frames(images, palette)
     indexed[0].save(
         str(path),
         save_all=True,
