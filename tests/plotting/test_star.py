@@ -257,3 +257,21 @@ def test_descent_gif(problem2: Any, tmp_path: Path) -> None:
         im.seek(im.n_frames - 1)
         last = np.asarray(im.convert("RGB"), dtype=float)
     assert np.abs(first - last).sum() > 0  # the robot moved
+
+
+def test_purged_grid_reuses_the_walls_betas_for_the_same_psi(problem2: Any) -> None:
+    """The purged layer's grid: the free cells' betas, computed once for the free
+    mask, give psi_model o h_star there bit for bit (the star map's own evaluation)."""
+    from motionlab.fields.star.beta import wall_jets
+    from motionlab.plotting.star import _purged_grid
+
+    _, nav, _ = problem2
+    g = _purged_grid(nav, 30)
+    free = np.ones(g.points.shape[:-1], dtype=bool)
+    with np.errstate(all="ignore"):
+        for beta in wall_jets(nav.star_map.walls, g.points, second=False):
+            free &= beta.v > 0
+        psi = nav.model.psi(nav.star_map.star(g.points[free]))
+    np.testing.assert_array_equal(g.free, free)
+    np.testing.assert_array_equal(g.psi[free], np.where(np.isfinite(psi), psi, np.nan))
+    assert np.isnan(g.psi[~free]).all() and np.isfinite(g.psi[free]).mean() > 0.9

@@ -58,6 +58,7 @@ from motionlab.fields.star.beta import (
     PolygonFunction,
     wall_jets,
 )
+from motionlab.fields.star.jet import Jet
 from motionlab.fields.star.star_navigation import StarNavigationFunction
 from motionlab.planners.result import PlanResult
 from motionlab.plotting.fields import _grid as field_grid
@@ -335,12 +336,17 @@ def _purged_grid(nav: StarNavigationFunction, resolution: int) -> _Grid:
     """
     grid = _grid(_purged_box(nav), resolution)
     free = np.ones(grid.shape[:-1], dtype=bool)
+    star = nav.star_map.star
     with np.errstate(all="ignore"):
-        for beta in wall_jets(nav.star_map.walls, grid, second=False):
+        betas = wall_jets(star.walls, grid, second=False)
+        for beta in betas:
             free &= beta.v > 0
+        # the free cells' betas, as the star map would compute them there again
+        kept = [Jet(beta.v[free], beta.gx[free], beta.gy[free]) for beta in betas]
+        hx, hy = star.jets(grid[free], second=False, betas=kept)
     psi = np.full(free.shape, np.nan)
     with np.errstate(all="ignore"):
-        psi[free] = nav.model.psi(nav.star_map.star(grid[free]))
+        psi[free] = nav.model.psi(np.stack([hx.v, hy.v], axis=-1))
     return _Grid(grid, np.where(np.isfinite(psi), psi, np.nan), free)
 
 
