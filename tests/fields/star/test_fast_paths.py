@@ -130,3 +130,23 @@ def test_boundary_error_in_one_evaluation_is_the_per_wall_number() -> None:
         per_wall.append(float(np.max(np.abs(r - nav.star_map.radii[i]))) / WORLD.scale)
     assert _boundary_error(nav.star_map, original, 160, WORLD.scale) == max(per_wall)
     assert 0.0 < max(per_wall) <= 1e-9
+
+
+@pytest.mark.parametrize("chunk", [1000, 4096, 100_000])
+def test_composed_map_in_chunks_is_the_one_pass_numbers(
+    monkeypatch: pytest.MonkeyPatch, chunk: int
+) -> None:
+    """ComposedMap.jets evaluates CHUNK points per pass: any chunking gives the numbers
+    of one pass over every point, bit for bit (problem 2: a purge, then the star map)."""
+    from motionlab.fields.star import star_navigation as module
+
+    nav = star_navigation_function(WORLD, lam=128.0, kappa=8.0, resolution=40)
+    pts = random_points(9000, 8)
+    pts = pts[WORLD.clearance(pts) > 0]
+    monkeypatch.setattr(module, "CHUNK", chunk)
+    with np.errstate(all="ignore"):
+        ours = nav.star_map.jets(pts, second=True)
+        whole = nav.star_map._jets(pts, True, None)
+    for a, b in zip(ours, whole, strict=True):
+        for name in PARTS:
+            np.testing.assert_array_equal(getattr(a, name), getattr(b, name))

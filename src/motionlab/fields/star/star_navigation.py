@@ -128,8 +128,12 @@ FloatArray = NDArray[np.float64]
 LAMBDA_START = 1e-3
 # The smallest lambda a purge's own check tries (StarWorld.purge_lambdas).
 PURGE_LAMBDA_START = 1.0 / 16.0
-# Points per evaluation pass of the map (ComposedMap.jets).
-CHUNK = 2048
+# Points per evaluation pass of the map (ComposedMap.jets): the walls inside it go
+# WALL_CHUNK points at a time (their edge tables), the switches and radial maps
+# CHUNK at a time. Problem 2's second-order map at 8192 points, 25 interleaved runs
+# (minimum / quartile, ms): 2048 points 78 / 84, 4096 points 74 / 80, 8192 73 / 78;
+# each pass costs a few milliseconds however few its points.
+CHUNK = 4096
 # Functions kept by star_navigation_function (one per world and parameters).
 CACHE_SIZE = 8
 # Certificate samples per block of the det Dh check (it stops at the first failing block).
