@@ -221,9 +221,9 @@ def segments_free(world: World, a: FloatArray, b: FloatArray, tol: float = 0.0) 
         world, np.concatenate([lo, hi])[np.tile(finite, 2)]
     )
     for _, region in world.walls:
-        tested = free & _undecided(region, lo, hi, finite, grow)
         if not np.any(free):
             break
+        tested = free & _undecided(region, lo, hi, finite, grow)
         if np.any(tested):
             free[tested] = ~segments_enter(region, a[tested], b[tested], tol=tol)
     return free

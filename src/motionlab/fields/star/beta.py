@@ -759,8 +759,9 @@ def _rosette_offsets(
     ``|n . (vertex - a) + radii[k] (n . dirs[j])|``: one product per radius and
     direction. Only the points with that bound at most ``beyond`` (a margin of
     ``ROUNDING_SLACK`` over the caller's threshold) for some near edge are measured
-    (the rays along an edge, a few dozen of a rosette's thousands), so every value
-    ``<= beyond`` -- every point the caller drops -- is the same number.
+    (the rays along an edge, a few dozen of a rosette's thousands): every point the
+    caller drops (a distance at most its threshold) is among them, with the same
+    number, and every other one lies farther than the threshold.
     """
     near = _near_edges(ring, ends, vertex, reach)
     d = ends[near] - ring[near]
