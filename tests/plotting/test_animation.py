@@ -12,7 +12,13 @@ from hypothesis import strategies as st
 from matplotlib.figure import Figure
 from PIL import Image, ImageSequence
 
-from motionlab.plotting.animation import frame_path_indices, frame_title, save_animation
+from motionlab.plotting.animation import (
+    frame_path_indices,
+    frame_title,
+    indexed_frames,
+    rgb_frame,
+    save_animation,
+)
 
 from ..budget import examples
 
@@ -128,3 +134,47 @@ def test_frame_title_ends_its_fixed_part_where_the_changing_part_starts() -> Non
     assert fixed.get_text() == "fixed: " and fixed.get_ha() == "right"
     assert step.get_text() == "" and step.get_ha() == "left"
     assert fixed.get_position() == step.get_position() == (0.5, 0.9)
+
+
+def test_rgb_frame_is_the_buffers_colour_channels() -> None:
+    # every alpha (not only opaque pixels): the colour channels are kept as they are
+    rgba = np.random.default_rng(3).integers(0, 256, (7, 11, 4), dtype=np.uint8)
+    image = rgb_frame(rgba)
+    assert image.mode == "RGB" and image.size == (11, 7)
+    np.testing.assert_array_equal(np.asarray(image), rgba[..., :3])
+
+
+def test_rgb_frame_of_a_canvas_equals_its_pixels() -> None:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig, dot, _ = moving_dot()
+    dot.set_data([3], [5])
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    pixels = np.asarray(canvas.buffer_rgba())
+    np.testing.assert_array_equal(np.asarray(rgb_frame(canvas.buffer_rgba())), pixels[..., :3])
+
+
+def test_indexed_frames_are_every_frame_mapped_whole() -> None:
+    """Frames that change in a box, stay the same, or change everywhere: the frames
+    mapped box by box are the frames mapped whole, pixel for pixel and palette."""
+    rng = np.random.default_rng(5)
+    base = rng.integers(0, 256, (40, 60, 3), dtype=np.uint8)
+    arrays = [base]
+    for k in range(6):
+        a = arrays[-1].copy()
+        if k == 2:
+            pass  # a frame like the one before
+        elif k == 4:
+            a = rng.integers(0, 256, a.shape, dtype=np.uint8)
+        else:
+            y, x = rng.integers(0, 30), rng.integers(0, 50)
+            a[y : y + 7, x : x + 9] = rng.integers(0, 256, (7, 9, 3), dtype=np.uint8)
+        arrays.append(a)
+    images = [Image.fromarray(a) for a in arrays]
+    palette = images[-1].quantize(colors=255, method=Image.Quantize.FASTOCTREE)
+    whole = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
+    for ours, theirs in zip(indexed_frames(images, palette), whole, strict=True):
+        assert ours.mode == theirs.mode == "P"
+        np.testing.assert_array_equal(np.asarray(ours), np.asarray(theirs))
+        assert ours.getpalette() == theirs.getpalette()

@@ -81,6 +81,7 @@ __all__ = [
     "WallEntry",
     "check_path",
     "clearance",
+    "clearance_exceeds",
     "entering",
     "entering_from",
     "first_wall",
@@ -116,6 +117,84 @@ def clearance(world: World, points: ArrayLike) -> FloatArray:
     return best
 
 
+# Beyond the rounding of a computed distance or crossing, relative to the size of the
+# world's coordinates (a few operations, each rounded in the 16th digit).
+CLEAR_SLACK = 1e-9
+
+
+def clearance_exceeds(world: World, points: ArrayLike, margin: float = 0.0) -> BoolArray:
+    """``clearance(world, points) > margin``, each wall measured only where it may decide it.
+
+    The clearance exceeds ``margin`` where every wall's signed distance does. A wall
+    cannot decide that at a point it is provably farther from (:func:`_undecided`):
+    an obstacle at a point outside its bounding box grown by ``margin`` and a slack
+    (``CLEAR_SLACK`` of the coordinates' size, far beyond rounding), a box boundary
+    at a point inside the box shrunk by as much. Every other wall is measured by
+    :func:`signed_distance` at the other points alone (point by point the same
+    numbers), so the answer is the comparison of the full clearance, at a fraction
+    of its cost where most points lie far from most obstacles. Points that are not
+    finite are measured by every wall.
+
+    Parameters
+    ----------
+    world : World
+    points : (..., 2) array_like
+    margin : float
+        The clearance to exceed (``>= 0``).
+
+    Returns
+    -------
+    (...) ndarray of bool
+    """
+    pts = as_points(points)
+    shape = pts.shape[:-1]
+    flat = pts.reshape(-1, 2)
+    ok = np.ones(len(flat), dtype=bool)
+    finite = np.all(np.isfinite(flat), axis=1)
+    grow = margin + CLEAR_SLACK * _coordinate_size(world, flat[finite])
+    for _, region in world.walls:
+        measured = ok & _undecided(region, flat, flat, finite, grow)
+        if np.any(measured):
+            ok[measured] = signed_distance(region, flat[measured]) > margin
+    return ok.reshape(shape)
+
+
+def _coordinate_size(world: World, coords: FloatArray) -> float:
+    """The world's size and its coordinates' and ``coords``' largest magnitude, summed."""
+    size = world.scale + float(np.max(np.abs(world.bounds())))
+    return size + (float(np.max(np.abs(coords))) if coords.size else 0.0)
+
+
+def _undecided(
+    region: Region, lo: FloatArray, hi: FloatArray, finite: BoolArray, grow: float
+) -> BoolArray:
+    """Which of the boxes ``lo[k]..hi[k]`` (``(K, 2)``: points, or segments' bounding
+    boxes) ``region`` may come within ``grow`` of.
+
+    An obstacle cannot where a box lies outside its bounding box grown by ``grow``
+    (finite boxes only); a box boundary cannot where a box lies inside the box shrunk
+    by ``grow``; any other boundary may everywhere. NaN compares false: undecided.
+    """
+    target = region.shape if isinstance(region, Outside) else region
+    x0, y0, x1, y1 = target.bounds()
+    if isinstance(region, Outside):
+        if not (isinstance(target, Polygon) and _is_box(target)):
+            return np.ones(len(lo), dtype=bool)
+        inside = (lo[:, 0] > x0 + grow) & (lo[:, 1] > y0 + grow)
+        inside &= (hi[:, 0] < x1 - grow) & (hi[:, 1] < y1 - grow)
+        return np.asarray(~inside)
+    apart = (hi[:, 0] < x0 - grow) | (lo[:, 0] > x1 + grow)
+    apart |= (hi[:, 1] < y0 - grow) | (lo[:, 1] > y1 + grow)
+    return np.asarray(~(apart & finite))
+
+
+def _is_box(polygon: Polygon) -> bool:
+    """Whether ``polygon`` is an axis-aligned rectangle without holes."""
+    x0, y0, x1, y1 = polygon.bounds()
+    corners = {(x0, y0), (x1, y0), (x1, y1), (x0, y1)}
+    return not polygon.holes and len(polygon.vertices) == 4 and set(polygon.vertices) == corners
+
+
 def is_free(world: World, points: ArrayLike, tol: float | None = None) -> BoolArray:
     """True where ``points`` ``(..., 2)`` are in free space or on its boundary (within ``tol``).
 
@@ -129,13 +208,24 @@ def segments_free(world: World, a: FloatArray, b: FloatArray, tol: float = 0.0) 
 
     Exact, with the graze rule of :func:`~motionlab.geometry.intersect.segments_enter`
     (a piece enters when it reaches deeper than ``tol``); each wall tests only the
-    segments still free.
+    segments still free that it may come within ``|tol|`` of (:func:`_undecided` of
+    their bounding boxes, grown by a slack beyond rounding): one that lies farther
+    enters no wall of it, so the answers are those of testing every segment.
     """
+    a = np.asarray(a, dtype=float).reshape(-1, 2)
+    b = np.asarray(b, dtype=float).reshape(-1, 2)
     free = np.ones(len(a), dtype=bool)
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    finite = np.all(np.isfinite(lo) & np.isfinite(hi), axis=1)
+    grow = abs(tol) + CLEAR_SLACK * _coordinate_size(
+        world, np.concatenate([lo, hi])[np.tile(finite, 2)]
+    )
     for _, region in world.walls:
         if not np.any(free):
             break
-        free[free] = ~segments_enter(region, a[free], b[free], tol=tol)
+        tested = free & _undecided(region, lo, hi, finite, grow)
+        if np.any(tested):
+            free[tested] = ~segments_enter(region, a[tested], b[tested], tol=tol)
     return free
 
 

@@ -114,3 +114,39 @@ def test_problem2_certificate_fast_equals_reference(monkeypatch: pytest.MonkeyPa
         assert p.kind == q.kind
         assert np.hypot(*np.subtract(p.point, q.point)) <= 1e-12 * scale
         assert p.value == pytest.approx(q.value, rel=1e-12, abs=1e-300)
+
+
+def test_boundary_error_in_one_evaluation_is_the_per_wall_number() -> None:
+    """Every wall's boundary samples mapped together: the largest error of mapping each
+    wall's samples on their own, bit for bit (problem 2's U is a purged tree)."""
+    from motionlab.fields.star.star_navigation import _boundary_error
+
+    nav = star_navigation_function(WORLD, lam=128.0, kappa=8.0, resolution=40)
+    original = star_walls(WORLD).original
+    per_wall = []
+    for i, wall in enumerate(original):
+        hb = nav.star_map(wall.sample_boundary(160))
+        r = np.hypot(*(hb - nav.star_map.centers[i]).T)
+        per_wall.append(float(np.max(np.abs(r - nav.star_map.radii[i]))) / WORLD.scale)
+    assert _boundary_error(nav.star_map, original, 160, WORLD.scale) == max(per_wall)
+    assert 0.0 < max(per_wall) <= 1e-9
+
+
+@pytest.mark.parametrize("chunk", [1000, 4096, 100_000])
+def test_composed_map_in_chunks_is_the_one_pass_numbers(
+    monkeypatch: pytest.MonkeyPatch, chunk: int
+) -> None:
+    """ComposedMap.jets evaluates CHUNK points per pass: any chunking gives the numbers
+    of one pass over every point, bit for bit (problem 2: a purge, then the star map)."""
+    from motionlab.fields.star import star_navigation as module
+
+    nav = star_navigation_function(WORLD, lam=128.0, kappa=8.0, resolution=40)
+    pts = random_points(9000, 8)
+    pts = pts[WORLD.clearance(pts) > 0]
+    monkeypatch.setattr(module, "CHUNK", chunk)
+    with np.errstate(all="ignore"):
+        ours = nav.star_map.jets(pts, second=True)
+        whole = nav.star_map._jets(pts, True, None)
+    for a, b in zip(ours, whole, strict=True):
+        for name in PARTS:
+            np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
