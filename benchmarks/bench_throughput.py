@@ -38,6 +38,13 @@ a little more). A workload that shares the caches and the memory bus gets
 less: compare ``cpu_s_per_run`` with 1 and 2 workers. ``scaling_vs_machine``
 per engine is ``scaling`` over it.
 
+``workload_scaling`` is the same ratio for the benchmark's own tasks with no
+engine at all: all of them in 1 forked process, then half in each of 2 at
+once (medians of 3, in turn). It is what the tasks themselves get from a
+second process on this machine at this time (memory, caches and the host's
+sharing of its cores included); ``scaling_vs_workload`` per engine is
+``scaling`` over it, the share of that the engine keeps.
+
 ``cpu_s_per_run`` is the CPU time of the measuring process and of the workers
 it started (user + system, from ``getrusage``) over the end-to-end call, per
 run: on a machine shared with other jobs it is what a run costs end to end,
@@ -56,6 +63,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -109,14 +117,52 @@ def machine_loop(_: int = 0) -> float:
 
 def machine_scaling() -> float:
     """Total loop rate of 2 forked processes at once over that of 1 (medians of 3, in turn)."""
+    return two_process_scaling(machine_loop, [0], [0, 1])
+
+
+def timed_spans(spans: list[WorldSpan]) -> tuple[float, float, int]:
+    """:func:`run_span` of each of ``spans`` in turn: when they began and ended, and the runs."""
+    began = time.monotonic()
+    runs = sum(len(run_span(span)[1]) for span in spans)
+    return began, time.monotonic(), runs
+
+
+def spans_rate(results: list[tuple[float, float, int]]) -> float:
+    """Runs per second of processes that ran :func:`timed_spans` at once."""
+    return sum(n for _, _, n in results) / (
+        max(e for _, e, _ in results) - min(b for b, _, _ in results)
+    )
+
+
+def workload_scaling() -> float:
+    """The tasks' own scaling, with no engine: every task in 1 forked process, then
+    half of them in each of 2 at once (the rate of both over their common span);
+    medians of 3, in turn."""
+    spans, _ = experiment_spans(CONFIG, 2)
+    # In turn, as an engine hands them out: two halves of about the same work.
+    halves = [spans[0::2], spans[1::2]]
+    return two_process_scaling(timed_spans, [spans], halves, rate=spans_rate)
+
+
+def two_process_scaling(
+    work: Callable[[Any], Any],
+    one: list[Any],
+    two: list[Any],
+    *,
+    rate: Callable[[list[Any]], float] = sum,
+) -> float:
+    """``rate`` of ``work`` over ``two`` (one item in each of 2 forked processes, at
+    once) over its rate over ``one`` (one item, in one of them): medians of 3, in turn.
+    The processes run ``work`` once on ``one``'s item before (their imports)."""
     import multiprocessing
 
     ones, twos = [], []
     with multiprocessing.get_context("fork").Pool(2) as pool:
+        pool.map(work, [one[0], one[0]], chunksize=1)
         for _ in range(3):
-            ones.append(pool.map(machine_loop, [0], chunksize=1)[0])
-            # One task each: both processes run their loop at once.
-            twos.append(sum(pool.map(machine_loop, [0, 1], chunksize=1)))
+            ones.append(rate(pool.map(work, one, chunksize=1)))
+            # One item each: both processes work at once.
+            twos.append(rate(pool.map(work, two, chunksize=1)))
     return statistics.median(twos) / statistics.median(ones)
 
 
@@ -162,7 +208,7 @@ def end_to_end(engine: str, workers: int, db: Path) -> dict[str, Any]:
 
 
 # Steady runs per engine and worker count (their median is the figure).
-STEADY_REPEATS = 3
+STEADY_REPEATS = 5
 
 
 def measure(engine: str, folder: Path) -> dict[str, dict[str, Any]]:
@@ -185,6 +231,7 @@ def measure(engine: str, folder: Path) -> dict[str, dict[str, Any]]:
 
 def main() -> None:
     ceiling = machine_scaling()
+    own = workload_scaling()
     baseline = serial_baseline()
     out: dict[str, Any] = {
         "workload": {
@@ -198,6 +245,7 @@ def main() -> None:
         },
         "serial_runs_per_s": baseline,
         "machine_scaling": ceiling,
+        "workload_scaling": own,
     }
     with tempfile.TemporaryDirectory() as tmp:
         for engine in ("local", "dask"):
@@ -215,6 +263,7 @@ def main() -> None:
                 "scaling": two / one,
                 "scaling_each": [b / a for a, b in pairs],
                 "scaling_vs_machine": two / one / ceiling,
+                "scaling_vs_workload": two / one / own,
             }
     out["workload"]["load_average_1min_end"] = os.getloadavg()[0]
     json.dump(out, sys.stdout, indent=2)
