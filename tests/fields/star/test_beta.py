@@ -210,15 +210,9 @@ def reference_free_rosettes(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
     """free_rosettes as written before its offsets were bounded by the edges' lines:
     every rosette point measured by _ring_distance; and how many the hair dropped."""
-    from motionlab.fields.star.beta import _ring_distance, drop_collinear
+    from motionlab.fields.star.beta import _ring_distance, rosettes
 
-    ring = drop_collinear(vertices)
-    ends = np.roll(ring, -1, axis=0)
-    shortest = float(np.min(np.hypot(*(ends - ring).T)))
-    radii = np.geomspace(1e-6, 0.25, 12) * shortest
-    angles = np.linspace(0.0, 2.0 * np.pi, 720, endpoint=False)
-    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
-    roses = ring[:, None, None, :] + radii[None, :, None, None] * dirs[None, None]
+    ring, ends, shortest, radii, _, roses = rosettes(vertices)
     rose = roses.reshape(-1, 2)
     hair = 1e-9 * shortest
     off = np.concatenate(

@@ -91,6 +91,7 @@ __all__ = [
     "monotone_polygon",
     "r_conjunction",
     "radial_slope",
+    "rosettes",
     "segment_at",
     "segment_functions",
     "wall_jets",
@@ -701,6 +702,25 @@ def radial_slope(wall: PolygonFunction, points: FloatArray) -> FloatArray:
     return np.asarray(-slope if wall.outer else slope)
 
 
+def rosettes(
+    vertices: FloatArray,
+) -> tuple[FloatArray, FloatArray, float, FloatArray, FloatArray, FloatArray]:
+    """The rosettes :func:`free_rosettes` keeps its points from, before any is measured.
+
+    Returns the ring without collinear vertices ``(V, 2)``, each vertex's next one
+    ``(V, 2)``, the shortest edge, the radii ``(12,)`` (``1e-6`` to ``0.25`` of it),
+    the 720 unit directions ``(720, 2)`` and the points ``(V, 12, 720, 2)``.
+    """
+    ring = drop_collinear(vertices)
+    ends = np.roll(ring, -1, axis=0)
+    shortest = float(np.min(np.hypot(*(ends - ring).T)))
+    radii = np.geomspace(1e-6, 0.25, 12) * shortest
+    angles = np.linspace(0.0, 2.0 * np.pi, 720, endpoint=False)
+    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    roses = ring[:, None, None, :] + radii[None, :, None, None] * dirs[None, None]
+    return ring, ends, shortest, radii, dirs, roses
+
+
 def free_rosettes(
     vertices: FloatArray, center: FloatArray, outer: bool
 ) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
@@ -711,13 +731,7 @@ def free_rosettes(
     along an edge lie on it). Returns the ring without collinear vertices,
     the free points ``(K, 2)`` and whether each lies inside the ring.
     """
-    ring = drop_collinear(vertices)
-    ends = np.roll(ring, -1, axis=0)
-    shortest = float(np.min(np.hypot(*(ends - ring).T)))
-    radii = np.geomspace(1e-6, 0.25, 12) * shortest
-    angles = np.linspace(0.0, 2.0 * np.pi, 720, endpoint=False)
-    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=-1)
-    roses = ring[:, None, None, :] + radii[None, :, None, None] * dirs[None, None]
+    ring, ends, shortest, radii, dirs, roses = rosettes(vertices)
     rose = roses.reshape(-1, 2)
     wall = PolygonFunction(center=center, outer=outer, vertices=ring)
     # Only the edges within twice the rosette's reach of its vertex can come a
