@@ -247,10 +247,12 @@ class _Dask:
             self._client.wait_for_workers(self._starting, timeout=WORKER_START_TIMEOUT_S)
             self._starting = 0
         futures, self._futures = self._futures, []
-        # Results fetched as their tasks finish, several in one request (a
-        # task's error is raised here).
-        for _, result in distributed.as_completed(futures, with_results=True):
-            yield pickle.loads(result)
+        # Each result fetched here, in this thread, as its task finishes: a
+        # fetch that as_completed(with_results=True) has in flight in the
+        # client's thread when a run is interrupted is cut by the closing
+        # workers, which then log it with a traceback.
+        for future in distributed.as_completed(futures):
+            yield pickle.loads(future.result())
 
     def cancel(self) -> None:
         self._payloads = []
