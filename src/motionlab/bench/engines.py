@@ -43,10 +43,11 @@ import math
 import multiprocessing
 import os
 import pickle
+import queue
 import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures import Future, ProcessPoolExecutor
 from contextlib import ExitStack, contextmanager, suppress
 from typing import Any, Protocol
 
@@ -189,19 +190,34 @@ class _Serial:
 
 
 class _Local:
+    """Finished tasks reach this thread through a queue that the pool's thread fills.
+
+    ``concurrent.futures.wait`` would take every pending future's lock in
+    turn in this thread; a Ctrl-C (or the command's SIGTERM, raised as
+    ``KeyboardInterrupt`` wherever this thread is) between two of those
+    acquisitions leaves a lock held, on which the pool's thread then blocks
+    for good when it completes that future, and shutting the pool down waits
+    for that thread: the interrupted run hangs. A ``SimpleQueue`` is filled
+    by each future's done callback (its ``put`` is reentrant and never
+    blocks) and read here with no future's lock.
+    """
+
     def __init__(self, pool: ProcessPoolExecutor, function: TaskFunction) -> None:
         self._pool = pool
         self._function = function
-        self._pending: set[Future[Any]] = set()
+        self._pending = 0
+        self._finished: queue.SimpleQueue[Future[Any]] = queue.SimpleQueue()
 
     def submit(self, task: Any) -> None:
-        self._pending.add(self._pool.submit(self._function, task))
+        future = self._pool.submit(self._function, task)
+        self._pending += 1
+        future.add_done_callback(self._finished.put)
 
     def results(self) -> Iterator[Any]:
         while self._pending:
-            done, self._pending = wait(self._pending, return_when=FIRST_COMPLETED)
-            for future in done:
-                yield future.result()
+            future = self._finished.get()
+            self._pending -= 1
+            yield future.result()
 
 
 def _run_pickled(function: TaskFunction, task: bytes) -> bytes:
