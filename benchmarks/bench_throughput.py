@@ -80,14 +80,32 @@ CONFIG = BenchConfig(
 )
 
 
-def timed_span(span: WorldSpan) -> tuple[float, float, int]:
-    """:func:`run_span` in a worker: when it began and ended, and how many runs it did.
+# The first world alone: run untimed, so that a process's imports fall outside
+# the figures (the steady figures leave the workers' start-up out too).
+FIRST_WORLD = WorldSpan(CONFIG.kind, CONFIG.seed, CONFIG.obstacles, range(1), CONFIG.planners)
+
+
+def timed_spans(spans: list[WorldSpan]) -> tuple[float, float, int]:
+    """:func:`run_span` of each of ``spans`` in turn: when they began and ended, and the runs.
 
     ``time.monotonic`` is one clock for every process of the machine.
     """
     began = time.monotonic()
-    _, rows = run_span(span)
-    return began, time.monotonic(), len(rows)
+    runs = sum(len(run_span(span)[1]) for span in spans)
+    return began, time.monotonic(), runs
+
+
+def timed_span(span: WorldSpan) -> tuple[float, float, int]:
+    """:func:`timed_spans` of one span: what a worker runs for the steady figures."""
+    return timed_spans([span])
+
+
+def spans_rate(results: list[tuple[float, float, int]]) -> float:
+    """Runs per second of :func:`timed_spans` results, over the time from the first
+    one's start to the last one's end (whichever processes ran them)."""
+    return sum(n for _, _, n in results) / (
+        max(e for _, e, _ in results) - min(b for b, _, _ in results)
+    )
 
 
 def steady(engine: str, workers: int) -> float:
@@ -96,10 +114,7 @@ def steady(engine: str, workers: int) -> float:
     with open_engine(engine, workers, planners=CONFIG.planners, function=timed_span) as running:
         for span in spans:
             running.submit(span)
-        times = list(running.results())
-    began = min(t for t, _, _ in times)
-    ended = max(t for _, t, _ in times)
-    return sum(n for _, _, n in times) / (ended - began)
+        return spans_rate(list(running.results()))
 
 
 # Iterations of machine_loop: about 0.3 s on this project's 2-core machine.
@@ -117,21 +132,7 @@ def machine_loop(_: int = 0) -> float:
 
 def machine_scaling() -> float:
     """Total loop rate of 2 forked processes at once over that of 1 (medians of 3, in turn)."""
-    return two_process_scaling(machine_loop, [0], [0, 1])
-
-
-def timed_spans(spans: list[WorldSpan]) -> tuple[float, float, int]:
-    """:func:`run_span` of each of ``spans`` in turn: when they began and ended, and the runs."""
-    began = time.monotonic()
-    runs = sum(len(run_span(span)[1]) for span in spans)
-    return began, time.monotonic(), runs
-
-
-def spans_rate(results: list[tuple[float, float, int]]) -> float:
-    """Runs per second of processes that ran :func:`timed_spans` at once."""
-    return sum(n for _, _, n in results) / (
-        max(e for _, e, _ in results) - min(b for b, _, _ in results)
-    )
+    return two_process_scaling(machine_loop, 0, [0], [0, 1])
 
 
 def workload_scaling() -> float:
@@ -141,11 +142,12 @@ def workload_scaling() -> float:
     spans, _ = experiment_spans(CONFIG, 2)
     # In turn, as an engine hands them out: two halves of about the same work.
     halves = [spans[0::2], spans[1::2]]
-    return two_process_scaling(timed_spans, [spans], halves, rate=spans_rate)
+    return two_process_scaling(timed_spans, [FIRST_WORLD], [spans], halves, rate=spans_rate)
 
 
 def two_process_scaling(
     work: Callable[[Any], Any],
+    warm: Any,
     one: list[Any],
     two: list[Any],
     *,
@@ -153,12 +155,12 @@ def two_process_scaling(
 ) -> float:
     """``rate`` of ``work`` over ``two`` (one item in each of 2 forked processes, at
     once) over its rate over ``one`` (one item, in one of them): medians of 3, in turn.
-    The processes run ``work`` once on ``one``'s item before (their imports)."""
+    Each process runs ``work`` on ``warm`` first, untimed (its imports)."""
     import multiprocessing
 
     ones, twos = [], []
     with multiprocessing.get_context("fork").Pool(2) as pool:
-        pool.map(work, [one[0], one[0]], chunksize=1)
+        pool.map(work, [warm, warm], chunksize=1)
         for _ in range(3):
             ones.append(rate(pool.map(work, one, chunksize=1)))
             # One item each: both processes work at once.
@@ -169,9 +171,7 @@ def two_process_scaling(
 def serial_baseline() -> float:
     """Runs per second of the tasks run in this process, one after another."""
     spans, runs = experiment_spans(CONFIG, 1)
-    # One untimed world first: the workers' imports fall in their start-up,
-    # which the steady figures leave out, so the baseline leaves them out too.
-    run_span(WorldSpan(CONFIG.kind, CONFIG.seed, CONFIG.obstacles, range(1), CONFIG.planners))
+    run_span(FIRST_WORLD)
     began = time.perf_counter()
     for span in spans:
         run_span(span)

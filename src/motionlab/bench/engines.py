@@ -237,8 +237,9 @@ class _Dask:
 
     One graph for all of them: each ``Client.submit`` is a graph of its own
     that the scheduler (in this process, for a cluster the command starts)
-    takes in and plans separately, about 3 ms of this process's CPU per task,
-    taken from the workers on a machine with as many cores as workers.
+    takes in and plans separately (29 trivial tasks on 2 workers: 0.13 s of
+    this process's CPU as single submits, 0.10 s as one map), CPU taken from
+    the workers on a machine with as many cores as workers.
     """
 
     def __init__(self, client: Any, function: TaskFunction, starting: int = 0) -> None:

@@ -410,11 +410,10 @@ def find_critical_points(
                 x = _polish(gradient, hessian, x[None, :])[0]
             if any(np.linalg.norm(x - y) <= merge for y in found):
                 continue
-        # Every kept point must be a root to rounding: |g| within what a step of
-        # xtol explains (g = H delta near a root).
+        # Every kept point must be a root to rounding.
         with np.errstate(all="ignore"):
             gx, hx = fun(x), jac(x)
-        if not np.linalg.norm(gx) <= 10 * xtol * max(float(np.linalg.norm(hx)), 1e-300):
+        if not _root_to_rounding(gx, hx, xtol):
             continue
         inside = xmin - slack <= x[0] <= xmax + slack and ymin - slack <= x[1] <= ymax + slack
         if not inside:
@@ -518,9 +517,13 @@ def root_near(
             return None
         g = np.asarray(gradient(x), dtype=float).reshape(2)
         h = np.asarray(hessian(x), dtype=float).reshape(2, 2)
-    if not np.linalg.norm(g) <= 10 * xtol * max(float(np.linalg.norm(h)), 1e-300):
-        return None
-    return x
+    return x if _root_to_rounding(g, h, xtol) else None
+
+
+def _root_to_rounding(g: FloatArray, h: FloatArray, xtol: float) -> bool:
+    """Whether a gradient ``g`` with Hessian ``h`` is zero to rounding: ``|g|`` within
+    what a step of ``xtol`` explains (``g = H delta`` near a root)."""
+    return bool(np.linalg.norm(g) <= 10 * xtol * max(float(np.linalg.norm(h)), 1e-300))
 
 
 def _kink_extremum(

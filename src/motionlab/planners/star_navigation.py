@@ -175,6 +175,10 @@ def descend_starts(
     def finish(k: int, status: Status, steps: int, info: dict[str, Any]) -> None:
         results[k] = (status, np.array(paths[k]), steps, int(evaluations[k]), info)
 
+    def stalled(k: int) -> None:
+        stall = _stall_info(cast(Any, nav), x[k], float(world.clearance(x[k])))
+        finish(k, Status.LOCAL_MINIMUM, len(paths[k]) - 1, stall)
+
     for step in range(max_steps):
         near = np.hypot(*(x[active] - goal).T) <= tol
         for k in active[near]:
@@ -184,12 +188,7 @@ def descend_starts(
         b_norm = np.hypot(b[:, 0], b[:, 1])
         flat = ~(np.isfinite(b_norm) & (b_norm > 0))
         for k in active[flat]:
-            finish(
-                int(k),
-                Status.LOCAL_MINIMUM,
-                len(paths[k]) - 1,
-                _stall_info(cast(Any, nav), x[k], float(world.clearance(x[k]))),
-            )
+            stalled(int(k))
         active, b, b_norm = active[~flat], b[~flat], b_norm[~flat]
         if not len(active):
             break
@@ -199,12 +198,7 @@ def descend_starts(
         t[active] = np.minimum(2.0 * t[active], scale)
         moved, stuck = _line_search(nav, state, t, evaluations, active, d, v, t_min)
         for k in stuck:
-            finish(
-                int(k),
-                Status.LOCAL_MINIMUM,
-                len(paths[k]) - 1,
-                _stall_info(cast(Any, nav), x[k], float(world.clearance(x[k]))),
-            )
+            stalled(int(k))
         for k in moved:
             paths[k].append(x[k].copy())
         landed = moved[state.psi[moved] == -math.inf]

@@ -383,10 +383,10 @@ def plot_step_lengths(
     # each tick is a few artists to lay out, and nine decades of 2..9 made
     # the axis cost more than the rest of the figure.
     # Only the ticks in the view are made (in_view).
-    decades, between = in_view(LogLocator), in_view(LogLocator)
+    locator = in_view(LogLocator)
     for axis in (steps.xaxis, steps.yaxis):
-        axis.set_major_locator(decades())
-        axis.set_minor_locator(between(subs=(2.0, 5.0)))
+        axis.set_major_locator(locator())
+        axis.set_minor_locator(locator(subs=(2.0, 5.0)))
     steps.set_xlabel("step number")
     steps.set_ylabel("step length")
     steps.grid(True, which="both", alpha=0.3)
